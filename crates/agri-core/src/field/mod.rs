@@ -1,0 +1,10 @@
+//! The field: its model in local metres, the local frame, GeoJSON input and validation.
+
+pub mod frame;
+pub mod geojson_in;
+pub mod model;
+pub mod validate;
+
+pub use frame::LocalFrame;
+pub use geojson_in::{parse_field_geojson, FieldInput, ParseOptions};
+pub use model::{Field, Obstacle, ObstacleShape};

@@ -1,0 +1,1 @@
+//! Validation of a field in local metres.

@@ -1,0 +1,113 @@
+//! The flown path: segments (spray, turn, transit), waypoints, and the plan they make.
+
+use geo::{Coord, Polygon};
+
+/// What a segment of the path does.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum SegmentKind {
+    /// Nozzles on: sprays a strip `width_m` wide centred on the line.
+    Spray,
+    /// Nozzles off: a turn between neighbouring swaths.
+    Turn,
+    /// Nozzles off: a transit between cells, around obstacles, to and from home.
+    Transit,
+}
+
+impl SegmentKind {
+    /// The name used in the plan GeoJSON (`kind` property).
+    pub fn as_str(self) -> &'static str {
+        match self {
+            SegmentKind::Spray => "spray",
+            SegmentKind::Turn => "turn",
+            SegmentKind::Transit => "transit",
+        }
+    }
+
+    /// Parses a `kind` property; `None` for anything else.
+    pub fn parse(s: &str) -> Option<Self> {
+        match s {
+            "spray" => Some(SegmentKind::Spray),
+            "turn" => Some(SegmentKind::Turn),
+            "transit" => Some(SegmentKind::Transit),
+            _ => None,
+        }
+    }
+}
+
+/// One polyline of the path, in local metres.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Segment {
+    /// What it does.
+    pub kind: SegmentKind,
+    /// Which aircraft flies it (0-based).
+    pub vehicle: u32,
+    /// Its vertices, at least two.
+    pub points: Vec<Coord<f64>>,
+}
+
+/// A mission waypoint: the aircraft flies from here to the next waypoint of the same vehicle.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Waypoint {
+    /// Position, local metres.
+    pub pos: Coord<f64>,
+    /// Nozzles on for the leg that starts here.
+    pub spray: bool,
+    /// Commanded speed on the leg that starts here, m/s.
+    pub speed_mps: f64,
+    /// Estimated seconds since take-off when the aircraft is here.
+    pub t_s: f64,
+    /// Which aircraft (0-based).
+    pub vehicle: u32,
+}
+
+/// The figures of a plan, as printed by `--json`.
+#[derive(Debug, Clone, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Summary {
+    /// Area inside the field's outer boundary, m².
+    pub field_area_m2: f64,
+    /// Field minus obstacles and no-spray zones, m².
+    pub sprayable_area_m2: f64,
+    /// Number of decomposition cells.
+    pub n_cells: usize,
+    /// Number of swaths (straight spray rows, headland passes excluded).
+    pub n_swaths: usize,
+    /// Length flown with nozzles on, m.
+    pub spray_length_m: f64,
+    /// Length of turns, m.
+    pub turn_length_m: f64,
+    /// Length of transits, m.
+    pub transit_length_m: f64,
+    /// Total path length, m.
+    pub path_length_m: f64,
+    /// Estimated mission time from take-off to landing, s (the longest aircraft's).
+    pub est_time_s: f64,
+    /// Time spent planning, ms (file I/O and the checker excluded).
+    pub plan_ms: f64,
+    /// Share of the sprayable area sprayed, %.
+    pub coverage_pct: f64,
+    /// Area sprayed more than once, as % of the sprayable area.
+    pub overlap_pct: f64,
+    /// Area sprayed outside the sprayable area, as % of it.
+    pub outside_spray_pct: f64,
+}
+
+/// A complete plan in local metres.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Plan {
+    /// Algorithm name (`boustrophedon`, `grid`).
+    pub algorithm: String,
+    /// Spray width, m.
+    pub width_m: f64,
+    /// Driving direction(s) chosen, degrees clockwise from north (one per field part).
+    pub angles_deg: Vec<f64>,
+    /// Path segments in flight order.
+    pub segments: Vec<Segment>,
+    /// Mission waypoints in flight order.
+    pub waypoints: Vec<Waypoint>,
+    /// Decomposition cells.
+    pub cells: Vec<Polygon<f64>>,
+    /// Take-off and landing point, local metres.
+    pub home: Option<Coord<f64>>,
+    /// Summary figures.
+    pub summary: Summary,
+}

@@ -1,0 +1,3 @@
+//! Routing: shortest obstacle-free transits, cell order.
+
+pub mod transit;

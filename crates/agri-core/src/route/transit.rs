@@ -1,0 +1,1 @@
+//! Shortest transits inside the field that keep clear of obstacles.

@@ -1,0 +1,1 @@
+//! Workspace test support.
