@@ -1,1 +1,40 @@
-fn main() {}
+//! `agri-cli`: plan, check and export spray missions for agricultural drones.
+//!
+//! Exit codes: 0 success (and a closed output pipe), 1 a check that found errors, 2 bad input
+//! (invalid field or option, a limit exceeded, unreadable file), 3 a valid input that cannot be
+//! planned, 70 an internal error.
+
+mod cmd_check;
+mod cmd_plan;
+mod common;
+
+use clap::{Parser, Subcommand};
+use std::process::ExitCode;
+
+/// Coverage path planning for agricultural spraying drones.
+#[derive(Parser, Debug)]
+#[command(name = "agri-cli", version, about)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+enum Command {
+    /// Plan a spray mission over a field.
+    Plan(cmd_plan::PlanArgs),
+    /// Check a plan against its field with the independent checker.
+    Check(cmd_check::CheckArgs),
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Plan(a) => cmd_plan::run(a),
+        Command::Check(a) => cmd_check::run(a),
+    };
+    match result {
+        Ok(code) => code,
+        Err(e) => common::report(e),
+    }
+}

@@ -111,3 +111,6 @@ pub struct Plan {
     /// Summary figures.
     pub summary: Summary,
 }
+
+pub mod builder;
+pub mod timing;

@@ -1,0 +1,131 @@
+//! `agri-cli plan`: plan a field and write the plan GeoJSON.
+
+use crate::common::{parse_pair, read_field, write_atomic};
+use agri_core::io::plan_geojson::plan_to_geojson;
+use agri_core::plan::{plan, Algorithm, PlanConfig};
+use agri_core::swath::direction::DirectionCost;
+use anyhow::Result;
+use clap::{Args, ValueEnum};
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+/// Planner choice on the command line.
+#[derive(Debug, Clone, Copy, ValueEnum)]
+pub enum AlgoArg {
+    /// Modified boustrophedon over an exact cell decomposition.
+    Boustrophedon,
+}
+
+/// Direction cost on the command line.
+#[derive(Debug, Clone, Copy, ValueEnum)]
+pub enum CostArg {
+    /// Estimated mission time (spray and turns).
+    Time,
+    /// The paper's eq. (21): Σ over cells of the extents along and across the direction.
+    Eq21,
+}
+
+/// Options of `plan`.
+#[derive(Args, Debug)]
+pub struct PlanArgs {
+    /// Field file (GeoJSON).
+    pub field: PathBuf,
+    /// Planner.
+    #[arg(long, value_enum, default_value = "boustrophedon")]
+    pub algo: AlgoArg,
+    /// Spray width R, metres.
+    #[arg(long, default_value_t = 5.0)]
+    pub width: f64,
+    /// Spray speed, m/s.
+    #[arg(long, default_value_t = 5.0)]
+    pub speed: f64,
+    /// Transit speed (nozzles off), m/s.
+    #[arg(long, default_value_t = 8.0)]
+    pub transit_speed: f64,
+    /// Turn radius, m (0: stop and turn on the spot).
+    #[arg(long, default_value_t = 0.0)]
+    pub turn_radius: f64,
+    /// Distance kept from obstacles, m.
+    #[arg(long, default_value_t = 1.0)]
+    pub clearance: f64,
+    /// Fixed driving direction, degrees clockwise from north (default: searched).
+    #[arg(long, allow_negative_numbers = true)]
+    pub angle: Option<f64>,
+    /// Cost that chooses the driving direction.
+    #[arg(long, value_enum, default_value = "time")]
+    pub direction_cost: CostArg,
+    /// Headland passes flown first around the rim.
+    #[arg(long, default_value_t = 1)]
+    pub headland: u32,
+    /// Take-off and landing point, lon,lat (x,y for a local field).
+    #[arg(long, value_parser = parse_pair, allow_negative_numbers = true)]
+    pub home: Option<[f64; 2]>,
+    /// Origin of the local frame, lon,lat (default: the field's properties.origin, or its centre).
+    #[arg(long, value_parser = parse_pair, allow_negative_numbers = true)]
+    pub origin: Option<[f64; 2]>,
+    /// Most field vertices accepted.
+    #[arg(long, default_value_t = 200_000)]
+    pub max_vertices: usize,
+    /// Most swath rows accepted.
+    #[arg(long, default_value_t = 200_000)]
+    pub max_rows: usize,
+    /// Output plan GeoJSON (written atomically). Without it and without --json the plan goes to
+    /// standard output.
+    #[arg(short, long)]
+    pub output: Option<PathBuf>,
+    /// Print the summary as one JSON object on standard output.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// Runs `plan`.
+pub fn run(a: PlanArgs) -> Result<ExitCode> {
+    let input = read_field(&a.field, a.origin)?;
+    let mut cfg = PlanConfig::new(a.width);
+    cfg.algorithm = match a.algo {
+        AlgoArg::Boustrophedon => Algorithm::Boustrophedon,
+    };
+    cfg.speed_mps = a.speed;
+    cfg.transit_speed_mps = a.transit_speed;
+    cfg.turn_radius_m = a.turn_radius;
+    cfg.clearance_m = a.clearance;
+    cfg.angle_deg = a.angle;
+    cfg.direction_cost = match a.direction_cost {
+        CostArg::Time => DirectionCost::Time,
+        CostArg::Eq21 => DirectionCost::Eq21,
+    };
+    cfg.headland = a.headland;
+    cfg.max_vertices = a.max_vertices;
+    cfg.max_rows = a.max_rows;
+    if let Some(h) = a.home {
+        cfg.home = Some(input.frame.to_local(geo::Coord { x: h[0], y: h[1] }));
+    }
+    let p = plan(&input.field, &cfg)?;
+    let doc = plan_to_geojson(&p, &input.frame);
+    let text = serde_json::to_string(&doc)?;
+    if let Some(out) = &a.output {
+        write_atomic(out, text.as_bytes())?;
+    }
+    let s = &p.summary;
+    if a.json {
+        println!("{}", serde_json::to_string(s)?);
+    } else {
+        if a.output.is_none() {
+            println!("{text}");
+        }
+        eprintln!(
+            "{}: {:.2} ha sprayable, {} cells, {} swaths, coverage {:.2} %, overlap {:.2} %, outside {:.3} %, path {:.0} m, {:.0} s, planned in {:.2} ms",
+            a.field.display(),
+            s.sprayable_area_m2 / 1e4,
+            s.n_cells,
+            s.n_swaths,
+            s.coverage_pct,
+            s.overlap_pct,
+            s.outside_spray_pct,
+            s.path_length_m,
+            s.est_time_s,
+            s.plan_ms
+        );
+    }
+    Ok(ExitCode::SUCCESS)
+}

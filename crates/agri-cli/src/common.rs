@@ -1,0 +1,104 @@
+//! What the subcommands share: reading inputs, atomic output, errors to exit codes.
+
+use agri_core::field::{parse_field_geojson, FieldInput, ParseOptions};
+use agri_core::AgriError;
+use anyhow::{Context, Result};
+use std::io::Write;
+use std::path::Path;
+use std::process::ExitCode;
+
+/// An error the CLI reports with a given exit code.
+#[derive(Debug)]
+pub struct Exit {
+    /// Exit code.
+    pub code: u8,
+    /// Message, one line.
+    pub message: String,
+}
+
+impl std::fmt::Display for Exit {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.message)
+    }
+}
+
+impl std::error::Error for Exit {}
+
+/// The exit code of a core error.
+pub fn core_exit(e: &AgriError) -> u8 {
+    match e {
+        AgriError::InvalidField { .. } | AgriError::InvalidOptions { .. } | AgriError::Limit(_) => 2,
+        AgriError::Planning(_) => 3,
+        AgriError::Internal(_) => 70,
+        _ => 70,
+    }
+}
+
+/// Prints an error on stderr and gives its exit code.
+pub fn report(e: anyhow::Error) -> ExitCode {
+    if let Some(io) = e.downcast_ref::<std::io::Error>() {
+        if io.kind() == std::io::ErrorKind::BrokenPipe {
+            return ExitCode::SUCCESS;
+        }
+    }
+    let code = if let Some(x) = e.downcast_ref::<Exit>() {
+        x.code
+    } else if let Some(c) = e.downcast_ref::<AgriError>() {
+        core_exit(c)
+    } else {
+        2
+    };
+    let mut msg = format!("{e}");
+    for cause in e.chain().skip(1) {
+        msg.push_str(&format!(": {cause}"));
+    }
+    eprintln!("agri-cli: error: {}", msg.replace('\n', " "));
+    ExitCode::from(code)
+}
+
+/// Reads a text file, naming it in the error.
+pub fn read_text(path: &Path) -> Result<String> {
+    let bytes = std::fs::read(path).with_context(|| format!("cannot read {}", path.display()))?;
+    String::from_utf8(bytes).map_err(|_| {
+        anyhow::Error::new(AgriError::field("the file is not UTF-8 text (not GeoJSON)", path.display().to_string()))
+    })
+}
+
+/// Reads and parses a field file.
+pub fn read_field(path: &Path, origin: Option<[f64; 2]>) -> Result<FieldInput> {
+    let text = read_text(path)?;
+    let opts = ParseOptions { origin, ..Default::default() };
+    parse_field_geojson(&text, &opts).map_err(|e| anyhow::Error::new(e).context(format!("{}", path.display())))
+}
+
+/// Parses "a,b" into two finite numbers.
+pub fn parse_pair(s: &str) -> std::result::Result<[f64; 2], String> {
+    let parts: Vec<&str> = s.split(',').map(str::trim).collect();
+    if parts.len() != 2 {
+        return Err(format!("expected two numbers as lon,lat (or x,y), got {s:?}"));
+    }
+    let mut out = [0.0; 2];
+    for (i, p) in parts.iter().enumerate() {
+        let v: f64 = p.parse().map_err(|_| format!("{p:?} is not a number"))?;
+        if !v.is_finite() {
+            return Err(format!("{p:?} is not a finite number"));
+        }
+        out[i] = v;
+    }
+    Ok(out)
+}
+
+/// Writes `bytes` to `path` atomically: a temporary file in the same folder, then a rename, so an
+/// interrupted run never leaves a half-written file.
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
+    let dir = match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d,
+        _ => Path::new("."),
+    };
+    let mut tmp = tempfile::NamedTempFile::new_in(dir)
+        .with_context(|| format!("cannot create a temporary file in {}", dir.display()))?;
+    tmp.write_all(bytes).with_context(|| format!("cannot write {}", path.display()))?;
+    tmp.as_file().sync_all().ok();
+    tmp.persist(path).map_err(|e| e.error).with_context(|| format!("cannot write {}", path.display()))?;
+    Ok(())
+}

@@ -1,0 +1,220 @@
+//! The modified boustrophedon planner (paper section 4), part by part:
+//! regions → headland loops → driving direction → exact decomposition → rows → cells →
+//! order → path with turns and transits → waypoints.
+
+use crate::decomp::decompose;
+use crate::error::{AgriError, Result};
+use crate::field::Field;
+use crate::geom::{dist, SweepFrame};
+use crate::headland::{headland, loop_from};
+use crate::path::builder::{clip_polyline, PathBuilder};
+use crate::path::timing::{waypoints, Speeds};
+use crate::path::{Plan, Segment, SegmentKind};
+use crate::plan::PlanConfig;
+use crate::region::{build as build_regions, SmallObstacle};
+use crate::route::order::{order_cells, order_loops, row_order};
+use crate::route::transit::FreeSpace;
+use crate::swath::direction::{candidates, costs, pick};
+use crate::swath::{build_rows, chain_rows, RowCell};
+use geo::{Area, BooleanOps, Coord, LineString, MapCoords, MultiPolygon, Polygon};
+
+/// What planning one field part gives.
+struct PartPlan {
+    segments: Vec<Segment>,
+    cells: Vec<Polygon<f64>>,
+    bearing: f64,
+    n_rows: usize,
+}
+
+/// Plans every part of `field` and joins them.
+pub fn plan(field: &Field, cfg: &PlanConfig) -> Result<Plan> {
+    let started = std::time::Instant::now();
+    let mut segments: Vec<Segment> = Vec::new();
+    let mut cells = Vec::new();
+    let mut angles = Vec::new();
+    let mut n_rows = 0;
+    let mut pos = cfg.home;
+    for part in &field.boundary.0 {
+        let sub = Field {
+            boundary: MultiPolygon::new(vec![part.clone()]),
+            obstacles: field.obstacles.clone(),
+            no_spray: field.no_spray.clone(),
+        };
+        let Some(pp) = plan_part(&sub, cfg, pos)? else { continue };
+        if let (Some(last), Some(first)) =
+            (segments.last().and_then(|s| s.points.last()), pp.segments.first().and_then(|s| s.points.first()))
+        {
+            // Between field parts the transit necessarily leaves the field.
+            if dist(*last, *first) > 0.0 {
+                segments.push(Segment { kind: SegmentKind::Transit, vehicle: 0, points: vec![*last, *first] });
+            }
+        }
+        pos = pp.segments.last().and_then(|s| s.points.last().copied()).or(pos);
+        segments.extend(pp.segments);
+        cells.extend(pp.cells);
+        angles.push(pp.bearing);
+        n_rows += pp.n_rows;
+    }
+    if segments.iter().all(|s| s.kind != SegmentKind::Spray) {
+        return Err(AgriError::option(
+            "width",
+            format!("a spray width of {} m is wider than the field allows: no strip fits inside it", cfg.width_m),
+        ));
+    }
+    if let Some(home) = cfg.home {
+        if let Some(&end) = segments.last().and_then(|s| s.points.last()) {
+            if dist(end, home) > 0.0 {
+                let free = FreeSpace::new(&outer_of(field), &MultiPolygon::new(vec![]))?;
+                let pts = free.shortest_path(end, home).unwrap_or_else(|| vec![end, home]);
+                segments.push(Segment { kind: SegmentKind::Transit, vehicle: 0, points: pts });
+            }
+        }
+    }
+    let speeds = Speeds { spray: cfg.speed_mps, transit: cfg.transit_speed_mps, accel: cfg.accel_mps2 };
+    let wps = waypoints(&segments, &speeds, 0.0);
+    let mut plan = Plan {
+        algorithm: cfg.algorithm.as_str().to_string(),
+        width_m: cfg.width_m,
+        angles_deg: angles,
+        segments,
+        waypoints: wps,
+        cells,
+        home: cfg.home,
+        summary: Default::default(),
+    };
+    plan.summary.n_rows_hint(n_rows);
+    plan.summary.plan_ms = started.elapsed().as_secs_f64() * 1e3;
+    Ok(plan)
+}
+
+fn outer_of(field: &Field) -> MultiPolygon<f64> {
+    MultiPolygon::new(field.boundary.0.iter().map(crate::geom::exterior_only).collect())
+}
+
+/// The driving direction for `region` (local metres).
+fn choose_bearing(region: &MultiPolygon<f64>, cfg: &PlanConfig) -> f64 {
+    if let Some(a) = cfg.angle_deg {
+        return a.rem_euclid(180.0);
+    }
+    let bs = candidates(region);
+    let turn_s = cfg.width_m / cfg.speed_mps + 2.0 * cfg.speed_mps / cfg.accel_mps2;
+    let c = costs(region, &bs, cfg.direction_cost, cfg.width_m, turn_s, 0.0);
+    pick(&bs, &c).map(|b| b.0).unwrap_or(0.0)
+}
+
+fn plan_part(field: &Field, cfg: &PlanConfig, start: Option<Coord<f64>>) -> Result<Option<PartPlan>> {
+    let w = cfg.width_m;
+    let regions = match build_regions(field, w, cfg.clearance_m) {
+        Ok(r) => r,
+        Err(AgriError::Planning(_)) => return Ok(None),
+        Err(e) => return Err(e),
+    };
+    let (loops, swath_region) = headland(&regions.sweepable, w, cfg.headland);
+    let search_region = if swath_region.unsigned_area() > 0.0 { &swath_region } else { &regions.sweepable };
+    let bearing = choose_bearing(search_region, cfg);
+    let frame = SweepFrame::from_bearing(bearing);
+    let to_s = |mp: &MultiPolygon<f64>| frame.mp_to_sweep(mp);
+    let outer_s = to_s(&regions.outer);
+    let keep_out_s = to_s(&regions.keep_out);
+    let swath_s = to_s(&swath_region);
+    let small_s: Vec<SmallObstacle> = regions
+        .type_a
+        .iter()
+        .map(|a| SmallObstacle {
+            polygon: a.polygon.map_coords(|c| frame.to_sweep(c)),
+            centre: frame.to_sweep(a.centre),
+            radius: a.radius,
+        })
+        .collect();
+    let free = FreeSpace::new(&outer_s, &keep_out_s)?;
+
+    let mono = decompose(&swath_s);
+    let rows = build_rows(&mono, w, &small_s, cfg.clearance_m);
+    if rows.len() > cfg.max_rows {
+        return Err(AgriError::Limit(format!(
+            "{} swath rows are more than the limit of {} (raise it with --max-rows, or widen the spray)",
+            rows.len(),
+            cfg.max_rows
+        )));
+    }
+    let n_rows = rows.len();
+    let row_cells = chain_rows(rows);
+
+    let mut b = PathBuilder::new(&free, 0);
+    let start_s = start.map(|p| frame.to_sweep(p));
+    if let Some(s) = start_s {
+        b.start_at(s);
+    }
+    // Headland loops first, outermost first, each started near where the aircraft is.
+    let loops_s: Vec<Vec<Coord<f64>>> = loops
+        .iter()
+        .map(|l| l.0.iter().map(|&c| frame.to_sweep(c)).collect())
+        .collect();
+    let keep = (w / 2.0).max(cfg.clearance_m);
+    for i in order_loops(&loops_s, start_s) {
+        let here = b.position().or(start_s).unwrap_or(loops_s[i][0]);
+        let pts = loop_from(&LineString::from(loops_s[i].clone()), here);
+        for piece in clip_polyline(&pts, &small_s, keep) {
+            b.spray(piece, SegmentKind::Transit);
+        }
+    }
+    // Then the cells.
+    for e in order_cells(&row_cells, b.position().or(start_s)) {
+        let cell = &row_cells[e.cell];
+        for (k, (ri, leftward)) in row_order(cell, e).into_iter().enumerate() {
+            let row = &cell.rows[ri];
+            let mut pieces: Vec<(f64, f64)> = row.pieces.clone();
+            if leftward {
+                pieces.reverse();
+            }
+            for (pi, &(x0, x1)) in pieces.iter().enumerate() {
+                let (a, z) = if leftward { (x1, x0) } else { (x0, x1) };
+                let kind = if pi > 0 {
+                    SegmentKind::Transit
+                } else if k > 0 {
+                    SegmentKind::Turn
+                } else {
+                    SegmentKind::Transit
+                };
+                b.spray(vec![Coord { x: a, y: row.y }, Coord { x: z, y: row.y }], kind);
+            }
+        }
+    }
+    let (segs, _blocked) = b.finish();
+    let segments = segs
+        .into_iter()
+        .map(|s| Segment { points: s.points.iter().map(|&c| frame.from_sweep(c)).collect(), ..s })
+        .collect();
+    let cells = cell_polygons(&row_cells, &swath_s, w)
+        .iter()
+        .map(|p| frame.poly_from_sweep(p))
+        .collect();
+    Ok(Some(PartPlan { segments, cells, bearing, n_rows }))
+}
+
+/// Each cell's share of the swath region: the region cut by the cell's staircase of row
+/// rectangles (sweep frame).
+fn cell_polygons(cells: &[RowCell], region: &MultiPolygon<f64>, w: f64) -> Vec<Polygon<f64>> {
+    let mut out = Vec::new();
+    for c in cells {
+        if c.rows.is_empty() {
+            continue;
+        }
+        let mut right: Vec<Coord<f64>> = Vec::new();
+        let mut left: Vec<Coord<f64>> = Vec::new();
+        for r in &c.rows {
+            let (lo, hi) = (r.y - w / 2.0, r.y + w / 2.0);
+            right.push(Coord { x: r.x1, y: lo });
+            right.push(Coord { x: r.x1, y: hi });
+            left.push(Coord { x: r.x0, y: lo });
+            left.push(Coord { x: r.x0, y: hi });
+        }
+        left.reverse();
+        right.extend(left);
+        right.dedup();
+        let stair = Polygon::new(LineString::from(right), vec![]);
+        let piece = region.intersection(&MultiPolygon::new(vec![stair]));
+        out.extend(piece.0);
+    }
+    out
+}

@@ -1,0 +1,5 @@
+//! Cell decomposition of the swept region.
+
+pub mod exact;
+
+pub use exact::{decompose, MonotoneCell};

@@ -1,0 +1,43 @@
+//! Geometry helpers: the sweep frame, named tolerances, small polygon utilities.
+
+pub mod sweep;
+
+pub use sweep::SweepFrame;
+
+use geo::{Coord, LineString, MultiPolygon, Polygon};
+
+/// Length below which two positions are the same point, m. Field coordinates are metres within
+/// a few km of the origin, where f64 round-off is ~1e-12 m; 1e-6 m is far below anything a
+/// sprayer can resolve and far above round-off.
+pub const SAME_POINT_M: f64 = 1e-6;
+
+/// Arc tolerance of offsets: round joins are approximated with chords of this angle (radians).
+/// The sagitta is `d * (1 - cos(a/2))`: 3 mm for an offset of 5 m.
+pub const ARC_ANGLE_RAD: f64 = 0.1;
+
+/// Iterates over the edges of every ring (exterior and interiors) of a multipolygon.
+pub fn ring_edges(mp: &MultiPolygon<f64>) -> impl Iterator<Item = (Coord<f64>, Coord<f64>)> + '_ {
+    mp.0.iter()
+        .flat_map(|p| std::iter::once(p.exterior()).chain(p.interiors().iter()))
+        .flat_map(|r| r.lines().map(|l| (l.start, l.end)))
+}
+
+/// Every ring (exterior and interiors) of a multipolygon.
+pub fn rings(mp: &MultiPolygon<f64>) -> impl Iterator<Item = &LineString<f64>> + '_ {
+    mp.0.iter().flat_map(|p| std::iter::once(p.exterior()).chain(p.interiors().iter()))
+}
+
+/// The polygon's exterior alone, as a polygon.
+pub fn exterior_only(p: &Polygon<f64>) -> Polygon<f64> {
+    Polygon::new(p.exterior().clone(), vec![])
+}
+
+/// Euclidean distance of two coordinates.
+pub fn dist(a: Coord<f64>, b: Coord<f64>) -> f64 {
+    (a.x - b.x).hypot(a.y - b.y)
+}
+
+/// Length of a polyline.
+pub fn polyline_length(pts: &[Coord<f64>]) -> f64 {
+    pts.windows(2).map(|w| dist(w[0], w[1])).sum()
+}

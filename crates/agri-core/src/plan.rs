@@ -1,0 +1,173 @@
+//! [`PlanConfig`] and [`plan()`]: the one entry point the CLI and the Python binding use.
+
+use crate::error::{AgriError, Result};
+use crate::field::Field;
+use crate::path::Plan;
+use crate::swath::direction::DirectionCost;
+use geo::Coord;
+
+/// Which planner.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Algorithm {
+    /// The paper's modified boustrophedon planner over an exact cell decomposition.
+    #[default]
+    Boustrophedon,
+}
+
+impl Algorithm {
+    /// Its name, as the CLI spells it.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Algorithm::Boustrophedon => "boustrophedon",
+        }
+    }
+}
+
+/// Options of a plan. Every field documents its default; build with `PlanConfig::new(width)`
+/// and the `with_*` methods.
+#[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
+pub struct PlanConfig {
+    /// The planner. Default: boustrophedon.
+    pub algorithm: Algorithm,
+    /// Spray width R, m. No default: it must be given (the CLI's default is 5).
+    pub width_m: f64,
+    /// Spray speed, m/s. Default 5.
+    pub speed_mps: f64,
+    /// Transit speed (nozzles off), m/s. Default 8.
+    pub transit_speed_mps: f64,
+    /// Acceleration and braking, m/s², for the time model. Default 2.
+    pub accel_mps2: f64,
+    /// Turn radius, m: 0 means stop and turn on the spot, as a hovering aircraft can. Default 0.
+    pub turn_radius_m: f64,
+    /// Distance kept from obstacles, m. Default 1.
+    pub clearance_m: f64,
+    /// Fixed driving direction, degrees clockwise from north; `None` searches. Default None.
+    pub angle_deg: Option<f64>,
+    /// Cost that chooses the driving direction. Default: estimated time.
+    pub direction_cost: DirectionCost,
+    /// Headland passes flown first around the rim. Default 1.
+    pub headland: u32,
+    /// Take-off and landing point, local metres; `None`: the mission's first point. Default None.
+    pub home: Option<Coord<f64>>,
+    /// Most field vertices accepted (all rings). Default 200,000.
+    pub max_vertices: usize,
+    /// Most swath rows accepted. Default 200,000.
+    pub max_rows: usize,
+}
+
+impl PlanConfig {
+    /// The defaults, for spray width `width_m`.
+    pub fn new(width_m: f64) -> Self {
+        PlanConfig {
+            algorithm: Algorithm::Boustrophedon,
+            width_m,
+            speed_mps: 5.0,
+            transit_speed_mps: 8.0,
+            accel_mps2: 2.0,
+            turn_radius_m: 0.0,
+            clearance_m: 1.0,
+            angle_deg: None,
+            direction_cost: DirectionCost::Time,
+            headland: 1,
+            home: None,
+            max_vertices: 200_000,
+            max_rows: 200_000,
+        }
+    }
+
+    /// With a fixed driving direction (degrees clockwise from north).
+    pub fn with_angle(mut self, deg: f64) -> Self {
+        self.angle_deg = Some(deg);
+        self
+    }
+
+    /// With `n` headland passes.
+    pub fn with_headland(mut self, n: u32) -> Self {
+        self.headland = n;
+        self
+    }
+
+    /// With a clearance from obstacles, m.
+    pub fn with_clearance(mut self, c: f64) -> Self {
+        self.clearance_m = c;
+        self
+    }
+
+    /// With a direction cost.
+    pub fn with_direction_cost(mut self, c: DirectionCost) -> Self {
+        self.direction_cost = c;
+        self
+    }
+
+    /// With a home point (local metres).
+    pub fn with_home(mut self, h: Coord<f64>) -> Self {
+        self.home = Some(h);
+        self
+    }
+
+    /// Checks every option's range; the error names the option.
+    pub fn validate(&self) -> Result<()> {
+        let positive = |name: &str, v: f64| {
+            if v.is_finite() && v > 0.0 {
+                Ok(())
+            } else {
+                Err(AgriError::option(name, format!("must be a positive number, got {v}")))
+            }
+        };
+        positive("width", self.width_m)?;
+        // Widths beyond a kilometre are no sprayer's; below a millimetre, no nozzle's.
+        if self.width_m > 1000.0 || self.width_m < 1e-3 {
+            return Err(AgriError::option("width", format!("{} m is outside 0.001 to 1000 m", self.width_m)));
+        }
+        positive("speed", self.speed_mps)?;
+        positive("transit-speed", self.transit_speed_mps)?;
+        positive("accel", self.accel_mps2)?;
+        let non_negative = |name: &str, v: f64| {
+            if v.is_finite() && v >= 0.0 {
+                Ok(())
+            } else {
+                Err(AgriError::option(name, format!("must be zero or a positive number, got {v}")))
+            }
+        };
+        non_negative("turn-radius", self.turn_radius_m)?;
+        non_negative("clearance", self.clearance_m)?;
+        if let Some(a) = self.angle_deg {
+            if !a.is_finite() {
+                return Err(AgriError::option("angle", format!("must be a finite number, got {a}")));
+            }
+        }
+        if self.headland > 100 {
+            return Err(AgriError::option("headland", format!("{} passes is more than 100", self.headland)));
+        }
+        if let Some(h) = self.home {
+            if !(h.x.is_finite() && h.y.is_finite()) {
+                return Err(AgriError::option("home", "must be finite coordinates"));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Plans `field` (local metres) with `cfg`, and fills the summary with the checker's figures.
+pub fn plan(field: &Field, cfg: &PlanConfig) -> Result<Plan> {
+    let mut p = plan_path(field, cfg)?;
+    crate::summary::fill(&mut p, field, cfg)?;
+    Ok(p)
+}
+
+/// Plans `field` without running the checker (the summary's coverage figures stay 0).
+pub fn plan_path(field: &Field, cfg: &PlanConfig) -> Result<Plan> {
+    cfg.validate()?;
+    let nv: usize = crate::geom::rings(&field.boundary).map(|r| r.0.len()).sum::<usize>()
+        + field.no_spray.iter().map(|p| p.exterior().0.len()).sum::<usize>();
+    if nv > cfg.max_vertices {
+        return Err(AgriError::Limit(format!(
+            "the field has {nv} vertices, more than the limit of {} (raise it with --max-vertices)",
+            cfg.max_vertices
+        )));
+    }
+    match cfg.algorithm {
+        Algorithm::Boustrophedon => crate::boustrophedon::plan(field, cfg),
+    }
+}

@@ -1,0 +1,96 @@
+//! Order of visits: headland loops and cells, greedily nearest first, with the entry corner of
+//! each cell chosen among its four (bottom or top row first, left or right end first).
+
+use crate::geom::dist;
+use crate::swath::RowCell;
+use geo::Coord;
+
+/// How a cell is entered.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Entry {
+    /// Index of the cell.
+    pub cell: usize,
+    /// Rows are flown top to bottom.
+    pub from_top: bool,
+    /// The first row is flown right to left.
+    pub first_leftward: bool,
+}
+
+/// The rows of a cell in flight order, each with its direction (true = leftward).
+pub fn row_order(cell: &RowCell, e: Entry) -> Vec<(usize, bool)> {
+    let n = cell.rows.len();
+    (0..n)
+        .map(|k| {
+            let i = if e.from_top { n - 1 - k } else { k };
+            (i, e.first_leftward ^ (k % 2 == 1))
+        })
+        .collect()
+}
+
+/// Entry and exit points of a cell flown as `e` (sweep frame).
+pub fn entry_exit(cell: &RowCell, e: Entry) -> Option<(Coord<f64>, Coord<f64>)> {
+    let order = row_order(cell, e);
+    let (fi, fl) = *order.first()?;
+    let (li, ll) = *order.last()?;
+    let f = &cell.rows[fi];
+    let l = &cell.rows[li];
+    let start = Coord { x: if fl { f.x1 } else { f.x0 }, y: f.y };
+    let end = Coord { x: if ll { l.x0 } else { l.x1 }, y: l.y };
+    Some((start, end))
+}
+
+/// Greedy nearest-first order of the cells from `start`.
+pub fn order_cells(cells: &[RowCell], start: Option<Coord<f64>>) -> Vec<Entry> {
+    let mut done = vec![false; cells.len()];
+    let mut out = Vec::with_capacity(cells.len());
+    let mut pos = start;
+    for _ in 0..cells.len() {
+        let mut best: Option<(f64, Entry, Coord<f64>)> = None;
+        for (ci, c) in cells.iter().enumerate() {
+            if done[ci] {
+                continue;
+            }
+            for (from_top, first_leftward) in [(false, false), (false, true), (true, false), (true, true)] {
+                let e = Entry { cell: ci, from_top, first_leftward };
+                let Some((s, x)) = entry_exit(c, e) else { continue };
+                let d = pos.map(|p| dist(p, s)).unwrap_or(0.0);
+                if best.as_ref().is_none_or(|b| d < b.0) {
+                    best = Some((d, e, x));
+                }
+            }
+        }
+        let Some((_, e, exit)) = best else { break };
+        done[e.cell] = true;
+        pos = Some(exit);
+        out.push(e);
+    }
+    out
+}
+
+/// Greedy nearest-first order of closed loops from `start`, by their nearest vertex.
+pub fn order_loops(loops: &[Vec<Coord<f64>>], start: Option<Coord<f64>>) -> Vec<usize> {
+    let mut done = vec![false; loops.len()];
+    let mut out = Vec::new();
+    let mut pos = start;
+    for _ in 0..loops.len() {
+        let mut best: Option<(f64, usize)> = None;
+        for (i, l) in loops.iter().enumerate() {
+            if done[i] {
+                continue;
+            }
+            let d = match pos {
+                None => 0.0,
+                Some(p) => l.iter().map(|&c| dist(c, p)).fold(f64::INFINITY, f64::min),
+            };
+            if best.is_none_or(|b| d < b.0) {
+                best = Some((d, i));
+            }
+        }
+        let Some((_, i)) = best else { break };
+        done[i] = true;
+        // A loop ends where it starts; its start is chosen near the current position later.
+        pos = loops[i].first().copied().or(pos);
+        out.push(i);
+    }
+    out
+}

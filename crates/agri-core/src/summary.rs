@@ -1,0 +1,52 @@
+//! The plan's summary: lengths from the path, coverage figures from the independent checker.
+
+use crate::check::{check, CheckOptions, PathLine};
+use crate::error::Result;
+use crate::field::Field;
+use crate::path::{Plan, SegmentKind, Summary};
+use crate::plan::PlanConfig;
+use geo::{Area, LineString};
+
+impl Summary {
+    /// Records the number of swath rows.
+    pub fn n_rows_hint(&mut self, n: usize) {
+        self.n_swaths = n;
+    }
+}
+
+/// The plan's lines as the checker takes them.
+pub fn path_lines(plan: &Plan) -> Vec<PathLine> {
+    plan.segments
+        .iter()
+        .map(|s| PathLine {
+            kind: s.kind,
+            vehicle: s.vehicle,
+            line: LineString::from(s.points.clone()),
+            width_m: (s.kind == SegmentKind::Spray).then_some(plan.width_m),
+        })
+        .collect()
+}
+
+/// Fills the summary of `plan`: lengths, time, cells, and the checker's coverage figures.
+pub fn fill(plan: &mut Plan, field: &Field, cfg: &PlanConfig) -> Result<()> {
+    let lines = path_lines(plan);
+    let opts = CheckOptions { width_m: Some(plan.width_m), clearance_m: 0.0, ..CheckOptions::DEFAULT };
+    let rep = check(field, &lines, &opts)?;
+    let s = &mut plan.summary;
+    s.field_area_m2 = field.boundary.0.iter().map(|p| crate::geom::exterior_only(p).unsigned_area()).sum();
+    s.sprayable_area_m2 = rep.sprayable_area_m2;
+    s.n_cells = plan.cells.len();
+    let len = |k: SegmentKind| -> f64 {
+        plan.segments.iter().filter(|x| x.kind == k).map(|x| crate::geom::polyline_length(&x.points)).sum()
+    };
+    s.spray_length_m = len(SegmentKind::Spray);
+    s.turn_length_m = len(SegmentKind::Turn);
+    s.transit_length_m = len(SegmentKind::Transit);
+    s.path_length_m = s.spray_length_m + s.turn_length_m + s.transit_length_m;
+    s.est_time_s = plan.waypoints.iter().map(|w| w.t_s).fold(0.0, f64::max);
+    s.coverage_pct = rep.coverage_pct;
+    s.overlap_pct = rep.overlap_pct;
+    s.outside_spray_pct = rep.outside_spray_pct;
+    let _ = cfg;
+    Ok(())
+}

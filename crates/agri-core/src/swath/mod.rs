@@ -1,0 +1,6 @@
+//! Swaths: the rows of spray laid over the decomposition, and the choice of driving direction.
+
+pub mod direction;
+pub mod rows;
+
+pub use rows::{build_rows, chain_rows, Row, RowCell};

@@ -1,0 +1,255 @@
+//! Swath rows in the sweep frame, and their grouping into sweepable cells.
+//!
+//! The swept region is tiled by horizontal bands of height R (the spray width), centred on the
+//! region's y extent. In each band, every monotone cell contributes the x range of its part inside
+//! the band; overlapping ranges are joined. Such a *covering interval* sprays every point of the
+//! region in the band. Because the swept region is the sprayable region shrunk by R (headland
+//! passes cover the rim), a band column that meets it lies wholly in the sprayable region: the
+//! strip never leaves it, and the line keeps R/2 from its boundary.
+//!
+//! Rows of consecutive bands that overlap one-to-one are chained into one cell: a cell is a
+//! maximal run that can be swept back and forth, i.e. the monotone cells of the exact
+//! decomposition merged wherever the merged cell can still be swept at the swath's resolution.
+
+use crate::decomp::MonotoneCell;
+use crate::region::SmallObstacle;
+use geo::Coord;
+
+/// Spray pieces shorter than this are dropped, m: a nozzle cannot switch faster than the
+/// aircraft covers a few centimetres, and a sliver this short sprays nothing useful.
+pub const MIN_PIECE_M: f64 = 0.05;
+
+/// One swath row: a straight line at height `y` of the sweep frame from `x0` to `x1`, sprayed on
+/// the `pieces` (type A obstacles cut it).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Row {
+    /// Band index (0 at the bottom).
+    pub band: usize,
+    /// Centre line height.
+    pub y: f64,
+    /// Start of the covering interval.
+    pub x0: f64,
+    /// End of the covering interval.
+    pub x1: f64,
+    /// Sprayed sub-intervals, in increasing x.
+    pub pieces: Vec<(f64, f64)>,
+}
+
+/// A sweepable cell: rows of consecutive bands, bottom to top.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RowCell {
+    /// Its rows, bottom to top.
+    pub rows: Vec<Row>,
+}
+
+/// Builds the rows of `cells` (sweep frame) for spray width `width`, cut around type A obstacles
+/// (in the sweep frame). `clearance` is the distance the aircraft keeps from obstacles.
+pub fn build_rows(
+    cells: &[MonotoneCell],
+    width: f64,
+    type_a: &[SmallObstacle],
+    clearance: f64,
+) -> Vec<Row> {
+    let (ymin, ymax) = cells.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), c| {
+        (lo.min(c.y_min()), hi.max(c.y_max()))
+    });
+    if !(ymin.is_finite() && ymax.is_finite()) || ymax <= ymin || !(width > 0.0) {
+        return vec![];
+    }
+    let h = ymax - ymin;
+    let n = (h / width).ceil().max(1.0) as usize;
+    let y0 = ymin - 0.5 * (n as f64 * width - h);
+    let mut per_band: Vec<Vec<(f64, f64)>> = vec![Vec::new(); n];
+    for c in cells {
+        let jlo = (((c.y_min() - y0) / width).floor().max(0.0) as usize).min(n - 1);
+        let jhi = (((c.y_max() - y0) / width).ceil().max(0.0) as usize).min(n);
+        for (j, band) in per_band.iter_mut().enumerate().take(jhi).skip(jlo) {
+            let blo = y0 + j as f64 * width;
+            if let Some(r) = c.x_range_in_band(blo, blo + width) {
+                band.push(r);
+            }
+        }
+    }
+    let mut rows = Vec::new();
+    for (j, mut ranges) in per_band.into_iter().enumerate() {
+        ranges.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.total_cmp(&b.1)));
+        let mut merged: Vec<(f64, f64)> = Vec::new();
+        for r in ranges {
+            match merged.last_mut() {
+                Some(last) if r.0 <= last.1 => last.1 = last.1.max(r.1),
+                _ => merged.push(r),
+            }
+        }
+        let blo = y0 + j as f64 * width;
+        let y = blo + 0.5 * width;
+        for (x0, x1) in merged {
+            let blocked = blocked_by_small(type_a, blo, blo + width, y, clearance);
+            let pieces = subtract(x0, x1, &blocked);
+            if pieces.is_empty() {
+                continue;
+            }
+            rows.push(Row { band: j, y, x0, x1, pieces });
+        }
+    }
+    rows
+}
+
+/// x ranges of the row at `y` (band `blo..bhi`) where the spray would cover a type A obstacle
+/// or the aircraft would come closer than the clearance to it.
+fn blocked_by_small(type_a: &[SmallObstacle], blo: f64, bhi: f64, y: f64, clearance: f64) -> Vec<(f64, f64)> {
+    let mut out = Vec::new();
+    for a in type_a {
+        // The strip covers the obstacle where the band's column meets its outline.
+        if let Some(r) = polygon_x_range_in_band(&a.polygon.exterior().0, blo, bhi) {
+            out.push(r);
+        }
+        // The aircraft keeps the clearance from the enclosing circle.
+        let rr = a.radius + clearance;
+        let dy = (y - a.centre.y).abs();
+        if dy < rr {
+            let dx = (rr * rr - dy * dy).sqrt();
+            out.push((a.centre.x - dx, a.centre.x + dx));
+        }
+    }
+    out.sort_by(|a, b| a.0.total_cmp(&b.0));
+    out
+}
+
+/// x range of the part of a closed ring between y = blo and y = bhi (hull of the clipped ring).
+pub fn polygon_x_range_in_band(ring: &[Coord<f64>], blo: f64, bhi: f64) -> Option<(f64, f64)> {
+    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    for w in ring.windows(2) {
+        let (a, b) = (w[0], w[1]);
+        let (ya, yb) = (a.y.min(b.y), a.y.max(b.y));
+        if yb < blo || ya > bhi {
+            continue;
+        }
+        // Clip the edge to the band and take its x extent.
+        let clip = |y: f64| -> f64 {
+            if b.y == a.y {
+                a.x
+            } else {
+                a.x + (b.x - a.x) * ((y - a.y) / (b.y - a.y)).clamp(0.0, 1.0)
+            }
+        };
+        let (t0, t1) = (ya.max(blo), yb.min(bhi));
+        for x in [clip(t0), clip(t1)] {
+            lo = lo.min(x);
+            hi = hi.max(x);
+        }
+        if b.y == a.y {
+            lo = lo.min(a.x.min(b.x));
+            hi = hi.max(a.x.max(b.x));
+        }
+    }
+    (lo <= hi).then_some((lo, hi))
+}
+
+/// [x0, x1] minus the sorted `blocked` ranges, keeping pieces of at least MIN_PIECE_M.
+fn subtract(x0: f64, x1: f64, blocked: &[(f64, f64)]) -> Vec<(f64, f64)> {
+    let mut out = Vec::new();
+    let mut start = x0;
+    for &(b0, b1) in blocked {
+        if b1 <= start || b0 >= x1 {
+            continue;
+        }
+        if b0 > start {
+            out.push((start, b0));
+        }
+        start = start.max(b1);
+    }
+    if start < x1 {
+        out.push((start, x1));
+    }
+    out.retain(|p| p.1 - p.0 >= MIN_PIECE_M);
+    out
+}
+
+/// Groups rows into sweepable cells: a row joins the cell of the row below when each is the
+/// other's only overlapping neighbour.
+pub fn chain_rows(rows: Vec<Row>) -> Vec<RowCell> {
+    let n = rows.len();
+    // Rows are sorted by band then x; find each band's slice.
+    let mut band_start: Vec<usize> = Vec::new();
+    let nbands = rows.last().map(|r| r.band + 1).unwrap_or(0);
+    let mut idx = 0;
+    for b in 0..=nbands {
+        while idx < n && rows[idx].band < b {
+            idx += 1;
+        }
+        band_start.push(idx);
+    }
+    let slice = |b: usize| band_start[b]..band_start[b + 1];
+    let overlaps = |a: &Row, b: &Row| a.x1.min(b.x1) - a.x0.max(b.x0) > 0.0;
+    let mut up: Vec<Vec<usize>> = vec![Vec::new(); n];
+    let mut down: Vec<Vec<usize>> = vec![Vec::new(); n];
+    for b in 0..nbands.saturating_sub(1) {
+        for i in slice(b) {
+            for j in slice(b + 1) {
+                if overlaps(&rows[i], &rows[j]) {
+                    up[i].push(j);
+                    down[j].push(i);
+                }
+            }
+        }
+    }
+    let mut cell_of = vec![usize::MAX; n];
+    let mut cells: Vec<Vec<usize>> = Vec::new();
+    for i in 0..n {
+        let joined = match down[i].as_slice() {
+            [d] if up[*d].len() == 1 => Some(cell_of[*d]),
+            _ => None,
+        };
+        let c = joined.unwrap_or_else(|| {
+            cells.push(Vec::new());
+            cells.len() - 1
+        });
+        cell_of[i] = c;
+        cells[c].push(i);
+    }
+    let mut rows: Vec<Option<Row>> = rows.into_iter().map(Some).collect();
+    cells
+        .into_iter()
+        .map(|ids| RowCell { rows: ids.into_iter().filter_map(|i| rows[i].take()).collect() })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::decomp::decompose;
+    use geo::{LineString, MultiPolygon, Polygon};
+
+    fn square(s: f64) -> MultiPolygon<f64> {
+        let pts = vec![(0.0, 0.0), (s, 0.0), (s, s), (0.0, s), (0.0, 0.0)];
+        MultiPolygon::new(vec![Polygon::new(
+            LineString::from(pts.into_iter().map(|(x, y)| Coord { x, y }).collect::<Vec<_>>()),
+            vec![],
+        )])
+    }
+
+    #[test]
+    fn square_rows_tile_it() {
+        let cells = decompose(&square(20.0));
+        let rows = build_rows(&cells, 5.0, &[], 0.0);
+        assert_eq!(rows.len(), 4);
+        assert!((rows[0].y - 2.5).abs() < 1e-9);
+        assert!(rows.iter().all(|r| r.x0 == 0.0 && r.x1 == 20.0));
+        let rc = chain_rows(rows);
+        assert_eq!(rc.len(), 1);
+    }
+
+    #[test]
+    fn small_obstacle_cuts_the_row() {
+        let cells = decompose(&square(20.0));
+        let a = SmallObstacle {
+            polygon: crate::region::circle_polygon(Coord { x: 10.0, y: 2.5 }, 1.0),
+            centre: Coord { x: 10.0, y: 2.5 },
+            radius: 1.0,
+        };
+        let rows = build_rows(&cells, 5.0, &[a], 0.5);
+        assert_eq!(rows[0].pieces.len(), 2);
+        assert!(rows[0].pieces[0].1 < 9.0 && rows[0].pieces[1].0 > 11.0);
+        assert_eq!(rows[1].pieces.len(), 1);
+    }
+}
