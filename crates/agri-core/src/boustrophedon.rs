@@ -110,7 +110,8 @@ fn plan_part(field: &Field, cfg: &PlanConfig, start: Option<Coord<f64>>) -> Resu
         Err(e) => return Err(e),
     };
     let (loops, swath_region) = headland(&regions.sweepable, w, cfg.headland);
-    let search_region = if swath_region.unsigned_area() > 0.0 { &swath_region } else { &regions.sweepable };
+    let search_region =
+        if cfg.headland > 0 && swath_region.unsigned_area() > 0.0 { &swath_region } else { &regions.sweepable };
     let bearing = choose_bearing(search_region, cfg);
     let frame = SweepFrame::from_bearing(bearing);
     let to_s = |mp: &MultiPolygon<f64>| frame.mp_to_sweep(mp);
@@ -128,8 +129,14 @@ fn plan_part(field: &Field, cfg: &PlanConfig, start: Option<Coord<f64>>) -> Resu
         .collect();
     let free = FreeSpace::new(&outer_s, &keep_out_s)?;
 
-    let mono = decompose(&swath_s);
-    let rows = build_rows(&mono, w, &small_s, cfg.clearance_m);
+    // Without headland passes the rows reach into the rim as far as the strip stays inside; the
+    // cells are then cut from the whole sweepable region.
+    let cell_region_s = if cfg.headland == 0 { to_s(&regions.sweepable) } else { swath_s.clone() };
+    let rows = if cfg.headland == 0 {
+        crate::swath::inside::rows_inside(&cell_region_s, &keep_out_s, w, &small_s, cfg.clearance_m)
+    } else {
+        build_rows(&decompose(&swath_s), w, &small_s, cfg.clearance_m)
+    };
     if rows.len() > cfg.max_rows {
         return Err(AgriError::Limit(format!(
             "{} swath rows are more than the limit of {} (raise it with --max-rows, or widen the spray)",
@@ -167,16 +174,15 @@ fn plan_part(field: &Field, cfg: &PlanConfig, start: Option<Coord<f64>>) -> Resu
             if leftward {
                 pieces.reverse();
             }
+            let heading = if leftward { std::f64::consts::PI } else { 0.0 };
             for (pi, &(x0, x1)) in pieces.iter().enumerate() {
                 let (a, z) = if leftward { (x1, x0) } else { (x0, x1) };
-                let kind = if pi > 0 {
-                    SegmentKind::Transit
-                } else if k > 0 {
-                    SegmentKind::Turn
-                } else {
-                    SegmentKind::Transit
-                };
-                b.spray(vec![Coord { x: a, y: row.y }, Coord { x: z, y: row.y }], kind);
+                let start = Coord { x: a, y: row.y };
+                if pi == 0 && k > 0 {
+                    // A turn from the previous row, which was flown the other way.
+                    b.turn(start, heading + std::f64::consts::PI, heading, cfg.turn_radius_m);
+                }
+                b.spray(vec![start, Coord { x: z, y: row.y }], SegmentKind::Transit);
             }
         }
     }
@@ -185,7 +191,7 @@ fn plan_part(field: &Field, cfg: &PlanConfig, start: Option<Coord<f64>>) -> Resu
         .into_iter()
         .map(|s| Segment { points: s.points.iter().map(|&c| frame.from_sweep(c)).collect(), ..s })
         .collect();
-    let cells = cell_polygons(&row_cells, &swath_s, w)
+    let cells = cell_polygons(&row_cells, &cell_region_s, w)
         .iter()
         .map(|p| frame.poly_from_sweep(p))
         .collect();

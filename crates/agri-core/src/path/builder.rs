@@ -15,12 +15,14 @@ pub struct PathBuilder<'a> {
     pub segments: Vec<Segment>,
     /// Connections that found no path in the free space and were flown straight.
     pub blocked_connections: usize,
+    /// Turns of the given radius that did not fit in the free space (flown as stop-and-turn).
+    pub tight_turns: usize,
 }
 
 impl<'a> PathBuilder<'a> {
     /// A new, empty path for `vehicle`.
     pub fn new(free: &'a FreeSpace, vehicle: u32) -> Self {
-        PathBuilder { free, vehicle, segments: Vec::new(), blocked_connections: 0 }
+        PathBuilder { free, vehicle, segments: Vec::new(), blocked_connections: 0, tight_turns: 0 }
     }
 
     /// Where the path ends now.
@@ -44,6 +46,26 @@ impl<'a> PathBuilder<'a> {
             vec![from, to]
         };
         self.push(kind, pts);
+    }
+
+    /// Turns from the current position (heading `h_in`, radians) to `to` (heading `h_out`) on
+    /// arcs of `radius`: the shortest Dubins path that stays in the free space. With radius 0,
+    /// or when no such path is free (the field is too tight for the radius), the aircraft stops
+    /// and flies the shortest free polyline instead.
+    pub fn turn(&mut self, to: Coord<f64>, h_in: f64, h_out: f64, radius: f64) {
+        let Some(from) = self.position() else { return };
+        if radius > 0.0 && dist(from, to) > SAME_POINT_M {
+            let a = super::turns::Pose { p: from, heading: h_in };
+            let b = super::turns::Pose { p: to, heading: h_out };
+            for (_, pts) in super::turns::dubins_csc(a, b, radius) {
+                if pts.windows(2).all(|w| self.free.segment_is_free(w[0], w[1])) {
+                    self.push(SegmentKind::Turn, pts);
+                    return;
+                }
+            }
+            self.tight_turns += 1;
+        }
+        self.connect(to, SegmentKind::Turn);
     }
 
     /// Sprays along `pts`, connecting to its start first (as a transit) when needed.

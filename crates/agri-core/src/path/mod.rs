@@ -114,3 +114,4 @@ pub struct Plan {
 
 pub mod builder;
 pub mod timing;
+pub mod turns;

@@ -1,6 +1,7 @@
 //! Swaths: the rows of spray laid over the decomposition, and the choice of driving direction.
 
 pub mod direction;
+pub mod inside;
 pub mod rows;
 
 pub use rows::{build_rows, chain_rows, Row, RowCell};

@@ -83,15 +83,30 @@ pub fn build_rows(
         let blo = y0 + j as f64 * width;
         let y = blo + 0.5 * width;
         for (x0, x1) in merged {
-            let blocked = blocked_by_small(type_a, blo, blo + width, y, clearance);
-            let pieces = subtract(x0, x1, &blocked);
-            if pieces.is_empty() {
-                continue;
+            if let Some(row) = cut_around_small(j, y, x0, x1, type_a, blo, blo + width, clearance) {
+                rows.push(row);
             }
-            rows.push(Row { band: j, y, x0, x1, pieces });
         }
     }
     rows
+}
+
+/// The row of band `band` at height `y` over [x0, x1], with its spray pieces cut around the type
+/// A obstacles; None if nothing is left to spray.
+#[allow(clippy::too_many_arguments)]
+pub fn cut_around_small(
+    band: usize,
+    y: f64,
+    x0: f64,
+    x1: f64,
+    type_a: &[SmallObstacle],
+    blo: f64,
+    bhi: f64,
+    clearance: f64,
+) -> Option<Row> {
+    let blocked = blocked_by_small(type_a, blo, bhi, y, clearance);
+    let pieces = subtract(x0, x1, &blocked);
+    (!pieces.is_empty()).then_some(Row { band, y, x0, x1, pieces })
 }
 
 /// x ranges of the row at `y` (band `blo..bhi`) where the spray would cover a type A obstacle

@@ -1,0 +1,14 @@
+#!/usr/bin/env bash
+# Runs every test of the project on a fresh machine: installs what it needs first.
+# Usage: scripts/test-all.sh
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+if ! command -v cargo >/dev/null 2>&1; then
+    echo "cargo is needed (https://rustup.rs)" >&2
+    exit 1
+fi
+
+echo "== cargo test (workspace: unit, integration, property and doc tests)"
+cargo test --workspace --all-targets
+cargo test --workspace --doc
