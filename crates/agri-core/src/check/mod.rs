@@ -2,8 +2,45 @@
 //! boolean operations and measures coverage, overlap, spray outside, obstacle distance and
 //! containment. Works on any plan that follows the output contract, not only ours.
 
-use crate::error::Result;
-use crate::field::Field;
+//!
+//! [`check`] measures the geometry of the path lines (see its docs for every figure);
+//! [`min_separation`] measures the distance between vehicles over time from timed waypoints.
+//! The semantics are those of the reference checker `plancheck.py` (shapely): the sprayable area
+//! is the union of the field parts minus the obstacles (a Circle as a 64-gon on the circle, as
+//! shapely's default buffer makes it) minus the no-spray zones; each spray line sprays a strip
+//! `width / 2` either side with flat ends and round joins.
+//!
+//! # Examples
+//!
+//! ```
+//! use agri_core::check::{check, CheckOptions, PathLine};
+//! use agri_core::field::Field;
+//! use agri_core::path::SegmentKind;
+//! use geo::{polygon, LineString, MultiPolygon};
+//!
+//! let square = polygon![(x: 0.0, y: 0.0), (x: 10.0, y: 0.0), (x: 10.0, y: 10.0), (x: 0.0, y: 10.0)];
+//! let field = Field { boundary: MultiPolygon(vec![square]), obstacles: vec![], no_spray: vec![] };
+//! // Two swaths 5 m wide cover the 10 × 10 square exactly.
+//! let swath = |x: f64| PathLine {
+//!     kind: SegmentKind::Spray,
+//!     vehicle: 0,
+//!     line: LineString::from(vec![(x, 0.0), (x, 10.0)]),
+//!     width_m: Some(5.0),
+//! };
+//! let report = check(&field, &[swath(2.5), swath(7.5)], &CheckOptions::default())?;
+//! assert!((report.coverage_pct - 100.0).abs() < 1e-6);
+//! assert!(report.overlap_pct.abs() < 1e-6 && report.errors.is_empty());
+//! # Ok::<(), agri_core::AgriError>(())
+//! ```
+
+mod region;
+mod run;
+mod separation;
+mod strips;
+
+pub use run::check;
+pub use separation::{min_separation, DEFAULT_SEPARATION_DT_S, MAX_SAMPLES_PER_PAIR};
+
 use crate::path::SegmentKind;
 use geo::LineString;
 
@@ -40,6 +77,32 @@ impl CheckOptions {
     /// The defaults.
     pub const DEFAULT: CheckOptions =
         CheckOptions { width_m: None, clearance_m: 0.0, tol_obstacle_m: 0.05, tol_boundary_m: 0.01 };
+}
+
+impl CheckOptions {
+    /// With the spray width assumed for spray lines that carry none.
+    pub fn with_width(mut self, width_m: f64) -> Self {
+        self.width_m = Some(width_m);
+        self
+    }
+
+    /// With the clearance the path must keep from obstacles, m.
+    pub fn with_clearance(mut self, clearance_m: f64) -> Self {
+        self.clearance_m = clearance_m;
+        self
+    }
+
+    /// With the depth a path may enter an obstacle before it counts as crossing it, m.
+    pub fn with_tol_obstacle(mut self, tol_m: f64) -> Self {
+        self.tol_obstacle_m = tol_m;
+        self
+    }
+
+    /// With the distance a path may stray outside the field before it counts, m.
+    pub fn with_tol_boundary(mut self, tol_m: f64) -> Self {
+        self.tol_boundary_m = tol_m;
+        self
+    }
 }
 
 impl Default for CheckOptions {
@@ -82,11 +145,10 @@ pub struct CheckReport {
     pub vehicles: usize,
     /// Pairwise overlap of different vehicles' sprayed areas over sprayable, %.
     pub inter_vehicle_overlap_pct: Option<f64>,
+    /// Sprayable area over the spray width (the options' width, else the first spray line's), m:
+    /// no plan sprays the area with less spray length. None without a width.
+    pub lower_bound_spray_length_m: Option<f64>,
     /// Errors found: one line each (obstacle crossed, path outside the field, ...). Empty = OK.
     pub errors: Vec<String>,
 }
 
-/// Checks `lines` against `field`.
-pub fn check(_field: &Field, _lines: &[PathLine], _opts: &CheckOptions) -> Result<CheckReport> {
-    Err(crate::error::AgriError::Internal("checker not implemented yet".into()))
-}
