@@ -47,7 +47,10 @@ fn folded_edges(region: &MultiPolygon<f64>) -> Vec<(f64, f64, f64)> {
             ey = -ey;
         }
         if ang >= std::f64::consts::PI {
+            // atan2 gives exactly π for a westward edge: fold it like the others.
             ang -= std::f64::consts::PI;
+            ex = -ex;
+            ey = -ey;
         }
         out.push((ang, ex, ey));
     }
