@@ -14,6 +14,8 @@ use std::process::ExitCode;
 pub enum AlgoArg {
     /// Modified boustrophedon over an exact cell decomposition.
     Boustrophedon,
+    /// The paper's grid point-based planner with discriminant filtering.
+    Grid,
 }
 
 /// Direction cost on the command line.
@@ -54,6 +56,9 @@ pub struct PlanArgs {
     /// Cost that chooses the driving direction.
     #[arg(long, value_enum, default_value = "time")]
     pub direction_cost: CostArg,
+    /// Grid planner accuracy: grid points are R/Div apart (a larger Div is finer and slower).
+    #[arg(long, default_value_t = 2)]
+    pub div: u32,
     /// Headland passes flown first around the rim.
     #[arg(long, default_value_t = 1)]
     pub headland: u32,
@@ -84,7 +89,9 @@ pub fn run(a: PlanArgs) -> Result<ExitCode> {
     let mut cfg = PlanConfig::new(a.width);
     cfg.algorithm = match a.algo {
         AlgoArg::Boustrophedon => Algorithm::Boustrophedon,
+        AlgoArg::Grid => Algorithm::Grid,
     };
+    cfg.div = a.div;
     cfg.speed_mps = a.speed;
     cfg.transit_speed_mps = a.transit_speed;
     cfg.turn_radius_m = a.turn_radius;

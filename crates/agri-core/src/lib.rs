@@ -25,7 +25,6 @@
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
 
-pub mod boustrophedon;
 pub mod check;
 pub mod decomp;
 pub mod error;
@@ -34,6 +33,7 @@ pub mod geom;
 pub mod headland;
 pub mod io;
 pub mod path;
+pub mod pipeline;
 pub mod plan;
 pub mod region;
 pub mod route;

@@ -12,6 +12,8 @@ pub enum Algorithm {
     /// The paper's modified boustrophedon planner over an exact cell decomposition.
     #[default]
     Boustrophedon,
+    /// The paper's grid point-based planner with discriminant filtering.
+    Grid,
 }
 
 impl Algorithm {
@@ -19,6 +21,7 @@ impl Algorithm {
     pub fn as_str(self) -> &'static str {
         match self {
             Algorithm::Boustrophedon => "boustrophedon",
+            Algorithm::Grid => "grid",
         }
     }
 }
@@ -50,6 +53,8 @@ pub struct PlanConfig {
     pub headland: u32,
     /// Take-off and landing point, local metres; `None`: the mission's first point. Default None.
     pub home: Option<Coord<f64>>,
+    /// The grid planner's accuracy Div: grid points are R/Div apart. Default 2.
+    pub div: u32,
     /// Most field vertices accepted (all rings). Default 200,000.
     pub max_vertices: usize,
     /// Most swath rows accepted. Default 200,000.
@@ -71,6 +76,7 @@ impl PlanConfig {
             direction_cost: DirectionCost::Time,
             headland: 1,
             home: None,
+            div: 2,
             max_vertices: 200_000,
             max_rows: 200_000,
         }
@@ -167,7 +173,8 @@ pub fn plan_path(field: &Field, cfg: &PlanConfig) -> Result<Plan> {
             cfg.max_vertices
         )));
     }
-    match cfg.algorithm {
-        Algorithm::Boustrophedon => crate::boustrophedon::plan(field, cfg),
+    if cfg.div == 0 || cfg.div > 64 {
+        return Err(AgriError::option("div", format!("must be 1 to 64, got {}", cfg.div)));
     }
+    crate::pipeline::plan(field, cfg)
 }

@@ -1,6 +1,7 @@
 //! Swaths: the rows of spray laid over the decomposition, and the choice of driving direction.
 
 pub mod direction;
+pub mod grid;
 pub mod inside;
 pub mod rows;
 

@@ -33,6 +33,9 @@ pub struct Row {
     pub x1: f64,
     /// Sprayed sub-intervals, in increasing x.
     pub pieces: Vec<(f64, f64)>,
+    /// Grid spacing when the row is made of grid points (the grid planner): every grid point of
+    /// a piece is a waypoint. None for straight boustrophedon rows.
+    pub step: Option<f64>,
 }
 
 /// A sweepable cell: rows of consecutive bands, bottom to top.
@@ -106,7 +109,7 @@ pub fn cut_around_small(
 ) -> Option<Row> {
     let blocked = blocked_by_small(type_a, blo, bhi, y, clearance);
     let pieces = subtract(x0, x1, &blocked);
-    (!pieces.is_empty()).then_some(Row { band, y, x0, x1, pieces })
+    (!pieces.is_empty()).then_some(Row { band, y, x0, x1, pieces, step: None })
 }
 
 /// x ranges of the row at `y` (band `blo..bhi`) where the spray would cover a type A obstacle

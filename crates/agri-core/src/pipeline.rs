@@ -1,6 +1,7 @@
-//! The modified boustrophedon planner (paper section 4), part by part:
-//! regions → headland loops → driving direction → exact decomposition → rows → cells →
-//! order → path with turns and transits → waypoints.
+//! The planning pipeline, part by part: regions → headland loops → driving direction → exact
+//! decomposition → rows (the modified boustrophedon's covering rows, paper section 4, or the
+//! grid point-based planner's rows of grid points, section 3) → cells → order → path with turns
+//! and transits → waypoints.
 
 use crate::decomp::decompose;
 use crate::error::{AgriError, Result};
@@ -15,6 +16,8 @@ use crate::region::{build as build_regions, SmallObstacle};
 use crate::route::order::{order_cells, order_loops, row_order};
 use crate::route::transit::FreeSpace;
 use crate::swath::direction::{candidates, costs, pick};
+use crate::plan::Algorithm;
+use crate::swath::grid::grid_rows;
 use crate::swath::{build_rows, chain_rows, RowCell};
 use geo::{Area, BooleanOps, Coord, LineString, MapCoords, MultiPolygon, Polygon};
 
@@ -132,10 +135,19 @@ fn plan_part(field: &Field, cfg: &PlanConfig, start: Option<Coord<f64>>) -> Resu
     // Without headland passes the rows reach into the rim as far as the strip stays inside; the
     // cells are then cut from the whole sweepable region.
     let cell_region_s = if cfg.headland == 0 { to_s(&regions.sweepable) } else { swath_s.clone() };
-    let rows = if cfg.headland == 0 {
-        crate::swath::inside::rows_inside(&cell_region_s, &keep_out_s, w, &small_s, cfg.clearance_m)
-    } else {
-        build_rows(&decompose(&swath_s), w, &small_s, cfg.clearance_m)
+    let (rows, cell_region_s) = match cfg.algorithm {
+        Algorithm::Grid => {
+            // Configuration space of the spray line: the strip stays inside (paper eq. 10).
+            let config = crate::region::offset(&regions.sweepable, -(w / 2.0 + CONFIG_MARGIN_M));
+            let config_s = to_s(&config);
+            let centre = frame.to_sweep(vertex_mean(field));
+            let rows = grid_rows(&decompose(&config_s), w, cfg.div, centre, &small_s, cfg.clearance_m);
+            (rows, config_s)
+        }
+        Algorithm::Boustrophedon if cfg.headland == 0 => {
+            (crate::swath::inside::rows_inside(&cell_region_s, &keep_out_s, w, &small_s, cfg.clearance_m), cell_region_s)
+        }
+        Algorithm::Boustrophedon => (build_rows(&decompose(&swath_s), w, &small_s, cfg.clearance_m), cell_region_s),
     };
     if rows.len() > cfg.max_rows {
         return Err(AgriError::Limit(format!(
@@ -182,7 +194,8 @@ fn plan_part(field: &Field, cfg: &PlanConfig, start: Option<Coord<f64>>) -> Resu
                     // A turn from the previous row, which was flown the other way.
                     b.turn(start, heading + std::f64::consts::PI, heading, cfg.turn_radius_m);
                 }
-                b.spray(vec![start, Coord { x: z, y: row.y }], SegmentKind::Transit);
+                let end = Coord { x: z, y: row.y };
+                b.spray(row_polyline(start, end, row.step), SegmentKind::Transit);
             }
         }
     }
@@ -196,6 +209,39 @@ fn plan_part(field: &Field, cfg: &PlanConfig, start: Option<Coord<f64>>) -> Resu
         .map(|p| frame.poly_from_sweep(p))
         .collect();
     Ok(Some(PartPlan { segments, cells, bearing, n_rows }))
+}
+
+/// Margin added to the grid planner's configuration space inset, m: covers the chord sagitta
+/// of the offset's arcs (see `headland`).
+const CONFIG_MARGIN_M: f64 = 0.005;
+
+/// Mean of the field's exterior vertices (the paper's eqs. 6 and 7 centre the grid on it).
+fn vertex_mean(field: &Field) -> Coord<f64> {
+    let mut n = 0.0;
+    let mut acc = Coord { x: 0.0, y: 0.0 };
+    for p in &field.boundary.0 {
+        let pts = &p.exterior().0;
+        for c in pts.iter().take(pts.len().saturating_sub(1)) {
+            acc.x += c.x;
+            acc.y += c.y;
+            n += 1.0;
+        }
+    }
+    if n > 0.0 {
+        Coord { x: acc.x / n, y: acc.y / n }
+    } else {
+        acc
+    }
+}
+
+/// The spray polyline of a row piece: its two ends, or every grid point between them.
+fn row_polyline(start: Coord<f64>, end: Coord<f64>, step: Option<f64>) -> Vec<Coord<f64>> {
+    let Some(g) = step.filter(|g| *g > 0.0) else { return vec![start, end] };
+    let n = ((end.x - start.x).abs() / g).round() as usize;
+    if n == 0 {
+        return vec![start, end];
+    }
+    (0..=n).map(|k| Coord { x: start.x + (end.x - start.x) * k as f64 / n as f64, y: start.y }).collect()
 }
 
 /// Each cell's share of the swath region: the region cut by the cell's staircase of row
