@@ -1,0 +1,234 @@
+//! Property tests of the planner over random fields: star-shaped and orthogonal polygons with 3
+//! to 200 vertices, 0 to 10 holes, obstacle features of both types (points with a radius,
+//! polygons, some touching the boundary), no-spray zones, random widths and angles.
+//!
+//! Invariants: cells pairwise disjoint and area-conserving (their union is the swath region);
+//! every spray strip inside the sprayable region; no path segment crosses an obstacle; the path
+//! stays in the field; coverage above a stated bound; the same input gives the same bytes; a
+//! rotated field gives the same swath count and lengths.
+
+use agri_core::check::{check, CheckOptions};
+use agri_core::field::{Field, LocalFrame, Obstacle, ObstacleShape};
+use agri_core::io::plan_geojson::plan_to_geojson;
+use agri_core::plan::{plan, Algorithm, PlanConfig};
+use agri_core::summary::path_lines;
+use geo::{Area, BooleanOps, Coord, LineString, MultiPolygon, Polygon};
+use proptest::prelude::*;
+
+/// Coverage every random field must reach, %. Random star polygons have spikes narrower than
+/// the spray width that no strip can enter without spraying outside, hence below the 98 % the
+/// real fields reach.
+const MIN_COVERAGE_PCT: f64 = 85.0;
+
+fn ring(pts: &[Coord<f64>]) -> LineString<f64> {
+    let mut v = pts.to_vec();
+    v.push(pts[0]);
+    LineString::from(v)
+}
+
+fn regular(c: Coord<f64>, r: f64, n: usize, rot: f64) -> Vec<Coord<f64>> {
+    (0..n)
+        .map(|i| {
+            let a = rot + std::f64::consts::TAU * i as f64 / n as f64;
+            Coord { x: c.x + r * a.cos(), y: c.y + r * a.sin() }
+        })
+        .collect()
+}
+
+/// A star-shaped polygon around the origin: radii in [0.6, 1] of `size` at sorted angles.
+fn star(size: f64, radii: &[f64]) -> Vec<Coord<f64>> {
+    let n = radii.len();
+    (0..n)
+        .map(|i| {
+            let a = std::f64::consts::TAU * i as f64 / n as f64;
+            let r = size * (0.6 + 0.4 * radii[i]);
+            Coord { x: r * a.cos(), y: r * a.sin() }
+        })
+        .collect()
+}
+
+/// An orthogonal polygon: the union of axis-aligned rectangles that overlap a central one.
+fn orthogonal(size: f64, rects: &[(f64, f64, f64, f64)]) -> Vec<Coord<f64>> {
+    let rect = |x0: f64, y0: f64, x1: f64, y1: f64| {
+        Polygon::new(
+            ring(&[Coord { x: x0, y: y0 }, Coord { x: x1, y: y0 }, Coord { x: x1, y: y1 }, Coord { x: x0, y: y1 }]),
+            vec![],
+        )
+    };
+    let mut acc = MultiPolygon::new(vec![rect(-0.4 * size, -0.4 * size, 0.4 * size, 0.4 * size)]);
+    for &(a, b, c, d) in rects {
+        let (x0, y0) = ((a - 0.5) * size, (b - 0.5) * size);
+        let (x1, y1) = (x0 + 0.2 * size + c * 0.6 * size, y0 + 0.2 * size + d * 0.6 * size);
+        // Only rectangles that reach into the centre, so the union stays one polygon.
+        if x0 < 0.3 * size && x1 > -0.3 * size && y0 < 0.3 * size && y1 > -0.3 * size {
+            acc = acc.union(&MultiPolygon::new(vec![rect(x0, y0, x1, y1)]));
+        }
+    }
+    let biggest = acc.0.into_iter().max_by(|p, q| p.unsigned_area().total_cmp(&q.unsigned_area()));
+    let mut pts = biggest.map(|p| p.exterior().0.clone()).unwrap_or_default();
+    pts.pop();
+    pts
+}
+
+#[derive(Debug, Clone)]
+struct Case {
+    outer: Vec<Coord<f64>>,
+    obstacles: Vec<Obstacle>,
+    no_spray: Vec<Polygon<f64>>,
+    width: f64,
+    angle: Option<f64>,
+}
+
+impl Case {
+    fn field(&self) -> Field {
+        Field {
+            boundary: MultiPolygon::new(vec![Polygon::new(ring(&self.outer), vec![])]),
+            obstacles: self.obstacles.clone(),
+            no_spray: self.no_spray.clone(),
+        }
+    }
+}
+
+fn case() -> impl Strategy<Value = Case> {
+    let shape = prop_oneof![
+        (3usize..200).prop_flat_map(|n| prop::collection::vec(0.0f64..1.0, n)).prop_map(|r| star(150.0, &r)),
+        prop::collection::vec((0.0f64..1.0, 0.0f64..1.0, 0.0f64..1.0, 0.0f64..1.0), 1..8)
+            .prop_map(|r| orthogonal(300.0, &r)),
+    ];
+    let holes = prop::collection::vec((-1.0f64..1.0, -1.0f64..1.0, 0usize..3, 0.0f64..1.0), 0..=10);
+    (shape, holes, 2.0f64..12.0, prop::option::of(0.0f64..180.0), any::<bool>()).prop_map(
+        |(outer, holes, width, angle, touch)| {
+            let mut obstacles = Vec::new();
+            let mut no_spray = Vec::new();
+            let mut placed: Vec<(Coord<f64>, f64)> = Vec::new();
+            for (k, &(u, v, kind, s)) in holes.iter().enumerate() {
+                // Inside the inscribed disc of the star (radius 0.6 * size = 90 m).
+                let c = Coord { x: 55.0 * u, y: 55.0 * v };
+                let r = match kind {
+                    0 => 0.3 + 1.5 * s, // a pole (type A when r <= width)
+                    1 => 2.0 + 10.0 * s,
+                    _ => 3.0 + 8.0 * s,
+                };
+                if placed.iter().any(|(q, rq)| ((q.x - c.x).hypot(q.y - c.y)) < r + rq + 3.0) {
+                    continue;
+                }
+                placed.push((c, r));
+                let source = format!("random obstacle {k}");
+                match kind {
+                    0 => obstacles.push(Obstacle { shape: ObstacleShape::Circle { centre: c, radius: r }, source }),
+                    1 => obstacles.push(Obstacle {
+                        shape: ObstacleShape::Polygon(Polygon::new(ring(&regular(c, r, 5, s)), vec![])),
+                        source,
+                    }),
+                    _ => no_spray.push(Polygon::new(ring(&regular(c, r, 4, s)), vec![])),
+                }
+            }
+            if touch {
+                // An obstacle on the boundary: centred on a vertex.
+                let v = outer[0];
+                obstacles.push(Obstacle {
+                    shape: ObstacleShape::Polygon(Polygon::new(ring(&regular(v, 6.0, 6, 0.3)), vec![])),
+                    source: "boundary obstacle".into(),
+                });
+            }
+            Case { outer, obstacles, no_spray, width, angle }
+        },
+    )
+}
+
+fn config(c: &Case, algo: Algorithm) -> PlanConfig {
+    let mut cfg = PlanConfig::new(c.width);
+    cfg.angle_deg = c.angle;
+    cfg.algorithm = algo;
+    cfg
+}
+
+fn rotate(c: Coord<f64>, a: f64) -> Coord<f64> {
+    Coord { x: c.x * a.cos() - c.y * a.sin(), y: c.x * a.sin() + c.y * a.cos() }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 48, ..ProptestConfig::default() })]
+
+    #[test]
+    fn plans_are_safe_covering_and_deterministic(c in case()) {
+        let field = c.field();
+        for algo in [Algorithm::Boustrophedon, Algorithm::Grid] {
+            let cfg = config(&c, algo);
+            let p = match plan(&field, &cfg) {
+                Ok(p) => p,
+                // A field too narrow for the width is refused with a named option.
+                Err(agri_core::AgriError::InvalidOptions { option, .. }) if option == "width" => return Ok(()),
+                Err(e) => return Err(TestCaseError::fail(format!("{e}"))),
+            };
+            let rep = check(&field, &path_lines(&p), &CheckOptions::DEFAULT).unwrap();
+            prop_assert_eq!(rep.obstacle_crossings, 0, "{:?}", rep.errors);
+            prop_assert!(rep.outside_field_path_m <= 0.0, "{:?}", rep.errors);
+            // Strips stay inside the sprayable region: what is outside is float dust.
+            prop_assert!(rep.outside_spray_pct < 0.01, "outside {}", rep.outside_spray_pct);
+            if algo == Algorithm::Boustrophedon {
+                prop_assert!(rep.coverage_pct >= MIN_COVERAGE_PCT, "coverage {}", rep.coverage_pct);
+            }
+            // Determinism: the same input gives the same bytes.
+            let again = plan(&field, &cfg).unwrap();
+            let a = serde_json::to_string(&plan_to_geojson(&p, &LocalFrame::Local)).unwrap();
+            let b = serde_json::to_string(&plan_to_geojson(&again, &LocalFrame::Local)).unwrap();
+            prop_assert!(a == b, "two runs differ");
+        }
+    }
+
+    #[test]
+    fn cells_partition_the_swath_region(c in case()) {
+        let field = c.field();
+        let cfg = config(&c, Algorithm::Boustrophedon);
+        let Ok(p) = plan(&field, &cfg) else { return Ok(()) };
+        let regions = agri_core::region::build(&field, c.width, cfg.clearance_m).unwrap();
+        let (_, swath_region) = agri_core::headland::headland(&regions.sweepable, c.width, cfg.headland);
+        let total: f64 = p.cells.iter().map(|x| x.unsigned_area()).sum();
+        let area = swath_region.unsigned_area();
+        prop_assert!((total - area).abs() <= 1e-6 * area.max(1.0) + 1e-3, "cells {total} vs region {area}");
+        for (i, a) in p.cells.iter().enumerate() {
+            for b in &p.cells[i + 1..] {
+                let inter = a.intersection(b).unsigned_area();
+                prop_assert!(inter < 1e-3, "cells overlap by {inter}");
+            }
+        }
+    }
+
+    #[test]
+    fn a_rotated_field_gives_the_same_swaths(c in case(), turn in 0.0f64..360.0) {
+        let field = c.field();
+        let a = turn.to_radians();
+        let rot = Field {
+            boundary: MultiPolygon::new(vec![Polygon::new(
+                LineString::from(field.boundary.0[0].exterior().0.iter().map(|&p| rotate(p, a)).collect::<Vec<_>>()),
+                vec![],
+            )]),
+            obstacles: vec![],
+            no_spray: vec![],
+        };
+        let plain = Field { obstacles: vec![], no_spray: vec![], ..field };
+        let mut cfg = PlanConfig::new(c.width);
+        cfg.headland = 1;
+        let mut cfg_r = cfg.clone();
+        // The same driving direction relative to the field: bearings turn clockwise.
+        let b = c.angle.unwrap_or(30.0);
+        cfg.angle_deg = Some(b);
+        cfg_r.angle_deg = Some(b - turn);
+        let (Ok(p), Ok(q)) = (plan(&plain, &cfg), plan(&rot, &cfg_r)) else { return Ok(()) };
+        let spray = |x: &agri_core::path::Plan| -> Vec<f64> {
+            let mut v: Vec<f64> = x.segments.iter()
+                .filter(|s| s.kind == agri_core::path::SegmentKind::Spray && s.points.len() == 2)
+                .map(|s| ((s.points[1].x - s.points[0].x).hypot(s.points[1].y - s.points[0].y) * 100.0).round() / 100.0)
+                .collect();
+            v.sort_by(f64::total_cmp);
+            v
+        };
+        prop_assert_eq!(p.summary.n_swaths, q.summary.n_swaths);
+        let (sp, sq) = (spray(&p), spray(&q));
+        prop_assert_eq!(sp.len(), sq.len());
+        for (x, y) in sp.iter().zip(&sq) {
+            prop_assert!((x - y).abs() < 0.05, "swath lengths {} vs {}", x, y);
+        }
+    }
+}
