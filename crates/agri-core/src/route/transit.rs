@@ -1,1 +1,0 @@
-//! Shortest transits inside the field that keep clear of obstacles.
