@@ -1,1 +1,56 @@
-fn main(){}
+//! Plan-time benchmarks on real public fields (copies in `fields/`).
+//!
+//! `cargo bench --bench plan` — whole plans (with the direction search) of a small, a typical and
+//! the largest field, and the stages on the typical one.
+
+use agri::fields_dir;
+use agri_core::field::{parse_field_geojson, ParseOptions};
+use agri_core::plan::{plan, plan_path, Algorithm, PlanConfig};
+use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
+use std::hint::black_box;
+
+/// (label, file): small, typical (near the median size and vertex count), largest.
+const FIELDS: &[(&str, &str)] = &[
+    ("small_0p2ha", "fiboa_nl_near_0p2ha.geojson"),
+    ("typical_10ha", "isoxml_js_arezzo_it.geojson"),
+    ("holes_21ha_28holes", "fiboa_cz_maxholes_21p5ha.geojson"),
+    ("vertices_117ha_1304v", "isoxml_net_plugfest_nafta_117ha_834v_us.geojson"),
+    ("largest_664ha", "isoxml_net_edgecase_novosibirsk_662ha_ru.geojson"),
+];
+
+fn load(file: &str) -> agri_core::field::Field {
+    let text = std::fs::read_to_string(fields_dir().join(file)).expect("sample field");
+    parse_field_geojson(&text, &ParseOptions::default()).expect("valid field").field
+}
+
+fn whole_plans(c: &mut Criterion) {
+    let mut g = c.benchmark_group("plan_path");
+    for (label, file) in FIELDS {
+        let field = load(file);
+        let cfg = PlanConfig::new(5.0);
+        g.bench_with_input(BenchmarkId::from_parameter(label), &field, |b, f| {
+            b.iter(|| plan_path(black_box(f), &cfg).unwrap())
+        });
+    }
+    g.finish();
+    let mut g = c.benchmark_group("plan_and_check");
+    g.sample_size(20);
+    for (label, file) in FIELDS {
+        let field = load(file);
+        let cfg = PlanConfig::new(5.0);
+        g.bench_with_input(BenchmarkId::from_parameter(label), &field, |b, f| b.iter(|| plan(black_box(f), &cfg).unwrap()));
+    }
+    g.finish();
+    let mut g = c.benchmark_group("grid_by_div");
+    let field = load("isoxml_js_arezzo_it.geojson");
+    for div in [1u32, 2, 4, 8] {
+        let mut cfg = PlanConfig::new(5.0);
+        cfg.algorithm = Algorithm::Grid;
+        cfg.div = div;
+        g.bench_with_input(BenchmarkId::from_parameter(div), &field, |b, f| b.iter(|| plan_path(black_box(f), &cfg).unwrap()));
+    }
+    g.finish();
+}
+
+criterion_group!(benches, whole_plans);
+criterion_main!(benches);
