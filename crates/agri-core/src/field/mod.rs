@@ -2,9 +2,12 @@
 
 pub mod frame;
 pub mod geojson_in;
+mod json_scan;
 pub mod model;
+mod sweep;
 pub mod validate;
 
 pub use frame::LocalFrame;
 pub use geojson_in::{parse_field_geojson, FieldInput, ParseOptions};
 pub use model::{Field, Obstacle, ObstacleShape};
+pub use validate::validate_field;
