@@ -29,7 +29,7 @@ fn every_public_field_is_covered_and_safe() {
         println!(
             "| {} | {:.1} | {} | {} | {:.2} | {:.2} | {:.3} | {:.2} | {:.1} | {} | {:.2} |",
             stem(f),
-            s.field_area_m2 / 1e4,
+            s.sprayable_area_m2 / 1e4,
             s.n_cells,
             s.n_swaths,
             rep.coverage_pct,
