@@ -156,7 +156,7 @@ fn plan_part(field: &Field, cfg: &PlanConfig, start: Option<Coord<f64>>) -> Resu
             cfg.max_rows
         )));
     }
-    let n_rows = rows.len();
+    let n_rows = rows.iter().filter(|r| !r.pieces.is_empty()).count();
     let row_cells = chain_rows(rows);
 
     let mut b = PathBuilder::new(&free, 0);
@@ -180,8 +180,15 @@ fn plan_part(field: &Field, cfg: &PlanConfig, start: Option<Coord<f64>>) -> Resu
     // Then the cells.
     for e in order_cells(&row_cells, b.position().or(start_s)) {
         let cell = &row_cells[e.cell];
-        for (k, (ri, leftward)) in row_order(cell, e).into_iter().enumerate() {
+        // Rows left with nothing to spray (a type A obstacle covers them) are skipped, and the
+        // back-and-forth alternates over the rows flown.
+        let mut k = 0usize;
+        for (ri, _) in row_order(cell, e) {
             let row = &cell.rows[ri];
+            if row.pieces.is_empty() {
+                continue;
+            }
+            let leftward = e.first_leftward ^ (k % 2 == 1);
             let mut pieces: Vec<(f64, f64)> = row.pieces.clone();
             if leftward {
                 pieces.reverse();
@@ -197,6 +204,7 @@ fn plan_part(field: &Field, cfg: &PlanConfig, start: Option<Coord<f64>>) -> Resu
                 let end = Coord { x: z, y: row.y };
                 b.spray(row_polyline(start, end, row.step), SegmentKind::Transit);
             }
+            k += 1;
         }
     }
     let (segs, _blocked) = b.finish();

@@ -95,7 +95,8 @@ pub fn build_rows(
 }
 
 /// The row of band `band` at height `y` over [x0, x1], with its spray pieces cut around the type
-/// A obstacles; None if nothing is left to spray.
+/// A obstacles. A row left with no piece is kept (it still belongs to its cell's area) and is
+/// skipped in flight; None only for an empty interval.
 #[allow(clippy::too_many_arguments)]
 pub fn cut_around_small(
     band: usize,
@@ -109,7 +110,7 @@ pub fn cut_around_small(
 ) -> Option<Row> {
     let blocked = blocked_by_small(type_a, blo, bhi, y, clearance);
     let pieces = subtract(x0, x1, &blocked);
-    (!pieces.is_empty()).then_some(Row { band, y, x0, x1, pieces, step: None })
+    (x1 > x0).then_some(Row { band, y, x0, x1, pieces, step: None })
 }
 
 /// x ranges of the row at `y` (band `blo..bhi`) where the spray would cover a type A obstacle
