@@ -1,0 +1,92 @@
+//! Colours and line styles. Sizes are multiples of the canvas unit `u` (see [`crate::layout`]),
+//! never metres, so a 1 ha and a 577 ha field read the same.
+
+use agri_core::path::SegmentKind;
+
+/// Page background.
+pub const BACKGROUND: &str = "#ffffff";
+/// Field fill (under everything).
+pub const FIELD_FILL: &str = "#f3efe0";
+/// Field boundary stroke.
+pub const FIELD_STROKE: &str = "#1e3a1e";
+/// Cell outline.
+pub const CELL_STROKE: &str = "#7d8590";
+/// Cell number text.
+pub const CELL_TEXT: &str = "#3c4350";
+/// Cell fills, cycled: light, distinct neighbours.
+pub const CELL_FILLS: [&str; 6] = ["#dbe9f6", "#fde9c9", "#e4f2d9", "#f3dcef", "#fff6bf", "#d9f1ef"];
+/// Opacity of cell fills.
+pub const CELL_OPACITY: &str = "0.7";
+/// Type B obstacle fill and stroke.
+pub const OBST_B_FILL: &str = "#5f6368";
+/// Type B obstacle stroke.
+pub const OBST_B_STROKE: &str = "#202124";
+/// Type A obstacle fill.
+pub const OBST_A_FILL: &str = "#a0522d";
+/// Type A obstacle stroke.
+pub const OBST_A_STROKE: &str = "#4a2408";
+/// Clearance ring stroke.
+pub const RING_STROKE: &str = "#202124";
+/// No-spray zone outline and hatch.
+pub const NO_SPRAY_STROKE: &str = "#c62828";
+/// No-spray zone tint under the hatch.
+pub const NO_SPRAY_FILL: &str = "#fbe3e3";
+/// Opacity of a sprayed strip: two strips over each other show clearly darker.
+pub const STRIP_OPACITY: &str = "0.32";
+/// Strip colour with a single vehicle.
+pub const STRIP_SINGLE: &str = "#2e9e4f";
+/// Home marker.
+pub const HOME_FILL: &str = "#111111";
+/// Start marker.
+pub const START_FILL: &str = "#1b8a3a";
+/// End marker.
+pub const END_FILL: &str = "#c62828";
+/// Text colour.
+pub const TEXT: &str = "#1a1a1a";
+/// Secondary text colour.
+pub const TEXT_DIM: &str = "#4a4f57";
+
+/// Colours of vehicles when there are several (a colour-blind-friendly set).
+pub const VEHICLE_COLOURS: [&str; 8] =
+    ["#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b", "#e377c2", "#17becf"];
+
+/// The colour of a line of `kind` flown by vehicle index `vi` (its rank among the vehicles).
+/// With one vehicle the kinds get their own colours; with several each vehicle has one colour
+/// and the kinds differ by line style only.
+pub fn line_colour(kind: SegmentKind, vi: usize, several: bool) -> &'static str {
+    if several {
+        return VEHICLE_COLOURS[vi % VEHICLE_COLOURS.len()];
+    }
+    match kind {
+        SegmentKind::Spray => "#1c4f9c",
+        SegmentKind::Turn => "#e07b00",
+        SegmentKind::Transit => "#8e24aa",
+    }
+}
+
+/// The strip colour of vehicle index `vi`.
+pub fn strip_colour(vi: usize, several: bool) -> &'static str {
+    if several {
+        VEHICLE_COLOURS[vi % VEHICLE_COLOURS.len()]
+    } else {
+        STRIP_SINGLE
+    }
+}
+
+/// Stroke width of a line of `kind`, in units of `u`.
+pub fn line_width_u(kind: SegmentKind) -> f64 {
+    match kind {
+        SegmentKind::Spray => 1.0,
+        SegmentKind::Turn => 1.2,
+        SegmentKind::Transit => 1.6,
+    }
+}
+
+/// Dash pattern of a line of `kind`, in units of `u` (`None`: solid).
+pub fn dash_u(kind: SegmentKind) -> Option<[f64; 2]> {
+    match kind {
+        SegmentKind::Spray => None,
+        SegmentKind::Turn => Some([2.5, 2.0]),
+        SegmentKind::Transit => Some([9.0, 4.0]),
+    }
+}

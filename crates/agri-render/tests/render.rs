@@ -1,0 +1,210 @@
+//! Pictures of a fixed small plan: stable SVG (golden file), well-formed XML, PNG of the asked size.
+
+mod common;
+
+use agri_core::AgriError;
+use agri_render::{render_bytes, render_svg, Format, RenderOptions};
+use common::{field, plan, FRAME};
+use std::path::Path;
+
+const GOLDEN: &str = "tests/golden/small_plan.svg";
+/// Two numbers of the SVG count as equal when they differ by less than this (px): the golden
+/// file is compared after rounding, so last-digit float differences between platforms pass.
+const NUM_TOL: f64 = 0.02;
+
+fn opts(w: u32, h: Option<u32>) -> RenderOptions {
+    let mut o = RenderOptions::default();
+    o.width_px = w;
+    o.height_px = h;
+    o.title = Some("small test field".into());
+    o
+}
+
+/// Splits text into non-number pieces and numbers.
+fn tokens(s: &str) -> (Vec<String>, Vec<f64>) {
+    let mut text = Vec::new();
+    let mut nums = Vec::new();
+    let mut cur = String::new();
+    let b: Vec<char> = s.chars().collect();
+    let mut i = 0;
+    while i < b.len() {
+        let starts_num = b[i].is_ascii_digit()
+            || (b[i] == '-' && b.get(i + 1).is_some_and(|c| c.is_ascii_digit()));
+        if starts_num {
+            let mut j = i + 1;
+            while j < b.len() && (b[j].is_ascii_digit() || b[j] == '.') {
+                j += 1;
+            }
+            let t: String = b[i..j].iter().collect();
+            text.push(std::mem::take(&mut cur));
+            nums.push(t.parse().unwrap_or(f64::NAN));
+            i = j;
+        } else {
+            cur.push(b[i]);
+            i += 1;
+        }
+    }
+    text.push(cur);
+    (text, nums)
+}
+
+#[test]
+fn golden_svg_is_stable() {
+    let svg = render_svg(&field(), &plan(1), &FRAME, &opts(900, None)).unwrap();
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join(GOLDEN);
+    if std::env::var_os("UPDATE_GOLDEN").is_some() {
+        std::fs::write(&path, &svg).unwrap();
+    }
+    let golden = std::fs::read_to_string(&path).expect("golden file (run with UPDATE_GOLDEN=1 to write it)");
+    let (t1, n1) = tokens(&svg);
+    let (t2, n2) = tokens(&golden);
+    assert_eq!(t1, t2, "the SVG's text differs from {GOLDEN} (UPDATE_GOLDEN=1 rewrites it)");
+    assert_eq!(n1.len(), n2.len());
+    for (i, (a, b)) in n1.iter().zip(&n2).enumerate() {
+        assert!((a - b).abs() < NUM_TOL, "number {i}: {a} vs golden {b}");
+    }
+    // Same input, same bytes.
+    assert_eq!(svg, render_svg(&field(), &plan(1), &FRAME, &opts(900, None)).unwrap());
+}
+
+#[test]
+fn svg_parses_as_xml_and_shows_every_part() {
+    let svg = render_svg(&field(), &plan(1), &FRAME, &opts(900, Some(700))).unwrap();
+    let doc = roxmltree::Document::parse(&svg).expect("well-formed XML");
+    let root = doc.root_element();
+    assert_eq!(root.tag_name().name(), "svg");
+    assert_eq!(root.attribute("width"), Some("900"));
+    assert_eq!(root.attribute("height"), Some("700"));
+    // One translucent band per spray line, of the true width: 8 spray lines.
+    let bands: Vec<_> = doc
+        .descendants()
+        .filter(|n| n.has_tag_name("g") && n.attribute("stroke-opacity").is_some())
+        .flat_map(|g| g.children().filter(|c| c.has_tag_name("path")))
+        .collect();
+    assert_eq!(bands.len(), 8);
+    let widths: Vec<f64> = bands.iter().filter_map(|b| b.attribute("stroke-width")?.parse().ok()).collect();
+    assert_eq!(widths.len(), 8);
+    assert!(widths.windows(2).all(|w| (w[0] - w[1]).abs() < 0.02), "bands all of one width: {widths:?}");
+    // Title with the summary, legend rows for everything present.
+    let texts: Vec<String> = doc.descendants().filter(|n| n.has_tag_name("text")).filter_map(|n| n.text().map(str::to_string)).collect();
+    let all = texts.join("\n");
+    for want in [
+        "small test field",
+        "coverage 58.40 %",
+        "path 584 m",
+        "time 5 min 13 s",
+        "small obstacle, type A (≤ 5 m)",
+        "obstacle, type B",
+        "clearance ring, 1 m",
+        "no-spray zone",
+        "home (take-off, landing)",
+        "sprayed twice (overlap)",
+        "transit (nozzles off)",
+    ] {
+        assert!(all.contains(want), "missing {want:?} in\n{all}");
+    }
+    // Cells numbered 0 and 1; markers H, S, E.
+    for want in ["0", "1", "H", "S", "E"] {
+        assert!(texts.iter().any(|t| t == want), "missing text {want:?}");
+    }
+    assert!(!all.contains("vehicle 0"), "one vehicle: no vehicle rows");
+}
+
+#[test]
+fn several_vehicles_get_their_own_colours() {
+    let svg = render_svg(&field(), &plan(2), &FRAME, &opts(900, None)).unwrap();
+    let doc = roxmltree::Document::parse(&svg).unwrap();
+    let all: String = doc.descendants().filter_map(|n| n.text()).collect::<Vec<_>>().join("\n");
+    assert!(all.contains("vehicle 0") && all.contains("vehicle 1") && all.contains("2 vehicles"));
+    assert!(all.contains("S1") && all.contains("E1"));
+    let band_colours: std::collections::BTreeSet<&str> = doc
+        .descendants()
+        .filter(|n| n.has_tag_name("g") && n.attribute("stroke-opacity").is_some())
+        .flat_map(|g| g.children().filter_map(|c| c.attribute("stroke")))
+        .collect();
+    assert_eq!(band_colours.len(), 2, "{band_colours:?}");
+}
+
+#[test]
+fn png_decodes_to_the_requested_size() {
+    let bytes = render_bytes(&field(), &plan(1), &FRAME, Format::Png, &opts(640, Some(480))).unwrap();
+    let dec = png::Decoder::new(std::io::Cursor::new(bytes));
+    let mut reader = dec.read_info().unwrap();
+    let mut buf = vec![0; reader.output_buffer_size().unwrap()];
+    let info = reader.next_frame(&mut buf).unwrap();
+    assert_eq!((info.width, info.height), (640, 480));
+    // Not blank: some pixels are far from white.
+    let dark = buf.chunks(info.line_size / info.width as usize).filter(|p| p.iter().take(3).all(|&v| v < 100)).count();
+    assert!(dark > 100, "only {dark} dark pixels");
+}
+
+#[test]
+fn automatic_height_follows_the_field() {
+    let svg = render_svg(&field(), &plan(1), &FRAME, &opts(1000, None)).unwrap();
+    let doc = roxmltree::Document::parse(&svg).unwrap();
+    let h: u32 = doc.root_element().attribute("height").unwrap().parse().unwrap();
+    assert!((300..1000).contains(&h), "a 100 x 60 m field on a 1000 px canvas: height {h}");
+    let bytes = render_bytes(&field(), &plan(1), &FRAME, Format::Png, &opts(1000, None)).unwrap();
+    let info = png::Decoder::new(std::io::Cursor::new(bytes)).read_info().unwrap().info().clone();
+    assert_eq!((info.width, info.height), (1000, h));
+}
+
+#[test]
+fn bad_options_and_empty_input_are_errors() {
+    let e = render_svg(&field(), &plan(1), &FRAME, &opts(10, None)).unwrap_err();
+    assert!(matches!(e, AgriError::InvalidOptions { .. }), "{e}");
+    let mut o = opts(800, None);
+    o.clearance_m = f64::NAN;
+    assert!(matches!(render_svg(&field(), &plan(1), &FRAME, &o), Err(AgriError::InvalidOptions { .. })));
+    let empty = agri_core::field::Field {
+        boundary: geo::MultiPolygon::new(vec![]),
+        obstacles: vec![],
+        no_spray: vec![],
+    };
+    assert!(render_svg(&empty, &Default::default(), &FRAME, &opts(800, None)).is_err());
+    assert!(Format::from_path(Path::new("a.PNG")).is_ok_and(|f| f == Format::Png));
+    assert!(Format::from_path(Path::new("a.svg")).is_ok_and(|f| f == Format::Svg));
+    assert!(Format::from_path(Path::new("a.pdf")).is_err());
+}
+
+#[test]
+fn a_field_without_a_plan_still_draws() {
+    let svg = render_svg(&field(), &Default::default(), &FRAME, &opts(800, None)).unwrap();
+    assert!(roxmltree::Document::parse(&svg).is_ok());
+    assert!(svg.contains("field 0.60 ha"));
+}
+
+#[test]
+fn obstacles_are_classified_by_enclosing_circle_against_the_width() {
+    use agri_render::scene::{build, ObstacleType, Outline};
+    let f = field();
+    let p = plan(1);
+    let s = build(&f, &p, &FRAME, &opts(800, None)).unwrap();
+    let kinds: Vec<ObstacleType> = s.obstacles.iter().map(|o| o.kind).collect();
+    assert_eq!(kinds, vec![ObstacleType::B, ObstacleType::A]);
+    // The building's ring is 1 m out: 22 m x 18 m plus rounded corners.
+    let Outline::Polygons(ring) = &s.obstacles[0].ring else { panic!("polygon ring") };
+    let r = geo::BoundingRect::bounding_rect(ring).unwrap();
+    assert!((r.width() - 22.0).abs() < 0.01 && (r.height() - 18.0).abs() < 0.01, "{r:?}");
+    assert_eq!(s.obstacles[1].ring, Outline::Circle { centre: common::c(25.0, 30.0), radius: 1.5 });
+    // With a spray width of 0.4 m the pole (radius 0.5 m) is type B too.
+    let mut o = opts(800, None);
+    o.width_m = Some(0.4);
+    let s = build(&f, &p, &FRAME, &o).unwrap();
+    assert!(s.obstacles.iter().all(|o| o.kind == ObstacleType::B));
+    assert_eq!(s.home, Some(common::c(-5.0, -5.0)));
+    assert_eq!(s.ends.len(), 1);
+    assert_eq!(s.ends[0].start, common::c(2.5, 2.5));
+    assert_eq!(s.ends[0].end, common::c(97.5, 2.5));
+}
+
+/// With `AGRI_RENDER_DUMP=<folder>` the pictures of the small plan are written there to look at.
+#[test]
+fn dump_pictures_when_asked() {
+    let Some(dir) = std::env::var_os("AGRI_RENDER_DUMP") else { return };
+    let dir = Path::new(&dir);
+    for (name, v) in [("small_1v", 1), ("small_2v", 2)] {
+        let png = render_bytes(&field(), &plan(v), &FRAME, Format::Png, &opts(1400, None)).unwrap();
+        std::fs::write(dir.join(format!("{name}.png")), png).unwrap();
+    }
+}
