@@ -6,6 +6,7 @@
 
 mod cmd_check;
 mod cmd_plan;
+mod cmd_render;
 mod common;
 
 use clap::{Parser, Subcommand};
@@ -25,6 +26,8 @@ enum Command {
     Plan(cmd_plan::PlanArgs),
     /// Check a plan against its field with the independent checker.
     Check(cmd_check::CheckArgs),
+    /// Draw a plan over its field as a picture (SVG or PNG).
+    Render(cmd_render::RenderArgs),
 }
 
 fn main() -> ExitCode {
@@ -32,6 +35,7 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Plan(a) => cmd_plan::run(a),
         Command::Check(a) => cmd_check::run(a),
+        Command::Render(a) => cmd_render::run(a),
     };
     match result {
         Ok(code) => code,

@@ -15,11 +15,11 @@ const MAX_SPRAY_ARROWS: usize = 40;
 /// Most direction arrows on transits.
 const MAX_TRANSIT_ARROWS: usize = 16;
 /// Arrow half-length, in units.
-const ARROW_U: f64 = 6.0;
+const ARROW_U: f64 = 7.0;
 /// A line gets an arrow only when it is at least this many arrow half-lengths long on the canvas.
 const ARROW_MIN_LEN: f64 = 5.0;
 /// Cell number font size, in units.
-const CELL_FONT_U: f64 = 12.0;
+const CELL_FONT_U: f64 = 15.0;
 /// Radius drawn for a type A obstacle too small to see, in units.
 const SMALL_MARKER_U: f64 = 3.5;
 /// Marker size (half-width), in units.
@@ -67,12 +67,15 @@ pub fn map(svg: &mut Svg, scene: &Scene<'_>, lay: &Layout) {
     svg.open_g(r#"clip-path="url(#mapclip)""#);
     svg.path(
         &multi_data(lay, &scene.boundary),
-        &format!(r#"fill="{}" fill-rule="evenodd" stroke="none""#, style::FIELD_FILL),
+        &format!(
+            r#"class="field" fill="{}" fill-rule="evenodd" stroke="none""#,
+            style::FIELD_FILL
+        ),
     );
     cells(svg, scene, lay);
     if !scene.no_spray.is_empty() {
         svg.open_g(&format!(
-            r#"fill="url(#nospray)" fill-rule="evenodd" stroke="{}" stroke-width="{}""#,
+            r#"class="no-spray" fill="url(#nospray)" fill-rule="evenodd" stroke="{}" stroke-width="{}""#,
             style::NO_SPRAY_STROKE,
             num(1.3 * u)
         ));
@@ -82,13 +85,22 @@ pub fn map(svg: &mut Svg, scene: &Scene<'_>, lay: &Layout) {
         svg.close_g();
     }
     strips(svg, scene, lay);
+    cell_outlines(svg, scene, lay);
     obstacles(svg, scene, lay);
     svg.path(
         &multi_data(lay, &scene.boundary),
-        &format!(r#"fill="none" stroke="{}" stroke-width="{}" stroke-linejoin="round""#, style::FIELD_STROKE, num(2.2 * u)),
+        &format!(
+            r#"class="boundary" fill="none" stroke="{}" stroke-width="{}" stroke-linejoin="round""#,
+            style::FIELD_STROKE,
+            num(2.2 * u)
+        ),
     );
+    let resolved = lay.swaths_resolved(scene);
     for kind in [SegmentKind::Turn, SegmentKind::Transit, SegmentKind::Spray] {
-        lines(svg, scene, lay, kind);
+        // Too dense to tell apart: the strips alone show the coverage and its gaps.
+        if resolved || kind == SegmentKind::Transit {
+            lines(svg, scene, lay, kind);
+        }
     }
     arrows(svg, scene, lay);
     cell_labels(svg, scene, lay);
@@ -113,10 +125,8 @@ fn cells(svg: &mut Svg, scene: &Scene<'_>, lay: &Layout) {
         return;
     }
     svg.open_g(&format!(
-        r#"fill-rule="evenodd" fill-opacity="{}" stroke="{}" stroke-width="{}" stroke-linejoin="round""#,
-        style::CELL_OPACITY,
-        style::CELL_STROKE,
-        num(0.8 * lay.u)
+        r#"class="cells" fill-rule="evenodd" fill-opacity="{}" stroke="none""#,
+        style::CELL_OPACITY
     ));
     for (i, (_, c)) in scene.cells.iter().enumerate() {
         let fill = style::CELL_FILLS[i % style::CELL_FILLS.len()];
@@ -125,15 +135,33 @@ fn cells(svg: &mut Svg, scene: &Scene<'_>, lay: &Layout) {
     svg.close_g();
 }
 
+/// Cell outlines, drawn over the strips so that the decomposition stays visible.
+fn cell_outlines(svg: &mut Svg, scene: &Scene<'_>, lay: &Layout) {
+    if scene.cells.is_empty() {
+        return;
+    }
+    svg.open_g(&format!(
+        r#"class="cell-outlines" fill="none" stroke="{}" stroke-width="{}" stroke-linejoin="round""#,
+        style::CELL_STROKE,
+        num(1.4 * lay.u)
+    ));
+    for (_, c) in scene.cells {
+        svg.path(&polygon_data(lay, c), "");
+    }
+    svg.close_g();
+}
+
 /// The sprayed strips: one translucent band per spray line, true width, so overlaps darken.
 fn strips(svg: &mut Svg, scene: &Scene<'_>, lay: &Layout) {
     let several = scene.vehicles.len() > 1;
     svg.open_g(&format!(
-        r#"fill="none" stroke-opacity="{}" stroke-linecap="butt" stroke-linejoin="round""#,
+        r#"class="strips" fill="none" stroke-opacity="{}" stroke-linecap="butt" stroke-linejoin="round""#,
         style::STRIP_OPACITY
     ));
     for l in scene.lines.iter().filter(|l| l.kind == SegmentKind::Spray) {
-        let Some(w) = scene.line_width(l) else { continue };
+        let Some(w) = scene.line_width(l) else {
+            continue;
+        };
         let colour = style::strip_colour(vehicle_index(scene, l.vehicle), several);
         svg.path(
             &path_data(&lay.pxs(&l.line.0), false),
@@ -146,7 +174,9 @@ fn strips(svg: &mut Svg, scene: &Scene<'_>, lay: &Layout) {
 fn outline_data(lay: &Layout, o: &Outline) -> (String, Option<(Coord<f64>, f64)>) {
     match o {
         Outline::Polygons(mp) => (multi_data(lay, mp), None),
-        Outline::Circle { centre, radius } => (String::new(), Some((lay.px(*centre), radius * lay.scale))),
+        Outline::Circle { centre, radius } => {
+            (String::new(), Some((lay.px(*centre), radius * lay.scale)))
+        }
     }
 }
 
@@ -158,7 +188,7 @@ fn obstacles(svg: &mut Svg, scene: &Scene<'_>, lay: &Layout) {
     // Clearance rings first, so the obstacles sit on top of them.
     if scene.clearance_m > 0.0 {
         svg.open_g(&format!(
-            r#"fill="none" stroke="{}" stroke-width="{}" stroke-dasharray="{} {}""#,
+            r#"class="rings" fill="none" stroke="{}" stroke-width="{}" stroke-dasharray="{} {}""#,
             style::RING_STROKE,
             num(0.9 * u),
             num(3.0 * u),
@@ -172,12 +202,16 @@ fn obstacles(svg: &mut Svg, scene: &Scene<'_>, lay: &Layout) {
         }
         svg.close_g();
     }
+    svg.open_g(r#"class="obstacles""#);
     for o in &scene.obstacles {
         let (fill, stroke) = match o.kind {
             ObstacleType::A => (style::OBST_A_FILL, style::OBST_A_STROKE),
             ObstacleType::B => (style::OBST_B_FILL, style::OBST_B_STROKE),
         };
-        let attrs = format!(r#"fill="{fill}" fill-rule="evenodd" stroke="{stroke}" stroke-width="{}""#, num(1.0 * u));
+        let attrs = format!(
+            r#"fill="{fill}" fill-rule="evenodd" stroke="{stroke}" stroke-width="{}""#,
+            num(1.0 * u)
+        );
         match outline_data(lay, &o.outline) {
             (_, Some((c, r))) => svg.circle(c, r, &attrs),
             (d, None) => svg.path(&d, &attrs),
@@ -187,10 +221,15 @@ fn obstacles(svg: &mut Svg, scene: &Scene<'_>, lay: &Layout) {
             svg.circle(
                 lay.px(o.centre),
                 SMALL_MARKER_U * u,
-                &format!(r#"fill="{fill}" stroke="{}" stroke-width="{}""#, style::BACKGROUND, num(0.8 * u)),
+                &format!(
+                    r#"fill="{fill}" stroke="{}" stroke-width="{}""#,
+                    style::BACKGROUND,
+                    num(0.8 * u)
+                ),
             );
         }
     }
+    svg.close_g();
 }
 
 fn lines(svg: &mut Svg, scene: &Scene<'_>, lay: &Layout, kind: SegmentKind) {
@@ -207,36 +246,58 @@ fn lines(svg: &mut Svg, scene: &Scene<'_>, lay: &Layout, kind: SegmentKind) {
         }
     }
     svg.open_g(&format!(
-        r#"fill="none" stroke-width="{}" stroke-linecap="round" stroke-linejoin="round"{}"#,
+        r#"class="lines-{}" fill="none" stroke-width="{}" stroke-linecap="round" stroke-linejoin="round"{}"#,
+        kind.as_str(),
         num(w),
         dash_attr(kind, lay.u)
     ));
     for l in mine {
         let colour = style::line_colour(kind, vehicle_index(scene, l.vehicle), several);
-        svg.path(&path_data(&lay.pxs(&l.line.0), false), &format!(r#"stroke="{colour}""#));
+        svg.path(
+            &path_data(&lay.pxs(&l.line.0), false),
+            &format!(r#"stroke="{colour}""#),
+        );
     }
     svg.close_g();
 }
 
-/// The point halfway along a pixel polyline and the unit direction there.
-fn halfway(pts: &[Coord<f64>]) -> Option<(Coord<f64>, Coord<f64>)> {
-    let total: f64 = pts.windows(2).map(|w| (w[1].x - w[0].x).hypot(w[1].y - w[0].y)).sum();
-    let mut left = total / 2.0;
+/// The point at fraction `t` of the length of a pixel polyline and the unit direction there.
+fn along(pts: &[Coord<f64>], t: f64) -> Option<(Coord<f64>, Coord<f64>)> {
+    let total: f64 = pts
+        .windows(2)
+        .map(|w| (w[1].x - w[0].x).hypot(w[1].y - w[0].y))
+        .sum();
+    let mut left = total * t.clamp(0.0, 1.0);
     for w in pts.windows(2) {
         let (a, b) = (w[0], w[1]);
         let len = (b.x - a.x).hypot(b.y - a.y);
         if len > 0.0 && left <= len {
             let t = left / len;
-            let d = Coord { x: (b.x - a.x) / len, y: (b.y - a.y) / len };
-            return Some((Coord { x: a.x + t * (b.x - a.x), y: a.y + t * (b.y - a.y) }, d));
+            let d = Coord {
+                x: (b.x - a.x) / len,
+                y: (b.y - a.y) / len,
+            };
+            return Some((
+                Coord {
+                    x: a.x + t * (b.x - a.x),
+                    y: a.y + t * (b.y - a.y),
+                },
+                d,
+            ));
         }
         left -= len;
     }
     None
 }
 
+fn dist2(a: Coord<f64>, b: Coord<f64>) -> f64 {
+    (a.x - b.x).powi(2) + (a.y - b.y).powi(2)
+}
+
 fn px_length(pts: &[Coord<f64>]) -> f64 {
-    pts.windows(2).map(|w| (w[1].x - w[0].x).hypot(w[1].y - w[0].y)).sum()
+    pts.windows(2)
+        .map(|w| (w[1].x - w[0].x).hypot(w[1].y - w[0].y))
+        .sum()
 }
 
 /// Evenly picks at most `max` of `n` items (their indices), centred in each stride.
@@ -251,20 +312,46 @@ pub fn pick_evenly(n: usize, max: usize) -> Vec<usize> {
 /// Arrow triangle path at `p` pointing along `d`, half-length `a`.
 pub fn arrow_data(p: Coord<f64>, d: Coord<f64>, a: f64) -> String {
     let n = Coord { x: -d.y, y: d.x };
-    let tip = Coord { x: p.x + d.x * a, y: p.y + d.y * a };
-    let back = Coord { x: p.x - d.x * a, y: p.y - d.y * a };
-    let l = Coord { x: back.x + n.x * a * 0.75, y: back.y + n.y * a * 0.75 };
-    let r = Coord { x: back.x - n.x * a * 0.75, y: back.y - n.y * a * 0.75 };
-    let notch = Coord { x: p.x - d.x * a * 0.4, y: p.y - d.y * a * 0.4 };
+    let tip = Coord {
+        x: p.x + d.x * a,
+        y: p.y + d.y * a,
+    };
+    let back = Coord {
+        x: p.x - d.x * a,
+        y: p.y - d.y * a,
+    };
+    let l = Coord {
+        x: back.x + n.x * a * 0.75,
+        y: back.y + n.y * a * 0.75,
+    };
+    let r = Coord {
+        x: back.x - n.x * a * 0.75,
+        y: back.y - n.y * a * 0.75,
+    };
+    let notch = Coord {
+        x: p.x - d.x * a * 0.4,
+        y: p.y - d.y * a * 0.4,
+    };
     path_data(&[tip, l, notch, r], true)
 }
 
 fn arrows(svg: &mut Svg, scene: &Scene<'_>, lay: &Layout) {
     let a = ARROW_U * lay.u;
     let several = scene.vehicles.len() > 1;
-    svg.open_g(&format!(r#"stroke="{}" stroke-width="{}" stroke-linejoin="round""#, style::BACKGROUND, num(0.7 * lay.u)));
-    for (kind, max) in [(SegmentKind::Spray, MAX_SPRAY_ARROWS), (SegmentKind::Transit, MAX_TRANSIT_ARROWS)] {
-        let min_len = if kind == SegmentKind::Spray { ARROW_MIN_LEN } else { 2.0 * ARROW_MIN_LEN } * a;
+    svg.open_g(&format!(
+        r#"class="arrows" stroke="{}" stroke-width="{}" stroke-linejoin="round""#,
+        style::BACKGROUND,
+        num(0.7 * lay.u)
+    ));
+    for (kind, max) in [
+        (SegmentKind::Spray, MAX_SPRAY_ARROWS),
+        (SegmentKind::Transit, MAX_TRANSIT_ARROWS),
+    ] {
+        let min_len = if kind == SegmentKind::Spray {
+            ARROW_MIN_LEN
+        } else {
+            2.0 * ARROW_MIN_LEN
+        } * a;
         let eligible: Vec<(&PathLine, Vec<Coord<f64>>)> = scene
             .lines
             .iter()
@@ -272,11 +359,36 @@ fn arrows(svg: &mut Svg, scene: &Scene<'_>, lay: &Layout) {
             .map(|l| (l, lay.pxs(&l.line.0)))
             .filter(|(_, p)| px_length(p) >= min_len)
             .collect();
-        for i in pick_evenly(eligible.len(), max) {
-            let Some((l, pts)) = eligible.get(i) else { continue };
-            if let Some((p, d)) = halfway(pts) {
-                let colour = style::line_colour(kind, vehicle_index(scene, l.vehicle), several);
-                svg.path(&arrow_data(p, d, a), &format!(r#"fill="{colour}""#));
+        // Spray arrows go in pairs of neighbouring lines, one at 40 % and one at 60 % of the
+        // length, so that the back-and-forth shows even where the swaths are too close for two
+        // arrows side by side; a lone pick would show one direction only.
+        let pair = kind == SegmentKind::Spray && eligible.len() > max;
+        let picks = pick_evenly(eligible.len(), if pair { max / 2 } else { max });
+        for i in picks {
+            let Some((l, pts)) = eligible.get(i) else {
+                continue;
+            };
+            let t = if pair { 0.4 } else { 0.5 };
+            let Some((p, d)) = along(pts, t) else {
+                continue;
+            };
+            let colour = style::line_colour(kind, vehicle_index(scene, l.vehicle), several);
+            svg.path(&arrow_data(p, d, a), &format!(r#"fill="{colour}""#));
+            if !pair {
+                continue;
+            }
+            // The neighbour's arrow goes where it is farther from the first one: at 40 % or
+            // 60 % of its length, whichever way it runs.
+            let Some((l2, pts2)) = eligible.get(i + 1) else {
+                continue;
+            };
+            let best = [0.4, 0.6]
+                .iter()
+                .filter_map(|&t| along(pts2, t))
+                .max_by(|x, y| dist2(x.0, p).total_cmp(&dist2(y.0, p)));
+            if let Some((p2, d2)) = best {
+                let colour = style::line_colour(kind, vehicle_index(scene, l2.vehicle), several);
+                svg.path(&arrow_data(p2, d2, a), &format!(r#"fill="{colour}""#));
             }
         }
     }
@@ -286,7 +398,7 @@ fn arrows(svg: &mut Svg, scene: &Scene<'_>, lay: &Layout) {
 fn cell_labels(svg: &mut Svg, scene: &Scene<'_>, lay: &Layout) {
     let f = CELL_FONT_U * lay.u;
     svg.open_g(&format!(
-        r#"fill="{}" text-anchor="middle" stroke="{}" stroke-width="{}" stroke-linejoin="round" paint-order="stroke""#,
+        r#"class="cell-labels" fill="{}" text-anchor="middle" font-weight="bold" stroke="{}" stroke-width="{}" stroke-linejoin="round" paint-order="stroke""#,
         style::CELL_TEXT,
         style::BACKGROUND,
         num(0.25 * f)
@@ -299,7 +411,9 @@ fn cell_labels(svg: &mut Svg, scene: &Scene<'_>, lay: &Layout) {
         if r.width() * lay.scale < need_w || r.height() * lay.scale < 1.5 * f {
             continue;
         }
-        let Some(p) = c.interior_point() else { continue };
+        let Some(p) = c.interior_point() else {
+            continue;
+        };
         let q = lay.px(p.0);
         svg.text(q.x, q.y + 0.36 * f, f, "", &label);
     }
@@ -326,57 +440,115 @@ fn markers(svg: &mut Svg, scene: &Scene<'_>, lay: &Layout) {
     let several = scene.vehicles.len() > 1;
     let mut list = Vec::new();
     if let Some(h) = scene.home {
-        list.push(Marker { at: lay.px(h), fill: style::HOME_FILL, shape: MarkerShape::House, label: "H".into() });
+        list.push(Marker {
+            at: lay.px(h),
+            fill: style::HOME_FILL,
+            shape: MarkerShape::House,
+            label: "H".into(),
+        });
     }
     for e in &scene.ends {
-        let suffix = if several { e.vehicle.to_string() } else { String::new() };
-        list.push(Marker { at: lay.px(e.start), fill: style::START_FILL, shape: MarkerShape::Circle, label: format!("S{suffix}") });
-        list.push(Marker { at: lay.px(e.end), fill: style::END_FILL, shape: MarkerShape::Square, label: format!("E{suffix}") });
+        let suffix = if several {
+            e.vehicle.to_string()
+        } else {
+            String::new()
+        };
+        list.push(Marker {
+            at: lay.px(e.start),
+            fill: style::START_FILL,
+            shape: MarkerShape::Circle,
+            label: format!("S{suffix}"),
+        });
+        list.push(Marker {
+            at: lay.px(e.end),
+            fill: style::END_FILL,
+            shape: MarkerShape::Square,
+            label: format!("E{suffix}"),
+        });
     }
     let gap = MARKER_GAP_U * u;
     let mut placed: Vec<Coord<f64>> = Vec::new();
+    svg.open_g(r#"class="markers""#);
     for m in &list {
         // Move a marker off one already drawn at (nearly) the same place, with a leader line.
         let mut at = m.at;
         let mut tries = 0;
         while tries < 8 && placed.iter().any(|p| (p.x - at.x).hypot(p.y - at.y) < gap) {
-            at = Coord { x: at.x + gap * 0.8, y: at.y - gap * 0.8 };
+            at = Coord {
+                x: at.x + gap * 0.8,
+                y: at.y - gap * 0.8,
+            };
             tries += 1;
         }
         if tries > 0 {
             svg.path(
                 &path_data(&[m.at, at], false),
-                &format!(r#"stroke="{}" stroke-width="{}" fill="none""#, m.fill, num(1.0 * u)),
+                &format!(
+                    r#"stroke="{}" stroke-width="{}" fill="none""#,
+                    m.fill,
+                    num(1.0 * u)
+                ),
             );
             svg.circle(m.at, 2.0 * u, &format!(r#"fill="{}""#, m.fill));
         }
         placed.push(at);
         marker(svg, m, at, u);
     }
+    svg.close_g();
 }
 
 fn marker(svg: &mut Svg, m: &Marker, at: Coord<f64>, u: f64) {
     let s = MARKER_U * u;
-    let attrs = format!(r#"fill="{}" stroke="{}" stroke-width="{}""#, m.fill, style::BACKGROUND, num(1.2 * u));
+    let attrs = format!(
+        r#"fill="{}" stroke="{}" stroke-width="{}""#,
+        m.fill,
+        style::BACKGROUND,
+        num(1.2 * u)
+    );
     match m.shape {
         MarkerShape::Circle => svg.circle(at, s, &attrs),
         MarkerShape::Square => svg.rect(at.x - s, at.y - s, 2.0 * s, 2.0 * s, &attrs),
         MarkerShape::House => svg.path(
             &path_data(
                 &[
-                    Coord { x: at.x, y: at.y - 1.25 * s },
-                    Coord { x: at.x + s, y: at.y - 0.3 * s },
-                    Coord { x: at.x + s, y: at.y + s },
-                    Coord { x: at.x - s, y: at.y + s },
-                    Coord { x: at.x - s, y: at.y - 0.3 * s },
+                    Coord {
+                        x: at.x,
+                        y: at.y - 1.25 * s,
+                    },
+                    Coord {
+                        x: at.x + s,
+                        y: at.y - 0.3 * s,
+                    },
+                    Coord {
+                        x: at.x + s,
+                        y: at.y + s,
+                    },
+                    Coord {
+                        x: at.x - s,
+                        y: at.y + s,
+                    },
+                    Coord {
+                        x: at.x - s,
+                        y: at.y - 0.3 * s,
+                    },
                 ],
                 true,
             ),
             &attrs,
         ),
     }
-    let f = if m.label.chars().count() > 1 { 0.95 * s } else { 1.25 * s };
-    svg.text(at.x, at.y + 0.36 * f, f, r##"fill="#ffffff" text-anchor="middle" font-weight="bold""##, &m.label);
+    let f = if m.label.chars().count() > 1 {
+        0.95 * s
+    } else {
+        1.25 * s
+    };
+    svg.text(
+        at.x,
+        at.y + 0.36 * f,
+        f,
+        r##"fill="#ffffff" text-anchor="middle" font-weight="bold""##,
+        &m.label,
+    );
 }
 
 #[cfg(test)]
@@ -395,10 +567,14 @@ mod tests {
 
     #[test]
     fn halfway_of_an_l() {
-        let pts = [Coord { x: 0.0, y: 0.0 }, Coord { x: 10.0, y: 0.0 }, Coord { x: 10.0, y: 10.0 }];
-        let (p, d) = halfway(&pts).unwrap();
+        let pts = [
+            Coord { x: 0.0, y: 0.0 },
+            Coord { x: 10.0, y: 0.0 },
+            Coord { x: 10.0, y: 10.0 },
+        ];
+        let (p, d) = along(&pts, 0.5).unwrap();
         assert!((p.x - 10.0).abs() < 1e-9 && p.y.abs() < 1e-9);
         assert!((d.x - 1.0).abs() < 1e-9);
-        assert!(halfway(&[Coord { x: 1.0, y: 1.0 }]).is_none());
+        assert!(along(&[Coord { x: 1.0, y: 1.0 }], 0.5).is_none());
     }
 }

@@ -16,7 +16,7 @@ const MIN_UNIT_PX: f64 = 0.3;
 /// Margin around everything, in units.
 const MARGIN_U: f64 = 16.0;
 /// Legend panel width, in units.
-const LEGEND_W_U: f64 = 270.0;
+const LEGEND_W_U: f64 = 285.0;
 /// Title band height, in units (two lines).
 const TITLE_H_U: f64 = 58.0;
 /// Inset of the map inside its box, in units: markers at the field's edge stay on the canvas.
@@ -24,9 +24,12 @@ const MAP_INSET_U: f64 = 14.0;
 /// Height of one legend row, in units.
 pub const LEGEND_ROW_U: f64 = 21.0;
 /// Legend height besides its rows (heading, scale bar, north arrow), in units.
-pub const LEGEND_EXTRA_U: f64 = 150.0;
+pub const LEGEND_EXTRA_U: f64 = 125.0;
+/// Below this many pixels per spray width the swaths are too dense to draw one by one: spray
+/// centre lines and turns would merge into a solid colour that hides the gaps between strips.
+pub const MIN_SWATH_PX: f64 = 4.0;
 /// The tallest automatic canvas, as a multiple of its width (a very long thin field).
-const MAX_AUTO_ASPECT: f64 = 2.5;
+const MAX_AUTO_ASPECT: f64 = 1.6;
 
 /// Where things go on the canvas.
 #[derive(Debug, Clone, PartialEq)]
@@ -67,7 +70,7 @@ impl Layout {
         let legend_w = LEGEND_W_U * u;
         let title_h = TITLE_H_U * u;
         let inset = MAP_INSET_U * u;
-        let rows = crate::legend::entries(scene).len() as f64;
+        let rows = crate::legend::entries(scene, false).len() as f64;
         let legend_h = (rows * LEGEND_ROW_U + LEGEND_EXTRA_U) * u;
         let bw = scene.bbox.width();
         let bh = scene.bbox.height();
@@ -76,7 +79,9 @@ impl Layout {
             Some(h) => h as f64,
             None => {
                 let map_h = (avail_w * bh / bw).clamp(legend_h - 2.0 * inset, MAX_AUTO_ASPECT * w);
-                (title_h + m + map_h + 2.0 * inset + m).round().min(crate::MAX_SIDE_PX as f64)
+                (title_h + m + map_h + 2.0 * inset + m)
+                    .round()
+                    .min(crate::MAX_SIDE_PX as f64)
             }
         };
         let avail_h = (h - title_h - 2.0 * m - 2.0 * inset).max(1.0);
@@ -89,7 +94,10 @@ impl Layout {
             x: map[0] + inset + (avail_w - draw_w) / 2.0,
             y: map[1] + inset + (avail_h - draw_h) / 2.0,
         };
-        let origin_m = Coord { x: scene.bbox.min().x, y: scene.bbox.max().y };
+        let origin_m = Coord {
+            x: scene.bbox.min().x,
+            y: scene.bbox.max().y,
+        };
         let legend = [map[2] + m, title_h + m, w - m, h - m];
         let title = [m, m * 0.5, w - m, title_h];
         Layout {
@@ -105,6 +113,11 @@ impl Layout {
             origin_px,
             origin_m,
         }
+    }
+
+    /// True when single swaths can be drawn at this scale (see [`MIN_SWATH_PX`]).
+    pub fn swaths_resolved(&self, scene: &Scene<'_>) -> bool {
+        scene.width_m.is_none_or(|w| w * self.scale >= MIN_SWATH_PX)
     }
 
     /// Local metres to canvas pixels (y down).

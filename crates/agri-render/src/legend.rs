@@ -2,7 +2,7 @@
 //! arrow.
 
 use crate::draw::arrow_data;
-use crate::layout::{Layout, LEGEND_ROW_U};
+use crate::layout::{Layout, LEGEND_EXTRA_U, LEGEND_ROW_U};
 use crate::scene::{ObstacleType, Scene};
 use crate::style;
 use crate::svg::{num, path_data, Svg};
@@ -19,7 +19,7 @@ const LEGEND_FONT_U: f64 = 13.0;
 const GLYPH_W_U: f64 = 36.0;
 /// Average advance of a DejaVu Sans character as a share of the font size: used to shrink a
 /// title line that would not fit (the SVG has no font metrics).
-const CHAR_ADVANCE: f64 = 0.6;
+const CHAR_ADVANCE: f64 = 0.56;
 
 /// One legend row.
 #[derive(Debug, Clone, PartialEq)]
@@ -34,6 +34,8 @@ pub enum Entry {
     Overlap,
     /// A line of this kind.
     Line(SegmentKind),
+    /// Spray lines and turns left out: the swaths are too dense at this scale (pixels per width).
+    TooDense(f64),
     /// Direction-of-flight arrow.
     Arrow,
     /// Type A obstacles (small), with the width that bounds them.
@@ -54,8 +56,9 @@ pub enum Entry {
     Vehicle(u32, usize),
 }
 
-/// The legend rows for what the scene shows (absent things are left out).
-pub fn entries(scene: &Scene<'_>) -> Vec<Entry> {
+/// The legend rows for what the scene shows (absent things are left out). `dense`: spray lines
+/// and turns are not drawn (see [`crate::layout::MIN_SWATH_PX`]).
+pub fn entries(scene: &Scene<'_>, dense: bool) -> Vec<Entry> {
     let mut e = vec![Entry::Boundary];
     if !scene.cells.is_empty() {
         e.push(Entry::Cells);
@@ -68,9 +71,12 @@ pub fn entries(scene: &Scene<'_>) -> Vec<Entry> {
         }
     }
     for k in [SegmentKind::Spray, SegmentKind::Turn, SegmentKind::Transit] {
-        if has(k) {
+        if has(k) && !(dense && k != SegmentKind::Transit) {
             e.push(Entry::Line(k));
         }
+    }
+    if dense && (has(SegmentKind::Spray) || has(SegmentKind::Turn)) {
+        e.push(Entry::TooDense(0.0));
     }
     if has(SegmentKind::Spray) || has(SegmentKind::Transit) {
         e.push(Entry::Arrow);
@@ -112,8 +118,9 @@ fn label(e: &Entry) -> String {
         Entry::Line(SegmentKind::Turn) => "turn (nozzles off)".into(),
         Entry::Line(SegmentKind::Transit) => "transit (nozzles off)".into(),
         Entry::Arrow => "direction of flight".into(),
-        Entry::ObstacleA(w) => format!("small obstacle, type A (≤ {} m)", num(*w)),
-        Entry::ObstacleB => "obstacle, type B".into(),
+        Entry::TooDense(_) => "swaths too dense to draw".into(),
+        Entry::ObstacleA(w) => format!("type A obstacle (r ≤ {} m)", num(*w)),
+        Entry::ObstacleB => "type B obstacle".into(),
         Entry::Ring(c) => format!("clearance ring, {} m", num(*c)),
         Entry::NoSpray => "no-spray zone".into(),
         Entry::Home => "home (take-off, landing)".into(),
@@ -127,22 +134,87 @@ fn label(e: &Entry) -> String {
 fn glyph(svg: &mut Svg, scene: &Scene<'_>, e: &Entry, x: f64, y: f64, u: f64) {
     let w = GLYPH_W_U * u;
     let several = scene.vehicles.len() > 1;
+    // With several vehicles colour means the vehicle: the kinds are shown in a neutral colour.
+    let strip_c = if several {
+        style::LEGEND_NEUTRAL
+    } else {
+        style::strip_colour(0, false)
+    };
+    let line_c = |k: SegmentKind| {
+        if several {
+            style::LEGEND_NEUTRAL
+        } else {
+            style::line_colour(k, 0, false)
+        }
+    };
     let band = 9.0 * u;
     let seg = |a: f64, b: f64| path_data(&[Coord { x: x + a, y }, Coord { x: x + b, y }], false);
     match e {
-        Entry::Boundary => svg.rect(x, y - 6.0 * u, w, 12.0 * u, &format!(
-            r#"fill="{}" stroke="{}" stroke-width="{}""#, style::FIELD_FILL, style::FIELD_STROKE, num(2.2 * u))),
+        Entry::Boundary => svg.rect(
+            x,
+            y - 6.0 * u,
+            w,
+            12.0 * u,
+            &format!(
+                r#"fill="{}" stroke="{}" stroke-width="{}""#,
+                style::FIELD_FILL,
+                style::FIELD_STROKE,
+                num(2.2 * u)
+            ),
+        ),
         Entry::Cells => {
-            let a = format!(r#"fill-opacity="{}" stroke="{}" stroke-width="{}""#, style::CELL_OPACITY, style::CELL_STROKE, num(0.8 * u));
-            svg.rect(x, y - 7.0 * u, w / 2.0, 14.0 * u, &format!(r#"fill="{}" {a}"#, style::CELL_FILLS[0]));
-            svg.rect(x + w / 2.0, y - 7.0 * u, w / 2.0, 14.0 * u, &format!(r#"fill="{}" {a}"#, style::CELL_FILLS[1]));
-            svg.text(x + w / 4.0, y + 4.0 * u, 10.0 * u, &format!(r#"fill="{}" text-anchor="middle""#, style::CELL_TEXT), "0");
-            svg.text(x + 3.0 * w / 4.0, y + 4.0 * u, 10.0 * u, &format!(r#"fill="{}" text-anchor="middle""#, style::CELL_TEXT), "1");
+            let a = format!(
+                r#"fill-opacity="{}" stroke="{}" stroke-width="{}""#,
+                style::CELL_OPACITY,
+                style::CELL_STROKE,
+                num(1.4 * u)
+            );
+            svg.rect(
+                x,
+                y - 7.0 * u,
+                w / 2.0,
+                14.0 * u,
+                &format!(r#"fill="{}" {a}"#, style::CELL_FILLS[0]),
+            );
+            svg.rect(
+                x + w / 2.0,
+                y - 7.0 * u,
+                w / 2.0,
+                14.0 * u,
+                &format!(r#"fill="{}" {a}"#, style::CELL_FILLS[1]),
+            );
+            svg.text(
+                x + w / 4.0,
+                y + 4.0 * u,
+                10.0 * u,
+                &format!(r#"fill="{}" text-anchor="middle""#, style::CELL_TEXT),
+                "0",
+            );
+            svg.text(
+                x + 3.0 * w / 4.0,
+                y + 4.0 * u,
+                10.0 * u,
+                &format!(r#"fill="{}" text-anchor="middle""#, style::CELL_TEXT),
+                "1",
+            );
         }
-        Entry::Strip(_) => svg.rect(x, y - band / 2.0, w, band, &format!(
-            r#"fill="{}" fill-opacity="{}""#, style::strip_colour(0, several), style::STRIP_OPACITY)),
+        Entry::Strip(_) => svg.rect(
+            x,
+            y - band / 2.0,
+            w,
+            band,
+            &format!(
+                r#"fill="{}" fill-opacity="{}""#,
+                strip_c,
+                style::STRIP_OPACITY
+            ),
+        ),
         Entry::Overlap => {
-            let a = format!(r#"fill="{}" fill-opacity="{}""#, style::strip_colour(0, several), style::STRIP_OPACITY);
+            let a = format!(
+                r#"fill="{}" fill-opacity="{}""#,
+                strip_c,
+                style::STRIP_OPACITY
+            );
             svg.rect(x, y - band / 2.0 - 3.0 * u, w, band, &a);
             svg.rect(x, y - band / 2.0 + 3.0 * u, w, band, &a);
         }
@@ -151,24 +223,99 @@ fn glyph(svg: &mut Svg, scene: &Scene<'_>, e: &Entry, x: f64, y: f64, u: f64) {
                 Some([a, b]) => format!(r#" stroke-dasharray="{} {}""#, num(a * u), num(b * u)),
                 None => String::new(),
             };
-            svg.path(&seg(0.0, w), &format!(
-                r#"fill="none" stroke="{}" stroke-width="{}" stroke-linecap="round"{dash}"#,
-                style::line_colour(*k, 0, several), num(style::line_width_u(*k) * u * 1.3)));
+            svg.path(
+                &seg(0.0, w),
+                &format!(
+                    r#"fill="none" stroke="{}" stroke-width="{}" stroke-linecap="round"{dash}"#,
+                    line_c(*k),
+                    num(style::line_width_u(*k) * u * 1.3)
+                ),
+            );
+        }
+        Entry::TooDense(_) => {
+            for i in 0..5 {
+                let yy = y - 6.0 * u + 3.0 * u * i as f64;
+                svg.path(
+                    &path_data(&[Coord { x, y: yy }, Coord { x: x + w, y: yy }], false),
+                    &format!(
+                        r#"fill="none" stroke="{}" stroke-opacity="{}" stroke-width="{}""#,
+                        strip_c,
+                        style::STRIP_OPACITY,
+                        num(3.0 * u)
+                    ),
+                );
+            }
         }
         Entry::Arrow => {
-            svg.path(&seg(0.0, w), &format!(r#"fill="none" stroke="{}" stroke-width="{}""#, style::line_colour(SegmentKind::Spray, 0, several), num(u)));
-            svg.path(&arrow_data(Coord { x: x + w / 2.0, y }, Coord { x: 1.0, y: 0.0 }, 6.0 * u), &format!(
-                r#"fill="{}" stroke="{}" stroke-width="{}""#, style::line_colour(SegmentKind::Spray, 0, several), style::BACKGROUND, num(0.7 * u)));
+            svg.path(
+                &seg(0.0, w),
+                &format!(
+                    r#"fill="none" stroke="{}" stroke-width="{}""#,
+                    line_c(SegmentKind::Spray),
+                    num(u)
+                ),
+            );
+            svg.path(
+                &arrow_data(
+                    Coord { x: x + w / 2.0, y },
+                    Coord { x: 1.0, y: 0.0 },
+                    6.0 * u,
+                ),
+                &format!(
+                    r#"fill="{}" stroke="{}" stroke-width="{}""#,
+                    line_c(SegmentKind::Spray),
+                    style::BACKGROUND,
+                    num(0.7 * u)
+                ),
+            );
         }
-        Entry::ObstacleA(_) => svg.circle(Coord { x: x + w / 2.0, y }, 5.0 * u, &format!(
-            r#"fill="{}" stroke="{}" stroke-width="{}""#, style::OBST_A_FILL, style::OBST_A_STROKE, num(u))),
-        Entry::ObstacleB => svg.rect(x + 4.0 * u, y - 7.0 * u, w - 8.0 * u, 14.0 * u, &format!(
-            r#"fill="{}" stroke="{}" stroke-width="{}""#, style::OBST_B_FILL, style::OBST_B_STROKE, num(u))),
-        Entry::Ring(_) => svg.rect(x + 2.0 * u, y - 8.0 * u, w - 4.0 * u, 16.0 * u, &format!(
-            r#"fill="none" stroke="{}" stroke-width="{}" stroke-dasharray="{} {}" rx="{}""#,
-            style::RING_STROKE, num(0.9 * u), num(3.0 * u), num(2.0 * u), num(5.0 * u))),
-        Entry::NoSpray => svg.rect(x, y - 7.0 * u, w, 14.0 * u, &format!(
-            r#"fill="url(#nospray)" stroke="{}" stroke-width="{}""#, style::NO_SPRAY_STROKE, num(1.3 * u))),
+        Entry::ObstacleA(_) => svg.circle(
+            Coord { x: x + w / 2.0, y },
+            5.0 * u,
+            &format!(
+                r#"fill="{}" stroke="{}" stroke-width="{}""#,
+                style::OBST_A_FILL,
+                style::OBST_A_STROKE,
+                num(u)
+            ),
+        ),
+        Entry::ObstacleB => svg.rect(
+            x + 4.0 * u,
+            y - 7.0 * u,
+            w - 8.0 * u,
+            14.0 * u,
+            &format!(
+                r#"fill="{}" stroke="{}" stroke-width="{}""#,
+                style::OBST_B_FILL,
+                style::OBST_B_STROKE,
+                num(u)
+            ),
+        ),
+        Entry::Ring(_) => svg.rect(
+            x + 2.0 * u,
+            y - 8.0 * u,
+            w - 4.0 * u,
+            16.0 * u,
+            &format!(
+                r#"fill="none" stroke="{}" stroke-width="{}" stroke-dasharray="{} {}" rx="{}""#,
+                style::RING_STROKE,
+                num(0.9 * u),
+                num(3.0 * u),
+                num(2.0 * u),
+                num(5.0 * u)
+            ),
+        ),
+        Entry::NoSpray => svg.rect(
+            x,
+            y - 7.0 * u,
+            w,
+            14.0 * u,
+            &format!(
+                r#"fill="url(#nospray)" stroke="{}" stroke-width="{}""#,
+                style::NO_SPRAY_STROKE,
+                num(1.3 * u)
+            ),
+        ),
         Entry::Home | Entry::Start | Entry::End => {
             let (fill, t) = match e {
                 Entry::Home => (style::HOME_FILL, "H"),
@@ -177,14 +324,33 @@ fn glyph(svg: &mut Svg, scene: &Scene<'_>, e: &Entry, x: f64, y: f64, u: f64) {
             };
             let c = Coord { x: x + w / 2.0, y };
             let s = 8.0 * u;
-            let a = format!(r#"fill="{fill}" stroke="{}" stroke-width="{}""#, style::BACKGROUND, num(1.2 * u));
+            let a = format!(
+                r#"fill="{fill}" stroke="{}" stroke-width="{}""#,
+                style::BACKGROUND,
+                num(1.2 * u)
+            );
             match e {
                 Entry::Start => svg.circle(c, s, &a),
                 _ => svg.rect(c.x - s, c.y - s, 2.0 * s, 2.0 * s, &a),
             }
-            svg.text(c.x, c.y + 0.45 * s, 1.25 * s, r##"fill="#ffffff" text-anchor="middle" font-weight="bold""##, t);
+            svg.text(
+                c.x,
+                c.y + 0.45 * s,
+                1.25 * s,
+                r##"fill="#ffffff" text-anchor="middle" font-weight="bold""##,
+                t,
+            );
         }
-        Entry::Vehicle(_, i) => svg.rect(x, y - 5.0 * u, w, 10.0 * u, &format!(r#"fill="{}""#, style::VEHICLE_COLOURS[i % style::VEHICLE_COLOURS.len()])),
+        Entry::Vehicle(_, i) => svg.rect(
+            x,
+            y - 5.0 * u,
+            w,
+            10.0 * u,
+            &format!(
+                r#"fill="{}""#,
+                style::VEHICLE_COLOURS[i % style::VEHICLE_COLOURS.len()]
+            ),
+        ),
     }
 }
 
@@ -248,7 +414,11 @@ pub fn fmt_area(m2: f64) -> String {
 /// The two title lines: the name with the plan's settings, and the summary figures.
 pub fn title_lines(scene: &Scene<'_>, title: Option<&str>) -> (String, String) {
     let f = &scene.figures;
-    let mut head = title.filter(|t| !t.trim().is_empty()).unwrap_or("Spray plan").trim().to_string();
+    let mut head = title
+        .filter(|t| !t.trim().is_empty())
+        .unwrap_or("Spray plan")
+        .trim()
+        .to_string();
     let mut bits = Vec::new();
     if let Some(a) = &f.algorithm {
         bits.push(a.clone());
@@ -257,8 +427,20 @@ pub fn title_lines(scene: &Scene<'_>, title: Option<&str>) -> (String, String) {
         bits.push(format!("spray width {} m", num(w)));
     }
     if !f.angles_deg.is_empty() {
-        let a: Vec<String> = f.angles_deg.iter().map(|a| format!("{}°", num((a * 10.0).round() / 10.0))).collect();
-        bits.push(format!("{} {} (from north, clockwise)", if a.len() > 1 { "directions" } else { "direction" }, a.join(", ")));
+        let a: Vec<String> = f
+            .angles_deg
+            .iter()
+            .map(|a| format!("{}°", num((a * 10.0).round() / 10.0)))
+            .collect();
+        bits.push(format!(
+            "{} {} (from north, clockwise)",
+            if a.len() > 1 {
+                "directions"
+            } else {
+                "direction"
+            },
+            a.join(", ")
+        ));
     }
     if scene.vehicles.len() > 1 {
         bits.push(format!("{} vehicles", scene.vehicles.len()));
@@ -282,12 +464,21 @@ pub fn title_lines(scene: &Scene<'_>, title: Option<&str>) -> (String, String) {
         s.push(format!("time {}", fmt_time(t)));
     }
     if f.n_cells > 0 {
-        s.push(format!("{} cells", f.n_cells));
+        s.push(plural(f.n_cells as u64, "cell"));
     }
     if let Some(n) = f.n_swaths {
-        s.push(format!("{n} swaths"));
+        s.push(plural(n, "swath"));
     }
     (head, s.join(" · "))
+}
+
+/// `1 cell`, `2 cells`.
+fn plural(n: u64, word: &str) -> String {
+    if n == 1 {
+        format!("1 {word}")
+    } else {
+        format!("{n} {word}s")
+    }
 }
 
 /// A font size that fits `text` into `avail` px, at most `base`.
@@ -303,7 +494,13 @@ pub fn title(svg: &mut Svg, scene: &Scene<'_>, lay: &Layout, title: Option<&str>
     let avail = x1 - x0;
     let f1 = fit_font(&head, avail, TITLE_FONT_U * lay.u);
     let f2 = fit_font(&summary, avail, SUMMARY_FONT_U * lay.u);
-    svg.text(x0, y0 + 1.1 * TITLE_FONT_U * lay.u, f1, &format!(r#"fill="{}" font-weight="bold""#, style::TEXT), &head);
+    svg.text(
+        x0,
+        y0 + 1.1 * TITLE_FONT_U * lay.u,
+        f1,
+        &format!(r#"fill="{}" font-weight="bold""#, style::TEXT),
+        &head,
+    );
     svg.text(
         x0,
         y0 + (1.25 * TITLE_FONT_U + 1.35 * SUMMARY_FONT_U) * lay.u,
@@ -313,55 +510,130 @@ pub fn title(svg: &mut Svg, scene: &Scene<'_>, lay: &Layout, title: Option<&str>
     );
 }
 
-/// Draws the legend panel with the scale bar and the north arrow at its foot.
+/// Draws the legend panel, sized to its rows, with the scale bar and the north arrow at its foot.
 pub fn legend(svg: &mut Svg, scene: &Scene<'_>, lay: &Layout) {
     let u = lay.u;
-    let [x0, y0, x1, y1] = lay.legend;
-    svg.rect(x0, y0, x1 - x0, y1 - y0, &format!(r##"fill="#fafafa" stroke="#c8ccd2" stroke-width="{}" rx="{}""##, num(u), num(4.0 * u)));
+    let [x0, y0, x1, y_max] = lay.legend;
+    let dense = !lay.swaths_resolved(scene);
+    let mut rows = entries(scene, dense);
+    let band_px = scene.width_m.unwrap_or(0.0) * lay.scale;
+    for r in rows.iter_mut() {
+        if let Entry::TooDense(px) = r {
+            *px = band_px;
+        }
+    }
     let pad = 12.0 * u;
     let f = LEGEND_FONT_U * u;
-    svg.text(x0 + pad, y0 + pad + f, 1.1 * f, &format!(r#"fill="{}" font-weight="bold""#, style::TEXT), "Legend");
+    let h = (rows.len() as f64 * LEGEND_ROW_U + LEGEND_EXTRA_U) * u;
+    let y1 = (y0 + h).min(y_max);
+    svg.rect(
+        x0,
+        y0,
+        x1 - x0,
+        y1 - y0,
+        &format!(
+            r##"fill="#fafafa" stroke="#c8ccd2" stroke-width="{}" rx="{}""##,
+            num(u),
+            num(4.0 * u)
+        ),
+    );
+    svg.text(
+        x0 + pad,
+        y0 + pad + f,
+        1.1 * f,
+        &format!(r#"fill="{}" font-weight="bold""#, style::TEXT),
+        "Legend",
+    );
     let mut y = y0 + pad + 2.6 * f;
     let text_x = x0 + pad + (GLYPH_W_U + 10.0) * u;
     let avail = x1 - pad - text_x;
-    for e in entries(scene) {
-        glyph(svg, scene, &e, x0 + pad, y, u);
-        let t = label(&e);
-        svg.text(text_x, y + 0.36 * f, fit_font(&t, avail, f), &format!(r#"fill="{}""#, style::TEXT), &t);
+    for e in &rows {
+        glyph(svg, scene, e, x0 + pad, y, u);
+        let t = label(e);
+        svg.text(
+            text_x,
+            y + 0.36 * f,
+            fit_font(&t, avail, f),
+            &format!(r#"fill="{}""#, style::TEXT),
+            &t,
+        );
         y += LEGEND_ROW_U * u;
     }
-    // Scale bar at the foot of the panel.
-    let bar_max = x1 - x0 - 2.0 * pad;
+    // Scale bar below the rows, the north arrow to its right.
+    let north_w = 34.0 * u;
+    let bar_max = x1 - x0 - 2.0 * pad - north_w;
     let len_m = nice_length(bar_max / lay.scale);
     let len_px = len_m * lay.scale;
-    let by = y1 - pad - 1.6 * f;
     let bx = x0 + pad;
     let bh = 6.0 * u;
-    for i in 0..4 {
-        let fill = if i % 2 == 0 { style::TEXT } else { style::BACKGROUND };
-        svg.rect(bx + len_px * i as f64 / 4.0, by - bh, len_px / 4.0, bh, &format!(
-            r#"fill="{fill}" stroke="{}" stroke-width="{}""#, style::TEXT, num(0.8 * u)));
-    }
     let ta = format!(r#"fill="{}""#, style::TEXT);
+    svg.text(
+        bx,
+        y + 0.6 * f,
+        f,
+        &format!(r#"fill="{}""#, style::TEXT_DIM),
+        "scale, north up",
+    );
+    let by = y + 1.4 * f + bh;
+    for i in 0..4 {
+        let fill = if i % 2 == 0 {
+            style::TEXT
+        } else {
+            style::BACKGROUND
+        };
+        svg.rect(
+            bx + len_px * i as f64 / 4.0,
+            by - bh,
+            len_px / 4.0,
+            bh,
+            &format!(
+                r#"fill="{fill}" stroke="{}" stroke-width="{}""#,
+                style::TEXT,
+                num(0.8 * u)
+            ),
+        );
+    }
     svg.text(bx, by + 1.2 * f, f, &ta, "0");
-    svg.text(bx + len_px, by + 1.2 * f, f, &format!(r#"{ta} text-anchor="end""#), &fmt_length(len_m));
-    svg.text(bx, by - bh - 0.5 * f, f, &format!(r#"fill="{}""#, style::TEXT_DIM), "scale (local metres, north up)");
-    // North arrow above the scale bar, right-aligned.
-    let nx = x1 - pad - 10.0 * u;
-    let ny = by - bh - 2.2 * f - 22.0 * u;
+    svg.text(
+        bx + len_px,
+        by + 1.2 * f,
+        f,
+        &format!(r#"{ta} text-anchor="end""#),
+        &fmt_length(len_m),
+    );
+    let nx = x1 - pad - north_w / 2.0;
+    let ny = by - 2.0 * u;
     svg.path(
         &path_data(
             &[
-                Coord { x: nx, y: ny - 16.0 * u },
-                Coord { x: nx + 8.0 * u, y: ny + 10.0 * u },
-                Coord { x: nx, y: ny + 5.0 * u },
-                Coord { x: nx - 8.0 * u, y: ny + 10.0 * u },
+                Coord {
+                    x: nx,
+                    y: ny - 16.0 * u,
+                },
+                Coord {
+                    x: nx + 8.0 * u,
+                    y: ny + 10.0 * u,
+                },
+                Coord {
+                    x: nx,
+                    y: ny + 5.0 * u,
+                },
+                Coord {
+                    x: nx - 8.0 * u,
+                    y: ny + 10.0 * u,
+                },
             ],
             true,
         ),
         &format!(r#"fill="{}""#, style::TEXT),
     );
-    svg.text(nx, ny - 19.0 * u, 1.1 * f, &format!(r#"{ta} text-anchor="middle" font-weight="bold""#), "N");
+    svg.text(
+        nx,
+        ny - 19.0 * u,
+        1.1 * f,
+        &format!(r#"{ta} text-anchor="middle" font-weight="bold""#),
+        "N",
+    );
 }
 
 #[cfg(test)]

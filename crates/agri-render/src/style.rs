@@ -10,13 +10,15 @@ pub const FIELD_FILL: &str = "#f3efe0";
 /// Field boundary stroke.
 pub const FIELD_STROKE: &str = "#1e3a1e";
 /// Cell outline.
-pub const CELL_STROKE: &str = "#7d8590";
+pub const CELL_STROKE: &str = "#3d4450";
 /// Cell number text.
 pub const CELL_TEXT: &str = "#3c4350";
 /// Cell fills, cycled: light, distinct neighbours.
-pub const CELL_FILLS: [&str; 6] = ["#dbe9f6", "#fde9c9", "#e4f2d9", "#f3dcef", "#fff6bf", "#d9f1ef"];
+pub const CELL_FILLS: [&str; 6] = [
+    "#c6dcf2", "#fbd9a6", "#f2c9e8", "#fff09a", "#c9ece8", "#e0d3f5",
+];
 /// Opacity of cell fills.
-pub const CELL_OPACITY: &str = "0.7";
+pub const CELL_OPACITY: &str = "0.8";
 /// Type B obstacle fill and stroke.
 pub const OBST_B_FILL: &str = "#5f6368";
 /// Type B obstacle stroke.
@@ -46,9 +48,13 @@ pub const TEXT: &str = "#1a1a1a";
 /// Secondary text colour.
 pub const TEXT_DIM: &str = "#4a4f57";
 
+/// Legend colour of the line kinds when colour stands for the vehicle.
+pub const LEGEND_NEUTRAL: &str = "#555b66";
+
 /// Colours of vehicles when there are several (a colour-blind-friendly set).
-pub const VEHICLE_COLOURS: [&str; 8] =
-    ["#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b", "#e377c2", "#17becf"];
+pub const VEHICLE_COLOURS: [&str; 8] = [
+    "#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b", "#e377c2", "#17becf",
+];
 
 /// The colour of a line of `kind` flown by vehicle index `vi` (its rank among the vehicles).
 /// With one vehicle the kinds get their own colours; with several each vehicle has one colour

@@ -55,16 +55,23 @@ fn golden_svg_is_stable() {
     if std::env::var_os("UPDATE_GOLDEN").is_some() {
         std::fs::write(&path, &svg).unwrap();
     }
-    let golden = std::fs::read_to_string(&path).expect("golden file (run with UPDATE_GOLDEN=1 to write it)");
+    let golden =
+        std::fs::read_to_string(&path).expect("golden file (run with UPDATE_GOLDEN=1 to write it)");
     let (t1, n1) = tokens(&svg);
     let (t2, n2) = tokens(&golden);
-    assert_eq!(t1, t2, "the SVG's text differs from {GOLDEN} (UPDATE_GOLDEN=1 rewrites it)");
+    assert_eq!(
+        t1, t2,
+        "the SVG's text differs from {GOLDEN} (UPDATE_GOLDEN=1 rewrites it)"
+    );
     assert_eq!(n1.len(), n2.len());
     for (i, (a, b)) in n1.iter().zip(&n2).enumerate() {
         assert!((a - b).abs() < NUM_TOL, "number {i}: {a} vs golden {b}");
     }
     // Same input, same bytes.
-    assert_eq!(svg, render_svg(&field(), &plan(1), &FRAME, &opts(900, None)).unwrap());
+    assert_eq!(
+        svg,
+        render_svg(&field(), &plan(1), &FRAME, &opts(900, None)).unwrap()
+    );
 }
 
 #[test]
@@ -78,23 +85,33 @@ fn svg_parses_as_xml_and_shows_every_part() {
     // One translucent band per spray line, of the true width: 8 spray lines.
     let bands: Vec<_> = doc
         .descendants()
-        .filter(|n| n.has_tag_name("g") && n.attribute("stroke-opacity").is_some())
+        .filter(|n| n.has_tag_name("g") && n.attribute("class") == Some("strips"))
         .flat_map(|g| g.children().filter(|c| c.has_tag_name("path")))
         .collect();
     assert_eq!(bands.len(), 8);
-    let widths: Vec<f64> = bands.iter().filter_map(|b| b.attribute("stroke-width")?.parse().ok()).collect();
+    let widths: Vec<f64> = bands
+        .iter()
+        .filter_map(|b| b.attribute("stroke-width")?.parse().ok())
+        .collect();
     assert_eq!(widths.len(), 8);
-    assert!(widths.windows(2).all(|w| (w[0] - w[1]).abs() < 0.02), "bands all of one width: {widths:?}");
+    assert!(
+        widths.windows(2).all(|w| (w[0] - w[1]).abs() < 0.02),
+        "bands all of one width: {widths:?}"
+    );
     // Title with the summary, legend rows for everything present.
-    let texts: Vec<String> = doc.descendants().filter(|n| n.has_tag_name("text")).filter_map(|n| n.text().map(str::to_string)).collect();
+    let texts: Vec<String> = doc
+        .descendants()
+        .filter(|n| n.has_tag_name("text"))
+        .filter_map(|n| n.text().map(str::to_string))
+        .collect();
     let all = texts.join("\n");
     for want in [
         "small test field",
         "coverage 58.40 %",
         "path 584 m",
         "time 5 min 13 s",
-        "small obstacle, type A (≤ 5 m)",
-        "obstacle, type B",
+        "type A obstacle (r ≤ 5 m)",
+        "type B obstacle",
         "clearance ring, 1 m",
         "no-spray zone",
         "home (take-off, landing)",
@@ -114,12 +131,16 @@ fn svg_parses_as_xml_and_shows_every_part() {
 fn several_vehicles_get_their_own_colours() {
     let svg = render_svg(&field(), &plan(2), &FRAME, &opts(900, None)).unwrap();
     let doc = roxmltree::Document::parse(&svg).unwrap();
-    let all: String = doc.descendants().filter_map(|n| n.text()).collect::<Vec<_>>().join("\n");
+    let all: String = doc
+        .descendants()
+        .filter_map(|n| n.text())
+        .collect::<Vec<_>>()
+        .join("\n");
     assert!(all.contains("vehicle 0") && all.contains("vehicle 1") && all.contains("2 vehicles"));
     assert!(all.contains("S1") && all.contains("E1"));
     let band_colours: std::collections::BTreeSet<&str> = doc
         .descendants()
-        .filter(|n| n.has_tag_name("g") && n.attribute("stroke-opacity").is_some())
+        .filter(|n| n.has_tag_name("g") && n.attribute("class") == Some("strips"))
         .flat_map(|g| g.children().filter_map(|c| c.attribute("stroke")))
         .collect();
     assert_eq!(band_colours.len(), 2, "{band_colours:?}");
@@ -127,14 +148,24 @@ fn several_vehicles_get_their_own_colours() {
 
 #[test]
 fn png_decodes_to_the_requested_size() {
-    let bytes = render_bytes(&field(), &plan(1), &FRAME, Format::Png, &opts(640, Some(480))).unwrap();
+    let bytes = render_bytes(
+        &field(),
+        &plan(1),
+        &FRAME,
+        Format::Png,
+        &opts(640, Some(480)),
+    )
+    .unwrap();
     let dec = png::Decoder::new(std::io::Cursor::new(bytes));
     let mut reader = dec.read_info().unwrap();
     let mut buf = vec![0; reader.output_buffer_size().unwrap()];
     let info = reader.next_frame(&mut buf).unwrap();
     assert_eq!((info.width, info.height), (640, 480));
     // Not blank: some pixels are far from white.
-    let dark = buf.chunks(info.line_size / info.width as usize).filter(|p| p.iter().take(3).all(|&v| v < 100)).count();
+    let dark = buf
+        .chunks(info.line_size / info.width as usize)
+        .filter(|p| p.iter().take(3).all(|&v| v < 100))
+        .count();
     assert!(dark > 100, "only {dark} dark pixels");
 }
 
@@ -142,10 +173,22 @@ fn png_decodes_to_the_requested_size() {
 fn automatic_height_follows_the_field() {
     let svg = render_svg(&field(), &plan(1), &FRAME, &opts(1000, None)).unwrap();
     let doc = roxmltree::Document::parse(&svg).unwrap();
-    let h: u32 = doc.root_element().attribute("height").unwrap().parse().unwrap();
-    assert!((300..1000).contains(&h), "a 100 x 60 m field on a 1000 px canvas: height {h}");
+    let h: u32 = doc
+        .root_element()
+        .attribute("height")
+        .unwrap()
+        .parse()
+        .unwrap();
+    assert!(
+        (300..1000).contains(&h),
+        "a 100 x 60 m field on a 1000 px canvas: height {h}"
+    );
     let bytes = render_bytes(&field(), &plan(1), &FRAME, Format::Png, &opts(1000, None)).unwrap();
-    let info = png::Decoder::new(std::io::Cursor::new(bytes)).read_info().unwrap().info().clone();
+    let info = png::Decoder::new(std::io::Cursor::new(bytes))
+        .read_info()
+        .unwrap()
+        .info()
+        .clone();
     assert_eq!((info.width, info.height), (1000, h));
 }
 
@@ -155,7 +198,10 @@ fn bad_options_and_empty_input_are_errors() {
     assert!(matches!(e, AgriError::InvalidOptions { .. }), "{e}");
     let mut o = opts(800, None);
     o.clearance_m = f64::NAN;
-    assert!(matches!(render_svg(&field(), &plan(1), &FRAME, &o), Err(AgriError::InvalidOptions { .. })));
+    assert!(matches!(
+        render_svg(&field(), &plan(1), &FRAME, &o),
+        Err(AgriError::InvalidOptions { .. })
+    ));
     let empty = agri_core::field::Field {
         boundary: geo::MultiPolygon::new(vec![]),
         obstacles: vec![],
@@ -183,10 +229,21 @@ fn obstacles_are_classified_by_enclosing_circle_against_the_width() {
     let kinds: Vec<ObstacleType> = s.obstacles.iter().map(|o| o.kind).collect();
     assert_eq!(kinds, vec![ObstacleType::B, ObstacleType::A]);
     // The building's ring is 1 m out: 22 m x 18 m plus rounded corners.
-    let Outline::Polygons(ring) = &s.obstacles[0].ring else { panic!("polygon ring") };
+    let Outline::Polygons(ring) = &s.obstacles[0].ring else {
+        panic!("polygon ring")
+    };
     let r = geo::BoundingRect::bounding_rect(ring).unwrap();
-    assert!((r.width() - 22.0).abs() < 0.01 && (r.height() - 18.0).abs() < 0.01, "{r:?}");
-    assert_eq!(s.obstacles[1].ring, Outline::Circle { centre: common::c(25.0, 30.0), radius: 1.5 });
+    assert!(
+        (r.width() - 22.0).abs() < 0.01 && (r.height() - 18.0).abs() < 0.01,
+        "{r:?}"
+    );
+    assert_eq!(
+        s.obstacles[1].ring,
+        Outline::Circle {
+            centre: common::c(25.0, 30.0),
+            radius: 1.5
+        }
+    );
     // With a spray width of 0.4 m the pole (radius 0.5 m) is type B too.
     let mut o = opts(800, None);
     o.width_m = Some(0.4);
@@ -201,10 +258,80 @@ fn obstacles_are_classified_by_enclosing_circle_against_the_width() {
 /// With `AGRI_RENDER_DUMP=<folder>` the pictures of the small plan are written there to look at.
 #[test]
 fn dump_pictures_when_asked() {
-    let Some(dir) = std::env::var_os("AGRI_RENDER_DUMP") else { return };
+    let Some(dir) = std::env::var_os("AGRI_RENDER_DUMP") else {
+        return;
+    };
     let dir = Path::new(&dir);
     for (name, v) in [("small_1v", 1), ("small_2v", 2)] {
         let png = render_bytes(&field(), &plan(v), &FRAME, Format::Png, &opts(1400, None)).unwrap();
         std::fs::write(dir.join(format!("{name}.png")), png).unwrap();
     }
+}
+
+/// The groups of one class in the SVG, and their child elements.
+fn class_children<'a>(
+    doc: &'a roxmltree::Document<'a>,
+    class: &str,
+) -> Vec<roxmltree::Node<'a, 'a>> {
+    doc.descendants()
+        .filter(|n| n.has_tag_name("g") && n.attribute("class") == Some(class))
+        .flat_map(|g| g.children().filter(|c| c.is_element()))
+        .collect()
+}
+
+#[test]
+fn a_large_field_keeps_arrows_sparse_and_leaves_out_merged_lines() {
+    use agri_core::check::PathLine;
+    use agri_core::path::SegmentKind;
+    // 3 km x 2 km, 400 swaths 5 m apart: 5 m is about 2 px on a 1600 px canvas.
+    let mut f = field();
+    f.boundary = geo::MultiPolygon::new(vec![common::rect(0.0, 0.0, 3000.0, 2000.0)]);
+    f.obstacles.clear();
+    f.no_spray.clear();
+    let mut p = plan(1);
+    p.cells.clear();
+    p.lines = (0..400)
+        .flat_map(|i| {
+            let x = 2.5 + 5.0 * i as f64;
+            let (a, b) = if i % 2 == 0 {
+                (2.5, 1997.5)
+            } else {
+                (1997.5, 2.5)
+            };
+            let spray = PathLine {
+                kind: SegmentKind::Spray,
+                vehicle: 0,
+                line: geo::LineString::from(vec![common::c(x, a), common::c(x, b)]),
+                width_m: Some(5.0),
+            };
+            let turn = PathLine {
+                kind: SegmentKind::Turn,
+                vehicle: 0,
+                line: geo::LineString::from(vec![common::c(x, b), common::c(x + 5.0, b)]),
+                width_m: None,
+            };
+            [spray, turn]
+        })
+        .collect();
+    let svg = render_svg(&f, &p, &FRAME, &opts(1600, None)).unwrap();
+    let doc = roxmltree::Document::parse(&svg).unwrap();
+    assert_eq!(
+        class_children(&doc, "strips").len(),
+        400,
+        "every strip is drawn"
+    );
+    assert!(
+        class_children(&doc, "lines-spray").is_empty()
+            && class_children(&doc, "lines-turn").is_empty()
+    );
+    let arrows = class_children(&doc, "arrows").len();
+    assert!((10..=40).contains(&arrows), "{arrows} arrows");
+    assert!(svg.contains("swaths too dense to draw"));
+    // At 8000 px the swaths are 13 px apart: lines are drawn and arrows stay few.
+    let svg = render_svg(&f, &p, &FRAME, &opts(8000, None)).unwrap();
+    let doc = roxmltree::Document::parse(&svg).unwrap();
+    assert_eq!(class_children(&doc, "lines-spray").len(), 400);
+    assert_eq!(class_children(&doc, "lines-turn").len(), 400);
+    assert!(class_children(&doc, "arrows").len() <= 40);
+    assert!(!svg.contains("swaths too dense to draw"));
 }
