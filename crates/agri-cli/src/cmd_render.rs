@@ -31,7 +31,7 @@ pub struct RenderArgs {
     /// Spray width for spray lines that carry none, m (default: the plan's `width_m`).
     #[arg(long)]
     pub spray_width: Option<f64>,
-    /// Title line (default: the field file's name).
+    /// Title line (default: the field's `properties.name`, else the field file's name).
     #[arg(long)]
     pub title: Option<String>,
 }
@@ -62,6 +62,9 @@ pub fn run(a: RenderArgs) -> Result<ExitCode> {
     let input = read_field(&a.field, None)?;
     let text = read_text(&a.plan)?;
     let mut opts = default_options(&a.field);
+    if let Some(n) = input.name.as_ref().filter(|n| !n.trim().is_empty()) {
+        opts.title = Some(n.clone());
+    }
     opts.width_px = a.width;
     opts.height_px = a.height;
     opts.clearance_m = a.clearance;
@@ -85,7 +88,7 @@ mod tests {
         let ring = LineString::from(vec![(0.0, 0.0), (80.0, 0.0), (80.0, 50.0), (0.0, 50.0), (0.0, 0.0)]);
         let field =
             Field { boundary: MultiPolygon::new(vec![Polygon::new(ring, vec![])]), obstacles: vec![], no_spray: vec![] };
-        FieldInput { field, frame: LocalFrame::Local }
+        FieldInput { field, frame: LocalFrame::Local, name: None }
     }
 
     #[test]

@@ -13,9 +13,10 @@ pub const FIELD_STROKE: &str = "#1e3a1e";
 pub const CELL_STROKE: &str = "#3d4450";
 /// Cell number text.
 pub const CELL_TEXT: &str = "#3c4350";
-/// Cell fills, cycled: light, distinct neighbours.
+/// Cell fills, cycled: light, distinct neighbours. Kept pale on purpose: under the green strips a
+/// strong fill turns the sprayed area grey or brown, and coverage must read first.
 pub const CELL_FILLS: [&str; 6] = [
-    "#c6dcf2", "#fbd9a6", "#f2c9e8", "#fff09a", "#c9ece8", "#e0d3f5",
+    "#dbe9f6", "#fde9c9", "#e4f2d9", "#f3dcef", "#fff6bf", "#d9f1ef",
 ];
 /// Opacity of cell fills.
 pub const CELL_OPACITY: &str = "0.8";
@@ -82,7 +83,7 @@ pub fn strip_colour(vi: usize, several: bool) -> &'static str {
 /// Stroke width of a line of `kind`, in units of `u`.
 pub fn line_width_u(kind: SegmentKind) -> f64 {
     match kind {
-        SegmentKind::Spray => 1.0,
+        SegmentKind::Spray => 0.8,
         SegmentKind::Turn => 1.2,
         SegmentKind::Transit => 1.6,
     }
