@@ -81,10 +81,17 @@ pub struct PlanArgs {
     /// Print the summary as one JSON object on standard output.
     #[arg(long)]
     pub json: bool,
+    /// Also render the plan to this picture (.svg or .png).
+    #[arg(long, value_name = "FILE")]
+    pub render: Option<PathBuf>,
 }
 
 /// Runs `plan`.
 pub fn run(a: PlanArgs) -> Result<ExitCode> {
+    if let Some(r) = &a.render {
+        // Fail early, before planning, on a picture name we cannot write.
+        agri_render::Format::from_path(r)?;
+    }
     let input = read_field(&a.field, a.origin)?;
     let mut cfg = PlanConfig::new(a.width);
     cfg.algorithm = match a.algo {
@@ -112,6 +119,14 @@ pub fn run(a: PlanArgs) -> Result<ExitCode> {
     let text = serde_json::to_string(&doc)?;
     if let Some(out) = &a.output {
         write_atomic(out, text.as_bytes())?;
+    }
+    if let Some(r) = &a.render {
+        let mut o = crate::cmd_render::default_options(&a.field);
+        if let Some(n) = &input.name {
+            o.title = Some(n.clone());
+        }
+        o.clearance_m = a.clearance;
+        crate::cmd_render::render_to_file(&input, &text, r, &o)?;
     }
     let s = &p.summary;
     if a.json {
