@@ -273,7 +273,11 @@ fn cell_polygons(cells: &[RowCell], region: &MultiPolygon<f64>, w: f64) -> Vec<P
         right.extend(left);
         right.dedup();
         let stair = Polygon::new(LineString::from(right), vec![]);
-        let piece = region.intersection(&MultiPolygon::new(vec![stair]));
+        // Clip the region to the staircase's bounding box first (linear time), so that the
+        // boolean operation only sees the few edges near the cell.
+        let Some(bb) = geo::BoundingRect::bounding_rect(&stair) else { continue };
+        let near = crate::geom::clip::clip_to_rect(region, bb);
+        let piece = near.intersection(&MultiPolygon::new(vec![stair]));
         out.extend(piece.0);
     }
     out

@@ -1,5 +1,6 @@
 //! Geometry helpers: the sweep frame, named tolerances, small polygon utilities.
 
+pub mod clip;
 pub mod sweep;
 
 pub use sweep::SweepFrame;
