@@ -33,6 +33,7 @@ pub mod field;
 pub mod geom;
 pub mod headland;
 pub mod io;
+pub mod mission;
 pub mod path;
 pub mod plan;
 pub mod region;
