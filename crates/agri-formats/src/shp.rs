@@ -1,0 +1,250 @@
+//! ESRI Shapefiles: the `.shp` geometry, the `.dbf` attributes beside it (optional) and the
+//! `.prj` coordinate system beside it (optional only when the coordinates are plainly lon/lat).
+//!
+//! Each Polygon record is a field (its outer rings the parts, inner rings the holes) unless its
+//! `role` attribute says `obstacle` or `no_spray`, or the caller names it with `--obstacle` /
+//! `--no-spray`. Point records are point obstacles when marked so (`radius_m` attribute or the
+//! default radius), otherwise left out with a note; lines are left out. Records are numbered
+//! from 1; the name is the first of the attributes `name`, `field_name`, `fieldname`,
+//! `feldname`, `bezeichnung`, `label`, `title`.
+
+use crate::model::{check_lonlat, clean_ring, Candidate, Extra, ExtraGeom, Parsed, Poly, Ring, Role};
+use crate::prj::{crs_from_prj, to_lonlat, Crs};
+use crate::{text_of, ImportError, ImportOptions};
+use shapefile::dbase::{FieldValue, Record};
+use shapefile::{PolygonRing, Shape};
+use std::io::Cursor;
+
+const FORMAT: &str = "Shapefile";
+
+/// Attribute names that hold a record's name, in order of preference (lower case).
+const NAME_FIELDS: [&str; 7] = ["name", "field_name", "fieldname", "feldname", "bezeichnung", "label", "title"];
+
+/// Most records read: far beyond a farm's fields, it stops runaway inputs.
+const MAX_RECORDS: usize = 1_000_000;
+
+fn value_text(v: &FieldValue) -> Option<String> {
+    match v {
+        FieldValue::Character(Some(s)) | FieldValue::Memo(s) => Some(s.trim().to_string()).filter(|s| !s.is_empty()),
+        FieldValue::Numeric(Some(n)) => Some(n.to_string()),
+        FieldValue::Integer(n) => Some(n.to_string()),
+        FieldValue::Double(n) => Some(n.to_string()),
+        FieldValue::Float(Some(n)) => Some(n.to_string()),
+        _ => None,
+    }
+}
+
+fn value_num(v: &FieldValue) -> Option<f64> {
+    match v {
+        FieldValue::Numeric(Some(n)) | FieldValue::Double(n) => Some(*n),
+        FieldValue::Float(Some(n)) => Some(f64::from(*n)),
+        FieldValue::Integer(n) => Some(f64::from(*n)),
+        FieldValue::Character(Some(s)) => s.trim().parse().ok(),
+        _ => None,
+    }
+}
+
+/// Geometry of one record: polygons (outer ring with its holes) and points.
+#[derive(Default)]
+struct RecGeom {
+    polys: Vec<(Ring, Vec<Ring>)>,
+    points: Vec<[f64; 2]>,
+    lines: bool,
+}
+
+fn rings_of<P: Copy>(rings: &[PolygonRing<P>], xy: impl Fn(P) -> [f64; 2]) -> Vec<(Ring, Vec<Ring>)> {
+    let mut out: Vec<(Ring, Vec<Ring>)> = Vec::new();
+    for r in rings {
+        let pts: Ring = r.points().iter().map(|p| xy(*p)).collect();
+        match r {
+            PolygonRing::Outer(_) => out.push((pts, vec![])),
+            PolygonRing::Inner(_) => match out.last_mut() {
+                Some(last) => last.1.push(pts),
+                None => out.push((pts, vec![])), // an inner ring first: take it as outer
+            },
+        }
+    }
+    out
+}
+
+fn geom_of(shape: Shape) -> RecGeom {
+    let mut g = RecGeom::default();
+    match shape {
+        Shape::Polygon(p) => g.polys = rings_of(p.rings(), |q| [q.x, q.y]),
+        Shape::PolygonM(p) => g.polys = rings_of(p.rings(), |q| [q.x, q.y]),
+        Shape::PolygonZ(p) => g.polys = rings_of(p.rings(), |q| [q.x, q.y]),
+        Shape::Point(p) => g.points.push([p.x, p.y]),
+        Shape::PointM(p) => g.points.push([p.x, p.y]),
+        Shape::PointZ(p) => g.points.push([p.x, p.y]),
+        Shape::Multipoint(m) => g.points.extend(m.points().iter().map(|p| [p.x, p.y])),
+        Shape::MultipointM(m) => g.points.extend(m.points().iter().map(|p| [p.x, p.y])),
+        Shape::MultipointZ(m) => g.points.extend(m.points().iter().map(|p| [p.x, p.y])),
+        Shape::Polyline(_) | Shape::PolylineM(_) | Shape::PolylineZ(_) | Shape::Multipatch(_) => g.lines = true,
+        Shape::NullShape => {}
+    }
+    g
+}
+
+/// How coordinates become lon/lat.
+enum Mapping {
+    AsIs,
+    Local,
+    Proj(String),
+}
+
+fn map_ring(m: &Mapping, r: &mut Ring, what: &str) -> Result<(), ImportError> {
+    match m {
+        Mapping::AsIs => check_lonlat(r, what).map_err(|e| ImportError::invalid(FORMAT, e)),
+        Mapping::Local => Ok(()),
+        Mapping::Proj(def) => to_lonlat(def, r).map_err(|e| ImportError::invalid(FORMAT, format!("{what}: {e}"))),
+    }
+}
+
+/// Reads a shapefile: `shp` bytes, and `.dbf` / `.prj` through `sibling` (by the same stem).
+pub fn read(shp: &[u8], name: &str, sibling: &dyn Fn(&str) -> Option<Vec<u8>>, opts: &ImportOptions) -> Result<Parsed, ImportError> {
+    let file = name.rsplit(['/', '\\']).next().unwrap_or(name);
+    let stem = match file.rfind('.') {
+        Some(i) => &file[..i],
+        None => file,
+    };
+    read_parts(shp, sibling(&format!("{stem}.dbf")), sibling(&format!("{stem}.prj")), opts)
+}
+
+/// Reads a shapefile from its parts.
+pub fn read_parts(shp: &[u8], dbf: Option<Vec<u8>>, prj: Option<Vec<u8>>, opts: &ImportOptions) -> Result<Parsed, ImportError> {
+    let mut parsed = Parsed::default();
+    let reader = shapefile::ShapeReader::new(Cursor::new(shp)).map_err(|e| ImportError::invalid(FORMAT, format!("the .shp cannot be read: {e}")))?;
+    let mut reader = reader;
+    let mut shapes = Vec::new();
+    for (i, s) in reader.iter_shapes().enumerate() {
+        if i >= MAX_RECORDS {
+            return Err(ImportError::invalid(FORMAT, format!("more than {MAX_RECORDS} records")));
+        }
+        shapes.push(s.map_err(|e| ImportError::invalid(FORMAT, format!("record {}: {e}", i + 1)))?);
+    }
+    let mut records: Vec<Record> = Vec::new();
+    let mut field_names: Vec<String> = Vec::new();
+    match dbf {
+        Some(bytes) => {
+            let mut r = shapefile::dbase::Reader::new(Cursor::new(bytes)).map_err(|e| ImportError::invalid(FORMAT, format!("the .dbf cannot be read: {e}")))?;
+            field_names = r.fields().iter().map(|f| f.name().to_string()).collect();
+            for (i, rec) in r.iter_records().enumerate() {
+                if i >= MAX_RECORDS {
+                    break;
+                }
+                records.push(rec.map_err(|e| ImportError::invalid(FORMAT, format!("the .dbf, record {}: {e}", i + 1)))?);
+            }
+            if records.len() != shapes.len() {
+                parsed.notes.push(format!("the .dbf has {} records for {} shapes: attributes matched by order", records.len(), shapes.len()));
+            }
+        }
+        None => parsed.notes.push("no .dbf beside the .shp: records have no names or roles".into()),
+    }
+    let find_field = |wanted: &[&str]| -> Option<String> {
+        wanted.iter().find_map(|w| field_names.iter().find(|f| f.trim().eq_ignore_ascii_case(w)).cloned())
+    };
+    let name_field = find_field(&NAME_FIELDS);
+    let role_field = find_field(&["role"]);
+    let radius_field = find_field(&["radius_m", "radius"]);
+    // The coordinate system.
+    let mapping = if opts.local {
+        parsed.local = true;
+        Mapping::Local
+    } else {
+        match prj.as_deref() {
+            Some(bytes) => {
+                let text = text_of(bytes).ok_or_else(|| ImportError::invalid(FORMAT, "the .prj is not text"))?;
+                match crs_from_prj(text) {
+                    Ok((Crs::LonLat, notes)) => {
+                        parsed.notes.extend(notes);
+                        Mapping::AsIs
+                    }
+                    Ok((Crs::Proj(def), notes)) => {
+                        parsed.notes.extend(notes);
+                        parsed.notes.push(format!("reprojected to WGS84 lon/lat from {def}"));
+                        Mapping::Proj(def)
+                    }
+                    Err(e) => return Err(ImportError::unsupported(FORMAT, format!("the .prj: {e}"))),
+                }
+            }
+            None => {
+                parsed.notes.push("no .prj beside the .shp: coordinates taken as WGS84 lon/lat".into());
+                Mapping::AsIs
+            }
+        }
+    };
+    let named = |list: &[String], n: &Option<String>, num: usize| {
+        list.iter().any(|x| n.as_deref().is_some_and(|n| n.eq_ignore_ascii_case(x.trim())) || x.trim() == num.to_string())
+    };
+    let mut lines = 0;
+    let mut unmarked_points = 0;
+    for (i, shape) in shapes.into_iter().enumerate() {
+        let num = i + 1;
+        let rec = records.get(i);
+        let get = |f: &Option<String>| f.as_ref().and_then(|f| rec.and_then(|r| r.get(f)));
+        let rname = get(&name_field).and_then(value_text);
+        let what = format!("record {num}{}", rname.as_ref().map(|n| format!(" \"{n}\"")).unwrap_or_default());
+        let role_attr = get(&role_field).and_then(value_text).map(|s| s.to_lowercase().replace(['-', ' '], "_"));
+        let role = if named(&opts.obstacles, &rname, num) {
+            Some(Role::Obstacle)
+        } else if named(&opts.no_spray, &rname, num) {
+            Some(Role::NoSpray)
+        } else {
+            match role_attr.as_deref() {
+                Some("obstacle") => Some(Role::Obstacle),
+                Some("no_spray") | Some("nospray") => Some(Role::NoSpray),
+                _ => None,
+            }
+        };
+        let radius = get(&radius_field).and_then(value_num).filter(|r| r.is_finite() && *r > 0.0).unwrap_or(opts.point_radius_m);
+        let g = geom_of(shape);
+        if g.lines {
+            lines += 1;
+        }
+        let mut polys = Vec::new();
+        for (mut ext, holes) in g.polys {
+            let Some(mut e) = clean_ring(&ext).map_err(|e| ImportError::invalid(FORMAT, format!("{what}: {e}")))? else { continue };
+            map_ring(&mapping, &mut e, &what)?;
+            ext = e;
+            let mut hs = Vec::new();
+            for h in holes {
+                if let Some(mut h) = clean_ring(&h).map_err(|e| ImportError::invalid(FORMAT, format!("{what}: {e}")))? {
+                    map_ring(&mapping, &mut h, &what)?;
+                    hs.push(h);
+                }
+            }
+            polys.push(Poly { exterior: ext, holes: hs });
+        }
+        let mut points = g.points;
+        map_ring(&mapping, &mut points, &what)?;
+        match role {
+            Some(role) => {
+                for p in polys {
+                    parsed.loose.push(Extra { role, geom: ExtraGeom::Area(p.exterior), source: what.clone() });
+                }
+                if role == Role::Obstacle {
+                    for at in points {
+                        parsed.loose.push(Extra { role, geom: ExtraGeom::Point { at, radius_m: radius }, source: what.clone() });
+                    }
+                }
+            }
+            None => {
+                if !points.is_empty() {
+                    unmarked_points += 1;
+                }
+                if !polys.is_empty() {
+                    parsed.candidates.push(Candidate { id: num.to_string(), name: rname, parts: polys, ..Default::default() });
+                }
+            }
+        }
+    }
+    if lines > 0 {
+        parsed.notes.push(format!("{lines} line record(s) are not areas: left out"));
+    }
+    if unmarked_points > 0 {
+        parsed.notes.push(format!(
+            "{unmarked_points} point record(s) without role \"obstacle\" left out (mark them with a role attribute or --obstacle NAME)"
+        ));
+    }
+    Ok(parsed)
+}
