@@ -5,6 +5,8 @@
 //! planned, 70 an internal error.
 
 mod cmd_check;
+mod cmd_export;
+mod cmd_import;
 mod cmd_plan;
 mod common;
 
@@ -25,6 +27,10 @@ enum Command {
     Plan(cmd_plan::PlanArgs),
     /// Check a plan against its field with the independent checker.
     Check(cmd_check::CheckArgs),
+    /// Export a plan as mission files for real aircraft (QGroundControl .plan, MAVLink .waypoints, KML, CSV).
+    Export(cmd_export::ExportArgs),
+    /// Import a field from farm software (KML/KMZ, ISOXML, Shapefile, WKT) as field GeoJSON.
+    Import(cmd_import::ImportArgs),
 }
 
 fn main() -> ExitCode {
@@ -32,6 +38,8 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Plan(a) => cmd_plan::run(a),
         Command::Check(a) => cmd_check::run(a),
+        Command::Export(a) => cmd_export::run(a),
+        Command::Import(a) => cmd_import::run(a),
     };
     match result {
         Ok(code) => code,

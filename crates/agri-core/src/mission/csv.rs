@@ -22,7 +22,7 @@ pub fn to_csv(m: &Mission) -> String {
         let speed = if last {
             0.0
         } else {
-            w.speed_mps.unwrap_or(if w.spray { m.spray_speed_mps } else { m.transit_speed_mps })
+            w.leg_speed(m.spray_speed_mps, m.transit_speed_mps)
         };
         let t = w.t_s.filter(|t| t.is_finite()).map(|t| format!("{}", round_to(t, 3))).unwrap_or_default();
         let _ = writeln!(

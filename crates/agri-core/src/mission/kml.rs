@@ -62,9 +62,9 @@ fn coords(pts: &[[f64; 2]], alt: Option<f64>, close: bool) -> String {
 }
 
 fn polygon_placemark(out: &mut String, name: &str, style: &str, ring: &[[f64; 2]]) {
-    let _ = write!(
+    let _ = writeln!(
         out,
-        "<Placemark><name>{}</name><styleUrl>#{style}</styleUrl><Polygon><outerBoundaryIs><LinearRing><coordinates>{}</coordinates></LinearRing></outerBoundaryIs></Polygon></Placemark>\n",
+        "<Placemark><name>{}</name><styleUrl>#{style}</styleUrl><Polygon><outerBoundaryIs><LinearRing><coordinates>{}</coordinates></LinearRing></outerBoundaryIs></Polygon></Placemark>",
         xml_escape(name),
         coords(ring, None, true)
     );
@@ -108,9 +108,9 @@ pub fn to_kml(name: &str, plan: &PlanGeo, fence: Option<&GeoFence>, altitude_m: 
             // A plan with waypoints only: draw the route, one line per leg state.
             if let Some(r) = plan.routes.iter().find(|r| r.vehicle == v) {
                 let pts: Vec<[f64; 2]> = r.waypoints.iter().map(|w| [w.lon, w.lat]).collect();
-                let _ = write!(
+                let _ = writeln!(
                     s,
-                    "<Placemark><name>route</name><styleUrl>#transit</styleUrl><LineString><altitudeMode>relativeToGround</altitudeMode><coordinates>{}</coordinates></LineString></Placemark>\n",
+                    "<Placemark><name>route</name><styleUrl>#transit</styleUrl><LineString><altitudeMode>relativeToGround</altitudeMode><coordinates>{}</coordinates></LineString></Placemark>",
                     coords(&pts, Some(altitude_m), false)
                 );
             }
@@ -121,9 +121,9 @@ pub fn to_kml(name: &str, plan: &PlanGeo, fence: Option<&GeoFence>, altitude_m: 
                 SegmentKind::Turn => "turn",
                 SegmentKind::Transit => "transit",
             };
-            let _ = write!(
+            let _ = writeln!(
                 s,
-                "<Placemark><name>{style} {}</name><styleUrl>#{style}</styleUrl><LineString><tessellate>1</tessellate><altitudeMode>relativeToGround</altitudeMode><coordinates>{}</coordinates></LineString></Placemark>\n",
+                "<Placemark><name>{style} {}</name><styleUrl>#{style}</styleUrl><LineString><tessellate>1</tessellate><altitudeMode>relativeToGround</altitudeMode><coordinates>{}</coordinates></LineString></Placemark>",
                 i + 1,
                 coords(&l.coords, Some(altitude_m), false)
             );
@@ -131,9 +131,9 @@ pub fn to_kml(name: &str, plan: &PlanGeo, fence: Option<&GeoFence>, altitude_m: 
         s.push_str("</Folder>\n");
     }
     if let Some(h) = plan.home {
-        let _ = write!(
+        let _ = writeln!(
             s,
-            "<Placemark><name>home</name><Point><coordinates>{}</coordinates></Point></Placemark>\n",
+            "<Placemark><name>home</name><Point><coordinates>{}</coordinates></Point></Placemark>",
             coords(&[h], None, false)
         );
     }

@@ -164,6 +164,24 @@ pub struct GeoWaypoint {
     pub speed_mps: Option<f64>,
     /// Estimated seconds since take-off, if the plan says.
     pub t_s: Option<f64>,
+    /// Kind of the leg that starts here, when known (waypoints made from lines): decides the
+    /// speed where the plan gives none (turns at the spray speed, as the planner's time model).
+    pub leg: Option<SegmentKind>,
+}
+
+impl GeoWaypoint {
+    /// Speed of the leg that starts here: the plan's, or the default for its kind.
+    pub fn leg_speed(&self, spray_speed: f64, transit_speed: f64) -> f64 {
+        match self.speed_mps.filter(|v| *v > 0.0) {
+            Some(v) => v,
+            None => match self.leg {
+                Some(SegmentKind::Spray | SegmentKind::Turn) => spray_speed,
+                Some(SegmentKind::Transit) => transit_speed,
+                None if self.spray => spray_speed,
+                None => transit_speed,
+            },
+        }
+    }
 }
 
 /// One vehicle's waypoints in flight order.
@@ -350,7 +368,7 @@ pub fn build_mission(route: &GeoRoute, home: Option<[f64; 2]>, opts: &MissionOpt
     check_lonlat(home[0], home[1], "home")?;
     let alt = opts.altitude_m;
     let leg_speed = |w: &GeoWaypoint| -> Result<f64> {
-        let v = w.speed_mps.filter(|v| *v > 0.0).unwrap_or(if w.spray { opts.spray_speed_mps } else { opts.transit_speed_mps });
+        let v = w.leg_speed(opts.spray_speed_mps, opts.transit_speed_mps);
         if !v.is_finite() {
             return Err(AgriError::field(format!("speed {v} is not finite"), format!("vehicle {} waypoint", route.vehicle)));
         }

@@ -118,6 +118,7 @@ pub fn plan_geo_from_geojson(text: &str, opts: &PlanReadOptions) -> Result<PlanG
                 spray: fp.get("spray").and_then(Value::as_bool).unwrap_or(false),
                 speed_mps: num("speed_mps"),
                 t_s: num("t_s"),
+                leg: None,
             };
             wps.entry(vehicle).or_default().push((seq, i, w));
         } else if let Some(k) = SegmentKind::parse(kind) {
@@ -158,13 +159,21 @@ pub fn routes_from_lines(lines: &[GeoLine]) -> Vec<GeoRoute> {
         let v = by.entry(l.vehicle).or_default();
         for (j, c) in l.coords.iter().enumerate() {
             let is_last = j + 1 == l.coords.len();
-            let w = GeoWaypoint { lon: c[0], lat: c[1], spray: l.kind == SegmentKind::Spray && !is_last, speed_mps: None, t_s: None };
+            let w = GeoWaypoint {
+                lon: c[0],
+                lat: c[1],
+                spray: l.kind == SegmentKind::Spray && !is_last,
+                speed_mps: None,
+                t_s: None,
+                leg: (!is_last).then_some(l.kind),
+            };
             match v.last_mut() {
                 Some(prev) if prev.lon == w.lon && prev.lat == w.lat => {
                     // The line's first vertex is where the previous one ended: the new leg's
                     // state wins.
                     if !is_last {
                         prev.spray = w.spray;
+                        prev.leg = w.leg;
                     }
                 }
                 _ => v.push(w),
@@ -201,6 +210,7 @@ pub fn plan_geo_from_plan(plan: &Plan, frame: &LocalFrame, origin: Option<[f64; 
             spray: w.spray,
             speed_mps: (w.speed_mps > 0.0).then_some(w.speed_mps),
             t_s: Some(w.t_s),
+            leg: None,
         });
     }
     let lines: Vec<GeoLine> = plan

@@ -1,0 +1,292 @@
+//! `agri-cli export`: a plan GeoJSON as mission files for real aircraft (QGroundControl `.plan`,
+//! MAVLink `QGC WPL 110` waypoints, KML, CSV), one file per vehicle.
+//!
+//! Also [`write_missions`], which `agri-cli plan --mission FILE` calls with the plan in memory.
+
+use crate::common::{parse_pair, read_field, read_text, write_atomic, Exit};
+use agri_core::field::FieldInput;
+use agri_core::mission::fence::geofence_from_field;
+use agri_core::mission::read::{plan_geo_from_geojson, plan_geo_from_plan, PlanReadOptions};
+use agri_core::mission::{
+    build_missions, csv, kml, qgc, wpl, GeoFence, Mission, MissionEnd, MissionOptions, PlanGeo, SprayerControl, MAV_AUTOPILOT_ARDUPILOTMEGA,
+    MAV_AUTOPILOT_PX4,
+};
+use agri_core::path::Plan;
+use anyhow::Result;
+use clap::{Args, ValueEnum};
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+/// Mission file formats.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum MissionFormat {
+    /// QGroundControl `.plan` (JSON).
+    Qgc,
+    /// MAVLink waypoint file `QGC WPL 110` (`.waypoints`), as Mission Planner reads it.
+    Wpl,
+    /// KML for Google Earth.
+    Kml,
+    /// CSV of waypoints: lat, lon, alt, speed, spray, t_s.
+    Csv,
+}
+
+impl MissionFormat {
+    /// The format named by a file's extension: `.plan`, `.waypoints` (or `.txt`), `.kml`, `.csv`.
+    pub fn from_path(p: &Path) -> Option<Self> {
+        match p.extension()?.to_str()?.to_ascii_lowercase().as_str() {
+            "plan" => Some(MissionFormat::Qgc),
+            "waypoints" | "txt" => Some(MissionFormat::Wpl),
+            "kml" => Some(MissionFormat::Kml),
+            "csv" => Some(MissionFormat::Csv),
+            _ => None,
+        }
+    }
+}
+
+/// How the spray is switched, on the command line.
+#[derive(Debug, Clone, Copy, ValueEnum)]
+pub enum SprayerArg {
+    /// MAV_CMD_DO_SPRAYER (216), param1 1/0.
+    Sprayer,
+    /// MAV_CMD_DO_SET_SERVO (183) on --servo-channel with --pwm-on / --pwm-off.
+    Servo,
+    /// MAV_CMD_DO_SET_RELAY (181) on --relay.
+    Relay,
+}
+
+/// End of the mission, on the command line.
+#[derive(Debug, Clone, Copy, ValueEnum)]
+pub enum EndArg {
+    /// Land at the last waypoint (home, when the plan has one).
+    Land,
+    /// Return to launch (a straight line home, not checked against obstacles).
+    Rtl,
+}
+
+/// Autopilot firmware, on the command line.
+#[derive(Debug, Clone, Copy, ValueEnum)]
+pub enum FirmwareArg {
+    /// ArduPilot (implements DO_SPRAYER).
+    Ardupilot,
+    /// PX4 (use --sprayer servo or relay).
+    Px4,
+}
+
+/// Airframe (MAV_TYPE), on the command line.
+#[derive(Debug, Clone, Copy, ValueEnum)]
+pub enum VehicleArg {
+    /// Quadrotor (2).
+    Quad,
+    /// Helicopter (4).
+    Heli,
+    /// Hexarotor (13).
+    Hexa,
+    /// Octorotor (14).
+    Octo,
+}
+
+/// Mission options shared by `export` and `plan --mission` (no name clashes with `plan`'s).
+#[derive(Args, Debug, Clone)]
+pub struct MissionArgs {
+    /// Flight altitude above home (take-off point), metres; MAVLink relative frame 3.
+    #[arg(long, default_value_t = 3.0)]
+    pub altitude: f64,
+    /// How the mission switches the spray.
+    #[arg(long, value_enum, default_value = "sprayer")]
+    pub sprayer: SprayerArg,
+    /// Servo output for --sprayer servo.
+    #[arg(long, default_value_t = 9)]
+    pub servo_channel: u16,
+    /// PWM with the nozzles open, µs (--sprayer servo).
+    #[arg(long, default_value_t = 1900)]
+    pub pwm_on: u16,
+    /// PWM with the nozzles closed, µs (--sprayer servo).
+    #[arg(long, default_value_t = 1100)]
+    pub pwm_off: u16,
+    /// Relay number for --sprayer relay.
+    #[arg(long, default_value_t = 0)]
+    pub relay: u16,
+    /// How the mission ends.
+    #[arg(long, value_enum, default_value = "land")]
+    pub end: EndArg,
+    /// Autopilot firmware (the .plan's firmwareType).
+    #[arg(long, value_enum, default_value = "ardupilot")]
+    pub firmware: FirmwareArg,
+    /// Airframe (the .plan's vehicleType).
+    #[arg(long, value_enum, default_value = "quad")]
+    pub vehicle_type: VehicleArg,
+    /// Mission format; default from the output file's extension.
+    #[arg(long, value_enum)]
+    pub format: Option<MissionFormat>,
+}
+
+impl MissionArgs {
+    /// The mission options, with the speeds used where the plan gives none.
+    pub fn to_options(&self, spray_speed_mps: f64, transit_speed_mps: f64) -> Result<MissionOptions> {
+        let sprayer = match self.sprayer {
+            SprayerArg::Sprayer => SprayerControl::Sprayer,
+            SprayerArg::Servo => {
+                if self.pwm_on == self.pwm_off {
+                    return Err(Exit { code: 2, message: "--pwm-on and --pwm-off must differ".into() }.into());
+                }
+                SprayerControl::Servo { channel: self.servo_channel, pwm_on: self.pwm_on, pwm_off: self.pwm_off }
+            }
+            SprayerArg::Relay => SprayerControl::Relay { instance: self.relay },
+        };
+        let firmware_type = match self.firmware {
+            FirmwareArg::Ardupilot => MAV_AUTOPILOT_ARDUPILOTMEGA,
+            FirmwareArg::Px4 => {
+                if matches!(sprayer, SprayerControl::Sprayer) {
+                    return Err(Exit { code: 2, message: "PX4 does not implement MAV_CMD_DO_SPRAYER: use --sprayer servo or relay".into() }.into());
+                }
+                MAV_AUTOPILOT_PX4
+            }
+        };
+        let o = MissionOptions {
+            altitude_m: self.altitude,
+            spray_speed_mps,
+            transit_speed_mps,
+            sprayer,
+            end: match self.end {
+                EndArg::Land => MissionEnd::Land,
+                EndArg::Rtl => MissionEnd::ReturnToLaunch,
+            },
+            firmware_type,
+            vehicle_type: match self.vehicle_type {
+                VehicleArg::Quad => 2,
+                VehicleArg::Heli => 4,
+                VehicleArg::Hexa => 13,
+                VehicleArg::Octo => 14,
+            },
+            accept_radius_m: 0.0,
+        };
+        o.validate()?;
+        Ok(o)
+    }
+}
+
+/// Options of `export`.
+#[derive(Args, Debug)]
+pub struct ExportArgs {
+    /// Plan GeoJSON (from `agri-cli plan`, or any plan that follows the output contract).
+    pub plan: PathBuf,
+    /// Output file; with several vehicles, one file each: NAME_v0.EXT, NAME_v1.EXT, ... (KML holds
+    /// them all in one).
+    #[arg(short, long)]
+    pub output: PathBuf,
+    /// The field GeoJSON the plan was made for: its boundary becomes the geofence's inclusion
+    /// polygon and its type B obstacles exclusions (and KML draws them).
+    #[arg(long)]
+    pub field: Option<PathBuf>,
+    /// Origin lon,lat of a plan (and field) in local metres (properties.crs = "local").
+    #[arg(long, value_parser = parse_pair, allow_negative_numbers = true)]
+    pub origin: Option<[f64; 2]>,
+    /// Spray speed where the plan gives none, m/s.
+    #[arg(long, default_value_t = 5.0)]
+    pub speed: f64,
+    /// Transit speed where the plan gives none, m/s.
+    #[arg(long, default_value_t = 8.0)]
+    pub transit_speed: f64,
+    /// Mission options.
+    #[command(flatten)]
+    pub mission: MissionArgs,
+}
+
+/// The path of vehicle `v`'s file: `NAME_v{v}.EXT` when there are several vehicles.
+fn vehicle_path(out: &Path, v: u32, several: bool) -> PathBuf {
+    if !several {
+        return out.to_path_buf();
+    }
+    let stem = out.file_stem().map(|s| s.to_string_lossy().to_string()).unwrap_or_else(|| "mission".into());
+    let name = match out.extension() {
+        Some(e) => format!("{stem}_v{v}.{}", e.to_string_lossy()),
+        None => format!("{stem}_v{v}"),
+    };
+    out.with_file_name(name)
+}
+
+/// Builds the missions of `pg` and writes them to `out` in `format` (from the extension when
+/// `None`); returns the files written.
+pub fn write_plan_geo(out: &Path, format: Option<MissionFormat>, pg: &PlanGeo, fence: &GeoFence, opts: &MissionOptions) -> Result<Vec<PathBuf>> {
+    let format = match format.or_else(|| MissionFormat::from_path(out)) {
+        Some(f) => f,
+        None => {
+            return Err(Exit {
+                code: 2,
+                message: format!("{}: cannot tell the mission format from the extension (.plan, .waypoints, .kml, .csv): give --format", out.display()),
+            }
+            .into())
+        }
+    };
+    type Render = fn(&Mission, &GeoFence, &MissionOptions) -> String;
+    let render: Render = match format {
+        MissionFormat::Qgc => |m, f, o| qgc::to_qgc_plan(m, f, o.firmware_type, o.vehicle_type),
+        MissionFormat::Wpl => |m, _, _| wpl::to_wpl(m),
+        MissionFormat::Csv => |m, _, _| csv::to_csv(m),
+        MissionFormat::Kml => {
+            // One map for all vehicles.
+            let name = out.file_stem().map(|s| s.to_string_lossy().to_string()).unwrap_or_else(|| "plan".into());
+            let fence_ref = (!fence.inclusion.is_empty()).then_some(fence);
+            write_atomic(out, kml::to_kml(&name, pg, fence_ref, opts.altitude_m).as_bytes())?;
+            return Ok(vec![out.to_path_buf()]);
+        }
+    };
+    let missions = build_missions(pg, opts)?;
+    let several = missions.len() > 1;
+    let mut written = Vec::new();
+    for m in &missions {
+        let p = vehicle_path(out, m.vehicle, several);
+        write_atomic(&p, render(m, fence, opts).as_bytes())?;
+        eprintln!(
+            "{}: vehicle {}: {} mission items, {} waypoints, {} spray runs",
+            p.display(),
+            m.vehicle,
+            m.items.len(),
+            m.route.waypoints.len(),
+            m.n_spray_on
+        );
+        written.push(p);
+    }
+    Ok(written)
+}
+
+/// For `agri-cli plan ... --mission FILE`: writes the missions of a plan in memory.
+///
+/// `input` is the field as `read_field` gave it (its boundary and type B obstacles make the
+/// geofence; type A / B by the plan's width; its frame maps the plan to lon/lat), `origin` the
+/// `--origin` given (needed only for a field in local metres). The format comes from `args.format` or FILE's
+/// extension; several vehicles give one file each (`NAME_v0.EXT`, ...). Returns the files
+/// written.
+#[allow(dead_code)] // called by `plan --mission`
+pub fn write_missions(
+    out: &Path,
+    plan: &Plan,
+    input: &FieldInput,
+    origin: Option<[f64; 2]>,
+    args: &MissionArgs,
+    spray_speed_mps: f64,
+    transit_speed_mps: f64,
+) -> Result<Vec<PathBuf>> {
+    let opts = args.to_options(spray_speed_mps, transit_speed_mps)?;
+    let pg = plan_geo_from_plan(plan, &input.frame, origin)?;
+    let fence = geofence_from_field(&input.field, &input.frame, origin, plan.width_m)?;
+    write_plan_geo(out, args.format, &pg, &fence, &opts)
+}
+
+/// Runs `export`.
+pub fn run(a: ExportArgs) -> Result<ExitCode> {
+    let text = read_text(&a.plan)?;
+    let pg = plan_geo_from_geojson(&text, &PlanReadOptions { origin: a.origin })
+        .map_err(|e| anyhow::Error::new(e).context(format!("{}", a.plan.display())))?;
+    let opts = a.mission.to_options(a.speed, a.transit_speed)?;
+    let fence = match &a.field {
+        Some(f) => {
+            let input = read_field(f, a.origin)?;
+            // Without a width in the plan every obstacle is fenced (the safe side).
+            geofence_from_field(&input.field, &input.frame, a.origin, pg.width_m.unwrap_or(0.0))?
+        }
+        None => GeoFence::default(),
+    };
+    write_plan_geo(&a.output, a.mission.format, &pg, &fence, &opts)?;
+    Ok(ExitCode::SUCCESS)
+}
