@@ -232,6 +232,16 @@ pub fn write_plan_geo(out: &Path, format: Option<MissionFormat>, pg: &PlanGeo, f
         }
     };
     let missions = build_missions(pg, opts)?;
+    if !fence.inclusion.is_empty() {
+        for m in &missions {
+            if !inside_any(m.home, &fence.inclusion) {
+                eprintln!(
+                    "agri-cli: warning: vehicle {}: home {},{} is outside the field, which the geofence takes as its inclusion area: take off inside the field or disable the fence",
+                    m.vehicle, m.home[0], m.home[1]
+                );
+            }
+        }
+    }
     let several = missions.len() > 1;
     let mut written = Vec::new();
     for m in &missions {
@@ -248,6 +258,15 @@ pub fn write_plan_geo(out: &Path, format: Option<MissionFormat>, pg: &PlanGeo, f
         written.push(p);
     }
     Ok(written)
+}
+
+/// True when `p` (`[lon, lat]`) lies in one of the rings.
+fn inside_any(p: [f64; 2], rings: &[Vec<[f64; 2]>]) -> bool {
+    use geo::Contains;
+    rings.iter().any(|r| {
+        let ring: Vec<geo::Coord<f64>> = r.iter().map(|q| geo::Coord { x: q[0], y: q[1] }).collect();
+        geo::Polygon::new(geo::LineString::from(ring), vec![]).contains(&geo::Point::new(p[0], p[1]))
+    })
 }
 
 /// For `agri-cli plan ... --mission FILE`: writes the missions of a plan in memory.

@@ -8,6 +8,7 @@ mod cmd_check;
 mod cmd_export;
 mod cmd_import;
 mod cmd_plan;
+mod cmd_render;
 mod common;
 
 use clap::{Parser, Subcommand};
@@ -27,6 +28,8 @@ enum Command {
     Plan(cmd_plan::PlanArgs),
     /// Check a plan against its field with the independent checker.
     Check(cmd_check::CheckArgs),
+    /// Draw a plan over its field as a picture (SVG or PNG).
+    Render(cmd_render::RenderArgs),
     /// Export a plan as mission files for real aircraft (QGroundControl .plan, MAVLink .waypoints, KML, CSV).
     Export(cmd_export::ExportArgs),
     /// Import a field from farm software (KML/KMZ, ISOXML, Shapefile, WKT) as field GeoJSON.
@@ -38,6 +41,7 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Plan(a) => cmd_plan::run(a),
         Command::Check(a) => cmd_check::run(a),
+        Command::Render(a) => cmd_render::run(a),
         Command::Export(a) => cmd_export::run(a),
         Command::Import(a) => cmd_import::run(a),
     };

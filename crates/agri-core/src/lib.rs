@@ -25,7 +25,6 @@
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
 
-pub mod boustrophedon;
 pub mod check;
 pub mod decomp;
 pub mod error;
@@ -35,6 +34,7 @@ pub mod headland;
 pub mod io;
 pub mod mission;
 pub mod path;
+pub mod pipeline;
 pub mod plan;
 pub mod region;
 pub mod route;

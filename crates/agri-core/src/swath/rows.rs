@@ -33,6 +33,9 @@ pub struct Row {
     pub x1: f64,
     /// Sprayed sub-intervals, in increasing x.
     pub pieces: Vec<(f64, f64)>,
+    /// Grid spacing when the row is made of grid points (the grid planner): every grid point of
+    /// a piece is a waypoint. None for straight boustrophedon rows.
+    pub step: Option<f64>,
 }
 
 /// A sweepable cell: rows of consecutive bands, bottom to top.
@@ -83,15 +86,31 @@ pub fn build_rows(
         let blo = y0 + j as f64 * width;
         let y = blo + 0.5 * width;
         for (x0, x1) in merged {
-            let blocked = blocked_by_small(type_a, blo, blo + width, y, clearance);
-            let pieces = subtract(x0, x1, &blocked);
-            if pieces.is_empty() {
-                continue;
+            if let Some(row) = cut_around_small(j, y, x0, x1, type_a, blo, blo + width, clearance) {
+                rows.push(row);
             }
-            rows.push(Row { band: j, y, x0, x1, pieces });
         }
     }
     rows
+}
+
+/// The row of band `band` at height `y` over [x0, x1], with its spray pieces cut around the type
+/// A obstacles. A row left with no piece is kept (it still belongs to its cell's area) and is
+/// skipped in flight; None only for an empty interval.
+#[allow(clippy::too_many_arguments)]
+pub fn cut_around_small(
+    band: usize,
+    y: f64,
+    x0: f64,
+    x1: f64,
+    type_a: &[SmallObstacle],
+    blo: f64,
+    bhi: f64,
+    clearance: f64,
+) -> Option<Row> {
+    let blocked = blocked_by_small(type_a, blo, bhi, y, clearance);
+    let pieces = subtract(x0, x1, &blocked);
+    (x1 > x0).then_some(Row { band, y, x0, x1, pieces, step: None })
 }
 
 /// x ranges of the row at `y` (band `blo..bhi`) where the spray would cover a type A obstacle
