@@ -5,6 +5,8 @@
 //! planned, 70 an internal error.
 
 mod cmd_check;
+mod cmd_export;
+mod cmd_import;
 mod cmd_plan;
 mod cmd_render;
 mod common;
@@ -28,6 +30,10 @@ enum Command {
     Check(cmd_check::CheckArgs),
     /// Draw a plan over its field as a picture (SVG or PNG).
     Render(cmd_render::RenderArgs),
+    /// Export a plan as mission files for real aircraft (QGroundControl .plan, MAVLink .waypoints, KML, CSV).
+    Export(cmd_export::ExportArgs),
+    /// Import a field from farm software (KML/KMZ, ISOXML, Shapefile, WKT) as field GeoJSON.
+    Import(cmd_import::ImportArgs),
 }
 
 fn main() -> ExitCode {
@@ -36,6 +42,8 @@ fn main() -> ExitCode {
         Command::Plan(a) => cmd_plan::run(a),
         Command::Check(a) => cmd_check::run(a),
         Command::Render(a) => cmd_render::run(a),
+        Command::Export(a) => cmd_export::run(a),
+        Command::Import(a) => cmd_import::run(a),
     };
     match result {
         Ok(code) => code,
