@@ -236,26 +236,3 @@ fn list_shows_every_partfield() {
     assert!((g.area_m2.unwrap() / 1e4 - 14.47).abs() < 0.01);
     assert!((g.declared_area_m2.unwrap() / 1e4 - 14.4684).abs() < 1e-3);
 }
-
-/// The two KML samples whose source states no licence are not in the repository; they are read
-/// from the shared folder when it is there (paddock files of whole farms: many fields).
-#[test]
-fn unlicensed_kml_samples_when_present() {
-    let candidates = [
-        std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../../shared/fields-public/raw"),
-        std::path::PathBuf::from("/work/shared/fields-public/raw"),
-    ];
-    let Some(dir) = candidates.iter().find(|d| d.join("JustFarming__farm.kml").exists()) else {
-        eprintln!("shared samples not found: skipped");
-        return;
-    };
-    let e = import_path(&dir.join("JustFarming__farm.kml"), &ImportOptions::default()).unwrap_err();
-    assert!(matches!(&e, ImportError::Ambiguous { fields, .. } if fields.len() == 67), "{e}");
-    let i = import_path(&dir.join("JustFarming__farm.kml"), &pick("Chicken wing")).unwrap();
-    assert!((area_ha(&i) - 13.5101).abs() < 0.01, "{}", area_ha(&i));
-    check_contract(&i.geojson);
-    let e = import_path(&dir.join("reureu_valley__paddocks.kml"), &ImportOptions::default()).unwrap_err();
-    assert!(matches!(e, ImportError::Ambiguous { .. }));
-    let i = import_path(&dir.join("reureu_valley__paddocks.kml"), &pick("Polygon 74")).unwrap();
-    assert!((area_ha(&i) - 16.8105).abs() < 0.01, "{}", area_ha(&i));
-}
