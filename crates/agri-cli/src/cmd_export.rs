@@ -276,7 +276,6 @@ fn inside_any(p: [f64; 2], rings: &[Vec<[f64; 2]>]) -> bool {
 /// `--origin` given (needed only for a field in local metres). The format comes from `args.format` or FILE's
 /// extension; several vehicles give one file each (`NAME_v0.EXT`, ...). Returns the files
 /// written.
-#[allow(dead_code)] // called by `plan --mission`
 pub fn write_missions(
     out: &Path,
     plan: &Plan,

@@ -63,10 +63,10 @@ pub struct PlanArgs {
     #[arg(long, default_value_t = 1)]
     pub headland: u32,
     /// Take-off and landing point, lon,lat (x,y for a local field).
-    #[arg(long, value_parser = parse_pair, allow_negative_numbers = true)]
+    #[arg(long, value_parser = parse_pair, allow_hyphen_values = true)]
     pub home: Option<[f64; 2]>,
     /// Origin of the local frame, lon,lat (default: the field's properties.origin, or its centre).
-    #[arg(long, value_parser = parse_pair, allow_negative_numbers = true)]
+    #[arg(long, value_parser = parse_pair, allow_hyphen_values = true)]
     pub origin: Option<[f64; 2]>,
     /// Most field vertices accepted.
     #[arg(long, default_value_t = 200_000)]
@@ -81,6 +81,13 @@ pub struct PlanArgs {
     /// Print the summary as one JSON object on standard output.
     #[arg(long)]
     pub json: bool,
+    /// Also write the mission for the aircraft (format from the extension: .plan, .waypoints,
+    /// .kml, .csv; one file per vehicle when there are several).
+    #[arg(long, value_name = "FILE")]
+    pub mission: Option<PathBuf>,
+    /// Mission options (with --mission).
+    #[command(flatten)]
+    pub mission_opts: crate::cmd_export::MissionArgs,
     /// Also render the plan to this picture (.svg or .png).
     #[arg(long, value_name = "FILE")]
     pub render: Option<PathBuf>,
@@ -119,6 +126,9 @@ pub fn run(a: PlanArgs) -> Result<ExitCode> {
     let text = serde_json::to_string(&doc)?;
     if let Some(out) = &a.output {
         write_atomic(out, text.as_bytes())?;
+    }
+    if let Some(m) = &a.mission {
+        crate::cmd_export::write_missions(m, &p, &input, a.origin, &a.mission_opts, a.speed, a.transit_speed)?;
     }
     if let Some(r) = &a.render {
         let mut o = crate::cmd_render::default_options(&a.field);

@@ -27,6 +27,8 @@ struct PartPlan {
     cells: Vec<Polygon<f64>>,
     bearing: f64,
     n_rows: usize,
+    free: FreeSpace,
+    frame: SweepFrame,
 }
 
 /// Plans every part of `field` and joins them.
@@ -37,6 +39,7 @@ pub fn plan(field: &Field, cfg: &PlanConfig) -> Result<Plan> {
     let mut angles = Vec::new();
     let mut n_rows = 0;
     let mut pos = cfg.home;
+    let mut last_free: Option<(FreeSpace, SweepFrame)> = None;
     for part in &field.boundary.0 {
         let sub = Field {
             boundary: MultiPolygon::new(vec![part.clone()]),
@@ -49,7 +52,7 @@ pub fn plan(field: &Field, cfg: &PlanConfig) -> Result<Plan> {
         {
             // Between field parts the transit necessarily leaves the field.
             if dist(*last, *first) > 0.0 {
-                segments.push(Segment { kind: SegmentKind::Transit, vehicle: 0, points: vec![*last, *first] });
+                segments.push(Segment { kind: SegmentKind::Transit, vehicle: 0, sortie: 0, points: vec![*last, *first] });
             }
         }
         pos = pp.segments.last().and_then(|s| s.points.last().copied()).or(pos);
@@ -57,6 +60,7 @@ pub fn plan(field: &Field, cfg: &PlanConfig) -> Result<Plan> {
         cells.extend(pp.cells);
         angles.push(pp.bearing);
         n_rows += pp.n_rows;
+        last_free = Some((pp.free, pp.frame));
     }
     if segments.iter().all(|s| s.kind != SegmentKind::Spray) {
         return Err(AgriError::option(
@@ -64,12 +68,14 @@ pub fn plan(field: &Field, cfg: &PlanConfig) -> Result<Plan> {
             format!("a spray width of {} m is wider than the field allows: no strip fits inside it", cfg.width_m),
         ));
     }
-    if let Some(home) = cfg.home {
+    if let (Some(home), Some((free, frame))) = (cfg.home, &last_free) {
         if let Some(&end) = segments.last().and_then(|s| s.points.last()) {
             if dist(end, home) > 0.0 {
-                let free = FreeSpace::new(&outer_of(field), &MultiPolygon::new(vec![]))?;
-                let pts = free.shortest_path(end, home).unwrap_or_else(|| vec![end, home]);
-                segments.push(Segment { kind: SegmentKind::Transit, vehicle: 0, points: pts });
+                // Back home through the last part's free space (around its obstacles).
+                let (a, z) = (frame.to_sweep(end), frame.to_sweep(home));
+                let pts = free.shortest_path(a, z).unwrap_or_else(|| vec![a, z]);
+                let pts = pts.into_iter().map(|c| frame.from_sweep(c)).collect();
+                segments.push(Segment { kind: SegmentKind::Transit, vehicle: 0, sortie: 0, points: pts });
             }
         }
     }
@@ -88,10 +94,6 @@ pub fn plan(field: &Field, cfg: &PlanConfig) -> Result<Plan> {
     plan.summary.n_rows_hint(n_rows);
     plan.summary.plan_ms = started.elapsed().as_secs_f64() * 1e3;
     Ok(plan)
-}
-
-fn outer_of(field: &Field) -> MultiPolygon<f64> {
-    MultiPolygon::new(field.boundary.0.iter().map(crate::geom::exterior_only).collect())
 }
 
 /// The driving direction for `region` (local metres).
@@ -216,7 +218,7 @@ fn plan_part(field: &Field, cfg: &PlanConfig, start: Option<Coord<f64>>) -> Resu
         .iter()
         .map(|p| frame.poly_from_sweep(p))
         .collect();
-    Ok(Some(PartPlan { segments, cells, bearing, n_rows }))
+    Ok(Some(PartPlan { segments, cells, bearing, n_rows, free, frame }))
 }
 
 /// Margin added to the grid planner's configuration space inset, m: covers the chord sagitta

@@ -84,7 +84,7 @@ impl<'a> PathBuilder<'a> {
         if self.segments.is_empty() {
             // A zero-length marker is not a segment; remember the start as a degenerate transit
             // only if another segment follows (see `position`).
-            self.segments.push(Segment { kind: SegmentKind::Transit, vehicle: self.vehicle, points: vec![p] });
+            self.segments.push(Segment { kind: SegmentKind::Transit, vehicle: self.vehicle, sortie: 0, points: vec![p] });
         }
     }
 
@@ -106,7 +106,7 @@ impl<'a> PathBuilder<'a> {
                 return;
             }
         }
-        self.segments.push(Segment { kind, vehicle: self.vehicle, points: pts });
+        self.segments.push(Segment { kind, vehicle: self.vehicle, sortie: 0, points: pts });
     }
 
     /// The finished segments (start markers dropped).

@@ -41,6 +41,8 @@ pub struct Segment {
     pub kind: SegmentKind,
     /// Which aircraft flies it (0-based).
     pub vehicle: u32,
+    /// Which sortie (tank and battery) of its aircraft (0-based).
+    pub sortie: u32,
     /// Its vertices, at least two.
     pub points: Vec<Coord<f64>>,
 }
@@ -58,6 +60,8 @@ pub struct Waypoint {
     pub t_s: f64,
     /// Which aircraft (0-based).
     pub vehicle: u32,
+    /// Which sortie of its aircraft (0-based).
+    pub sortie: u32,
 }
 
 /// The figures of a plan, as printed by `--json`.
@@ -89,6 +93,52 @@ pub struct Summary {
     pub overlap_pct: f64,
     /// Area sprayed outside the sprayable area, as % of it.
     pub outside_spray_pct: f64,
+    /// One row per aircraft, when there are several.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub vehicles: Option<Vec<VehicleSummary>>,
+    /// Time until the last aircraft has landed, s (several aircraft).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub makespan_s: Option<f64>,
+    /// Lower bound of the makespan: total work / K plus the shortest unavoidable transit, s.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub makespan_lower_bound_s: Option<f64>,
+    /// makespan_s / makespan_lower_bound_s.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub makespan_ratio: Option<f64>,
+    /// Smallest distance between two aircraft at any instant, m (several aircraft).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub min_separation_m: Option<f64>,
+    /// One row per sortie, when the mission is cut into sorties.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sorties: Option<Vec<SortieSummary>>,
+}
+
+/// Figures of one aircraft of a fleet plan.
+#[derive(Debug, Clone, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct VehicleSummary {
+    /// Aircraft (0-based).
+    pub vehicle: u32,
+    /// From take-off to landing, s.
+    pub mission_time_s: f64,
+    /// Length flown with nozzles on, m.
+    pub spray_length_m: f64,
+    /// Area it sprays, m².
+    pub sprayed_area_m2: f64,
+}
+
+/// Figures of one sortie (one tank and battery).
+#[derive(Debug, Clone, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct SortieSummary {
+    /// Aircraft (0-based).
+    pub vehicle: u32,
+    /// Sortie of that aircraft (0-based).
+    pub sortie: u32,
+    /// Volume sprayed, litres.
+    pub volume_l: f64,
+    /// Flight time from take-off to landing, s.
+    pub flight_time_s: f64,
+    /// Distance flown, m.
+    pub distance_m: f64,
 }
 
 /// A complete plan in local metres.

@@ -63,13 +63,13 @@ pub fn waypoints(segments: &[Segment], speeds: &Speeds, t0: f64) -> Vec<Waypoint
                 }
             }
         };
-        out.push(Waypoint { pos: a, spray: kind == SegmentKind::Spray, speed_mps: v, t_s: t, vehicle });
+        out.push(Waypoint { pos: a, spray: kind == SegmentKind::Spray, speed_mps: v, t_s: t, vehicle, sortie: 0 });
         t += l / v + extra;
         prev = Some((ux, uy, v));
     }
     if let (Some(&(_, b, _, vehicle)), Some((_, _, pv))) = (legs.last(), prev) {
         t += pv / (2.0 * speeds.accel);
-        out.push(Waypoint { pos: b, spray: false, speed_mps: 0.0, t_s: t, vehicle });
+        out.push(Waypoint { pos: b, spray: false, speed_mps: 0.0, t_s: t, vehicle, sortie: 0 });
     }
     out
 }
