@@ -31,15 +31,29 @@ struct PartPlan {
     frame: SweepFrame,
 }
 
+/// The free space of one field part in its sweep frame: what transits planned after the path
+/// (the fleet's, to and from its homes) need.
+pub struct PartSpace {
+    /// The part's free space, sweep frame.
+    pub free: FreeSpace,
+    /// The part's sweep frame.
+    pub frame: SweepFrame,
+}
+
 /// Plans every part of `field` and joins them.
 pub fn plan(field: &Field, cfg: &PlanConfig) -> Result<Plan> {
+    plan_with_spaces(field, cfg).map(|(p, _)| p)
+}
+
+/// [`plan`], also giving each planned part's free space.
+pub fn plan_with_spaces(field: &Field, cfg: &PlanConfig) -> Result<(Plan, Vec<PartSpace>)> {
     let started = std::time::Instant::now();
     let mut segments: Vec<Segment> = Vec::new();
     let mut cells = Vec::new();
     let mut angles = Vec::new();
     let mut n_rows = 0;
     let mut pos = cfg.home;
-    let mut last_free: Option<(FreeSpace, SweepFrame)> = None;
+    let mut spaces: Vec<PartSpace> = Vec::new();
     for part in &field.boundary.0 {
         let sub = Field {
             boundary: MultiPolygon::new(vec![part.clone()]),
@@ -60,7 +74,7 @@ pub fn plan(field: &Field, cfg: &PlanConfig) -> Result<Plan> {
         cells.extend(pp.cells);
         angles.push(pp.bearing);
         n_rows += pp.n_rows;
-        last_free = Some((pp.free, pp.frame));
+        spaces.push(PartSpace { free: pp.free, frame: pp.frame });
     }
     if segments.iter().all(|s| s.kind != SegmentKind::Spray) {
         return Err(AgriError::option(
@@ -68,7 +82,7 @@ pub fn plan(field: &Field, cfg: &PlanConfig) -> Result<Plan> {
             format!("a spray width of {} m is wider than the field allows: no strip fits inside it", cfg.width_m),
         ));
     }
-    if let (Some(home), Some((free, frame))) = (cfg.home, &last_free) {
+    if let (Some(home), Some(PartSpace { free, frame })) = (cfg.home, spaces.last()) {
         if let Some(&end) = segments.last().and_then(|s| s.points.last()) {
             if dist(end, home) > 0.0 {
                 // Back home through the last part's free space (around its obstacles).
@@ -93,7 +107,7 @@ pub fn plan(field: &Field, cfg: &PlanConfig) -> Result<Plan> {
     };
     plan.summary.n_rows_hint(n_rows);
     plan.summary.plan_ms = started.elapsed().as_secs_f64() * 1e3;
-    Ok(plan)
+    Ok((plan, spaces))
 }
 
 /// The driving direction for `region` (local metres).

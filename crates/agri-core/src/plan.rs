@@ -51,8 +51,17 @@ pub struct PlanConfig {
     pub direction_cost: DirectionCost,
     /// Headland passes flown first around the rim. Default 1.
     pub headland: u32,
-    /// Take-off and landing point, local metres; `None`: the mission's first point. Default None.
+    /// Take-off and landing point, local metres, shared by every aircraft; `None`: the mission's
+    /// first point. Default None.
     pub home: Option<Coord<f64>>,
+    /// Number of aircraft sharing the field (see [`crate::route::fleet`]). Default 1.
+    pub vehicles: u32,
+    /// One take-off and landing point per aircraft, local metres, instead of the shared `home`:
+    /// empty, or exactly `vehicles` points. Default empty.
+    pub homes: Vec<Coord<f64>>,
+    /// Smallest distance kept between two aircraft at every instant, m (0: not kept). Default
+    /// [`crate::route::fleet::DEFAULT_SEPARATION_M`] (10 m).
+    pub separation_m: f64,
     /// The grid planner's accuracy Div: grid points are R/Div apart. Default 2.
     pub div: u32,
     /// Most field vertices accepted (all rings). Default 200,000.
@@ -76,6 +85,9 @@ impl PlanConfig {
             direction_cost: DirectionCost::Time,
             headland: 1,
             home: None,
+            vehicles: 1,
+            homes: Vec::new(),
+            separation_m: crate::route::fleet::DEFAULT_SEPARATION_M,
             div: 2,
             max_vertices: 200_000,
             max_rows: 200_000,
@@ -109,6 +121,12 @@ impl PlanConfig {
     /// With a home point (local metres).
     pub fn with_home(mut self, h: Coord<f64>) -> Self {
         self.home = Some(h);
+        self
+    }
+
+    /// With `k` aircraft.
+    pub fn with_vehicles(mut self, k: u32) -> Self {
+        self.vehicles = k;
         self
     }
 
@@ -151,6 +169,25 @@ impl PlanConfig {
                 return Err(AgriError::option("home", "must be finite coordinates"));
             }
         }
+        let max_k = crate::route::fleet::MAX_VEHICLES;
+        if self.vehicles == 0 || self.vehicles > max_k {
+            return Err(AgriError::option("vehicles", format!("must be 1 to {max_k}, got {}", self.vehicles)));
+        }
+        if !self.homes.is_empty() {
+            if self.home.is_some() {
+                return Err(AgriError::option("home", "give one shared home or one per aircraft, not both"));
+            }
+            if self.homes.len() != self.vehicles as usize {
+                return Err(AgriError::option(
+                    "home",
+                    format!("{} homes for {} aircraft: give one shared home or one per aircraft", self.homes.len(), self.vehicles),
+                ));
+            }
+            if self.homes.iter().any(|h| !(h.x.is_finite() && h.y.is_finite())) {
+                return Err(AgriError::option("home", "must be finite coordinates"));
+            }
+        }
+        non_negative("separation", self.separation_m)?;
         Ok(())
     }
 }
@@ -159,6 +196,7 @@ impl PlanConfig {
 pub fn plan(field: &Field, cfg: &PlanConfig) -> Result<Plan> {
     let mut p = plan_path(field, cfg)?;
     crate::summary::fill(&mut p, field, cfg)?;
+    crate::route::fleet::fill_areas(&mut p)?;
     Ok(p)
 }
 
@@ -176,5 +214,5 @@ pub fn plan_path(field: &Field, cfg: &PlanConfig) -> Result<Plan> {
     if cfg.div == 0 || cfg.div > 64 {
         return Err(AgriError::option("div", format!("must be 1 to 64, got {}", cfg.div)));
     }
-    crate::pipeline::plan(field, cfg)
+    crate::route::fleet::plan_fleet(field, cfg)
 }

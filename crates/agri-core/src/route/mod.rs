@@ -1,4 +1,5 @@
 //! Routing: shortest obstacle-free transits, cell order.
 
+pub mod fleet;
 pub mod order;
 pub mod transit;

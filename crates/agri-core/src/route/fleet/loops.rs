@@ -1,0 +1,498 @@
+//! Cutting a headland loop among the bands by what its strip overlaps.
+//!
+//! The loop is walked in short stretches; each goes to the band whose rows its strip overlaps
+//! most (the row ends that poke into the headland along a slanted edge). A stretch that overlaps
+//! no row (along an edge parallel to the rows, or an outer pass) goes to the band on both sides
+//! of it along the loop when they agree, else to the band its strip's inner edge lies in. Where
+//! the band changes, the cut is placed where the piece before it overlaps the next band's rows,
+//! the piece after it the previous band's rows, and the two pieces each other (at a corner of
+//! the loop), least.
+
+use super::quad::{bounds, overlap, rect, strip, Quad};
+use crate::geom::{dist, SweepFrame};
+use geo::Coord;
+
+/// Stretches of loop labelled one by one, in spray widths: fine enough to follow the row ends.
+const STRETCH_WIDTHS: f64 = 0.25;
+/// Overlaps smaller than this are round-off, m².
+const AREA_EPS_M2: f64 = 1e-9;
+/// Positions tried for a cut between two labelled stretches, before the finer search.
+const CUT_SAMPLES: usize = 24;
+/// Steps of the finer search around the best sample.
+const CUT_REFINE: usize = 24;
+/// A cut keeps at least this far from a vertex of the loop, m (a flat end on a straight leg).
+const CUT_VERTEX_KEEP_M: f64 = 0.01;
+/// A cut may move this many spray widths from where the labels change, to a place that
+/// overlaps less (off a corner of the loop).
+const CUT_REACH_WIDTHS: f64 = 2.0;
+/// Passes of relabelling stretches by the loops they overlap.
+const RELABEL_PASSES: usize = 4;
+/// The two pieces at a cut are checked against each other this many widths either side.
+const MUTUAL_WIDTHS: f64 = 2.0;
+
+/// A swath row's strip, sweep frame.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(super) struct RowStrip {
+    /// Height of its line.
+    pub y: f64,
+    /// Its x extent.
+    pub x0: f64,
+    /// Its x extent.
+    pub x1: f64,
+    /// Its band.
+    pub band: usize,
+}
+
+/// Rows sorted by height, for lookups near a quad.
+pub(super) struct Rows {
+    rows: Vec<RowStrip>,
+    half: f64,
+}
+
+impl Rows {
+    /// The rows (any order) of spray width `2·half`.
+    pub fn new(mut rows: Vec<RowStrip>, half: f64) -> Self {
+        rows.sort_by(|a, b| a.y.total_cmp(&b.y));
+        Rows { rows, half }
+    }
+
+    /// Area quad `q` shares with the rows of each band (added to `acc`, indexed by band), or
+    /// only with the rows of band `only`.
+    fn shared(&self, q: &Quad, only: Option<usize>, acc: &mut dyn FnMut(usize, f64)) {
+        let (lo, hi) = bounds(q);
+        let start = self.rows.partition_point(|r| r.y + self.half <= lo.y);
+        for r in self.rows.iter().skip(start) {
+            if r.y - self.half >= hi.y {
+                break;
+            }
+            if r.x1 <= lo.x || r.x0 >= hi.x || only.is_some_and(|b| b != r.band) {
+                continue;
+            }
+            let a = overlap(q, &rect(r.x0, r.x1, r.y - self.half, r.y + self.half));
+            if a > AREA_EPS_M2 {
+                acc(r.band, a);
+            }
+        }
+    }
+}
+
+/// A loop in the sweep frame with its arc length.
+struct Walk<'a> {
+    pts: &'a [Coord<f64>],
+    /// Arc length at each vertex.
+    s: Vec<f64>,
+    half: f64,
+    /// The loop ends where it starts (its seam).
+    closed: bool,
+}
+
+impl<'a> Walk<'a> {
+    fn new(pts: &'a [Coord<f64>], half: f64) -> Self {
+        let mut s = Vec::with_capacity(pts.len());
+        let mut acc = 0.0;
+        s.push(0.0);
+        for w in pts.windows(2) {
+            acc += dist(w[0], w[1]);
+            s.push(acc);
+        }
+        let closed = pts.len() > 3 && pts.first().zip(pts.last()).is_some_and(|(a, b)| dist(*a, *b) <= crate::geom::SAME_POINT_M);
+        Walk { pts, s, half, closed }
+    }
+
+    /// [`Self::quads`] across the seam of a closed loop (arc lengths taken modulo its length).
+    fn quads_wrapped(&self, u0: f64, u1: f64) -> Vec<Quad> {
+        let t = self.total();
+        if !self.closed || t <= 0.0 || u1 - u0 >= t {
+            return self.quads(u0, u1);
+        }
+        if u1 <= 0.0 {
+            self.quads(u0 + t, u1 + t)
+        } else if u0 >= t {
+            self.quads(u0 - t, u1 - t)
+        } else if u0 < 0.0 {
+            let mut q = self.quads(u0 + t, t);
+            q.extend(self.quads(0.0, u1));
+            q
+        } else if u1 > t {
+            let mut q = self.quads(u0, t);
+            q.extend(self.quads(0.0, u1 - t));
+            q
+        } else {
+            self.quads(u0, u1)
+        }
+    }
+
+    fn total(&self) -> f64 {
+        self.s.last().copied().unwrap_or(0.0)
+    }
+
+    /// (leg, t) of arc length `u`.
+    fn at(&self, u: f64) -> (usize, f64) {
+        let legs = self.pts.len().saturating_sub(1).max(1);
+        let i = self.s.partition_point(|x| *x <= u).saturating_sub(1).min(legs - 1);
+        let l = self.s.get(i + 1).copied().unwrap_or(0.0) - self.s[i];
+        let t = if l > 0.0 { ((u - self.s[i]) / l).clamp(0.0, 1.0) } else { 0.0 };
+        (i, t)
+    }
+
+    fn point(&self, i: usize, t: f64) -> Coord<f64> {
+        let (a, b) = (self.pts[i], self.pts[(i + 1).min(self.pts.len() - 1)]);
+        Coord { x: a.x + t * (b.x - a.x), y: a.y + t * (b.y - a.y) }
+    }
+
+    /// The strips of the loop between arc lengths `u0` and `u1`, leg by leg.
+    fn quads(&self, u0: f64, u1: f64) -> Vec<Quad> {
+        let (u0, u1) = (u0.max(0.0), u1.min(self.total()));
+        let mut out = Vec::new();
+        if u1 <= u0 {
+            return out;
+        }
+        let (i0, t0) = self.at(u0);
+        let (i1, t1) = self.at(u1);
+        for i in i0..=i1 {
+            let a = if i == i0 { self.point(i, t0) } else { self.pts[i] };
+            let b = if i == i1 { self.point(i, t1) } else { self.pts[i + 1] };
+            if let Some(q) = strip(a, b, self.half) {
+                out.push(q);
+            }
+        }
+        out
+    }
+}
+
+/// One loop being labelled: its walk in the sweep frame and the label of each stretch.
+struct Labelled<'a> {
+    walk: Walk<'a>,
+    step: f64,
+    labels: Vec<usize>,
+    /// Each stretch's overlap with the rows of each band: (band, area).
+    row_score: Vec<Vec<(usize, f64)>>,
+}
+
+fn add(score: &mut Vec<(usize, f64)>, b: usize, a: f64) {
+    match score.iter_mut().find(|e| e.0 == b) {
+        Some(e) => e.1 += a,
+        None => score.push((b, a)),
+    }
+}
+
+/// The band with the largest score (ties: the lower band).
+fn argmax(score: &[(usize, f64)]) -> Option<usize> {
+    let mut best: Option<(usize, f64)> = None;
+    for &(b, a) in score {
+        if best.is_none_or(|x| a > x.1 || (a == x.1 && b < x.0)) {
+            best = Some((b, a));
+        }
+    }
+    best.map(|b| b.0)
+}
+
+/// Cuts loops (their vertices in local metres, `loops[i]` with its `fallback[i]`) among the
+/// bands: for each loop, its pieces in flight order, each with its band. `rows`: every row's
+/// strip; `fallback(p, leg)`: the band of a stretch at sweep-frame point `p` on `leg` that
+/// overlaps nothing labelled.
+pub(super) fn cut(
+    loops: &[&[Coord<f64>]],
+    frame: SweepFrame,
+    width: f64,
+    rows: &Rows,
+    fallback: &[&dyn Fn(Coord<f64>, usize) -> usize],
+) -> Vec<Vec<(Vec<Coord<f64>>, usize)>> {
+    let sweeps: Vec<Vec<Coord<f64>>> = loops.iter().map(|l| l.iter().map(|&c| frame.to_sweep(c)).collect()).collect();
+    let mut ls: Vec<Labelled<'_>> = sweeps
+        .iter()
+        .zip(fallback)
+        .map(|(sw, fb)| label_by_rows(sw, width, rows, *fb))
+        .collect();
+    relabel_by_loops(&mut ls, width);
+    loops
+        .iter()
+        .zip(&ls)
+        .map(|(local, l)| pieces(local, l, rows, width))
+        .collect()
+}
+
+/// The stretches of one loop labelled by the rows they overlap, the rest filled in.
+fn label_by_rows<'a>(sweep: &'a [Coord<f64>], width: f64, rows: &Rows, fallback: &dyn Fn(Coord<f64>, usize) -> usize) -> Labelled<'a> {
+    let walk = Walk::new(sweep, 0.5 * width);
+    let total = walk.total();
+    let n = if total > 0.0 { ((total / (STRETCH_WIDTHS * width)).ceil() as usize).clamp(1, 1 << 22) } else { 0 };
+    let step = if n > 0 { total / n as f64 } else { 0.0 };
+    let row_score: Vec<Vec<(usize, f64)>> = (0..n)
+        .map(|k| {
+            let mut score = Vec::new();
+            for q in walk.quads(k as f64 * step, (k + 1) as f64 * step) {
+                rows.shared(&q, None, &mut |b, a| add(&mut score, b, a));
+            }
+            score
+        })
+        .collect();
+    let mut labels: Vec<Option<usize>> = row_score.iter().map(|s| argmax(s)).collect();
+    // Unlabelled runs: the label on both sides when they agree, else the fallback.
+    let mut k = 0;
+    while k < n {
+        if labels[k].is_some() {
+            k += 1;
+            continue;
+        }
+        let end = (k..n).find(|&j| labels[j].is_some()).unwrap_or(n);
+        let before = k.checked_sub(1).and_then(|j| labels[j]);
+        let after = labels.get(end).copied().flatten();
+        for j in k..end {
+            labels[j] = match (before, after) {
+                (Some(a), Some(b)) if a == b => Some(a),
+                _ => {
+                    let (i, t) = walk.at((j as f64 + 0.5) * step);
+                    Some(fallback(walk.point(i, t), i))
+                }
+            };
+        }
+        k = end;
+    }
+    Labelled { walk, step, labels: labels.into_iter().map(|l| l.unwrap_or(0)).collect(), row_score }
+}
+
+/// Loops that overlap each other (in a narrow gap, around a hole near the rim) vote too: a
+/// stretch takes the band it overlaps most, rows and other stretches of loop together (not its
+/// own neighbours along the loop, whose overlap at a corner the cut takes care of).
+fn relabel_by_loops(ls: &mut [Labelled<'_>], width: f64) {
+    // Every stretch's strips, and a grid of their boxes.
+    let cell = width.max(1e-6);
+    let mut quads: Vec<(usize, usize, Quad)> = Vec::new();
+    for (li, l) in ls.iter().enumerate() {
+        for k in 0..l.labels.len() {
+            for q in l.walk.quads(k as f64 * l.step, (k + 1) as f64 * l.step) {
+                quads.push((li, k, q));
+            }
+        }
+    }
+    let key = |p: Coord<f64>| ((p.x / cell).floor() as i64, (p.y / cell).floor() as i64);
+    let mut grid: std::collections::BTreeMap<(i64, i64), Vec<usize>> = Default::default();
+    for (qi, (_, _, q)) in quads.iter().enumerate() {
+        let (lo, hi) = bounds(q);
+        let (a, b) = (key(lo), key(hi));
+        for gx in a.0..=b.0 {
+            for gy in a.1..=b.1 {
+                grid.entry((gx, gy)).or_default().push(qi);
+            }
+        }
+    }
+    // Pairs of overlapping stretches of loop, far enough apart along their loop.
+    let mut pairs: Vec<(usize, usize, usize, usize, f64)> = Vec::new();
+    for (qi, (li, k, q)) in quads.iter().enumerate() {
+        let (lo, hi) = bounds(q);
+        let (a, b) = (key(lo), key(hi));
+        let mut seen: Vec<usize> = Vec::new();
+        for gx in a.0..=b.0 {
+            for gy in a.1..=b.1 {
+                seen.extend(grid.get(&(gx, gy)).into_iter().flatten().copied().filter(|&o| o > qi));
+            }
+        }
+        seen.sort_unstable();
+        seen.dedup();
+        for o in seen {
+            let (lj, kj, ref r) = quads[o];
+            if lj == *li && (kj as f64 - *k as f64).abs() * ls[lj].step < 2.0 * width {
+                continue;
+            }
+            let area = overlap(q, r);
+            if area > AREA_EPS_M2 {
+                pairs.push((*li, *k, lj, kj, area));
+            }
+        }
+    }
+    if pairs.is_empty() {
+        return;
+    }
+    // Each stretch's partners, so that a pass can update labels one by one (no flip-flop).
+    let mut partners: Vec<Vec<Vec<(usize, usize, f64)>>> = ls.iter().map(|l| vec![Vec::new(); l.labels.len()]).collect();
+    for &(li, k, lj, kj, area) in &pairs {
+        partners[li][k].push((lj, kj, area));
+        partners[lj][kj].push((li, k, area));
+    }
+    for _ in 0..RELABEL_PASSES {
+        let mut changed = false;
+        for li in 0..ls.len() {
+            for k in 0..ls[li].labels.len() {
+                if partners[li][k].is_empty() {
+                    continue;
+                }
+                let mut score = ls[li].row_score[k].clone();
+                for &(lj, kj, area) in &partners[li][k] {
+                    add(&mut score, ls[lj].labels[kj], area);
+                }
+                if let Some(b) = argmax(&score) {
+                    if b != ls[li].labels[k] {
+                        ls[li].labels[k] = b;
+                        changed = true;
+                    }
+                }
+            }
+        }
+        if !changed {
+            break;
+        }
+    }
+}
+
+/// The pieces of one labelled loop (`local`: its vertices in local metres), each with its band,
+/// cut where the overlap is least around each change of label.
+fn pieces(local: &[Coord<f64>], l: &Labelled<'_>, rows: &Rows, width: f64) -> Vec<(Vec<Coord<f64>>, usize)> {
+    let n = l.labels.len();
+    if local.len() < 2 || n == 0 {
+        return Vec::new();
+    }
+    let (walk, step) = (&l.walk, l.step);
+    let label = |k: usize| l.labels.get(k).copied().unwrap_or(0);
+    let mut cuts: Vec<(f64, usize)> = Vec::new(); // (arc length, band after the cut)
+    let mut lo = 0.0_f64;
+    for k in 1..n {
+        let (b0, b1) = (label(k - 1), label(k));
+        if b0 == b1 {
+            continue;
+        }
+        let next_change = (k + 1..n).find(|&j| label(j) != b1).unwrap_or(n);
+        let u0 = k as f64 * step;
+        let window = (lo.max(u0 - CUT_REACH_WIDTHS * width), (next_change as f64 * step).min(u0 + CUT_REACH_WIDTHS * width));
+        let u = best_cut(walk, rows, window, u0, (b0, b1), width);
+        cuts.push((u, b1));
+        lo = u;
+    }
+    // A closed loop changing band at its seam (where it starts, possibly at a corner): the change
+    // moves to where it overlaps least, and the stretch it crosses takes the other band.
+    let mut first_band = label(0);
+    if walk.closed && label(0) != label(n - 1) && n > 1 {
+        let (b0, b1) = (label(n - 1), label(0));
+        let total = walk.total();
+        let first_cut = cuts.first().map_or(total, |c| c.0);
+        let last_cut = cuts.last().map_or(0.0, |c| c.0);
+        let reach = CUT_REACH_WIDTHS * width;
+        // Arc lengths past the seam are negative before it.
+        let window = ((last_cut - total).max(-reach), first_cut.min(reach));
+        let u = best_cut(walk, rows, window, 0.0, (b0, b1), width);
+        if u > CUT_VERTEX_KEEP_M {
+            cuts.insert(0, (u, b1));
+            first_band = b0;
+        } else if u < -CUT_VERTEX_KEEP_M {
+            cuts.push((total + u, b1));
+        }
+    }
+    let mut out: Vec<(Vec<Coord<f64>>, usize)> = Vec::new();
+    let mut cur = vec![local[0]];
+    let mut band = first_band;
+    let mut ci = 0;
+    let lerp = |i: usize, t: f64| {
+        let (a, b) = (local[i], local[(i + 1).min(local.len() - 1)]);
+        Coord { x: a.x + t * (b.x - a.x), y: a.y + t * (b.y - a.y) }
+    };
+    for i in 0..local.len() - 1 {
+        while let Some(&(u, b1)) = cuts.get(ci) {
+            let (leg, t) = walk.at(u);
+            if leg != i {
+                break;
+            }
+            let len = dist(local[i], local[i + 1]);
+            let keep = if len > 2.0 * CUT_VERTEX_KEEP_M { CUT_VERTEX_KEEP_M / len } else { 0.5 };
+            let p = lerp(i, t.clamp(keep, 1.0 - keep));
+            cur.push(p);
+            out.push((std::mem::replace(&mut cur, vec![p]), band));
+            band = b1;
+            ci += 1;
+        }
+        cur.push(local[i + 1]);
+    }
+    out.push((cur, band));
+    out.retain(|(p, _)| p.len() >= 2 && crate::geom::polyline_length(p) > 0.0);
+    out
+}
+
+/// The arc length in [a, z] where a cut from band `b0` to band `b1` overlaps least: the piece
+/// before it (a width of it) with `b1`'s rows, the piece after it with `b0`'s rows, and the two
+/// with each other. `u0`, where the labels change, unless another place overlaps less.
+fn best_cut(walk: &Walk<'_>, rows: &Rows, (a, z): (f64, f64), u0: f64, (b0, b1): (usize, usize), width: f64) -> f64 {
+    let u0 = u0.clamp(a, z.max(a));
+    if z <= a {
+        return u0;
+    }
+    let cost = |u: f64| -> f64 {
+        let before = walk.quads_wrapped(u - MUTUAL_WIDTHS * width, u);
+        let after = walk.quads_wrapped(u, u + MUTUAL_WIDTHS * width);
+        let mut c = 0.0;
+        for q in &before {
+            rows.shared(q, Some(b1), &mut |_, x| c += x);
+        }
+        for q in &after {
+            rows.shared(q, Some(b0), &mut |_, x| c += x);
+        }
+        for p in &before {
+            for q in &after {
+                c += overlap(p, q);
+            }
+        }
+        c
+    };
+    let mut best = (cost(u0), u0);
+    for k in 0..=CUT_SAMPLES {
+        let u = a + (z - a) * k as f64 / CUT_SAMPLES as f64;
+        let c = cost(u);
+        if c < best.0 - AREA_EPS_M2 {
+            best = (c, u);
+        }
+    }
+    let mut span = (z - a) / CUT_SAMPLES as f64;
+    for _ in 0..CUT_REFINE {
+        span *= 0.5;
+        for u in [best.1 - span, best.1 + span] {
+            if u > a && u < z {
+                let c = cost(u);
+                if c < best.0 - AREA_EPS_M2 {
+                    best = (c, u);
+                }
+            }
+        }
+    }
+    best.1
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn c(x: f64, y: f64) -> Coord<f64> {
+        Coord { x, y }
+    }
+
+    #[test]
+    fn a_slanted_side_is_cut_between_the_row_ends_it_meets() {
+        // Rows 5 m apart end on a slanted edge x = 50 + y (45°); the headland runs 2.5 m outside
+        // the swath region along it. Band 0 below y = 10, band 1 above.
+        let frame = SweepFrame::from_bearing(90.0);
+        let half = 2.5;
+        let s2 = std::f64::consts::SQRT_2;
+        let rows: Vec<RowStrip> = (0..4)
+            .map(|r| {
+                let y = 2.5 + 5.0 * r as f64;
+                // The strip's upper corner touches the swath edge x = 50 + y.
+                RowStrip { y, x0: 0.0, x1: 50.0 + y + half, band: usize::from(y > 10.0) }
+            })
+            .collect();
+        let rows = Rows::new(rows, half);
+        // The loop's centre line lies half a width beyond the swath edge.
+        let off = half * s2;
+        let pts = vec![c(50.0 + off, 0.0), c(70.0 + off, 20.0)];
+        let fb = |p: Coord<f64>, _: usize| usize::from(p.y > 10.0);
+        let pieces = cut(&[&pts[..]], frame, 5.0, &rows, &[&fb]).remove(0);
+        assert_eq!(pieces.len(), 2, "{pieces:?}");
+        assert_eq!((pieces[0].1, pieces[1].1), (0, 1));
+        // No piece overlaps the other band's rows.
+        for (p, band) in &pieces {
+            let mut wrong = 0.0;
+            for w in p.windows(2) {
+                if let Some(q) = strip(w[0], w[1], half) {
+                    rows.shared(&q, Some(1 - band), &mut |_, a| wrong += a);
+                }
+            }
+            assert!(wrong < 1e-3, "band {band}: {wrong} m² on the other band's rows");
+        }
+    }
+}

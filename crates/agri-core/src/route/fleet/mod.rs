@@ -1,0 +1,325 @@
+//! Several aircraft on one field (the paper's "Multi-agent crop dusting"): the single
+//! aircraft's plan shared out among bands of the field, one per aircraft, so that the last one
+//! lands as early as possible (the paper's eq. 22, min J = ∫₀^t_f dt: the makespan), with
+//! take-offs staggered so that no two aircraft ever come closer than the separation.
+//!
+//! # How
+//!
+//! 1. The single aircraft's plan is made as usual ([`crate::pipeline::plan_with_spaces`]): its
+//!    driving direction, its free space, and how its flying time is spread across the driving
+//!    direction.
+//! 2. The field is cut into K bands along the driving direction, the cuts between neighbouring
+//!    swath rows. Each row goes to the band it lies in; each headland loop is cut where its
+//!    strip's inner edge crosses a cut, so that the row ends poking into the headland stay with
+//!    the band that owns them (see `own`). Every strip of the single plan is sprayed by exactly
+//!    one aircraft, whole: the fleet covers the field exactly as the single aircraft does, and
+//!    the aircraft's sprayed areas do not overlap (paper rule 7).
+//! 3. Each aircraft flies its band's runs (consecutive pieces of the single path, with their
+//!    turns) from its home, always on to the nearest end of a run not yet flown, joined by
+//!    shortest transits in the field's free space, and back home.
+//! 4. The cuts are placed so that every aircraft's mission (take-off delay, transit from home,
+//!    runs, transit back) takes the same time: first from the single aircraft's time profile,
+//!    then a few rounds that correct each band by what its route cost beyond that estimate; the
+//!    best round is kept. With one home per aircraft, the aircraft take the bands in the order of
+//!    their homes across the driving direction.
+//! 5. Separation: the distance between every pair of aircraft is computed exactly over time
+//!    (linear motion between timed waypoints, compared while both are airborne, as the checker
+//!    does). Aircraft take off in band order, each choosing to fly its route forwards or
+//!    backwards and the earliest take-off that keeps it at least the separation plus
+//!    [`SEPARATION_MARGIN_M`] from those before it (at worst once they have all landed).
+//!
+//! # Homes
+//!
+//! `PlanConfig::homes` gives one home per aircraft; else `PlanConfig::home` is the home all
+//! share; with neither, each aircraft takes off where its route starts and lands where it ends
+//! (as the single aircraft does without a home). With K = 1 the plan is exactly the single
+//! aircraft's. A field with fewer swath rows than aircraft gets fewer bands: the other aircraft
+//! stay on the ground (their summary rows are zero). Waypoint times `t_s` count from the first
+//! take-off: an aircraft's first waypoint time is its take-off delay.
+//!
+//! # Lower bound of the makespan
+//!
+//! `makespan_lower_bound_s` is the single aircraft's work W (its flying time from the first spray
+//! line to the last, take-off and landing included, home transits excluded) divided by K, plus
+//! the shortest unavoidable transit: twice the straight distance from the nearest home to the
+//! nearest spray line, at the transit speed (0 without a home). Sharing the work can beat W / K
+//! only by the turns and transits between runs that it drops, which are few.
+//!
+//! # Limits
+//!
+//! The bands are cut in the driving direction of the field's first part: on a field of several
+//! parts driven in other directions, the other parts' lines are shared out by the height of
+//! their middle, and strips of two aircraft may overlap there where a line crosses a cut.
+
+mod band;
+mod chain;
+mod clock;
+mod loops;
+mod own;
+mod quad;
+mod schedule;
+#[cfg(test)]
+mod tests;
+
+pub use schedule::min_separation_exact;
+
+use crate::check::{check, CheckOptions};
+use crate::error::{AgriError, Result};
+use crate::field::Field;
+use crate::geom::{dist, polyline_length, SweepFrame};
+use crate::path::timing::{waypoints, Speeds};
+use crate::path::{Plan, Segment, SegmentKind, VehicleSummary, Waypoint};
+use crate::pipeline::PartSpace;
+use crate::plan::PlanConfig;
+use band::Profile;
+use geo::{Contains, Coord};
+
+/// Default smallest distance between two aircraft at every instant, m: a few rotor diameters of
+/// a spraying helicopter or multicopter plus the position error of a usual GNSS receiver.
+pub const DEFAULT_SEPARATION_M: f64 = 10.0;
+
+/// Most aircraft in one plan.
+pub const MAX_VEHICLES: u32 = 64;
+
+/// Planned on top of the separation, m: the plan's file rounds positions to 0.1 mm and times to
+/// 1 ms (8 mm at 8 m/s), so that a checker reading the file still finds the separation kept.
+pub const SEPARATION_MARGIN_M: f64 = 0.05;
+
+/// Bins of the time profile per spray width across the driving direction.
+const PROFILE_BINS_PER_WIDTH: f64 = 4.0;
+
+/// Rounds of planning the bands and moving the cuts.
+const BALANCE_ROUNDS: usize = 4;
+
+/// The rounds stop when the missions differ by less than this share of the makespan (or when a
+/// round brings no gain).
+const BALANCED: f64 = 0.005;
+
+/// Plans `field` for `cfg.vehicles` aircraft (see the module docs); with one, the single
+/// aircraft's plan (from the first of `cfg.homes` if given).
+///
+/// # Errors
+///
+/// As [`crate::plan::plan_path`].
+pub fn plan_fleet(field: &Field, cfg: &PlanConfig) -> Result<Plan> {
+    let mut single = cfg.clone();
+    single.vehicles = 1;
+    if single.home.is_none() {
+        single.home = cfg.homes.first().copied();
+    }
+    single.homes.clear();
+    if cfg.vehicles <= 1 {
+        return crate::pipeline::plan(field, &single);
+    }
+    let (p, spaces) = crate::pipeline::plan_with_spaces(field, &single)?;
+    share(field, &p, &spaces, cfg)
+}
+
+/// The homes of the `k` aircraft: one each, or the shared one, or none.
+fn homes(cfg: &PlanConfig, k: usize) -> Vec<Option<Coord<f64>>> {
+    if cfg.homes.len() == k {
+        cfg.homes.iter().copied().map(Some).collect()
+    } else {
+        vec![cfg.home; k]
+    }
+}
+
+/// One round's fleet plan.
+struct Candidate {
+    routes: Vec<Vec<Segment>>,
+    delays: Vec<f64>,
+    makespan: f64,
+}
+
+/// The route flown backwards.
+fn reversed(route: &[Segment]) -> Vec<Segment> {
+    route
+        .iter()
+        .rev()
+        .map(|s| Segment { points: s.points.iter().rev().copied().collect(), ..s.clone() })
+        .collect()
+}
+
+/// Shares `field` among `cfg.vehicles` aircraft, given the single aircraft's plan `single` and
+/// the free spaces of the field's parts.
+fn share(field: &Field, single: &Plan, spaces: &[PartSpace], cfg: &PlanConfig) -> Result<Plan> {
+    let started = std::time::Instant::now();
+    let k = cfg.vehicles as usize;
+    let w = cfg.width_m;
+    let speeds = Speeds { spray: cfg.speed_mps, transit: cfg.transit_speed_mps, accel: cfg.accel_mps2 };
+    let bearing = single.angles_deg.first().copied().unwrap_or(0.0);
+    let frame = SweepFrame::from_bearing(bearing);
+    let Some((ylo, yhi)) = extent(field, frame) else {
+        return Err(AgriError::Planning("the field has no vertices".into()));
+    };
+    let profile = Profile::build(&single.segments, frame, speeds, ylo, yhi, w / PROFILE_BINS_PER_WIDTH);
+    let heights = own::cut_heights(&single.segments, frame, w);
+    let kb = (heights.len() + 1).min(k).max(1);
+    let homes = homes(cfg, k);
+    let mut fliers: Vec<usize> = (0..k).collect();
+    if cfg.homes.len() == k {
+        let y = |v: usize| homes[v].map_or(0.0, |h| frame.to_sweep(h).y);
+        fliers.sort_by(|a, b| y(*a).total_cmp(&y(*b)).then(a.cmp(b)));
+    }
+    fliers.truncate(kb);
+    // A loop's field side is found by probing beyond all headland passes.
+    let probe = (f64::from(cfg.headland.max(1)) + 0.5) * w;
+    let outside = |p: Coord<f64>| -> bool {
+        !spaces.iter().any(|s| s.free.contains(s.frame.to_sweep(p))) || field.no_spray.iter().any(|z| z.contains(&p))
+    };
+    let need = if cfg.separation_m > 0.0 { cfg.separation_m + SEPARATION_MARGIN_M } else { 0.0 };
+    let vmax = cfg.speed_mps.max(cfg.transit_speed_mps);
+    let mut over = vec![0.0; kb];
+    let mut best: Option<Candidate> = None;
+    for _ in 0..BALANCE_ROUNDS {
+        let cut_y: Vec<f64> = band::cuts(&profile, &heights, &over).into_iter().filter_map(|i| heights.get(i).copied()).collect();
+        let runs = own::runs(&single.segments, frame, w, &cut_y, probe, &outside);
+        let mut routes: Vec<Vec<Segment>> = vec![Vec::new(); k];
+        for (b, &v) in fliers.iter().enumerate() {
+            let mine: Vec<&own::Run> = runs.iter().filter(|r| r.band == b).collect();
+            routes[v] = chain::route(&mine, homes[v], spaces, v as u32);
+        }
+        let options: Vec<Vec<schedule::Track>> = routes
+            .iter()
+            .map(|r| {
+                if r.is_empty() {
+                    Vec::new()
+                } else {
+                    vec![schedule::track(&waypoints(r, &speeds, 0.0)), schedule::track(&waypoints(&reversed(r), &speeds, 0.0))]
+                }
+            })
+            .collect();
+        let chosen = schedule::delays(&options, &fliers, need, vmax);
+        let finish: Vec<f64> = (0..k)
+            .map(|v| {
+                let (d, a) = chosen[v];
+                options[v].get(a).and_then(|t| t.span()).map_or(0.0, |s| d + s.1)
+            })
+            .collect();
+        let makespan = finish.iter().copied().fold(0.0, f64::max);
+        let flying: Vec<f64> = fliers.iter().filter(|&&v| !routes[v].is_empty()).map(|&v| finish[v]).collect();
+        let spread = flying.iter().copied().fold(0.0, f64::max) - flying.iter().copied().fold(f64::INFINITY, f64::min);
+        for (b, &v) in fliers.iter().enumerate() {
+            let lower = if b == 0 { ylo } else { cut_y.get(b - 1).copied().unwrap_or(yhi) };
+            let upper = cut_y.get(b).copied().unwrap_or(yhi);
+            over[b] = finish[v] - (profile.at(upper) - profile.at(lower));
+        }
+        let improved = best.as_ref().is_none_or(|b| makespan < b.makespan);
+        if improved {
+            let routes = routes
+                .into_iter()
+                .zip(&chosen)
+                .map(|(r, &(_, a))| if a == 1 { reversed(&r) } else { r })
+                .collect();
+            best = Some(Candidate { routes, delays: chosen.iter().map(|c| c.0).collect(), makespan });
+        }
+        // Balanced, or the cuts moved without gain (the rows set the granularity).
+        if spread <= BALANCED * makespan || !improved {
+            break;
+        }
+    }
+    let Some(best) = best else {
+        return Err(AgriError::Internal("the fleet split produced no plan".into()));
+    };
+    let mut plan = Plan {
+        segments: Vec::new(),
+        waypoints: Vec::new(),
+        home: if cfg.homes.len() == k { None } else { cfg.home },
+        ..single.clone()
+    };
+    let mut rows = Vec::with_capacity(k);
+    for (v, segs) in best.routes.into_iter().enumerate() {
+        let d = best.delays.get(v).copied().unwrap_or(0.0);
+        let wps = waypoints(&segs, &speeds, d);
+        let t = |w: Option<&Waypoint>| w.map_or(0.0, |w| w.t_s);
+        rows.push(VehicleSummary {
+            vehicle: v as u32,
+            mission_time_s: t(wps.last()) - t(wps.first()),
+            spray_length_m: segs.iter().filter(|s| s.kind == SegmentKind::Spray).map(|s| polyline_length(&s.points)).sum(),
+            sprayed_area_m2: 0.0,
+        });
+        plan.segments.extend(segs);
+        plan.waypoints.extend(wps);
+    }
+    let makespan = plan.waypoints.iter().map(|w| w.t_s).fold(0.0, f64::max);
+    let bound = lower_bound(&profile, single, &homes, speeds);
+    let s = &mut plan.summary;
+    s.vehicles = Some(rows);
+    s.makespan_s = Some(makespan);
+    s.makespan_lower_bound_s = Some(bound);
+    s.makespan_ratio = (bound > 0.0).then(|| makespan / bound);
+    s.min_separation_m = min_separation_exact(&plan.waypoints);
+    s.est_time_s = makespan;
+    s.plan_ms = single.summary.plan_ms + started.elapsed().as_secs_f64() * 1e3;
+    Ok(plan)
+}
+
+/// The field's height extent in `frame`: (y min, y max).
+fn extent(field: &Field, frame: SweepFrame) -> Option<(f64, f64)> {
+    let mut it = field.boundary.0.iter().flat_map(|p| p.exterior().0.iter()).map(|&c| frame.to_sweep(c).y);
+    let first = it.next()?;
+    Some(it.fold((first, first), |(a, b), y| (a.min(y), b.max(y))))
+}
+
+/// The makespan's lower bound (module docs), s.
+fn lower_bound(profile: &Profile, single: &Plan, homes: &[Option<Coord<f64>>], speeds: Speeds) -> f64 {
+    let k = homes.len().max(1) as f64;
+    let transit = homes
+        .iter()
+        .map(|h| h.map_or(0.0, |h| 2.0 * nearest_spray(single, h) / speeds.transit))
+        .fold(f64::INFINITY, f64::min);
+    profile.total() / k + if transit.is_finite() { transit } else { 0.0 }
+}
+
+/// Straight distance from `p` to the nearest point of the plan's spray lines, m.
+fn nearest_spray(plan: &Plan, p: Coord<f64>) -> f64 {
+    let mut best = f64::INFINITY;
+    for s in plan.segments.iter().filter(|s| s.kind == SegmentKind::Spray) {
+        for w in s.points.windows(2) {
+            best = best.min(point_segment(p, w[0], w[1]));
+        }
+    }
+    best
+}
+
+fn point_segment(p: Coord<f64>, a: Coord<f64>, b: Coord<f64>) -> f64 {
+    let (dx, dy) = (b.x - a.x, b.y - a.y);
+    let l2 = dx * dx + dy * dy;
+    if l2 <= 0.0 {
+        return dist(p, a);
+    }
+    let t = (((p.x - a.x) * dx + (p.y - a.y) * dy) / l2).clamp(0.0, 1.0);
+    dist(p, Coord { x: a.x + t * dx, y: a.y + t * dy })
+}
+
+/// Fills each aircraft's sprayed area in the summary's rows: the area of the union of its
+/// strips, measured by the checker on its spray lines alone over a rectangle that holds them
+/// (the field's obstacles play no part in that area, and a rectangle spares their overlay).
+pub fn fill_areas(plan: &mut Plan) -> Result<()> {
+    if plan.summary.vehicles.is_none() {
+        return Ok(());
+    }
+    let lines = crate::summary::path_lines(plan);
+    let opts = CheckOptions::DEFAULT.with_width(plan.width_m);
+    let Some(rows) = plan.summary.vehicles.as_mut() else { return Ok(()) };
+    for row in rows.iter_mut() {
+        let mine: Vec<_> =
+            lines.iter().filter(|l| l.vehicle == row.vehicle && l.kind == SegmentKind::Spray).cloned().collect();
+        let Some(rect) = bounding_rect(&mine, plan.width_m) else { continue };
+        let field = Field { boundary: geo::MultiPolygon::new(vec![rect.to_polygon()]), obstacles: vec![], no_spray: vec![] };
+        let rep = check(&field, &mine, &opts)?;
+        row.sprayed_area_m2 = (rep.coverage_pct + rep.outside_spray_pct) / 100.0 * rep.sprayable_area_m2;
+    }
+    Ok(())
+}
+
+/// A rectangle holding the strips of `lines` (spray width `w`) with a margin.
+fn bounding_rect(lines: &[crate::check::PathLine], w: f64) -> Option<geo::Rect<f64>> {
+    let mut it = lines.iter().flat_map(|l| l.line.0.iter());
+    let first = *it.next()?;
+    let (lo, hi) = it.fold((first, first), |(lo, hi), c| {
+        (Coord { x: lo.x.min(c.x), y: lo.y.min(c.y) }, Coord { x: hi.x.max(c.x), y: hi.y.max(c.y) })
+    });
+    let m = w + 1.0;
+    Some(geo::Rect::new(Coord { x: lo.x - m, y: lo.y - m }, Coord { x: hi.x + m, y: hi.y + m }))
+}

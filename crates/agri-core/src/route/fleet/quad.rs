@@ -1,0 +1,106 @@
+//! Strips as convex quadrilaterals and the area two of them share: what a strip of one band
+//! sprays of another band's strips.
+
+use geo::Coord;
+
+/// A convex quadrilateral, counter-clockwise.
+pub(super) type Quad = [Coord<f64>; 4];
+
+/// The strip `half` either side of the segment a → b (flat ends), counter-clockwise; `None` for
+/// a zero-length segment.
+pub(super) fn strip(a: Coord<f64>, b: Coord<f64>, half: f64) -> Option<Quad> {
+    let l = (b.x - a.x).hypot(b.y - a.y);
+    if l <= 0.0 {
+        return None;
+    }
+    let n = Coord { x: -(b.y - a.y) / l * half, y: (b.x - a.x) / l * half };
+    Some([
+        Coord { x: a.x - n.x, y: a.y - n.y },
+        Coord { x: b.x - n.x, y: b.y - n.y },
+        Coord { x: b.x + n.x, y: b.y + n.y },
+        Coord { x: a.x + n.x, y: a.y + n.y },
+    ])
+}
+
+/// The axis-aligned rectangle [x0, x1] × [y0, y1], counter-clockwise.
+pub(super) fn rect(x0: f64, x1: f64, y0: f64, y1: f64) -> Quad {
+    [Coord { x: x0, y: y0 }, Coord { x: x1, y: y0 }, Coord { x: x1, y: y1 }, Coord { x: x0, y: y1 }]
+}
+
+/// Bounding box of a quad: (min, max).
+pub(super) fn bounds(q: &Quad) -> (Coord<f64>, Coord<f64>) {
+    let mut lo = q[0];
+    let mut hi = q[0];
+    for p in &q[1..] {
+        lo = Coord { x: lo.x.min(p.x), y: lo.y.min(p.y) };
+        hi = Coord { x: hi.x.max(p.x), y: hi.y.max(p.y) };
+    }
+    (lo, hi)
+}
+
+fn cross(o: Coord<f64>, a: Coord<f64>, b: Coord<f64>) -> f64 {
+    (a.x - o.x) * (b.y - o.y) - (a.y - o.y) * (b.x - o.x)
+}
+
+/// Area both quads cover (Sutherland–Hodgman clipping of one by the other, both convex).
+pub(super) fn overlap(p: &Quad, q: &Quad) -> f64 {
+    let (pl, ph) = bounds(p);
+    let (ql, qh) = bounds(q);
+    if pl.x >= qh.x || ql.x >= ph.x || pl.y >= qh.y || ql.y >= ph.y {
+        return 0.0;
+    }
+    let mut poly: Vec<Coord<f64>> = p.to_vec();
+    for k in 0..4 {
+        let (c0, c1) = (q[k], q[(k + 1) % 4]);
+        let input = std::mem::take(&mut poly);
+        let Some(&last) = input.last() else { return 0.0 };
+        let mut prev = last;
+        for &cur in &input {
+            let (dp, dc) = (cross(c0, c1, prev), cross(c0, c1, cur));
+            if dc >= 0.0 {
+                if dp < 0.0 {
+                    poly.push(intersect(prev, cur, dp, dc));
+                }
+                poly.push(cur);
+            } else if dp >= 0.0 {
+                poly.push(intersect(prev, cur, dp, dc));
+            }
+            prev = cur;
+        }
+        if poly.len() < 3 {
+            return 0.0;
+        }
+    }
+    let n = poly.len();
+    let twice: f64 = (0..n).map(|i| poly[i].x * poly[(i + 1) % n].y - poly[(i + 1) % n].x * poly[i].y).sum();
+    (0.5 * twice).max(0.0)
+}
+
+/// Where segment a → b crosses the clip line, given the signed distances `da`, `db` of its ends.
+fn intersect(a: Coord<f64>, b: Coord<f64>, da: f64, db: f64) -> Coord<f64> {
+    let t = da / (da - db);
+    Coord { x: a.x + t * (b.x - a.x), y: a.y + t * (b.y - a.y) }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn c(x: f64, y: f64) -> Coord<f64> {
+        Coord { x, y }
+    }
+
+    #[test]
+    fn overlaps_of_squares_and_rotated_strips() {
+        let a = rect(0.0, 10.0, 0.0, 10.0);
+        assert!((overlap(&a, &rect(5.0, 15.0, 5.0, 15.0)) - 25.0).abs() < 1e-9);
+        assert_eq!(overlap(&a, &rect(10.0, 20.0, 0.0, 10.0)), 0.0, "touching only");
+        // A strip 2 wide along the diagonal of the square: its part inside is 2·√200 minus the
+        // two corner triangles outside (each of area 1).
+        let s = strip(c(0.0, 0.0), c(10.0, 10.0), 1.0).unwrap();
+        let want = 2.0 * 200f64.sqrt() - 2.0;
+        assert!((overlap(&s, &a) - want).abs() < 1e-9, "{}", overlap(&s, &a));
+        assert!((overlap(&a, &s) - want).abs() < 1e-9);
+        assert!(strip(c(1.0, 1.0), c(1.0, 1.0), 1.0).is_none());
+    }
+}

@@ -1,0 +1,1 @@
+//! Tests of the fleet split on small fields.

@@ -1,0 +1,128 @@
+//! Several aircraft on every public field (the copies in `fields/`), width 5 and default options,
+//! K = 2, 3 and 4, without a home (each aircraft takes off where its route starts) and with one
+//! home all share (the field's first vertex). Each plan goes through its GeoJSON file and the
+//! independent checker: coverage, spray outside and obstacle rules as for one aircraft (coverage
+//! ≥ 98 % on each field, ≥ 99.5 % median, and the single aircraft's own coverage kept), sprayed
+//! areas pairwise disjoint (overlap between aircraft ≤ 0.1 % of the field), the smallest
+//! separation (sampled by the checker from the waypoint times) at or above the setting, and the
+//! median makespan within 10 % of the lower bound.
+//! Prints the table the README shows (`cargo test --test fleet -- --nocapture --test-threads 1`).
+
+use agri::{public_fields, stem};
+use agri_core::check::{check, min_separation, CheckOptions, DEFAULT_SEPARATION_DT_S};
+use agri_core::field::{parse_field_geojson, ParseOptions};
+use agri_core::io::plan_geojson::plan_to_geojson;
+use agri_core::io::plan_in::parse_plan_geojson;
+use agri_core::plan::{plan, PlanConfig};
+
+/// Largest overlap between aircraft, % of the sprayable area (the bound).
+const MAX_INTER_OVERLAP_PCT: f64 = 0.1;
+/// Largest median makespan ratio (the bound).
+const MAX_MEDIAN_RATIO: f64 = 1.10;
+/// Coverage on every field and its median, %: the single aircraft's rules (tests/public_fields.rs).
+const MIN_COVERAGE_PCT: f64 = 98.0;
+const MIN_MEDIAN_COVERAGE_PCT: f64 = 99.5;
+/// Spray outside the sprayable area at most, % (the single aircraft's rule).
+const MAX_OUTSIDE_PCT: f64 = 0.5;
+/// The fleet sprays the single aircraft's strips: its coverage may differ from the single
+/// aircraft's only by the round-off of the strip overlay, %.
+const COVERAGE_TOL_PCT: f64 = 0.01;
+
+/// Runs every field with K = 2, 3, 4, with a shared home at the field's first vertex or without
+/// a home; prints the table and returns the failures.
+fn run(with_home: bool) -> Vec<String> {
+    let files = public_fields();
+    assert!(files.len() >= 50, "expected the sample fields in fields/, found {}", files.len());
+    let mode = if with_home { "shared home at the first vertex" } else { "no home" };
+    let mut failures = Vec::new();
+    let (mut ratios, mut covs): (Vec<Vec<f64>>, Vec<f64>) = (vec![Vec::new(); 3], Vec::new());
+    println!("\n{mode}\n");
+    println!("| field | ha | 1 aircraft min | K=2 min (ratio) | K=3 min (ratio) | K=4 min (ratio) | closest m | overlap between aircraft % | coverage % |");
+    println!("|---|---|---|---|---|---|---|---|---|");
+    for f in &files {
+        let name = stem(f);
+        let text = std::fs::read_to_string(f).unwrap();
+        let input = parse_field_geojson(&text, &ParseOptions::default()).unwrap_or_else(|e| panic!("{name}: {e}"));
+        let home = with_home.then(|| input.field.boundary.0[0].exterior().0[0]);
+        let mut one_cfg = PlanConfig::new(5.0);
+        one_cfg.home = home;
+        let one = plan(&input.field, &one_cfg).unwrap_or_else(|e| panic!("{name}: {e}"));
+        let mut cells = Vec::new();
+        let mut closest = f64::INFINITY;
+        let mut worst_overlap: f64 = 0.0;
+        let mut worst_cov = f64::INFINITY;
+        for k in 2..=4u32 {
+            let mut cfg = PlanConfig::new(5.0).with_vehicles(k);
+            cfg.home = home;
+            let p = plan(&input.field, &cfg).unwrap_or_else(|e| panic!("{name} K={k}: {e}"));
+            let label = format!("{name} K={k} ({mode})");
+            let file = serde_json::to_string(&plan_to_geojson(&p, &input.frame)).unwrap();
+            let doc = parse_plan_geojson(&file, &input.frame).unwrap();
+            let rep = check(&input.field, &doc.lines, &CheckOptions::DEFAULT).unwrap();
+            let sep = min_separation(&doc.waypoints, DEFAULT_SEPARATION_DT_S).unwrap_or(f64::INFINITY);
+            let s = &p.summary;
+            let (ms, lb) = (s.makespan_s.unwrap(), s.makespan_lower_bound_s.unwrap());
+            let ratio = ms / lb;
+            ratios[k as usize - 2].push(ratio);
+            closest = closest.min(sep);
+            let inter = rep.inter_vehicle_overlap_pct.unwrap_or(0.0);
+            worst_overlap = worst_overlap.max(inter);
+            worst_cov = worst_cov.min(rep.coverage_pct);
+            cells.push(format!("{:.1} ({:.3})", ms / 60.0, ratio));
+            if rep.coverage_pct < MIN_COVERAGE_PCT || rep.coverage_pct < one.summary.coverage_pct - COVERAGE_TOL_PCT {
+                failures.push(format!("{label}: coverage {:.3} %, one aircraft {:.3} %", rep.coverage_pct, one.summary.coverage_pct));
+            }
+            if rep.outside_spray_pct > MAX_OUTSIDE_PCT {
+                failures.push(format!("{label}: outside {:.3} %", rep.outside_spray_pct));
+            }
+            if rep.obstacle_crossings > 0 || rep.outside_field_path_m > 0.0 {
+                failures.push(format!("{label}: {:?}", rep.errors));
+            }
+            if inter > MAX_INTER_OVERLAP_PCT {
+                failures.push(format!("{label}: overlap between aircraft {inter:.4} %"));
+            }
+            if sep < cfg.separation_m || s.min_separation_m.is_some_and(|m| m < cfg.separation_m) {
+                failures.push(format!("{label}: aircraft {sep:.2} m apart"));
+            }
+            if s.vehicles.as_ref().map(|v| v.len()) != Some(k as usize) || rep.vehicles > k as usize {
+                failures.push(format!("{label}: {} aircraft in the file, summary rows {:?}", rep.vehicles, s.vehicles));
+            }
+        }
+        covs.push(worst_cov);
+        println!(
+            "| {name} | {:.1} | {:.1} | {} | {:.1} | {:.4} | {:.2} |",
+            one.summary.sprayable_area_m2 / 1e4,
+            one.summary.est_time_s / 60.0,
+            cells.join(" | "),
+            closest,
+            worst_overlap,
+            worst_cov
+        );
+    }
+    covs.sort_by(f64::total_cmp);
+    let median_cov = covs[covs.len() / 2];
+    if median_cov < MIN_MEDIAN_COVERAGE_PCT {
+        failures.push(format!("{mode}: median coverage {median_cov:.3} %"));
+    }
+    for (i, r) in ratios.iter_mut().enumerate() {
+        r.sort_by(f64::total_cmp);
+        let median = r[r.len() / 2];
+        println!("\n{mode}, K={}: median makespan ratio {median:.4}, worst {:.4}", i + 2, r[r.len() - 1]);
+        if median > MAX_MEDIAN_RATIO {
+            failures.push(format!("{mode}, K={}: median makespan ratio {median:.4}", i + 2));
+        }
+    }
+    failures
+}
+
+#[test]
+fn every_public_field_shared_by_two_to_four_aircraft() {
+    let failures = run(false);
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+#[test]
+fn every_public_field_shared_from_one_home() {
+    let failures = run(true);
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
