@@ -27,6 +27,8 @@ const CUT_VERTEX_KEEP_M: f64 = 0.01;
 const CUT_REACH_WIDTHS: f64 = 2.0;
 /// Passes of relabelling stretches by the loops they overlap.
 const RELABEL_PASSES: usize = 4;
+/// Stretches overlapping each other by this share of a stretch's strip or more form one fold.
+const FOLD_SHARE: f64 = 0.25;
 /// The two pieces at a cut are checked against each other this many widths either side.
 const MUTUAL_WIDTHS: f64 = 2.0;
 
@@ -304,9 +306,105 @@ fn relabel_by_loops(ls: &mut [Labelled<'_>], width: f64) {
     if pairs.is_empty() {
         return;
     }
-    // Each stretch's partners, so that a pass can update labels one by one (no flip-flop).
+    // Candidate labellings: as they are; whole folds (stretches overlapping each other strongly)
+    // given to the band whose rows they overlap most; each then refined stretch by stretch. The
+    // one leaving the least area sprayed by two bands wins.
+    let start: Vec<Vec<usize>> = ls.iter().map(|l| l.labels.clone()).collect();
+    let folds = fold_labels(ls, &pairs, width);
+    let mut best: Option<(f64, Vec<Vec<usize>>)> = None;
+    for init in [start, folds] {
+        for refine in [false, true] {
+            let mut labels = init.clone();
+            if refine {
+                refine_labels(ls, &pairs, &mut labels);
+            }
+            let e = cross_area(ls, &pairs, &labels);
+            if best.as_ref().is_none_or(|b| e < b.0 - AREA_EPS_M2) {
+                best = Some((e, labels));
+            }
+        }
+    }
+    if let Some((_, labels)) = best {
+        for (l, lab) in ls.iter_mut().zip(labels) {
+            l.labels = lab;
+        }
+    }
+}
+
+/// Overlapping stretch pairs: (loop, stretch, loop, stretch, area).
+type Pairs = [(usize, usize, usize, usize, f64)];
+
+/// Area the stretches leave sprayed by two bands with `labels`: their overlap with other bands'
+/// rows and with stretches labelled otherwise.
+fn cross_area(ls: &[Labelled<'_>], pairs: &Pairs, labels: &[Vec<usize>]) -> f64 {
+    let mut e = 0.0;
+    for (l, lab) in ls.iter().zip(labels) {
+        for (score, &b) in l.row_score.iter().zip(lab) {
+            e += score.iter().filter(|x| x.0 != b).map(|x| x.1).sum::<f64>();
+        }
+    }
+    for &(li, k, lj, kj, area) in pairs {
+        if labels[li][k] != labels[lj][kj] {
+            e += area;
+        }
+    }
+    e
+}
+
+/// Stretches that overlap each other by a quarter of a stretch or more form folds (the two sides
+/// of a notch narrower than the spray, a hole's headland close to the rim's); each fold takes
+/// the band whose rows it overlaps most (stretches of a fold that overlaps no row keep theirs).
+fn fold_labels(ls: &[Labelled<'_>], pairs: &Pairs, width: f64) -> Vec<Vec<usize>> {
+    let base: Vec<usize> = ls.iter().scan(0, |acc, l| {
+        let b = *acc;
+        *acc += l.labels.len();
+        Some(b)
+    }).collect();
+    let total: usize = ls.iter().map(|l| l.labels.len()).sum();
+    let mut parent: Vec<usize> = (0..total).collect();
+    fn find(p: &mut [usize], mut x: usize) -> usize {
+        while p[x] != x {
+            p[x] = p[p[x]];
+            x = p[x];
+        }
+        x
+    }
+    for &(li, k, lj, kj, area) in pairs {
+        let strong = FOLD_SHARE * width * ls[li].step.min(ls[lj].step);
+        if area >= strong {
+            let (a, b) = (find(&mut parent, base[li] + k), find(&mut parent, base[lj] + kj));
+            if a != b {
+                parent[a] = b;
+            }
+        }
+    }
+    let mut score: std::collections::BTreeMap<usize, Vec<(usize, f64)>> = Default::default();
+    for (li, l) in ls.iter().enumerate() {
+        for (k, sc) in l.row_score.iter().enumerate() {
+            let root = find(&mut parent, base[li] + k);
+            let e = score.entry(root).or_default();
+            for &(b, a) in sc {
+                add(e, b, a);
+            }
+        }
+    }
+    let mut out: Vec<Vec<usize>> = ls.iter().map(|l| l.labels.clone()).collect();
+    for (li, l) in ls.iter().enumerate() {
+        for k in 0..l.labels.len() {
+            let root = find(&mut parent, base[li] + k);
+            if let Some(b) = score.get(&root).and_then(|s| argmax(s)) {
+                out[li][k] = b;
+            }
+        }
+    }
+    out
+}
+
+/// Stretch by stretch, each to the band it overlaps most (rows and other stretches), until
+/// nothing changes (a few passes at most).
+fn refine_labels(ls: &[Labelled<'_>], pairs: &Pairs, labels: &mut [Vec<usize>]) {
     let mut partners: Vec<Vec<Vec<(usize, usize, f64)>>> = ls.iter().map(|l| vec![Vec::new(); l.labels.len()]).collect();
-    for &(li, k, lj, kj, area) in &pairs {
+    for &(li, k, lj, kj, area) in pairs {
         partners[li][k].push((lj, kj, area));
         partners[lj][kj].push((li, k, area));
     }
@@ -319,11 +417,11 @@ fn relabel_by_loops(ls: &mut [Labelled<'_>], width: f64) {
                 }
                 let mut score = ls[li].row_score[k].clone();
                 for &(lj, kj, area) in &partners[li][k] {
-                    add(&mut score, ls[lj].labels[kj], area);
+                    add(&mut score, labels[lj][kj], area);
                 }
                 if let Some(b) = argmax(&score) {
-                    if b != ls[li].labels[k] {
-                        ls[li].labels[k] = b;
+                    if b != labels[li][k] {
+                        labels[li][k] = b;
                         changed = true;
                     }
                 }
@@ -353,8 +451,7 @@ fn pieces(local: &[Coord<f64>], l: &Labelled<'_>, rows: &Rows, width: f64) -> Ve
         }
         let next_change = (k + 1..n).find(|&j| label(j) != b1).unwrap_or(n);
         let u0 = k as f64 * step;
-        let window = (lo.max(u0 - CUT_REACH_WIDTHS * width), (next_change as f64 * step).min(u0 + CUT_REACH_WIDTHS * width));
-        let u = best_cut(walk, rows, window, u0, (b0, b1), width);
+        let u = best_cut(walk, rows, (lo, next_change as f64 * step), u0, (b0, b1), width);
         cuts.push((u, b1));
         lo = u;
     }
@@ -366,10 +463,8 @@ fn pieces(local: &[Coord<f64>], l: &Labelled<'_>, rows: &Rows, width: f64) -> Ve
         let total = walk.total();
         let first_cut = cuts.first().map_or(total, |c| c.0);
         let last_cut = cuts.last().map_or(0.0, |c| c.0);
-        let reach = CUT_REACH_WIDTHS * width;
         // Arc lengths past the seam are negative before it.
-        let window = ((last_cut - total).max(-reach), first_cut.min(reach));
-        let u = best_cut(walk, rows, window, 0.0, (b0, b1), width);
+        let u = best_cut(walk, rows, (last_cut - total, first_cut), 0.0, (b0, b1), width);
         if u > CUT_VERTEX_KEEP_M {
             cuts.insert(0, (u, b1));
             first_band = b0;
@@ -406,17 +501,85 @@ fn pieces(local: &[Coord<f64>], l: &Labelled<'_>, rows: &Rows, width: f64) -> Ve
     out
 }
 
-/// The arc length in [a, z] where a cut from band `b0` to band `b1` overlaps least: the piece
-/// before it (a width of it) with `b1`'s rows, the piece after it with `b0`'s rows, and the two
-/// with each other. `u0`, where the labels change, unless another place overlaps less.
+/// What the strips of the loop pieces (`pieces[i]`: loop i's pieces with their bands, local
+/// metres) overlap of other bands' strips (rows, and other pieces), m², attributed to each cut
+/// between the two bands (`n_cuts` of them; rows never overlap rows).
+pub(super) fn residual(pieces: &[Vec<(Vec<Coord<f64>>, usize)>], frame: SweepFrame, width: f64, rows: &Rows, n_cuts: usize) -> Vec<f64> {
+    let mut out = vec![0.0; n_cuts];
+    let mut charge = |a: usize, b: usize, area: f64| {
+        let (lo, hi) = (a.min(b), a.max(b).min(n_cuts));
+        let span = hi.saturating_sub(lo).max(1) as f64;
+        for c in out.iter_mut().take(hi).skip(lo) {
+            *c += area / span;
+        }
+    };
+    let half = 0.5 * width;
+    let mut quads: Vec<(usize, usize, Quad)> = Vec::new(); // (band, piece id, strip)
+    let mut id = 0;
+    for lp in pieces {
+        for (pts, band) in lp {
+            let sw: Vec<Coord<f64>> = pts.iter().map(|&c| frame.to_sweep(c)).collect();
+            for w in sw.windows(2) {
+                if let Some(q) = strip(w[0], w[1], half) {
+                    rows.shared(&q, None, &mut |b, area| {
+                        if b != *band {
+                            charge(b, *band, area);
+                        }
+                    });
+                    quads.push((*band, id, q));
+                }
+            }
+            id += 1;
+        }
+    }
+    let cell = width.max(1e-6);
+    let key = |p: Coord<f64>| ((p.x / cell).floor() as i64, (p.y / cell).floor() as i64);
+    let mut grid: std::collections::BTreeMap<(i64, i64), Vec<usize>> = Default::default();
+    for (qi, (_, _, q)) in quads.iter().enumerate() {
+        let (lo, hi) = bounds(q);
+        let (a, b) = (key(lo), key(hi));
+        for gx in a.0..=b.0 {
+            for gy in a.1..=b.1 {
+                grid.entry((gx, gy)).or_default().push(qi);
+            }
+        }
+    }
+    for (qi, (band, _, q)) in quads.iter().enumerate() {
+        let (lo, hi) = bounds(q);
+        let (a, b) = (key(lo), key(hi));
+        let mut seen: Vec<usize> = Vec::new();
+        for gx in a.0..=b.0 {
+            for gy in a.1..=b.1 {
+                seen.extend(grid.get(&(gx, gy)).into_iter().flatten().copied().filter(|&o| o > qi && quads[o].0 != *band));
+            }
+        }
+        seen.sort_unstable();
+        seen.dedup();
+        for o in seen {
+            let area = overlap(q, &quads[o].2);
+            if area > AREA_EPS_M2 {
+                charge(*band, quads[o].0, area);
+            }
+        }
+    }
+    out
+}
+
+/// The arc length in [a, z] (between the neighbouring cuts) where a cut from band `b0` to band
+/// `b1` overlaps least: the piece before it (up to two widths of it) with `b1`'s rows, the piece
+/// after it with `b0`'s rows, and the two with each other. `u0`, where the labels change, unless
+/// another place overlaps less; the cut stays within [`CUT_REACH_WIDTHS`] of it.
 fn best_cut(walk: &Walk<'_>, rows: &Rows, (a, z): (f64, f64), u0: f64, (b0, b1): (usize, usize), width: f64) -> f64 {
+    // The pieces either side end at the neighbouring cuts: the search window's ends.
+    let (start, end) = (a, z);
     let u0 = u0.clamp(a, z.max(a));
+    let (a, z) = (a.max(u0 - CUT_REACH_WIDTHS * width), z.min(u0 + CUT_REACH_WIDTHS * width));
     if z <= a {
         return u0;
     }
     let cost = |u: f64| -> f64 {
-        let before = walk.quads_wrapped(u - MUTUAL_WIDTHS * width, u);
-        let after = walk.quads_wrapped(u, u + MUTUAL_WIDTHS * width);
+        let before = walk.quads_wrapped((u - MUTUAL_WIDTHS * width).max(start), u);
+        let after = walk.quads_wrapped(u, (u + MUTUAL_WIDTHS * width).min(end));
         let mut c = 0.0;
         for q in &before {
             rows.shared(q, Some(b1), &mut |_, x| c += x);

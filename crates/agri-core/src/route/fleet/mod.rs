@@ -88,6 +88,14 @@ pub const SEPARATION_MARGIN_M: f64 = 0.05;
 /// Bins of the time profile per spray width across the driving direction.
 const PROFILE_BINS_PER_WIDTH: f64 = 4.0;
 
+/// Area two bands may both spray, as a share of all the plan sprays (split among the cuts): a cut
+/// leaving more (a hole's headland overlapping another band's, right at the cut) is moved by up
+/// to [`CUT_SHIFT_ROWS`] rows.
+const RESIDUAL_SHARE: f64 = 2e-4;
+
+/// Rows a cut may move to leave less area sprayed by two bands.
+const CUT_SHIFT_ROWS: usize = 3;
+
 /// Rounds of planning the bands and moving the cuts.
 const BALANCE_ROUNDS: usize = 4;
 
@@ -169,11 +177,15 @@ fn share(field: &Field, single: &Plan, spaces: &[PartSpace], cfg: &PlanConfig) -
     };
     let need = if cfg.separation_m > 0.0 { cfg.separation_m + SEPARATION_MARGIN_M } else { 0.0 };
     let vmax = cfg.speed_mps.max(cfg.transit_speed_mps);
+    // Area the bands may spray both, per cut: a small share of what the plan sprays.
+    let sprayed: f64 =
+        single.segments.iter().filter(|s| s.kind == SegmentKind::Spray).map(|s| polyline_length(&s.points) * w).sum();
+    let budget = RESIDUAL_SHARE * sprayed / kb.max(2) as f64;
     let mut over = vec![0.0; kb];
     let mut best: Option<Candidate> = None;
     for _ in 0..BALANCE_ROUNDS {
-        let cut_y: Vec<f64> = band::cuts(&profile, &heights, &over).into_iter().filter_map(|i| heights.get(i).copied()).collect();
-        let runs = own::runs(&single.segments, frame, w, &cut_y, probe, &outside);
+        let idx = band::cuts(&profile, &heights, &over);
+        let (cut_y, runs) = clean_cuts(idx, &heights, budget, &|ys: &[f64]| own::runs(&single.segments, frame, w, ys, probe, &outside));
         let mut routes: Vec<Vec<Segment>> = vec![Vec::new(); k];
         for (b, &v) in fliers.iter().enumerate() {
             let mine: Vec<&own::Run> = runs.iter().filter(|r| r.band == b).collect();
@@ -252,6 +264,57 @@ fn share(field: &Field, single: &Plan, spaces: &[PartSpace], cfg: &PlanConfig) -
     s.est_time_s = makespan;
     s.plan_ms = single.summary.plan_ms + started.elapsed().as_secs_f64() * 1e3;
     Ok(plan)
+}
+
+/// The cut heights for candidate indices `idx` into `heights`, and their runs: where a cut
+/// leaves more than `budget` m² sprayed by both its bands, it moves by up to
+/// [`CUT_SHIFT_ROWS`] rows (keeping the cuts in order) to where that area is least.
+fn clean_cuts(
+    mut idx: Vec<usize>,
+    heights: &[f64],
+    budget: f64,
+    runs: &dyn Fn(&[f64]) -> (Vec<own::Run>, Vec<f64>),
+) -> (Vec<f64>, Vec<own::Run>) {
+    let ys = |idx: &[usize]| -> Vec<f64> { idx.iter().filter_map(|&i| heights.get(i).copied()).collect() };
+    let (mut best_runs, mut res) = runs(&ys(&idx));
+    for c in 0..idx.len() {
+        if res.get(c).is_none_or(|r| *r <= budget) {
+            continue;
+        }
+        let lo = if c == 0 { 0 } else { idx[c - 1] + 1 };
+        let hi = idx.get(c + 1).map_or(heights.len(), |&n| n);
+        let base = idx[c];
+        let mut best = (res[c], base);
+        for d in 1..=CUT_SHIFT_ROWS {
+            for cand in [base.checked_sub(d), Some(base + d)].into_iter().flatten() {
+                if cand < lo || cand >= hi {
+                    continue;
+                }
+                let mut trial = idx.clone();
+                trial[c] = cand;
+                let (r, rr) = runs(&ys(&trial));
+                if rr.get(c).is_some_and(|x| *x < best.0) {
+                    best = (rr[c], cand);
+                    if best.0 <= budget {
+                        idx = trial;
+                        best_runs = r;
+                        res = rr;
+                        break;
+                    }
+                }
+            }
+            if best.0 <= budget {
+                break;
+            }
+        }
+        if idx[c] != best.1 {
+            idx[c] = best.1;
+            let (r, rr) = runs(&ys(&idx));
+            best_runs = r;
+            res = rr;
+        }
+    }
+    (ys(&idx), best_runs)
 }
 
 /// The field's height extent in `frame`: (y min, y max).

@@ -112,7 +112,8 @@ fn field_side(pts: &[Coord<f64>], probe: f64, outside: &dyn Fn(Coord<f64>) -> bo
 }
 
 /// The single aircraft's `segments` (flight order) shared out among the bands cut at the sorted
-/// heights `cuts`: its runs, in flight order. `probe` and `outside` find the field's side of a
+/// heights `cuts`: its runs, in flight order, and the area each cut leaves sprayed by both bands
+/// it separates, m² (see [`loops::residual`]). `probe` and `outside` find the field's side of a
 /// loop (see [`field_side`]).
 pub(super) fn runs(
     segments: &[Segment],
@@ -121,12 +122,12 @@ pub(super) fn runs(
     cuts: &[f64],
     probe: f64,
     outside: &dyn Fn(Coord<f64>) -> bool,
-) -> Vec<Run> {
+) -> (Vec<Run>, Vec<f64>) {
     let (Some(first), Some(last)) = (
         segments.iter().position(|s| s.kind == SegmentKind::Spray),
         segments.iter().rposition(|s| s.kind == SegmentKind::Spray),
     ) else {
-        return Vec::new();
+        return (Vec::new(), vec![0.0; cuts.len()]);
     };
     let work = &segments[first..=last];
     // Every row's strip, with its band.
@@ -162,12 +163,13 @@ pub(super) fn runs(
         .collect();
     let fb_refs: Vec<&dyn Fn(Coord<f64>, usize) -> usize> = fallbacks.iter().map(|f| f.as_ref()).collect();
     let loop_pts: Vec<&[Coord<f64>]> = loop_idx.iter().map(|&i| &work[i].points[..]).collect();
-    let mut cut_loops = if cuts.is_empty() {
+    let cut_loops = if cuts.is_empty() {
         loop_pts.iter().map(|p| vec![(p.to_vec(), 0)]).collect()
     } else {
         loops::cut(&loop_pts, frame, width, &rows, &fb_refs)
-    }
-    .into_iter();
+    };
+    let residual = loops::residual(&cut_loops, frame, width, &rows, cuts.len());
+    let mut cut_loops = cut_loops.into_iter();
     let mut out: Vec<Run> = Vec::new();
     let mut pending: Vec<Segment> = Vec::new();
     let push_spray = |out: &mut Vec<Run>, pending: &mut Vec<Segment>, pts: Vec<Coord<f64>>, band: usize| {
@@ -195,7 +197,7 @@ pub(super) fn runs(
             }
         }
     }
-    out
+    (out, residual)
 }
 
 #[cfg(test)]
@@ -233,7 +235,8 @@ mod tests {
             segs.push(seg(SegmentKind::Spray, vec![c(5.0, y), c(95.0, y)]));
         }
         let outside = |p: Coord<f64>| !(0.0..=100.0).contains(&p.x) || !(0.0..=40.0).contains(&p.y);
-        let rs = runs(&segs, frame, 5.0, &[20.0], 7.5, &outside);
+        let (rs, res) = runs(&segs, frame, 5.0, &[20.0], 7.5, &outside);
+        assert!(res[0] < 1e-6, "{res:?}");
         // The loop in four pieces (bottom and lower sides, the upper sides and top, then the
         // lower left side and bottom again), the rows in two runs.
         let bands: Vec<usize> = rs.iter().map(|r| r.band).collect();
@@ -259,7 +262,8 @@ mod tests {
         let cuts = cut_heights(&segs, frame, 5.0);
         assert_eq!(cuts, vec![5.0, 10.0, 15.0]);
         let never = |_: Coord<f64>| false;
-        let rs = runs(&segs, frame, 5.0, &[10.0], 7.5, &never);
+        let (rs, res) = runs(&segs, frame, 5.0, &[10.0], 7.5, &never);
+        assert_eq!(res, vec![0.0]);
         assert_eq!(rs.len(), 2);
         assert_eq!((rs[0].band, rs[0].segments.len()), (0, 3), "two rows and the turn between");
         assert_eq!((rs[1].band, rs[1].segments.len()), (1, 3));
