@@ -7,7 +7,7 @@ use std::time::Instant;
 #[ignore]
 fn probe() {
     let (mut a, mut b, mut c, mut d) = (0.0, 0.0, 0.0, 0.0);
-    for f in public_fields().into_iter().filter(|f| ["novosibirsk","ec_lv","nafta_117","cnh_blt"].iter().any(|n| stem(f).contains(n))) {
+    for f in public_fields().into_iter().filter(|f| ["novosibirsk","ec_lv","nafta_117","bg_maxholes","br_largest","bg_largest"].iter().any(|n| stem(f).contains(n))) {
         let text = std::fs::read_to_string(&f).unwrap();
         let input = parse_field_geojson(&text, &ParseOptions::default()).unwrap();
         let t = Instant::now();

@@ -20,6 +20,8 @@ const MAX_BINS: usize = 1 << 20;
 const REL_PRECISION: f64 = 1e-6;
 /// Most binary search steps.
 const MAX_STEPS: usize = 80;
+/// A row is never shared all to the band below (that is the next cut height).
+const SHARE_EPS: f64 = 1e-6;
 
 /// How the single aircraft's flying time is spread over the sweep frame's y.
 #[derive(Debug, Clone)]
@@ -88,33 +90,39 @@ impl Profile {
     }
 }
 
-/// The cuts (indices into the sorted candidate heights `heights`, increasing; one fewer than
-/// the bands) that make every band's time plus its overhead `over[b]` as equal as possible.
-pub(super) fn cuts(p: &Profile, heights: &[f64], over: &[f64]) -> Vec<usize> {
+/// The cuts that make every band's time plus its overhead `over[b]` as equal as possible, one
+/// fewer than the bands: each (j, f) is the candidate height `heights[j]` (sorted) with the share
+/// `f` (0 to 1) of the row just above it going below too. `top` is the height of the field's top.
+pub(super) fn cuts(p: &Profile, heights: &[f64], top: f64, over: &[f64]) -> Vec<(usize, f64)> {
     let k = over.len().max(1);
-    let f: Vec<f64> = heights.iter().map(|&y| p.at(y)).collect();
     if k == 1 || heights.len() + 1 < k {
         return Vec::new();
     }
-    let greedy = |t: f64| -> Option<Vec<usize>> {
+    // Time below each candidate height, and below the next one (or the top).
+    let f: Vec<f64> = heights.iter().map(|&y| p.at(y)).collect();
+    let next = |j: usize| f.get(j + 1).copied().unwrap_or_else(|| p.at(top));
+    // Time below position (j, s): the height plus the share s of the row above it.
+    let below = |j: usize, s: f64| f[j] + s * (next(j) - f[j]);
+    let greedy = |t: f64| -> Option<Vec<(usize, f64)>> {
         let mut out = Vec::with_capacity(k - 1);
-        let (mut below, mut next) = (0.0, 0usize);
+        let (mut done, mut next_j) = (0.0, 0usize);
         for (b, o) in over.iter().enumerate().take(k - 1) {
-            let target = below + (t - o);
-            // The highest candidate within the target, leaving one for each band above.
+            let target = done + (t - o);
+            // Candidates left for the bands above: one each.
             let room = heights.len() - (k - 2 - b);
-            let j = next + f[next..room].partition_point(|x| *x <= target);
-            let j = j.saturating_sub(1).max(next);
-            out.push(j);
-            below = f[j];
-            next = j + 1;
+            let j = (next_j + f[next_j..room].partition_point(|x| *x <= target)).saturating_sub(1).max(next_j);
+            let span = next(j) - f[j];
+            let s = if span > 0.0 && target > f[j] { ((target - f[j]) / span).min(1.0 - SHARE_EPS) } else { 0.0 };
+            out.push((j, s));
+            done = below(j, s);
+            next_j = j + 1;
         }
         let last = over.last().copied().unwrap_or(0.0);
-        (last + p.total() - below <= t).then_some(out)
+        (last + p.total() - done <= t).then_some(out)
     };
     let omax = over.iter().copied().fold(0.0, f64::max);
     let mut hi = omax + p.total() + 1.0;
-    let mut best = greedy(hi).unwrap_or_else(|| (0..k - 1).collect());
+    let mut best = greedy(hi).unwrap_or_else(|| (0..k - 1).map(|j| (j, 0.0)).collect());
     let mut lo = 0.0;
     for _ in 0..MAX_STEPS {
         if hi - lo <= REL_PRECISION * hi {
@@ -191,12 +199,19 @@ mod tests {
             .collect();
         let p = Profile::build(&segs, frame, speeds, 0.0, 95.0, 1.25);
         let heights: Vec<f64> = (0..19).map(|r| r as f64 * 5.0 + 2.5).collect();
-        assert_eq!(cuts(&p, &heights, &[0.0, 0.0]), vec![9], "ten rows each");
-        assert_eq!(cuts(&p, &heights, &[0.0; 4]), vec![4, 9, 14]);
-        // A band with 60 s more overhead (about 3 rows) gets fewer rows.
-        let c2 = cuts(&p, &heights, &[0.0, 60.0]);
-        assert!(c2[0] >= 10, "{c2:?}");
+        let at = |c: &[(usize, f64)]| -> Vec<f64> { c.iter().map(|&(j, s)| j as f64 + s).collect() };
+        // Ten rows each: the cut at the tenth height, or a hair into the row above it.
+        let c1 = at(&cuts(&p, &heights, 95.0, &[0.0, 0.0]));
+        assert!((c1[0] - 9.0).abs() < 0.1, "{c1:?}");
+        let c4 = at(&cuts(&p, &heights, 95.0, &[0.0; 4]));
+        for (got, want) in c4.iter().zip([4.0, 9.0, 14.0]) {
+            assert!((got - want).abs() < 0.1, "{c4:?}");
+        }
+        // A band with 60 s more overhead (about 3 rows) gets fewer rows: the band below gets
+        // half of them, a row and a half.
+        let c2 = at(&cuts(&p, &heights, 95.0, &[0.0, 60.0]));
+        assert!((c2[0] - 10.5).abs() < 0.1, "{c2:?}");
         // More bands than rows: no cuts.
-        assert!(cuts(&p, &heights[..2], &[0.0; 4]).is_empty());
+        assert!(cuts(&p, &heights[..2], 95.0, &[0.0; 4]).is_empty());
     }
 }

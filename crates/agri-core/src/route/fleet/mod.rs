@@ -51,6 +51,7 @@
 //! parts driven in other directions, the other parts' lines are shared out by the height of
 //! their middle, and strips of two aircraft may overlap there where a line crosses a cut.
 
+mod balance;
 mod band;
 mod chain;
 mod clock;
@@ -68,7 +69,7 @@ use crate::error::{AgriError, Result};
 use crate::field::Field;
 use crate::geom::{dist, polyline_length, SweepFrame};
 use crate::path::timing::{waypoints, Speeds};
-use crate::path::{Plan, Segment, SegmentKind, VehicleSummary, Waypoint};
+use crate::path::{Plan, SegmentKind, VehicleSummary, Waypoint};
 use crate::pipeline::PartSpace;
 use crate::plan::PlanConfig;
 use band::Profile;
@@ -89,19 +90,9 @@ pub const SEPARATION_MARGIN_M: f64 = 0.05;
 const PROFILE_BINS_PER_WIDTH: f64 = 4.0;
 
 /// Area two bands may both spray, as a share of all the plan sprays (split among the cuts): a cut
-/// leaving more (a hole's headland overlapping another band's, right at the cut) is moved by up
-/// to [`CUT_SHIFT_ROWS`] rows.
+/// leaving more (a hole's headland overlapping another band's, right at the cut) is moved (see
+/// `balance`).
 const RESIDUAL_SHARE: f64 = 2e-4;
-
-/// Rows a cut may move to leave less area sprayed by two bands.
-const CUT_SHIFT_ROWS: usize = 3;
-
-/// Rounds of planning the bands and moving the cuts.
-const BALANCE_ROUNDS: usize = 4;
-
-/// The rounds stop when the missions differ by less than this share of the makespan (or when a
-/// round brings no gain).
-const BALANCED: f64 = 0.005;
 
 /// Plans `field` for `cfg.vehicles` aircraft (see the module docs); with one, the single
 /// aircraft's plan (from the first of `cfg.homes` if given).
@@ -132,22 +123,6 @@ fn homes(cfg: &PlanConfig, k: usize) -> Vec<Option<Coord<f64>>> {
     }
 }
 
-/// One round's fleet plan.
-struct Candidate {
-    routes: Vec<Vec<Segment>>,
-    delays: Vec<f64>,
-    makespan: f64,
-}
-
-/// The route flown backwards.
-fn reversed(route: &[Segment]) -> Vec<Segment> {
-    route
-        .iter()
-        .rev()
-        .map(|s| Segment { points: s.points.iter().rev().copied().collect(), ..s.clone() })
-        .collect()
-}
-
 /// Shares `field` among `cfg.vehicles` aircraft, given the single aircraft's plan `single` and
 /// the free spaces of the field's parts.
 fn share(field: &Field, single: &Plan, spaces: &[PartSpace], cfg: &PlanConfig) -> Result<Plan> {
@@ -176,61 +151,27 @@ fn share(field: &Field, single: &Plan, spaces: &[PartSpace], cfg: &PlanConfig) -
         !spaces.iter().any(|s| s.free.contains(s.frame.to_sweep(p))) || field.no_spray.iter().any(|z| z.contains(&p))
     };
     let need = if cfg.separation_m > 0.0 { cfg.separation_m + SEPARATION_MARGIN_M } else { 0.0 };
-    let vmax = cfg.speed_mps.max(cfg.transit_speed_mps);
     // Area the bands may spray both, per cut: a small share of what the plan sprays.
     let sprayed: f64 =
         single.segments.iter().filter(|s| s.kind == SegmentKind::Spray).map(|s| polyline_length(&s.points) * w).sum();
-    let budget = RESIDUAL_SHARE * sprayed / kb.max(2) as f64;
-    let mut over = vec![0.0; kb];
-    let mut best: Option<Candidate> = None;
-    for _ in 0..BALANCE_ROUNDS {
-        let idx = band::cuts(&profile, &heights, &over);
-        let (cut_y, runs) = clean_cuts(idx, &heights, budget, &|ys: &[f64]| own::runs(&single.segments, frame, w, ys, probe, &outside));
-        let mut routes: Vec<Vec<Segment>> = vec![Vec::new(); k];
-        for (b, &v) in fliers.iter().enumerate() {
-            let mine: Vec<&own::Run> = runs.iter().filter(|r| r.band == b).collect();
-            routes[v] = chain::route(&mine, homes[v], spaces, v as u32);
-        }
-        let options: Vec<Vec<schedule::Track>> = routes
-            .iter()
-            .map(|r| {
-                if r.is_empty() {
-                    Vec::new()
-                } else {
-                    vec![schedule::track(&waypoints(r, &speeds, 0.0)), schedule::track(&waypoints(&reversed(r), &speeds, 0.0))]
-                }
-            })
-            .collect();
-        let chosen = schedule::delays(&options, &fliers, need, vmax);
-        let finish: Vec<f64> = (0..k)
-            .map(|v| {
-                let (d, a) = chosen[v];
-                options[v].get(a).and_then(|t| t.span()).map_or(0.0, |s| d + s.1)
-            })
-            .collect();
-        let makespan = finish.iter().copied().fold(0.0, f64::max);
-        let flying: Vec<f64> = fliers.iter().filter(|&&v| !routes[v].is_empty()).map(|&v| finish[v]).collect();
-        let spread = flying.iter().copied().fold(0.0, f64::max) - flying.iter().copied().fold(f64::INFINITY, f64::min);
-        for (b, &v) in fliers.iter().enumerate() {
-            let lower = if b == 0 { ylo } else { cut_y.get(b - 1).copied().unwrap_or(yhi) };
-            let upper = cut_y.get(b).copied().unwrap_or(yhi);
-            over[b] = finish[v] - (profile.at(upper) - profile.at(lower));
-        }
-        let improved = best.as_ref().is_none_or(|b| makespan < b.makespan);
-        if improved {
-            let routes = routes
-                .into_iter()
-                .zip(&chosen)
-                .map(|(r, &(_, a))| if a == 1 { reversed(&r) } else { r })
-                .collect();
-            best = Some(Candidate { routes, delays: chosen.iter().map(|c| c.0).collect(), makespan });
-        }
-        // Balanced, or the cuts moved without gain (the rows set the granularity).
-        if spread <= BALANCED * makespan || !improved {
-            break;
-        }
-    }
-    let Some(best) = best else {
+    let ctx = balance::Context {
+        segments: &single.segments,
+        frame,
+        width: w,
+        speeds,
+        spaces,
+        profile: &profile,
+        heights: &heights,
+        span: (ylo, yhi),
+        homes: &homes,
+        fliers: &fliers,
+        probe,
+        outside: &outside,
+        need,
+        vmax: cfg.speed_mps.max(cfg.transit_speed_mps),
+        budget: RESIDUAL_SHARE * sprayed / kb.max(2) as f64,
+    };
+    let Some(best) = ctx.best() else {
         return Err(AgriError::Internal("the fleet split produced no plan".into()));
     };
     let mut plan = Plan {
@@ -264,57 +205,6 @@ fn share(field: &Field, single: &Plan, spaces: &[PartSpace], cfg: &PlanConfig) -
     s.est_time_s = makespan;
     s.plan_ms = single.summary.plan_ms + started.elapsed().as_secs_f64() * 1e3;
     Ok(plan)
-}
-
-/// The cut heights for candidate indices `idx` into `heights`, and their runs: where a cut
-/// leaves more than `budget` m² sprayed by both its bands, it moves by up to
-/// [`CUT_SHIFT_ROWS`] rows (keeping the cuts in order) to where that area is least.
-fn clean_cuts(
-    mut idx: Vec<usize>,
-    heights: &[f64],
-    budget: f64,
-    runs: &dyn Fn(&[f64]) -> (Vec<own::Run>, Vec<f64>),
-) -> (Vec<f64>, Vec<own::Run>) {
-    let ys = |idx: &[usize]| -> Vec<f64> { idx.iter().filter_map(|&i| heights.get(i).copied()).collect() };
-    let (mut best_runs, mut res) = runs(&ys(&idx));
-    for c in 0..idx.len() {
-        if res.get(c).is_none_or(|r| *r <= budget) {
-            continue;
-        }
-        let lo = if c == 0 { 0 } else { idx[c - 1] + 1 };
-        let hi = idx.get(c + 1).map_or(heights.len(), |&n| n);
-        let base = idx[c];
-        let mut best = (res[c], base);
-        for d in 1..=CUT_SHIFT_ROWS {
-            for cand in [base.checked_sub(d), Some(base + d)].into_iter().flatten() {
-                if cand < lo || cand >= hi {
-                    continue;
-                }
-                let mut trial = idx.clone();
-                trial[c] = cand;
-                let (r, rr) = runs(&ys(&trial));
-                if rr.get(c).is_some_and(|x| *x < best.0) {
-                    best = (rr[c], cand);
-                    if best.0 <= budget {
-                        idx = trial;
-                        best_runs = r;
-                        res = rr;
-                        break;
-                    }
-                }
-            }
-            if best.0 <= budget {
-                break;
-            }
-        }
-        if idx[c] != best.1 {
-            idx[c] = best.1;
-            let (r, rr) = runs(&ys(&idx));
-            best_runs = r;
-            res = rr;
-        }
-    }
-    (ys(&idx), best_runs)
 }
 
 /// The field's height extent in `frame`: (y min, y max).

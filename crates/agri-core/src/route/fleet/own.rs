@@ -19,6 +19,8 @@ use geo::Coord;
 /// A spray line whose vertices' heights (sweep frame) differ by less than this is a swath row,
 /// m: round-off of the rotation to the local frame and back.
 const ROW_FLAT_M: f64 = 1e-6;
+/// A row is shared only this far from its ends at least, m: no sliver of spray line.
+const SHARE_END_KEEP_M: f64 = 0.05;
 /// Rows further apart than this many spray widths are not neighbours: the cut between them goes
 /// half a width above the lower one.
 const NEIGHBOUR_ROWS_WIDTHS: f64 = 1.5;
@@ -82,6 +84,95 @@ fn band_of(y: f64, cuts: &[f64]) -> usize {
     cuts.partition_point(|c| *c < y)
 }
 
+/// A cut between two bands: the line at height `y` (sweep frame), and the row just above it
+/// shared at `x`: its part left of `x` goes to the band below (−∞: none of it).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(super) struct Cut {
+    /// Height of the cut line.
+    pub y: f64,
+    /// Where the row just above the line is shared.
+    pub x: f64,
+}
+
+/// Which band the part of a row at height `y` around `x` belongs to.
+fn row_band(y: f64, x: f64, cuts: &[Cut], width: f64) -> usize {
+    cuts.iter().filter(|c| y > c.y && !(y < c.y + width && x < c.x)).count()
+}
+
+/// Where to share the row(s) just above height `y` so that the share `f` (0 to 1) of their
+/// length lies to the left: a sweep-frame x (−∞ for f = 0).
+pub(super) fn share_x(segments: &[Segment], frame: SweepFrame, width: f64, y: f64, f: f64) -> f64 {
+    if f <= 0.0 {
+        return f64::NEG_INFINITY;
+    }
+    let mut spans: Vec<(f64, f64)> = segments
+        .iter()
+        .filter(|s| s.kind == SegmentKind::Spray && is_row(&s.points, frame))
+        .filter_map(|s| {
+            let (a, b) = (frame.to_sweep(*s.points.first()?), frame.to_sweep(*s.points.last()?));
+            (a.y > y && a.y < y + width).then(|| (a.x.min(b.x), a.x.max(b.x)))
+        })
+        .collect();
+    spans.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let total: f64 = spans.iter().map(|s| s.1 - s.0).sum();
+    let mut want = f.min(1.0) * total;
+    for (x0, x1) in &spans {
+        if want <= x1 - x0 {
+            return x0 + want;
+        }
+        want -= x1 - x0;
+    }
+    f64::INFINITY
+}
+
+/// A row's pieces (local metres, in flight order) either side of the cuts' shares, each with its
+/// band.
+fn row_pieces(pts: &[Coord<f64>], frame: SweepFrame, cuts: &[Cut], width: f64) -> Vec<(Vec<Coord<f64>>, usize)> {
+    let sweep: Vec<Coord<f64>> = pts.iter().map(|&c| frame.to_sweep(c)).collect();
+    let y = sweep.first().map_or(0.0, |p| p.y);
+    // Share points strictly inside the row, in flight order.
+    let (x_first, x_last) = (sweep.first().map_or(0.0, |p| p.x), sweep.last().map_or(0.0, |p| p.x));
+    let (lo, hi) = (x_first.min(x_last), x_first.max(x_last));
+    let mut xs: Vec<f64> = cuts
+        .iter()
+        .filter(|c| y > c.y && y < c.y + width && c.x > lo + SHARE_END_KEEP_M && c.x < hi - SHARE_END_KEEP_M)
+        .map(|c| c.x)
+        .collect();
+    if x_last < x_first {
+        xs.sort_by(|a, b| b.total_cmp(a));
+    } else {
+        xs.sort_by(f64::total_cmp);
+    }
+    xs.dedup();
+    let mut out = Vec::new();
+    let mut cur = vec![pts[0]];
+    let mut xi = 0;
+    for i in 0..pts.len().saturating_sub(1) {
+        let (a, b) = (sweep[i], sweep[i + 1]);
+        while let Some(&x) = xs.get(xi) {
+            let inside = (a.x - x) * (b.x - x) < 0.0;
+            if !inside {
+                break;
+            }
+            let t = (x - a.x) / (b.x - a.x);
+            let p = Coord { x: pts[i].x + t * (pts[i + 1].x - pts[i].x), y: pts[i].y + t * (pts[i + 1].y - pts[i].y) };
+            cur.push(p);
+            out.push(std::mem::replace(&mut cur, vec![p]));
+            xi += 1;
+        }
+        cur.push(pts[i + 1]);
+    }
+    out.push(cur);
+    out.into_iter()
+        .filter(|p| p.len() >= 2)
+        .map(|p| {
+            let m = frame.to_sweep(Coord { x: 0.5 * (p[0].x + p[p.len() - 1].x), y: 0.5 * (p[0].y + p[p.len() - 1].y) });
+            let band = row_band(y, m.x, cuts, width);
+            (p, band)
+        })
+        .collect()
+}
+
 /// Which side of the polyline `pts` (local metres) the field lies on: +1 left, −1 right, 0
 /// unknown. Probes `probe` metres either side of sampled legs; `outside` tells a point outside
 /// the sprayable side (out of the free space, or in a no-spray zone).
@@ -119,10 +210,11 @@ pub(super) fn runs(
     segments: &[Segment],
     frame: SweepFrame,
     width: f64,
-    cuts: &[f64],
+    cuts: &[Cut],
     probe: f64,
     outside: &dyn Fn(Coord<f64>) -> bool,
 ) -> (Vec<Run>, Vec<f64>) {
+    let heights: Vec<f64> = cuts.iter().map(|c| c.y).collect();
     let (Some(first), Some(last)) = (
         segments.iter().position(|s| s.kind == SegmentKind::Spray),
         segments.iter().rposition(|s| s.kind == SegmentKind::Spray),
@@ -131,12 +223,19 @@ pub(super) fn runs(
     };
     let work = &segments[first..=last];
     // Every row's strip, with its band.
+    // Every row's pieces, with their bands.
+    let row_parts: Vec<Option<Vec<(Vec<Coord<f64>>, usize)>>> = work
+        .iter()
+        .map(|s| (s.kind == SegmentKind::Spray && is_row(&s.points, frame)).then(|| row_pieces(&s.points, frame, cuts, width)))
+        .collect();
     let rows = Rows::new(
-        work.iter()
-            .filter(|s| s.kind == SegmentKind::Spray && is_row(&s.points, frame))
-            .filter_map(|s| {
-                let (a, b) = (frame.to_sweep(*s.points.first()?), frame.to_sweep(*s.points.last()?));
-                Some(RowStrip { y: a.y, x0: a.x.min(b.x), x1: a.x.max(b.x), band: band_of(a.y, cuts) })
+        row_parts
+            .iter()
+            .flatten()
+            .flatten()
+            .filter_map(|(pts, band)| {
+                let (a, b) = (frame.to_sweep(*pts.first()?), frame.to_sweep(*pts.last()?));
+                Some(RowStrip { y: a.y, x0: a.x.min(b.x), x1: a.x.max(b.x), band: *band })
             })
             .collect(),
         0.5 * width,
@@ -149,6 +248,7 @@ pub(super) fn runs(
     let sides: Vec<f64> =
         loop_idx.iter().map(|&i| if cuts.is_empty() { 0.0 } else { field_side(&work[i].points, probe, outside) }).collect();
     // A stretch of loop that overlaps nothing goes by the height of its strip's inner edge.
+    let heights = &heights;
     let fallbacks: Vec<Box<dyn Fn(Coord<f64>, usize) -> usize + '_>> = sweeps
         .iter()
         .zip(&sides)
@@ -157,7 +257,7 @@ pub(super) fn runs(
                 let (a, b) = (sweep[leg], sweep[(leg + 1).min(sweep.len() - 1)]);
                 let l = dist(a, b);
                 let ny = if l > 0.0 { (b.x - a.x) / l } else { 0.0 };
-                band_of(p.y + side * 0.5 * width * ny, cuts)
+                band_of(p.y + side * 0.5 * width * ny, heights)
             }) as Box<dyn Fn(Coord<f64>, usize) -> usize + '_>
         })
         .collect();
@@ -185,12 +285,13 @@ pub(super) fn runs(
             }
         }
     };
-    for s in work {
+    for (s, parts) in work.iter().zip(row_parts) {
         if s.kind != SegmentKind::Spray {
             pending.push(s.clone());
-        } else if is_row(&s.points, frame) {
-            let y = s.points.first().map_or(0.0, |&c| frame.to_sweep(c).y);
-            push_spray(&mut out, &mut pending, s.points.clone(), band_of(y, cuts));
+        } else if let Some(parts) = parts {
+            for (pts, band) in parts {
+                push_spray(&mut out, &mut pending, pts, band);
+            }
         } else {
             for (pts, band) in cut_loops.next().unwrap_or_default() {
                 push_spray(&mut out, &mut pending, pts, band);
@@ -235,7 +336,7 @@ mod tests {
             segs.push(seg(SegmentKind::Spray, vec![c(5.0, y), c(95.0, y)]));
         }
         let outside = |p: Coord<f64>| !(0.0..=100.0).contains(&p.x) || !(0.0..=40.0).contains(&p.y);
-        let (rs, res) = runs(&segs, frame, 5.0, &[20.0], 7.5, &outside);
+        let (rs, res) = runs(&segs, frame, 5.0, &[Cut { y: 20.0, x: f64::NEG_INFINITY }], 7.5, &outside);
         assert!(res[0] < 1e-6, "{res:?}");
         // The loop in four pieces (bottom and lower sides, the upper sides and top, then the
         // lower left side and bottom again), the rows in two runs.
@@ -262,11 +363,24 @@ mod tests {
         let cuts = cut_heights(&segs, frame, 5.0);
         assert_eq!(cuts, vec![5.0, 10.0, 15.0]);
         let never = |_: Coord<f64>| false;
-        let (rs, res) = runs(&segs, frame, 5.0, &[10.0], 7.5, &never);
+        let cut = |y: f64| Cut { y, x: f64::NEG_INFINITY };
+        let (rs, res) = runs(&segs, frame, 5.0, &[cut(10.0)], 7.5, &never);
         assert_eq!(res, vec![0.0]);
         assert_eq!(rs.len(), 2);
         assert_eq!((rs[0].band, rs[0].segments.len()), (0, 3), "two rows and the turn between");
         assert_eq!((rs[1].band, rs[1].segments.len()), (1, 3));
         assert_eq!(rs[1].start(), Some(c(0.0, 12.5)));
+        // Sharing the row above the cut at x = 20: its left part (flown leftwards, so last)
+        // goes below. Row 2 runs 0 → 50: its first 20 m go to band 0.
+        let x = share_x(&segs, frame, 5.0, 10.0, 0.4);
+        assert!((x - 20.0).abs() < 1e-9, "{x}");
+        let (rs, _) = runs(&segs, frame, 5.0, &[Cut { y: 10.0, x }], 7.5, &never);
+        let sprays: Vec<(usize, f64)> = rs
+            .iter()
+            .flat_map(|r| r.segments.iter().filter(|s| s.kind == SegmentKind::Spray).map(move |s| (r.band, crate::geom::polyline_length(&s.points))))
+            .collect();
+        assert_eq!(sprays.len(), 5, "{sprays:?}");
+        let below: f64 = sprays.iter().filter(|s| s.0 == 0).map(|s| s.1).sum();
+        assert!((below - 120.0).abs() < 1e-9, "{below}");
     }
 }
