@@ -1,7 +1,7 @@
 //! `agri-cli check`: the independent checker on any plan that follows the output contract.
 
 use crate::common::{read_field, read_text};
-use agri_core::check::{check, CheckOptions};
+use agri_core::check::{check, min_separation, CheckOptions, DEFAULT_SEPARATION_DT_S};
 use agri_core::io::plan_in::parse_plan_geojson;
 use anyhow::Result;
 use clap::Args;
@@ -21,6 +21,10 @@ pub struct CheckArgs {
     /// Clearance the path must keep from obstacles, m.
     #[arg(long, default_value_t = 0.0)]
     pub clearance: f64,
+    /// Smallest distance two aircraft must keep at every instant, m, checked from the waypoint
+    /// times (0: not checked).
+    #[arg(long, default_value_t = agri_core::route::fleet::DEFAULT_SEPARATION_M)]
+    pub separation: f64,
     /// Print the report as one JSON object.
     #[arg(long)]
     pub json: bool,
@@ -34,9 +38,21 @@ pub fn run(a: CheckArgs) -> Result<ExitCode> {
     let mut opts = CheckOptions::DEFAULT;
     opts.width_m = a.width.or(doc.width_m);
     opts.clearance_m = a.clearance;
-    let rep = check(&input.field, &doc.lines, &opts)?;
+    let mut rep = check(&input.field, &doc.lines, &opts)?;
+    if !(a.separation.is_finite() && a.separation >= 0.0) {
+        anyhow::bail!(agri_core::AgriError::option("separation", format!("must be zero or a positive number, got {}", a.separation)));
+    }
+    // Separation between aircraft, from the waypoint times (None: never two airborne at once).
+    let separation = min_separation(&doc.waypoints, DEFAULT_SEPARATION_DT_S);
+    if let Some(d) = separation.filter(|d| a.separation > 0.0 && *d < a.separation) {
+        rep.errors.push(format!("two aircraft come {d:.2} m close, less than the separation of {} m", a.separation));
+    }
     if a.json {
-        println!("{}", serde_json::to_string(&rep)?);
+        let mut v = serde_json::to_value(&rep)?;
+        if let Some(m) = v.as_object_mut() {
+            m.insert("min_separation_m".into(), serde_json::json!(separation));
+        }
+        println!("{}", serde_json::to_string(&v)?);
     } else {
         println!(
             "coverage {:.3} %, overlap {:.3} %, outside {:.3} %, path {:.1} m (spray {:.1}, turn {:.1}, transit {:.1}), obstacle crossings {}, outside field {:.2} m",
@@ -50,6 +66,10 @@ pub fn run(a: CheckArgs) -> Result<ExitCode> {
             rep.obstacle_crossings,
             rep.outside_field_path_m
         );
+        if let Some(d) = separation {
+            let inter = rep.inter_vehicle_overlap_pct.unwrap_or(0.0);
+            println!("{} aircraft: closest {d:.2} m apart (separation {} m), sprayed by two {inter:.4} %", rep.vehicles, a.separation);
+        }
         for e in &rep.errors {
             println!("error: {e}");
         }

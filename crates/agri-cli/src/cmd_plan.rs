@@ -62,9 +62,17 @@ pub struct PlanArgs {
     /// Headland passes flown first around the rim.
     #[arg(long, default_value_t = 1)]
     pub headland: u32,
-    /// Take-off and landing point, lon,lat (x,y for a local field).
+    /// Take-off and landing point, lon,lat (x,y for a local field): once for a home every aircraft
+    /// shares, or once per aircraft (as many times as --vehicles).
     #[arg(long, value_parser = parse_pair, allow_hyphen_values = true)]
-    pub home: Option<[f64; 2]>,
+    pub home: Vec<[f64; 2]>,
+    /// Number of aircraft sharing the field (each flies its own band; take-offs are staggered so
+    /// that they keep --separation).
+    #[arg(long, default_value_t = 1)]
+    pub vehicles: u32,
+    /// Smallest distance kept between two aircraft at every instant, m (0: not kept).
+    #[arg(long, default_value_t = agri_core::route::fleet::DEFAULT_SEPARATION_M)]
+    pub separation: f64,
     /// Origin of the local frame, lon,lat (default: the field's properties.origin, or its centre).
     #[arg(long, value_parser = parse_pair, allow_hyphen_values = true)]
     pub origin: Option<[f64; 2]>,
@@ -118,9 +126,14 @@ pub fn run(a: PlanArgs) -> Result<ExitCode> {
     cfg.headland = a.headland;
     cfg.max_vertices = a.max_vertices;
     cfg.max_rows = a.max_rows;
-    if let Some(h) = a.home {
-        cfg.home = Some(input.frame.to_local(geo::Coord { x: h[0], y: h[1] }));
+    let homes: Vec<geo::Coord<f64>> = a.home.iter().map(|h| input.frame.to_local(geo::Coord { x: h[0], y: h[1] })).collect();
+    match homes.as_slice() {
+        [] => {}
+        [h] => cfg.home = Some(*h),
+        _ => cfg.homes = homes,
     }
+    cfg.vehicles = a.vehicles;
+    cfg.separation_m = a.separation;
     let p = plan(&input.field, &cfg)?;
     let doc = plan_to_geojson(&p, &input.frame);
     let text = serde_json::to_string(&doc)?;
@@ -158,6 +171,10 @@ pub fn run(a: PlanArgs) -> Result<ExitCode> {
             s.est_time_s,
             s.plan_ms
         );
+        if let (Some(m), Some(r)) = (s.makespan_s, s.makespan_ratio) {
+            let closest = s.min_separation_m.map_or("never airborne together".to_string(), |d| format!("closest {d:.1} m apart"));
+            eprintln!("{} aircraft: last lands after {m:.0} s ({r:.3} × the lower bound), {closest}", a.vehicles);
+        }
     }
     Ok(ExitCode::SUCCESS)
 }
