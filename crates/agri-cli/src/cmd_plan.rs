@@ -36,19 +36,19 @@ pub struct PlanArgs {
     #[arg(long, value_enum, default_value = "boustrophedon")]
     pub algo: AlgoArg,
     /// Spray width R, metres.
-    #[arg(long, default_value_t = 5.0)]
+    #[arg(long, default_value_t = 5.0, allow_negative_numbers = true)]
     pub width: f64,
     /// Spray speed, m/s.
-    #[arg(long, default_value_t = 5.0)]
+    #[arg(long, default_value_t = 5.0, allow_negative_numbers = true)]
     pub speed: f64,
     /// Transit speed (nozzles off), m/s.
-    #[arg(long, default_value_t = 8.0)]
+    #[arg(long, default_value_t = 8.0, allow_negative_numbers = true)]
     pub transit_speed: f64,
     /// Turn radius, m (0: stop and turn on the spot).
-    #[arg(long, default_value_t = 0.0)]
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
     pub turn_radius: f64,
     /// Distance kept from obstacles, m.
-    #[arg(long, default_value_t = 1.0)]
+    #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
     pub clearance: f64,
     /// Fixed driving direction, degrees clockwise from north (default: searched).
     #[arg(long, allow_negative_numbers = true)]

@@ -1,0 +1,204 @@
+//! The CLI on good and bad input: exit codes, one-line messages that name the problem and where
+//! it is, and no output file left behind on an error.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn bin() -> PathBuf {
+    PathBuf::from(env!("CARGO_BIN_EXE_agri-cli"))
+}
+
+fn fields() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fields")
+}
+
+/// A GeoJSON Feature with one Polygon given as rings of lon/lat pairs, around (8.03, 52.36).
+fn polygon(rings: &[&[(f64, f64)]]) -> String {
+    let rs: Vec<String> = rings
+        .iter()
+        .map(|r| {
+            let pts: Vec<String> = r.iter().map(|(x, y)| format!("[{},{}]", 8.03 + x * 1e-5, 52.36 + y * 1e-5)).collect();
+            format!("[{}]", pts.join(","))
+        })
+        .collect();
+    format!(r#"{{"type":"Feature","properties":{{}},"geometry":{{"type":"Polygon","coordinates":[{}]}}}}"#, rs.join(","))
+}
+
+const SQUARE: &[(f64, f64)] = &[(0.0, 0.0), (1000.0, 0.0), (1000.0, 1000.0), (0.0, 1000.0), (0.0, 0.0)];
+
+/// Runs `plan` on `text` (written to a file) with extra args; returns (exit code, stderr, output
+/// file exists).
+fn plan_text(text: &str, extra: &[&str]) -> (i32, String, bool) {
+    let dir = tempfile::tempdir().unwrap();
+    let f = dir.path().join("field.geojson");
+    std::fs::write(&f, text).unwrap();
+    let out = dir.path().join("plan.geojson");
+    let o = Command::new(bin())
+        .arg("plan")
+        .arg(&f)
+        .arg("-o")
+        .arg(&out)
+        .args(extra)
+        .output()
+        .unwrap();
+    let leftovers = std::fs::read_dir(dir.path()).unwrap().count() > 1;
+    (o.status.code().unwrap_or(-1), String::from_utf8_lossy(&o.stderr).into_owned(), out.exists() || leftovers)
+}
+
+fn assert_refused(text: &str, extra: &[&str], words: &[&str]) {
+    let (code, err, out) = plan_text(text, extra);
+    assert_eq!(code, 2, "exit code for {words:?}: {err}");
+    assert!(!out, "an output file was left for {words:?}");
+    assert_eq!(err.trim_end().lines().count(), 1, "one line: {err}");
+    for w in words {
+        assert!(err.to_lowercase().contains(&w.to_lowercase()), "{err:?} should mention {w:?}");
+    }
+}
+
+#[test]
+fn plans_a_sample_field() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("plan.geojson");
+    let o = Command::new(bin())
+        .args(["plan", "--algo", "boustrophedon", "--width", "5"])
+        .arg(fields().join("fiboa_at_withhole_4p0ha.geojson"))
+        .arg("-o")
+        .arg(&out)
+        .arg("--json")
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let s: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    for k in [
+        "field_area_m2", "sprayable_area_m2", "n_cells", "n_swaths", "spray_length_m", "turn_length_m",
+        "transit_length_m", "path_length_m", "est_time_s", "plan_ms", "coverage_pct", "overlap_pct",
+        "outside_spray_pct",
+    ] {
+        assert!(s.get(k).is_some_and(|v| v.is_number()), "summary lacks {k}");
+    }
+    assert!(s["coverage_pct"].as_f64().unwrap() > 98.0);
+    let plan: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
+    let feats = plan["features"].as_array().unwrap();
+    let kinds: std::collections::BTreeSet<&str> = feats.iter().filter_map(|f| f["properties"]["kind"].as_str()).collect();
+    for k in ["spray", "turn", "transit", "waypoint", "cell"] {
+        assert!(kinds.contains(k), "no {k} feature");
+    }
+    for f in feats {
+        let p = &f["properties"];
+        assert!(p["vehicle"].is_u64() || p["kind"] == "cell", "{p}");
+        if p["kind"] == "spray" {
+            assert_eq!(p["width_m"].as_f64(), Some(5.0));
+        }
+        if p["kind"] == "waypoint" {
+            assert!(p["t_s"].is_number() && p["speed_mps"].is_number() && p["spray"].is_boolean());
+        }
+    }
+    // The checker agrees and finds nothing wrong.
+    let c = Command::new(bin())
+        .arg("check")
+        .arg(fields().join("fiboa_at_withhole_4p0ha.geojson"))
+        .arg(&out)
+        .arg("--json")
+        .output()
+        .unwrap();
+    assert!(c.status.success(), "{}", String::from_utf8_lossy(&c.stdout));
+    let r: serde_json::Value = serde_json::from_slice(&c.stdout).unwrap();
+    assert_eq!(r["obstacle_crossings"], 0);
+    // The file's coordinates are rounded to 1e-9 degrees (0.1 mm): the figures agree closely.
+    assert!((r["coverage_pct"].as_f64().unwrap() - s["coverage_pct"].as_f64().unwrap()).abs() < 0.01);
+}
+
+#[test]
+fn same_input_same_bytes() {
+    let run = || {
+        let dir = tempfile::tempdir().unwrap();
+        let out = dir.path().join("p.geojson");
+        let o = Command::new(bin())
+            .arg("plan")
+            .arg(fields().join("fiboa_cz_mostconcave_3p1ha.geojson"))
+            .arg("-o")
+            .arg(&out)
+            .output()
+            .unwrap();
+        assert!(o.status.success());
+        std::fs::read(&out).unwrap()
+    };
+    assert!(run() == run(), "two runs wrote different bytes");
+}
+
+#[test]
+fn unclosed_ring() {
+    let ring: &[(f64, f64)] = &[(0.0, 0.0), (1000.0, 0.0), (1000.0, 1000.0), (0.0, 1000.0)];
+    assert_refused(&polygon(&[ring]), &[], &["not closed", "feature 0", "ring"]);
+}
+
+#[test]
+fn self_intersecting_ring() {
+    let bow: &[(f64, f64)] = &[(0.0, 0.0), (1000.0, 1000.0), (1000.0, 0.0), (0.0, 1000.0), (0.0, 0.0)];
+    assert_refused(&polygon(&[bow]), &[], &["self-intersect", "feature 0", "vertex"]);
+}
+
+#[test]
+fn too_few_vertices() {
+    let r: &[(f64, f64)] = &[(0.0, 0.0), (1000.0, 0.0), (0.0, 0.0)];
+    assert_refused(&polygon(&[r]), &[], &["3 distinct", "feature 0"]);
+}
+
+#[test]
+fn nan_coordinate() {
+    let text = r#"{"type":"Feature","properties":{},"geometry":{"type":"Polygon","coordinates":[[[8.03,52.36],[NaN,52.36],[8.04,52.37],[8.03,52.36]]]}}"#;
+    assert_refused(text, &[], &["nan", "vertex 1"]);
+}
+
+#[test]
+fn latitude_out_of_range_and_swapped() {
+    let text = r#"{"type":"Feature","properties":{},"geometry":{"type":"Polygon","coordinates":[[[52.36,98.03],[52.37,98.03],[52.37,98.04],[52.36,98.03]]]}}"#;
+    assert_refused(text, &[], &["swapped", "vertex 0"]);
+    let text = r#"{"type":"Feature","properties":{},"geometry":{"type":"Polygon","coordinates":[[[108.03,152.36],[108.04,152.36],[108.04,152.37],[108.03,152.36]]]}}"#;
+    assert_refused(text, &[], &["latitude", "vertex 0"]);
+}
+
+#[test]
+fn hole_outside_the_field() {
+    let hole: &[(f64, f64)] = &[(2000.0, 2000.0), (2100.0, 2000.0), (2100.0, 2100.0), (2000.0, 2100.0), (2000.0, 2000.0)];
+    assert_refused(&polygon(&[SQUARE, hole]), &[], &["outside", "ring 1"]);
+}
+
+#[test]
+fn overlapping_holes() {
+    let a: &[(f64, f64)] = &[(100.0, 100.0), (400.0, 100.0), (400.0, 400.0), (100.0, 400.0), (100.0, 100.0)];
+    let b: &[(f64, f64)] = &[(300.0, 300.0), (600.0, 300.0), (600.0, 600.0), (300.0, 600.0), (300.0, 300.0)];
+    assert_refused(&polygon(&[SQUARE, a, b]), &[], &["overlap", "ring"]);
+}
+
+#[test]
+fn empty_collection_and_no_field() {
+    assert_refused(r#"{"type":"FeatureCollection","features":[]}"#, &[], &["empty"]);
+    let only_obstacle = r#"{"type":"FeatureCollection","features":[{"type":"Feature","properties":{"role":"obstacle","radius_m":2},"geometry":{"type":"Point","coordinates":[8.03,52.36]}}]}"#;
+    assert_refused(only_obstacle, &[], &["no field"]);
+}
+
+#[test]
+fn bad_spray_widths() {
+    let f = polygon(&[SQUARE]);
+    assert_refused(&f, &["--width", "0"], &["--width", "positive"]);
+    assert_refused(&f, &["--width", "-3"], &["--width"]);
+    assert_refused(&f, &["--width", "NaN"], &["--width"]);
+    // A strip 30 m wide fits in no part of a field 20 m across.
+    let narrow: &[(f64, f64)] = &[(0.0, 0.0), (2000.0, 0.0), (2000.0, 20.0), (0.0, 20.0), (0.0, 0.0)];
+    assert_refused(&polygon(&[narrow]), &["--width", "30"], &["--width", "wider than the field"]);
+}
+
+#[test]
+fn wrong_file_format() {
+    assert_refused("this is not json", &[], &["json"]);
+    assert_refused("<kml></kml>", &[], &["json"]);
+    assert_refused(r#"{"type":"Topology","objects":{}}"#, &[], &["geojson"]);
+}
+
+#[test]
+fn missing_file() {
+    let o = Command::new(bin()).args(["plan", "/nonexistent/field.geojson"]).output().unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("/nonexistent/field.geojson"));
+}
