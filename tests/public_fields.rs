@@ -60,3 +60,29 @@ fn every_public_field_is_covered_and_safe() {
     assert!(median >= 99.5, "median coverage {median:.3} %");
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
+
+/// The grid point-based planner (Div = 2) on every public field: no segment crosses an obstacle,
+/// spray outside ≤ 0.5 %, the path stays in the field, median coverage ≥ 98 %.
+#[test]
+fn grid_planner_on_every_public_field() {
+    let mut cov = Vec::new();
+    let mut failures = Vec::new();
+    for f in &public_fields() {
+        let text = std::fs::read_to_string(f).unwrap();
+        let input = parse_field_geojson(&text, &ParseOptions::default()).unwrap();
+        let mut cfg = PlanConfig::new(5.0);
+        cfg.algorithm = agri_core::plan::Algorithm::Grid;
+        cfg.div = 2;
+        let p = plan(&input.field, &cfg).unwrap_or_else(|e| panic!("{}: {e}", f.display()));
+        let rep = check(&input.field, &path_lines(&p), &CheckOptions::DEFAULT).unwrap();
+        println!("{}: grid coverage {:.2} %, overlap {:.2} %", stem(f), rep.coverage_pct, rep.overlap_pct);
+        cov.push(rep.coverage_pct);
+        if rep.outside_spray_pct > 0.5 || rep.obstacle_crossings > 0 || rep.outside_field_path_m > 0.0 {
+            failures.push(format!("{}: {:?}", stem(f), rep.errors));
+        }
+    }
+    cov.sort_by(f64::total_cmp);
+    let median = cov[cov.len() / 2];
+    assert!(median >= 98.0, "grid median coverage {median:.3} %");
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}

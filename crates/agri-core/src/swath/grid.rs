@@ -26,48 +26,60 @@ use crate::decomp::MonotoneCell;
 use crate::region::SmallObstacle;
 use geo::{ConvexHull, Coord};
 
+/// The paper's discriminant for one convex, counter-clockwise polygon (eqs. 8 and 9): for each
+/// edge i the angle θᵢ, kept as its sine and cosine so that testing a point is a few products.
+#[derive(Debug, Clone)]
+pub struct Discriminant {
+    /// Per edge: its start point and (sin θᵢ, cos θᵢ).
+    edges: Vec<(Coord<f64>, f64, f64)>,
+}
+
+impl Discriminant {
+    /// The discriminant of the convex, counter-clockwise polygon `cell` (an open or closed ring).
+    pub fn new(cell: &[Coord<f64>]) -> Self {
+        let n = cell.len();
+        let mut edges = Vec::with_capacity(n);
+        for i in 0..n {
+            let a = cell[i];
+            let b = cell[(i + 1) % n];
+            if a == b {
+                continue;
+            }
+            // Eq. (8): the edge's angle to the x axis.
+            let theta = (b.y - a.y).atan2(b.x - a.x);
+            edges.push((a, theta.sin(), theta.cos()));
+        }
+        Discriminant { edges }
+    }
+
+    /// Each point rotated by −θᵢ into the frame of edge i (eq. 9): its y there is its signed
+    /// distance to the left of the edge.
+    fn rotated_ys(&self, p: Coord<f64>) -> impl Iterator<Item = f64> + '_ {
+        self.edges.iter().map(move |&(a, s, c)| -s * (p.x - a.x) + c * (p.y - a.y))
+    }
+
+    /// Eq. (10): kept if the point lies more than `margin` inside every edge.
+    pub fn keeps(&self, p: Coord<f64>, margin: f64) -> bool {
+        self.edges.len() >= 3 && self.rotated_ys(p).all(|y| y > margin)
+    }
+
+    /// Eqs. (16) to (19), the opposite test for an obstacle: true if the point lies within
+    /// `margin` outside every edge, i.e. too close to (or inside) the obstacle.
+    pub fn near_obstacle(&self, p: Coord<f64>, margin: f64) -> bool {
+        self.edges.len() >= 3 && self.rotated_ys(p).all(|y| y > -margin)
+    }
+}
+
 /// Keeps a point if it lies more than `margin` inside every edge of the convex, counter-clockwise
-/// polygon `cell` (closed or open ring): the paper's discriminant (eqs. 8 to 10), each point
-/// rotated by −θᵢ into the frame of edge i, where its y is its signed distance to the edge.
+/// polygon `cell` (closed or open ring): the paper's discriminant (eqs. 8 to 10).
 pub fn discriminant_keep(p: Coord<f64>, cell: &[Coord<f64>], margin: f64) -> bool {
-    let n = cell.len();
-    if n < 3 {
-        return false;
-    }
-    for i in 0..n {
-        let a = cell[i];
-        let b = cell[(i + 1) % n];
-        if a == b {
-            continue;
-        }
-        let theta = (b.y - a.y).atan2(b.x - a.x);
-        let (dx, dy) = (p.x - a.x, p.y - a.y);
-        // Eq. (9): rotate by −θ; y' is the distance to the left of the edge.
-        let y_rot = -theta.sin() * dx + theta.cos() * dy;
-        if y_rot <= margin {
-            return false;
-        }
-    }
-    true
+    Discriminant::new(cell).keeps(p, margin)
 }
 
 /// Drops a point if it lies within `margin` of the convex, counter-clockwise polygon `obst`
 /// (eqs. 16 to 19: within the margin outside every edge).
 pub fn discriminant_in_obstacle(p: Coord<f64>, obst: &[Coord<f64>], margin: f64) -> bool {
-    let n = obst.len();
-    if n < 3 {
-        return false;
-    }
-    (0..n).all(|i| {
-        let a = obst[i];
-        let b = obst[(i + 1) % n];
-        if a == b {
-            return true;
-        }
-        let theta = (b.y - a.y).atan2(b.x - a.x);
-        let (dx, dy) = (p.x - a.x, p.y - a.y);
-        -theta.sin() * dx + theta.cos() * dy > -margin
-    })
+    Discriminant::new(obst).near_obstacle(p, margin)
 }
 
 /// The trapezoid of a monotone cell at height y: the edges of its left and right chains that
@@ -107,12 +119,12 @@ pub fn grid_rows(
     if !(ymin.is_finite() && ymax > ymin) {
         return vec![];
     }
-    let hulls: Vec<(Vec<Coord<f64>>, &SmallObstacle)> = type_a
+    let hulls: Vec<(Discriminant, &SmallObstacle)> = type_a
         .iter()
         .map(|a| {
             let mut h = a.polygon.convex_hull().exterior().0.clone();
             h.pop();
-            (h, a)
+            (Discriminant::new(&h), a)
         })
         .collect();
     let margin_a = (width / 2.0).max(clearance);
@@ -132,6 +144,7 @@ pub fn grid_rows(
                     continue;
                 }
                 let Some(trap) = trapezoid_at(c, y) else { continue };
+                let trap = Discriminant::new(&trap);
                 let (x_lo, x_hi) = c.x_extent();
                 let i_lo = ((x_lo - centre.x) / g).ceil() as i64;
                 let i_hi = ((x_hi - centre.x) / g).floor() as i64;
@@ -139,11 +152,11 @@ pub fn grid_rows(
                 let mut run: Option<(f64, f64)> = None;
                 for i in i_lo..=i_hi {
                     let p = Coord { x: centre.x + i as f64 * g, y };
-                    let inside = discriminant_keep(p, &trap, 0.0);
+                    let inside = trap.keeps(p, 0.0);
                     let blocked = inside
                         && hulls.iter().any(|(h, a)| {
                             (p.x - a.centre.x).abs() <= a.radius + margin_a + width
-                                && discriminant_in_obstacle(p, h, margin_a)
+                                && h.near_obstacle(p, margin_a)
                         });
                     if inside && !blocked {
                         run = Some(match run {
