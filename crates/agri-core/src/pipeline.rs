@@ -163,6 +163,11 @@ fn plan_part(field: &Field, cfg: &PlanConfig, start: Option<Coord<f64>>) -> Resu
 
     let mut b = PathBuilder::new(&free, 0);
     let start_s = start.map(|p| frame.to_sweep(p));
+    // Obstacles that touch the boundary can cut the free space in pieces that no path inside the
+    // field joins: the aircraft works the piece it starts in (home's, else the largest) and leaves
+    // the others unsprayed rather than cross an obstacle or leave the field.
+    let main = reachable_component(&free, start_s);
+    let reachable = |p: Coord<f64>| main.is_none() || free.component(p) == main;
     if let Some(s) = start_s {
         b.start_at(s);
     }
@@ -176,7 +181,9 @@ fn plan_part(field: &Field, cfg: &PlanConfig, start: Option<Coord<f64>>) -> Resu
         let here = b.position().or(start_s).unwrap_or(loops_s[i][0]);
         let pts = loop_from(&LineString::from(loops_s[i].clone()), here);
         for piece in clip_polyline(&pts, &small_s, keep) {
-            b.spray(piece, SegmentKind::Transit);
+            if piece.first().is_some_and(|&p| reachable(p)) {
+                b.spray(piece, SegmentKind::Transit);
+            }
         }
     }
     // Then the cells.
@@ -187,11 +194,12 @@ fn plan_part(field: &Field, cfg: &PlanConfig, start: Option<Coord<f64>>) -> Resu
         let mut k = 0usize;
         for (ri, _) in row_order(cell, e) {
             let row = &cell.rows[ri];
-            if row.pieces.is_empty() {
+            let mut pieces: Vec<(f64, f64)> =
+                row.pieces.iter().copied().filter(|p| reachable(Coord { x: p.0, y: row.y })).collect();
+            if pieces.is_empty() {
                 continue;
             }
             let leftward = e.first_leftward ^ (k % 2 == 1);
-            let mut pieces: Vec<(f64, f64)> = row.pieces.clone();
             if leftward {
                 pieces.reverse();
             }
@@ -219,6 +227,18 @@ fn plan_part(field: &Field, cfg: &PlanConfig, start: Option<Coord<f64>>) -> Resu
         .map(|p| frame.poly_from_sweep(p))
         .collect();
     Ok(Some(PartPlan { segments, cells, bearing, n_rows, free, frame }))
+}
+
+/// The component of the free space the aircraft works in: the one holding `start`, else the one
+/// of largest area; None when the free space is connected (everything reachable).
+fn reachable_component(free: &FreeSpace, start: Option<Coord<f64>>) -> Option<usize> {
+    let areas = free.component_areas();
+    if areas.len() <= 1 {
+        return None;
+    }
+    start.and_then(|s| free.component(s)).or_else(|| {
+        areas.iter().enumerate().max_by(|a, b| a.1.total_cmp(b.1)).map(|(i, _)| i)
+    })
 }
 
 /// Margin added to the grid planner's configuration space inset, m: covers the chord sagitta

@@ -59,9 +59,35 @@ pub fn build_rows(
     if !(ymin.is_finite() && ymax.is_finite()) || ymax <= ymin || !(width > 0.0) {
         return vec![];
     }
+    // Where the bands start changes how far rows overshoot the region at cell tops and bottoms,
+    // which is sprayed twice (on the headland). Try a few phases, keep the least spray length.
     let h = ymax - ymin;
-    let n = (h / width).ceil().max(1.0) as usize;
-    let y0 = ymin - 0.5 * (n as f64 * width - h);
+    let centred = 0.5 * ((h / width).ceil().max(1.0) * width - h);
+    let mut best: Option<(f64, Vec<(usize, f64, f64, f64)>)> = None;
+    for k in 0..=BAND_PHASES {
+        let shift = if k == 0 { centred } else { width * (k - 1) as f64 / BAND_PHASES as f64 };
+        let y0 = ymin - shift;
+        let n = (((ymax - y0) / width).ceil().max(1.0)) as usize;
+        let ranges = band_ranges(cells, width, y0, n);
+        let total: f64 = ranges.iter().map(|r| r.2 - r.1).sum();
+        if best.as_ref().is_none_or(|b| total < b.0 - 1e-9) {
+            best = Some((total, ranges));
+        }
+    }
+    let Some((_, ranges)) = best else { return vec![] };
+    ranges
+        .into_iter()
+        .filter_map(|(j, x0, x1, blo)| {
+            cut_around_small(j, blo + 0.5 * width, x0, x1, type_a, blo, blo + width, clearance)
+        })
+        .collect()
+}
+
+/// Number of band phases tried besides the centred one.
+const BAND_PHASES: usize = 4;
+
+/// Covering intervals (band, x0, x1, band bottom) of the bands of height `width` from `y0`.
+fn band_ranges(cells: &[MonotoneCell], width: f64, y0: f64, n: usize) -> Vec<(usize, f64, f64, f64)> {
     let mut per_band: Vec<Vec<(f64, f64)>> = vec![Vec::new(); n];
     for c in cells {
         let jlo = (((c.y_min() - y0) / width).floor().max(0.0) as usize).min(n - 1);
@@ -73,7 +99,7 @@ pub fn build_rows(
             }
         }
     }
-    let mut rows = Vec::new();
+    let mut out = Vec::new();
     for (j, mut ranges) in per_band.into_iter().enumerate() {
         ranges.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.total_cmp(&b.1)));
         let mut merged: Vec<(f64, f64)> = Vec::new();
@@ -84,14 +110,9 @@ pub fn build_rows(
             }
         }
         let blo = y0 + j as f64 * width;
-        let y = blo + 0.5 * width;
-        for (x0, x1) in merged {
-            if let Some(row) = cut_around_small(j, y, x0, x1, type_a, blo, blo + width, clearance) {
-                rows.push(row);
-            }
-        }
+        out.extend(merged.into_iter().map(|(x0, x1)| (j, x0, x1, blo)));
     }
-    rows
+    out
 }
 
 /// The row of band `band` at height `y` over [x0, x1], with its spray pieces cut around the type

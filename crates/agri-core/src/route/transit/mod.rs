@@ -122,6 +122,39 @@ impl FreeSpace {
         self.mesh.contains(p)
     }
 
+    /// The connected component of W that holds `p` (an index into [`Self::component_areas`]),
+    /// or None outside W. Two points can be joined by a free path exactly when their components
+    /// are the same.
+    pub fn component(&self, p: Coord<f64>) -> Option<usize> {
+        let l = self.mesh.locate(p);
+        l.faces
+            .iter()
+            .filter_map(|f| self.mesh.comp.get(*f as usize).copied())
+            .find(|c| *c != NONE)
+            .map(|c| c as usize)
+    }
+
+    /// Area of each connected component of W, m², by component index.
+    pub fn component_areas(&self) -> Vec<f64> {
+        let mut areas: Vec<f64> = Vec::new();
+        for (f, t) in self.mesh.tri.iter().enumerate() {
+            if !self.mesh.inside.get(f).copied().unwrap_or(false) {
+                continue;
+            }
+            let Some(&c) = self.mesh.comp.get(f) else { continue };
+            if c == NONE {
+                continue;
+            }
+            let c = c as usize;
+            if areas.len() <= c {
+                areas.resize(c + 1, 0.0);
+            }
+            let [a, b, d] = t.map(|i| self.mesh.pts.get(i as usize).copied().unwrap_or_default());
+            areas[c] += 0.5 * ((b.x - a.x) * (d.y - a.y) - (b.y - a.y) * (d.x - a.x)).abs();
+        }
+        areas
+    }
+
     /// True if the straight segment a-b stays inside `outer` and out of `keep_out` (touching the
     /// boundary counts as free). Exact predicates; O(log n + k) for k boundary edges near the
     /// segment's bounding box.
