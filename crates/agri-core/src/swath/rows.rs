@@ -64,13 +64,16 @@ pub fn build_rows(
     let h = ymax - ymin;
     let centred = 0.5 * ((h / width).ceil().max(1.0) * width - h);
     let mut best: Option<(f64, Vec<(usize, f64, f64, f64)>)> = None;
-    for k in 0..=BAND_PHASES {
-        let shift = if k == 0 { centred } else { width * (k - 1) as f64 / BAND_PHASES as f64 };
-        let y0 = ymin - shift;
+    // Phases are offsets from the centred tiling, in pairs ±d, so that the set is the same when
+    // the sweep frame is turned half a turn (the centred tiling is symmetric about the middle).
+    for k in 0..=2 * BAND_PHASES {
+        let d = width * ((k + 1) / 2) as f64 / (2 * BAND_PHASES) as f64;
+        let shift = centred + if k % 2 == 1 { d } else { -d };
+        let y0 = ymin - shift.rem_euclid(width);
         let n = (((ymax - y0) / width).ceil().max(1.0)) as usize;
         let ranges = band_ranges(cells, width, y0, n);
         let total: f64 = ranges.iter().map(|r| r.2 - r.1).sum();
-        if best.as_ref().is_none_or(|b| total < b.0 - 1e-9) {
+        if best.as_ref().is_none_or(|b| total < b.0 - PHASE_MIN_GAIN_M) {
             best = Some((total, ranges));
         }
     }
@@ -83,8 +86,12 @@ pub fn build_rows(
         .collect()
 }
 
-/// Number of band phases tried besides the centred one.
-const BAND_PHASES: usize = 4;
+/// A phase replaces an earlier one only if it saves this much row length, m: near-ties then keep
+/// the centred phase, so round-off (e.g. from rotating the field) cannot flip the choice.
+const PHASE_MIN_GAIN_M: f64 = 0.5;
+
+/// Pairs of band phases (±d) tried besides the centred one, d up to R/2.
+const BAND_PHASES: usize = 2;
 
 /// Covering intervals (band, x0, x1, band bottom) of the bands of height `width` from `y0`.
 fn band_ranges(cells: &[MonotoneCell], width: f64, y0: f64, n: usize) -> Vec<(usize, f64, f64, f64)> {
