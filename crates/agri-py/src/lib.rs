@@ -1,1 +1,95 @@
-//! bindings placeholder
+//! `agriplan._agriplan`: the native module of the `agriplan` Python package (pyo3, abi3).
+//!
+//! The Python package (`python/agriplan`) turns every accepted field (GeoJSON text or dict, a
+//! path, shapely geometries, `__geo_interface__` objects, obstacles and no-spray zones) into one
+//! GeoJSON text and calls [`plan_geojson`], which parses it with the core's parser, plans it
+//! with the GIL released, and returns a [`plan_obj::PyPlan`].
+//!
+//! Stages: [`options`] (keyword arguments to the core's configs) → [`plan_geojson`] (parse and
+//! plan) → [`plan_obj`] (the `Plan` class and its outputs); [`state`] pickles a plan;
+//! [`errors`] holds the exception classes.
+
+pub mod errors;
+pub mod options;
+pub mod plan_obj;
+pub mod state;
+
+use crate::errors::{guard, to_py};
+use crate::options::{plan_config, precheck, PlanArgs};
+use crate::plan_obj::{parse_input, PyPlan};
+use crate::state::Settings;
+use pyo3::prelude::*;
+
+/// Plans the field in GeoJSON `text` (as `agri-cli plan` reads a file) and returns the `Plan`.
+/// The options are the CLI's, with the CLI's defaults. The GIL is released while the field is
+/// parsed and planned.
+#[pyfunction]
+#[pyo3(signature = (text, *, width = 5.0, algo = "boustrophedon", vehicles = 1, speed = 5.0, transit_speed = 8.0,
+    turn_radius = 0.0, clearance = 1.0, angle = None, direction_cost = "time", div = 2, headland = 1, home = None,
+    origin = None, max_vertices = 200_000, max_rows = 200_000))]
+#[allow(clippy::too_many_arguments)]
+fn plan_geojson(
+    py: Python<'_>,
+    text: String,
+    width: f64,
+    algo: &str,
+    vehicles: i64,
+    speed: f64,
+    transit_speed: f64,
+    turn_radius: f64,
+    clearance: f64,
+    angle: Option<f64>,
+    direction_cost: &str,
+    div: i64,
+    headland: i64,
+    home: Option<(f64, f64)>,
+    origin: Option<(f64, f64)>,
+    max_vertices: i64,
+    max_rows: i64,
+) -> PyResult<PyPlan> {
+    let args = PlanArgs {
+        algo: algo.to_string(),
+        width,
+        speed,
+        transit_speed,
+        turn_radius,
+        clearance,
+        angle,
+        direction_cost: direction_cost.to_string(),
+        div,
+        headland,
+        home,
+        max_vertices,
+        max_rows,
+        vehicles,
+    };
+    precheck(&args).map_err(to_py)?;
+    let origin = origin.map(|(x, y)| [x, y]);
+    py.detach(move || {
+        guard(|| {
+            let input = parse_input(&text, origin)?;
+            let cfg = plan_config(&args, &input.frame)?;
+            let plan = agri_core::plan::plan(&input.field, &cfg)?;
+            let settings = Settings {
+                field_text: text,
+                origin,
+                clearance_m: cfg.clearance_m,
+                speed_mps: cfg.speed_mps,
+                transit_speed_mps: cfg.transit_speed_mps,
+            };
+            Ok(PyPlan::new(plan, input, settings))
+        })
+    })
+    .map_err(to_py)
+}
+
+/// The module.
+#[pymodule]
+fn _agriplan(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    m.add_class::<PyPlan>()?;
+    m.add_function(wrap_pyfunction!(plan_geojson, m)?)?;
+    m.add_function(wrap_pyfunction!(plan_obj::_plan_from_state, m)?)?;
+    errors::register(m)?;
+    Ok(())
+}

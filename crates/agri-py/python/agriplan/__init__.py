@@ -1,0 +1,105 @@
+"""agriplan: coverage path planning for agricultural spraying drones.
+
+>>> import agriplan
+>>> p = agriplan.plan("fields/fiboa_nl_near_0p2ha.geojson", width=5.0)   # doctest: +SKIP
+>>> p.coverage_pct, p.est_time_s                                          # doctest: +SKIP
+
+`plan()` plans a field (GeoJSON text or dict, a path, a shapely Polygon/MultiPolygon, or any
+object with ``__geo_interface__``) and returns a `Plan`: the summary as attributes,
+``to_geojson()``, ``__geo_interface__``, ``waypoints`` (a numpy array of lon, lat, t_s, spray),
+``check()``, ``mission()`` and ``render()``. Errors are `AgriError` and its subclasses
+`InvalidFieldError`, `InvalidOptionError` and `PlanningError`, with the core's message. The GIL is
+released while planning, so a thread pool plans many fields at once.
+"""
+
+from __future__ import annotations
+
+from typing import Any, Literal, Optional, Sequence
+
+from ._agriplan import (
+    AgriError,
+    InvalidFieldError,
+    InvalidOptionError,
+    Plan,
+    PlanningError,
+    __version__,
+    plan_geojson,
+)
+from ._field import FieldLike, field_geojson, pair
+
+__all__ = [
+    "AgriError",
+    "FieldLike",
+    "InvalidFieldError",
+    "InvalidOptionError",
+    "Plan",
+    "PlanningError",
+    "__version__",
+    "field_geojson",
+    "plan",
+]
+
+
+def plan(
+    field: FieldLike,
+    width: float = 5.0,
+    algo: Literal["boustrophedon", "grid"] = "boustrophedon",
+    vehicles: int = 1,
+    *,
+    obstacles: Any = None,
+    no_spray: Any = None,
+    local: bool = False,
+    speed: float = 5.0,
+    transit_speed: float = 8.0,
+    turn_radius: float = 0.0,
+    clearance: float = 1.0,
+    angle: Optional[float] = None,
+    direction_cost: Literal["time", "eq21"] = "time",
+    div: int = 2,
+    headland: int = 1,
+    home: Optional[Sequence[float]] = None,
+    origin: Optional[Sequence[float]] = None,
+    max_vertices: int = 200_000,
+    max_rows: int = 200_000,
+) -> Plan:
+    """Plans a spray mission over `field` and returns the `Plan`.
+
+    `field`: GeoJSON text or dict (a Feature, FeatureCollection, Polygon or MultiPolygon with the
+    roles "field", "obstacle", "no_spray" of the GeoJSON input contract), a path to a GeoJSON
+    file, a shapely Polygon/MultiPolygon, or any object with ``__geo_interface__`` (a GeoPandas
+    GeoDataFrame, ...). `obstacles` and `no_spray`: extra zones, one geometry or a sequence (a
+    Point obstacle as ``(point, radius_m)``). `local=True`: coordinates are metres (x east, y
+    north) rather than WGS84 lon/lat.
+
+    The options are those of ``agri-cli plan``, with its defaults: `width` spray width (m),
+    `algo` "boustrophedon" or "grid", `vehicles` number of aircraft (1 for now), `speed` and
+    `transit_speed` (m/s), `turn_radius` (m; 0 stops and turns on the spot), `clearance` from
+    obstacles (m), `angle` fixed driving direction (degrees clockwise from north; None searches),
+    `direction_cost` "time" or "eq21", `div` the grid planner's accuracy, `headland` passes,
+    `home` take-off and landing point and `origin` of the local frame (lon, lat), `max_vertices`
+    and `max_rows` work limits.
+
+    Raises `InvalidFieldError` (the field), `InvalidOptionError` (an option's value),
+    `PlanningError` (nothing can be planned, or a limit is reached), `AgriError` (anything else
+    of ours), `TypeError` (an argument of the wrong type) and `OSError` (a path that cannot be
+    read).
+    """
+    text = field_geojson(field, obstacles=obstacles, no_spray=no_spray, local=local)
+    return plan_geojson(
+        text,
+        width=width,
+        algo=algo,
+        vehicles=vehicles,
+        speed=speed,
+        transit_speed=transit_speed,
+        turn_radius=turn_radius,
+        clearance=clearance,
+        angle=angle,
+        direction_cost=direction_cost,
+        div=div,
+        headland=headland,
+        home=pair(home, "home"),
+        origin=pair(origin, "origin"),
+        max_vertices=max_vertices,
+        max_rows=max_rows,
+    )

@@ -1,0 +1,141 @@
+"""Type stubs of the native module agriplan._agriplan (checked by mypy.stubtest)."""
+
+from typing import Any, Literal, Optional, Tuple, final, overload
+
+import numpy as np
+import numpy.typing as npt
+
+__all__ = [
+    "__version__",
+    "Plan",
+    "plan_geojson",
+    "_plan_from_state",
+    "AgriError",
+    "InvalidFieldError",
+    "InvalidOptionError",
+    "PlanningError",
+]
+
+__version__: str
+
+class AgriError(Exception):
+    """Base class of every error agriplan raises."""
+
+class InvalidFieldError(AgriError):
+    """The field is not acceptable (the message names the feature, ring and vertex)."""
+
+class InvalidOptionError(AgriError):
+    """An option is out of its range."""
+
+class PlanningError(AgriError):
+    """The input is valid but cannot be planned, or a work limit was reached."""
+
+@final
+class Plan:
+    """A spray plan, made by agriplan.plan(); immutable; pickles."""
+
+    def to_geojson(self) -> str: ...
+    @property
+    def __geo_interface__(self) -> dict[str, Any]: ...
+    @property
+    def summary(self) -> dict[str, Any]: ...
+    @property
+    def waypoints(self) -> npt.NDArray[np.float64]: ...
+    def check(self, clearance: float = 0.0) -> dict[str, Any]: ...
+    def mission(
+        self,
+        format: Literal["qgc", "wpl", "kml", "csv"] = "qgc",
+        *,
+        vehicle: int = 0,
+        altitude: float = 3.0,
+        sprayer: Literal["sprayer", "servo", "relay"] = "sprayer",
+        servo_channel: int = 9,
+        pwm_on: int = 1900,
+        pwm_off: int = 1100,
+        relay: int = 0,
+        end: Literal["land", "rtl"] = "land",
+        firmware: Literal["ardupilot", "px4"] = "ardupilot",
+        vehicle_type: Literal["quad", "heli", "hexa", "octo"] = "quad",
+    ) -> str: ...
+    @overload
+    def render(
+        self, format: Literal["svg"] = "svg", *, width: int = 1600, height: Optional[int] = None, title: Optional[str] = None
+    ) -> str: ...
+    @overload
+    def render(
+        self, format: Literal["png"], *, width: int = 1600, height: Optional[int] = None, title: Optional[str] = None
+    ) -> bytes: ...
+    def __reduce__(self) -> Tuple[Any, Tuple[bytes]]: ...
+    @property
+    def field_geojson(self) -> str: ...
+    @property
+    def name(self) -> Optional[str]: ...
+    @property
+    def crs(self) -> Literal["lonlat", "local"]: ...
+    @property
+    def origin(self) -> Optional[Tuple[float, float]]: ...
+    @property
+    def algorithm(self) -> str: ...
+    @property
+    def width_m(self) -> float: ...
+    @property
+    def angles_deg(self) -> list[float]: ...
+    @property
+    def home(self) -> Optional[Tuple[float, float]]: ...
+    @property
+    def n_vehicles(self) -> int: ...
+    @property
+    def field_area_m2(self) -> float: ...
+    @property
+    def sprayable_area_m2(self) -> float: ...
+    @property
+    def n_cells(self) -> int: ...
+    @property
+    def n_swaths(self) -> int: ...
+    @property
+    def spray_length_m(self) -> float: ...
+    @property
+    def turn_length_m(self) -> float: ...
+    @property
+    def transit_length_m(self) -> float: ...
+    @property
+    def path_length_m(self) -> float: ...
+    @property
+    def est_time_s(self) -> float: ...
+    @property
+    def plan_ms(self) -> float: ...
+    @property
+    def coverage_pct(self) -> float: ...
+    @property
+    def overlap_pct(self) -> float: ...
+    @property
+    def outside_spray_pct(self) -> float: ...
+    @property
+    def makespan_s(self) -> Optional[float]: ...
+    @property
+    def min_separation_m(self) -> Optional[float]: ...
+    @property
+    def vehicles(self) -> Optional[list[dict[str, Any]]]: ...
+    @property
+    def sorties(self) -> Optional[list[dict[str, Any]]]: ...
+
+def plan_geojson(
+    text: str,
+    *,
+    width: float = 5.0,
+    algo: Literal["boustrophedon", "grid"] = "boustrophedon",
+    vehicles: int = 1,
+    speed: float = 5.0,
+    transit_speed: float = 8.0,
+    turn_radius: float = 0.0,
+    clearance: float = 1.0,
+    angle: Optional[float] = None,
+    direction_cost: Literal["time", "eq21"] = "time",
+    div: int = 2,
+    headland: int = 1,
+    home: Optional[Tuple[float, float]] = None,
+    origin: Optional[Tuple[float, float]] = None,
+    max_vertices: int = 200000,
+    max_rows: int = 200000,
+) -> Plan: ...
+def _plan_from_state(state: bytes) -> Plan: ...

@@ -1,0 +1,167 @@
+"""Field input: everything `agriplan.plan()` accepts as a field, turned into one GeoJSON text.
+
+The text is what `agri-cli plan FIELD` would read from a file, so the core's parser validates it
+and names every problem (feature, ring, vertex) the same way for Python as for the CLI.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+from typing import Any, Dict, Iterable, List, Mapping, Optional, Tuple, Union
+
+from ._agriplan import InvalidFieldError, InvalidOptionError
+
+#: GeoJSON geometry types.
+_GEOMETRY_TYPES = frozenset(
+    ["Point", "MultiPoint", "LineString", "MultiLineString", "Polygon", "MultiPolygon", "GeometryCollection"]
+)
+
+#: What may be given as a field, an obstacle or a no-spray zone (see `plan()`).
+FieldLike = Union[str, bytes, "os.PathLike[str]", Mapping[str, Any], Any]
+
+
+def _json_default(o: Any) -> Any:
+    """numpy scalars and arrays (as GeoPandas and shapely may hand them over) to plain numbers."""
+    if hasattr(o, "tolist"):
+        return o.tolist()
+    if hasattr(o, "item"):
+        return o.item()
+    raise TypeError(f"{type(o).__name__} is not a GeoJSON value")
+
+
+def _dumps(doc: Any) -> str:
+    # NaN and Infinity are written as the bare tokens so that the core's parser names them.
+    return json.dumps(doc, default=_json_default, allow_nan=True)
+
+
+def _read_text(path: "os.PathLike[str] | str") -> str:
+    data = open(path, "rb").read()  # OSError (FileNotFoundError, ...) as Python raises it
+    try:
+        return data.decode("utf-8")
+    except UnicodeDecodeError:
+        raise InvalidFieldError(f"invalid field: the file is not UTF-8 text (not GeoJSON) at {os.fspath(path)}") from None
+
+
+def _looks_like_json(s: str) -> bool:
+    return s.lstrip()[:1] in ("{", "[")
+
+
+def _text_or_mapping(obj: Any, what: str) -> Union[str, Mapping[str, Any]]:
+    """GeoJSON text, or a mapping: from text, bytes, a path, a mapping or `__geo_interface__`."""
+    if isinstance(obj, str):
+        return obj if _looks_like_json(obj) else _read_text(obj)
+    if isinstance(obj, (bytes, bytearray, memoryview)):
+        try:
+            return bytes(obj).decode("utf-8")
+        except UnicodeDecodeError:
+            raise InvalidFieldError(f"invalid field: the bytes are not UTF-8 text (not GeoJSON) at {what}") from None
+    if isinstance(obj, os.PathLike):
+        return _read_text(obj)
+    if isinstance(obj, Mapping):
+        return obj
+    gi = getattr(obj, "__geo_interface__", None)
+    if gi is not None:
+        gi = gi() if callable(gi) else gi
+        if isinstance(gi, Mapping):
+            return gi
+        raise TypeError(f"{what}: __geo_interface__ of {type(obj).__name__} is not a mapping")
+    raise TypeError(
+        f"{what}: expected GeoJSON text or dict, a path, a shapely geometry or an object with "
+        f"__geo_interface__, got {type(obj).__name__}"
+    )
+
+
+def _as_mapping(obj: Any, what: str) -> Mapping[str, Any]:
+    v = _text_or_mapping(obj, what)
+    if isinstance(v, Mapping):
+        return v
+    try:
+        doc = json.loads(v)
+    except ValueError as e:
+        raise InvalidFieldError(f"invalid field: not JSON: {e} at {what}") from None
+    if not isinstance(doc, Mapping):
+        raise InvalidFieldError(f"invalid field: not a GeoJSON object at {what}")
+    return doc
+
+
+def _features(doc: Mapping[str, Any], what: str) -> List[Dict[str, Any]]:
+    """The features of a GeoJSON object (a bare geometry becomes one feature)."""
+    t = doc.get("type")
+    if t == "FeatureCollection":
+        feats = doc.get("features")
+        if not isinstance(feats, list):
+            raise InvalidFieldError(f"invalid field: features is not a list at {what}")
+        return [dict(f) if isinstance(f, Mapping) else f for f in feats]
+    if t == "Feature":
+        return [dict(doc)]
+    if t in _GEOMETRY_TYPES:
+        return [{"type": "Feature", "properties": {}, "geometry": dict(doc)}]
+    raise InvalidFieldError(f"invalid field: {t!r} is not a GeoJSON Feature, FeatureCollection or geometry at {what}")
+
+
+def _zone_features(items: Any, role: str) -> List[Dict[str, Any]]:
+    """Obstacle or no-spray features from one item or a sequence of them."""
+    if items is None:
+        return []
+    single = isinstance(items, (str, bytes, Mapping, os.PathLike)) or hasattr(items, "__geo_interface__")
+    seq: Iterable[Any] = [items] if single else items
+    out: List[Dict[str, Any]] = []
+    for i, item in enumerate(seq):
+        what = f"{role} {i}"
+        radius: Optional[float] = None
+        if isinstance(item, tuple) and len(item) == 2 and isinstance(item[1], (int, float)):
+            item, radius = item[0], float(item[1])
+        for f in _features(_as_mapping(item, what), what):
+            if not isinstance(f, Mapping):
+                raise InvalidFieldError(f"invalid field: a feature is not an object at {what}")
+            props = dict(f.get("properties") or {})
+            props["role"] = role
+            if radius is not None:
+                props["radius_m"] = radius
+            out.append({"type": "Feature", "properties": props, "geometry": f.get("geometry")})
+    return out
+
+
+def field_geojson(
+    field: FieldLike,
+    *,
+    obstacles: Any = None,
+    no_spray: Any = None,
+    local: bool = False,
+) -> str:
+    """The GeoJSON text `agriplan.plan()` plans: `field` (GeoJSON text or dict, a path, a shapely
+    Polygon/MultiPolygon or any object with `__geo_interface__`) with the `obstacles` and
+    `no_spray` zones added as features of role "obstacle" and "no_spray" (one geometry or a
+    sequence; a Point obstacle is given as `(point, radius_m)` or as a Feature with
+    `properties.radius_m`). `local=True` says the coordinates are metres (x east, y north), as
+    `properties.crs = "local"` does.
+
+    Text given without extras is passed on unchanged, byte for byte.
+    """
+    extras = _zone_features(obstacles, "obstacle") + _zone_features(no_spray, "no_spray")
+    base = _text_or_mapping(field, "field")
+    if not extras and not local:
+        return base if isinstance(base, str) else _dumps(base)
+    doc = _as_mapping(base, "field")
+    props: Dict[str, Any] = {}
+    if doc.get("type") == "FeatureCollection" and isinstance(doc.get("properties"), Mapping):
+        props = dict(doc["properties"])
+    if local:
+        props["crs"] = "local"
+    coll: Dict[str, Any] = {"type": "FeatureCollection", "properties": props, "features": _features(doc, "field") + extras}
+    return _dumps(coll)
+
+
+def pair(value: Any, name: str) -> Optional[Tuple[float, float]]:
+    """`home` / `origin` as two floats: a sequence of two numbers or a Point (`__geo_interface__`)."""
+    if value is None:
+        return None
+    gi = getattr(value, "__geo_interface__", None)
+    if isinstance(gi, Mapping) and gi.get("type") == "Point":
+        value = gi.get("coordinates")
+    try:
+        x, y = value
+        return (float(x), float(y))
+    except (TypeError, ValueError):
+        raise InvalidOptionError(f"invalid option --{name}: expected two numbers (lon, lat or x, y), got {value!r}") from None

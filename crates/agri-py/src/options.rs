@@ -1,0 +1,204 @@
+//! Python keyword arguments to the core's option structs, with the CLI's names and defaults.
+//!
+//! Integers arrive as `i64` and are range-checked here, so that an out-of-range value raises
+//! `InvalidOptionError` naming the option rather than an `OverflowError` from the conversion.
+
+use agri_core::field::LocalFrame;
+use agri_core::mission::{MissionEnd, MissionOptions, SprayerControl, MAV_AUTOPILOT_ARDUPILOTMEGA, MAV_AUTOPILOT_PX4};
+use agri_core::plan::{Algorithm, PlanConfig};
+use agri_core::swath::direction::DirectionCost;
+use agri_core::AgriError;
+
+/// The planning options as Python gave them (names as the CLI's, with underscores).
+#[derive(Debug, Clone)]
+pub struct PlanArgs {
+    /// `algo`: "boustrophedon" or "grid".
+    pub algo: String,
+    /// `width`, m.
+    pub width: f64,
+    /// `speed`, m/s.
+    pub speed: f64,
+    /// `transit_speed`, m/s.
+    pub transit_speed: f64,
+    /// `turn_radius`, m.
+    pub turn_radius: f64,
+    /// `clearance`, m.
+    pub clearance: f64,
+    /// `angle`, degrees clockwise from north.
+    pub angle: Option<f64>,
+    /// `direction_cost`: "time" or "eq21".
+    pub direction_cost: String,
+    /// `div` (grid planner).
+    pub div: i64,
+    /// `headland` passes.
+    pub headland: i64,
+    /// `home` (lon, lat), or (x, y) for a local field.
+    pub home: Option<(f64, f64)>,
+    /// `max_vertices`.
+    pub max_vertices: i64,
+    /// `max_rows`.
+    pub max_rows: i64,
+    /// `vehicles`.
+    pub vehicles: i64,
+}
+
+/// `v` as an integer in `lo..=hi`, else an option error naming `name`.
+fn int_in<T: TryFrom<i64>>(name: &str, v: i64, lo: i64, hi: i64) -> Result<T, AgriError> {
+    if v < lo || v > hi {
+        return Err(AgriError::option(name, format!("must be an integer from {lo} to {hi}, got {v}")));
+    }
+    T::try_from(v).map_err(|_| AgriError::option(name, format!("{v} is out of range")))
+}
+
+/// Parses `algo`.
+pub fn algorithm(s: &str) -> Result<Algorithm, AgriError> {
+    match s {
+        "boustrophedon" => Ok(Algorithm::Boustrophedon),
+        "grid" => Ok(Algorithm::Grid),
+        _ => Err(AgriError::option("algo", format!("must be \"boustrophedon\" or \"grid\", got {s:?}"))),
+    }
+}
+
+/// Checks what can be checked before the field is read (so no planning starts on a bad option).
+pub fn precheck(a: &PlanArgs) -> Result<(), AgriError> {
+    algorithm(&a.algo)?;
+    direction_cost(&a.direction_cost)?;
+    vehicles(a.vehicles)?;
+    Ok(())
+}
+
+fn direction_cost(s: &str) -> Result<DirectionCost, AgriError> {
+    match s {
+        "time" => Ok(DirectionCost::Time),
+        "eq21" => Ok(DirectionCost::Eq21),
+        _ => Err(AgriError::option("direction-cost", format!("must be \"time\" or \"eq21\", got {s:?}"))),
+    }
+}
+
+/// The number of aircraft. agri-core plans one aircraft for now; when `PlanConfig` gains a fleet
+/// size, it is passed through here.
+fn vehicles(n: i64) -> Result<u32, AgriError> {
+    let n: u32 = int_in("vehicles", n, 1, 64)?;
+    if n != 1 {
+        return Err(AgriError::option(
+            "vehicles",
+            format!("this version of agri-core plans one aircraft; {n} vehicles are not supported yet"),
+        ));
+    }
+    Ok(n)
+}
+
+/// The core configuration; `frame` maps `home` to local metres.
+pub fn plan_config(a: &PlanArgs, frame: &LocalFrame) -> Result<PlanConfig, AgriError> {
+    let mut cfg = PlanConfig::new(a.width);
+    cfg.algorithm = algorithm(&a.algo)?;
+    cfg.speed_mps = a.speed;
+    cfg.transit_speed_mps = a.transit_speed;
+    cfg.turn_radius_m = a.turn_radius;
+    cfg.clearance_m = a.clearance;
+    cfg.angle_deg = a.angle;
+    cfg.direction_cost = direction_cost(&a.direction_cost)?;
+    // Past the integer type's range the core checks these (1..=64, 0..=100) with its own message.
+    cfg.div = int_in("div", a.div, 0, i64::from(u32::MAX))?;
+    cfg.headland = int_in("headland", a.headland, 0, i64::from(u32::MAX))?;
+    cfg.max_vertices = int_in("max-vertices", a.max_vertices, 0, i64::MAX)?;
+    cfg.max_rows = int_in("max-rows", a.max_rows, 0, i64::MAX)?;
+    let _fleet_size = vehicles(a.vehicles)?;
+    if let Some((x, y)) = a.home {
+        if !(x.is_finite() && y.is_finite()) {
+            return Err(AgriError::option("home", "must be finite coordinates"));
+        }
+        if frame.is_geodetic() && !((-180.0..=180.0).contains(&x) && (-90.0..=90.0).contains(&y)) {
+            return Err(AgriError::option("home", format!("{x},{y} is not lon,lat in range")));
+        }
+        cfg.home = Some(frame.to_local(geo::Coord { x, y }));
+    }
+    Ok(cfg)
+}
+
+/// Mission options as Python gave them (the CLI's `--altitude`, `--sprayer`, ...).
+#[derive(Debug, Clone)]
+pub struct MissionArgs {
+    /// `altitude`, m above home.
+    pub altitude: f64,
+    /// `sprayer`: "sprayer", "servo" or "relay".
+    pub sprayer: String,
+    /// `servo_channel`.
+    pub servo_channel: i64,
+    /// `pwm_on`, µs.
+    pub pwm_on: i64,
+    /// `pwm_off`, µs.
+    pub pwm_off: i64,
+    /// `relay`.
+    pub relay: i64,
+    /// `end`: "land" or "rtl".
+    pub end: String,
+    /// `firmware`: "ardupilot" or "px4".
+    pub firmware: String,
+    /// `vehicle_type`: "quad", "heli", "hexa" or "octo".
+    pub vehicle_type: String,
+}
+
+/// The core's mission options, validated as `agri-cli export` validates them.
+pub fn mission_options(a: &MissionArgs, spray_speed_mps: f64, transit_speed_mps: f64) -> Result<MissionOptions, AgriError> {
+    let u16_opt = |name: &str, v: i64| int_in::<u16>(name, v, 0, i64::from(u16::MAX));
+    let sprayer = match a.sprayer.as_str() {
+        "sprayer" => SprayerControl::Sprayer,
+        "servo" => {
+            let (pwm_on, pwm_off) = (u16_opt("pwm-on", a.pwm_on)?, u16_opt("pwm-off", a.pwm_off)?);
+            if pwm_on == pwm_off {
+                return Err(AgriError::option("pwm-on", "--pwm-on and --pwm-off must differ"));
+            }
+            SprayerControl::Servo { channel: u16_opt("servo-channel", a.servo_channel)?, pwm_on, pwm_off }
+        }
+        "relay" => SprayerControl::Relay { instance: u16_opt("relay", a.relay)? },
+        s => return Err(AgriError::option("sprayer", format!("must be \"sprayer\", \"servo\" or \"relay\", got {s:?}"))),
+    };
+    let firmware_type = match a.firmware.as_str() {
+        "ardupilot" => MAV_AUTOPILOT_ARDUPILOTMEGA,
+        "px4" => {
+            if matches!(sprayer, SprayerControl::Sprayer) {
+                return Err(AgriError::option(
+                    "firmware",
+                    "PX4 does not implement MAV_CMD_DO_SPRAYER: use sprayer=\"servo\" or \"relay\"",
+                ));
+            }
+            MAV_AUTOPILOT_PX4
+        }
+        s => return Err(AgriError::option("firmware", format!("must be \"ardupilot\" or \"px4\", got {s:?}"))),
+    };
+    let end = match a.end.as_str() {
+        "land" => MissionEnd::Land,
+        "rtl" => MissionEnd::ReturnToLaunch,
+        s => return Err(AgriError::option("end", format!("must be \"land\" or \"rtl\", got {s:?}"))),
+    };
+    let vehicle_type = match a.vehicle_type.as_str() {
+        "quad" => 2,
+        "heli" => 4,
+        "hexa" => 13,
+        "octo" => 14,
+        s => {
+            return Err(AgriError::option(
+                "vehicle-type",
+                format!("must be \"quad\", \"heli\", \"hexa\" or \"octo\", got {s:?}"),
+            ))
+        }
+    };
+    let o = MissionOptions {
+        altitude_m: a.altitude,
+        spray_speed_mps,
+        transit_speed_mps,
+        sprayer,
+        end,
+        firmware_type,
+        vehicle_type,
+        accept_radius_m: 0.0,
+    };
+    o.validate()?;
+    Ok(o)
+}
+
+/// A vehicle index from Python.
+pub fn vehicle_index(v: i64) -> Result<u32, AgriError> {
+    int_in("vehicle", v, 0, i64::from(u32::MAX))
+}

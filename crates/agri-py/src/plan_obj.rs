@@ -1,0 +1,437 @@
+//! The `agriplan.Plan` class: a plan with its field, the summary as attributes, and its outputs
+//! (GeoJSON, waypoints, checker report, mission files, pictures).
+
+use crate::errors::{guard, to_py};
+use crate::options::{mission_options, vehicle_index, MissionArgs};
+use crate::state::{self, Settings};
+use agri_core::check::{check, CheckOptions};
+use agri_core::field::{parse_field_geojson, FieldInput, LocalFrame, ParseOptions};
+use agri_core::io::plan_geojson::plan_to_geojson;
+use agri_core::io::plan_in::parse_plan_geojson;
+use agri_core::mission::fence::geofence_from_field;
+use agri_core::mission::read::plan_geo_from_plan;
+use agri_core::mission::{build_missions, csv, kml, qgc, wpl};
+use agri_core::path::Plan as CorePlan;
+use agri_core::AgriError;
+use pyo3::prelude::*;
+use pyo3::types::{PyBytes, PyDict, PyList, PyString, PyTuple};
+use serde_json::Value;
+
+/// A spray plan. Made by `agriplan.plan()`; immutable; pickles.
+#[pyclass(module = "agriplan", name = "Plan", frozen)]
+pub struct PyPlan {
+    /// The core plan, local metres.
+    plan: CorePlan,
+    /// The field it was made for, with its frame.
+    input: FieldInput,
+    /// The input text and options, for pickling and the outputs.
+    settings: Settings,
+}
+
+/// A JSON value as the Python object `json.loads` would give.
+pub fn json_to_py<'py>(py: Python<'py>, v: &Value) -> PyResult<Bound<'py, PyAny>> {
+    Ok(match v {
+        Value::Null => py.None().into_bound(py),
+        Value::Bool(b) => b.into_pyobject(py)?.to_owned().into_any(),
+        Value::Number(n) => {
+            if let Some(i) = n.as_i64() {
+                i.into_pyobject(py)?.into_any()
+            } else if let Some(u) = n.as_u64() {
+                u.into_pyobject(py)?.into_any()
+            } else {
+                n.as_f64().unwrap_or(f64::NAN).into_pyobject(py)?.into_any()
+            }
+        }
+        Value::String(s) => PyString::new(py, s).into_any(),
+        Value::Array(a) => {
+            let l = PyList::empty(py);
+            for x in a {
+                l.append(json_to_py(py, x)?)?;
+            }
+            l.into_any()
+        }
+        Value::Object(m) => {
+            let d = PyDict::new(py);
+            for (k, x) in m {
+                d.set_item(k, json_to_py(py, x)?)?;
+            }
+            d.into_any()
+        }
+    })
+}
+
+impl PyPlan {
+    /// A `Plan` of `plan`, made for `input` (parsed from `settings.field_text`).
+    pub fn new(plan: CorePlan, input: FieldInput, settings: Settings) -> Self {
+        PyPlan { plan, input, settings }
+    }
+
+    fn geojson_value(&self) -> Value {
+        plan_to_geojson(&self.plan, &self.input.frame)
+    }
+
+    fn geojson_text(&self) -> String {
+        self.geojson_value().to_string()
+    }
+
+    fn summary_value(&self) -> Value {
+        serde_json::to_value(&self.plan.summary).unwrap_or(Value::Null)
+    }
+
+    fn summary_item<'py>(&self, py: Python<'py>, key: &str) -> PyResult<Bound<'py, PyAny>> {
+        json_to_py(py, self.summary_value().get(key).unwrap_or(&Value::Null))
+    }
+
+    fn vehicle_count(&self) -> usize {
+        let mut v: Vec<u32> = self.plan.segments.iter().map(|s| s.vehicle).collect();
+        v.extend(self.plan.waypoints.iter().map(|w| w.vehicle));
+        v.sort_unstable();
+        v.dedup();
+        v.len()
+    }
+
+    fn missions_text(&self, format: &str, vehicle: u32, opts: &MissionArgs) -> Result<String, AgriError> {
+        let mo = mission_options(opts, self.settings.speed_mps, self.settings.transit_speed_mps)?;
+        let origin = self.settings.origin;
+        let pg = plan_geo_from_plan(&self.plan, &self.input.frame, origin)?;
+        let fence = geofence_from_field(&self.input.field, &self.input.frame, origin, self.plan.width_m)?;
+        if format == "kml" {
+            let name = self.input.name.clone().unwrap_or_else(|| "plan".to_string());
+            return Ok(kml::to_kml(&name, &pg, (!fence.inclusion.is_empty()).then_some(&fence), mo.altitude_m));
+        }
+        let missions = build_missions(&pg, &mo)?;
+        let m = missions
+            .iter()
+            .find(|m| m.vehicle == vehicle)
+            .ok_or_else(|| AgriError::option("vehicle", format!("the plan has no vehicle {vehicle}")))?;
+        match format {
+            "qgc" => Ok(qgc::to_qgc_plan(m, &fence, mo.firmware_type, mo.vehicle_type)),
+            "wpl" => Ok(wpl::to_wpl(m)),
+            "csv" => Ok(csv::to_csv(m)),
+            _ => Err(AgriError::option("format", format!("must be \"qgc\", \"wpl\", \"kml\" or \"csv\", got {format:?}"))),
+        }
+    }
+
+    fn render_bytes(&self, fmt: agri_render::Format, width: u32, height: Option<u32>, title: Option<String>) -> Result<Vec<u8>, AgriError> {
+        let mut o = agri_render::RenderOptions::default();
+        o.width_px = width;
+        o.height_px = height;
+        o.clearance_m = self.settings.clearance_m;
+        o.title = title.or_else(|| self.input.name.clone());
+        let doc = parse_plan_geojson(&self.geojson_text(), &self.input.frame)?;
+        agri_render::render_bytes(&self.input.field, &doc, &self.input.frame, fmt, &o)
+    }
+}
+
+/// Reads the field text of a state back (the same parse as the plan was made from).
+pub fn parse_input(text: &str, origin: Option<[f64; 2]>) -> Result<FieldInput, AgriError> {
+    parse_field_geojson(text, &ParseOptions { origin })
+}
+
+/// Rebuilds a `Plan` from its pickle state (what `Plan.__reduce__` gives).
+#[pyfunction]
+pub fn _plan_from_state(py: Python<'_>, state: &[u8]) -> PyResult<PyPlan> {
+    let state = state.to_vec();
+    py.detach(move || {
+        guard(|| {
+            let (plan, settings) = state::decode(&state)?;
+            let input = parse_input(&settings.field_text, settings.origin)?;
+            Ok(PyPlan::new(plan, input, settings))
+        })
+    })
+    .map_err(to_py)
+}
+
+#[pymethods]
+impl PyPlan {
+    /// The plan GeoJSON (a FeatureCollection in the field's coordinates), as `agri-cli plan -o`
+    /// writes it.
+    fn to_geojson(&self, py: Python<'_>) -> String {
+        py.detach(|| self.geojson_text())
+    }
+
+    /// The plan GeoJSON as a dict (the `__geo_interface__` protocol).
+    #[getter]
+    fn __geo_interface__<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let v = py.detach(|| self.geojson_value());
+        json_to_py(py, &v)
+    }
+
+    /// The summary as a dict, as `agri-cli plan --json` prints it.
+    #[getter]
+    fn summary<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        json_to_py(py, &self.summary_value())
+    }
+
+    /// The mission waypoints in flight order: a float64 array of shape (n, 4) with columns lon,
+    /// lat (x, y for a field in local metres), t_s (seconds since take-off) and spray (1.0 where
+    /// the nozzles are on for the leg that starts there, else 0.0).
+    #[getter]
+    fn waypoints<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let frame = self.input.frame;
+        let flat: Vec<u8> = py.detach(|| {
+            let mut b = Vec::with_capacity(self.plan.waypoints.len() * 32);
+            for w in &self.plan.waypoints {
+                let p = frame.to_input(w.pos);
+                for v in [p.x, p.y, w.t_s, if w.spray { 1.0 } else { 0.0 }] {
+                    b.extend_from_slice(&v.to_ne_bytes());
+                }
+            }
+            b
+        });
+        let np = py.import("numpy")?;
+        let a = np.call_method1("frombuffer", (PyBytes::new(py, &flat), "float64"))?;
+        let shape = PyTuple::new(py, [self.plan.waypoints.len(), 4])?;
+        a.call_method1("reshape", (shape,))?.call_method0("copy")
+    }
+
+    /// Runs the independent checker (as `agri-cli check`) on the plan's lines and returns its
+    /// report as a dict: coverage_pct, overlap_pct, outside_spray_pct, lengths by kind,
+    /// min_obstacle_distance_m, obstacle_crossings, outside_field_path_m, errors (a list of
+    /// strings; empty for a good plan), ...  `clearance` is the distance the path must keep from
+    /// obstacles, m (the CLI's default 0).
+    #[pyo3(signature = (clearance = 0.0))]
+    fn check<'py>(&self, py: Python<'py>, clearance: f64) -> PyResult<Bound<'py, PyAny>> {
+        let rep = py
+            .detach(|| {
+                guard(|| {
+                    let lines = agri_core::summary::path_lines(&self.plan);
+                    let mut o = CheckOptions::DEFAULT.with_width(self.plan.width_m);
+                    o.clearance_m = clearance;
+                    let r = check(&self.input.field, &lines, &o)?;
+                    serde_json::to_value(&r).map_err(|e| AgriError::Internal(e.to_string()))
+                })
+            })
+            .map_err(to_py)?;
+        json_to_py(py, &rep)
+    }
+
+    /// The mission for the aircraft as text: `format` "qgc" (QGroundControl .plan JSON), "wpl"
+    /// (MAVLink QGC WPL 110), "kml" (every vehicle in one map) or "csv"; `vehicle` picks the
+    /// aircraft. The other options are those of `agri-cli export`. A field in local metres needs
+    /// `origin` given to `plan()`.
+    #[pyo3(signature = (format = "qgc", *, vehicle = 0, altitude = 3.0, sprayer = "sprayer", servo_channel = 9,
+        pwm_on = 1900, pwm_off = 1100, relay = 0, end = "land", firmware = "ardupilot", vehicle_type = "quad"))]
+    #[allow(clippy::too_many_arguments)]
+    fn mission(
+        &self,
+        py: Python<'_>,
+        format: &str,
+        vehicle: i64,
+        altitude: f64,
+        sprayer: &str,
+        servo_channel: i64,
+        pwm_on: i64,
+        pwm_off: i64,
+        relay: i64,
+        end: &str,
+        firmware: &str,
+        vehicle_type: &str,
+    ) -> PyResult<String> {
+        let args = MissionArgs {
+            altitude,
+            sprayer: sprayer.to_string(),
+            servo_channel,
+            pwm_on,
+            pwm_off,
+            relay,
+            end: end.to_string(),
+            firmware: firmware.to_string(),
+            vehicle_type: vehicle_type.to_string(),
+        };
+        let format = format.to_string();
+        py.detach(|| guard(|| self.missions_text(&format, vehicle_index(vehicle)?, &args))).map_err(to_py)
+    }
+
+    /// A picture of the plan over its field, as `agri-cli render` draws it: SVG text for
+    /// `format="svg"`, PNG bytes for `format="png"`. `width` and `height` are in pixels (height
+    /// from the field's shape by default); `title` defaults to the field's `properties.name`.
+    #[pyo3(signature = (format = "svg", *, width = agri_render::DEFAULT_WIDTH_PX as i64, height = None, title = None))]
+    fn render<'py>(
+        &self,
+        py: Python<'py>,
+        format: &str,
+        width: i64,
+        height: Option<i64>,
+        title: Option<String>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let fmt = match format {
+            "svg" => agri_render::Format::Svg,
+            "png" => agri_render::Format::Png,
+            _ => return Err(crate::errors::option("format", format!("must be \"svg\" or \"png\", got {format:?}"))),
+        };
+        let px = |name: &str, v: i64| {
+            u32::try_from(v).map_err(|_| crate::errors::option(name, format!("{v} px is not a picture size")))
+        };
+        let (w, h) = (px("width", width)?, height.map(|h| px("height", h)).transpose()?);
+        let bytes = py.detach(|| guard(|| self.render_bytes(fmt, w, h, title))).map_err(to_py)?;
+        Ok(match fmt {
+            agri_render::Format::Svg => PyString::new(py, &String::from_utf8_lossy(&bytes)).into_any(),
+            agri_render::Format::Png => PyBytes::new(py, &bytes).into_any(),
+        })
+    }
+
+    fn __reduce__<'py>(&self, py: Python<'py>) -> PyResult<(Bound<'py, PyAny>, (Bound<'py, PyBytes>,))> {
+        let b = py.detach(|| state::encode(&self.plan, &self.settings)).map_err(to_py)?;
+        let f = py.import("agriplan._agriplan")?.getattr("_plan_from_state")?;
+        Ok((f, (PyBytes::new(py, &b),)))
+    }
+
+    fn __repr__(&self) -> String {
+        let s = &self.plan.summary;
+        format!(
+            "<agriplan.Plan {} width {} m: {} cells, {} swaths, coverage {:.2} %, path {:.0} m, {:.0} s>",
+            self.plan.algorithm, self.plan.width_m, s.n_cells, s.n_swaths, s.coverage_pct, s.path_length_m, s.est_time_s
+        )
+    }
+
+    /// The field the plan was made for, as GeoJSON text (obstacles and no-spray zones included).
+    #[getter]
+    fn field_geojson(&self) -> &str {
+        &self.settings.field_text
+    }
+
+    /// The field's `properties.name`, if it has one.
+    #[getter]
+    fn name(&self) -> Option<&str> {
+        self.input.name.as_deref()
+    }
+
+    /// "lonlat" for a WGS84 field, "local" for one in local metres.
+    #[getter]
+    fn crs(&self) -> &'static str {
+        if self.input.frame.is_geodetic() {
+            "lonlat"
+        } else {
+            "local"
+        }
+    }
+
+    /// The local frame's origin (lon, lat); None for a field in local metres.
+    #[getter]
+    fn origin(&self) -> Option<(f64, f64)> {
+        match self.input.frame {
+            LocalFrame::Geodetic { origin } => Some((origin[0], origin[1])),
+            LocalFrame::Local => None,
+        }
+    }
+
+    /// The planner: "boustrophedon" or "grid".
+    #[getter]
+    fn algorithm(&self) -> &str {
+        &self.plan.algorithm
+    }
+
+    /// Spray width, m.
+    #[getter]
+    fn width_m(&self) -> f64 {
+        self.plan.width_m
+    }
+
+    /// Driving direction(s), degrees clockwise from north (one per field part).
+    #[getter]
+    fn angles_deg(&self) -> Vec<f64> {
+        self.plan.angles_deg.clone()
+    }
+
+    /// Take-off and landing point in the field's coordinates, if the plan has one.
+    #[getter]
+    fn home(&self) -> Option<(f64, f64)> {
+        self.plan.home.map(|h| {
+            let p = self.input.frame.to_input(h);
+            (p.x, p.y)
+        })
+    }
+
+    /// Number of aircraft in the plan.
+    #[getter]
+    fn n_vehicles(&self) -> usize {
+        self.vehicle_count()
+    }
+
+    /// Area inside the field's outer boundary, m².
+    #[getter]
+    fn field_area_m2(&self) -> f64 {
+        self.plan.summary.field_area_m2
+    }
+    /// Field minus obstacles and no-spray zones, m².
+    #[getter]
+    fn sprayable_area_m2(&self) -> f64 {
+        self.plan.summary.sprayable_area_m2
+    }
+    /// Number of decomposition cells.
+    #[getter]
+    fn n_cells(&self) -> usize {
+        self.plan.summary.n_cells
+    }
+    /// Number of swaths (straight spray rows, headland passes excluded).
+    #[getter]
+    fn n_swaths(&self) -> usize {
+        self.plan.summary.n_swaths
+    }
+    /// Length flown with nozzles on, m.
+    #[getter]
+    fn spray_length_m(&self) -> f64 {
+        self.plan.summary.spray_length_m
+    }
+    /// Length of turns, m.
+    #[getter]
+    fn turn_length_m(&self) -> f64 {
+        self.plan.summary.turn_length_m
+    }
+    /// Length of transits, m.
+    #[getter]
+    fn transit_length_m(&self) -> f64 {
+        self.plan.summary.transit_length_m
+    }
+    /// Total path length, m.
+    #[getter]
+    fn path_length_m(&self) -> f64 {
+        self.plan.summary.path_length_m
+    }
+    /// Estimated mission time from take-off to landing, s.
+    #[getter]
+    fn est_time_s(&self) -> f64 {
+        self.plan.summary.est_time_s
+    }
+    /// Time spent planning, ms (the checker excluded).
+    #[getter]
+    fn plan_ms(&self) -> f64 {
+        self.plan.summary.plan_ms
+    }
+    /// Share of the sprayable area sprayed, %.
+    #[getter]
+    fn coverage_pct(&self) -> f64 {
+        self.plan.summary.coverage_pct
+    }
+    /// Area sprayed more than once, % of the sprayable area.
+    #[getter]
+    fn overlap_pct(&self) -> f64 {
+        self.plan.summary.overlap_pct
+    }
+    /// Area sprayed outside the sprayable area, % of it.
+    #[getter]
+    fn outside_spray_pct(&self) -> f64 {
+        self.plan.summary.outside_spray_pct
+    }
+    /// Time until the last aircraft has landed, s (several aircraft), else None.
+    #[getter]
+    fn makespan_s<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        self.summary_item(py, "makespan_s")
+    }
+    /// Smallest distance between two aircraft at any instant, m (several aircraft), else None.
+    #[getter]
+    fn min_separation_m<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        self.summary_item(py, "min_separation_m")
+    }
+    /// One dict per aircraft (several aircraft), else None.
+    #[getter]
+    fn vehicles<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        self.summary_item(py, "vehicles")
+    }
+    /// One dict per sortie (a mission cut into sorties), else None.
+    #[getter]
+    fn sorties<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        self.summary_item(py, "sorties")
+    }
+}
