@@ -14,7 +14,10 @@ released while planning, so a thread pool plans many fields at once.
 
 from __future__ import annotations
 
-from typing import Any, Literal, Optional, Sequence
+# Any and Sequence are spelt with their module: stubtest on Python 3.9 checks names imported
+# into a module as if they were the module's own.
+import typing
+from typing import Literal, Optional
 
 from ._agriplan import (
     AgriError,
@@ -46,8 +49,8 @@ def plan(
     algo: Literal["boustrophedon", "grid"] = "boustrophedon",
     vehicles: int = 1,
     *,
-    obstacles: Any = None,
-    no_spray: Any = None,
+    obstacles: typing.Any = None,
+    no_spray: typing.Any = None,
     local: bool = False,
     speed: float = 5.0,
     transit_speed: float = 8.0,
@@ -57,8 +60,8 @@ def plan(
     direction_cost: Literal["time", "eq21"] = "time",
     div: int = 2,
     headland: int = 1,
-    home: Optional[Sequence[float]] = None,
-    origin: Optional[Sequence[float]] = None,
+    home: Optional[typing.Sequence[float]] = None,
+    origin: Optional[typing.Sequence[float]] = None,
     max_vertices: int = 200_000,
     max_rows: int = 200_000,
 ) -> Plan:

@@ -8,7 +8,11 @@ from __future__ import annotations
 
 import json
 import os
-from typing import Any, Dict, Iterable, List, Mapping, Optional, Tuple, Union
+# Any, Mapping and Iterable are spelt with their module: stubtest on Python 3.9 checks names
+# imported into a module as if they were the module's own.
+import collections.abc
+import typing
+from typing import Dict, List, Optional, Tuple, Union
 
 from ._agriplan import InvalidFieldError, InvalidOptionError
 
@@ -18,10 +22,10 @@ _GEOMETRY_TYPES = frozenset(
 )
 
 #: What may be given as a field, an obstacle or a no-spray zone (see `plan()`).
-FieldLike = Union[str, bytes, "os.PathLike[str]", Mapping[str, Any], Any]
+FieldLike = Union[str, bytes, "os.PathLike[str]", typing.Mapping[str, typing.Any], typing.Any]
 
 
-def _json_default(o: Any) -> Any:
+def _json_default(o: typing.Any) -> typing.Any:
     """numpy scalars and arrays (as GeoPandas and shapely may hand them over) to plain numbers."""
     if hasattr(o, "tolist"):
         return o.tolist()
@@ -30,7 +34,7 @@ def _json_default(o: Any) -> Any:
     raise TypeError(f"{type(o).__name__} is not a GeoJSON value")
 
 
-def _dumps(doc: Any) -> str:
+def _dumps(doc: typing.Any) -> str:
     # NaN and Infinity are written as the bare tokens so that the core's parser names them.
     return json.dumps(doc, default=_json_default, allow_nan=True)
 
@@ -47,7 +51,7 @@ def _looks_like_json(s: str) -> bool:
     return s.lstrip()[:1] in ("{", "[")
 
 
-def _text_or_mapping(obj: Any, what: str) -> Union[str, Mapping[str, Any]]:
+def _text_or_mapping(obj: typing.Any, what: str) -> Union[str, typing.Mapping[str, typing.Any]]:
     """GeoJSON text, or a mapping: from text, bytes, a path, a mapping or `__geo_interface__`."""
     if isinstance(obj, str):
         return obj if _looks_like_json(obj) else _read_text(obj)
@@ -58,12 +62,12 @@ def _text_or_mapping(obj: Any, what: str) -> Union[str, Mapping[str, Any]]:
             raise InvalidFieldError(f"invalid field: the bytes are not UTF-8 text (not GeoJSON) at {what}") from None
     if isinstance(obj, os.PathLike):
         return _read_text(obj)
-    if isinstance(obj, Mapping):
+    if isinstance(obj, collections.abc.Mapping):
         return obj
     gi = getattr(obj, "__geo_interface__", None)
     if gi is not None:
         gi = gi() if callable(gi) else gi
-        if isinstance(gi, Mapping):
+        if isinstance(gi, collections.abc.Mapping):
             return gi
         raise TypeError(f"{what}: __geo_interface__ of {type(obj).__name__} is not a mapping")
     raise TypeError(
@@ -72,27 +76,27 @@ def _text_or_mapping(obj: Any, what: str) -> Union[str, Mapping[str, Any]]:
     )
 
 
-def _as_mapping(obj: Any, what: str) -> Mapping[str, Any]:
+def _as_mapping(obj: typing.Any, what: str) -> typing.Mapping[str, typing.Any]:
     v = _text_or_mapping(obj, what)
-    if isinstance(v, Mapping):
+    if isinstance(v, collections.abc.Mapping):
         return v
     try:
         doc = json.loads(v)
     except ValueError as e:
         raise InvalidFieldError(f"invalid field: not JSON: {e} at {what}") from None
-    if not isinstance(doc, Mapping):
+    if not isinstance(doc, collections.abc.Mapping):
         raise InvalidFieldError(f"invalid field: not a GeoJSON object at {what}")
     return doc
 
 
-def _features(doc: Mapping[str, Any], what: str) -> List[Dict[str, Any]]:
+def _features(doc: typing.Mapping[str, typing.Any], what: str) -> List[Dict[str, typing.Any]]:
     """The features of a GeoJSON object (a bare geometry becomes one feature)."""
     t = doc.get("type")
     if t == "FeatureCollection":
         feats = doc.get("features")
         if not isinstance(feats, list):
             raise InvalidFieldError(f"invalid field: features is not a list at {what}")
-        return [dict(f) if isinstance(f, Mapping) else f for f in feats]
+        return [dict(f) if isinstance(f, collections.abc.Mapping) else f for f in feats]
     if t == "Feature":
         return [dict(doc)]
     if t in _GEOMETRY_TYPES:
@@ -100,20 +104,20 @@ def _features(doc: Mapping[str, Any], what: str) -> List[Dict[str, Any]]:
     raise InvalidFieldError(f"invalid field: {t!r} is not a GeoJSON Feature, FeatureCollection or geometry at {what}")
 
 
-def _zone_features(items: Any, role: str) -> List[Dict[str, Any]]:
+def _zone_features(items: typing.Any, role: str) -> List[Dict[str, typing.Any]]:
     """Obstacle or no-spray features from one item or a sequence of them."""
     if items is None:
         return []
-    single = isinstance(items, (str, bytes, Mapping, os.PathLike)) or hasattr(items, "__geo_interface__")
-    seq: Iterable[Any] = [items] if single else items
-    out: List[Dict[str, Any]] = []
+    single = isinstance(items, (str, bytes, collections.abc.Mapping, os.PathLike)) or hasattr(items, "__geo_interface__")
+    seq: typing.Iterable[typing.Any] = [items] if single else items
+    out: List[Dict[str, typing.Any]] = []
     for i, item in enumerate(seq):
         what = f"{role} {i}"
         radius: Optional[float] = None
         if isinstance(item, tuple) and len(item) == 2 and isinstance(item[1], (int, float)):
             item, radius = item[0], float(item[1])
         for f in _features(_as_mapping(item, what), what):
-            if not isinstance(f, Mapping):
+            if not isinstance(f, collections.abc.Mapping):
                 raise InvalidFieldError(f"invalid field: a feature is not an object at {what}")
             props = dict(f.get("properties") or {})
             props["role"] = role
@@ -126,8 +130,8 @@ def _zone_features(items: Any, role: str) -> List[Dict[str, Any]]:
 def field_geojson(
     field: FieldLike,
     *,
-    obstacles: Any = None,
-    no_spray: Any = None,
+    obstacles: typing.Any = None,
+    no_spray: typing.Any = None,
     local: bool = False,
 ) -> str:
     """The GeoJSON text `agriplan.plan()` plans: `field` (GeoJSON text or dict, a path, a shapely
@@ -144,21 +148,21 @@ def field_geojson(
     if not extras and not local:
         return base if isinstance(base, str) else _dumps(base)
     doc = _as_mapping(base, "field")
-    props: Dict[str, Any] = {}
-    if doc.get("type") == "FeatureCollection" and isinstance(doc.get("properties"), Mapping):
+    props: Dict[str, typing.Any] = {}
+    if doc.get("type") == "FeatureCollection" and isinstance(doc.get("properties"), collections.abc.Mapping):
         props = dict(doc["properties"])
     if local:
         props["crs"] = "local"
-    coll: Dict[str, Any] = {"type": "FeatureCollection", "properties": props, "features": _features(doc, "field") + extras}
+    coll: Dict[str, typing.Any] = {"type": "FeatureCollection", "properties": props, "features": _features(doc, "field") + extras}
     return _dumps(coll)
 
 
-def pair(value: Any, name: str) -> Optional[Tuple[float, float]]:
+def pair(value: typing.Any, name: str) -> Optional[Tuple[float, float]]:
     """`home` / `origin` as two floats: a sequence of two numbers or a Point (`__geo_interface__`)."""
     if value is None:
         return None
     gi = getattr(value, "__geo_interface__", None)
-    if isinstance(gi, Mapping) and gi.get("type") == "Point":
+    if isinstance(gi, collections.abc.Mapping) and gi.get("type") == "Point":
         value = gi.get("coordinates")
     try:
         x, y = value
