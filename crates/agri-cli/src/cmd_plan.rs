@@ -74,6 +74,9 @@ pub struct PlanArgs {
     /// Most swath rows accepted.
     #[arg(long, default_value_t = 200_000)]
     pub max_rows: usize,
+    /// Most waypoints accepted.
+    #[arg(long, default_value_t = agri_core::limits::DEFAULT_MAX_WAYPOINTS)]
+    pub max_waypoints: usize,
     /// Output plan GeoJSON (written atomically). Without it and without --json the plan goes to
     /// standard output.
     #[arg(short, long)]
@@ -118,6 +121,7 @@ pub fn run(a: PlanArgs) -> Result<ExitCode> {
     cfg.headland = a.headland;
     cfg.max_vertices = a.max_vertices;
     cfg.max_rows = a.max_rows;
+    cfg.max_waypoints = a.max_waypoints;
     if let Some(h) = a.home {
         cfg.home = Some(input.frame.to_local(geo::Coord { x: h[0], y: h[1] }));
     }

@@ -32,6 +32,7 @@ pub mod field;
 pub mod geom;
 pub mod headland;
 pub mod io;
+pub mod limits;
 pub mod mission;
 pub mod path;
 pub mod pipeline;

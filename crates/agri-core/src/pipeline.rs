@@ -40,13 +40,23 @@ pub fn plan(field: &Field, cfg: &PlanConfig) -> Result<Plan> {
     let mut n_rows = 0;
     let mut pos = cfg.home;
     let mut last_free: Option<(FreeSpace, SweepFrame)> = None;
+    // Why a part had nothing sprayable, if one had (said instead of blaming the width).
+    let mut covered: Option<AgriError> = None;
     for part in &field.boundary.0 {
         let sub = Field {
             boundary: MultiPolygon::new(vec![part.clone()]),
             obstacles: field.obstacles.clone(),
             no_spray: field.no_spray.clone(),
         };
-        let Some(pp) = plan_part(&sub, cfg, pos)? else { continue };
+        let pp = match plan_part(&sub, cfg, pos) {
+            Ok(Some(pp)) => pp,
+            Ok(None) => continue,
+            Err(AgriError::Planning(m)) if m == crate::region::NOTHING_SPRAYABLE => {
+                covered = Some(AgriError::Planning(m));
+                continue;
+            }
+            Err(e) => return Err(e),
+        };
         if let (Some(last), Some(first)) =
             (segments.last().and_then(|s| s.points.last()), pp.segments.first().and_then(|s| s.points.first()))
         {
@@ -63,6 +73,9 @@ pub fn plan(field: &Field, cfg: &PlanConfig) -> Result<Plan> {
         last_free = Some((pp.free, pp.frame));
     }
     if segments.iter().all(|s| s.kind != SegmentKind::Spray) {
+        if let Some(e) = covered {
+            return Err(e);
+        }
         return Err(AgriError::option(
             "width",
             format!("a spray width of {} m is wider than the field allows: no strip fits inside it", cfg.width_m),
@@ -73,7 +86,10 @@ pub fn plan(field: &Field, cfg: &PlanConfig) -> Result<Plan> {
             if dist(end, home) > 0.0 {
                 // Back home through the last part's free space (around its obstacles).
                 let (a, z) = (frame.to_sweep(end), frame.to_sweep(home));
-                let pts = free.shortest_path(a, z).unwrap_or_else(|| vec![a, z]);
+                // No straight fallback: it would fly through the obstacles that block the way.
+                let pts = free.shortest_path(a, z).ok_or_else(|| {
+                    AgriError::Planning("no obstacle-free path inside the field leads back to --home: choose a home point the field's free space reaches".into())
+                })?;
                 let pts = pts.into_iter().map(|c| frame.from_sweep(c)).collect();
                 segments.push(Segment { kind: SegmentKind::Transit, vehicle: 0, sortie: 0, points: pts });
             }
@@ -81,6 +97,7 @@ pub fn plan(field: &Field, cfg: &PlanConfig) -> Result<Plan> {
     }
     let speeds = Speeds { spray: cfg.speed_mps, transit: cfg.transit_speed_mps, accel: cfg.accel_mps2 };
     let wps = waypoints(&segments, &speeds, 0.0);
+    crate::limits::check_waypoints(wps.len(), cfg.max_waypoints)?;
     let mut plan = Plan {
         algorithm: cfg.algorithm.as_str().to_string(),
         width_m: cfg.width_m,
@@ -109,11 +126,7 @@ fn choose_bearing(region: &MultiPolygon<f64>, cfg: &PlanConfig) -> f64 {
 
 fn plan_part(field: &Field, cfg: &PlanConfig, start: Option<Coord<f64>>) -> Result<Option<PartPlan>> {
     let w = cfg.width_m;
-    let regions = match build_regions(field, w, cfg.clearance_m) {
-        Ok(r) => r,
-        Err(AgriError::Planning(_)) => return Ok(None),
-        Err(e) => return Err(e),
-    };
+    let regions = build_regions(field, w, cfg.clearance_m)?;
     let (loops, swath_region) = headland(&regions.sweepable, w, cfg.headland);
     let search_region =
         if cfg.headland > 0 && swath_region.unsigned_area() > 0.0 { &swath_region } else { &regions.sweepable };
@@ -142,14 +155,20 @@ fn plan_part(field: &Field, cfg: &PlanConfig, start: Option<Coord<f64>>) -> Resu
             // Configuration space of the spray line: the strip stays inside (paper eq. 10).
             let config = crate::region::offset(&regions.sweepable, -(w / 2.0 + CONFIG_MARGIN_M));
             let config_s = to_s(&config);
+            crate::limits::check_rows_estimate(&config_s, w, cfg.max_rows)?;
+            crate::limits::check_grid_estimate(&config_s, w, cfg.div, cfg.max_waypoints)?;
             let centre = frame.to_sweep(vertex_mean(field));
             let rows = grid_rows(&decompose(&config_s), w, cfg.div, centre, &small_s, cfg.clearance_m);
             (rows, config_s)
         }
         Algorithm::Boustrophedon if cfg.headland == 0 => {
+            crate::limits::check_rows_estimate(&cell_region_s, w, cfg.max_rows)?;
             (crate::swath::inside::rows_inside(&cell_region_s, &keep_out_s, w, &small_s, cfg.clearance_m), cell_region_s)
         }
-        Algorithm::Boustrophedon => (build_rows(&decompose(&swath_s), w, &small_s, cfg.clearance_m), cell_region_s),
+        Algorithm::Boustrophedon => {
+            crate::limits::check_rows_estimate(&swath_s, w, cfg.max_rows)?;
+            (build_rows(&decompose(&swath_s), w, &small_s, cfg.clearance_m), cell_region_s)
+        }
     };
     if rows.len() > cfg.max_rows {
         return Err(AgriError::Limit(format!(
@@ -209,7 +228,14 @@ fn plan_part(field: &Field, cfg: &PlanConfig, start: Option<Coord<f64>>) -> Resu
             k += 1;
         }
     }
-    let (segs, _blocked) = b.finish();
+    let (segs, blocked) = b.finish();
+    if blocked > 0 {
+        // The builder flew those connections straight, through an obstacle or out of the field.
+        return Err(AgriError::Planning(format!(
+            "the obstacles (kept --clearance {} m away) split the field into pieces that no path inside it joins ({blocked} connections): plan the pieces as separate field parts, or lower --clearance",
+            cfg.clearance_m
+        )));
+    }
     let segments = segs
         .into_iter()
         .map(|s| Segment { points: s.points.iter().map(|&c| frame.from_sweep(c)).collect(), ..s })

@@ -59,6 +59,8 @@ pub struct PlanConfig {
     pub max_vertices: usize,
     /// Most swath rows accepted. Default 200,000.
     pub max_rows: usize,
+    /// Most waypoints accepted. Default 1,000,000 (see [`crate::limits`]).
+    pub max_waypoints: usize,
 }
 
 impl PlanConfig {
@@ -77,8 +79,9 @@ impl PlanConfig {
             headland: 1,
             home: None,
             div: 2,
-            max_vertices: 200_000,
-            max_rows: 200_000,
+            max_vertices: crate::limits::DEFAULT_MAX_VERTICES,
+            max_rows: crate::limits::DEFAULT_MAX_ROWS,
+            max_waypoints: crate::limits::DEFAULT_MAX_WAYPOINTS,
         }
     }
 

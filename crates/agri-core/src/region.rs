@@ -12,6 +12,10 @@ use crate::geom::ARC_ANGLE_RAD;
 use geo::algorithm::buffer::{BufferStyle, LineJoin};
 use geo::{Area, BooleanOps, Buffer, ConvexHull, Coord, LineString, MultiPolygon, Polygon};
 
+/// The planning error of a field part that obstacles and no-spray zones cover wholly: the
+/// pipeline says it instead of blaming the spray width when no part has anything to spray.
+pub(crate) const NOTHING_SPRAYABLE: &str = "nothing is sprayable: obstacles and no-spray zones cover the field";
+
 /// Vertices of the polygon that stands for a circular obstacle.
 const CIRCLE_VERTICES: usize = 32;
 
@@ -147,7 +151,7 @@ pub fn build(field: &Field, width: f64, clearance: f64) -> Result<Regions> {
     let no_spray = union_all(field.no_spray.clone());
     let sprayable = outer.difference(&all_obst).difference(&no_spray);
     if sprayable.unsigned_area() <= 0.0 {
-        return Err(AgriError::Planning("nothing is sprayable: obstacles and no-spray zones cover the field".into()));
+        return Err(AgriError::Planning(NOTHING_SPRAYABLE.into()));
     }
     let b_obst = union_all(type_b.clone());
     // Spray lines run R/2 inside the sweepable region; where the clearance exceeds R/2 the type B

@@ -32,6 +32,13 @@ pub fn fill(plan: &mut Plan, field: &Field, cfg: &PlanConfig) -> Result<()> {
     let lines = path_lines(plan);
     let opts = CheckOptions { width_m: Some(plan.width_m), clearance_m: 0.0, ..CheckOptions::DEFAULT };
     let rep = check(field, &lines, &opts)?;
+    if rep.obstacle_crossings > 0 {
+        // The last safety net: a plan that flies into an obstacle is never returned.
+        return Err(crate::error::AgriError::Planning(format!(
+            "no obstacle-free path found: {}",
+            rep.errors.first().map(String::as_str).unwrap_or("the path crosses an obstacle")
+        )));
+    }
     let s = &mut plan.summary;
     s.field_area_m2 = field.boundary.0.iter().map(|p| crate::geom::exterior_only(p).unsigned_area()).sum();
     s.sprayable_area_m2 = rep.sprayable_area_m2;

@@ -10,6 +10,27 @@ use wkt::TryFromWkt;
 
 const FORMAT: &str = "WKT";
 
+/// Deepest parenthesis nesting read. A field needs at most 4 levels (a GEOMETRYCOLLECTION of
+/// MULTIPOLYGONs); the WKT parser recurses once per level, so a text nested thousands deep would
+/// overflow the stack (a crash, not an error) before it could be refused.
+const MAX_NESTING: usize = 16;
+
+/// The deepest parenthesis nesting of `text`.
+fn nesting(text: &str) -> usize {
+    let (mut depth, mut max) = (0usize, 0usize);
+    for b in text.bytes() {
+        match b {
+            b'(' => {
+                depth += 1;
+                max = max.max(depth);
+            }
+            b')' => depth = depth.saturating_sub(1),
+            _ => {}
+        }
+    }
+    max
+}
+
 fn ring(ls: &LineString<f64>, what: &str, local: bool) -> Result<Option<Ring>, ImportError> {
     let pts: Ring = ls.0.iter().map(|c| [c.x, c.y]).collect();
     let r = clean_ring(&pts).map_err(|e| ImportError::invalid(FORMAT, format!("{what}: {e}")))?;
@@ -48,6 +69,9 @@ pub fn read(text: &str, opts: &ImportOptions) -> Result<Parsed, ImportError> {
             ));
         }
         t = rest.trim();
+    }
+    if nesting(t) > MAX_NESTING {
+        return Err(ImportError::invalid(FORMAT, format!("parentheses nested {} deep, more than the {MAX_NESTING} a field can need", nesting(t))));
     }
     let g = Geometry::<f64>::try_from_wkt_str(t).map_err(|e| ImportError::invalid(FORMAT, format!("not valid WKT: {e}")))?;
     let local = opts.local;

@@ -52,10 +52,12 @@ use crate::field::{Field, LocalFrame, Obstacle, ObstacleShape};
 /// field by mistake, or the field is too large for one flat frame.
 pub const MAX_FRAME_RADIUS_M: f64 = 100_000.0;
 
-/// Largest magnitude of a local-metres coordinate (`properties.crs = "local"`): 100,000 km holds
-/// any projected coordinate with its false origin and keeps areas and orientation tests far from
-/// overflow; larger numbers are not metres.
-pub const MAX_LOCAL_COORD_M: f64 = 1e8;
+/// Largest magnitude of a local-metres coordinate (`properties.crs = "local"`), and of an obstacle's
+/// `radius_m`: 10,000 km holds any projected coordinate with its false origin (UTM's southern
+/// false northing is 10,000 km) and is the independent checker's own limit (beyond it, its
+/// overlay grid loses the centimetre precision the figures need), so a field accepted here is
+/// one the checker can measure; larger numbers are not metres.
+pub const MAX_LOCAL_COORD_M: f64 = 1e7;
 
 /// Options for reading a field.
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -130,6 +132,9 @@ struct InRing {
 
 /// Reads a field from GeoJSON text and validates it (see the module doc).
 pub fn parse_field_geojson(text: &str, opts: &ParseOptions) -> Result<FieldInput> {
+    // A UTF-8 byte-order mark (as Windows tools write) is not JSON, but RFC 8259 lets a parser
+    // ignore it.
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     let doc = parse_json(text)?;
     let legacy_crs = doc.get("crs").cloned();
     let (coll_props, items) = read_document(doc)?;

@@ -222,10 +222,15 @@ pub fn validate_field(field: &Field) -> Result<()> {
     validate_rings(&rings)
 }
 
-/// Refuses a radius that is not finite and positive.
+/// Refuses a radius that is not finite and positive, or beyond the largest coordinate
+/// ([`crate::field::geojson_in::MAX_LOCAL_COORD_M`]).
 pub(crate) fn check_radius(radius: f64, location: &str) -> Result<()> {
     if !radius.is_finite() {
         return Err(AgriError::field("radius_m is NaN or infinite", location));
+    }
+    let max = crate::field::geojson_in::MAX_LOCAL_COORD_M;
+    if radius > max {
+        return Err(AgriError::field(format!("radius_m {radius} is more than {max:e} m: not a pole or a tree"), location));
     }
     if radius <= 0.0 {
         return Err(AgriError::field(

@@ -1,0 +1,153 @@
+//! Regression tests, one per bug found by fuzzing or by the bad-input corpus, each named after
+//! the bug. The fuzz inputs are committed in `fuzz/regressions/TARGET/` (the fuzz crate's own
+//! replay test runs them through the harnesses too); the smaller cases are written inline.
+
+#[path = "support/invariants.rs"]
+mod invariants;
+
+use agri_core::field::{parse_field_geojson, Field, ParseOptions};
+use agri_core::plan::{plan, plan_path, PlanConfig};
+use agri_core::AgriError;
+use std::path::Path;
+
+fn regression_input(target: &str, name: &str) -> String {
+    let p = Path::new(env!("CARGO_MANIFEST_DIR")).join("fuzz/regressions").join(target).join(name);
+    std::fs::read_to_string(&p).unwrap_or_else(|e| panic!("{}: {e}", p.display()))
+}
+
+fn field_of(text: &str) -> Field {
+    parse_field_geojson(text, &ParseOptions::default()).expect("the field parses").field
+}
+
+/// Either a plan that satisfies the invariants, or the error; panics on a broken invariant.
+fn plan_checked(field: &Field, cfg: &PlanConfig) -> Result<(), AgriError> {
+    let p = plan_path(field, cfg)?;
+    if let Err(m) = invariants::plan_invariants(field, &p) {
+        panic!("invariant broken: {m}");
+    }
+    Ok(())
+}
+
+/// Fuzz target field_geojson: a hole crossing the field from its bottom edge to beyond its top
+/// splits the field in two. No path inside the field joins the pieces, and the path builder
+/// flew the connection straight through the hole. Now refused as a planning error (exit 3).
+#[test]
+fn transit_through_a_hole_that_splits_the_field() {
+    let field = field_of(&regression_input("field_geojson", "transit_through_a_hole_that_splits_the_field.geojson"));
+    let cfg = PlanConfig::new(2.0);
+    match plan_checked(&field, &cfg) {
+        Err(AgriError::Planning(m)) => assert!(m.contains("split the field") && m.contains("--clearance"), "{m}"),
+        other => panic!("expected a planning error, got {other:?}"),
+    }
+    // plan(), which also runs the checker, gives the same refusal.
+    assert!(matches!(plan(&field, &cfg), Err(AgriError::Planning(_))));
+}
+
+/// Bad-input corpus: a width so small that the rows explode (1 mm over a 100 km field: 6·10⁷
+/// bands) allocated every band before the row limit was checked (gigabytes, minutes). Now the
+/// number of rows is estimated from the swath region first and refused at once, naming
+/// --max-rows.
+#[test]
+fn tiny_width_on_a_huge_field_allocates_every_band_before_the_row_limit() {
+    let text = r#"{"type":"Feature","properties":{"crs":"local"},"geometry":{"type":"Polygon",
+      "coordinates":[[[0,0],[100000,0],[100000,60000],[0,60000],[0,0]]]}}"#;
+    let field = field_of(text);
+    for algo in [agri_core::plan::Algorithm::Boustrophedon, agri_core::plan::Algorithm::Grid] {
+        for headland in [0, 1] {
+            let mut cfg = PlanConfig::new(1e-3).with_headland(headland);
+            cfg.algorithm = algo;
+            match plan_path(&field, &cfg) {
+                Err(AgriError::Limit(m)) => assert!(m.contains("--max-rows"), "{m}"),
+                other => panic!("{algo:?} headland {headland}: expected a row limit, got {other:?}"),
+            }
+        }
+    }
+}
+
+/// Bad-input corpus: the grid planner makes one waypoint per grid point, R/Div apart along
+/// every row: a long thin field with many grid points per row passed the row limit and made
+/// them all. Now estimated first and refused, naming --max-waypoints.
+#[test]
+fn grid_points_along_long_rows_are_not_bounded_by_the_row_limit() {
+    let text = r#"{"type":"Feature","properties":{"crs":"local"},"geometry":{"type":"Polygon",
+      "coordinates":[[[0,0],[90000,0],[90000,40],[0,40],[0,0]]]}}"#;
+    let field = field_of(text);
+    let mut cfg = PlanConfig::new(0.5).with_angle(90.0);
+    cfg.algorithm = agri_core::plan::Algorithm::Grid;
+    cfg.div = 8;
+    match plan_path(&field, &cfg) {
+        Err(AgriError::Limit(m)) => assert!(m.contains("--max-waypoints"), "{m}"),
+        other => panic!("expected a waypoint limit, got {other:?}"),
+    }
+}
+
+/// Bad-input corpus (`wkt_deep_collection.wkt`): the WKT parser recurses once per nesting level,
+/// and a GEOMETRYCOLLECTION nested 5,000 deep overflowed the stack: the process aborted. Now the
+/// nesting is measured first and refused as an import error.
+#[test]
+fn deeply_nested_wkt_overflowed_the_stack() {
+    let text = format!("{}POINT(1 2){}", "GEOMETRYCOLLECTION(".repeat(100_000), ")".repeat(100_000));
+    let input = agri_formats::Input::new("deep.wkt", text.as_bytes());
+    let e = agri_formats::import_field(&input, &agri_formats::ImportOptions::default()).unwrap_err().to_string();
+    assert!(e.contains("nested") && e.contains("deep"), "{e}");
+    // Four levels, what a field needs at most, are still read.
+    let ok = b"GEOMETRYCOLLECTION(MULTIPOLYGON(((10 50, 10.002 50, 10.002 50.001, 10 50.001, 10 50))))";
+    assert!(agri_formats::import_field(&agri_formats::Input::new("ok.wkt", ok), &Default::default()).is_ok());
+}
+
+/// Bad-input corpus (`utf8_bom.geojson`): a field saved with a UTF-8 byte-order mark (as Windows
+/// tools write it) was refused as "not JSON" at line 1, column 1. RFC 8259 lets a parser ignore
+/// the mark; now it is.
+#[test]
+fn a_utf8_byte_order_mark_made_the_field_not_json() {
+    let text = "\u{feff}{\"type\":\"Feature\",\"properties\":{\"crs\":\"local\"},\"geometry\":{\"type\":\"Polygon\",\"coordinates\":[[[0,0],[100,0],[100,60],[0,60],[0,0]]]}}";
+    let field = field_of(text);
+    plan_checked(&field, &PlanConfig::new(5.0)).expect("plans");
+}
+
+/// Bad-input corpus (`far_offset_local_field.geojson`): the field reader took local coordinates
+/// up to 1e8 m, the checker only up to 1e7 m, so a field 50,000 km from its origin was planned in
+/// full and then refused by the summary's checker with a message about "field part 0". Now the
+/// reader refuses it at once, at the vertex, with the checker's limit.
+#[test]
+fn local_coordinates_the_reader_took_but_the_checker_refused() {
+    let text = r#"{"type":"Feature","properties":{"crs":"local"},"geometry":{"type":"Polygon",
+      "coordinates":[[[5e7,5e7],[50000100,5e7],[50000100,50000060],[5e7,50000060],[5e7,5e7]]]}}"#;
+    match parse_field_geojson(text, &ParseOptions::default()) {
+        Err(AgriError::InvalidField { problem, location }) => {
+            assert!(problem.contains("beyond") && location.contains("vertex 0"), "{problem} at {location}");
+        }
+        other => panic!("expected an invalid field, got {other:?}"),
+    }
+    // Just inside the limit, the whole pipeline (checker included) works.
+    let near = text.replace("5e7", "9999000").replace("50000100", "9999100").replace("50000060", "9999060");
+    let field = field_of(&near);
+    let p = plan(&field, &PlanConfig::new(5.0)).expect("plans");
+    assert!(p.summary.coverage_pct > 95.0, "{}", p.summary.coverage_pct);
+}
+
+/// Bad-input corpus (`obstacle_huge_radius.geojson`, `obstacle_covers_field.geojson`,
+/// `hole_equals_field.geojson`): a point obstacle of radius 1e12 m was accepted, and a field
+/// covered wholly by its obstacles was refused with "a spray width of 5 m is wider than the
+/// field allows", which blames the wrong thing. Now the radius is refused beyond 10,000 km, and a
+/// covered field gets "nothing is sprayable" (a planning error, exit 3).
+#[test]
+fn a_field_covered_by_obstacles_blamed_the_spray_width() {
+    let rect = r#"[[0,0],[100,0],[100,60],[0,60],[0,0]]"#;
+    let pole = |r: &str| {
+        format!(
+            r#"{{"type":"FeatureCollection","properties":{{"crs":"local"}},"features":[
+            {{"type":"Feature","properties":{{}},"geometry":{{"type":"Polygon","coordinates":[{rect}]}}}},
+            {{"type":"Feature","properties":{{"role":"obstacle","radius_m":{r}}},"geometry":{{"type":"Point","coordinates":[50,30]}}}}]}}"#
+        )
+    };
+    match parse_field_geojson(&pole("1e12"), &ParseOptions::default()) {
+        Err(AgriError::InvalidField { problem, .. }) => assert!(problem.contains("radius_m"), "{problem}"),
+        other => panic!("expected an invalid radius, got {other:?}"),
+    }
+    let field = field_of(&pole("500"));
+    match plan(&field, &PlanConfig::new(5.0)) {
+        Err(AgriError::Planning(m)) => assert!(m.contains("nothing is sprayable"), "{m}"),
+        other => panic!("expected nothing sprayable, got {other:?}"),
+    }
+}

@@ -1,0 +1,74 @@
+//! The invariants every returned plan must satisfy, shared by the bad-input corpus test
+//! (`tests/bad_inputs.rs`), the regression tests (`tests/regression.rs`) and the fuzz targets
+//! (`fuzz/`, which include this file with `#[path]`, so that one definition serves both).
+//!
+//! A plan is acceptable when the independent checker (`agri_core::check::check`, with its own
+//! default tolerances: 5 cm into an obstacle, 1 cm out of the field) finds no obstacle crossed and
+//! no path outside the field (but for the transits between the parts of a MultiPolygon field,
+//! which must leave it), the spray stays inside the sprayable region up to float dust, every
+//! coordinate is finite, and the waypoints' times never go back.
+
+use agri_core::check::{check, CheckOptions};
+use agri_core::field::Field;
+use agri_core::path::{Plan, SegmentKind};
+use agri_core::summary::path_lines;
+
+/// Spray outside the sprayable region that counts as float dust, as a share of the sprayable
+/// area, %: the same bound as the property tests (`tests/properties.rs`).
+pub const OUTSIDE_DUST_PCT: f64 = 0.01;
+
+/// Spray outside the sprayable region that counts as float dust in absolute terms, m² per metre
+/// of spray line: a strip 1 mm wide along every spray line. It covers tiny fields, where 0.01 %
+/// of the area is less than the boolean overlay's rounding along the strips' edges.
+pub const OUTSIDE_DUST_M2_PER_M: f64 = 1e-3;
+
+/// Checks `plan` of `field`; the error says which invariant failed.
+pub fn plan_invariants(field: &Field, plan: &Plan) -> Result<(), String> {
+    for (i, s) in plan.segments.iter().enumerate() {
+        if s.points.len() < 2 {
+            return Err(format!("segment {i} ({}) has {} points", s.kind.as_str(), s.points.len()));
+        }
+        if s.points.iter().any(|c| !(c.x.is_finite() && c.y.is_finite())) {
+            return Err(format!("segment {i} ({}) has a non-finite point", s.kind.as_str()));
+        }
+    }
+    if !plan.segments.iter().any(|s| s.kind == SegmentKind::Spray) {
+        return Err("the plan sprays nothing".into());
+    }
+    let mut last_t = f64::NEG_INFINITY;
+    for (i, w) in plan.waypoints.iter().enumerate() {
+        if !(w.pos.x.is_finite() && w.pos.y.is_finite() && w.t_s.is_finite() && w.speed_mps.is_finite()) {
+            return Err(format!("waypoint {i} is not finite: {w:?}"));
+        }
+        if w.t_s < last_t {
+            return Err(format!("waypoint {i}: time goes back from {last_t} to {}", w.t_s));
+        }
+        last_t = w.t_s;
+    }
+    let rep = check(field, &path_lines(plan), &CheckOptions::DEFAULT).map_err(|e| format!("the checker failed: {e}"))?;
+    if rep.obstacle_crossings > 0 {
+        return Err(format!("{} obstacle crossings: {:?}", rep.obstacle_crossings, rep.errors));
+    }
+    if rep.outside_field_path_m > 0.0 {
+        // Between the parts of a MultiPolygon field the transit necessarily leaves the field:
+        // there, only spray and turn lines must stay in.
+        let inner: Vec<_> = path_lines(plan).into_iter().filter(|l| l.kind != SegmentKind::Transit).collect();
+        let outside = if field.boundary.0.len() > 1 {
+            check(field, &inner, &CheckOptions::DEFAULT).map_err(|e| format!("the checker failed: {e}"))?.outside_field_path_m
+        } else {
+            rep.outside_field_path_m
+        };
+        if outside > 0.0 {
+            return Err(format!("{outside} m of path outside the field: {:?}", rep.errors));
+        }
+    }
+    let outside_m2 = rep.outside_spray_pct / 100.0 * rep.sprayable_area_m2;
+    let dust_m2 = OUTSIDE_DUST_M2_PER_M * rep.spray_length_m;
+    if rep.outside_spray_pct >= OUTSIDE_DUST_PCT && outside_m2 > dust_m2 {
+        return Err(format!(
+            "spray outside the sprayable region: {:.4} % ({outside_m2:.4} m², more than {dust_m2:.4} m² of dust)",
+            rep.outside_spray_pct
+        ));
+    }
+    Ok(())
+}
