@@ -12,3 +12,6 @@ fi
 echo "== cargo test (workspace: unit, integration, property and doc tests)"
 cargo test --workspace --all-targets
 cargo test --workspace --doc
+
+echo "== Python wheel: build with maturin, install in a fresh venv, pytest, stubtest"
+scripts/test-python.sh

@@ -159,6 +159,8 @@ proptest! {
                 Ok(p) => p,
                 // A field too narrow for the width is refused with a named option.
                 Err(agri_core::AgriError::InvalidOptions { option, .. }) if option == "width" => return Ok(()),
+                // Obstacles on the boundary may cut the field in pieces no path inside joins.
+                Err(agri_core::AgriError::Planning(m)) if m.contains("split the field") => return Ok(()),
                 Err(e) => return Err(TestCaseError::fail(format!("{e}"))),
             };
             let rep = check(&field, &path_lines(&p), &CheckOptions::DEFAULT).unwrap();

@@ -186,7 +186,16 @@ fn plan_part(field: &Field, cfg: &PlanConfig, start: Option<Coord<f64>>) -> Resu
     // field joins: the aircraft works the piece it starts in (home's, else the largest) and leaves
     // the others unsprayed rather than cross an obstacle or leave the field.
     let main = reachable_component(&free, start_s);
-    let reachable = |p: Coord<f64>| main.is_none() || free.component(p) == main;
+    let unreachable_m = std::cell::Cell::new(0.0f64);
+    let total_m = std::cell::Cell::new(0.0f64);
+    let reachable = |p: Coord<f64>, len: f64| {
+        total_m.set(total_m.get() + len);
+        let ok = main.is_none() || free.component(p) == main;
+        if !ok {
+            unreachable_m.set(unreachable_m.get() + len);
+        }
+        ok
+    };
     if let Some(s) = start_s {
         b.start_at(s);
     }
@@ -200,7 +209,8 @@ fn plan_part(field: &Field, cfg: &PlanConfig, start: Option<Coord<f64>>) -> Resu
         let here = b.position().or(start_s).unwrap_or(loops_s[i][0]);
         let pts = loop_from(&LineString::from(loops_s[i].clone()), here);
         for piece in clip_polyline(&pts, &small_s, keep) {
-            if piece.first().is_some_and(|&p| reachable(p)) {
+            let len = crate::geom::polyline_length(&piece);
+            if piece.first().is_some_and(|&p| reachable(p, len)) {
                 b.spray(piece, SegmentKind::Transit);
             }
         }
@@ -214,7 +224,7 @@ fn plan_part(field: &Field, cfg: &PlanConfig, start: Option<Coord<f64>>) -> Resu
         for (ri, _) in row_order(cell, e) {
             let row = &cell.rows[ri];
             let mut pieces: Vec<(f64, f64)> =
-                row.pieces.iter().copied().filter(|p| reachable(Coord { x: p.0, y: row.y })).collect();
+                row.pieces.iter().copied().filter(|p| reachable(Coord { x: p.0, y: row.y }, p.1 - p.0)).collect();
             if pieces.is_empty() {
                 continue;
             }
@@ -237,11 +247,15 @@ fn plan_part(field: &Field, cfg: &PlanConfig, start: Option<Coord<f64>>) -> Resu
         }
     }
     let (segs, blocked) = b.finish();
-    if blocked > 0 {
+    // Slivers cut off by an obstacle on the boundary are left out; a real piece of the field cut
+    // off is refused, so that nobody takes a partial plan for a whole one.
+    let cut_off = unreachable_m.get() > UNREACHABLE_SHARE * total_m.get();
+    if blocked > 0 || cut_off {
         // The builder flew those connections straight, through an obstacle or out of the field.
         return Err(AgriError::Planning(format!(
-            "the obstacles (kept --clearance {} m away) split the field into pieces that no path inside it joins ({blocked} connections): plan the pieces as separate field parts, or lower --clearance",
-            cfg.clearance_m
+            "the obstacles (kept --clearance {} m away) split the field into pieces that no path inside it joins ({:.0} m of spray cut off, {blocked} connections): plan the pieces as separate field parts, or lower --clearance",
+            cfg.clearance_m,
+            unreachable_m.get()
         )));
     }
     let segments = segs
@@ -254,6 +268,10 @@ fn plan_part(field: &Field, cfg: &PlanConfig, start: Option<Coord<f64>>) -> Resu
         .collect();
     Ok(Some(PartPlan { segments, cells, bearing, n_rows, free, frame }))
 }
+
+/// Share of the spray length that may lie in pieces of the field the aircraft cannot reach
+/// before the plan is refused: 1 %, small corners cut off by a pole or tree on the boundary.
+const UNREACHABLE_SHARE: f64 = 0.01;
 
 /// The component of the free space the aircraft works in: the one holding `start`, else the one
 /// of largest area; None when the free space is connected (everything reachable).
