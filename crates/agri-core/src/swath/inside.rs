@@ -7,6 +7,10 @@ use super::rows::{cut_around_small, Row};
 use crate::region::SmallObstacle;
 use geo::{Contains, Coord, MultiPolygon, Point};
 
+/// Bands keep this far inside the region's lowest and highest points, m, so that a horizontal
+/// edge there does not count as crossing the band.
+const BAND_INSET_M: f64 = 1e-6;
+
 /// Rows of `region` (sweep frame) for spray width `width`, kept out of `keep_out`.
 pub fn rows_inside(
     region: &MultiPolygon<f64>,
@@ -24,14 +28,22 @@ pub fn rows_inside(
         return vec![];
     }
     edges.sort_by(|a, b| a.0.y.min(a.1.y).total_cmp(&b.0.y.min(b.1.y)));
-    let h = ymax - ymin;
-    let n = (h / width).ceil().max(1.0) as usize;
-    let y0 = ymin - 0.5 * (n as f64 * width - h);
+    // Bands lie inside the region's y extent (a band that sticks out of it is blocked along its
+    // whole length by the edge it crosses): the first touches the bottom, the last the top, and
+    // the ones between are spread evenly, overlapping a little where the height is not a
+    // multiple of R.
+    let h = ymax - ymin - 2.0 * BAND_INSET_M;
+    if h < width {
+        return vec![];
+    }
+    let n = ((h / width) - 1e-9).ceil().max(1.0) as usize;
+    let step = if n > 1 { (h - width) / (n - 1) as f64 } else { 0.0 };
+    let y0 = ymin + BAND_INSET_M;
     let mut active: Vec<usize> = Vec::new();
     let mut next = 0;
     let mut rows = Vec::new();
     for j in 0..n {
-        let (blo, bhi) = (y0 + j as f64 * width, y0 + (j + 1) as f64 * width);
+        let (blo, bhi) = (y0 + j as f64 * step, y0 + j as f64 * step + width);
         let y = 0.5 * (blo + bhi);
         while next < edges.len() && edges[next].0.y.min(edges[next].1.y) <= bhi {
             active.push(next);
