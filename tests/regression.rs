@@ -151,3 +151,22 @@ fn a_field_covered_by_obstacles_blamed_the_spray_width() {
         other => panic!("expected nothing sprayable, got {other:?}"),
     }
 }
+
+/// Fuzz target plan_field: a clearance of 1e300 m passed the option check (finite and positive)
+/// and the offset of the obstacles by it panicked inside geo's buffer ("Invalid offset bounds:
+/// CoordinatesOutOfRange"). Now distances beyond the largest coordinate (1e7 m) are refused.
+#[test]
+fn clearance_1e300_panicked_in_the_buffer() {
+    let text = r#"{"type":"Feature","properties":{"crs":"local"},"geometry":{"type":"Polygon",
+      "coordinates":[[[0,0],[100,0],[100,60],[0,60],[0,0]],[[40,20],[60,20],[60,40],[40,40],[40,20]]]}}"#;
+    let field = field_of(text);
+    for (c, r) in [(1e300, 0.0), (0.0, 1e300), (1.0000001e7, 0.0)] {
+        let mut cfg = PlanConfig::new(5.0).with_clearance(c);
+        cfg.turn_radius_m = r;
+        match plan_path(&field, &cfg) {
+            Err(AgriError::InvalidOptions { option, .. }) => assert!(option == "clearance" || option == "turn-radius", "{option}"),
+            other => panic!("clearance {c}, turn radius {r}: expected an invalid option, got {other:?}"),
+        }
+    }
+    assert!(plan_checked(&field, &PlanConfig::new(5.0).with_clearance(1e6)).is_err(), "a clearance over the whole field leaves nothing");
+}

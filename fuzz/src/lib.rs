@@ -39,10 +39,14 @@ fn no_internal(e: &AgriError, what: &str) {
     }
 }
 
-/// Plans `field` with `cfg` and asserts the invariants of whatever plan comes back. It calls
+/// Plans `field` with `cfg` and asserts the invariants of whatever plan comes back (with
+/// `AGRI_FUZZ_DEBUG` set, prints the field and the options first). It calls
 /// `plan_path`, not `plan`: `plan` refuses a plan that its own checker finds crossing an obstacle
 /// (a safety net), which would hide the planner's bugs from the fuzzer.
 pub fn plan_and_check(field: &Field, cfg: &PlanConfig) {
+    if std::env::var_os("AGRI_FUZZ_DEBUG").is_some() {
+        eprintln!("field: {field:?}\nconfig: {cfg:?}");
+    }
     match plan_path(field, cfg) {
         Ok(p) => {
             if let Err(m) = invariants::plan_invariants(field, &p) {

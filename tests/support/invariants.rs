@@ -4,8 +4,8 @@
 //!
 //! A plan is acceptable when the independent checker (`agri_core::check::check`, with its own
 //! default tolerances: 5 cm into an obstacle, 1 cm out of the field) finds no obstacle crossed and
-//! no path outside the field (but for the transits between the parts of a MultiPolygon field,
-//! which must leave it), the spray stays inside the sprayable region up to float dust, every
+//! no path outside the field (but for the legs from and to a home point, which may lie outside
+//! it, and the transits between the parts of a MultiPolygon field, which must leave it), the spray stays inside the sprayable region up to float dust, every
 //! coordinate is finite, and the waypoints' times never go back.
 
 use agri_core::check::{check, CheckOptions};
@@ -50,14 +50,22 @@ pub fn plan_invariants(field: &Field, plan: &Plan) -> Result<(), String> {
         return Err(format!("{} obstacle crossings: {:?}", rep.obstacle_crossings, rep.errors));
     }
     if rep.outside_field_path_m > 0.0 {
-        // Between the parts of a MultiPolygon field the transit necessarily leaves the field:
-        // there, only spray and turn lines must stay in.
-        let inner: Vec<_> = path_lines(plan).into_iter().filter(|l| l.kind != SegmentKind::Transit).collect();
-        let outside = if field.boundary.0.len() > 1 {
-            check(field, &inner, &CheckOptions::DEFAULT).map_err(|e| format!("the checker failed: {e}"))?.outside_field_path_m
-        } else {
-            rep.outside_field_path_m
-        };
+        // Exempt, as the planner must leave the field there: the legs from and to a home point
+        // (which may lie outside the field: the first and the last transit), and between the
+        // parts of a MultiPolygon field every transit. Every other line must stay in.
+        let lines = path_lines(plan);
+        let last = lines.len().saturating_sub(1);
+        let several_parts = field.boundary.0.len() > 1;
+        let inner: Vec<_> = lines
+            .into_iter()
+            .enumerate()
+            .filter(|(i, l)| {
+                let transit = l.kind == SegmentKind::Transit;
+                !(transit && (several_parts || (plan.home.is_some() && (*i == 0 || *i == last))))
+            })
+            .map(|(_, l)| l)
+            .collect();
+        let outside = check(field, &inner, &CheckOptions::DEFAULT).map_err(|e| format!("the checker failed: {e}"))?.outside_field_path_m;
         if outside > 0.0 {
             return Err(format!("{outside} m of path outside the field: {:?}", rep.errors));
         }

@@ -90,7 +90,8 @@ fn cli_case(case: &Value, tmp: &Path) -> Result<(), String> {
     c.arg("plan").arg(&field).arg("-o").arg(&out).arg("--json");
     if let Some(opts) = case["options"].as_object() {
         for (k, v) in opts {
-            c.arg(format!("--{k}")).arg(v.as_str().unwrap_or(""));
+            // One argument `--k=v`, so that a negative value is not taken for an option.
+            c.arg(format!("--{k}={}", v.as_str().unwrap_or("")));
         }
     }
     let o = run_bounded(c)?;

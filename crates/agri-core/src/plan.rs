@@ -141,6 +141,14 @@ impl PlanConfig {
         };
         non_negative("turn-radius", self.turn_radius_m)?;
         non_negative("clearance", self.clearance_m)?;
+        // Beyond the largest coordinate a distance is no field's, and offsetting by it leaves the
+        // polygon overlay's range (which panics inside geo's buffer).
+        let max = crate::field::geojson_in::MAX_LOCAL_COORD_M;
+        for (name, v) in [("turn-radius", self.turn_radius_m), ("clearance", self.clearance_m)] {
+            if v > max {
+                return Err(AgriError::option(name, format!("{v} m is more than {max:e} m")));
+            }
+        }
         if let Some(a) = self.angle_deg {
             if !a.is_finite() {
                 return Err(AgriError::option("angle", format!("must be a finite number, got {a}")));
