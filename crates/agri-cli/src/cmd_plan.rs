@@ -69,10 +69,10 @@ pub struct PlanArgs {
     #[arg(long, value_parser = parse_pair, allow_hyphen_values = true)]
     pub origin: Option<[f64; 2]>,
     /// Most field vertices accepted.
-    #[arg(long, default_value_t = 200_000)]
+    #[arg(long, default_value_t = agri_core::limits::DEFAULT_MAX_VERTICES)]
     pub max_vertices: usize,
     /// Most swath rows accepted.
-    #[arg(long, default_value_t = 200_000)]
+    #[arg(long, default_value_t = agri_core::limits::DEFAULT_MAX_ROWS)]
     pub max_rows: usize,
     /// Most waypoints accepted.
     #[arg(long, default_value_t = agri_core::limits::DEFAULT_MAX_WAYPOINTS)]

@@ -5,7 +5,7 @@
 //! | limit | default | option | why |
 //! |---|---|---|---|
 //! | field vertices, all rings | [`DEFAULT_MAX_VERTICES`] | `--max-vertices` | the largest real field has 1,304; the decomposition and the transit mesh grow as n log n, the direction search as n² with `--direction-cost eq21` |
-//! | swath rows | [`DEFAULT_MAX_ROWS`] | `--max-rows` | rows are the field's extent across the driving direction over the width: a 3 km field at 5 m has 600; the limit allows a 30 km field at 0.15 m, and refuses a width so small that the bands alone would take gigabytes |
+//! | swath rows | [`DEFAULT_MAX_ROWS`] | `--max-rows` | rows are the field's extent across the driving direction over the width: a 3 km field at 5 m has 600; the limit allows a 25 km field at 0.5 m or a 3 km one at 6 cm. Work and memory grow with the rows, mostly in the checker and the output: 100,000 rows took 16 s and 2 GB (unoptimised build), so 50,000 keeps a refusal-free plan under about a gigabyte, and a width so small that the bands alone would take gigabytes is refused at once |
 //! | waypoints | [`DEFAULT_MAX_WAYPOINTS`] | `--max-waypoints` | the mission export's own limit ([`crate::mission::MAX_WAYPOINTS`]): a plan with more cannot be flown; the grid planner makes one per grid point, R/Div apart along every row |
 //!
 //! The rows and the grid planner's waypoints are estimated from the swath region before any row
@@ -20,7 +20,7 @@ use geo::{Area, BoundingRect, MultiPolygon};
 pub const DEFAULT_MAX_VERTICES: usize = 200_000;
 
 /// Most swath rows accepted by default.
-pub const DEFAULT_MAX_ROWS: usize = 200_000;
+pub const DEFAULT_MAX_ROWS: usize = 50_000;
 
 /// Most waypoints accepted by default: the mission export's limit.
 pub const DEFAULT_MAX_WAYPOINTS: usize = crate::mission::MAX_WAYPOINTS;

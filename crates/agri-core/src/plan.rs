@@ -55,9 +55,9 @@ pub struct PlanConfig {
     pub home: Option<Coord<f64>>,
     /// The grid planner's accuracy Div: grid points are R/Div apart. Default 2.
     pub div: u32,
-    /// Most field vertices accepted (all rings). Default 200,000.
+    /// Most field vertices accepted (all rings). Default 200,000 (see [`crate::limits`]).
     pub max_vertices: usize,
-    /// Most swath rows accepted. Default 200,000.
+    /// Most swath rows accepted. Default 50,000 (see [`crate::limits`]).
     pub max_rows: usize,
     /// Most waypoints accepted. Default 1,000,000 (see [`crate::limits`]).
     pub max_waypoints: usize,
