@@ -170,3 +170,42 @@ fn clearance_1e300_panicked_in_the_buffer() {
     }
     assert!(plan_checked(&field, &PlanConfig::new(5.0).with_clearance(1e6)).is_err(), "a clearance over the whole field leaves nothing");
 }
+
+/// Fuzz target plan_field: the legs flown outside the free space go straight: between the parts
+/// of a MultiPolygon field, and from and to a home point inside an obstacle or behind one. They
+/// crossed obstacles, and `plan` returned such plans. Now `plan` refuses any plan its checker finds
+/// crossing an obstacle (a planning error, exit 3); routing those legs around obstacles outside
+/// the field is left to do.
+#[test]
+fn legs_outside_the_free_space_crossed_obstacles() {
+    // Two parts with a wall between them that touches the first: every way across crosses it.
+    let walled = r#"{"type":"FeatureCollection","properties":{"crs":"local"},"features":[
+      {"type":"Feature","properties":{},"geometry":{"type":"MultiPolygon","coordinates":[
+        [[[0,0],[100,0],[100,100],[0,100],[0,0]]],[[[300,0],[400,0],[400,100],[300,100],[300,0]]]]}},
+      {"type":"Feature","properties":{"role":"obstacle"},"geometry":{"type":"Polygon","coordinates":[
+        [[100,-1000],[160,-1000],[160,1000],[100,1000],[100,-1000]]]}}]}"#;
+    let field = field_of(walled);
+    // The raw path (no checker) crosses the wall on the transit between the parts...
+    let raw = plan_path(&field, &PlanConfig::new(10.0)).expect("a raw path");
+    let e = invariants::plan_invariants(&field, &raw).unwrap_err();
+    assert!(e.contains("on a leg outside the free space"), "{e}");
+    // ...and plan() does not return it.
+    match plan(&field, &PlanConfig::new(10.0)) {
+        Err(AgriError::Planning(m)) => assert!(m.contains("obstacle"), "{m}"),
+        Ok(p) => panic!("a plan across the wall: {:?}", invariants::plan_invariants(&field, &p)),
+        Err(e) => panic!("expected a planning error, got {e}"),
+    }
+    // A home point inside a pole's disc.
+    let pole = r#"{"type":"FeatureCollection","properties":{"crs":"local"},"features":[
+      {"type":"Feature","properties":{},"geometry":{"type":"Polygon","coordinates":[[[0,0],[100,0],[100,60],[0,60],[0,0]]]}},
+      {"type":"Feature","properties":{"role":"obstacle","radius_m":8},"geometry":{"type":"Point","coordinates":[50,30]}}]}"#;
+    let field = field_of(pole);
+    let cfg = PlanConfig::new(5.0).with_home(geo::Coord { x: 50.0, y: 30.0 });
+    let e = invariants::plan_invariants(&field, &plan_path(&field, &cfg).expect("a raw path")).unwrap_err();
+    assert!(e.contains("on a leg outside the free space"), "{e}");
+    match plan(&field, &cfg) {
+        Err(AgriError::Planning(m)) => assert!(m.contains("obstacle"), "{m}"),
+        Ok(p) => panic!("a plan from inside the pole: {:?}", invariants::plan_invariants(&field, &p)),
+        Err(e) => panic!("expected a planning error, got {e}"),
+    }
+}

@@ -46,26 +46,36 @@ pub fn plan_invariants(field: &Field, plan: &Plan) -> Result<(), String> {
         last_t = w.t_s;
     }
     let rep = check(field, &path_lines(plan), &CheckOptions::DEFAULT).map_err(|e| format!("the checker failed: {e}"))?;
+    // The legs the planner flies outside the free space, where it must leave the field: from and
+    // to a home point (which may lie outside the field: the first and the last transit), and
+    // every transit between the parts of a MultiPolygon field. Every other line must stay in.
+    let lines = path_lines(plan);
+    let last = lines.len().saturating_sub(1);
+    let several_parts = field.boundary.0.len() > 1;
+    let inner: Vec<_> = lines
+        .into_iter()
+        .enumerate()
+        .filter(|(i, l)| {
+            let transit = l.kind == SegmentKind::Transit;
+            !(transit && (several_parts || (plan.home.is_some() && (*i == 0 || *i == last))))
+        })
+        .map(|(_, l)| l)
+        .collect();
+    let mut inner_rep = None;
+    let mut inner_check = || -> Result<agri_core::check::CheckReport, String> {
+        if inner_rep.is_none() {
+            inner_rep = Some(check(field, &inner, &CheckOptions::DEFAULT).map_err(|e| format!("the checker failed: {e}"))?);
+        }
+        Ok(inner_rep.clone().unwrap_or_default())
+    };
     if rep.obstacle_crossings > 0 {
-        return Err(format!("{} obstacle crossings: {:?}", rep.obstacle_crossings, rep.errors));
+        if inner_check()?.obstacle_crossings > 0 {
+            return Err(format!("{} obstacle crossings: {:?}", rep.obstacle_crossings, rep.errors));
+        }
+        return Err(format!("{} obstacle crossings on a leg outside the free space: {:?}", rep.obstacle_crossings, rep.errors));
     }
     if rep.outside_field_path_m > 0.0 {
-        // Exempt, as the planner must leave the field there: the legs from and to a home point
-        // (which may lie outside the field: the first and the last transit), and between the
-        // parts of a MultiPolygon field every transit. Every other line must stay in.
-        let lines = path_lines(plan);
-        let last = lines.len().saturating_sub(1);
-        let several_parts = field.boundary.0.len() > 1;
-        let inner: Vec<_> = lines
-            .into_iter()
-            .enumerate()
-            .filter(|(i, l)| {
-                let transit = l.kind == SegmentKind::Transit;
-                !(transit && (several_parts || (plan.home.is_some() && (*i == 0 || *i == last))))
-            })
-            .map(|(_, l)| l)
-            .collect();
-        let outside = check(field, &inner, &CheckOptions::DEFAULT).map_err(|e| format!("the checker failed: {e}"))?.outside_field_path_m;
+        let outside = inner_check()?.outside_field_path_m;
         if outside > 0.0 {
             return Err(format!("{outside} m of path outside the field: {:?}", rep.errors));
         }
