@@ -68,6 +68,12 @@ fi
 status=0
 for t in "${targets[@]}"; do
     mkdir -p "corpus/$t" "artifacts/$t"
+    # The smoke run starts from the committed seeds alone (a fresh corpus folder), so that it is
+    # the same run everywhere; long runs grow fuzz/corpus/TARGET.
+    out="corpus/$t"
+    if [ "$secs" = smoke ]; then
+        out="$(mktemp -d)"
+    fi
     if [ "$secs" = smoke ]; then
         budget=(-seed=1 -runs="$(runs_of "$t")")
         echo "== fuzz $t: $(runs_of "$t") runs"
@@ -76,12 +82,15 @@ for t in "${targets[@]}"; do
         echo "== fuzz $t for ${secs}s"
     fi
     # shellcheck disable=SC2046
-    if ! cargo "${toolchain[@]}" fuzz run "$t" "corpus/$t" $(seeds_of "$t") -- \
+    if ! cargo "${toolchain[@]}" fuzz run "$t" "$out" $(seeds_of "$t") -- \
         "${budget[@]}" -timeout=30 -rss_limit_mb=4096 -max_len=65536 -print_final_stats=1 "${extra[@]}" \
         2>"artifacts/$t/log.txt"; then
         echo "!! $t: crash or error, see fuzz/artifacts/$t/log.txt" >&2
         tail -n 40 "artifacts/$t/log.txt" >&2
         status=1
+    fi
+    if [ "$secs" = smoke ]; then
+        rm -rf "$out"
     fi
     grep -E "^stat::number_of_executed_units|^Done|^#[0-9]+.*DONE" "artifacts/$t/log.txt" | tail -n 2 || true
     ls "artifacts/$t" | grep -E "^(crash|timeout|oom|leak)-" || true
