@@ -209,3 +209,16 @@ fn legs_outside_the_free_space_crossed_obstacles() {
         Err(e) => panic!("expected a planning error, got {e}"),
     }
 }
+
+/// Fuzz target formats: a 195-byte .shp whose record header declares huge part and point counts
+/// made the shapefile reader allocate what it declared (over 4 GB: libFuzzer's out-of-memory
+/// limit). Now every record's declared counts are checked against its size first.
+#[test]
+fn shapefile_record_declaring_huge_counts_exhausted_memory() {
+    let bytes = std::fs::read(Path::new(env!("CARGO_MANIFEST_DIR")).join("fuzz/regressions/formats/shapefile_record_declaring_huge_counts.shp")).unwrap();
+    let e = agri_formats::import_field(&agri_formats::Input::new("f.shp", &bytes), &Default::default()).unwrap_err().to_string();
+    assert!(e.contains("do not fit") || e.contains("run past the end"), "{e}");
+    // The valid shapefiles of the corpus still read.
+    let ok = std::fs::read(Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/bad_inputs/shp_alone_ok.shp")).unwrap();
+    assert!(agri_formats::import_field(&agri_formats::Input::new("f.shp", &ok), &Default::default()).is_ok());
+}

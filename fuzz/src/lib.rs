@@ -32,6 +32,10 @@ pub const FUZZ_MAX_ROWS: usize = 3_000;
 /// Most vertices a fuzzed field may have (the real fields have up to 1,304).
 pub const FUZZ_MAX_VERTICES: usize = 20_000;
 
+/// Most waypoints a fuzzed plan may have: the grid planner at 1 m over 70 ha makes 700,000 (within
+/// the default limit, 38 s an execution under AddressSanitizer), which only slows the fuzzer.
+pub const FUZZ_MAX_WAYPOINTS: usize = 50_000;
+
 /// Panics on an internal error: the library calls those its own bugs.
 fn no_internal(e: &AgriError, what: &str) {
     if let AgriError::Internal(m) = e {
@@ -76,6 +80,7 @@ pub fn scaled_config(field: &Field) -> PlanConfig {
     let mut cfg = PlanConfig::new((span / 50.0).clamp(1e-3, 1000.0));
     cfg.max_rows = FUZZ_MAX_ROWS;
     cfg.max_vertices = FUZZ_MAX_VERTICES;
+    cfg.max_waypoints = FUZZ_MAX_WAYPOINTS;
     cfg
 }
 
@@ -249,6 +254,7 @@ pub fn plan_field(data: &[u8]) {
     let mut cfg = PlanConfig::new(width);
     cfg.max_rows = FUZZ_MAX_ROWS;
     cfg.max_vertices = FUZZ_MAX_VERTICES;
+    cfg.max_waypoints = FUZZ_MAX_WAYPOINTS;
     cfg.algorithm = if u.ratio(1, 4).unwrap_or(false) { Algorithm::Grid } else { Algorithm::Boustrophedon };
     cfg.div = pick(&mut u, &[1, 2, 2, 3, 0, 65]);
     if u.ratio(1, 3).unwrap_or(false) {

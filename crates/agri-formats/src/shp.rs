@@ -23,6 +23,42 @@ const NAME_FIELDS: [&str; 7] = ["name", "field_name", "fieldname", "feldname", "
 /// Most records read: far beyond a farm's fields, it stops runaway inputs.
 const MAX_RECORDS: usize = 1_000_000;
 
+/// Size of the .shp main header, bytes.
+const SHP_HEADER_BYTES: usize = 100;
+
+/// Checks every record header of the .shp before the shapefile reader sees it: a record must lie
+/// within the file, and the parts and points a record declares must fit in its content. The
+/// reader allocates what a record declares up front, so a 200-byte file declaring 2³¹ points
+/// would take tens of gigabytes (found by fuzzing).
+fn check_record_sizes(shp: &[u8]) -> Result<(), ImportError> {
+    let be = |at: usize| shp.get(at..at + 4).map(|b| i64::from(i32::from_be_bytes([b[0], b[1], b[2], b[3]])));
+    let le = |at: usize| shp.get(at..at + 4).map(|b| i64::from(i32::from_le_bytes([b[0], b[1], b[2], b[3]])));
+    let mut at = SHP_HEADER_BYTES;
+    let mut n = 0usize;
+    while at + 8 <= shp.len() {
+        n += 1;
+        let bad = |what: String| ImportError::invalid(FORMAT, format!("record {n}: {what}"));
+        let words = be(at + 4).unwrap_or(-1);
+        let content = at + 8;
+        let len = usize::try_from(words.saturating_mul(2)).map_err(|_| bad(format!("a negative content length ({words} words)")))?;
+        if content + len > shp.len() {
+            return Err(bad(format!("{len} bytes of content run past the end of the file ({} bytes)", shp.len())));
+        }
+        let shape_type = le(content).unwrap_or(0);
+        // Polyline, Polygon, MultiPoint and their Z and M forms: the counts after the bounding box.
+        let (parts, points, fixed, point_bytes) = match shape_type {
+            3 | 5 | 13 | 15 | 23 | 25 => (le(content + 36).unwrap_or(0), le(content + 40).unwrap_or(0), 44i64, 16i64),
+            8 | 18 | 28 => (0, le(content + 36).unwrap_or(0), 40i64, 16i64),
+            _ => (0, 0, 0, 0),
+        };
+        if parts < 0 || points < 0 || fixed + 4 * parts + point_bytes * points > len as i64 {
+            return Err(bad(format!("{parts} parts and {points} points do not fit in its {len} bytes")));
+        }
+        at = content + len;
+    }
+    Ok(())
+}
+
 fn value_text(v: &FieldValue) -> Option<String> {
     match v {
         FieldValue::Character(Some(s)) | FieldValue::Memo(s) => Some(s.trim().to_string()).filter(|s| !s.is_empty()),
@@ -113,6 +149,7 @@ pub fn read(shp: &[u8], name: &str, sibling: &dyn Fn(&str) -> Option<Vec<u8>>, o
 /// Reads a shapefile from its parts.
 pub fn read_parts(shp: &[u8], dbf: Option<Vec<u8>>, prj: Option<Vec<u8>>, opts: &ImportOptions) -> Result<Parsed, ImportError> {
     let mut parsed = Parsed::default();
+    check_record_sizes(shp)?;
     let reader = shapefile::ShapeReader::new(Cursor::new(shp)).map_err(|e| ImportError::invalid(FORMAT, format!("the .shp cannot be read: {e}")))?;
     let mut reader = reader;
     let mut shapes = Vec::new();
