@@ -55,9 +55,9 @@ pub struct PlanConfig {
     pub home: Option<Coord<f64>>,
     /// The grid planner's accuracy Div: grid points are R/Div apart. Default 2.
     pub div: u32,
-    /// Most field vertices accepted (all rings). Default 200,000.
+    /// Most field vertices accepted (all rings). Default 200,000 (see [`crate::limits`]).
     pub max_vertices: usize,
-    /// Most swath rows accepted. Default 200,000.
+    /// Most swath rows accepted. Default 50,000 (see [`crate::limits`]).
     pub max_rows: usize,
     /// Most waypoints accepted. Default 1,000,000 (see [`crate::limits`]).
     pub max_waypoints: usize,
@@ -141,6 +141,14 @@ impl PlanConfig {
         };
         non_negative("turn-radius", self.turn_radius_m)?;
         non_negative("clearance", self.clearance_m)?;
+        // Beyond the largest coordinate a distance is no field's, and offsetting by it leaves the
+        // polygon overlay's range (which panics inside geo's buffer).
+        let max = crate::field::geojson_in::MAX_LOCAL_COORD_M;
+        for (name, v) in [("turn-radius", self.turn_radius_m), ("clearance", self.clearance_m)] {
+            if v > max {
+                return Err(AgriError::option(name, format!("{v} m is more than {max:e} m")));
+            }
+        }
         if let Some(a) = self.angle_deg {
             if !a.is_finite() {
                 return Err(AgriError::option("angle", format!("must be a finite number, got {a}")));
