@@ -1,12 +1,18 @@
 //! Plan-time benchmarks on real public fields (copies in `fields/`).
 //!
-//! `cargo bench --bench plan` — whole plans (with the direction search) of a small, a typical and
-//! the largest field, and the stages on the typical one.
+//! `cargo bench --bench plan` — whole plans (with the direction search) of a small, a typical, a
+//! many-hole, a many-vertex and the largest field, with and without the checker, and the grid
+//! planner by Div. Times are the benchmark thread's CPU time (`common::CpuTime`): the machine is
+//! shared.
+
+mod common;
 
 use agri::fields_dir;
 use agri_core::field::{parse_field_geojson, ParseOptions};
 use agri_core::plan::{plan, plan_path, Algorithm, PlanConfig};
+use common::CpuTime;
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
+use std::time::Duration;
 use std::hint::black_box;
 
 /// (label, file): small, typical (near the median size and vertex count), largest.
@@ -23,7 +29,7 @@ fn load(file: &str) -> agri_core::field::Field {
     parse_field_geojson(&text, &ParseOptions::default()).expect("valid field").field
 }
 
-fn whole_plans(c: &mut Criterion) {
+fn whole_plans(c: &mut Criterion<CpuTime>) {
     let mut g = c.benchmark_group("plan_path");
     for (label, file) in FIELDS {
         let field = load(file);
@@ -34,7 +40,6 @@ fn whole_plans(c: &mut Criterion) {
     }
     g.finish();
     let mut g = c.benchmark_group("plan_and_check");
-    g.sample_size(20);
     for (label, file) in FIELDS {
         let field = load(file);
         let cfg = PlanConfig::new(5.0);
@@ -52,5 +57,15 @@ fn whole_plans(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, whole_plans);
+/// Small samples (the whole `cargo bench` should take a few minutes on a shared machine), no plots.
+fn config() -> Criterion<CpuTime> {
+    Criterion::default()
+        .with_measurement(CpuTime)
+        .sample_size(20)
+        .warm_up_time(Duration::from_millis(300))
+        .measurement_time(Duration::from_millis(1500))
+        .without_plots()
+}
+
+criterion_group! { name = benches; config = config(); targets = whole_plans }
 criterion_main!(benches);

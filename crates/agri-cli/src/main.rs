@@ -4,6 +4,7 @@
 //! (invalid field or option, a limit exceeded, unreadable file), 3 a valid input that cannot be
 //! planned, 70 an internal error.
 
+mod cmd_batch;
 mod cmd_check;
 mod cmd_export;
 mod cmd_import;
@@ -34,6 +35,8 @@ enum Command {
     Export(cmd_export::ExportArgs),
     /// Import a field from farm software (KML/KMZ, ISOXML, Shapefile, WKT) as field GeoJSON.
     Import(cmd_import::ImportArgs),
+    /// Plan many fields (a folder, or GeoJSON Lines) in parallel across the cores.
+    Batch(cmd_batch::BatchArgs),
 }
 
 fn main() -> ExitCode {
@@ -44,6 +47,7 @@ fn main() -> ExitCode {
         Command::Render(a) => cmd_render::run(a),
         Command::Export(a) => cmd_export::run(a),
         Command::Import(a) => cmd_import::run(a),
+        Command::Batch(a) => cmd_batch::run(a),
     };
     match result {
         Ok(code) => code,

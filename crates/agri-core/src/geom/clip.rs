@@ -8,10 +8,26 @@ use geo::{Coord, LineString, MultiPolygon, Polygon, Rect};
 
 fn clip_ring(ring: &[Coord<f64>], rect: Rect<f64>) -> Vec<Coord<f64>> {
     let (lo, hi) = (rect.min(), rect.max());
-    let mut pts: Vec<Coord<f64>> = ring.to_vec();
-    if pts.len() > 1 && pts.first() == pts.last() {
-        pts.pop();
+    let open = match ring {
+        [first, .., last] if first == last => &ring[..ring.len() - 1],
+        _ => ring,
+    };
+    // A ring wholly inside or wholly outside the rectangle is what the four passes would give,
+    // found with one scan and no allocation: the region cut for one cell is mostly such rings.
+    let (mut bl, mut bh) = (Coord { x: f64::INFINITY, y: f64::INFINITY }, Coord { x: f64::NEG_INFINITY, y: f64::NEG_INFINITY });
+    let mut finite = true;
+    for p in open {
+        finite &= p.x.is_finite() && p.y.is_finite();
+        bl = Coord { x: bl.x.min(p.x), y: bl.y.min(p.y) };
+        bh = Coord { x: bh.x.max(p.x), y: bh.y.max(p.y) };
     }
+    if finite && (bh.x < lo.x || bl.x > hi.x || bh.y < lo.y || bl.y > hi.y) {
+        return Vec::new();
+    }
+    if finite && bl.x >= lo.x && bh.x <= hi.x && bl.y >= lo.y && bh.y <= hi.y {
+        return open.to_vec();
+    }
+    let mut pts: Vec<Coord<f64>> = open.to_vec();
     // Each side: inside test and intersection with the side's line.
     type Side = (fn(Coord<f64>, Coord<f64>, Coord<f64>) -> bool, u8);
     let sides: [Side; 4] = [
@@ -95,5 +111,27 @@ mod tests {
         let direct = u.intersection(&MultiPolygon::new(vec![r.to_polygon()])).unsigned_area();
         let clipped = clip_to_rect(&u, r).intersection(&MultiPolygon::new(vec![r.to_polygon()])).unsigned_area();
         assert!((direct - clipped).abs() < 1e-9, "{direct} vs {clipped}");
+    }
+
+    #[test]
+    fn rings_wholly_inside_or_outside_are_kept_or_dropped_whole() {
+        let r = Rect::new(Coord { x: 0.0, y: 0.0 }, Coord { x: 10.0, y: 10.0 });
+        let sq = |x0: f64, y0: f64, s: f64| {
+            LineString::from(vec![(x0, y0), (x0 + s, y0), (x0 + s, y0 + s), (x0, y0 + s), (x0, y0)])
+        };
+        // Inside, touching a side from inside: the ring itself, without its closing point.
+        let inside = sq(0.0, 2.0, 3.0);
+        assert_eq!(clip_ring(&inside.0, r), inside.0[..4].to_vec());
+        // Outside, touching a side from outside: gone.
+        assert!(clip_ring(&sq(10.5, 2.0, 3.0).0, r).is_empty());
+        assert!(clip_ring(&sq(-3.0, -3.0, 2.0).0, r).is_empty());
+        // Across a side: cut there.
+        let across = clip_ring(&sq(8.0, 2.0, 4.0).0, r);
+        assert!(across.iter().all(|p| p.x <= 10.0) && across.iter().any(|p| p.x == 10.0), "{across:?}");
+        let poly = MultiPolygon::new(vec![Polygon::new(sq(-5.0, -5.0, 30.0), vec![inside.clone(), sq(40.0, 40.0, 1.0)])]);
+        let c = clip_to_rect(&poly, r);
+        assert_eq!(c.0.len(), 1);
+        assert_eq!(c.0[0].interiors().len(), 1, "the hole outside the rectangle is dropped");
+        assert!((c.unsigned_area() - (100.0 - 9.0)).abs() < 1e-9);
     }
 }

@@ -1,0 +1,379 @@
+//! What the benchmarks share: loading a sample field, the pipeline's stages laid out one by one
+//! (the same calls `agri_core::pipeline` makes, so that each can be timed alone), generated fields
+//! for the scaling benchmark, and the log-log fit of a growth exponent.
+#![allow(dead_code)]
+
+use agri::fields_dir;
+use agri_core::decomp::{decompose, MonotoneCell};
+use agri_core::field::{parse_field_geojson, Field, Obstacle, ObstacleShape, ParseOptions};
+use agri_core::geom::SweepFrame;
+use agri_core::headland::{headland, loop_from};
+use agri_core::path::builder::{clip_polyline, PathBuilder};
+use agri_core::path::{Segment, SegmentKind};
+use agri_core::plan::PlanConfig;
+use agri_core::region::{build as build_regions, Regions, SmallObstacle};
+use agri_core::route::order::{order_cells, order_loops, row_order};
+use agri_core::route::transit::FreeSpace;
+use agri_core::swath::direction::{candidates, costs, pick};
+use agri_core::swath::{build_rows, chain_rows, Row, RowCell};
+use geo::{Area, Coord, LineString, MapCoords, MultiPolygon, Polygon};
+
+/// The real fields the stage benchmarks run on: (label, file in `fields/`).
+pub const STAGE_FIELDS: &[(&str, &str)] = &[
+    ("small_0p2ha_19v", "fiboa_nl_near_0p2ha.geojson"),
+    ("typical_11ha_71v", "fiboa_nz_maxverts_11p1ha.geojson"),
+    ("vertices_116ha_1304v", "isoxml_net_plugfest_nafta_117ha_834v_us.geojson"),
+    ("holes_21ha_28holes", "fiboa_cz_maxholes_21p5ha.geojson"),
+    ("slowest_25ha_1301v_19holes", "fiboa_ec_lv_maxholes_25p5ha.geojson"),
+];
+
+/// Reads and parses a sample field (local metres). Panics: a benchmark's inputs are fixed files.
+pub fn load(file: &str) -> Field {
+    let path = fields_dir().join(file);
+    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    parse_field_geojson(&text, &ParseOptions::default()).unwrap_or_else(|e| panic!("{}: {e}", path.display())).field
+}
+
+/// The field's single part (the stage benchmarks use one-part fields).
+pub fn first_part(field: &Field) -> Field {
+    Field {
+        boundary: MultiPolygon::new(field.boundary.0.iter().take(1).cloned().collect()),
+        obstacles: field.obstacles.clone(),
+        no_spray: field.no_spray.clone(),
+    }
+}
+
+/// Every stage's input, computed once, as `pipeline::plan_part` computes it (boustrophedon with
+/// headland passes, the default).
+pub struct Prepared {
+    /// Regions (sprayable, sweepable, keep-out).
+    pub regions: Regions,
+    /// Headland loops (local metres).
+    pub loops: Vec<LineString<f64>>,
+    /// The region left for swaths (local metres): what the direction search looks at.
+    pub search_region: MultiPolygon<f64>,
+    /// The chosen bearing.
+    pub bearing: f64,
+    /// Its sweep frame.
+    pub frame: SweepFrame,
+    /// Outer boundary, sweep frame.
+    pub outer_s: MultiPolygon<f64>,
+    /// Keep-out, sweep frame.
+    pub keep_out_s: MultiPolygon<f64>,
+    /// Swath region, sweep frame.
+    pub swath_s: MultiPolygon<f64>,
+    /// Type A obstacles, sweep frame.
+    pub small_s: Vec<SmallObstacle>,
+    /// The exact decomposition of the swath region.
+    pub cells: Vec<MonotoneCell>,
+    /// The rows.
+    pub rows: Vec<Row>,
+    /// The rows chained into sweepable cells.
+    pub row_cells: Vec<RowCell>,
+    /// The free space for transits.
+    pub free: FreeSpace,
+}
+
+/// The direction search (`pipeline::choose_bearing`).
+pub fn direction(region: &MultiPolygon<f64>, cfg: &PlanConfig) -> f64 {
+    let bs = candidates(region);
+    let turn_s = cfg.width_m / cfg.speed_mps + 2.0 * cfg.speed_mps / cfg.accel_mps2;
+    let c = costs(region, &bs, cfg.direction_cost, cfg.width_m, turn_s, 0.0);
+    pick(&bs, &c).map(|b| b.0).unwrap_or(0.0)
+}
+
+/// Runs every stage once and keeps each one's output.
+pub fn prepare(field: &Field, cfg: &PlanConfig) -> Prepared {
+    let w = cfg.width_m;
+    let regions = build_regions(field, w, cfg.clearance_m).expect("regions");
+    let (loops, swath_region) = headland(&regions.sweepable, w, cfg.headland);
+    let search_region = if swath_region.unsigned_area() > 0.0 { swath_region.clone() } else { regions.sweepable.clone() };
+    let bearing = direction(&search_region, cfg);
+    let frame = SweepFrame::from_bearing(bearing);
+    let outer_s = frame.mp_to_sweep(&regions.outer);
+    let keep_out_s = frame.mp_to_sweep(&regions.keep_out);
+    let swath_s = frame.mp_to_sweep(&swath_region);
+    let small_s = sweep_small(&regions, &frame);
+    let cells = decompose(&swath_s);
+    let rows = build_rows(&cells, w, &small_s, cfg.clearance_m);
+    let row_cells = chain_rows(rows.clone());
+    let free = FreeSpace::new(&outer_s, &keep_out_s).expect("free space");
+    Prepared { regions, loops, search_region, bearing, frame, outer_s, keep_out_s, swath_s, small_s, cells, rows, row_cells, free }
+}
+
+/// Type A obstacles in the sweep frame.
+pub fn sweep_small(regions: &Regions, frame: &SweepFrame) -> Vec<SmallObstacle> {
+    regions
+        .type_a
+        .iter()
+        .map(|a| SmallObstacle {
+            polygon: a.polygon.map_coords(|c| frame.to_sweep(c)),
+            centre: frame.to_sweep(a.centre),
+            radius: a.radius,
+        })
+        .collect()
+}
+
+/// The route and path: headland loops, then the cells in greedy order, rows back and forth with
+/// turns, transits by shortest paths in the free space (the second half of `plan_part`).
+pub fn route(p: &Prepared, cfg: &PlanConfig) -> Vec<Segment> {
+    let w = cfg.width_m;
+    let mut b = PathBuilder::new(&p.free, 0);
+    let loops_s: Vec<Vec<Coord<f64>>> =
+        p.loops.iter().map(|l| l.0.iter().map(|&c| p.frame.to_sweep(c)).collect()).collect();
+    let keep = (w / 2.0).max(cfg.clearance_m);
+    for i in order_loops(&loops_s, None) {
+        let Some(first) = loops_s[i].first().copied() else { continue };
+        let here = b.position().unwrap_or(first);
+        let pts = loop_from(&LineString::from(loops_s[i].clone()), here);
+        for piece in clip_polyline(&pts, &p.small_s, keep) {
+            b.spray(piece, SegmentKind::Transit);
+        }
+    }
+    for e in order_cells(&p.row_cells, b.position()) {
+        let cell = &p.row_cells[e.cell];
+        let mut k = 0usize;
+        for (ri, _) in row_order(cell, e) {
+            let row = &cell.rows[ri];
+            if row.pieces.is_empty() {
+                continue;
+            }
+            let leftward = e.first_leftward ^ (k % 2 == 1);
+            let mut pieces = row.pieces.clone();
+            if leftward {
+                pieces.reverse();
+            }
+            let heading = if leftward { std::f64::consts::PI } else { 0.0 };
+            for (pi, &(x0, x1)) in pieces.iter().enumerate() {
+                let (a, z) = if leftward { (x1, x0) } else { (x0, x1) };
+                let start = Coord { x: a, y: row.y };
+                if pi == 0 && k > 0 {
+                    b.turn(start, heading + std::f64::consts::PI, heading, cfg.turn_radius_m);
+                }
+                b.spray(vec![start, Coord { x: z, y: row.y }], SegmentKind::Transit);
+            }
+            k += 1;
+        }
+    }
+    b.finish().0
+}
+
+/// Vertices of every ring of a field (boundary and obstacle outlines).
+pub fn vertex_count(field: &Field) -> usize {
+    agri_core::geom::rings(&field.boundary).map(|r| r.0.len().saturating_sub(1)).sum::<usize>()
+        + field
+            .obstacles
+            .iter()
+            .map(|o| match &o.shape {
+                ObstacleShape::Polygon(p) => p.exterior().0.len().saturating_sub(1),
+                ObstacleShape::Circle { .. } => 0,
+            })
+            .sum::<usize>()
+}
+
+/// Radius of the generated fields, m (a disc of about 28 ha).
+const GEN_RADIUS_M: f64 = 300.0;
+
+/// A generated field with `n` boundary vertices: a disc of radius 300 m with a gentle wave
+/// (±3 %, 7 lobes) on its rim, so that the area, the number of swaths and the cells stay the same
+/// whatever `n`, and only the vertex count grows. No obstacles.
+pub fn wavy_field(n: usize) -> Field {
+    let n = n.max(3);
+    let pts: Vec<Coord<f64>> = (0..=n)
+        .map(|i| {
+            let t = std::f64::consts::TAU * (i % n) as f64 / n as f64;
+            let r = GEN_RADIUS_M * (1.0 + 0.03 * (7.0 * t).sin());
+            Coord { x: r * t.cos(), y: r * t.sin() }
+        })
+        .collect();
+    Field { boundary: MultiPolygon::new(vec![Polygon::new(LineString::from(pts), vec![])]), obstacles: vec![], no_spray: vec![] }
+}
+
+/// Side of the square field of the hole-count benchmark, m (1,280 m: 164 ha, room for a 32 × 32
+/// grid of holes 40 m apart).
+pub const HOLES_SIDE_M: f64 = 1280.0;
+
+/// A generated square field of side 1,280 m with `h` octagonal holes of radius 7 m (type B at a
+/// 5 m width: they shape the decomposition), on a 40 m grid with a fixed pseudo-random jitter of
+/// up to ±8 m (so that no two holes line up exactly), filled row by row from the bottom left.
+pub fn holes_field(h: usize) -> Field {
+    let s = HOLES_SIDE_M;
+    let boundary = Polygon::new(
+        LineString::from(vec![(0.0, 0.0), (s, 0.0), (s, s), (0.0, s), (0.0, 0.0)]),
+        vec![],
+    );
+    let per_row = 32usize;
+    let mut seed: u64 = 0x9E37_79B9_7F4A_7C15;
+    let mut next = || {
+        // xorshift64*: deterministic jitter in [-1, 1).
+        seed ^= seed >> 12;
+        seed ^= seed << 25;
+        seed ^= seed >> 27;
+        (seed.wrapping_mul(0x2545_F491_4F6C_DD1D) >> 11) as f64 / (1u64 << 52) as f64 - 1.0
+    };
+    let obstacles = (0..h.min(per_row * per_row))
+        .map(|k| {
+            let (i, j) = (k % per_row, k / per_row);
+            let c = Coord { x: 20.0 + 40.0 * i as f64 + 8.0 * next(), y: 20.0 + 40.0 * j as f64 + 8.0 * next() };
+            let rot = next();
+            let ring: Vec<Coord<f64>> = (0..=8)
+                .map(|v| {
+                    let t = std::f64::consts::TAU * (v % 8) as f64 / 8.0 + rot;
+                    Coord { x: c.x + 7.0 * t.cos(), y: c.y + 7.0 * t.sin() }
+                })
+                .collect();
+            Obstacle { shape: ObstacleShape::Polygon(Polygon::new(LineString::from(ring), vec![])), source: format!("hole {k}") }
+        })
+        .collect();
+    Field { boundary: MultiPolygon::new(vec![boundary]), obstacles, no_spray: vec![] }
+}
+
+/// Least-squares slope of log(t) against log(n): the growth exponent k in t ∝ n^k.
+pub fn fit_exponent(points: &[(f64, f64)]) -> Option<f64> {
+    let pts: Vec<(f64, f64)> =
+        points.iter().filter(|(n, t)| *n > 0.0 && *t > 0.0).map(|(n, t)| (n.ln(), t.ln())).collect();
+    if pts.len() < 2 {
+        return None;
+    }
+    let m = pts.len() as f64;
+    let (sx, sy) = pts.iter().fold((0.0, 0.0), |(a, b), p| (a + p.0, b + p.1));
+    let (mx, my) = (sx / m, sy / m);
+    let (num, den) = pts.iter().fold((0.0, 0.0), |(a, b), p| (a + (p.0 - mx) * (p.1 - my), b + (p.0 - mx).powi(2)));
+    (den > 0.0).then(|| num / den)
+}
+
+/// Median of a list of numbers (the list is sorted in place); NaN for an empty list.
+pub fn median(v: &mut [f64]) -> f64 {
+    v.sort_by(f64::total_cmp);
+    match v.len() {
+        0 => f64::NAN,
+        n if n % 2 == 1 => v[n / 2],
+        n => 0.5 * (v[n / 2 - 1] + v[n / 2]),
+    }
+}
+
+/// True when the binary runs as a benchmark (`cargo bench` passes `--bench`); under `cargo test
+/// --benches` each benchmark only runs once, as a smoke test.
+pub fn bench_mode() -> bool {
+    std::env::args().any(|a| a == "--bench")
+}
+
+/// CPU time of the calling thread. On a shared machine the wall time of a run counts the time
+/// other processes hold the core; the thread's CPU time does not (it still counts what they cost
+/// it in caches), and for single-threaded code it equals the wall time on an idle core.
+pub fn thread_cpu_time() -> std::time::Duration {
+    let mut ts = libc::timespec { tv_sec: 0, tv_nsec: 0 };
+    // SAFETY: clock_gettime writes one timespec through a valid pointer to a local.
+    let rc = unsafe { libc::clock_gettime(libc::CLOCK_THREAD_CPUTIME_ID, &mut ts) };
+    if rc != 0 {
+        return std::time::Duration::ZERO;
+    }
+    std::time::Duration::new(ts.tv_sec.max(0) as u64, ts.tv_nsec.clamp(0, 999_999_999) as u32)
+}
+
+/// Criterion measurement of the benchmark thread's CPU time (see [`thread_cpu_time`]).
+pub struct CpuTime;
+
+/// Formats CPU-time values (nanoseconds) like Criterion's wall time.
+pub struct CpuFormatter;
+
+impl criterion::measurement::ValueFormatter for CpuFormatter {
+    fn scale_values(&self, ns: f64, values: &mut [f64]) -> &'static str {
+        let (factor, unit) = if ns < 1e3 {
+            (1.0, "ns")
+        } else if ns < 1e6 {
+            (1e-3, "µs")
+        } else if ns < 1e9 {
+            (1e-6, "ms")
+        } else {
+            (1e-9, "s")
+        };
+        for v in values {
+            *v *= factor;
+        }
+        unit
+    }
+
+    fn scale_throughputs(&self, typical: f64, t: &criterion::Throughput, values: &mut [f64]) -> &'static str {
+        let n = match *t {
+            criterion::Throughput::Elements(n) | criterion::Throughput::ElementsAndBytes { elements: n, .. } => n,
+            criterion::Throughput::Bytes(n) | criterion::Throughput::BytesDecimal(n) | criterion::Throughput::Bits(n) => n,
+        } as f64;
+        let _ = typical;
+        for v in values {
+            *v = if *v > 0.0 { n * 1e9 / *v } else { 0.0 };
+        }
+        "elem/s"
+    }
+
+    fn scale_for_machines(&self, _values: &mut [f64]) -> &'static str {
+        "ns"
+    }
+}
+
+impl criterion::measurement::Measurement for CpuTime {
+    type Intermediate = std::time::Duration;
+    type Value = std::time::Duration;
+
+    fn start(&self) -> Self::Intermediate {
+        thread_cpu_time()
+    }
+    fn end(&self, i: Self::Intermediate) -> Self::Value {
+        thread_cpu_time().saturating_sub(i)
+    }
+    fn add(&self, a: &Self::Value, b: &Self::Value) -> Self::Value {
+        *a + *b
+    }
+    fn zero(&self) -> Self::Value {
+        std::time::Duration::ZERO
+    }
+    fn to_f64(&self, v: &Self::Value) -> f64 {
+        v.as_nanos() as f64
+    }
+    fn formatter(&self) -> &dyn criterion::measurement::ValueFormatter {
+        &CpuFormatter
+    }
+}
+
+/// The stages' names, in pipeline order, as [`stage_times`] gives them.
+pub const STAGES: [&str; 7] = ["regions", "headland", "direction", "decomposition", "swaths", "free_space", "route"];
+
+/// CPU time of each stage (ms, one run each, in the order of [`STAGES`]) and of the whole
+/// `plan_path`; the whole minus the stages is what they leave out (cell polygons, waypoints,
+/// frame changes).
+pub fn stage_times(field: &Field, cfg: &PlanConfig) -> (Vec<f64>, f64) {
+    let ms = |t: std::time::Duration| thread_cpu_time().saturating_sub(t).as_secs_f64() * 1e3;
+    let w = cfg.width_m;
+    let mut out = Vec::with_capacity(STAGES.len());
+    let t = thread_cpu_time();
+    let regions = build_regions(field, w, cfg.clearance_m).expect("regions");
+    out.push(ms(t));
+    let t = thread_cpu_time();
+    let (loops, swath_region) = headland(&regions.sweepable, w, cfg.headland);
+    out.push(ms(t));
+    let search_region = if swath_region.unsigned_area() > 0.0 { swath_region.clone() } else { regions.sweepable.clone() };
+    let t = thread_cpu_time();
+    let bearing = direction(&search_region, cfg);
+    out.push(ms(t));
+    let frame = SweepFrame::from_bearing(bearing);
+    let (outer_s, keep_out_s, swath_s) =
+        (frame.mp_to_sweep(&regions.outer), frame.mp_to_sweep(&regions.keep_out), frame.mp_to_sweep(&swath_region));
+    let small_s = sweep_small(&regions, &frame);
+    let t = thread_cpu_time();
+    let cells = decompose(&swath_s);
+    out.push(ms(t));
+    let t = thread_cpu_time();
+    let rows = build_rows(&cells, w, &small_s, cfg.clearance_m);
+    let row_cells = chain_rows(rows.clone());
+    out.push(ms(t));
+    let t = thread_cpu_time();
+    let free = FreeSpace::new(&outer_s, &keep_out_s).expect("free space");
+    out.push(ms(t));
+    let p = Prepared { regions, loops, search_region, bearing, frame, outer_s, keep_out_s, swath_s, small_s, cells, rows, row_cells, free };
+    let t = thread_cpu_time();
+    std::hint::black_box(route(&p, cfg));
+    out.push(ms(t));
+    let t = thread_cpu_time();
+    std::hint::black_box(agri_core::plan::plan_path(field, cfg).expect("plan"));
+    (out, ms(t))
+}

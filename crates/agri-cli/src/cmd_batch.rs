@@ -1,0 +1,354 @@
+//! `agri-cli batch`: plan many fields in parallel across the cores.
+//!
+//! The input is a folder of field files (`*.geojson`, sorted by name; `*.plan.geojson` files are
+//! plans, not fields, and are skipped), a GeoJSON Lines file (one field document a line:
+//! `.geojsonl`, `.jsonl`, `.ndjson`; blank lines are skipped) or a single field file. Each field is
+//! read, planned and written to `OUTDIR/<name>.plan.geojson` (atomically) on a rayon worker; a
+//! field that fails (unreadable, invalid, unplannable, or a bug of ours that panics) gets an error
+//! line and the others go on.
+//!
+//! Standard output gets one line per field, in input order whatever order the workers finish in:
+//! `ok <name>: <figures>` or `error <name>: <message> (exit <code>)`, then one `summary:` line.
+//! `OUTDIR/batch.json` holds the same results as data. A progress bar goes to standard error when it
+//! is a terminal. The exit code is 0 when every field was planned, else the largest exit code of
+//! the failed fields (2 bad input, 3 cannot be planned, 70 internal).
+
+use crate::cmd_plan::{AlgoArg, CostArg};
+use crate::common::{core_exit, read_text, write_atomic, Exit};
+use agri_core::field::{parse_field_geojson, ParseOptions};
+use agri_core::io::plan_geojson::plan_to_geojson;
+use agri_core::path::Summary;
+use agri_core::plan::{plan, plan_path, Algorithm, PlanConfig};
+use agri_core::swath::direction::DirectionCost;
+use agri_core::AgriError;
+use anyhow::{Context, Result};
+use clap::Args;
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressState, ProgressStyle};
+use rayon::prelude::*;
+use std::collections::BTreeMap;
+use std::io::{IsTerminal, Write};
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::Instant;
+
+/// Options of `batch`.
+#[derive(Args, Debug)]
+pub struct BatchArgs {
+    /// A folder of field files (*.geojson), a GeoJSON Lines file (.geojsonl, .jsonl, .ndjson: one
+    /// field a line) or one field file.
+    pub input: PathBuf,
+    /// Output folder (created if missing): one <name>.plan.geojson per field and batch.json.
+    #[arg(short, long)]
+    pub output: PathBuf,
+    /// Worker threads (0: one per core).
+    #[arg(short, long, default_value_t = 0)]
+    pub jobs: usize,
+    /// Skip the independent checker: faster, but no coverage figures.
+    #[arg(long)]
+    pub no_check: bool,
+    /// Planner.
+    #[arg(long, value_enum, default_value = "boustrophedon")]
+    pub algo: AlgoArg,
+    /// Spray width R, metres.
+    #[arg(long, default_value_t = 5.0)]
+    pub width: f64,
+    /// Spray speed, m/s.
+    #[arg(long, default_value_t = 5.0)]
+    pub speed: f64,
+    /// Transit speed (nozzles off), m/s.
+    #[arg(long, default_value_t = 8.0)]
+    pub transit_speed: f64,
+    /// Turn radius, m (0: stop and turn on the spot).
+    #[arg(long, default_value_t = 0.0)]
+    pub turn_radius: f64,
+    /// Distance kept from obstacles, m.
+    #[arg(long, default_value_t = 1.0)]
+    pub clearance: f64,
+    /// Fixed driving direction, degrees clockwise from north (default: searched per field).
+    #[arg(long, allow_negative_numbers = true)]
+    pub angle: Option<f64>,
+    /// Cost that chooses the driving direction.
+    #[arg(long, value_enum, default_value = "time")]
+    pub direction_cost: CostArg,
+    /// Grid planner accuracy: grid points are R/Div apart.
+    #[arg(long, default_value_t = 2)]
+    pub div: u32,
+    /// Headland passes flown first around the rim.
+    #[arg(long, default_value_t = 1)]
+    pub headland: u32,
+    /// Most field vertices accepted.
+    #[arg(long, default_value_t = 200_000)]
+    pub max_vertices: usize,
+    /// Most swath rows accepted.
+    #[arg(long, default_value_t = 200_000)]
+    pub max_rows: usize,
+}
+
+/// One field to plan.
+enum Item {
+    /// A field file.
+    File(PathBuf),
+    /// One line (1-based number) of a GeoJSON Lines file.
+    Line(usize, String),
+}
+
+/// What became of one field.
+struct Outcome {
+    /// Name on the result line (file name, or `file:line`).
+    label: String,
+    /// Output file name (in OUTDIR).
+    output: String,
+    /// The summary, or the exit code and message.
+    result: std::result::Result<Summary, (u8, String)>,
+}
+
+/// The plan configuration from the options (as `plan` builds it).
+fn config(a: &BatchArgs) -> PlanConfig {
+    let mut cfg = PlanConfig::new(a.width);
+    cfg.algorithm = match a.algo {
+        AlgoArg::Boustrophedon => Algorithm::Boustrophedon,
+        AlgoArg::Grid => Algorithm::Grid,
+    };
+    cfg.div = a.div;
+    cfg.speed_mps = a.speed;
+    cfg.transit_speed_mps = a.transit_speed;
+    cfg.turn_radius_m = a.turn_radius;
+    cfg.clearance_m = a.clearance;
+    cfg.angle_deg = a.angle;
+    cfg.direction_cost = match a.direction_cost {
+        CostArg::Time => DirectionCost::Time,
+        CostArg::Eq21 => DirectionCost::Eq21,
+    };
+    cfg.headland = a.headland;
+    cfg.max_vertices = a.max_vertices;
+    cfg.max_rows = a.max_rows;
+    cfg
+}
+
+fn is_lines_file(p: &Path) -> bool {
+    p.extension().and_then(|e| e.to_str()).is_some_and(|e| matches!(e.to_ascii_lowercase().as_str(), "geojsonl" | "jsonl" | "ndjson"))
+}
+
+fn file_name(p: &Path) -> String {
+    p.file_name().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| p.display().to_string())
+}
+
+fn file_stem(p: &Path) -> String {
+    p.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "field".into())
+}
+
+/// The fields of the input, in order.
+fn items(input: &Path) -> Result<Vec<Item>> {
+    let bad = |m: String| anyhow::Error::new(Exit { code: 2, message: m });
+    if input.is_dir() {
+        let rd = std::fs::read_dir(input).with_context(|| format!("cannot read the folder {}", input.display()))?;
+        let mut files: Vec<PathBuf> = rd
+            .filter_map(|e| e.ok().map(|e| e.path()))
+            .filter(|p| p.is_file())
+            .filter(|p| {
+                let n = file_name(p).to_ascii_lowercase();
+                n.ends_with(".geojson") && !n.ends_with(".plan.geojson")
+            })
+            .collect();
+        files.sort();
+        if files.is_empty() {
+            return Err(bad(format!("{}: no field files (*.geojson) in the folder", input.display())));
+        }
+        return Ok(files.into_iter().map(Item::File).collect());
+    }
+    if is_lines_file(input) {
+        let text = read_text(input)?;
+        let lines: Vec<Item> = text
+            .lines()
+            .enumerate()
+            .filter(|(_, l)| !l.trim().is_empty())
+            .map(|(i, l)| Item::Line(i + 1, l.to_string()))
+            .collect();
+        if lines.is_empty() {
+            return Err(bad(format!("{}: no field lines in the file", input.display())));
+        }
+        return Ok(lines);
+    }
+    if input.is_file() {
+        return Ok(vec![Item::File(input.to_path_buf())]);
+    }
+    Err(bad(format!("{}: no such folder or file", input.display())))
+}
+
+/// The exit code and one-line message of an error.
+fn classify(e: &anyhow::Error) -> (u8, String) {
+    let code = if let Some(x) = e.downcast_ref::<Exit>() {
+        x.code
+    } else if let Some(c) = e.downcast_ref::<AgriError>() {
+        core_exit(c)
+    } else {
+        2
+    };
+    let mut msg = format!("{e}");
+    for cause in e.chain().skip(1) {
+        msg.push_str(&format!(": {cause}"));
+    }
+    (code, msg.replace('\n', " "))
+}
+
+/// Reads, plans and writes one field.
+fn plan_one(item: &Item, stem: &str, outdir: &Path, cfg: &PlanConfig, check: bool) -> Result<Summary> {
+    // The result line names the file already: its errors are not prefixed with the path again.
+    let input = match item {
+        Item::File(p) => parse_field_geojson(&read_text(p)?, &ParseOptions::default())?,
+        Item::Line(n, text) => parse_field_geojson(text, &ParseOptions::default())
+            .map_err(|e| anyhow::Error::new(e).context(format!("line {n}")))?,
+    };
+    let p = if check { plan(&input.field, cfg)? } else { plan_path(&input.field, cfg)? };
+    let text = serde_json::to_string(&plan_to_geojson(&p, &input.frame))?;
+    write_atomic(&outdir.join(format!("{stem}.plan.geojson")), text.as_bytes())?;
+    Ok(p.summary)
+}
+
+/// Runs one field, turning errors and panics into an outcome.
+fn run_one(item: &Item, source: &Path, outdir: &Path, cfg: &PlanConfig, check: bool) -> Outcome {
+    let (label, stem) = match item {
+        Item::File(p) => (file_name(p), file_stem(p)),
+        Item::Line(n, _) => (format!("{}:{n}", file_name(source)), format!("{}-{n:04}", file_stem(source))),
+    };
+    let output = format!("{stem}.plan.geojson");
+    let r = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| plan_one(item, &stem, outdir, cfg, check)));
+    let result = match r {
+        Ok(Ok(s)) => Ok(s),
+        Ok(Err(e)) => Err(classify(&e)),
+        Err(payload) => {
+            let what = payload
+                .downcast_ref::<&str>()
+                .map(|s| s.to_string())
+                .or_else(|| payload.downcast_ref::<String>().cloned())
+                .unwrap_or_else(|| "panic".into());
+            Err((70, format!("internal error (please consider filing an issue): {what}")))
+        }
+    };
+    Outcome { label, output, result }
+}
+
+/// The result line of an outcome.
+fn line(o: &Outcome, check: bool) -> String {
+    match &o.result {
+        Ok(s) => {
+            let cov = if check { format!(", coverage {:.2} %", s.coverage_pct) } else { String::new() };
+            format!(
+                "ok {}: {:.2} ha, {} cells, {} swaths{cov}, path {:.2} km, {:.1} min, planned in {:.2} ms",
+                o.label,
+                s.sprayable_area_m2 / 1e4,
+                s.n_cells,
+                s.n_swaths,
+                s.path_length_m / 1e3,
+                s.est_time_s / 60.0,
+                s.plan_ms
+            )
+        }
+        Err((code, msg)) => format!("error {}: {msg} (exit {code})", o.label),
+    }
+}
+
+/// Runs `batch`.
+pub fn run(a: BatchArgs) -> Result<ExitCode> {
+    let cfg = config(&a);
+    // Options are checked once, before any field: a bad option is the whole batch's error.
+    cfg.validate()?;
+    let items = items(&a.input)?;
+    std::fs::create_dir_all(&a.output).with_context(|| format!("cannot create the folder {}", a.output.display()))?;
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(a.jobs)
+        .build()
+        .map_err(|e| anyhow::anyhow!("cannot start the worker threads: {e}"))?;
+    let threads = pool.current_num_threads();
+    let check = !a.no_check;
+
+    let bar = ProgressBar::new(items.len() as u64);
+    if std::io::stderr().is_terminal() {
+        bar.set_draw_target(ProgressDrawTarget::stderr());
+        if let Ok(style) = ProgressStyle::with_template("{bar:40} {pos}/{len} fields, {rate}, {eta} left") {
+            bar.set_style(style.with_key("rate", |s: &ProgressState, w: &mut dyn std::fmt::Write| {
+                let _ = write!(w, "{:.1} fields/s", s.per_sec());
+            }));
+        }
+    } else {
+        bar.set_draw_target(ProgressDrawTarget::hidden());
+    }
+
+    // Panics are reported on the field's line: keep the default hook from printing them too.
+    let hook = std::panic::take_hook();
+    std::panic::set_hook(Box::new(|_| {}));
+    let started = Instant::now();
+    let stop = AtomicBool::new(false);
+    let (tx, rx) = std::sync::mpsc::channel::<(usize, Outcome)>();
+    let mut outcomes: Vec<Outcome> = Vec::with_capacity(items.len());
+    let mut print_error: Option<std::io::Error> = None;
+    std::thread::scope(|s| {
+        let (items, stop, cfg, source, outdir) = (&items, &stop, &cfg, a.input.as_path(), a.output.as_path());
+        s.spawn(move || {
+            pool.install(|| {
+                items.par_iter().enumerate().for_each_with(tx, |tx, (i, item)| {
+                    if stop.load(Ordering::Relaxed) {
+                        return;
+                    }
+                    let _ = tx.send((i, run_one(item, source, outdir, cfg, check)));
+                })
+            })
+        });
+        // Lines in input order: hold back those that finish early.
+        let mut pending: BTreeMap<usize, Outcome> = BTreeMap::new();
+        let mut out = std::io::stdout();
+        for (i, o) in rx {
+            bar.inc(1);
+            pending.insert(i, o);
+            while let Some(o) = pending.remove(&outcomes.len()) {
+                if print_error.is_none() {
+                    if let Err(e) = bar.suspend(|| writeln!(out, "{}", line(&o, check))) {
+                        stop.store(true, Ordering::Relaxed);
+                        print_error = Some(e);
+                    }
+                }
+                outcomes.push(o);
+            }
+        }
+    });
+    std::panic::set_hook(hook);
+    bar.finish_and_clear();
+    if let Some(e) = print_error {
+        return Err(e.into());
+    }
+    let elapsed = started.elapsed().as_secs_f64();
+    let n_ok = outcomes.iter().filter(|o| o.result.is_ok()).count();
+    let n_failed = outcomes.len() - n_ok;
+    let per_s = if elapsed > 0.0 { outcomes.len() as f64 / elapsed } else { 0.0 };
+    write_results(&a.output, &outcomes, elapsed, threads)?;
+    println!(
+        "summary: {} fields, {n_ok} ok, {n_failed} failed, in {elapsed:.2} s ({per_s:.1} fields/s on {threads} thread{}); plans in {}",
+        outcomes.len(),
+        if threads == 1 { "" } else { "s" },
+        a.output.display()
+    );
+    let worst = outcomes.iter().filter_map(|o| o.result.as_ref().err().map(|e| e.0)).max();
+    Ok(worst.map(ExitCode::from).unwrap_or(ExitCode::SUCCESS))
+}
+
+/// Writes `batch.json`: every field's result, and the totals.
+fn write_results(outdir: &Path, outcomes: &[Outcome], elapsed: f64, threads: usize) -> Result<()> {
+    let fields: Vec<serde_json::Value> = outcomes
+        .iter()
+        .map(|o| match &o.result {
+            Ok(s) => serde_json::json!({ "field": o.label, "ok": true, "output": o.output, "summary": s }),
+            Err((code, msg)) => serde_json::json!({ "field": o.label, "ok": false, "exit_code": code, "error": msg }),
+        })
+        .collect();
+    let n_ok = outcomes.iter().filter(|o| o.result.is_ok()).count();
+    let doc = serde_json::json!({
+        "n_fields": outcomes.len(),
+        "n_ok": n_ok,
+        "n_failed": outcomes.len() - n_ok,
+        "elapsed_s": elapsed,
+        "threads": threads,
+        "fields": fields,
+    });
+    write_atomic(&outdir.join("batch.json"), serde_json::to_string_pretty(&doc)?.as_bytes())
+}
