@@ -48,10 +48,10 @@ fn nlogn_exponent(ns: &[f64]) -> Option<f64> {
     fit_exponent(&pts)
 }
 
-fn series(name: &str, what: &str, sizes: &[usize], make: fn(usize) -> Field, timed: bool) {
+fn series(name: &str, what: &str, one: &str, sizes: &[usize], make: fn(usize) -> Field, timed: bool) {
     let cfg = PlanConfig::new(5.0);
     println!("\n{name}: plan_path CPU time per size (width 5 m); stages from one run, % of the whole");
-    println!("| {what} | field vertices | ms | µs per {what} | {} | rest |", STAGES.join(" | "));
+    println!("| {what} | field vertices | ms | µs per {one} | {} | rest |", STAGES.join(" | "));
     println!("|---|---|---|---|{}---|", "---|".repeat(STAGES.len()));
     let mut pts = Vec::new();
     for &n in sizes.iter().filter(|&&n| timed || n <= SMOKE_MAX) {
@@ -81,6 +81,6 @@ fn series(name: &str, what: &str, sizes: &[usize], make: fn(usize) -> Field, tim
 
 fn main() {
     let timed = bench_mode();
-    series("scaling_vertices", "vertices", VERTICES, wavy_field, timed);
-    series("scaling_holes", "holes", HOLES, holes_field, timed);
+    series("scaling_vertices", "vertices", "vertex", VERTICES, wavy_field, timed);
+    series("scaling_holes", "holes", "hole", HOLES, holes_field, timed);
 }
