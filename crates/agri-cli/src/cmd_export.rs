@@ -170,8 +170,8 @@ impl MissionArgs {
 pub struct ExportArgs {
     /// Plan GeoJSON (from `agri-cli plan`, or any plan that follows the output contract).
     pub plan: PathBuf,
-    /// Output file; with several vehicles, one file each: NAME_v0.EXT, NAME_v1.EXT, ... (KML holds
-    /// them all in one).
+    /// Output file; with several vehicles, one file each: NAME_v0.EXT, NAME_v1.EXT, ...; with
+    /// sorties one file each: NAME_s0.EXT, ... (NAME_v0_s0.EXT with both; KML holds them all in one).
     #[arg(short, long)]
     pub output: PathBuf,
     /// The field GeoJSON the plan was made for: its boundary becomes the geofence's inclusion
@@ -192,15 +192,20 @@ pub struct ExportArgs {
     pub mission: MissionArgs,
 }
 
-/// The path of vehicle `v`'s file: `NAME_v{v}.EXT` when there are several vehicles.
-fn vehicle_path(out: &Path, v: u32, several: bool) -> PathBuf {
-    if !several {
+/// The path of the file of vehicle `v`'s sortie `sortie`: `NAME_v{v}.EXT` when there are several
+/// vehicles, `NAME_s{k}.EXT` per sortie, `NAME_v{v}_s{k}.EXT` for both.
+fn vehicle_path(out: &Path, v: u32, sortie: Option<u32>, several: bool) -> PathBuf {
+    if !several && sortie.is_none() {
         return out.to_path_buf();
     }
     let stem = out.file_stem().map(|s| s.to_string_lossy().to_string()).unwrap_or_else(|| "mission".into());
+    let mut tag = if several { format!("_v{v}") } else { String::new() };
+    if let Some(k) = sortie {
+        tag.push_str(&format!("_s{k}"));
+    }
     let name = match out.extension() {
-        Some(e) => format!("{stem}_v{v}.{}", e.to_string_lossy()),
-        None => format!("{stem}_v{v}"),
+        Some(e) => format!("{stem}{tag}.{}", e.to_string_lossy()),
+        None => format!("{stem}{tag}"),
     };
     out.with_file_name(name)
 }
@@ -242,13 +247,14 @@ pub fn write_plan_geo(out: &Path, format: Option<MissionFormat>, pg: &PlanGeo, f
             }
         }
     }
-    let several = missions.len() > 1;
+    let several = missions.iter().any(|m| Some(m.vehicle) != missions.first().map(|f| f.vehicle));
     let mut written = Vec::new();
     for m in &missions {
-        let p = vehicle_path(out, m.vehicle, several);
+        let p = vehicle_path(out, m.vehicle, m.route.sortie, several);
         write_atomic(&p, render(m, fence, opts).as_bytes())?;
+        let sortie = m.route.sortie.map(|k| format!(" sortie {k}")).unwrap_or_default();
         eprintln!(
-            "{}: vehicle {}: {} mission items, {} waypoints, {} spray runs",
+            "{}: vehicle {}{sortie}: {} mission items, {} waypoints, {} spray runs",
             p.display(),
             m.vehicle,
             m.items.len(),
@@ -274,8 +280,8 @@ fn inside_any(p: [f64; 2], rings: &[Vec<[f64; 2]>]) -> bool {
 /// `input` is the field as `read_field` gave it (its boundary and type B obstacles make the
 /// geofence; type A / B by the plan's width; its frame maps the plan to lon/lat), `origin` the
 /// `--origin` given (needed only for a field in local metres). The format comes from `args.format` or FILE's
-/// extension; several vehicles give one file each (`NAME_v0.EXT`, ...). Returns the files
-/// written.
+/// extension; several vehicles give one file each (`NAME_v0.EXT`, ...), and so do sorties
+/// (`NAME_s0.EXT`, `NAME_v0_s0.EXT` with several vehicles). Returns the files written.
 pub fn write_missions(
     out: &Path,
     plan: &Plan,

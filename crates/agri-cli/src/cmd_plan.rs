@@ -65,6 +65,25 @@ pub struct PlanArgs {
     /// Take-off and landing point, lon,lat (x,y for a local field).
     #[arg(long, value_parser = parse_pair, allow_hyphen_values = true)]
     pub home: Option<[f64; 2]>,
+    /// Tank capacity, litres: cut the mission into sorties that each fit the tank.
+    #[arg(long)]
+    pub tank_l: Option<f64>,
+    /// Application rate, litres per hectare (with --tank-l).
+    #[arg(long, default_value_t = 20.0)]
+    pub rate_l_ha: f64,
+    /// Flight time per battery, minutes: cut the mission into sorties that each fit it.
+    #[arg(long)]
+    pub endurance_min: Option<f64>,
+    /// Share of the endurance kept in the battery at landing, 0 to 1.
+    #[arg(long, default_value_t = 0.2)]
+    pub reserve: f64,
+    /// Time on the ground between two sorties (refill and battery swap), s.
+    #[arg(long, default_value_t = 120.0)]
+    pub refill_s: f64,
+    /// Refill point, lon,lat (x,y for a local field): every sortie takes off and lands there
+    /// (default: --home, else the mission start).
+    #[arg(long, value_parser = parse_pair, allow_hyphen_values = true)]
+    pub refill: Option<[f64; 2]>,
     /// Origin of the local frame, lon,lat (default: the field's properties.origin, or its centre).
     #[arg(long, value_parser = parse_pair, allow_hyphen_values = true)]
     pub origin: Option<[f64; 2]>,
@@ -121,6 +140,9 @@ pub fn run(a: PlanArgs) -> Result<ExitCode> {
     if let Some(h) = a.home {
         cfg.home = Some(input.frame.to_local(geo::Coord { x: h[0], y: h[1] }));
     }
+    (cfg.tank_l, cfg.rate_l_ha, cfg.endurance_min, cfg.reserve, cfg.refill_s) =
+        (a.tank_l, a.rate_l_ha, a.endurance_min, a.reserve, a.refill_s);
+    cfg.refill = a.refill.map(|r| input.frame.to_local(geo::Coord { x: r[0], y: r[1] }));
     let p = plan(&input.field, &cfg)?;
     let doc = plan_to_geojson(&p, &input.frame);
     let text = serde_json::to_string(&doc)?;
@@ -158,6 +180,16 @@ pub fn run(a: PlanArgs) -> Result<ExitCode> {
             s.est_time_s,
             s.plan_ms
         );
+        if let Some(rows) = &s.sorties {
+            let most = |f: fn(&agri_core::path::SortieSummary) -> f64| rows.iter().map(f).fold(0.0, f64::max);
+            eprintln!(
+                "{} sorties: up to {:.2} L and {:.1} min each; {:.0} s with the refills",
+                rows.len(),
+                most(|r| r.volume_l),
+                most(|r| r.flight_time_s) / 60.0,
+                s.est_time_s
+            );
+        }
     }
     Ok(ExitCode::SUCCESS)
 }

@@ -59,6 +59,21 @@ pub struct PlanConfig {
     pub max_vertices: usize,
     /// Most swath rows accepted. Default 200,000.
     pub max_rows: usize,
+    /// Tank capacity, litres; `None`: no tank limit. With it or `endurance_min` the mission is
+    /// cut into sorties ([`crate::route::sortie`]). Default None.
+    pub tank_l: Option<f64>,
+    /// Application rate, litres per hectare: a sortie sprays spray length × width × rate. Default 20.
+    pub rate_l_ha: f64,
+    /// Flight time per battery, minutes; `None`: no battery limit. Default None.
+    pub endurance_min: Option<f64>,
+    /// Share of the endurance kept in the battery at landing, 0 to 1: a sortie flies at most
+    /// endurance × (1 − reserve). Default 0.2.
+    pub reserve: f64,
+    /// Time on the ground between two sorties (refill and battery swap), s. Default 120.
+    pub refill_s: f64,
+    /// Refill point, local metres: every sortie takes off and lands there; `None`: `home`, else
+    /// each aircraft's mission start. Default None.
+    pub refill: Option<Coord<f64>>,
 }
 
 impl PlanConfig {
@@ -79,6 +94,12 @@ impl PlanConfig {
             div: 2,
             max_vertices: 200_000,
             max_rows: 200_000,
+            tank_l: None,
+            rate_l_ha: 20.0,
+            endurance_min: None,
+            reserve: 0.2,
+            refill_s: 120.0,
+            refill: None,
         }
     }
 
@@ -151,6 +172,16 @@ impl PlanConfig {
                 return Err(AgriError::option("home", "must be finite coordinates"));
             }
         }
+        self.tank_l.map_or(Ok(()), |v| positive("tank-l", v))?;
+        positive("rate-l-ha", self.rate_l_ha)?;
+        self.endurance_min.map_or(Ok(()), |v| positive("endurance-min", v))?;
+        if !(self.reserve.is_finite() && (0.0..1.0).contains(&self.reserve)) {
+            return Err(AgriError::option("reserve", format!("must be a fraction from 0 to below 1, got {}", self.reserve)));
+        }
+        non_negative("refill-s", self.refill_s)?;
+        if self.refill.is_some_and(|r| !(r.x.is_finite() && r.y.is_finite())) {
+            return Err(AgriError::option("refill", "must be finite coordinates"));
+        }
         Ok(())
     }
 }
@@ -158,6 +189,7 @@ impl PlanConfig {
 /// Plans `field` (local metres) with `cfg`, and fills the summary with the checker's figures.
 pub fn plan(field: &Field, cfg: &PlanConfig) -> Result<Plan> {
     let mut p = plan_path(field, cfg)?;
+    crate::route::sortie::cut_plan(&mut p, field, cfg)?;
     crate::summary::fill(&mut p, field, cfg)?;
     Ok(p)
 }

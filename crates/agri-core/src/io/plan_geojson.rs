@@ -3,7 +3,8 @@
 //! Features, in flight order per vehicle: `spray` / `turn` / `transit` LineStrings (with
 //! `vehicle`, `seq`, and `width_m` on spray lines), then the `waypoint` Points (with `spray`,
 //! `speed_mps`, `t_s`), then the decomposition `cell` Polygons (with `cell`). The collection's
-//! `properties` hold the algorithm, width, driving angle(s), origin and the summary.
+//! `properties` hold the algorithm, width, driving angle(s), origin and the summary. A plan cut
+//! into sorties also writes `sortie` on every line and waypoint.
 
 use crate::field::LocalFrame;
 use crate::path::Plan;
@@ -30,12 +31,16 @@ fn coord_json(frame: &LocalFrame, c: Coord<f64>) -> Value {
 pub fn plan_to_geojson(plan: &Plan, frame: &LocalFrame) -> Value {
     let mut features = Vec::new();
     let mut seq_by_vehicle: std::collections::BTreeMap<u32, u64> = Default::default();
+    let sorties = plan.summary.sorties.is_some();
     for s in &plan.segments {
         let seq = seq_by_vehicle.entry(s.vehicle).or_insert(0);
         let mut props = Map::new();
         props.insert("kind".into(), json!(s.kind.as_str()));
         props.insert("vehicle".into(), json!(s.vehicle));
         props.insert("seq".into(), json!(*seq));
+        if sorties {
+            props.insert("sortie".into(), json!(s.sortie));
+        }
         if s.kind == crate::path::SegmentKind::Spray {
             props.insert("width_m".into(), json!(plan.width_m));
         }
@@ -47,9 +52,12 @@ pub fn plan_to_geojson(plan: &Plan, frame: &LocalFrame) -> Value {
     let mut wseq: std::collections::BTreeMap<u32, u64> = Default::default();
     for w in &plan.waypoints {
         let seq = wseq.entry(w.vehicle).or_insert(0);
-        features.push(json!({"type": "Feature", "properties": {
-            "kind": "waypoint", "vehicle": w.vehicle, "seq": *seq, "spray": w.spray,
-            "speed_mps": round(w.speed_mps, 3), "t_s": round(w.t_s, 3)},
+        let mut props = json!({"kind": "waypoint", "vehicle": w.vehicle, "seq": *seq, "spray": w.spray,
+            "speed_mps": round(w.speed_mps, 3), "t_s": round(w.t_s, 3)});
+        if let (true, Value::Object(m)) = (sorties, &mut props) {
+            m.insert("sortie".into(), json!(w.sortie));
+        }
+        features.push(json!({"type": "Feature", "properties": props,
             "geometry": {"type": "Point", "coordinates": coord_json(frame, w.pos)}}));
         *seq += 1;
     }

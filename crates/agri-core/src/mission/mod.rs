@@ -3,8 +3,8 @@
 //!
 //! The stages:
 //! 1. [`read::plan_geo_from_geojson`] (a plan GeoJSON file) or [`read::plan_geo_from_plan`] (a
-//!    plan in memory) give a [`PlanGeo`]: per vehicle, the waypoints in flight order in WGS84
-//!    lon/lat, and the path lines by kind.
+//!    plan in memory) give a [`PlanGeo`]: per vehicle (and per sortie, when the plan is cut into
+//!    sorties), the waypoints in flight order in WGS84 lon/lat, and the path lines by kind.
 //! 2. [`fence::geofence_from_field`] gives the [`GeoFence`]: the field as inclusion polygon(s),
 //!    type B obstacles as exclusions.
 //! 3. [`build_missions`] turns each vehicle's route into [`MissionItem`]s: take-off, every
@@ -184,11 +184,14 @@ impl GeoWaypoint {
     }
 }
 
-/// One vehicle's waypoints in flight order.
+/// One vehicle's waypoints in flight order (one sortie's, when the plan is cut into sorties).
 #[derive(Debug, Clone, PartialEq)]
 pub struct GeoRoute {
     /// Vehicle (0-based).
     pub vehicle: u32,
+    /// Sortie of the vehicle (0-based), when the plan is cut into sorties: each sortie is its
+    /// own mission, from take-off at the refill point to landing there.
+    pub sortie: Option<u32>,
     /// Waypoints in flight order.
     pub waypoints: Vec<GeoWaypoint>,
 }
@@ -420,7 +423,8 @@ pub fn build_mission(route: &GeoRoute, home: Option<[f64; 2]>, opts: &MissionOpt
     })
 }
 
-/// Builds one mission per vehicle of `plan`, in vehicle order.
+/// Builds one mission per route of `plan` (per vehicle, and per sortie when the plan is cut into
+/// sorties), in vehicle and sortie order.
 pub fn build_missions(plan: &PlanGeo, opts: &MissionOptions) -> Result<Vec<Mission>> {
     if plan.routes.is_empty() {
         return Err(AgriError::Planning("the plan has no waypoints and no path lines: nothing to fly".into()));

@@ -1,8 +1,8 @@
 //! Reads a plan into WGS84 routes: from a plan GeoJSON file (ours or anyone's that follows the
 //! output contract) or from a [`Plan`] in memory.
 //!
-//! Waypoints are the plan's `kind: "waypoint"` Points, per `vehicle`, in `seq` order (file order
-//! where `seq` is absent). A plan without waypoint Points gets them from its spray, turn and
+//! Waypoints are the plan's `kind: "waypoint"` Points, per `vehicle` (and per `sortie` where the
+//! plan carries it: one route each), in `seq` order (file order where `seq` is absent). A plan without waypoint Points gets them from its spray, turn and
 //! transit lines: every vertex, in file order, nozzles on along spray lines.
 
 use super::{GeoLine, GeoRoute, GeoWaypoint, PlanGeo};
@@ -95,8 +95,8 @@ pub fn plan_geo_from_geojson(text: &str, opts: &PlanReadOptions) -> Result<PlanG
         .and_then(Value::as_array)
         .ok_or_else(|| err("no `features` array", "the plan file"))?;
     let mut lines = Vec::new();
-    // (vehicle) -> [(seq or file index, file index, waypoint)]
-    let mut wps: BTreeMap<u32, Vec<(u64, usize, GeoWaypoint)>> = BTreeMap::new();
+    // (vehicle, sortie) -> [(seq or file index, file index, waypoint)]
+    let mut wps: BTreeMap<(u32, Option<u32>), Vec<(u64, usize, GeoWaypoint)>> = BTreeMap::new();
     for (i, f) in features.iter().enumerate() {
         let loc = format!("plan feature {i}");
         let fp = f.get("properties").and_then(Value::as_object).unwrap_or(&empty);
@@ -110,6 +110,14 @@ pub fn plan_geo_from_geojson(text: &str, opts: &PlanReadOptions) -> Result<PlanG
             }
             let p = map.map(pair(coords, &loc)?, &loc)?;
             let vehicle = vehicle_of(fp, &loc)?;
+            let sortie = match fp.get("sortie") {
+                None | Some(Value::Null) => None,
+                Some(v) => Some(
+                    v.as_u64()
+                        .and_then(|n| u32::try_from(n).ok())
+                        .ok_or_else(|| err("`sortie` is not a non-negative integer", &loc))?,
+                ),
+            };
             let seq = fp.get("seq").and_then(Value::as_u64).unwrap_or(i as u64);
             let num = |k: &str| fp.get(k).and_then(Value::as_f64).filter(|v| v.is_finite());
             let w = GeoWaypoint {
@@ -120,7 +128,7 @@ pub fn plan_geo_from_geojson(text: &str, opts: &PlanReadOptions) -> Result<PlanG
                 t_s: num("t_s"),
                 leg: None,
             };
-            wps.entry(vehicle).or_default().push((seq, i, w));
+            wps.entry((vehicle, sortie)).or_default().push((seq, i, w));
         } else if let Some(k) = SegmentKind::parse(kind) {
             if gtype != "LineString" {
                 return Err(err(format!("a {kind} line is not a LineString"), loc));
@@ -135,9 +143,9 @@ pub fn plan_geo_from_geojson(text: &str, opts: &PlanReadOptions) -> Result<PlanG
     }
     let mut routes: Vec<GeoRoute> = wps
         .into_iter()
-        .map(|(vehicle, mut v)| {
+        .map(|((vehicle, sortie), mut v)| {
             v.sort_by_key(|&(seq, idx, _)| (seq, idx));
-            GeoRoute { vehicle, waypoints: v.into_iter().map(|(_, _, w)| w).collect() }
+            GeoRoute { vehicle, sortie, waypoints: v.into_iter().map(|(_, _, w)| w).collect() }
         })
         .collect();
     if routes.is_empty() {
@@ -180,7 +188,7 @@ pub fn routes_from_lines(lines: &[GeoLine]) -> Vec<GeoRoute> {
             }
         }
     }
-    by.into_iter().map(|(vehicle, waypoints)| GeoRoute { vehicle, waypoints }).collect()
+    by.into_iter().map(|(vehicle, waypoints)| GeoRoute { vehicle, sortie: None, waypoints }).collect()
 }
 
 /// The routes and lines of a plan in memory, mapped to lon/lat with the field's frame.
@@ -201,10 +209,11 @@ pub fn plan_geo_from_plan(plan: &Plan, frame: &LocalFrame, origin: Option<[f64; 
         let p = frame.to_input(c);
         [p.x, p.y]
     };
-    let mut by: BTreeMap<u32, Vec<GeoWaypoint>> = BTreeMap::new();
+    let sorties = plan.summary.sorties.is_some();
+    let mut by: BTreeMap<(u32, Option<u32>), Vec<GeoWaypoint>> = BTreeMap::new();
     for w in &plan.waypoints {
         let p = ll(w.pos);
-        by.entry(w.vehicle).or_default().push(GeoWaypoint {
+        by.entry((w.vehicle, sorties.then_some(w.sortie))).or_default().push(GeoWaypoint {
             lon: p[0],
             lat: p[1],
             spray: w.spray,
@@ -218,7 +227,8 @@ pub fn plan_geo_from_plan(plan: &Plan, frame: &LocalFrame, origin: Option<[f64; 
         .iter()
         .map(|s| GeoLine { kind: s.kind, vehicle: s.vehicle, coords: s.points.iter().map(|&c| ll(c)).collect() })
         .collect();
-    let mut routes: Vec<GeoRoute> = by.into_iter().map(|(vehicle, waypoints)| GeoRoute { vehicle, waypoints }).collect();
+    let mut routes: Vec<GeoRoute> =
+        by.into_iter().map(|((vehicle, sortie), waypoints)| GeoRoute { vehicle, sortie, waypoints }).collect();
     if routes.is_empty() {
         routes = routes_from_lines(&lines);
     }

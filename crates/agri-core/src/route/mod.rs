@@ -1,4 +1,5 @@
 //! Routing: shortest obstacle-free transits, cell order.
 
 pub mod order;
+pub mod sortie;
 pub mod transit;

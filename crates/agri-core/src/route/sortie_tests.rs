@@ -1,0 +1,188 @@
+use super::*;
+use crate::field::{parse_field_geojson, ParseOptions};
+use crate::plan::{plan, plan_path};
+
+fn field(json_coords: &str, extra: &str) -> Field {
+    let text = format!(
+        r#"{{"type":"FeatureCollection","properties":{{"crs":"local"}},"features":[
+        {{"type":"Feature","properties":{{}},"geometry":{{"type":"Polygon","coordinates":{json_coords}}}}}{extra}]}}"#
+    );
+    parse_field_geojson(&text, &ParseOptions::default()).unwrap().field
+}
+
+fn rect(w: f64, h: f64) -> Field {
+    field(&format!("[[[0,0],[{w},0],[{w},{h}],[0,{h}],[0,0]]]"), "")
+}
+
+fn spray_lines(p: &Plan) -> Vec<Vec<Coord<f64>>> {
+    p.segments.iter().filter(|s| s.kind == SegmentKind::Spray).map(|s| s.points.clone()).collect()
+}
+
+/// True when the cut spray pieces, in order, rebuild the uncut spray lines exactly: each line's
+/// vertices in order, split only at points on its edges, the pieces of a line abutting.
+fn rebuilds(uncut: &[Vec<Coord<f64>>], cut: &[Vec<Coord<f64>>]) -> bool {
+    let mut pieces = cut.iter();
+    for line in uncut {
+        let mut j = 0; // last vertex of `line` reached
+        let mut at = line[0];
+        while j + 1 < line.len() {
+            let Some(piece) = pieces.next() else { return false };
+            if piece.first() != Some(&at) {
+                return false;
+            }
+            for (k, &c) in piece.iter().enumerate().skip(1) {
+                if j + 1 < line.len() && c == line[j + 1] {
+                    j += 1;
+                } else if k + 1 == piece.len() {
+                    // A split point: on the edge (line[j], line[j + 1]), strictly inside.
+                    let (a, b) = (line[j], line[j + 1]);
+                    let t = ((c.x - a.x) * (b.x - a.x) + (c.y - a.y) * (b.y - a.y)) / dist(a, b).powi(2);
+                    let foot = Coord { x: a.x + t * (b.x - a.x), y: a.y + t * (b.y - a.y) };
+                    if !(0.0 < t && t < 1.0 && dist(foot, c) < 1e-9) {
+                        return false;
+                    }
+                } else {
+                    return false;
+                }
+                at = c;
+            }
+        }
+    }
+    pieces.next().is_none()
+}
+
+fn cfg(tank: Option<f64>, endurance: Option<f64>) -> PlanConfig {
+    let mut c = PlanConfig::new(5.0).with_angle(90.0);
+    c.tank_l = tank;
+    c.endurance_min = endurance;
+    c
+}
+
+fn check_sorties(f: &Field, c: &PlanConfig) -> (Plan, Plan) {
+    let mut uncut_cfg = c.clone();
+    uncut_cfg.tank_l = None;
+    uncut_cfg.endurance_min = None;
+    let uncut = plan(f, &uncut_cfg).unwrap();
+    let cutp = plan(f, c).unwrap();
+    let rows = cutp.summary.sorties.clone().unwrap();
+    let lim = Limits::from_config(c).unwrap();
+    assert!(within_limits(&rows, &lim), "{rows:?}");
+    assert!(rebuilds(&spray_lines(&uncut), &spray_lines(&cutp)));
+    assert!((uncut.summary.coverage_pct - cutp.summary.coverage_pct).abs() < 1e-6);
+    assert!((uncut.summary.overlap_pct - cutp.summary.overlap_pct).abs() < 1e-6);
+    // Every segment and waypoint carries a sortie listed in the summary, in order.
+    let n = rows.len() as u32;
+    assert!(cutp.segments.iter().all(|s| s.sortie < n));
+    assert!(cutp.segments.windows(2).all(|w| w[0].sortie <= w[1].sortie));
+    assert!(cutp.waypoints.windows(2).all(|w| w[0].t_s <= w[1].t_s));
+    (uncut, cutp)
+}
+
+#[test]
+fn no_limits_no_cut() {
+    let f = rect(200.0, 100.0);
+    let a = plan_path(&f, &PlanConfig::new(5.0)).unwrap();
+    let mut b = a.clone();
+    cut_plan(&mut b, &f, &PlanConfig::new(5.0)).unwrap();
+    assert_eq!(a, b);
+    assert!(b.summary.sorties.is_none());
+}
+
+#[test]
+fn tank_cuts_within_limits_and_rebuilds_the_spray() {
+    // 2 ha at 20 L/ha is 40 L: a 12 L tank needs at least 4 sorties.
+    let f = rect(200.0, 100.0);
+    let c = cfg(Some(12.0), None);
+    let (uncut, cutp) = check_sorties(&f, &c);
+    let rows = cutp.summary.sorties.clone().unwrap();
+    let total: f64 = rows.iter().map(|r| r.volume_l).sum();
+    let lb = (total / 12.0).ceil() as usize;
+    assert!(rows.len() >= lb && rows.len() <= lb + 1, "{} sorties, bound {lb}", rows.len());
+    assert!((total - uncut.summary.spray_length_m * 5.0 * 20.0 / 1e4).abs() < 1e-6);
+    // Every sortie starts and ends at the refill point (the mission start here).
+    let start = uncut.segments[0].points[0];
+    for k in 0..rows.len() as u32 {
+        let w: Vec<&Waypoint> = cutp.waypoints.iter().filter(|w| w.sortie == k).collect();
+        assert!(dist(w[0].pos, start) < 1e-9 && dist(w[w.len() - 1].pos, start) < 1e-9);
+        assert_eq!(w[w.len() - 1].speed_mps, 0.0);
+    }
+    // The time includes the refills.
+    let flown: f64 = rows.iter().map(|r| r.flight_time_s).sum();
+    assert!((cutp.summary.est_time_s - flown - 120.0 * (rows.len() - 1) as f64).abs() < 1e-6);
+}
+
+#[test]
+fn endurance_cuts_with_home_and_obstacle() {
+    let hole = r#",{"type":"Feature","properties":{"role":"obstacle"},"geometry":{"type":"Polygon","coordinates":[[[80,30],[120,30],[120,70],[80,70],[80,30]]]}}"#;
+    let f = field("[[[0,0],[300,0],[300,100],[0,100],[0,0]]]", hole);
+    let mut c = cfg(None, Some(3.0)).with_home(Coord { x: -20.0, y: 50.0 });
+    c.reserve = 0.1;
+    let (_, cutp) = check_sorties(&f, &c);
+    let rows = cutp.summary.sorties.unwrap();
+    assert!(rows.len() >= 3);
+    assert!(rows.iter().all(|r| r.flight_time_s <= 3.0 * 60.0 * 0.9));
+    // The flights out and back keep out of the obstacle (a box grown by the 1 m clearance).
+    let inside = |p: Coord<f64>| p.x > 79.5 && p.x < 120.5 && p.y > 29.5 && p.y < 70.5;
+    for s in cutp.segments.iter().filter(|s| s.kind == SegmentKind::Transit) {
+        for w in s.points.windows(2) {
+            for k in 0..=20 {
+                let t = k as f64 / 20.0;
+                assert!(!inside(Coord { x: w[0].x + t * (w[1].x - w[0].x), y: w[0].y + t * (w[1].y - w[0].y) }));
+            }
+        }
+    }
+}
+
+#[test]
+fn optimised_cuts_at_row_ends_near_the_refill_point() {
+    // Rows 400 m long running east from a refill point at the west edge; a tank for just over
+    // 2.4 rows: the greedy cut flies on to the middle of the third row, the optimised one stops
+    // at the end of a row near the refill point when that is shorter overall.
+    let f = rect(400.0, 200.0);
+    let mut c = PlanConfig::new(5.0).with_angle(90.0).with_headland(0);
+    c.refill = Some(Coord { x: -5.0, y: 100.0 });
+    c.tank_l = Some(2.4 * 400.0 * 5.0 * 20.0 / 1e4);
+    c.refill_s = 30.0;
+    let (_, opt) = check_sorties(&f, &c);
+    let path = plan_path(&f, &c).unwrap();
+    let space = RefillSpace::new(&f, &c).unwrap();
+    let lim = Limits::from_config(&c).unwrap();
+    let speeds = Speeds { spray: c.speed_mps, transit: c.transit_speed_mps, accel: c.accel_mps2 };
+    let mut greedy = path.clone();
+    cut(&mut greedy, &space, &lim, &speeds, c.refill, Strategy::Greedy).unwrap();
+    let mut optimised = path;
+    cut(&mut optimised, &space, &lim, &speeds, c.refill, Strategy::Optimised).unwrap();
+    let end = |p: &Plan| p.waypoints.last().unwrap().t_s;
+    assert!(end(&optimised) < end(&greedy) - 1.0, "optimised {} s, greedy {} s", end(&optimised), end(&greedy));
+    assert!((end(&opt) - end(&optimised)).abs() < 1e-9);
+    assert!(within_limits(greedy.summary.sorties.as_ref().unwrap(), &lim));
+}
+
+#[test]
+fn refill_point_out_of_reach_is_an_error() {
+    let f = rect(200.0, 100.0);
+    let mut c = cfg(None, Some(1.0));
+    c.refill = Some(Coord { x: 3000.0, y: 0.0 });
+    match plan(&f, &c) {
+        Err(AgriError::Planning(m)) => assert!(m.contains("refill"), "{m}"),
+        other => panic!("expected a planning error, got {other:?}"),
+    }
+}
+
+#[test]
+fn options_are_validated_by_name() {
+    let bad = |f: fn(&mut PlanConfig), name: &str| {
+        let mut c = PlanConfig::new(5.0);
+        f(&mut c);
+        match c.validate() {
+            Err(AgriError::InvalidOptions { option, .. }) => assert_eq!(option, name),
+            other => panic!("{name}: {other:?}"),
+        }
+    };
+    bad(|c| c.tank_l = Some(0.0), "tank-l");
+    bad(|c| c.rate_l_ha = f64::NAN, "rate-l-ha");
+    bad(|c| c.endurance_min = Some(-1.0), "endurance-min");
+    bad(|c| c.reserve = 1.0, "reserve");
+    bad(|c| c.refill_s = -1.0, "refill-s");
+    bad(|c| c.refill = Some(Coord { x: f64::INFINITY, y: 0.0 }), "refill");
+}

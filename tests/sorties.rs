@@ -1,0 +1,370 @@
+//! Sorties on every public field (the copies in `fields/`) with a 20 L tank, 20 L/ha and a
+//! 12 minute endurance (default reserve 20 %, refill 120 s, refill point at the mission start),
+//! width 5 and default options otherwise.
+//!
+//! Asserts on every field: every sortie within tank and endurance (endurance × (1 − reserve));
+//! the sorties' spray lines rebuild the uncut plan's exactly (same lines in the same order,
+//! split only at points on their edges), so coverage is the uncut plan's and so is the overlap,
+//! but for what the checker newly counts where a line whose strip overlaps itself (a closed
+//! headland loop near its seam) had to be split; the optimised cut has no more sorties than the
+//! greedy one (each sortie flown until a limit) and is no slower, the fastest no slower than it;
+//! where the flights out and back take at most [`TRAVEL_PCT_ONE_LIMIT`] % of the flight time,
+//! the number of sorties is within one of max(⌈total volume / tank⌉, ⌈total flight time /
+//! usable endurance⌉). Fields whose farthest spray point lies beyond a straight flight there and
+//! back in the usable endurance must be refused as out of reach.
+//! Prints the table the README shows (`cargo test --test sorties -- --nocapture`).
+//! The property tests at the end assert the same over random fields and vehicle limits.
+
+use agri::{public_fields, stem};
+use agri_core::field::{parse_field_geojson, ParseOptions};
+use agri_core::geom::dist;
+use agri_core::path::timing::Speeds;
+use agri_core::path::{Plan, SegmentKind};
+use agri_core::plan::{plan, plan_path, PlanConfig};
+use agri_core::route::sortie::{cut, within_limits, Limits, RefillSpace, Strategy};
+use geo::Coord;
+
+fn spray_lines(p: &Plan) -> Vec<Vec<Coord<f64>>> {
+    p.segments.iter().filter(|s| s.kind == SegmentKind::Spray).map(|s| s.points.clone()).collect()
+}
+
+/// True when the cut spray pieces, in order, rebuild the uncut spray lines exactly.
+pub fn rebuilds(uncut: &[Vec<Coord<f64>>], cut: &[Vec<Coord<f64>>]) -> bool {
+    let mut pieces = cut.iter();
+    for line in uncut {
+        let mut j = 0;
+        let mut at = line[0];
+        while j + 1 < line.len() {
+            let Some(piece) = pieces.next() else { return false };
+            if piece.first() != Some(&at) {
+                return false;
+            }
+            for (k, &c) in piece.iter().enumerate().skip(1) {
+                if j + 1 < line.len() && c == line[j + 1] {
+                    j += 1;
+                } else if k + 1 == piece.len() {
+                    let (a, b) = (line[j], line[j + 1]);
+                    let t = ((c.x - a.x) * (b.x - a.x) + (c.y - a.y) * (b.y - a.y)) / dist(a, b).powi(2);
+                    let foot = Coord { x: a.x + t * (b.x - a.x), y: a.y + t * (b.y - a.y) };
+                    if !(0.0 < t && t < 1.0 && dist(foot, c) < 1e-9) {
+                        return false;
+                    }
+                } else {
+                    return false;
+                }
+                at = c;
+            }
+        }
+    }
+    pieces.next().is_none()
+}
+
+/// The area of the strip sprayed along `pts` (flat ends, round joins, as the checker sprays).
+fn strip_area(pts: &[Coord<f64>], width: f64) -> f64 {
+    use geo::algorithm::buffer::{BufferStyle, LineCap, LineJoin};
+    use geo::{Area, Buffer, LineString};
+    let style = BufferStyle::new(width / 2.0).line_cap(LineCap::Butt).line_join(LineJoin::Round(std::f64::consts::PI / 32.0));
+    LineString::new(pts.to_vec()).buffer_with_style(style).unsigned_area()
+}
+
+/// What splitting lines adds to the checker's overlap, m²: the checker unions each line's strip
+/// on its own, so where a line's strip overlaps itself (at the seam of a closed headland loop)
+/// the overlap counts once the line is split in pieces. Σ over split lines of (pieces' strip
+/// areas − the line's strip area). `cut` rebuilds `uncut` (see [`rebuilds`]).
+fn split_overlap_m2(uncut: &[Vec<Coord<f64>>], cut: &[Vec<Coord<f64>>], width: f64) -> f64 {
+    let mut extra = 0.0;
+    let mut pieces = cut.iter().peekable();
+    for line in uncut {
+        let mut mine: Vec<&Vec<Coord<f64>>> = Vec::new();
+        let mut n_pts = 0;
+        while let Some(p) = pieces.next() {
+            mine.push(p);
+            n_pts += p.len() - 1;
+            // The pieces hold the line's vertices plus one split point per extra piece.
+            if n_pts + 1 >= line.len() + mine.len() - 1 && p.last() == line.last() {
+                break;
+            }
+        }
+        if mine.len() > 1 && line.len() > 2 {
+            extra += mine.iter().map(|p| strip_area(p, width)).sum::<f64>() - strip_area(line, width);
+        }
+    }
+    extra
+}
+
+/// Share of the sorties' flight time spent flying out to the work and back, %.
+fn travel_pct(p: &Plan) -> f64 {
+    let (mut travel, mut total) = (0.0, 0.0);
+    let mut by: std::collections::BTreeMap<(u32, u32), Vec<&agri_core::path::Waypoint>> = Default::default();
+    for w in &p.waypoints {
+        by.entry((w.vehicle, w.sortie)).or_default().push(w);
+    }
+    for w in by.values() {
+        let (Some(first), Some(last)) = (w.iter().position(|x| x.spray), w.iter().rposition(|x| x.spray)) else { continue };
+        let (t0, t1) = (w[0].t_s, w[w.len() - 1].t_s);
+        travel += (w[first].t_s - t0) + (t1 - w.get(last + 1).map_or(t1, |x| x.t_s));
+        total += t1 - t0;
+    }
+    100.0 * travel / total.max(1e-9)
+}
+
+/// Share of the flight time spent flying out and back, %, up to which the count must be within
+/// one of the bound. Up to there one limit binds every sortie (the tank, in the test's setting);
+/// beyond it sorties near the refill point run out of liquid with battery to spare and far ones
+/// out of battery with liquid to spare, and no count bound of the form max(volume / tank,
+/// flight time / endurance) + 1 holds for such a mix, whatever the cut.
+const TRAVEL_PCT_ONE_LIMIT: f64 = 20.0;
+
+#[test]
+fn every_public_field_in_sorties() {
+    let started = std::time::Instant::now();
+    let files = public_fields();
+    assert!(files.len() >= 50, "expected the sample fields in fields/, found {}", files.len());
+    let mut failures = Vec::new();
+    let mut out_of_reach = Vec::new();
+    let mut max_seam = 0.0f64;
+    let mut mixed = Vec::new();
+    println!("| field | ha | sorties | ⌈V/tank⌉ | ⌈T uncut/E⌉ | ⌈T flown/E⌉ | max L | max flight min | least full % | out+back % | uncut min | sorties min | greedy min (n) | fastest min (n) | Δ coverage % | Δ overlap % |");
+    println!("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|");
+    // SORTIES_FIELDS=a,b limits the run to the fields whose name contains one of them.
+    let only: Vec<String> = std::env::var("SORTIES_FIELDS").map(|v| v.split(',').map(String::from).collect()).unwrap_or_default();
+    for f in files.iter().filter(|f| only.is_empty() || only.iter().any(|o| stem(f).contains(o.as_str()))) {
+        let text = std::fs::read_to_string(f).unwrap();
+        let input = parse_field_geojson(&text, &ParseOptions::default()).unwrap();
+        let name = stem(f);
+        let base = PlanConfig::new(5.0);
+        let mut c = base.clone();
+        c.tank_l = Some(20.0);
+        c.rate_l_ha = 20.0;
+        c.endurance_min = Some(12.0);
+        let lim = Limits::from_config(&c).unwrap();
+        let uncut = plan(&input.field, &base).unwrap();
+        let ha = uncut.summary.sprayable_area_m2 / 1e4;
+        let p = match plan(&input.field, &c) {
+            Ok(p) => p,
+            Err(e) => {
+                // Out of reach only where the straight line to the farthest spray point and
+                // back alone takes longer than the usable flight time: no cut can help there.
+                let start = uncut.segments[0].points[0];
+                let far = uncut
+                    .segments
+                    .iter()
+                    .filter(|s| s.kind == SegmentKind::Spray)
+                    .flat_map(|s| s.points.iter())
+                    .map(|&q| dist(q, start))
+                    .fold(0.0, f64::max);
+                let round_trip_s = 2.0 * far / c.transit_speed_mps;
+                println!("| {name} | {ha:.1} | out of reach: spray {far:.0} m from the refill point, {round_trip_s:.0} s there and back > {:.0} s |", lim.flight_s);
+                if round_trip_s > lim.flight_s && e.to_string().contains("refill point") {
+                    out_of_reach.push(name);
+                } else {
+                    failures.push(format!("{name}: {e}"));
+                }
+                continue;
+            }
+        };
+        let rows = p.summary.sorties.clone().unwrap();
+        let n = rows.len();
+        let volume = uncut.summary.spray_length_m * lim.l_per_m;
+        let flown: f64 = rows.iter().map(|r| r.flight_time_s).sum();
+        let lb_v = (volume / lim.tank_l).ceil() as usize;
+        let lb_t = (uncut.summary.est_time_s / lim.flight_s).ceil() as usize;
+        let lb_f = (flown / lim.flight_s).ceil() as usize;
+        // How full the fullest resource of each sortie but the last is.
+        let fullness = rows[..n - 1].iter().map(|r| (r.volume_l / lim.tank_l).max(r.flight_time_s / lim.flight_s)).fold(1.0, f64::min);
+        // The greedy and the fastest cuts, for comparison.
+        let path = plan_path(&input.field, &c).unwrap();
+        let space = RefillSpace::new(&input.field, &c).unwrap();
+        let speeds = Speeds { spray: c.speed_mps, transit: c.transit_speed_mps, accel: c.accel_mps2 };
+        let (mut g, mut fast) = (path.clone(), path);
+        cut(&mut g, &space, &lim, &speeds, None, Strategy::Greedy).unwrap();
+        cut(&mut fast, &space, &lim, &speeds, None, Strategy::Fastest).unwrap();
+        let count = |q: &Plan| q.summary.sorties.as_ref().map_or(0, |r| r.len());
+        let end = |q: &Plan| q.waypoints.iter().map(|w| w.t_s).fold(0.0, f64::max);
+        let d_cov = p.summary.coverage_pct - uncut.summary.coverage_pct;
+        let d_ovl = p.summary.overlap_pct - uncut.summary.overlap_pct;
+        println!(
+            "| {name} | {ha:.1} | {n} | {lb_v} | {lb_t} | {lb_f} | {:.2} | {:.2} | {:.0} | {:.0} | {:.1} | {:.1} | {:.1} ({}) | {:.1} ({}) | {:.0e} | {:.0e} |",
+            rows.iter().map(|r| r.volume_l).fold(0.0, f64::max),
+            rows.iter().map(|r| r.flight_time_s).fold(0.0, f64::max) / 60.0,
+            100.0 * fullness,
+            travel_pct(&p),
+            uncut.summary.est_time_s / 60.0,
+            end(&p) / 60.0,
+            end(&g) / 60.0,
+            count(&g),
+            end(&fast) / 60.0,
+            count(&fast),
+            d_cov,
+            d_ovl
+        );
+        if !within_limits(&rows, &lim) {
+            failures.push(format!("{name}: a sortie over the limits"));
+        }
+        if !rebuilds(&spray_lines(&uncut), &spray_lines(&p)) {
+            failures.push(format!("{name}: the sorties' spray does not rebuild the uncut plan's"));
+        }
+        // The spray is the same: coverage equal, and the overlap too but for the self-overlap of
+        // split lines, which the checker counted once inside one line.
+        let seam = 100.0 * split_overlap_m2(&spray_lines(&uncut), &spray_lines(&p), 5.0) / uncut.summary.sprayable_area_m2;
+        if d_cov.abs() > 1e-5 || (d_ovl - seam).abs() > 1e-5 {
+            failures.push(format!("{name}: coverage {d_cov:+e} %, overlap {d_ovl:+e} % ({seam:+e} % from split lines)"));
+        }
+        max_seam = max_seam.max(seam);
+        if n > lb_v.max(lb_f) + 1 {
+            let msg = format!("{name}: {n} sorties, bound {}, out+back {:.0} %", lb_v.max(lb_f), travel_pct(&p));
+            if travel_pct(&p) <= TRAVEL_PCT_ONE_LIMIT {
+                failures.push(msg);
+            } else {
+                mixed.push(msg);
+            }
+        }
+        if n > count(&g) || end(&p) > end(&g) + 1e-6 || end(&fast) > end(&p) + 1e-6 {
+            failures.push(format!("{name}: optimised {n} sorties {:.1} s, greedy {} {:.1} s, fastest {} {:.1} s", end(&p), count(&g), end(&g), count(&fast), end(&fast)));
+        }
+    }
+    println!("\nbeyond the bound with long flights out and back: {mixed:?}");
+    println!("out of reach: {out_of_reach:?}; largest overlap from split lines {max_seam:.1e} %; {:.1} s", started.elapsed().as_secs_f64());
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+mod random_fields {
+    //! Property tests over random fields (star polygons with round obstacles) and random vehicle
+    //! limits: the same invariants as on the public fields.
+    use super::{rebuilds, spray_lines, split_overlap_m2, travel_pct, TRAVEL_PCT_ONE_LIMIT};
+    use agri_core::field::{Field, Obstacle, ObstacleShape};
+    use agri_core::geom::dist;
+    use agri_core::path::timing::Speeds;
+    use agri_core::path::SegmentKind;
+    use agri_core::plan::{plan, plan_path, PlanConfig};
+    use agri_core::route::sortie::{cut, within_limits, Limits, RefillSpace, Strategy as Cut};
+    use geo::Coord;
+    use agri_core::AgriError;
+    use geo::{LineString, MultiPolygon, Polygon};
+    use proptest::prelude::*;
+
+    fn star(size: f64, radii: &[f64]) -> Polygon<f64> {
+        let n = radii.len();
+        let mut pts: Vec<Coord<f64>> = (0..n)
+            .map(|i| {
+                let a = std::f64::consts::TAU * i as f64 / n as f64;
+                let r = size * (0.6 + 0.4 * radii[i]);
+                Coord { x: r * a.cos(), y: r * a.sin() }
+            })
+            .collect();
+        pts.push(pts[0]);
+        Polygon::new(LineString::from(pts), vec![])
+    }
+
+    #[derive(Debug, Clone)]
+    struct Case {
+        size: f64,
+        radii: Vec<f64>,
+        holes: Vec<(f64, f64, f64)>,
+        width: f64,
+        angle: f64,
+        headland: u32,
+        tank: Option<f64>,
+        rate: f64,
+        endurance: Option<f64>,
+        reserve: f64,
+        refill_s: f64,
+        refill: Option<(f64, f64)>,
+    }
+
+    fn case() -> impl Strategy<Value = Case> {
+        (
+            (60.0..250.0f64, prop::collection::vec(0.0..1.0f64, 5..30), prop::collection::vec((0.0..1.0f64, 0.0..1.0f64, 0.02..0.08f64), 0..3)),
+            (3.0..10.0f64, 0.0..180.0f64, 0u32..2),
+            (prop::option::of(2.0..40.0f64), 5.0..40.0f64, prop::option::of(4.0..20.0f64), 0.0..0.3f64, 0.0..300.0f64),
+            prop::option::of((-1.5..1.5f64, -1.5..1.5f64)),
+        )
+            .prop_filter("a tank or a battery", |(_, _, (t, _, e, _, _), _)| t.is_some() || e.is_some())
+            .prop_map(|((size, radii, holes), (width, angle, headland), (tank, rate, endurance, reserve, refill_s), refill)| Case {
+                size,
+                radii,
+                holes,
+                width,
+                angle,
+                headland,
+                tank,
+                rate,
+                endurance,
+                reserve,
+                refill_s,
+                refill,
+            })
+    }
+
+    fn field(c: &Case) -> Field {
+        let obstacles = c
+            .holes
+            .iter()
+            .enumerate()
+            .map(|(i, &(r, a, rad))| {
+                let (r, a) = (0.3 * c.size * r, std::f64::consts::TAU * a);
+                Obstacle {
+                    shape: ObstacleShape::Circle { centre: Coord { x: r * a.cos(), y: r * a.sin() }, radius: rad * c.size },
+                    source: format!("obstacle {i}"),
+                }
+            })
+            .collect();
+        Field { boundary: MultiPolygon::new(vec![star(c.size, &c.radii)]), obstacles, no_spray: vec![] }
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig { cases: 40, ..ProptestConfig::default() })]
+
+        #[test]
+        fn sorties_fit_and_rebuild_the_plan(c in case()) {
+            let f = field(&c);
+            let mut base = PlanConfig::new(c.width).with_angle(c.angle).with_headland(c.headland);
+            base.clearance_m = 1.0;
+            let Ok(uncut) = plan(&f, &base) else { eprintln!("DBGCASE noplan"); return Ok(()) }; // fields too narrow for the width
+            let mut cfg = base.clone();
+            (cfg.tank_l, cfg.rate_l_ha, cfg.endurance_min, cfg.reserve, cfg.refill_s) = (c.tank, c.rate, c.endurance, c.reserve, c.refill_s);
+            cfg.refill = c.refill.map(|(x, y)| Coord { x: x * c.size, y: y * c.size });
+            let lim = Limits::from_config(&cfg).unwrap();
+            let refill = cfg.refill.unwrap_or(uncut.segments[0].points[0]);
+            let p = match plan(&f, &cfg) {
+                Ok(p) => p,
+                Err(AgriError::Planning(m)) => {
+                    // Only where some spray point is so far that flying there and back along the
+                    // free space takes most of the flight time.
+                    let space = RefillSpace::new(&f, &cfg).unwrap();
+                    let far = uncut.segments.iter().filter(|s| s.kind == SegmentKind::Spray).flat_map(|s| s.points.iter())
+                        .map(|&q| agri_core::geom::polyline_length(&space.path(refill, q))).fold(0.0, f64::max);
+                    eprintln!("DBGCASE unreachable");
+                    prop_assert!(2.0 * far / cfg.transit_speed_mps > 0.8 * lim.flight_s, "{m}: farthest {far:.0} m");
+                    return Ok(());
+                }
+                Err(e) => return Err(TestCaseError::fail(format!("{e}"))),
+            };
+            let rows = p.summary.sorties.clone().unwrap();
+            eprintln!("DBGCASE n={} travel={:.0}", rows.len(), travel_pct(&p));
+            prop_assert!(within_limits(&rows, &lim), "{rows:?}");
+            prop_assert!(rebuilds(&spray_lines(&uncut), &spray_lines(&p)));
+            prop_assert!((p.summary.coverage_pct - uncut.summary.coverage_pct).abs() < 1e-5);
+            let seam = 100.0 * split_overlap_m2(&spray_lines(&uncut), &spray_lines(&p), c.width) / uncut.summary.sprayable_area_m2;
+            prop_assert!((p.summary.overlap_pct - uncut.summary.overlap_pct - seam).abs() < 1e-5);
+            // Every sortie takes off and lands at the refill point; the time includes the refills.
+            for k in 0..rows.len() as u32 {
+                let w: Vec<_> = p.waypoints.iter().filter(|w| w.sortie == k).collect();
+                prop_assert!(dist(w[0].pos, refill) < 1e-9 && dist(w[w.len() - 1].pos, refill) < 1e-9);
+            }
+            let flown: f64 = rows.iter().map(|r| r.flight_time_s).sum();
+            prop_assert!((p.summary.est_time_s - flown - c.refill_s * (rows.len() - 1) as f64).abs() < 1e-6);
+            // Counts: never more than the greedy cut; within one of the bound where one limit binds.
+            let mut g = plan_path(&f, &cfg).unwrap();
+            let space = RefillSpace::new(&f, &cfg).unwrap();
+            let speeds = Speeds { spray: cfg.speed_mps, transit: cfg.transit_speed_mps, accel: cfg.accel_mps2 };
+            cut(&mut g, &space, &lim, &speeds, cfg.refill, Cut::Greedy).unwrap();
+            let n = rows.len();
+            prop_assert!(n <= g.summary.sorties.as_ref().unwrap().len());
+            let lb = ((uncut.summary.spray_length_m * lim.l_per_m / lim.tank_l).ceil() as usize).max((flown / lim.flight_s).ceil() as usize);
+            if travel_pct(&p) <= TRAVEL_PCT_ONE_LIMIT {
+                prop_assert!(n <= lb + 1, "{n} sorties, bound {lb}");
+            }
+        }
+    }
+}
