@@ -8,9 +8,10 @@
 //! but for what the checker newly counts where a line whose strip overlaps itself (a closed
 //! headland loop near its seam) had to be split; the optimised cut has no more sorties than the
 //! greedy one (each sortie flown until a limit) and is no slower, the fastest no slower than it;
-//! where the flights out and back take at most [`TRAVEL_PCT_ONE_LIMIT`] % of the flight time,
-//! the number of sorties is within one of max(⌈total volume / tank⌉, ⌈total flight time /
-//! usable endurance⌉). Fields whose farthest spray point lies beyond a straight flight there and
+//! where one limit ends every greedy sortie (the tank empty, or the flight time used up), the
+//! number of sorties is within one of max(⌈total volume / tank⌉, ⌈flight time / usable
+//! endurance⌉), the flight time being the greedy cut's (the work and the flights out and back
+//! when every sortie flies until a limit); the table shows it everywhere. Fields whose farthest spray point lies beyond a straight flight there and
 //! back in the usable endurance must be refused as out of reach.
 //! Prints the table the README shows (`cargo test --test sorties -- --nocapture`).
 //! The property tests at the end assert the same over random fields and vehicle limits.
@@ -73,14 +74,14 @@ fn strip_area(pts: &[Coord<f64>], width: f64) -> f64 {
 /// areas − the line's strip area). `cut` rebuilds `uncut` (see [`rebuilds`]).
 fn split_overlap_m2(uncut: &[Vec<Coord<f64>>], cut: &[Vec<Coord<f64>>], width: f64) -> f64 {
     let mut extra = 0.0;
-    let mut pieces = cut.iter().peekable();
+    let mut pieces = cut.iter();
     for line in uncut {
         let mut mine: Vec<&Vec<Coord<f64>>> = Vec::new();
         let mut n_pts = 0;
-        while let Some(p) = pieces.next() {
+        for p in pieces.by_ref() {
             mine.push(p);
             n_pts += p.len() - 1;
-            // The pieces hold the line's vertices plus one split point per extra piece.
+            // k pieces hold the line's legs plus one per split point: (len − 1) + (k − 1).
             if n_pts + 1 >= line.len() + mine.len() - 1 && p.last() == line.last() {
                 break;
             }
@@ -108,12 +109,12 @@ fn travel_pct(p: &Plan) -> f64 {
     100.0 * travel / total.max(1e-9)
 }
 
-/// Share of the flight time spent flying out and back, %, up to which the count must be within
-/// one of the bound. Up to there one limit binds every sortie (the tank, in the test's setting);
-/// beyond it sorties near the refill point run out of liquid with battery to spare and far ones
-/// out of battery with liquid to spare, and no count bound of the form max(volume / tank,
-/// flight time / endurance) + 1 holds for such a mix, whatever the cut.
-const TRAVEL_PCT_ONE_LIMIT: f64 = 20.0;
+/// True when one limit ends every sortie of `rows` but the last: the tank is empty (to round-off)
+/// or the flight time used up (to a second, the search's resolution with stops).
+fn one_limit_binds(rows: &[agri_core::path::SortieSummary], lim: &Limits) -> bool {
+    let body = &rows[..rows.len().saturating_sub(1)];
+    body.iter().all(|r| r.volume_l >= lim.tank_l * (1.0 - 1e-6)) || body.iter().all(|r| r.flight_time_s >= lim.flight_s - 1.0)
+}
 
 #[test]
 fn every_public_field_in_sorties() {
@@ -124,8 +125,9 @@ fn every_public_field_in_sorties() {
     let mut out_of_reach = Vec::new();
     let mut max_seam = 0.0f64;
     let mut mixed = Vec::new();
-    println!("| field | ha | sorties | ⌈V/tank⌉ | ⌈T uncut/E⌉ | ⌈T flown/E⌉ | max L | max flight min | least full % | out+back % | uncut min | sorties min | greedy min (n) | fastest min (n) | Δ coverage % | Δ overlap % |");
-    println!("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|");
+    let mut within_one = 0;
+    println!("| field | ha | sorties | ⌈V/tank⌉ | ⌈T uncut/E⌉ | ⌈T greedy/E⌉ | max L | max flight min | out+back % | uncut min | sorties min | greedy min (n) | fastest min (n) | Δ coverage % | Δ overlap % |");
+    println!("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|");
     // SORTIES_FIELDS=a,b limits the run to the fields whose name contains one of them.
     let only: Vec<String> = std::env::var("SORTIES_FIELDS").map(|v| v.split(',').map(String::from).collect()).unwrap_or_default();
     for f in files.iter().filter(|f| only.is_empty() || only.iter().any(|o| stem(f).contains(o.as_str()))) {
@@ -166,12 +168,8 @@ fn every_public_field_in_sorties() {
         let rows = p.summary.sorties.clone().unwrap();
         let n = rows.len();
         let volume = uncut.summary.spray_length_m * lim.l_per_m;
-        let flown: f64 = rows.iter().map(|r| r.flight_time_s).sum();
         let lb_v = (volume / lim.tank_l).ceil() as usize;
         let lb_t = (uncut.summary.est_time_s / lim.flight_s).ceil() as usize;
-        let lb_f = (flown / lim.flight_s).ceil() as usize;
-        // How full the fullest resource of each sortie but the last is.
-        let fullness = rows[..n - 1].iter().map(|r| (r.volume_l / lim.tank_l).max(r.flight_time_s / lim.flight_s)).fold(1.0, f64::min);
         // The greedy and the fastest cuts, for comparison.
         let path = plan_path(&input.field, &c).unwrap();
         let space = RefillSpace::new(&input.field, &c).unwrap();
@@ -180,14 +178,18 @@ fn every_public_field_in_sorties() {
         cut(&mut g, &space, &lim, &speeds, None, Strategy::Greedy).unwrap();
         cut(&mut fast, &space, &lim, &speeds, None, Strategy::Fastest).unwrap();
         let count = |q: &Plan| q.summary.sorties.as_ref().map_or(0, |r| r.len());
+        // The flight time the work takes when each sortie flies until a limit, the flights out and
+        // back included (the "total time" with what no sortie avoids; not a strict lower
+        // bound: skipping turns at cuts between rows saves a little of it).
+        let needed: f64 = g.summary.sorties.as_ref().unwrap().iter().map(|r| r.flight_time_s).sum();
+        let lb_f = (needed / lim.flight_s).ceil() as usize;
         let end = |q: &Plan| q.waypoints.iter().map(|w| w.t_s).fold(0.0, f64::max);
         let d_cov = p.summary.coverage_pct - uncut.summary.coverage_pct;
         let d_ovl = p.summary.overlap_pct - uncut.summary.overlap_pct;
         println!(
-            "| {name} | {ha:.1} | {n} | {lb_v} | {lb_t} | {lb_f} | {:.2} | {:.2} | {:.0} | {:.0} | {:.1} | {:.1} | {:.1} ({}) | {:.1} ({}) | {:.0e} | {:.0e} |",
+            "| {name} | {ha:.1} | {n} | {lb_v} | {lb_t} | {lb_f} | {:.2} | {:.2} | {:.0} | {:.1} | {:.1} | {:.1} ({}) | {:.1} ({}) | {:.0e} | {:.0e} |",
             rows.iter().map(|r| r.volume_l).fold(0.0, f64::max),
             rows.iter().map(|r| r.flight_time_s).fold(0.0, f64::max) / 60.0,
-            100.0 * fullness,
             travel_pct(&p),
             uncut.summary.est_time_s / 60.0,
             end(&p) / 60.0,
@@ -211,19 +213,22 @@ fn every_public_field_in_sorties() {
             failures.push(format!("{name}: coverage {d_cov:+e} %, overlap {d_ovl:+e} % ({seam:+e} % from split lines)"));
         }
         max_seam = max_seam.max(seam);
-        if n > lb_v.max(lb_f) + 1 {
-            let msg = format!("{name}: {n} sorties, bound {}, out+back {:.0} %", lb_v.max(lb_f), travel_pct(&p));
-            if travel_pct(&p) <= TRAVEL_PCT_ONE_LIMIT {
-                failures.push(msg);
-            } else {
-                mixed.push(msg);
-            }
+        // Within one of the bound wherever one limit ends every greedy sortie; elsewhere the limit
+        // that binds changes along the path (the tank near the refill point, the battery far
+        // from it or along long transits between cells) and no bound of this form holds.
+        let lb = lb_v.max(lb_f);
+        if n <= lb + 1 {
+            within_one += 1;
+        } else if one_limit_binds(g.summary.sorties.as_ref().unwrap(), &lim) {
+            failures.push(format!("{name}: {n} sorties, bound {lb}, one limit binding"));
+        } else {
+            mixed.push(format!("{name} {n}/{lb}"));
         }
         if n > count(&g) || end(&p) > end(&g) + 1e-6 || end(&fast) > end(&p) + 1e-6 {
             failures.push(format!("{name}: optimised {n} sorties {:.1} s, greedy {} {:.1} s, fastest {} {:.1} s", end(&p), count(&g), end(&g), count(&fast), end(&fast)));
         }
     }
-    println!("\nbeyond the bound with long flights out and back: {mixed:?}");
+    println!("\nwithin one of the bound: {within_one}; beyond it, with the binding limit changing along the path (sorties/bound): {mixed:?}");
     println!("out of reach: {out_of_reach:?}; largest overlap from split lines {max_seam:.1e} %; {:.1} s", started.elapsed().as_secs_f64());
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
@@ -231,7 +236,7 @@ fn every_public_field_in_sorties() {
 mod random_fields {
     //! Property tests over random fields (star polygons with round obstacles) and random vehicle
     //! limits: the same invariants as on the public fields.
-    use super::{rebuilds, spray_lines, split_overlap_m2, travel_pct, TRAVEL_PCT_ONE_LIMIT};
+    use super::{one_limit_binds, rebuilds, spray_lines, split_overlap_m2};
     use agri_core::field::{Field, Obstacle, ObstacleShape};
     use agri_core::geom::dist;
     use agri_core::path::timing::Speeds;
@@ -276,7 +281,7 @@ mod random_fields {
         (
             (60.0..250.0f64, prop::collection::vec(0.0..1.0f64, 5..30), prop::collection::vec((0.0..1.0f64, 0.0..1.0f64, 0.02..0.08f64), 0..3)),
             (3.0..10.0f64, 0.0..180.0f64, 0u32..2),
-            (prop::option::of(2.0..40.0f64), 5.0..40.0f64, prop::option::of(4.0..20.0f64), 0.0..0.3f64, 0.0..300.0f64),
+            (prop::option::of(0.5..40.0f64), 5.0..40.0f64, prop::option::of(2.0..20.0f64), 0.0..0.4f64, 0.0..300.0f64),
             prop::option::of((-1.5..1.5f64, -1.5..1.5f64)),
         )
             .prop_filter("a tank or a battery", |(_, _, (t, _, e, _, _), _)| t.is_some() || e.is_some())
@@ -313,14 +318,18 @@ mod random_fields {
     }
 
     proptest! {
-        #![proptest_config(ProptestConfig { cases: 40, ..ProptestConfig::default() })]
+        #![proptest_config(ProptestConfig {
+            cases: 48,
+            failure_persistence: Some(Box::new(proptest::test_runner::FileFailurePersistence::Direct("tests/sorties.proptest-regressions"))),
+            ..ProptestConfig::default()
+        })]
 
         #[test]
         fn sorties_fit_and_rebuild_the_plan(c in case()) {
             let f = field(&c);
             let mut base = PlanConfig::new(c.width).with_angle(c.angle).with_headland(c.headland);
             base.clearance_m = 1.0;
-            let Ok(uncut) = plan(&f, &base) else { eprintln!("DBGCASE noplan"); return Ok(()) }; // fields too narrow for the width
+            let Ok(uncut) = plan(&f, &base) else { return Ok(()) }; // fields too narrow for the width
             let mut cfg = base.clone();
             (cfg.tank_l, cfg.rate_l_ha, cfg.endurance_min, cfg.reserve, cfg.refill_s) = (c.tank, c.rate, c.endurance, c.reserve, c.refill_s);
             cfg.refill = c.refill.map(|(x, y)| Coord { x: x * c.size, y: y * c.size });
@@ -334,14 +343,12 @@ mod random_fields {
                     let space = RefillSpace::new(&f, &cfg).unwrap();
                     let far = uncut.segments.iter().filter(|s| s.kind == SegmentKind::Spray).flat_map(|s| s.points.iter())
                         .map(|&q| agri_core::geom::polyline_length(&space.path(refill, q))).fold(0.0, f64::max);
-                    eprintln!("DBGCASE unreachable");
                     prop_assert!(2.0 * far / cfg.transit_speed_mps > 0.8 * lim.flight_s, "{m}: farthest {far:.0} m");
                     return Ok(());
                 }
                 Err(e) => return Err(TestCaseError::fail(format!("{e}"))),
             };
             let rows = p.summary.sorties.clone().unwrap();
-            eprintln!("DBGCASE n={} travel={:.0}", rows.len(), travel_pct(&p));
             prop_assert!(within_limits(&rows, &lim), "{rows:?}");
             prop_assert!(rebuilds(&spray_lines(&uncut), &spray_lines(&p)));
             prop_assert!((p.summary.coverage_pct - uncut.summary.coverage_pct).abs() < 1e-5);
@@ -361,8 +368,10 @@ mod random_fields {
             cut(&mut g, &space, &lim, &speeds, cfg.refill, Cut::Greedy).unwrap();
             let n = rows.len();
             prop_assert!(n <= g.summary.sorties.as_ref().unwrap().len());
-            let lb = ((uncut.summary.spray_length_m * lim.l_per_m / lim.tank_l).ceil() as usize).max((flown / lim.flight_s).ceil() as usize);
-            if travel_pct(&p) <= TRAVEL_PCT_ONE_LIMIT {
+            let greedy_rows = g.summary.sorties.as_ref().unwrap();
+            let needed: f64 = greedy_rows.iter().map(|r| r.flight_time_s).sum();
+            let lb = ((uncut.summary.spray_length_m * lim.l_per_m / lim.tank_l).ceil() as usize).max((needed / lim.flight_s).ceil() as usize);
+            if one_limit_binds(greedy_rows, &lim) {
                 prop_assert!(n <= lb + 1, "{n} sorties, bound {lb}");
             }
         }

@@ -186,7 +186,8 @@ impl PlanConfig {
     }
 }
 
-/// Plans `field` (local metres) with `cfg`, and fills the summary with the checker's figures.
+/// Plans `field` (local metres) with `cfg`, cuts it into sorties when `cfg` sets a tank or an
+/// endurance ([`crate::route::sortie`]), and fills the summary with the checker's figures.
 pub fn plan(field: &Field, cfg: &PlanConfig) -> Result<Plan> {
     let mut p = plan_path(field, cfg)?;
     crate::route::sortie::cut_plan(&mut p, field, cfg)?;

@@ -96,7 +96,8 @@ pub fn plan_geo_from_geojson(text: &str, opts: &PlanReadOptions) -> Result<PlanG
         .ok_or_else(|| err("no `features` array", "the plan file"))?;
     let mut lines = Vec::new();
     // (vehicle, sortie) -> [(seq or file index, file index, waypoint)]
-    let mut wps: BTreeMap<(u32, Option<u32>), Vec<(u64, usize, GeoWaypoint)>> = BTreeMap::new();
+    type Numbered = Vec<(u64, usize, GeoWaypoint)>;
+    let mut wps: BTreeMap<(u32, Option<u32>), Numbered> = BTreeMap::new();
     for (i, f) in features.iter().enumerate() {
         let loc = format!("plan feature {i}");
         let fp = f.get("properties").and_then(Value::as_object).unwrap_or(&empty);

@@ -1,4 +1,6 @@
 use super::*;
+use crate::geom::dist;
+use crate::path::{SegmentKind, Waypoint};
 use crate::field::{parse_field_geojson, ParseOptions};
 use crate::plan::{plan, plan_path};
 
@@ -185,4 +187,43 @@ fn options_are_validated_by_name() {
     bad(|c| c.reserve = 1.0, "reserve");
     bad(|c| c.refill_s = -1.0, "refill-s");
     bad(|c| c.refill = Some(Coord { x: f64::INFINITY, y: 0.0 }), "refill");
+}
+
+#[test]
+fn geojson_and_missions_per_sortie() {
+    use crate::field::LocalFrame;
+    use crate::io::plan_geojson::plan_to_geojson;
+    use crate::mission::read::{plan_geo_from_geojson, plan_geo_from_plan, PlanReadOptions};
+    use crate::mission::{build_missions, MissionOptions, MAV_CMD_NAV_LAND, MAV_CMD_NAV_TAKEOFF};
+    let f = rect(200.0, 100.0);
+    let p = plan(&f, &cfg(Some(12.0), None)).unwrap();
+    let n = p.summary.sorties.as_ref().unwrap().len();
+    assert!(n >= 4);
+    // Every line and waypoint carries its sortie.
+    let doc = plan_to_geojson(&p, &LocalFrame::Local);
+    let feats = doc["features"].as_array().unwrap();
+    let lines_and_points = feats.iter().filter(|x| x["properties"]["kind"] != "cell");
+    assert!(lines_and_points.clone().all(|x| x["properties"]["sortie"].is_u64()));
+    assert_eq!(lines_and_points.filter_map(|x| x["properties"]["sortie"].as_u64()).max(), Some(n as u64 - 1));
+    // One mission per sortie, from the plan in memory and from its file alike.
+    let origin = Some([10.0, 50.0]);
+    let from_plan = plan_geo_from_plan(&p, &LocalFrame::Local, origin).unwrap();
+    let from_file = plan_geo_from_geojson(&doc.to_string(), &PlanReadOptions { origin }).unwrap();
+    for pg in [&from_plan, &from_file] {
+        assert_eq!(pg.routes.len(), n);
+        assert!(pg.routes.iter().enumerate().all(|(k, r)| r.vehicle == 0 && r.sortie == Some(k as u32)));
+        let missions = build_missions(pg, &MissionOptions::default()).unwrap();
+        assert_eq!(missions.len(), n);
+        for m in &missions {
+            let (first, last) = (m.items.first().unwrap(), m.items.last().unwrap());
+            assert_eq!((first.command, last.command), (MAV_CMD_NAV_TAKEOFF, MAV_CMD_NAV_LAND));
+            // Take-off and landing at the refill point (the mission start here).
+            assert!((first.params[4] - last.params[4]).abs() < 1e-9 && (first.params[5] - last.params[5]).abs() < 1e-9);
+        }
+    }
+    // Without sorties nothing changes: no `sortie` property, one route.
+    let q = plan(&f, &PlanConfig::new(5.0)).unwrap();
+    let doc = plan_to_geojson(&q, &LocalFrame::Local);
+    assert!(doc["features"].as_array().unwrap().iter().all(|x| x["properties"].get("sortie").is_none()));
+    assert_eq!(plan_geo_from_plan(&q, &LocalFrame::Local, origin).unwrap().routes[0].sortie, None);
 }
