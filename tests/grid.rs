@@ -2,7 +2,7 @@
 //! cells at random rotations, it keeps exactly the grid points inside the cell inset by R/2.
 
 use agri_core::swath::grid::discriminant_keep;
-use geo::{Buffer, ConvexHull, Coord, EuclideanDistance, LineString, MultiPoint, Point, Polygon};
+use geo::{Buffer, ConvexHull, Coord, Distance, Euclidean, LineString, MultiPoint, Point, Polygon};
 use geo::{Contains, Rotate};
 use proptest::prelude::*;
 
@@ -36,7 +36,7 @@ proptest! {
                     continue;
                 }
                 let pt = Point::from(p);
-                if boundary.iter().any(|b| b.euclidean_distance(&pt) < BOUNDARY_SLACK_M) {
+                if boundary.iter().any(|b| Euclidean.distance(b, &pt) < BOUNDARY_SLACK_M) {
                     continue;
                 }
                 let lib = inset.contains(&pt);
