@@ -36,19 +36,19 @@ pub struct PlanArgs {
     #[arg(long, value_enum, default_value = "boustrophedon")]
     pub algo: AlgoArg,
     /// Spray width R, metres.
-    #[arg(long, default_value_t = 5.0)]
+    #[arg(long, default_value_t = 5.0, allow_negative_numbers = true)]
     pub width: f64,
     /// Spray speed, m/s.
-    #[arg(long, default_value_t = 5.0)]
+    #[arg(long, default_value_t = 5.0, allow_negative_numbers = true)]
     pub speed: f64,
     /// Transit speed (nozzles off), m/s.
-    #[arg(long, default_value_t = 8.0)]
+    #[arg(long, default_value_t = 8.0, allow_negative_numbers = true)]
     pub transit_speed: f64,
     /// Turn radius, m (0: stop and turn on the spot).
-    #[arg(long, default_value_t = 0.0)]
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
     pub turn_radius: f64,
     /// Distance kept from obstacles, m.
-    #[arg(long, default_value_t = 1.0)]
+    #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
     pub clearance: f64,
     /// Fixed driving direction, degrees clockwise from north (default: searched).
     #[arg(long, allow_negative_numbers = true)]
@@ -73,15 +73,37 @@ pub struct PlanArgs {
     /// Smallest distance kept between two aircraft at every instant, m (0: not kept).
     #[arg(long, default_value_t = agri_core::route::fleet::DEFAULT_SEPARATION_M)]
     pub separation: f64,
+    /// Tank capacity, litres: cut the mission into sorties that each fit the tank.
+    #[arg(long)]
+    pub tank_l: Option<f64>,
+    /// Application rate, litres per hectare (with --tank-l).
+    #[arg(long, default_value_t = 20.0)]
+    pub rate_l_ha: f64,
+    /// Flight time per battery, minutes: cut the mission into sorties that each fit it.
+    #[arg(long)]
+    pub endurance_min: Option<f64>,
+    /// Share of the endurance kept in the battery at landing, 0 to 1.
+    #[arg(long, default_value_t = 0.2)]
+    pub reserve: f64,
+    /// Time on the ground between two sorties (refill and battery swap), s.
+    #[arg(long, default_value_t = 120.0)]
+    pub refill_s: f64,
+    /// Refill point, lon,lat (x,y for a local field): every sortie takes off and lands there
+    /// (default: --home, else the mission start).
+    #[arg(long, value_parser = parse_pair, allow_hyphen_values = true)]
+    pub refill: Option<[f64; 2]>,
     /// Origin of the local frame, lon,lat (default: the field's properties.origin, or its centre).
     #[arg(long, value_parser = parse_pair, allow_hyphen_values = true)]
     pub origin: Option<[f64; 2]>,
     /// Most field vertices accepted.
-    #[arg(long, default_value_t = 200_000)]
+    #[arg(long, default_value_t = agri_core::limits::DEFAULT_MAX_VERTICES)]
     pub max_vertices: usize,
     /// Most swath rows accepted.
-    #[arg(long, default_value_t = 200_000)]
+    #[arg(long, default_value_t = agri_core::limits::DEFAULT_MAX_ROWS)]
     pub max_rows: usize,
+    /// Most waypoints accepted.
+    #[arg(long, default_value_t = agri_core::limits::DEFAULT_MAX_WAYPOINTS)]
+    pub max_waypoints: usize,
     /// Output plan GeoJSON (written atomically). Without it and without --json the plan goes to
     /// standard output.
     #[arg(short, long)]
@@ -126,6 +148,10 @@ pub fn run(a: PlanArgs) -> Result<ExitCode> {
     cfg.headland = a.headland;
     cfg.max_vertices = a.max_vertices;
     cfg.max_rows = a.max_rows;
+    cfg.max_waypoints = a.max_waypoints;
+    (cfg.tank_l, cfg.rate_l_ha, cfg.endurance_min, cfg.reserve, cfg.refill_s) =
+        (a.tank_l, a.rate_l_ha, a.endurance_min, a.reserve, a.refill_s);
+    cfg.refill = a.refill.map(|r| input.frame.to_local(geo::Coord { x: r[0], y: r[1] }));
     let homes: Vec<geo::Coord<f64>> = a.home.iter().map(|h| input.frame.to_local(geo::Coord { x: h[0], y: h[1] })).collect();
     match homes.as_slice() {
         [] => {}
@@ -174,6 +200,16 @@ pub fn run(a: PlanArgs) -> Result<ExitCode> {
         if let (Some(m), Some(r)) = (s.makespan_s, s.makespan_ratio) {
             let closest = s.min_separation_m.map_or("never airborne together".to_string(), |d| format!("closest {d:.1} m apart"));
             eprintln!("{} aircraft: last lands after {m:.0} s ({r:.3} × the lower bound), {closest}", a.vehicles);
+        }
+        if let Some(rows) = &s.sorties {
+            let most = |f: fn(&agri_core::path::SortieSummary) -> f64| rows.iter().map(f).fold(0.0, f64::max);
+            eprintln!(
+                "{} sorties: up to {:.2} L and {:.1} min each; {:.0} s with the refills",
+                rows.len(),
+                most(|r| r.volume_l),
+                most(|r| r.flight_time_s) / 60.0,
+                s.est_time_s
+            );
         }
     }
     Ok(ExitCode::SUCCESS)

@@ -54,13 +54,23 @@ pub fn plan_with_spaces(field: &Field, cfg: &PlanConfig) -> Result<(Plan, Vec<Pa
     let mut n_rows = 0;
     let mut pos = cfg.home;
     let mut spaces: Vec<PartSpace> = Vec::new();
+    // Why a part had nothing sprayable, if one had (said instead of blaming the width).
+    let mut covered: Option<AgriError> = None;
     for part in &field.boundary.0 {
         let sub = Field {
             boundary: MultiPolygon::new(vec![part.clone()]),
             obstacles: field.obstacles.clone(),
             no_spray: field.no_spray.clone(),
         };
-        let Some(pp) = plan_part(&sub, cfg, pos)? else { continue };
+        let pp = match plan_part(&sub, cfg, pos) {
+            Ok(Some(pp)) => pp,
+            Ok(None) => continue,
+            Err(AgriError::Planning(m)) if m == crate::region::NOTHING_SPRAYABLE => {
+                covered = Some(AgriError::Planning(m));
+                continue;
+            }
+            Err(e) => return Err(e),
+        };
         if let (Some(last), Some(first)) =
             (segments.last().and_then(|s| s.points.last()), pp.segments.first().and_then(|s| s.points.first()))
         {
@@ -77,6 +87,9 @@ pub fn plan_with_spaces(field: &Field, cfg: &PlanConfig) -> Result<(Plan, Vec<Pa
         spaces.push(PartSpace { free: pp.free, frame: pp.frame });
     }
     if segments.iter().all(|s| s.kind != SegmentKind::Spray) {
+        if let Some(e) = covered {
+            return Err(e);
+        }
         return Err(AgriError::option(
             "width",
             format!("a spray width of {} m is wider than the field allows: no strip fits inside it", cfg.width_m),
@@ -87,7 +100,10 @@ pub fn plan_with_spaces(field: &Field, cfg: &PlanConfig) -> Result<(Plan, Vec<Pa
             if dist(end, home) > 0.0 {
                 // Back home through the last part's free space (around its obstacles).
                 let (a, z) = (frame.to_sweep(end), frame.to_sweep(home));
-                let pts = free.shortest_path(a, z).unwrap_or_else(|| vec![a, z]);
+                // No straight fallback: it would fly through the obstacles that block the way.
+                let pts = free.shortest_path(a, z).ok_or_else(|| {
+                    AgriError::Planning("no obstacle-free path inside the field leads back to --home: choose a home point the field's free space reaches".into())
+                })?;
                 let pts = pts.into_iter().map(|c| frame.from_sweep(c)).collect();
                 segments.push(Segment { kind: SegmentKind::Transit, vehicle: 0, sortie: 0, points: pts });
             }
@@ -95,6 +111,7 @@ pub fn plan_with_spaces(field: &Field, cfg: &PlanConfig) -> Result<(Plan, Vec<Pa
     }
     let speeds = Speeds { spray: cfg.speed_mps, transit: cfg.transit_speed_mps, accel: cfg.accel_mps2 };
     let wps = waypoints(&segments, &speeds, 0.0);
+    crate::limits::check_waypoints(wps.len(), cfg.max_waypoints)?;
     let mut plan = Plan {
         algorithm: cfg.algorithm.as_str().to_string(),
         width_m: cfg.width_m,
@@ -123,11 +140,7 @@ fn choose_bearing(region: &MultiPolygon<f64>, cfg: &PlanConfig) -> f64 {
 
 fn plan_part(field: &Field, cfg: &PlanConfig, start: Option<Coord<f64>>) -> Result<Option<PartPlan>> {
     let w = cfg.width_m;
-    let regions = match build_regions(field, w, cfg.clearance_m) {
-        Ok(r) => r,
-        Err(AgriError::Planning(_)) => return Ok(None),
-        Err(e) => return Err(e),
-    };
+    let regions = build_regions(field, w, cfg.clearance_m)?;
     let (loops, swath_region) = headland(&regions.sweepable, w, cfg.headland);
     let search_region =
         if cfg.headland > 0 && swath_region.unsigned_area() > 0.0 { &swath_region } else { &regions.sweepable };
@@ -156,14 +169,20 @@ fn plan_part(field: &Field, cfg: &PlanConfig, start: Option<Coord<f64>>) -> Resu
             // Configuration space of the spray line: the strip stays inside (paper eq. 10).
             let config = crate::region::offset(&regions.sweepable, -(w / 2.0 + CONFIG_MARGIN_M));
             let config_s = to_s(&config);
+            crate::limits::check_rows_estimate(&config_s, w, cfg.max_rows)?;
+            crate::limits::check_grid_estimate(&config_s, w, cfg.div, cfg.max_waypoints)?;
             let centre = frame.to_sweep(vertex_mean(field));
             let rows = grid_rows(&decompose(&config_s), w, cfg.div, centre, &small_s, cfg.clearance_m);
             (rows, config_s)
         }
         Algorithm::Boustrophedon if cfg.headland == 0 => {
+            crate::limits::check_rows_estimate(&cell_region_s, w, cfg.max_rows)?;
             (crate::swath::inside::rows_inside(&cell_region_s, &keep_out_s, w, &small_s, cfg.clearance_m), cell_region_s)
         }
-        Algorithm::Boustrophedon => (build_rows(&decompose(&swath_s), w, &small_s, cfg.clearance_m), cell_region_s),
+        Algorithm::Boustrophedon => {
+            crate::limits::check_rows_estimate(&swath_s, w, cfg.max_rows)?;
+            (build_rows(&decompose(&swath_s), w, &small_s, cfg.clearance_m), cell_region_s)
+        }
     };
     if rows.len() > cfg.max_rows {
         return Err(AgriError::Limit(format!(
@@ -177,6 +196,20 @@ fn plan_part(field: &Field, cfg: &PlanConfig, start: Option<Coord<f64>>) -> Resu
 
     let mut b = PathBuilder::new(&free, 0);
     let start_s = start.map(|p| frame.to_sweep(p));
+    // Obstacles that touch the boundary can cut the free space in pieces that no path inside the
+    // field joins: the aircraft works the piece it starts in (home's, else the largest) and leaves
+    // the others unsprayed rather than cross an obstacle or leave the field.
+    let main = reachable_component(&free, start_s);
+    let unreachable_m = std::cell::Cell::new(0.0f64);
+    let total_m = std::cell::Cell::new(0.0f64);
+    let reachable = |p: Coord<f64>, len: f64| {
+        total_m.set(total_m.get() + len);
+        let ok = main.is_none() || free.component(p) == main;
+        if !ok {
+            unreachable_m.set(unreachable_m.get() + len);
+        }
+        ok
+    };
     if let Some(s) = start_s {
         b.start_at(s);
     }
@@ -190,7 +223,10 @@ fn plan_part(field: &Field, cfg: &PlanConfig, start: Option<Coord<f64>>) -> Resu
         let here = b.position().or(start_s).unwrap_or(loops_s[i][0]);
         let pts = loop_from(&LineString::from(loops_s[i].clone()), here);
         for piece in clip_polyline(&pts, &small_s, keep) {
-            b.spray(piece, SegmentKind::Transit);
+            let len = crate::geom::polyline_length(&piece);
+            if piece.first().is_some_and(|&p| reachable(p, len)) {
+                b.spray(piece, SegmentKind::Transit);
+            }
         }
     }
     // Then the cells.
@@ -201,11 +237,12 @@ fn plan_part(field: &Field, cfg: &PlanConfig, start: Option<Coord<f64>>) -> Resu
         let mut k = 0usize;
         for (ri, _) in row_order(cell, e) {
             let row = &cell.rows[ri];
-            if row.pieces.is_empty() {
+            let mut pieces: Vec<(f64, f64)> =
+                row.pieces.iter().copied().filter(|p| reachable(Coord { x: p.0, y: row.y }, p.1 - p.0)).collect();
+            if pieces.is_empty() {
                 continue;
             }
             let leftward = e.first_leftward ^ (k % 2 == 1);
-            let mut pieces: Vec<(f64, f64)> = row.pieces.clone();
             if leftward {
                 pieces.reverse();
             }
@@ -223,7 +260,18 @@ fn plan_part(field: &Field, cfg: &PlanConfig, start: Option<Coord<f64>>) -> Resu
             k += 1;
         }
     }
-    let (segs, _blocked) = b.finish();
+    let (segs, blocked) = b.finish();
+    // Slivers cut off by an obstacle on the boundary are left out; a real piece of the field cut
+    // off is refused, so that nobody takes a partial plan for a whole one.
+    let cut_off = unreachable_m.get() > UNREACHABLE_SHARE * total_m.get();
+    if blocked > 0 || cut_off {
+        // The builder flew those connections straight, through an obstacle or out of the field.
+        return Err(AgriError::Planning(format!(
+            "the obstacles (kept --clearance {} m away) split the field into pieces that no path inside it joins ({:.0} m of spray cut off, {blocked} connections): plan the pieces as separate field parts, or lower --clearance",
+            cfg.clearance_m,
+            unreachable_m.get()
+        )));
+    }
     let segments = segs
         .into_iter()
         .map(|s| Segment { points: s.points.iter().map(|&c| frame.from_sweep(c)).collect(), ..s })
@@ -233,6 +281,22 @@ fn plan_part(field: &Field, cfg: &PlanConfig, start: Option<Coord<f64>>) -> Resu
         .map(|p| frame.poly_from_sweep(p))
         .collect();
     Ok(Some(PartPlan { segments, cells, bearing, n_rows, free, frame }))
+}
+
+/// Share of the spray length that may lie in pieces of the field the aircraft cannot reach
+/// before the plan is refused: 1 %, small corners cut off by a pole or tree on the boundary.
+const UNREACHABLE_SHARE: f64 = 0.01;
+
+/// The component of the free space the aircraft works in: the one holding `start`, else the one
+/// of largest area; None when the free space is connected (everything reachable).
+fn reachable_component(free: &FreeSpace, start: Option<Coord<f64>>) -> Option<usize> {
+    let areas = free.component_areas();
+    if areas.len() <= 1 {
+        return None;
+    }
+    start.and_then(|s| free.component(s)).or_else(|| {
+        areas.iter().enumerate().max_by(|a, b| a.1.total_cmp(b.1)).map(|(i, _)| i)
+    })
 }
 
 /// Margin added to the grid planner's configuration space inset, m: covers the chord sagitta

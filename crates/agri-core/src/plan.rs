@@ -64,10 +64,27 @@ pub struct PlanConfig {
     pub separation_m: f64,
     /// The grid planner's accuracy Div: grid points are R/Div apart. Default 2.
     pub div: u32,
-    /// Most field vertices accepted (all rings). Default 200,000.
+    /// Most field vertices accepted (all rings). Default 200,000 (see [`crate::limits`]).
     pub max_vertices: usize,
-    /// Most swath rows accepted. Default 200,000.
+    /// Most swath rows accepted. Default 50,000 (see [`crate::limits`]).
     pub max_rows: usize,
+    /// Most waypoints accepted. Default 1,000,000 (see [`crate::limits`]).
+    pub max_waypoints: usize,
+    /// Tank capacity, litres; `None`: no tank limit. With it or `endurance_min` the mission is
+    /// cut into sorties ([`crate::route::sortie`]). Default None.
+    pub tank_l: Option<f64>,
+    /// Application rate, litres per hectare: a sortie sprays spray length × width × rate. Default 20.
+    pub rate_l_ha: f64,
+    /// Flight time per battery, minutes; `None`: no battery limit. Default None.
+    pub endurance_min: Option<f64>,
+    /// Share of the endurance kept in the battery at landing, 0 to 1: a sortie flies at most
+    /// endurance × (1 − reserve). Default 0.2.
+    pub reserve: f64,
+    /// Time on the ground between two sorties (refill and battery swap), s. Default 120.
+    pub refill_s: f64,
+    /// Refill point, local metres: every sortie takes off and lands there; `None`: `home`, else
+    /// each aircraft's mission start. Default None.
+    pub refill: Option<Coord<f64>>,
 }
 
 impl PlanConfig {
@@ -89,8 +106,15 @@ impl PlanConfig {
             homes: Vec::new(),
             separation_m: crate::route::fleet::DEFAULT_SEPARATION_M,
             div: 2,
-            max_vertices: 200_000,
-            max_rows: 200_000,
+            max_vertices: crate::limits::DEFAULT_MAX_VERTICES,
+            max_rows: crate::limits::DEFAULT_MAX_ROWS,
+            max_waypoints: crate::limits::DEFAULT_MAX_WAYPOINTS,
+            tank_l: None,
+            rate_l_ha: 20.0,
+            endurance_min: None,
+            reserve: 0.2,
+            refill_s: 120.0,
+            refill: None,
         }
     }
 
@@ -156,6 +180,14 @@ impl PlanConfig {
         };
         non_negative("turn-radius", self.turn_radius_m)?;
         non_negative("clearance", self.clearance_m)?;
+        // Beyond the largest coordinate a distance is no field's, and offsetting by it leaves the
+        // polygon overlay's range (which panics inside geo's buffer).
+        let max = crate::field::geojson_in::MAX_LOCAL_COORD_M;
+        for (name, v) in [("turn-radius", self.turn_radius_m), ("clearance", self.clearance_m)] {
+            if v > max {
+                return Err(AgriError::option(name, format!("{v} m is more than {max:e} m")));
+            }
+        }
         if let Some(a) = self.angle_deg {
             if !a.is_finite() {
                 return Err(AgriError::option("angle", format!("must be a finite number, got {a}")));
@@ -188,13 +220,25 @@ impl PlanConfig {
             }
         }
         non_negative("separation", self.separation_m)?;
+        self.tank_l.map_or(Ok(()), |v| positive("tank-l", v))?;
+        positive("rate-l-ha", self.rate_l_ha)?;
+        self.endurance_min.map_or(Ok(()), |v| positive("endurance-min", v))?;
+        if !(self.reserve.is_finite() && (0.0..1.0).contains(&self.reserve)) {
+            return Err(AgriError::option("reserve", format!("must be a fraction from 0 to below 1, got {}", self.reserve)));
+        }
+        non_negative("refill-s", self.refill_s)?;
+        if self.refill.is_some_and(|r| !(r.x.is_finite() && r.y.is_finite())) {
+            return Err(AgriError::option("refill", "must be finite coordinates"));
+        }
         Ok(())
     }
 }
 
-/// Plans `field` (local metres) with `cfg`, and fills the summary with the checker's figures.
+/// Plans `field` (local metres) with `cfg`, cuts it into sorties when `cfg` sets a tank or an
+/// endurance ([`crate::route::sortie`]), and fills the summary with the checker's figures.
 pub fn plan(field: &Field, cfg: &PlanConfig) -> Result<Plan> {
     let mut p = plan_path(field, cfg)?;
+    crate::route::sortie::cut_plan(&mut p, field, cfg)?;
     crate::summary::fill(&mut p, field, cfg)?;
     crate::route::fleet::fill_areas(&mut p)?;
     Ok(p)

@@ -2,4 +2,5 @@
 
 pub mod fleet;
 pub mod order;
+pub mod sortie;
 pub mod transit;

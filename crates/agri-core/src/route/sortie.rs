@@ -1,0 +1,351 @@
+//! Sorties: each aircraft's mission cut where the tank or the battery runs out, with a flight
+//! back to the refill point, the refill on the ground, and a flight out to where spraying resumes.
+//!
+//! # What is cut
+//!
+//! Each aircraft's path is taken in flight order from the start of its first spray line to the
+//! end of its last one: the *work* (the flights from home and back home are dropped). A sortie
+//! flies from the refill point to a resume point on the work, follows the work to a cut point,
+//! and flies back. A cut falls
+//!
+//! * **in a spray line**: the sortie ends there with the nozzles on, and the next one resumes at
+//!   the same point, in the same direction, nozzles on. The two pieces of the line abut (flat
+//!   strip ends on the same point), so nothing is missed and nothing is sprayed twice: the union
+//!   of the sorties' spray lines is the uncut plan's, some lines split in two. Such cuts keep
+//!   [`CUT_CLEAR_M`] off the line's vertices, more near bends, and stay out of stretches of a
+//!   polyline (headland loops) whose strips would overlap across the cut, and out of closed
+//!   loops whose seam overlaps itself; only where nothing else fits (a loop longer than a
+//!   sortie) is such a line cut anyway (the checker then counts the loop's own overlap there,
+//!   which it counted once inside the one line);
+//! * or **between two spray lines**: the sortie ends where one spray line ends and the next one
+//!   starts where the next spray line starts; the turn or transit between them is not flown.
+//!
+//! The order of the work is kept: the cut only chooses where sorties end and resume. Every
+//! sortie takes off and lands at the refill point. Aircraft are cut one by one (a fleet plan's
+//! segments carry their `vehicle`; each aircraft keeps its take-off time) with one refill point,
+//! or each at its own mission start.
+//!
+//! # Limits
+//!
+//! A sortie's volume is its spray length × width × rate and must fit the tank. Its flight time
+//! with the plan's time model ([`crate::path::timing`]: every leg at its kind's speed, the
+//! flights out and back at the transit speed, a stop wherever the heading turns by more than
+//! [`crate::path::timing::STOP_TURN_DEG`], from take-off to landing) must fit
+//! endurance × (1 − reserve). The flights out and back are the shortest paths in the free space
+//! of the field part they lead to ([`FreeSpace::shortest_path`]: inside the field, the clearance
+//! kept from every obstacle; a refill point outside the field is joined to the field's nearest
+//! point by a straight line), or the route of a point within [`REPATH_NEAR_M`] moved there (at
+//! most 40 m longer).
+//!
+//! # What is optimised
+//!
+//! Each aircraft's mission time: the sum of its sorties' flight times plus the refill time on
+//! the ground between two sorties. With the work fixed, that is the time of the flights out and
+//! back, the stops at the cuts, the turns and transits skipped at cuts between spray lines, and
+//! `refill_s` × (sorties − 1). The candidate cuts are every gap between two spray lines and, from
+//! every sortie start, the furthest point the limits allow (where the tank or the battery runs
+//! out, found exactly: the cut may fall anywhere in a line). A dynamic programme over the number
+//! of sorties chooses among them; after each sortie it keeps the states that are Pareto-best in
+//! (work done, time so far + the flight out to the resume point), at most [`BEAM`] of them. It
+//! takes the fewest sorties it finds and, among cuts with that many, the shortest mission. So a
+//! cut at the end of a row near the refill point, with the tank nearly empty, wins over flying
+//! on until the tank is dry and back from the far end, whenever that costs no extra sortie.
+//! [`Strategy::Fastest`] drops the first criterion (more sorties when that is faster, e.g. with
+//! a short refill); [`Strategy::Greedy`] always flies on until a limit is reached (the baseline).
+//!
+//! Waypoint times run on across sorties: a sortie takes off `refill_s` after the previous one
+//! landed, so the plan's estimated time includes the refills.
+
+use crate::error::{AgriError, Result};
+use crate::field::Field;
+use crate::geom::dist;
+use crate::path::timing::{waypoints, Speeds};
+use crate::path::{Plan, Segment, SegmentKind, SortieSummary, Waypoint};
+use crate::plan::PlanConfig;
+use crate::route::transit::FreeSpace;
+use geo::{Coord, MultiPolygon};
+use std::collections::BTreeMap;
+use work::Work;
+
+mod search;
+mod work;
+
+/// A cut inside a spray line keeps this far from the line's vertices, m: the pieces then have no
+/// leg shorter than 1 cm (whose heading, computed from nearly equal points, could flip the time
+/// model's stop decision), and no cut falls on a bend, where splitting the line would drop the
+/// round join of its strip. From a bend of angle θ it keeps (w/2)·tan(θ/2) more: that far the
+/// strips of the two legs overlap on the inner side, which the checker counts once inside one
+/// line but as overlap between two.
+pub const CUT_CLEAR_M: f64 = 0.01;
+
+/// Most states the optimiser keeps after each sortie (evenly spaced along the Pareto front when
+/// it is longer): a bound on the work per sortie. The public fields' fronts reach 906 states and
+/// are kept whole; thinned to 12 or 64 states they made some missions up to 17 % or 7 % longer.
+pub const BEAM: usize = 1024;
+
+/// Most sorties per aircraft: a 20 L tank at 20 L/ha would cover 20,000 ha; more means limits
+/// so tight that the aircraft barely sprays between refills.
+pub const MAX_SORTIES: usize = 20_000;
+
+/// Slack kept below the flight-time limit, s: absorbs the round-off between the cut's sum of
+/// times and the time model's, which adds the same terms in another order.
+const TIME_EPS_S: f64 = 1e-6;
+
+/// Relative slack of the volume check: the cut point is found from the spray length, the
+/// volume measured from the pieces' lengths, which differ by round-off.
+const VOLUME_REL_EPS: f64 = 1e-9;
+
+/// Least step of the search back from a point the flight time does not allow, s of work.
+const MIN_BACKOFF_S: f64 = 1e-3;
+
+/// Most steps of that search before it gives up on a cut inside the line there.
+const MAX_BACKOFF_STEPS: usize = 40;
+
+/// How far along its line, either side, a cut in a polyline spray line is checked for strips
+/// that overlap across it, in spray widths: the inner side of a bend or of an arc of radius
+/// w/2 (the headland's arcs around reflex corners) reaches no farther.
+const LOCAL_WIDTHS: f64 = 4.0;
+
+/// Overlap area between the two pieces of a cut line below which the cut counts as clean, m²:
+/// 1 cm², far below what a nozzle resolves, far above the boolean operations' round-off.
+const OVERLAP_EPS_M2: f64 = 1e-4;
+
+/// Chord angle of the round joins of the strips in that check, radians (the checker's).
+const JOIN_ANGLE_RAD: f64 = std::f64::consts::PI / 32.0;
+
+/// Steps of the bisection for the furthest point of a leg within the time bound.
+const BISECTION_STEPS: usize = 60;
+
+/// A route to a point is reused for another point at most this far away, m
+/// ([`RefillSpace::repath`]): it is then at most 40 m (5 s at 8 m/s) longer than the shortest
+/// path, and only near the rare points where two ways around an obstacle are equally long.
+/// Points this close are what the cut asks about most (the steps back from a limit, the
+/// neighbouring row ends), and a shortest-path query in a field with a hundred holes costs
+/// milliseconds.
+pub const REPATH_NEAR_M: f64 = 20.0;
+
+/// How the cut points are chosen.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Strategy {
+    /// The fewest sorties the optimiser finds, and among cuts with that many the shortest
+    /// mission time (see the module documentation).
+    #[default]
+    Optimised,
+    /// The shortest mission time, whatever the number of sorties (it may take more sorties,
+    /// each with short flights out and back).
+    Fastest,
+    /// Every sortie flies on until the tank or the battery allows no more.
+    Greedy,
+}
+
+/// The vehicle's limits per sortie.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Limits {
+    /// Most volume per sortie, litres (infinite: no tank limit).
+    pub tank_l: f64,
+    /// Volume sprayed per metre of spray line, litres: width × rate.
+    pub l_per_m: f64,
+    /// Most flight time per sortie, s: endurance × (1 − reserve) (infinite: no battery limit).
+    pub flight_s: f64,
+    /// Time on the ground between two sorties, s.
+    pub refill_s: f64,
+}
+
+impl Limits {
+    /// The limits of `cfg`; `None` when it sets neither a tank nor an endurance (no cut).
+    pub fn from_config(cfg: &PlanConfig) -> Option<Limits> {
+        if cfg.tank_l.is_none() && cfg.endurance_min.is_none() {
+            return None;
+        }
+        Some(Limits {
+            tank_l: cfg.tank_l.unwrap_or(f64::INFINITY),
+            l_per_m: cfg.width_m * cfg.rate_l_ha / 1e4,
+            flight_s: cfg.endurance_min.map_or(f64::INFINITY, |m| m * 60.0 * (1.0 - cfg.reserve)),
+            refill_s: cfg.refill_s,
+        })
+    }
+}
+
+/// The field's free space, part by part, for the flights between the refill point and the work.
+pub struct RefillSpace {
+    parts: Vec<FreeSpace>,
+}
+
+impl RefillSpace {
+    /// The free space of every part of `field` as the planner builds it (field part minus the
+    /// obstacles grown by the clearance), in local metres.
+    pub fn new(field: &Field, cfg: &PlanConfig) -> Result<RefillSpace> {
+        let mut parts = Vec::new();
+        for part in &field.boundary.0 {
+            let sub = Field {
+                boundary: MultiPolygon::new(vec![part.clone()]),
+                obstacles: field.obstacles.clone(),
+                no_spray: field.no_spray.clone(),
+            };
+            match crate::region::build(&sub, cfg.width_m, cfg.clearance_m) {
+                Ok(r) => parts.push(FreeSpace::new(&r.outer, &r.keep_out)?),
+                // A part with nothing to plan has no work to fly to either.
+                Err(AgriError::Planning(_)) => {}
+                Err(e) => return Err(e),
+            }
+        }
+        Ok(RefillSpace { parts })
+    }
+
+    /// The flight from `from` to `to`: the shortest path in the free space of the part that
+    /// holds `to` (of any part, the shortest, when none holds it); a straight line when no part
+    /// gives one.
+    pub fn path(&self, from: Coord<f64>, to: Coord<f64>) -> Vec<Coord<f64>> {
+        if dist(from, to) == 0.0 {
+            return vec![from, to];
+        }
+        let holding: Vec<&FreeSpace> = self.parts.iter().filter(|f| f.contains(to)).collect();
+        let pool: Vec<&FreeSpace> = if holding.is_empty() { self.parts.iter().collect() } else { holding };
+        let mut best: Option<(f64, Vec<Coord<f64>>)> = None;
+        for f in pool {
+            if let Some(p) = f.shortest_path(from, to) {
+                let l = crate::geom::polyline_length(&p);
+                if best.as_ref().is_none_or(|(bl, _)| l < *bl) {
+                    best = Some((l, p));
+                }
+            }
+        }
+        best.map(|(_, p)| p).unwrap_or_else(|| vec![from, to])
+    }
+
+    /// `near` (a path from the refill point) moved to end at `to`: its bends kept and its last
+    /// leg moved, then pulled taut from the end (a bend dropped while the straight line past it
+    /// stays free). `None` when `to` is more than [`REPATH_NEAR_M`] from `near`'s end or the
+    /// moved leg is not free. The result is free and at most twice the distance moved longer
+    /// than the shortest path (triangle inequality), and usually that shortest path.
+    pub fn repath(&self, near: &[Coord<f64>], to: Coord<f64>) -> Option<Vec<Coord<f64>>> {
+        let (&end, head) = near.split_last()?;
+        if dist(end, to) > REPATH_NEAR_M || head.is_empty() {
+            return None;
+        }
+        let mut p = head.to_vec();
+        if !self.free(*p.last()?, to) {
+            return None;
+        }
+        while p.len() >= 2 && self.free(p[p.len() - 2], to) {
+            p.pop();
+        }
+        p.push(to);
+        Some(p)
+    }
+
+    /// True when the straight segment a-b lies in the free space of some part.
+    fn free(&self, a: Coord<f64>, b: Coord<f64>) -> bool {
+        self.parts.iter().any(|f| f.segment_is_free(a, b))
+    }
+}
+
+/// Cuts `plan` into sorties with the limits of `cfg` (nothing to do without a tank or an
+/// endurance): the [`Strategy::Optimised`] cut of [`cut`], the refill point being `cfg.refill`,
+/// else each aircraft's mission start (its home when the plan has one). With `cfg.refill` the
+/// plan's home becomes the refill point (every sortie takes off and lands there).
+pub fn cut_plan(plan: &mut Plan, field: &Field, cfg: &PlanConfig) -> Result<()> {
+    let Some(limits) = Limits::from_config(cfg) else { return Ok(()) };
+    let started = std::time::Instant::now();
+    let space = RefillSpace::new(field, cfg)?;
+    let speeds = Speeds { spray: cfg.speed_mps, transit: cfg.transit_speed_mps, accel: cfg.accel_mps2 };
+    cut(plan, &space, &limits, &speeds, cfg.refill, Strategy::Optimised)?;
+    if cfg.refill.is_some() {
+        plan.home = cfg.refill;
+    }
+    plan.summary.plan_ms += started.elapsed().as_secs_f64() * 1e3;
+    Ok(())
+}
+
+/// Cuts every aircraft's path of `plan` into sorties (see the module documentation): replaces
+/// its segments and waypoints (each carrying its `sortie`) and fills `summary.sorties`.
+/// `refill`: the refill point; `None`: each aircraft's mission start.
+///
+/// Errors: [`AgriError::Planning`] when some resume point cannot be reached and left again
+/// within the flight time (the refill point is too far for the endurance);
+/// [`AgriError::Limit`] beyond [`MAX_SORTIES`] sorties.
+pub fn cut(
+    plan: &mut Plan,
+    space: &RefillSpace,
+    limits: &Limits,
+    speeds: &Speeds,
+    refill: Option<Coord<f64>>,
+    strategy: Strategy,
+) -> Result<()> {
+    let mut by: BTreeMap<u32, Vec<Segment>> = BTreeMap::new();
+    for s in &plan.segments {
+        by.entry(s.vehicle).or_default().push(s.clone());
+    }
+    let mut t0: BTreeMap<u32, f64> = BTreeMap::new();
+    for w in &plan.waypoints {
+        let t = t0.entry(w.vehicle).or_insert(w.t_s);
+        *t = t.min(w.t_s);
+    }
+    let mut segments = Vec::new();
+    let mut wps = Vec::new();
+    let mut rows = Vec::new();
+    for (vehicle, segs) in by {
+        let Some(start) = segs.first().and_then(|s| s.points.first()).copied() else { continue };
+        let r = refill.unwrap_or(start);
+        let t_start = t0.get(&vehicle).copied().unwrap_or(0.0);
+        let Some(work) = Work::new(&segs, speeds, r, plan.width_m) else {
+            // Nothing sprayed: one sortie, flown as planned.
+            let w = waypoints(&segs, speeds, t_start);
+            rows.push(row(vehicle, 0, &segs, &w, limits));
+            segments.extend(segs);
+            wps.extend(w);
+            continue;
+        };
+        let mut lim = *limits;
+        let mut done = None;
+        // The sum of times of the cut and the time model's agree to round-off; should a stop
+        // decision at a 10° bend still differ, the cut is made again with the excess kept free.
+        for _ in 0..3 {
+            let cuts = work.plan_cuts(space, &lim, strategy)?;
+            let (s, w, rs) = work.build(&cuts, vehicle, speeds, t_start, limits);
+            if rs.iter().any(|x| x.volume_l > limits.tank_l * (1.0 + VOLUME_REL_EPS)) {
+                return Err(AgriError::Internal(format!("vehicle {vehicle}: a sortie's volume overruns the tank")));
+            }
+            let excess = rs.iter().map(|x| x.flight_time_s - limits.flight_s).fold(f64::NEG_INFINITY, f64::max);
+            if excess <= 0.0 {
+                done = Some((s, w, rs));
+                break;
+            }
+            lim.flight_s -= excess + 1e-3;
+        }
+        let Some((s, w, rs)) = done else {
+            return Err(AgriError::Internal(format!("vehicle {vehicle}: the sorties' flight times overrun the limit")));
+        };
+        segments.extend(s);
+        wps.extend(w);
+        rows.extend(rs);
+    }
+    plan.segments = segments;
+    plan.waypoints = wps;
+    plan.summary.sorties = Some(rows);
+    Ok(())
+}
+
+/// The summary row of one sortie.
+fn row(vehicle: u32, sortie: u32, segs: &[Segment], wps: &[Waypoint], limits: &Limits) -> SortieSummary {
+    let len = |k: Option<SegmentKind>| -> f64 {
+        segs.iter().filter(|s| k.is_none_or(|k| s.kind == k)).map(|s| crate::geom::polyline_length(&s.points)).sum()
+    };
+    let (t0, t1) = (wps.first().map_or(0.0, |w| w.t_s), wps.last().map_or(0.0, |w| w.t_s));
+    SortieSummary {
+        vehicle,
+        sortie,
+        volume_l: len(Some(SegmentKind::Spray)) * limits.l_per_m,
+        flight_time_s: t1 - t0,
+        distance_m: len(None),
+    }
+}
+
+/// True when every sortie of `rows` fits `limits` (the volume to a relative 1e-9, round-off of
+/// the lengths).
+pub fn within_limits(rows: &[SortieSummary], limits: &Limits) -> bool {
+    rows.iter().all(|r| r.volume_l <= limits.tank_l * (1.0 + VOLUME_REL_EPS) && r.flight_time_s <= limits.flight_s)
+}
+
+#[cfg(test)]
+mod tests;
