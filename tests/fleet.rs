@@ -36,6 +36,8 @@ fn run(with_home: bool) -> Vec<String> {
     let mode = if with_home { "shared home at the first vertex" } else { "no home" };
     let mut failures = Vec::new();
     let (mut ratios, mut covs): (Vec<Vec<f64>>, Vec<f64>) = (vec![Vec::new(); 3], Vec::new());
+    // Per K: closest approach, largest overlap between aircraft, coverage on every field.
+    let (mut seps, mut overlaps, mut covs_k) = ([f64::INFINITY; 3], [0.0f64; 3], vec![Vec::new(); 3]);
     println!("\n{mode}\n");
     println!("| field | ha | 1 aircraft min | K=2 min (ratio) | K=3 min (ratio) | K=4 min (ratio) | closest m | overlap between aircraft % | coverage % |");
     println!("|---|---|---|---|---|---|---|---|---|");
@@ -66,6 +68,10 @@ fn run(with_home: bool) -> Vec<String> {
             ratios[k as usize - 2].push(ratio);
             closest = closest.min(sep);
             let inter = rep.inter_vehicle_overlap_pct.unwrap_or(0.0);
+            let i = k as usize - 2;
+            seps[i] = seps[i].min(sep);
+            overlaps[i] = overlaps[i].max(inter);
+            covs_k[i].push(rep.coverage_pct);
             worst_overlap = worst_overlap.max(inter);
             worst_cov = worst_cov.min(rep.coverage_pct);
             cells.push(format!("{:.1} ({:.3})", ms / 60.0, ratio));
@@ -104,10 +110,23 @@ fn run(with_home: bool) -> Vec<String> {
     if median_cov < MIN_MEDIAN_COVERAGE_PCT {
         failures.push(format!("{mode}: median coverage {median_cov:.3} %"));
     }
+    println!("\n{mode}: {} fields\n", files.len());
+    println!("| K | makespan ratio median | worst | closest approach m | overlap between aircraft, worst % | coverage median % | worst % |");
+    println!("|---|---|---|---|---|---|---|");
     for (i, r) in ratios.iter_mut().enumerate() {
         r.sort_by(f64::total_cmp);
         let median = r[r.len() / 2];
-        println!("\n{mode}, K={}: median makespan ratio {median:.4}, worst {:.4}", i + 2, r[r.len() - 1]);
+        let c = &mut covs_k[i];
+        c.sort_by(f64::total_cmp);
+        println!(
+            "| {} | {median:.3} | {:.3} | {:.2} | {:.4} | {:.3} | {:.3} |",
+            i + 2,
+            r[r.len() - 1],
+            seps[i],
+            overlaps[i],
+            c[c.len() / 2],
+            c[0]
+        );
         if median > MAX_MEDIAN_RATIO {
             failures.push(format!("{mode}, K={}: median makespan ratio {median:.4}", i + 2));
         }

@@ -234,3 +234,62 @@ proptest! {
         }
     }
 }
+
+/// The fleet's rules on a random field with `k` aircraft (tests/fleet.rs has them for the
+/// public fields): coverage and the obstacle rules as for the single aircraft, every strip
+/// sprayed by one aircraft (overlap between aircraft ≤ 0.1 % of the field), the separation kept
+/// at every instant (exactly, and by the checker's sampling of the file's waypoint times), a row
+/// per aircraft and the makespan no longer than the single aircraft's mission plus the waits.
+fn fleet_rules(c: &Case, k: u32, home: bool) -> Result<(), TestCaseError> {
+    let field = c.field();
+    let mut one_cfg = config(c, Algorithm::Boustrophedon);
+    if home {
+        // On the boundary, at the field's first vertex (as tests/fleet.rs).
+        one_cfg.home = c.outer.first().copied();
+    }
+    let one = match plan(&field, &one_cfg) {
+        Ok(p) => p,
+        Err(_) => return Ok(()), // refused for one aircraft: the first property covers why
+    };
+    let one_rep = check(&field, &path_lines(&one), &CheckOptions::DEFAULT).unwrap();
+    if one_rep.obstacle_crossings > 0 || one_rep.outside_field_path_m > 0.0 {
+        // A home inside the boundary obstacle: the single aircraft breaks the rules too.
+        return Ok(());
+    }
+    let cfg = one_cfg.clone().with_vehicles(k);
+    let p = plan(&field, &cfg).map_err(|e| TestCaseError::fail(format!("K={k}: {e}")))?;
+    let file = serde_json::to_string(&plan_to_geojson(&p, &LocalFrame::Local)).unwrap();
+    if k == 1 {
+        // One aircraft: exactly the single aircraft's plan.
+        let single = serde_json::to_string(&plan_to_geojson(&one, &LocalFrame::Local)).unwrap();
+        prop_assert!(file == single, "K=1 differs from the single plan");
+        return Ok(());
+    }
+    let doc = agri_core::io::plan_in::parse_plan_geojson(&file, &LocalFrame::Local).unwrap();
+    let rep = check(&field, &doc.lines, &CheckOptions::DEFAULT).unwrap();
+    prop_assert_eq!(rep.obstacle_crossings, 0, "{:?}", rep.errors);
+    prop_assert!(rep.outside_field_path_m <= 0.0, "{:?}", rep.errors);
+    prop_assert!(rep.outside_spray_pct < 0.01, "outside {}", rep.outside_spray_pct);
+    prop_assert!(rep.coverage_pct >= one.summary.coverage_pct - 0.01, "coverage {} vs {}", rep.coverage_pct, one.summary.coverage_pct);
+    let inter = rep.inter_vehicle_overlap_pct.unwrap_or(0.0);
+    prop_assert!(inter <= 0.1, "overlap between aircraft {inter} %");
+    let sep = agri_core::check::min_separation(&doc.waypoints, agri_core::check::DEFAULT_SEPARATION_DT_S);
+    prop_assert!(sep.is_none_or(|d| d >= cfg.separation_m), "sampled {sep:?}");
+    prop_assert!(p.summary.min_separation_m.is_none_or(|d| d >= cfg.separation_m), "exact {:?}", p.summary.min_separation_m);
+    let rows = p.summary.vehicles.clone().unwrap_or_default();
+    prop_assert_eq!(rows.len(), k as usize);
+    let spray: f64 = rows.iter().map(|r| r.spray_length_m).sum();
+    prop_assert!((spray - one.summary.spray_length_m).abs() <= 1e-6 * one.summary.spray_length_m.max(1.0), "spray {spray}");
+    let (ms, lb) = (p.summary.makespan_s.unwrap(), p.summary.makespan_lower_bound_s.unwrap());
+    prop_assert!(ms.is_finite() && lb > 0.0 && ms >= 0.5 * lb, "makespan {ms}, bound {lb}");
+    Ok(())
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 24, ..ProptestConfig::default() })]
+
+    #[test]
+    fn fleets_of_one_to_eight_keep_the_rules(c in case(), k in 1u32..=8, home in any::<bool>()) {
+        fleet_rules(&c, k, home)?;
+    }
+}

@@ -239,6 +239,7 @@ impl PlanConfig {
 pub fn plan(field: &Field, cfg: &PlanConfig) -> Result<Plan> {
     let mut p = plan_path(field, cfg)?;
     crate::route::sortie::cut_plan(&mut p, field, cfg)?;
+    crate::route::fleet::after_sorties(&mut p, cfg);
     crate::summary::fill(&mut p, field, cfg)?;
     crate::route::fleet::fill_areas(&mut p)?;
     Ok(p)

@@ -26,7 +26,8 @@ use pyo3::prelude::*;
 #[pyfunction]
 #[pyo3(signature = (text, *, width = 5.0, algo = "boustrophedon", vehicles = 1, speed = 5.0, transit_speed = 8.0,
     turn_radius = 0.0, clearance = 1.0, angle = None, direction_cost = "time", div = 2, headland = 1, home = None,
-    origin = None, max_vertices = 200_000, max_rows = 200_000))]
+    origin = None, max_vertices = 200_000, max_rows = 200_000, homes = None,
+    separation = agri_core::route::fleet::DEFAULT_SEPARATION_M))]
 #[allow(clippy::too_many_arguments)]
 fn plan_geojson(
     py: Python<'_>,
@@ -46,6 +47,8 @@ fn plan_geojson(
     origin: Option<(f64, f64)>,
     max_vertices: i64,
     max_rows: i64,
+    homes: Option<Vec<(f64, f64)>>,
+    separation: f64,
 ) -> PyResult<PyPlan> {
     let args = PlanArgs {
         algo: algo.to_string(),
@@ -62,6 +65,8 @@ fn plan_geojson(
         max_vertices,
         max_rows,
         vehicles,
+        homes,
+        separation,
     };
     precheck(&args).map_err(to_py)?;
     let origin = origin.map(|(x, y)| [x, y]);

@@ -38,8 +38,13 @@ pub struct PlanArgs {
     pub max_vertices: i64,
     /// `max_rows`.
     pub max_rows: i64,
-    /// `vehicles`.
+    /// `vehicles`: the number of aircraft.
     pub vehicles: i64,
+    /// `homes`: one take-off and landing point per aircraft (lon, lat), or (x, y) for a local
+    /// field, instead of the shared `home`.
+    pub homes: Option<Vec<(f64, f64)>>,
+    /// `separation`, m: the smallest distance kept between two aircraft.
+    pub separation: f64,
 }
 
 /// `v` as an integer in `lo..=hi`, else an option error naming `name`.
@@ -75,17 +80,20 @@ fn direction_cost(s: &str) -> Result<DirectionCost, AgriError> {
     }
 }
 
-/// The number of aircraft. agri-core plans one aircraft for now; when `PlanConfig` gains a fleet
-/// size, it is passed through here.
+/// The number of aircraft, 1 to [`agri_core::route::fleet::MAX_VEHICLES`].
 fn vehicles(n: i64) -> Result<u32, AgriError> {
-    let n: u32 = int_in("vehicles", n, 1, 64)?;
-    if n != 1 {
-        return Err(AgriError::option(
-            "vehicles",
-            format!("this version of agri-core plans one aircraft; {n} vehicles are not supported yet"),
-        ));
+    int_in("vehicles", n, 1, i64::from(agri_core::route::fleet::MAX_VEHICLES))
+}
+
+/// A home (lon, lat or x, y) in local metres, checked as the CLI checks it.
+fn home_point(name: &str, (x, y): (f64, f64), frame: &LocalFrame) -> Result<geo::Coord<f64>, AgriError> {
+    if !(x.is_finite() && y.is_finite()) {
+        return Err(AgriError::option(name, "must be finite coordinates"));
     }
-    Ok(n)
+    if frame.is_geodetic() && !((-180.0..=180.0).contains(&x) && (-90.0..=90.0).contains(&y)) {
+        return Err(AgriError::option(name, format!("{x},{y} is not lon,lat in range")));
+    }
+    Ok(frame.to_local(geo::Coord { x, y }))
 }
 
 /// The core configuration; `frame` maps `home` to local metres.
@@ -103,16 +111,15 @@ pub fn plan_config(a: &PlanArgs, frame: &LocalFrame) -> Result<PlanConfig, AgriE
     cfg.headland = int_in("headland", a.headland, 0, i64::from(u32::MAX))?;
     cfg.max_vertices = int_in("max-vertices", a.max_vertices, 0, i64::MAX)?;
     cfg.max_rows = int_in("max-rows", a.max_rows, 0, i64::MAX)?;
-    let _fleet_size = vehicles(a.vehicles)?;
-    if let Some((x, y)) = a.home {
-        if !(x.is_finite() && y.is_finite()) {
-            return Err(AgriError::option("home", "must be finite coordinates"));
-        }
-        if frame.is_geodetic() && !((-180.0..=180.0).contains(&x) && (-90.0..=90.0).contains(&y)) {
-            return Err(AgriError::option("home", format!("{x},{y} is not lon,lat in range")));
-        }
-        cfg.home = Some(frame.to_local(geo::Coord { x, y }));
+    cfg.vehicles = vehicles(a.vehicles)?;
+    cfg.separation_m = a.separation;
+    if let Some(h) = a.home {
+        cfg.home = Some(home_point("home", h, frame)?);
     }
+    if let Some(hs) = &a.homes {
+        cfg.homes = hs.iter().map(|&h| home_point("homes", h, frame)).collect::<Result<_, _>>()?;
+    }
+    // The core's plan() checks the rest (the number of homes, the separation).
     Ok(cfg)
 }
 

@@ -64,6 +64,8 @@ def plan(
     origin: Optional[typing.Sequence[float]] = None,
     max_vertices: int = 200_000,
     max_rows: int = 200_000,
+    homes: Optional[typing.Sequence[typing.Sequence[float]]] = None,
+    separation: float = 10.0,
 ) -> Plan:
     """Plans a spray mission over `field` and returns the `Plan`.
 
@@ -75,11 +77,14 @@ def plan(
     north) rather than WGS84 lon/lat.
 
     The options are those of ``agri-cli plan``, with its defaults: `width` spray width (m),
-    `algo` "boustrophedon" or "grid", `vehicles` number of aircraft (1 for now), `speed` and
+    `algo` "boustrophedon" or "grid", `vehicles` number of aircraft (1 to 64; they share
+    the field in bands and take off staggered so that no two come closer than `separation` m,
+    default 10; 0 keeps no separation), `speed` and
     `transit_speed` (m/s), `turn_radius` (m; 0 stops and turns on the spot), `clearance` from
     obstacles (m), `angle` fixed driving direction (degrees clockwise from north; None searches),
     `direction_cost` "time" or "eq21", `div` the grid planner's accuracy, `headland` passes,
-    `home` take-off and landing point and `origin` of the local frame (lon, lat), `max_vertices`
+    `home` take-off and landing point every aircraft shares, or `homes` one per aircraft, and
+    `origin` of the local frame (lon, lat), `max_vertices`
     and `max_rows` work limits.
 
     Raises `InvalidFieldError` (the field), `InvalidOptionError` (an option's value),
@@ -105,4 +110,6 @@ def plan(
         origin=pair(origin, "origin"),
         max_vertices=max_vertices,
         max_rows=max_rows,
+        homes=None if homes is None else [p for h in homes if (p := pair(h, "homes")) is not None],
+        separation=separation,
     )

@@ -137,5 +137,7 @@ def plan_geojson(
     origin: Optional[Tuple[float, float]] = None,
     max_vertices: int = 200000,
     max_rows: int = 200000,
+    homes: Optional[list[Tuple[float, float]]] = None,
+    separation: float = 10.0,
 ) -> Plan: ...
 def _plan_from_state(state: bytes) -> Plan: ...

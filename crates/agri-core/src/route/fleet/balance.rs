@@ -36,7 +36,7 @@ pub(super) struct Candidate {
     /// The cuts: (index into the candidate heights, share of the row above it going below).
     idx: Vec<(usize, f64)>,
     /// The largest area a cut leaves sprayed by both its bands, m².
-    residual: f64,
+    pub residual: f64,
 }
 
 /// The route flown backwards.

@@ -59,17 +59,17 @@ mod loops;
 mod own;
 mod quad;
 mod schedule;
-#[cfg(test)]
-mod tests;
+mod sorties;
 
 pub use schedule::min_separation_exact;
+pub use sorties::{hold_sorties, MAX_HOLD_TRIES, MIN_HOLD_S};
 
 use crate::check::{check, CheckOptions};
 use crate::error::{AgriError, Result};
 use crate::field::Field;
 use crate::geom::{dist, polyline_length, SweepFrame};
 use crate::path::timing::{waypoints, Speeds};
-use crate::path::{Plan, SegmentKind, VehicleSummary, Waypoint};
+use crate::path::{Plan, Segment, SegmentKind, VehicleSummary, Waypoint};
 use crate::pipeline::PartSpace;
 use crate::plan::PlanConfig;
 use band::Profile;
@@ -137,14 +137,13 @@ fn share(field: &Field, single: &Plan, spaces: &[PartSpace], cfg: &PlanConfig) -
     };
     let profile = Profile::build(&single.segments, frame, speeds, ylo, yhi, w / PROFILE_BINS_PER_WIDTH);
     let heights = own::cut_heights(&single.segments, frame, w);
-    let kb = (heights.len() + 1).min(k).max(1);
+    let kb_most = (heights.len() + 1).min(k).max(1);
     let homes = homes(cfg, k);
-    let mut fliers: Vec<usize> = (0..k).collect();
+    let mut order: Vec<usize> = (0..k).collect();
     if cfg.homes.len() == k {
         let y = |v: usize| homes[v].map_or(0.0, |h| frame.to_sweep(h).y);
-        fliers.sort_by(|a, b| y(*a).total_cmp(&y(*b)).then(a.cmp(b)));
+        order.sort_by(|a, b| y(*a).total_cmp(&y(*b)).then(a.cmp(b)));
     }
-    fliers.truncate(kb);
     // A loop's field side is found by probing beyond all headland passes.
     let probe = (f64::from(cfg.headland.max(1)) + 0.5) * w;
     let outside = |p: Coord<f64>| -> bool {
@@ -154,26 +153,47 @@ fn share(field: &Field, single: &Plan, spaces: &[PartSpace], cfg: &PlanConfig) -
     // Area the bands may spray both, per cut: a small share of what the plan sprays.
     let sprayed: f64 =
         single.segments.iter().filter(|s| s.kind == SegmentKind::Spray).map(|s| polyline_length(&s.points) * w).sum();
-    let ctx = balance::Context {
-        segments: &single.segments,
-        frame,
-        width: w,
-        speeds,
-        spaces,
-        profile: &profile,
-        heights: &heights,
-        span: (ylo, yhi),
-        homes: &homes,
-        fliers: &fliers,
-        probe,
-        outside: &outside,
-        need,
-        vmax: cfg.speed_mps.max(cfg.transit_speed_mps),
-        budget: RESIDUAL_SHARE * sprayed / kb.max(2) as f64,
-    };
-    let Some(best) = ctx.best() else {
+    // Fewer bands when no cut between K of them stays within the budget (a field of a few
+    // rows whose headland overlaps every row end): the other aircraft stay on the ground.
+    let mut found = None;
+    let mut bands = kb_most;
+    for kb in (1..=kb_most).rev() {
+        bands = kb;
+        let fliers: Vec<usize> = order.iter().copied().take(kb).collect();
+        let budget = RESIDUAL_SHARE * sprayed / kb.max(2) as f64;
+        let ctx = balance::Context {
+            segments: &single.segments,
+            frame,
+            width: w,
+            speeds,
+            spaces,
+            profile: &profile,
+            heights: &heights,
+            span: (ylo, yhi),
+            homes: &homes,
+            fliers: &fliers,
+            probe,
+            outside: &outside,
+            need,
+            vmax: cfg.speed_mps.max(cfg.transit_speed_mps),
+            budget,
+        };
+        let Some(cand) = ctx.best() else { continue };
+        let clean = cand.residual <= budget;
+        found = Some(cand);
+        if clean {
+            break;
+        }
+    }
+    let Some(mut best) = found else {
         return Err(AgriError::Internal("the fleet split produced no plan".into()));
     };
+    if bands == 1 {
+        // One band: the single aircraft's own route (from aircraft 0's home, as it was planned).
+        best.routes = vec![Vec::new(); k];
+        best.routes[0] = single.segments.iter().cloned().map(|s| Segment { vehicle: 0, ..s }).collect();
+        best.delays = vec![0.0; k];
+    }
     let mut plan = Plan {
         segments: Vec::new(),
         waypoints: Vec::new(),
@@ -188,7 +208,9 @@ fn share(field: &Field, single: &Plan, spaces: &[PartSpace], cfg: &PlanConfig) -
         rows.push(VehicleSummary {
             vehicle: v as u32,
             mission_time_s: t(wps.last()) - t(wps.first()),
-            spray_length_m: segs.iter().filter(|s| s.kind == SegmentKind::Spray).map(|s| polyline_length(&s.points)).sum(),
+            // + 0.0: an empty sum is −0.0.
+            spray_length_m: segs.iter().filter(|s| s.kind == SegmentKind::Spray).map(|s| polyline_length(&s.points)).sum::<f64>()
+                + 0.0,
             sprayed_area_m2: 0.0,
         });
         plan.segments.extend(segs);
@@ -243,6 +265,35 @@ fn point_segment(p: Coord<f64>, a: Coord<f64>, b: Coord<f64>) -> f64 {
     }
     let t = (((p.x - a.x) * dx + (p.y - a.y) * dy) / l2).clamp(0.0, 1.0);
     dist(p, Coord { x: a.x + t * dx, y: a.y + t * dy })
+}
+
+/// After the sorties are cut ([`crate::route::sortie::cut_plan`]) of a plan of several
+/// aircraft: holds sorties on the ground so that the separation holds again, refill trips
+/// included ([`hold_sorties`]), and brings the summary's rows, makespan, ratio and smallest
+/// separation up to date. Nothing to do for one aircraft or without sorties.
+pub fn after_sorties(plan: &mut Plan, cfg: &PlanConfig) {
+    if cfg.vehicles <= 1 || plan.summary.sorties.is_none() {
+        return;
+    }
+    let need = if cfg.separation_m > 0.0 { cfg.separation_m + SEPARATION_MARGIN_M } else { 0.0 };
+    hold_sorties(plan, need, cfg.speed_mps.max(cfg.transit_speed_mps));
+    let span = |v: u32| {
+        let mut it = plan.waypoints.iter().filter(|w| w.vehicle == v).map(|w| w.t_s);
+        let first = it.next().unwrap_or(0.0);
+        it.fold((first, first), |(a, b), t| (a.min(t), b.max(t)))
+    };
+    let makespan = plan.waypoints.iter().map(|w| w.t_s).fold(0.0, f64::max);
+    if let Some(rows) = plan.summary.vehicles.as_mut() {
+        for r in rows.iter_mut() {
+            let (a, b) = span(r.vehicle);
+            r.mission_time_s = b - a;
+        }
+    }
+    let s = &mut plan.summary;
+    s.makespan_s = Some(makespan);
+    s.makespan_ratio = s.makespan_lower_bound_s.filter(|b| *b > 0.0).map(|b| makespan / b);
+    s.min_separation_m = min_separation_exact(&plan.waypoints);
+    s.est_time_s = makespan;
 }
 
 /// Fills each aircraft's sprayed area in the summary's rows: the area of the union of its

@@ -1,1 +1,0 @@
-//! Tests of the fleet split on small fields.
