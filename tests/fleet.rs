@@ -5,8 +5,8 @@
 //! ≥ 98 % on each field, ≥ 99.5 % median, and the single aircraft's own coverage kept), sprayed
 //! areas pairwise disjoint (overlap between aircraft ≤ 0.1 % of the field), the smallest
 //! separation (sampled by the checker from the waypoint times) at or above the setting, and the
-//! median makespan within 10 % of the lower bound.
-//! Prints the table the README shows (`cargo test --test fleet -- --nocapture --test-threads 1`).
+//! median makespan within 10 % of the lower bound. A third test cuts fleet plans into sorties.
+//! Prints the tables the README shows (`cargo test --test fleet -- --nocapture --test-threads 1`).
 
 use agri::{public_fields, stem};
 use agri_core::check::{check, min_separation, CheckOptions, DEFAULT_SEPARATION_DT_S};
@@ -144,4 +144,49 @@ fn every_public_field_shared_by_two_to_four_aircraft() {
 fn every_public_field_shared_from_one_home() {
     let failures = run(true);
     assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+/// Sorties with several aircraft (issue #10): on a few public fields, K = 2 and 3 aircraft with a
+/// 10 L tank and a 6 min battery from one shared home, which is also the refill point. Each
+/// aircraft's mission is cut into its own sorties, every sortie fits the tank and the battery,
+/// the fleet sprays what it sprays without the limits (coverage and spray length), and the
+/// separation holds at every instant, the refill stops at the shared point included.
+#[test]
+fn sorties_per_aircraft_keep_the_separation() {
+    let names = ["fiboa_de_sh_maxholes_0p9ha", "fiboa_at_withhole_4p0ha", "isoxml_js_arezzo_it"];
+    let files: Vec<_> = public_fields().into_iter().filter(|f| names.contains(&stem(f).as_str())).collect();
+    assert_eq!(files.len(), names.len());
+    for f in &files {
+        let name = stem(f);
+        let input = parse_field_geojson(&std::fs::read_to_string(f).unwrap(), &ParseOptions::default()).unwrap();
+        let home = input.field.boundary.0[0].exterior().0[0];
+        for k in [2u32, 3] {
+            let mut cfg = PlanConfig::new(5.0).with_vehicles(k);
+            cfg.home = Some(home);
+            let free = plan(&input.field, &cfg).unwrap();
+            cfg.tank_l = Some(10.0);
+            cfg.endurance_min = Some(6.0);
+            cfg.refill_s = 60.0;
+            let p = plan(&input.field, &cfg).unwrap_or_else(|e| panic!("{name} K={k}: {e}"));
+            let rows = p.summary.sorties.as_ref().unwrap();
+            let limits = agri_core::route::sortie::Limits::from_config(&cfg).unwrap();
+            assert!(agri_core::route::sortie::within_limits(rows, &limits), "{name} K={k}: {rows:?}");
+            for v in 0..k {
+                assert!(rows.iter().any(|r| r.vehicle == v), "{name} K={k}: vehicle {v} has no sortie");
+            }
+            let sep = p.summary.min_separation_m.unwrap_or(f64::INFINITY);
+            assert!(sep >= cfg.separation_m, "{name} K={k}: {sep} m");
+            let file = serde_json::to_string(&plan_to_geojson(&p, &input.frame)).unwrap();
+            let doc = parse_plan_geojson(&file, &input.frame).unwrap();
+            let sampled = min_separation(&doc.waypoints, DEFAULT_SEPARATION_DT_S).unwrap_or(f64::INFINITY);
+            assert!(sampled >= cfg.separation_m, "{name} K={k}: the checker finds {sampled} m");
+            let rep = check(&input.field, &doc.lines, &CheckOptions::DEFAULT).unwrap();
+            assert!(rep.errors.is_empty(), "{name} K={k}: {:?}", rep.errors);
+            assert!((rep.coverage_pct - free.summary.coverage_pct).abs() < COVERAGE_TOL_PCT, "{name} K={k}");
+            assert!((p.summary.spray_length_m - free.summary.spray_length_m).abs() < 1e-6 * free.summary.spray_length_m);
+            assert!(rep.inter_vehicle_overlap_pct.unwrap_or(0.0) <= MAX_INTER_OVERLAP_PCT, "{name} K={k}");
+            // The refills and the holds make the fleet slower than without limits, not faster.
+            assert!(p.summary.makespan_s.unwrap() > free.summary.makespan_s.unwrap(), "{name} K={k}");
+        }
+    }
 }

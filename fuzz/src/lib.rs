@@ -7,7 +7,8 @@
 //! - no panic anywhere in the library on any input;
 //! - no [`AgriError::Internal`] (it means a bug of ours);
 //! - every plan returned satisfies [`invariants::plan_invariants`]: no obstacle crossed, no path
-//!   outside the field, spray inside the sprayable region, finite coordinates, times in order.
+//!   outside the field, spray inside the sprayable region, finite coordinates, times in order
+//!   per aircraft, and with several aircraft the separation kept at every instant.
 //!
 //! Work is bounded per input by the planner's own limits ([`PlanConfig::max_rows`],
 //! [`PlanConfig::max_vertices`]), set lower here so that one execution stays well under a second.
@@ -63,6 +64,11 @@ pub fn plan_and_check(field: &Field, cfg: &PlanConfig) {
                 if !guarded {
                     panic!("plan invariant broken: {m}\nconfig: {cfg:?}");
                 }
+            }
+            // Several aircraft keep the separation at every instant (exactly, from the times).
+            let sep = agri_core::route::fleet::min_separation_exact(&p.waypoints);
+            if cfg.separation_m > 0.0 && sep.is_some_and(|d| d < cfg.separation_m) {
+                panic!("aircraft {sep:?} m apart, separation {} m\nconfig: {cfg:?}", cfg.separation_m);
             }
         }
         Err(e) => no_internal(&e, "plan"),
@@ -269,5 +275,8 @@ pub fn plan_field(data: &[u8]) {
         let hy = size * f64::from(u.arbitrary::<i8>().unwrap_or(0)) / 64.0;
         cfg.home = Some(geo::Coord { x: hx, y: hy });
     }
+    // Several aircraft now and then (0 and 65 must be refused).
+    cfg.vehicles = pick(&mut u, &[1, 1, 1, 1, 2, 3, 8, 0, 65]);
+    cfg.separation_m = number(&mut u, scale, &[10.0, 10.0, 0.0, 1.0, 50.0]);
     plan_and_check(&input.field, &cfg);
 }

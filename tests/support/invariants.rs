@@ -35,29 +35,38 @@ pub fn plan_invariants(field: &Field, plan: &Plan) -> Result<(), String> {
     if !plan.segments.iter().any(|s| s.kind == SegmentKind::Spray) {
         return Err("the plan sprays nothing".into());
     }
-    let mut last_t = f64::NEG_INFINITY;
+    // Times run on per aircraft (each aircraft's clock starts at its take-off delay).
+    let mut last_t: std::collections::BTreeMap<u32, f64> = Default::default();
     for (i, w) in plan.waypoints.iter().enumerate() {
         if !(w.pos.x.is_finite() && w.pos.y.is_finite() && w.t_s.is_finite() && w.speed_mps.is_finite()) {
             return Err(format!("waypoint {i} is not finite: {w:?}"));
         }
-        if w.t_s < last_t {
-            return Err(format!("waypoint {i}: time goes back from {last_t} to {}", w.t_s));
+        let last = last_t.entry(w.vehicle).or_insert(f64::NEG_INFINITY);
+        if w.t_s < *last {
+            return Err(format!("waypoint {i} (vehicle {}): time goes back from {last} to {}", w.vehicle, w.t_s));
         }
-        last_t = w.t_s;
+        *last = w.t_s;
     }
     let rep = check(field, &path_lines(plan), &CheckOptions::DEFAULT).map_err(|e| format!("the checker failed: {e}"))?;
     // The legs the planner flies outside the free space, where it must leave the field: from and
-    // to a home point (which may lie outside the field: the first and the last transit), and
-    // every transit between the parts of a MultiPolygon field. Every other line must stay in.
+    // to a home point (which may lie outside the field: each aircraft's first and last transit,
+    // and with sorties those of every sortie), and every transit between the parts of a
+    // MultiPolygon field. Every other line must stay in.
     let lines = path_lines(plan);
-    let last = lines.len().saturating_sub(1);
     let several_parts = field.boundary.0.len() > 1;
+    let mut ends: std::collections::BTreeMap<(u32, u32), (usize, usize)> = Default::default();
+    for (i, l) in lines.iter().enumerate() {
+        let sortie = plan.segments.get(i).map_or(0, |s| s.sortie);
+        ends.entry((l.vehicle, sortie)).and_modify(|e| e.1 = i).or_insert((i, i));
+    }
+    let homes = plan.home.is_some() || plan.summary.vehicles.is_some();
+    let home_leg = |i: usize| homes && ends.values().any(|&(a, b)| i == a || i == b);
     let inner: Vec<_> = lines
         .into_iter()
         .enumerate()
         .filter(|(i, l)| {
             let transit = l.kind == SegmentKind::Transit;
-            !(transit && (several_parts || (plan.home.is_some() && (*i == 0 || *i == last))))
+            !(transit && (several_parts || home_leg(*i)))
         })
         .map(|(_, l)| l)
         .collect();

@@ -121,6 +121,28 @@ fn one_mission_file_per_aircraft() {
         assert!((home[0].as_f64().unwrap() - 54.9213361).abs() < 1e-6, "{n}: {home:?}");
     }
     assert_ne!(files[0].1["mission"]["items"], files[1].1["mission"]["items"]);
+    // The CSV missions carry the times: the second aircraft's first row is its take-off delay,
+    // as in the plan's waypoints.
+    let csv = dir.path().join("m.csv");
+    let (_, out) = plan(dir.path(), &["--vehicles", "2", "--home", HOME, "--mission", csv.to_str().unwrap()]);
+    let doc: Value = serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
+    let first_t = |v: u64| {
+        doc["features"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|f| f["properties"]["kind"] == "waypoint" && f["properties"]["vehicle"] == v)
+            .map(|f| f["properties"]["t_s"].as_f64().unwrap())
+            .unwrap()
+    };
+    for v in 0..2u64 {
+        let text = std::fs::read_to_string(dir.path().join(format!("m_v{v}.csv"))).unwrap();
+        let mut rows = text.lines();
+        assert_eq!(rows.next(), Some("lat,lon,alt,speed,spray,t_s"));
+        let t: f64 = rows.next().unwrap().rsplit(',').next().unwrap().parse().unwrap();
+        assert!((t - first_t(v)).abs() < 1e-3, "vehicle {v}: {t} vs {}", first_t(v));
+    }
+    assert!(first_t(1) > 0.0);
 }
 
 #[test]
