@@ -33,8 +33,17 @@
 //! `PlanConfig::homes` gives one home per aircraft; else `PlanConfig::home` is the home all
 //! share; with neither, each aircraft takes off where its route starts and lands where it ends
 //! (as the single aircraft does without a home). With K = 1 the plan is exactly the single
-//! aircraft's. A field with fewer swath rows than aircraft gets fewer bands: the other aircraft
-//! stay on the ground (their summary rows are zero). Waypoint times `t_s` count from the first
+//! aircraft's. A field with fewer swath rows than aircraft gets fewer bands, and so does a field
+//! where no set of K − 1 cuts keeps the area two bands both spray within [`RESIDUAL_SHARE`] of
+//! the plan's (with one band the single aircraft's own plan is flown): the other aircraft stay on
+//! the ground (their summary rows are zero).
+//!
+//! # Sorties
+//!
+//! With a tank or an endurance, each aircraft's mission is cut into its own sorties
+//! ([`crate::route::sortie`]), and [`after_sorties`] then holds sorties on the ground until the
+//! separation holds again, refill stops at a shared refill point included (see [`hold_sorties`]
+//! for what is and is not guaranteed). Waypoint times `t_s` count from the first
 //! take-off: an aircraft's first waypoint time is its take-off delay.
 //!
 //! # Lower bound of the makespan
@@ -92,7 +101,7 @@ const PROFILE_BINS_PER_WIDTH: f64 = 4.0;
 /// Area two bands may both spray, as a share of all the plan sprays (split among the cuts): a cut
 /// leaving more (a hole's headland overlapping another band's, right at the cut) is moved (see
 /// `balance`).
-const RESIDUAL_SHARE: f64 = 2e-4;
+pub const RESIDUAL_SHARE: f64 = 2e-4;
 
 /// Plans `field` for `cfg.vehicles` aircraft (see the module docs); with one, the single
 /// aircraft's plan (from the first of `cfg.homes` if given).
