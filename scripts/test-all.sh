@@ -15,3 +15,6 @@ cargo test --workspace --doc
 
 echo "== Python wheel: build with maturin, install in a fresh venv, pytest, stubtest"
 scripts/test-python.sh
+
+echo "== fuzz targets: build with cargo-fuzz and a short deterministic smoke run of each"
+fuzz/run.sh smoke

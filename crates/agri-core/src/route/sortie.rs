@@ -50,6 +50,9 @@
 //! takes the fewest sorties it finds and, among cuts with that many, the shortest mission. So a
 //! cut at the end of a row near the refill point, with the tank nearly empty, wins over flying
 //! on until the tank is dry and back from the far end, whenever that costs no extra sortie.
+//! The front is a heuristic (a state further along is not always better placed: its resume
+//! point may lie far from the refill point), so the greedy cut is made too and kept when it has
+//! fewer sorties or, as many, a shorter mission: the optimised cut is never worse than greedy.
 //! [`Strategy::Fastest`] drops the first criterion (more sorties when that is faster, e.g. with
 //! a short refill); [`Strategy::Greedy`] always flies on until a limit is reached (the baseline).
 //!
@@ -301,8 +304,7 @@ pub fn cut(
         // The sum of times of the cut and the time model's agree to round-off; should a stop
         // decision at a 10° bend still differ, the cut is made again with the excess kept free.
         for _ in 0..3 {
-            let cuts = work.plan_cuts(space, &lim, strategy)?;
-            let (s, w, rs) = work.build(&cuts, vehicle, speeds, t_start, limits);
+            let (s, w, rs) = best_build(&work, space, &lim, strategy, vehicle, speeds, t_start, limits)?;
             if rs.iter().any(|x| x.volume_l > limits.tank_l * (1.0 + VOLUME_REL_EPS)) {
                 return Err(AgriError::Internal(format!("vehicle {vehicle}: a sortie's volume overruns the tank")));
             }
@@ -324,6 +326,40 @@ pub fn cut(
     plan.waypoints = wps;
     plan.summary.sorties = Some(rows);
     Ok(())
+}
+
+/// Cuts `work` with `strategy` and builds its sorties. The optimiser's Pareto front (work done
+/// against time) is a heuristic: a state further along the work is not always better placed for
+/// the next sorties (its resume point may lie far from the refill point), so it can end with more
+/// sorties or a longer mission than flying each sortie until a limit. [`Strategy::Optimised`]
+/// therefore also cuts greedily and keeps the better of the two (fewer sorties, then less time);
+/// [`Strategy::Fastest`] keeps the quicker of the two.
+#[allow(clippy::too_many_arguments)]
+fn best_build(
+    work: &Work,
+    space: &RefillSpace,
+    lim: &Limits,
+    strategy: Strategy,
+    vehicle: u32,
+    speeds: &Speeds,
+    t_start: f64,
+    limits: &Limits,
+) -> Result<(Vec<Segment>, Vec<Waypoint>, Vec<SortieSummary>)> {
+    let built = |s: Strategy| -> Result<_> {
+        let cuts = work.plan_cuts(space, lim, s)?;
+        Ok(work.build(&cuts, vehicle, speeds, t_start, limits))
+    };
+    let mine = built(strategy)?;
+    if strategy == Strategy::Greedy {
+        return Ok(mine);
+    }
+    let Ok(greedy) = built(Strategy::Greedy) else { return Ok(mine) };
+    let end = |b: &(Vec<Segment>, Vec<Waypoint>, Vec<SortieSummary>)| b.1.iter().map(|w| w.t_s).fold(f64::NEG_INFINITY, f64::max);
+    let better = match strategy {
+        Strategy::Fastest => end(&greedy) < end(&mine),
+        _ => (greedy.2.len(), end(&greedy)) < (mine.2.len(), end(&mine)),
+    };
+    Ok(if better { greedy } else { mine })
 }
 
 /// The summary row of one sortie.
