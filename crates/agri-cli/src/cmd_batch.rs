@@ -78,11 +78,14 @@ pub struct BatchArgs {
     #[arg(long, default_value_t = 1)]
     pub headland: u32,
     /// Most field vertices accepted.
-    #[arg(long, default_value_t = 200_000)]
+    #[arg(long, default_value_t = agri_core::limits::DEFAULT_MAX_VERTICES)]
     pub max_vertices: usize,
     /// Most swath rows accepted.
-    #[arg(long, default_value_t = 200_000)]
+    #[arg(long, default_value_t = agri_core::limits::DEFAULT_MAX_ROWS)]
     pub max_rows: usize,
+    /// Most waypoints accepted.
+    #[arg(long, default_value_t = agri_core::limits::DEFAULT_MAX_WAYPOINTS)]
+    pub max_waypoints: usize,
 }
 
 /// One field to plan.
@@ -123,6 +126,7 @@ fn config(a: &BatchArgs) -> PlanConfig {
     cfg.headland = a.headland;
     cfg.max_vertices = a.max_vertices;
     cfg.max_rows = a.max_rows;
+    cfg.max_waypoints = a.max_waypoints;
     cfg
 }
 

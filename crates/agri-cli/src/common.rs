@@ -89,7 +89,8 @@ pub fn parse_pair(s: &str) -> std::result::Result<[f64; 2], String> {
 }
 
 /// Writes `bytes` to `path` atomically: a temporary file in the same folder, then a rename, so an
-/// interrupted run never leaves a half-written file.
+/// interrupted run never leaves a half-written file (and, with [`crate::interrupt`], no
+/// temporary file either).
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
     let dir = match path.parent() {
         Some(d) if !d.as_os_str().is_empty() => d,
@@ -97,6 +98,8 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
     };
     let mut tmp = tempfile::NamedTempFile::new_in(dir)
         .with_context(|| format!("cannot create a temporary file in {}", dir.display()))?;
+    // Removed by the signal handler should the run be interrupted before the rename.
+    let _pending = crate::interrupt::Pending::new(tmp.path());
     tmp.write_all(bytes).with_context(|| format!("cannot write {}", path.display()))?;
     tmp.as_file().sync_all().ok();
     // tempfile creates the file readable by its owner only; an output file is an ordinary one.

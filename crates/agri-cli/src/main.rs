@@ -2,7 +2,7 @@
 //!
 //! Exit codes: 0 success (and a closed output pipe), 1 a check that found errors, 2 bad input
 //! (invalid field or option, a limit exceeded, unreadable file), 3 a valid input that cannot be
-//! planned, 70 an internal error.
+//! planned, 70 an internal error, 130 interrupted (Ctrl-C, SIGTERM: no output half-written).
 
 mod cmd_batch;
 mod cmd_check;
@@ -11,6 +11,7 @@ mod cmd_import;
 mod cmd_plan;
 mod cmd_render;
 mod common;
+mod interrupt;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -41,6 +42,7 @@ enum Command {
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
+    interrupt::install();
     let result = match cli.command {
         Command::Plan(a) => cmd_plan::run(a),
         Command::Check(a) => cmd_check::run(a),

@@ -201,3 +201,58 @@ fn the_same_input_gives_byte_identical_plan_export_and_render() {
     // The plan written with --mission is the plan written alone.
     assert!(runs[0][0] == runs[0][7], "plan -o differs with --mission/--render");
 }
+
+/// True when `bytes` is a whole output of `name`: the plan and the mission parse as JSON, the
+/// PNG ends with its IEND chunk.
+fn whole(name: &str, bytes: &[u8]) -> bool {
+    if name.ends_with(".png") {
+        bytes.starts_with(b"\x89PNG\r\n\x1a\n") && bytes.ends_with(&[0x49, 0x45, 0x4e, 0x44, 0xae, 0x42, 0x60, 0x82])
+    } else {
+        serde_json::from_slice::<Value>(bytes).is_ok()
+    }
+}
+
+/// A run interrupted at any moment (SIGINT or SIGTERM) leaves each output whole or absent, and
+/// no temporary file; it exits with 130 (or dies of the signal when that comes before the
+/// handler is installed).
+#[cfg(unix)]
+#[test]
+fn an_interrupted_run_leaves_whole_outputs_or_none() {
+    let field = root().join("fields/fiboa_ec_lv_maxholes_25p5ha.geojson");
+    let outs = ["p.geojson", "p.plan", "p.png"];
+    let mut interrupted = 0;
+    for (i, ms) in [0u64, 10, 30, 80, 150, 300, 600, 1200].into_iter().enumerate() {
+        let tmp = tempfile::tempdir().unwrap();
+        let child = cli()
+            .current_dir(tmp.path())
+            .arg("plan")
+            .arg(&field)
+            .args(["-o", outs[0], "--mission", outs[1], "--render", outs[2]])
+            .stdin(Stdio::null())
+            .stdout(Stdio::null())
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap();
+        std::thread::sleep(Duration::from_millis(ms));
+        let sig = if i % 2 == 0 { libc::SIGINT } else { libc::SIGTERM };
+        // SAFETY: kill(2) on our own child's pid, which has not been waited for yet.
+        unsafe { libc::kill(child.id() as libc::pid_t, sig) };
+        let o = child.wait_with_output().unwrap();
+        let code = o.status.code();
+        assert!(matches!(code, Some(0) | Some(130) | None), "after {ms} ms: exit {code:?}: {}", String::from_utf8_lossy(&o.stderr));
+        if code != Some(0) {
+            interrupted += 1;
+        }
+        let mut names: Vec<String> =
+            std::fs::read_dir(tmp.path()).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().to_string()).collect();
+        names.sort();
+        for n in &names {
+            assert!(outs.contains(&n.as_str()), "after {ms} ms: a stray file {n}");
+            assert!(whole(n, &std::fs::read(tmp.path().join(n)).unwrap()), "after {ms} ms: {n} is not whole");
+        }
+        if code == Some(0) {
+            assert_eq!(names.len(), outs.len(), "a finished run wrote every output");
+        }
+    }
+    assert!(interrupted > 0, "no run was interrupted");
+}

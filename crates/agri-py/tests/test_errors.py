@@ -147,6 +147,9 @@ def test_type_errors_and_os_errors(tmp_path: Path) -> None:
         agriplan.plan(tmp_path / "missing.geojson")
     with pytest.raises(OSError):
         agriplan.plan(str(tmp_path))  # a directory
+    for blank in ("", "  \n"):
+        with pytest.raises(agriplan.InvalidFieldError, match="empty"):
+            agriplan.plan(blank)
     binary = tmp_path / "field.geojson"
     binary.write_bytes(b"\xff\xfe\x00garbage")
     with pytest.raises(agriplan.InvalidFieldError, match="UTF-8"):

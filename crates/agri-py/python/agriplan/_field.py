@@ -54,6 +54,9 @@ def _looks_like_json(s: str) -> bool:
 def _text_or_mapping(obj: typing.Any, what: str) -> Union[str, typing.Mapping[str, typing.Any]]:
     """GeoJSON text, or a mapping: from text, bytes, a path, a mapping or `__geo_interface__`."""
     if isinstance(obj, str):
+        if not obj.strip():
+            # Neither GeoJSON nor a path: an empty file's text, read by the caller.
+            raise InvalidFieldError(f"invalid field: the text is empty (no GeoJSON) at {what}")
         return obj if _looks_like_json(obj) else _read_text(obj)
     if isinstance(obj, (bytes, bytearray, memoryview)):
         try:
