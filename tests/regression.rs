@@ -222,3 +222,29 @@ fn shapefile_record_declaring_huge_counts_exhausted_memory() {
     let ok = std::fs::read(Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/bad_inputs/shp_alone_ok.shp")).unwrap();
     assert!(agri_formats::import_field(&agri_formats::Input::new("f.shp", &ok), &Default::default()).is_ok());
 }
+
+/// Review: `agri-cli batch --no-check` called `plan_path` alone and so skipped the safety net
+/// that refuses a plan flying into an obstacle. `summary::ensure_no_crossing` is that net
+/// without the coverage figures: it passes a real plan and refuses one with a leg through a hole.
+#[test]
+fn batch_without_the_checker_skipped_the_obstacle_safety_net() {
+    use agri_core::path::{Segment, SegmentKind};
+    use agri_core::summary::ensure_no_crossing;
+    use geo::Coord;
+    let field = field_of(
+        r#"{"type":"Feature","properties":{"crs":"local"},"geometry":{"type":"Polygon","coordinates":[
+            [[0,0],[200,0],[200,120],[0,120],[0,0]],[[80,40],[120,40],[120,80],[80,80],[80,40]]]}}"#,
+    );
+    let mut p = plan_path(&field, &PlanConfig::new(5.0)).unwrap();
+    ensure_no_crossing(&p, &field).expect("the planner's own plan flies around the hole");
+    p.segments.push(Segment {
+        kind: SegmentKind::Transit,
+        vehicle: 0,
+        sortie: 0,
+        points: vec![Coord { x: 60.0, y: 60.0 }, Coord { x: 140.0, y: 60.0 }],
+    });
+    match ensure_no_crossing(&p, &field) {
+        Err(AgriError::Planning(m)) => assert!(m.contains("obstacle"), "{m}"),
+        other => panic!("a leg through the hole was not refused: {other:?}"),
+    }
+}

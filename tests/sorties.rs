@@ -109,6 +109,47 @@ fn travel_pct(p: &Plan) -> f64 {
     100.0 * travel / total.max(1e-9)
 }
 
+/// The limits checked from the plan itself rather than from its summary rows (which the cut
+/// already checks before it returns): each sortie's volume from its own spray segments, its
+/// flight time from its own waypoints, take-off and landing at `refill`, and at least
+/// `refill_s` on the ground between two sorties of an aircraft. The problems found, if any.
+pub fn limits_problems(p: &Plan, lim: &Limits, refill: Option<Coord<f64>>) -> Vec<String> {
+    use std::collections::BTreeMap;
+    let mut out = Vec::new();
+    let mut spray: BTreeMap<(u32, u32), f64> = BTreeMap::new();
+    for s in p.segments.iter().filter(|s| s.kind == SegmentKind::Spray) {
+        *spray.entry((s.vehicle, s.sortie)).or_default() += agri_core::geom::polyline_length(&s.points);
+    }
+    for (&(v, k), &len) in &spray {
+        if len * lim.l_per_m > lim.tank_l * (1.0 + 1e-9) {
+            out.push(format!("vehicle {v} sortie {k}: {:.3} L sprayed, tank {} L", len * lim.l_per_m, lim.tank_l));
+        }
+    }
+    let mut wps: BTreeMap<(u32, u32), Vec<&agri_core::path::Waypoint>> = BTreeMap::new();
+    for w in &p.waypoints {
+        wps.entry((w.vehicle, w.sortie)).or_default().push(w);
+    }
+    let mut landed: BTreeMap<u32, f64> = BTreeMap::new();
+    for (&(v, k), w) in &wps {
+        let (first, last) = (w[0], w[w.len() - 1]);
+        if last.t_s - first.t_s > lim.flight_s + 1e-6 {
+            out.push(format!("vehicle {v} sortie {k}: {:.1} s in the air, at most {:.1} s", last.t_s - first.t_s, lim.flight_s));
+        }
+        if let Some(r) = refill {
+            if dist(first.pos, r) > 1e-6 || dist(last.pos, r) > 1e-6 {
+                out.push(format!("vehicle {v} sortie {k}: does not take off and land at the refill point"));
+            }
+        }
+        if let Some(&t) = landed.get(&v) {
+            if first.t_s - t < lim.refill_s - 1e-6 {
+                out.push(format!("vehicle {v} sortie {k}: takes off {:.1} s after the last landing, refill {} s", first.t_s - t, lim.refill_s));
+            }
+        }
+        landed.insert(v, last.t_s);
+    }
+    out
+}
+
 /// True when one limit ends every sortie of `rows` but the last: the tank is empty (to round-off)
 /// or the flight time used up (to a second, the search's resolution with stops).
 fn one_limit_binds(rows: &[agri_core::path::SortieSummary], lim: &Limits) -> bool {
@@ -203,6 +244,10 @@ fn every_public_field_in_sorties() {
         if !within_limits(&rows, &lim) {
             failures.push(format!("{name}: a sortie over the limits"));
         }
+        // The refill point is the uncut mission's start (no home, no --refill).
+        for problem in limits_problems(&p, &lim, Some(uncut.segments[0].points[0])) {
+            failures.push(format!("{name}: {problem}"));
+        }
         if !rebuilds(&spray_lines(&uncut), &spray_lines(&p)) {
             failures.push(format!("{name}: the sorties' spray does not rebuild the uncut plan's"));
         }
@@ -236,7 +281,7 @@ fn every_public_field_in_sorties() {
 mod random_fields {
     //! Property tests over random fields (star polygons with round obstacles) and random vehicle
     //! limits: the same invariants as on the public fields.
-    use super::{one_limit_binds, rebuilds, spray_lines, split_overlap_m2};
+    use super::{limits_problems, one_limit_binds, rebuilds, spray_lines, split_overlap_m2};
     use agri_core::field::{Field, Obstacle, ObstacleShape};
     use agri_core::geom::dist;
     use agri_core::path::timing::Speeds;
@@ -350,6 +395,8 @@ mod random_fields {
             };
             let rows = p.summary.sorties.clone().unwrap();
             prop_assert!(within_limits(&rows, &lim), "{rows:?}");
+            let problems = limits_problems(&p, &lim, Some(refill));
+            prop_assert!(problems.is_empty(), "{problems:?}");
             prop_assert!(rebuilds(&spray_lines(&uncut), &spray_lines(&p)));
             prop_assert!((p.summary.coverage_pct - uncut.summary.coverage_pct).abs() < 1e-5);
             let seam = 100.0 * split_overlap_m2(&spray_lines(&uncut), &spray_lines(&p), c.width) / uncut.summary.sprayable_area_m2;

@@ -44,7 +44,8 @@ pub struct BatchArgs {
     /// Worker threads (0: one per core).
     #[arg(short, long, default_value_t = 0)]
     pub jobs: usize,
-    /// Skip the independent checker: faster, but no coverage figures.
+    /// Skip the checker's coverage figures: faster. The plans are still refused when they would
+    /// fly into an obstacle.
     #[arg(long)]
     pub no_check: bool,
     /// Planner.
@@ -204,7 +205,14 @@ fn plan_one(item: &Item, stem: &str, outdir: &Path, cfg: &PlanConfig, check: boo
         Item::Line(n, text) => parse_field_geojson(text, &ParseOptions::default())
             .map_err(|e| anyhow::Error::new(e).context(format!("line {n}")))?,
     };
-    let p = if check { plan(&input.field, cfg)? } else { plan_path(&input.field, cfg)? };
+    let p = if check {
+        plan(&input.field, cfg)?
+    } else {
+        // Without the coverage figures, but never a plan that flies into an obstacle.
+        let p = plan_path(&input.field, cfg)?;
+        agri_core::summary::ensure_no_crossing(&p, &input.field)?;
+        p
+    };
     let text = serde_json::to_string(&plan_to_geojson(&p, &input.frame))?;
     write_atomic(&outdir.join(format!("{stem}.plan.geojson")), text.as_bytes())?;
     Ok(p.summary)

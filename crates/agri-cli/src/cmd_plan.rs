@@ -146,6 +146,10 @@ pub fn run(a: PlanArgs) -> Result<ExitCode> {
     }
     (cfg.tank_l, cfg.rate_l_ha, cfg.endurance_min, cfg.reserve, cfg.refill_s) =
         (a.tank_l, a.rate_l_ha, a.endurance_min, a.reserve, a.refill_s);
+    if a.refill.is_some() && a.tank_l.is_none() && a.endurance_min.is_none() {
+        // The library ignores a refill point without limits; on the command line it is a mistake.
+        anyhow::bail!(agri_core::AgriError::option("refill", "is used only with sorties: give --tank-l or --endurance-min too"));
+    }
     cfg.refill = a.refill.map(|r| input.frame.to_local(geo::Coord { x: r[0], y: r[1] }));
     let p = plan(&input.field, &cfg)?;
     let doc = plan_to_geojson(&p, &input.frame);

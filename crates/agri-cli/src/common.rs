@@ -4,7 +4,7 @@ use agri_core::field::{parse_field_geojson, FieldInput, ParseOptions};
 use agri_core::AgriError;
 use anyhow::{Context, Result};
 use std::io::Write;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 /// An error the CLI reports with a given exit code.
@@ -96,11 +96,22 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
         Some(d) if !d.as_os_str().is_empty() => d,
         _ => Path::new("."),
     };
-    let mut tmp = tempfile::NamedTempFile::new_in(dir)
-        .with_context(|| format!("cannot create a temporary file in {}", dir.display()))?;
-    // Removed by the signal handler should the run be interrupted before the rename.
-    let _pending = crate::interrupt::Pending::new(tmp.path());
-    tmp.write_all(bytes).with_context(|| format!("cannot write {}", path.display()))?;
+    // Created and registered under the lock, so that the signal handler removes it should the
+    // run be interrupted before the rename (see `crate::interrupt`).
+    let mut tmp = {
+        let mut pending = crate::interrupt::lock();
+        let tmp = tempfile::NamedTempFile::new_in(dir)
+            .with_context(|| format!("cannot create a temporary file in {}", dir.display()))?;
+        pending.push(tmp.path().to_path_buf());
+        tmp
+    };
+    let tmp_path = tmp.path().to_path_buf();
+    let unregister = |pending: &mut Vec<PathBuf>| pending.retain(|p| *p != tmp_path);
+    let written = tmp.write_all(bytes).with_context(|| format!("cannot write {}", path.display()));
+    if let Err(e) = written {
+        unregister(&mut crate::interrupt::lock());
+        return Err(e); // dropping `tmp` removes the file
+    }
     tmp.as_file().sync_all().ok();
     // tempfile creates the file readable by its owner only; an output file is an ordinary one.
     #[cfg(unix)]
@@ -108,6 +119,12 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
         use std::os::unix::fs::PermissionsExt;
         let _ = tmp.as_file().set_permissions(std::fs::Permissions::from_mode(0o644));
     }
-    tmp.persist(path).map_err(|e| e.error).with_context(|| format!("cannot write {}", path.display()))?;
+    // Renamed and unregistered under the lock: the handler either waits for the rename or has
+    // removed the file (and then never lets the lock go).
+    let mut pending = crate::interrupt::lock();
+    let done = tmp.persist(path).map_err(|e| e.error);
+    unregister(&mut pending);
+    drop(pending);
+    done.with_context(|| format!("cannot write {}", path.display()))?;
     Ok(())
 }

@@ -202,3 +202,40 @@ fn missing_file() {
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("/nonexistent/field.geojson"));
 }
+
+/// Sorties from the CLI: `--tank-l` and `--endurance-min` cut the plan, the summary lists each
+/// sortie within the limits, `--mission` writes one QGroundControl file per sortie named
+/// `NAME_sK.plan` that parses and holds mission items; `--refill` without any limit, and a
+/// refill time of more than a day, are refused as bad options.
+#[test]
+fn sorties_from_the_cli_write_one_mission_per_sortie() {
+    let dir = tempfile::tempdir().unwrap();
+    let field = fields().join("isoxml_js_arezzo_it.geojson");
+    let o = Command::new(bin())
+        .current_dir(dir.path())
+        .arg("plan")
+        .arg(&field)
+        .args(["--json", "--tank-l", "20", "--endurance-min", "12", "-o", "p.geojson", "--mission", "m.plan"])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let summary: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let sorties = summary["sorties"].as_array().expect("the summary lists the sorties");
+    assert!(sorties.len() >= 10, "10 ha at 1 ha a tank: {} sorties", sorties.len());
+    for (k, s) in sorties.iter().enumerate() {
+        assert_eq!(s["sortie"].as_u64(), Some(k as u64));
+        assert!(s["volume_l"].as_f64().unwrap() <= 20.0 + 1e-6, "{s}");
+        assert!(s["flight_time_s"].as_f64().unwrap() <= 12.0 * 60.0 * 0.8 + 1e-6, "{s}");
+        let text = std::fs::read_to_string(dir.path().join(format!("m_s{k}.plan"))).unwrap();
+        let mission: serde_json::Value = serde_json::from_str(&text).unwrap();
+        assert_eq!(mission["fileType"], "Plan");
+        assert!(mission["mission"]["items"].as_array().is_some_and(|i| i.len() > 2), "m_s{k}.plan");
+    }
+    assert!(!dir.path().join("m.plan").exists() && !dir.path().join(format!("m_s{}.plan", sorties.len())).exists());
+    // Every feature of the plan carries its sortie.
+    let plan: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(dir.path().join("p.geojson")).unwrap()).unwrap();
+    assert!(plan["features"].as_array().unwrap().iter().filter(|f| f["properties"]["kind"] != "cell").all(|f| f["properties"]["sortie"].is_u64()));
+    let square = polygon(&[SQUARE]);
+    assert_refused(&square, &["--refill", "8.03,52.36"], &["refill", "--tank-l"]);
+    assert_refused(&square, &["--tank-l", "20", "--refill-s", "1e9"], &["refill-s"]);
+}

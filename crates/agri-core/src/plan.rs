@@ -190,12 +190,19 @@ impl PlanConfig {
             return Err(AgriError::option("reserve", format!("must be a fraction from 0 to below 1, got {}", self.reserve)));
         }
         non_negative("refill-s", self.refill_s)?;
+        if self.refill_s > MAX_REFILL_S {
+            return Err(AgriError::option("refill-s", format!("must be at most {MAX_REFILL_S} s (a day), got {}", self.refill_s)));
+        }
         if self.refill.is_some_and(|r| !(r.x.is_finite() && r.y.is_finite())) {
             return Err(AgriError::option("refill", "must be finite coordinates"));
         }
         Ok(())
     }
 }
+
+/// Longest time on the ground between two sorties, s: a day. Beyond it the mission time's sums
+/// lose their meaning (and at 1e308 they overflow to infinity).
+pub const MAX_REFILL_S: f64 = 86_400.0;
 
 /// Plans `field` (local metres) with `cfg`, cuts it into sorties when `cfg` sets a tank or an
 /// endurance ([`crate::route::sortie`]), and fills the summary with the checker's figures.

@@ -27,18 +27,36 @@ pub fn path_lines(plan: &Plan) -> Vec<PathLine> {
         .collect()
 }
 
+/// The last safety net: a plan that flies into an obstacle is never returned.
+fn refuse_crossings(rep: &crate::check::CheckReport) -> Result<()> {
+    if rep.obstacle_crossings == 0 {
+        return Ok(());
+    }
+    let first = rep.errors.iter().find(|e| e.contains("enters obstacle")).or(rep.errors.first());
+    Err(crate::error::AgriError::Planning(format!(
+        "no obstacle-free path found: {}",
+        first.map(String::as_str).unwrap_or("the path crosses an obstacle")
+    )))
+}
+
+/// The safety net of [`fill`] without the coverage figures: an error when any line of `plan`
+/// enters an obstacle. For callers of [`crate::plan::plan_path`] that skip the checker's
+/// coverage figures (they are most of its time: the union of the strips) but must still never
+/// hand out a plan that flies into an obstacle.
+pub fn ensure_no_crossing(plan: &Plan, field: &Field) -> Result<()> {
+    // Every line as a transit: no strips are built, the crossing test is the same for all kinds.
+    let lines: Vec<PathLine> =
+        path_lines(plan).into_iter().map(|l| PathLine { kind: SegmentKind::Transit, width_m: None, ..l }).collect();
+    let opts = CheckOptions { width_m: Some(plan.width_m), clearance_m: 0.0, ..CheckOptions::DEFAULT };
+    refuse_crossings(&check(field, &lines, &opts)?)
+}
+
 /// Fills the summary of `plan`: lengths, time, cells, and the checker's coverage figures.
 pub fn fill(plan: &mut Plan, field: &Field, cfg: &PlanConfig) -> Result<()> {
     let lines = path_lines(plan);
     let opts = CheckOptions { width_m: Some(plan.width_m), clearance_m: 0.0, ..CheckOptions::DEFAULT };
     let rep = check(field, &lines, &opts)?;
-    if rep.obstacle_crossings > 0 {
-        // The last safety net: a plan that flies into an obstacle is never returned.
-        return Err(crate::error::AgriError::Planning(format!(
-            "no obstacle-free path found: {}",
-            rep.errors.first().map(String::as_str).unwrap_or("the path crosses an obstacle")
-        )));
-    }
+    refuse_crossings(&rep)?;
     let s = &mut plan.summary;
     s.field_area_m2 = field.boundary.0.iter().map(|p| crate::geom::exterior_only(p).unsigned_area()).sum();
     s.sprayable_area_m2 = rep.sprayable_area_m2;

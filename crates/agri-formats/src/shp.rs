@@ -45,13 +45,17 @@ fn check_record_sizes(shp: &[u8]) -> Result<(), ImportError> {
             return Err(bad(format!("{len} bytes of content run past the end of the file ({} bytes)", shp.len())));
         }
         let shape_type = le(content).unwrap_or(0);
-        // Polyline, Polygon, MultiPoint and their Z and M forms: the counts after the bounding box.
-        let (parts, points, fixed, point_bytes) = match shape_type {
-            3 | 5 | 13 | 15 | 23 | 25 => (le(content + 36).unwrap_or(0), le(content + 40).unwrap_or(0), 44i64, 16i64),
-            8 | 18 | 28 => (0, le(content + 36).unwrap_or(0), 40i64, 16i64),
-            _ => (0, 0, 0, 0),
+        // Polyline, Polygon, MultiPoint, MultiPatch and their Z and M forms: the counts after the
+        // bounding box.
+        // (parts, points, fixed bytes, bytes per part, bytes per point) of the smallest content.
+        let (parts, points, fixed, part_bytes, point_bytes) = match shape_type {
+            3 | 5 | 13 | 15 | 23 | 25 => (le(content + 36).unwrap_or(0), le(content + 40).unwrap_or(0), 44i64, 4i64, 16i64),
+            8 | 18 | 28 => (0, le(content + 36).unwrap_or(0), 40i64, 0i64, 16i64),
+            // MultiPatch: each part has its first point's index and its part type.
+            31 => (le(content + 36).unwrap_or(0), le(content + 40).unwrap_or(0), 44i64, 8i64, 16i64),
+            _ => (0, 0, 0, 0, 0),
         };
-        if parts < 0 || points < 0 || fixed + 4 * parts + point_bytes * points > len as i64 {
+        if parts < 0 || points < 0 || fixed + part_bytes * parts + point_bytes * points > len as i64 {
             return Err(bad(format!("{parts} parts and {points} points do not fit in its {len} bytes")));
         }
         at = content + len;
@@ -284,4 +288,31 @@ pub fn read_parts(shp: &[u8], dbf: Option<Vec<u8>>, prj: Option<Vec<u8>>, opts: 
         ));
     }
     Ok(parsed)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::check_record_sizes;
+
+    /// A .shp of one record of `shape_type` declaring `parts` and `points` in 44 content bytes.
+    fn one_record(shape_type: i32, parts: i32, points: i32) -> Vec<u8> {
+        let mut b = vec![0u8; super::SHP_HEADER_BYTES];
+        b.extend(1i32.to_be_bytes()); // record number
+        b.extend(22i32.to_be_bytes()); // content length in 16-bit words: 44 bytes
+        b.extend(shape_type.to_le_bytes());
+        b.extend([0u8; 32]); // bounding box
+        b.extend(parts.to_le_bytes());
+        b.extend(points.to_le_bytes());
+        b
+    }
+
+    #[test]
+    fn declared_counts_beyond_the_record_are_refused_for_every_multi_part_type() {
+        for t in [3, 5, 13, 15, 23, 25, 31] {
+            assert!(check_record_sizes(&one_record(t, 0, 0)).is_ok(), "type {t}, empty");
+            let e = check_record_sizes(&one_record(t, 1, 1_000_000)).unwrap_err().to_string();
+            assert!(e.contains("do not fit"), "type {t}: {e}");
+            assert!(check_record_sizes(&one_record(t, 1 << 30, 0)).is_err(), "type {t}: parts");
+        }
+    }
 }

@@ -61,7 +61,8 @@ def plan_folder(client, folder, out_dir=None, width=5.0, **options):
         for path, (row, doc) in zip(paths, results):
             if doc is not None:
                 target = out / (path.name[: -len(".geojson")] + ".plan.geojson")
-                tmp = target.with_name(target.name + ".tmp")
+                # A name of this process's own, so that two runs into one folder never collide.
+                tmp = target.with_name(f".{target.name}.{os.getpid()}.tmp")
                 tmp.write_text(doc, encoding="utf-8")
                 os.replace(tmp, target)
     return [row for row, _ in results]

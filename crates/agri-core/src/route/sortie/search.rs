@@ -4,7 +4,7 @@
 use super::work::{Pos, Route, Sortie, Work};
 use super::{
     Limits, RefillSpace, Strategy, BEAM, BISECTION_STEPS, MAX_BACKOFF_STEPS, MAX_SORTIES, MIN_BACKOFF_S, REPATH_NEAR_M,
-    TIME_EPS_S,
+    TIME_EPS_S, VOLUME_REL_EPS,
 };
 use crate::error::{AgriError, Result};
 use crate::geom::{dist, SAME_POINT_M};
@@ -299,7 +299,10 @@ impl Work {
                         }
                     };
                     let t = self.sortie_time(node.res, gap.end, out, &back);
-                    if t <= e {
+                    // The reach's limit may lie a hair (SAME_POINT_M) short of the gap's end:
+                    // the volume is checked here as the time is.
+                    let volume = (self.spray_at(gap.end) - self.spray_at(node.res)) * lim.l_per_m;
+                    if t <= e && volume <= lim.tank_l * (1.0 + VOLUME_REL_EPS) {
                         let g = node.g + t + lim.refill_s;
                         relax((0, gi as u64), Node { end: gap.end, res: gap.res, g, prev: Some(ni), back: Some(back), out: None });
                         if greedy {
