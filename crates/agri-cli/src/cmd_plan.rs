@@ -151,6 +151,10 @@ pub fn run(a: PlanArgs) -> Result<ExitCode> {
     cfg.max_waypoints = a.max_waypoints;
     (cfg.tank_l, cfg.rate_l_ha, cfg.endurance_min, cfg.reserve, cfg.refill_s) =
         (a.tank_l, a.rate_l_ha, a.endurance_min, a.reserve, a.refill_s);
+    if a.refill.is_some() && a.tank_l.is_none() && a.endurance_min.is_none() {
+        // The library ignores a refill point without limits; on the command line it is a mistake.
+        anyhow::bail!(agri_core::AgriError::option("refill", "is used only with sorties: give --tank-l or --endurance-min too"));
+    }
     cfg.refill = a.refill.map(|r| input.frame.to_local(geo::Coord { x: r[0], y: r[1] }));
     let homes: Vec<geo::Coord<f64>> = a.home.iter().map(|h| input.frame.to_local(geo::Coord { x: h[0], y: h[1] })).collect();
     match homes.as_slice() {
