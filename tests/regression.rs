@@ -248,3 +248,23 @@ fn batch_without_the_checker_skipped_the_obstacle_safety_net() {
         other => panic!("a leg through the hole was not refused: {other:?}"),
     }
 }
+
+/// tests/fleet.rs: on the 0.2 ha paddock fiboa_at_near_0p2ha (three swath rows, the headland
+/// overlapping every row end) any cut between two aircraft left 0.127 % of the field sprayed by
+/// both, above the 0.1 % the issue allows. Now fewer aircraft fly there: one flies the single
+/// aircraft's own plan and the other stays on the ground.
+#[test]
+fn two_aircraft_on_a_three_row_paddock_sprayed_its_row_ends_twice() {
+    let p = Path::new(env!("CARGO_MANIFEST_DIR")).join("fields/fiboa_at_near_0p2ha.geojson");
+    let field = field_of(&std::fs::read_to_string(p).unwrap());
+    let one = plan(&field, &PlanConfig::new(5.0)).unwrap();
+    let two = plan(&field, &PlanConfig::new(5.0).with_vehicles(2)).unwrap();
+    let lines = agri_core::summary::path_lines(&two);
+    let rep = agri_core::check::check(&field, &lines, &agri_core::check::CheckOptions::DEFAULT).unwrap();
+    assert!(rep.inter_vehicle_overlap_pct.unwrap_or(0.0) <= 0.1, "{:?}", rep.inter_vehicle_overlap_pct);
+    let rows = two.summary.vehicles.as_ref().unwrap();
+    assert_eq!(rows.len(), 2);
+    assert_eq!((rows[1].mission_time_s, rows[1].spray_length_m), (0.0, 0.0));
+    assert_eq!(two.segments.iter().filter(|s| s.vehicle == 0).count(), one.segments.len());
+    assert!((two.summary.coverage_pct - one.summary.coverage_pct).abs() < 1e-9);
+}
