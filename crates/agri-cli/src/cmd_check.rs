@@ -22,9 +22,10 @@ pub struct CheckArgs {
     #[arg(long, default_value_t = 0.0)]
     pub clearance: f64,
     /// Smallest distance two aircraft must keep at every instant, m, checked from the waypoint
-    /// times (0: not checked).
-    #[arg(long, default_value_t = agri_core::route::fleet::DEFAULT_SEPARATION_M)]
-    pub separation: f64,
+    /// times (0: not checked). Default: the plan's own (`summary.separation_m`, written by
+    /// `plan --vehicles`), else 10.
+    #[arg(long)]
+    pub separation: Option<f64>,
     /// Print the report as one JSON object.
     #[arg(long)]
     pub json: bool,
@@ -39,13 +40,15 @@ pub fn run(a: CheckArgs) -> Result<ExitCode> {
     opts.width_m = a.width.or(doc.width_m);
     opts.clearance_m = a.clearance;
     let mut rep = check(&input.field, &doc.lines, &opts)?;
-    if !(a.separation.is_finite() && a.separation >= 0.0) {
-        anyhow::bail!(agri_core::AgriError::option("separation", format!("must be zero or a positive number, got {}", a.separation)));
+    let own = doc.properties.get("summary").and_then(|s| s.get("separation_m")).and_then(|v| v.as_f64());
+    let limit = a.separation.or(own).unwrap_or(agri_core::route::fleet::DEFAULT_SEPARATION_M);
+    if !(limit.is_finite() && limit >= 0.0) {
+        anyhow::bail!(agri_core::AgriError::option("separation", format!("must be zero or a positive number, got {limit}")));
     }
     // Separation between aircraft, from the waypoint times (None: never two airborne at once).
     let separation = min_separation(&doc.waypoints, DEFAULT_SEPARATION_DT_S);
-    if let Some(d) = separation.filter(|d| a.separation > 0.0 && *d < a.separation) {
-        rep.errors.push(format!("two aircraft come {d:.2} m close, less than the separation of {} m", a.separation));
+    if let Some(d) = separation.filter(|d| limit > 0.0 && *d < limit) {
+        rep.errors.push(format!("two aircraft come {d:.2} m close, less than the separation of {limit} m"));
     }
     if a.json {
         let mut v = serde_json::to_value(&rep)?;
@@ -68,7 +71,7 @@ pub fn run(a: CheckArgs) -> Result<ExitCode> {
         );
         if let Some(d) = separation {
             let inter = rep.inter_vehicle_overlap_pct.unwrap_or(0.0);
-            println!("{} aircraft: closest {d:.2} m apart (separation {} m), sprayed by two {inter:.4} %", rep.vehicles, a.separation);
+            println!("{} aircraft: closest {d:.2} m apart (separation {limit} m), sprayed by two {inter:.4} %", rep.vehicles);
         }
         for e in &rep.errors {
             println!("error: {e}");

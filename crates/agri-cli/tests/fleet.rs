@@ -55,6 +55,21 @@ fn three_aircraft_summary_and_check() {
 }
 
 #[test]
+fn check_takes_the_plans_own_separation() {
+    let dir = tempfile::tempdir().unwrap();
+    let (s, out) = plan(dir.path(), &["--vehicles", "2", "--home", HOME, "--separation", "25"]);
+    assert_eq!(s["separation_m"], 25.0);
+    assert!(s["min_separation_m"].as_f64().unwrap() >= 25.0, "{s}");
+    let (code, rep) = check(&out);
+    assert_eq!(code, 0, "{rep}");
+    // A stricter separation on the command line wins over the plan's.
+    let f = field();
+    let o = run(&["check", f.to_str().unwrap(), out.to_str().unwrap(), "--separation", "1000"]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&o.stdout).contains("less than the separation of 1000 m"));
+}
+
+#[test]
 fn a_plan_edited_to_collide_is_refused() {
     let dir = tempfile::tempdir().unwrap();
     let (_, out) = plan(dir.path(), &["--vehicles", "2", "--home", HOME]);

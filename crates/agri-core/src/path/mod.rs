@@ -108,6 +108,10 @@ pub struct Summary {
     /// Smallest distance between two aircraft at any instant, m (several aircraft).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub min_separation_m: Option<f64>,
+    /// The separation the plan was made to keep, m (several aircraft): `agri-cli check` checks
+    /// it by default.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub separation_m: Option<f64>,
     /// One row per sortie, when the mission is cut into sorties.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub sorties: Option<Vec<SortieSummary>>,

@@ -233,6 +233,7 @@ fn share(field: &Field, single: &Plan, spaces: &[PartSpace], cfg: &PlanConfig) -
     s.makespan_lower_bound_s = Some(bound);
     s.makespan_ratio = (bound > 0.0).then(|| makespan / bound);
     s.min_separation_m = min_separation_exact(&plan.waypoints);
+    s.separation_m = Some(cfg.separation_m);
     s.est_time_s = makespan;
     s.plan_ms = single.summary.plan_ms + started.elapsed().as_secs_f64() * 1e3;
     Ok(plan)
