@@ -15,10 +15,20 @@ use agri_core::summary::path_lines;
 use geo::{Area, BooleanOps, Coord, LineString, MultiPolygon, Polygon};
 use proptest::prelude::*;
 
-/// Coverage every random field must reach, %. Random star polygons have spikes narrower than
-/// the spray width that no strip can enter without spraying outside, hence below the 98 % the
-/// real fields reach.
-const MIN_COVERAGE_PCT: f64 = 85.0;
+/// Least share of the reachable area (see [`reachable_pct`]) a boustrophedon plan covers on a
+/// random field: its straight rows leave a little of what a round footprint could reach, at
+/// slanted spikes (the least seen over some 600 random fields was 0.976).
+const MIN_SHARE_OF_REACHABLE: f64 = 0.95;
+
+/// The share of the sprayable region that a spray strip of width `w` can cover without spraying
+/// outside, %: the region's morphological opening by a disc of radius w / 2 (offset in, then out).
+/// Spikes and necks narrower than `w` are not in it. The old bound, 85 % of the whole region,
+/// failed on a spiky star whose opening is only 85.5 % of it (regressions file).
+fn reachable_pct(field: &agri_core::field::Field, w: f64, clearance: f64) -> f64 {
+    let Ok(regions) = agri_core::region::build(field, w, clearance) else { return 0.0 };
+    let open = agri_core::region::offset(&agri_core::region::offset(&regions.sprayable, -w / 2.0), w / 2.0);
+    100.0 * open.unsigned_area() / regions.sprayable.unsigned_area().max(f64::MIN_POSITIVE)
+}
 
 fn ring(pts: &[Coord<f64>]) -> LineString<f64> {
     let mut v = pts.to_vec();
@@ -169,7 +179,13 @@ proptest! {
             // Strips stay inside the sprayable region: what is outside is float dust.
             prop_assert!(rep.outside_spray_pct < 0.01, "outside {}", rep.outside_spray_pct);
             if algo == Algorithm::Boustrophedon {
-                prop_assert!(rep.coverage_pct >= MIN_COVERAGE_PCT, "coverage {}", rep.coverage_pct);
+                // Of the sprayable region, only its opening by the spray's half width can be
+                // sprayed without spraying outside (narrow spikes cannot): most of that is covered.
+                let reachable = reachable_pct(&field, c.width, cfg.clearance_m);
+                prop_assert!(
+                    rep.coverage_pct >= MIN_SHARE_OF_REACHABLE * reachable,
+                    "coverage {} of {} % reachable", rep.coverage_pct, reachable
+                );
             }
             // Determinism: the same input gives the same bytes.
             let again = plan(&field, &cfg).unwrap();

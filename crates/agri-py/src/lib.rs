@@ -23,6 +23,9 @@ use pyo3::prelude::*;
 // The default `separation` above is written out (a path there would show as `...` in the
 // signature Python sees); it must be the core's.
 const _: () = assert!(agri_core::route::fleet::DEFAULT_SEPARATION_M == 10.0);
+// The limits' defaults are written out in the signature below (and in the stubs) for the same
+// reason: they must stay the core's.
+const _: () = assert!(agri_core::limits::DEFAULT_MAX_VERTICES == 200_000 && agri_core::limits::DEFAULT_MAX_ROWS == 50_000);
 
 /// Plans the field in GeoJSON `text` (as `agri-cli plan` reads a file) and returns the `Plan`.
 /// The options are the CLI's, with the CLI's defaults. The GIL is released while the field is
@@ -30,7 +33,7 @@ const _: () = assert!(agri_core::route::fleet::DEFAULT_SEPARATION_M == 10.0);
 #[pyfunction]
 #[pyo3(signature = (text, *, width = 5.0, algo = "boustrophedon", vehicles = 1, speed = 5.0, transit_speed = 8.0,
     turn_radius = 0.0, clearance = 1.0, angle = None, direction_cost = "time", div = 2, headland = 1, home = None,
-    origin = None, max_vertices = 200_000, max_rows = 200_000, homes = None, separation = 10.0))]
+    origin = None, max_vertices = 200_000, max_rows = 50_000, homes = None, separation = 10.0))]
 #[allow(clippy::too_many_arguments)]
 fn plan_geojson(
     py: Python<'_>,

@@ -63,6 +63,7 @@ pub fn build_rows(
     // which is sprayed twice (on the headland). Try a few phases, keep the least spray length.
     let h = ymax - ymin;
     let centred = 0.5 * ((h / width).ceil().max(1.0) * width - h);
+    let mut centred_tiling: Option<(f64, Vec<(usize, f64, f64, f64)>)> = None;
     let mut best: Option<(f64, Vec<(usize, f64, f64, f64)>)> = None;
     // Phases are offsets from the centred tiling, in pairs ±d, so that the set is the same when
     // the sweep frame is turned half a turn (the centred tiling is symmetric about the middle).
@@ -73,11 +74,20 @@ pub fn build_rows(
         let n = (((ymax - y0) / width).ceil().max(1.0)) as usize;
         let ranges = band_ranges(cells, width, y0, n);
         let total: f64 = ranges.iter().map(|r| r.2 - r.1).sum();
-        if best.as_ref().is_none_or(|b| total < b.0 - PHASE_MIN_GAIN_M) {
+        if k == 0 {
+            centred_tiling = Some((total, ranges));
+        } else if best.as_ref().is_none_or(|b| total < b.0) {
             best = Some((total, ranges));
         }
     }
-    let Some((_, ranges)) = best else { return vec![] };
+    // The least spray length of the shifted phases, where it saves enough over the centred one.
+    // A chain of replacements each by the gain would depend on the order of the phases, which
+    // turning the field half a turn reverses.
+    let chosen = match (centred_tiling, best) {
+        (Some(c), Some(b)) => Some(if b.0 < c.0 - PHASE_MIN_GAIN_M { b } else { c }),
+        (c, b) => c.or(b),
+    };
+    let Some((_, ranges)) = chosen else { return vec![] };
     ranges
         .into_iter()
         .filter_map(|(j, x0, x1, blo)| {
@@ -86,8 +96,9 @@ pub fn build_rows(
         .collect()
 }
 
-/// A phase replaces an earlier one only if it saves this much row length, m: near-ties then keep
-/// the centred phase, so round-off (e.g. from rotating the field) cannot flip the choice.
+/// The best shifted phase replaces the centred one only if it saves this much row length, m:
+/// near-ties then keep the centred phase, so round-off (e.g. from rotating the field) cannot flip
+/// the choice.
 const PHASE_MIN_GAIN_M: f64 = 0.5;
 
 /// Pairs of band phases (±d) tried besides the centred one, d up to R/2.

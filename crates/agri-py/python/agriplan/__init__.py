@@ -63,7 +63,7 @@ def plan(
     home: Optional[typing.Sequence[float]] = None,
     origin: Optional[typing.Sequence[float]] = None,
     max_vertices: int = 200_000,
-    max_rows: int = 200_000,
+    max_rows: int = 50_000,
     homes: Optional[typing.Sequence[typing.Sequence[float]]] = None,
     separation: float = 10.0,
 ) -> Plan:

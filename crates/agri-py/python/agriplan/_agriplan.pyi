@@ -136,7 +136,7 @@ def plan_geojson(
     home: Optional[Tuple[float, float]] = None,
     origin: Optional[Tuple[float, float]] = None,
     max_vertices: int = 200000,
-    max_rows: int = 200000,
+    max_rows: int = 50000,
     homes: Optional[list[Tuple[float, float]]] = None,
     separation: float = 10.0,
 ) -> Plan: ...
