@@ -50,8 +50,8 @@ pub fn plan_invariants(field: &Field, plan: &Plan) -> Result<(), String> {
     let rep = check(field, &path_lines(plan), &CheckOptions::DEFAULT).map_err(|e| format!("the checker failed: {e}"))?;
     // The legs the planner flies outside the free space, where it must leave the field: from and
     // to a home point (which may lie outside the field: each aircraft's first and last transit,
-    // and with sorties those of every sortie), and every transit between the parts of a
-    // MultiPolygon field. Every other line must stay in.
+    // and with sorties those of every sortie), and the transits from one part of a MultiPolygon
+    // field to another. Every other line, transits inside one part included, must stay in.
     let lines = path_lines(plan);
     let several_parts = field.boundary.0.len() > 1;
     let mut ends: std::collections::BTreeMap<(u32, u32), (usize, usize)> = Default::default();
@@ -59,6 +59,16 @@ pub fn plan_invariants(field: &Field, plan: &Plan) -> Result<(), String> {
         let sortie = plan.segments.get(i).map_or(0, |s| s.sortie);
         ends.entry((l.vehicle, sortie)).and_modify(|e| e.1 = i).or_insert((i, i));
     }
+    // The part of the field (by index) a point lies in or on; None outside every part.
+    let part_of = |c: geo::Coord<f64>| {
+        use geo::Intersects;
+        field.boundary.0.iter().position(|p| geo::Polygon::new(p.exterior().clone(), vec![]).intersects(&geo::Point::from(c)))
+    };
+    // A transit from one part to another; a transit inside one part must stay in it.
+    let between_parts = |l: &agri_core::check::PathLine| {
+        let (Some(&a), Some(&b)) = (l.line.0.first(), l.line.0.last()) else { return false };
+        part_of(a) != part_of(b)
+    };
     let homes = plan.home.is_some() || plan.summary.vehicles.is_some();
     let home_leg = |i: usize| homes && ends.values().any(|&(a, b)| i == a || i == b);
     let inner: Vec<_> = lines
@@ -66,7 +76,7 @@ pub fn plan_invariants(field: &Field, plan: &Plan) -> Result<(), String> {
         .enumerate()
         .filter(|(i, l)| {
             let transit = l.kind == SegmentKind::Transit;
-            !(transit && (several_parts || home_leg(*i)))
+            !(transit && ((several_parts && between_parts(l)) || home_leg(*i)))
         })
         .map(|(_, l)| l)
         .collect();
