@@ -13,13 +13,12 @@
 //! is a terminal. The exit code is 0 when every field was planned, else the largest exit code of
 //! the failed fields (2 bad input, 3 cannot be planned, 70 internal).
 
-use crate::cmd_plan::{AlgoArg, CostArg};
+use crate::plan_opts::PlanOpts;
 use crate::common::{core_exit, read_text, write_atomic, Exit};
 use agri_core::field::{parse_field_geojson, ParseOptions};
 use agri_core::io::plan_geojson::plan_to_geojson;
 use agri_core::path::Summary;
-use agri_core::plan::{plan, plan_path, Algorithm, PlanConfig};
-use agri_core::swath::direction::DirectionCost;
+use agri_core::plan::{plan, plan_path};
 use agri_core::AgriError;
 use anyhow::{Context, Result};
 use clap::Args;
@@ -48,45 +47,10 @@ pub struct BatchArgs {
     /// fly into an obstacle.
     #[arg(long)]
     pub no_check: bool,
-    /// Planner.
-    #[arg(long, value_enum, default_value = "boustrophedon")]
-    pub algo: AlgoArg,
-    /// Spray width R, metres.
-    #[arg(long, default_value_t = 5.0)]
-    pub width: f64,
-    /// Spray speed, m/s.
-    #[arg(long, default_value_t = 5.0)]
-    pub speed: f64,
-    /// Transit speed (nozzles off), m/s.
-    #[arg(long, default_value_t = 8.0)]
-    pub transit_speed: f64,
-    /// Turn radius, m (0: stop and turn on the spot).
-    #[arg(long, default_value_t = 0.0)]
-    pub turn_radius: f64,
-    /// Distance kept from obstacles, m.
-    #[arg(long, default_value_t = 1.0)]
-    pub clearance: f64,
-    /// Fixed driving direction, degrees clockwise from north (default: searched per field).
-    #[arg(long, allow_negative_numbers = true)]
-    pub angle: Option<f64>,
-    /// Cost that chooses the driving direction.
-    #[arg(long, value_enum, default_value = "time")]
-    pub direction_cost: CostArg,
-    /// Grid planner accuracy: grid points are R/Div apart.
-    #[arg(long, default_value_t = 2)]
-    pub div: u32,
-    /// Headland passes flown first around the rim.
-    #[arg(long, default_value_t = 1)]
-    pub headland: u32,
-    /// Most field vertices accepted.
-    #[arg(long, default_value_t = agri_core::limits::DEFAULT_MAX_VERTICES)]
-    pub max_vertices: usize,
-    /// Most swath rows accepted.
-    #[arg(long, default_value_t = agri_core::limits::DEFAULT_MAX_ROWS)]
-    pub max_rows: usize,
-    /// Most waypoints accepted.
-    #[arg(long, default_value_t = agri_core::limits::DEFAULT_MAX_WAYPOINTS)]
-    pub max_waypoints: usize,
+    /// Planner, vehicle, fleet, sortie and limit options (as `plan` takes them; --home and
+    /// --refill, given as lon,lat, apply to every field).
+    #[command(flatten)]
+    pub opts: PlanOpts,
 }
 
 /// One field to plan.
@@ -105,30 +69,6 @@ struct Outcome {
     output: String,
     /// The summary, or the exit code and message.
     result: std::result::Result<Summary, (u8, String)>,
-}
-
-/// The plan configuration from the options (as `plan` builds it).
-fn config(a: &BatchArgs) -> PlanConfig {
-    let mut cfg = PlanConfig::new(a.width);
-    cfg.algorithm = match a.algo {
-        AlgoArg::Boustrophedon => Algorithm::Boustrophedon,
-        AlgoArg::Grid => Algorithm::Grid,
-    };
-    cfg.div = a.div;
-    cfg.speed_mps = a.speed;
-    cfg.transit_speed_mps = a.transit_speed;
-    cfg.turn_radius_m = a.turn_radius;
-    cfg.clearance_m = a.clearance;
-    cfg.angle_deg = a.angle;
-    cfg.direction_cost = match a.direction_cost {
-        CostArg::Time => DirectionCost::Time,
-        CostArg::Eq21 => DirectionCost::Eq21,
-    };
-    cfg.headland = a.headland;
-    cfg.max_vertices = a.max_vertices;
-    cfg.max_rows = a.max_rows;
-    cfg.max_waypoints = a.max_waypoints;
-    cfg
 }
 
 fn is_lines_file(p: &Path) -> bool {
@@ -198,13 +138,14 @@ fn classify(e: &anyhow::Error) -> (u8, String) {
 }
 
 /// Reads, plans and writes one field.
-fn plan_one(item: &Item, stem: &str, outdir: &Path, cfg: &PlanConfig, check: bool) -> Result<Summary> {
+fn plan_one(item: &Item, stem: &str, outdir: &Path, opts: &PlanOpts, check: bool) -> Result<Summary> {
     // The result line names the file already: its errors are not prefixed with the path again.
     let input = match item {
         Item::File(p) => parse_field_geojson(&read_text(p)?, &ParseOptions::default())?,
         Item::Line(n, text) => parse_field_geojson(text, &ParseOptions::default())
             .map_err(|e| anyhow::Error::new(e).context(format!("line {n}")))?,
     };
+    let cfg = &opts.config(&input.frame)?;
     let p = if check {
         plan(&input.field, cfg)?
     } else {
@@ -219,7 +160,7 @@ fn plan_one(item: &Item, stem: &str, outdir: &Path, cfg: &PlanConfig, check: boo
 }
 
 /// Runs one field, turning errors and panics into an outcome.
-fn run_one(item: &Item, source: &Path, outdir: &Path, cfg: &PlanConfig, check: bool) -> Outcome {
+fn run_one(item: &Item, source: &Path, outdir: &Path, cfg: &PlanOpts, check: bool) -> Outcome {
     let (label, stem) = match item {
         Item::File(p) => (file_name(p), file_stem(p)),
         Item::Line(n, _) => (format!("{}:{n}", file_name(source)), format!("{}-{n:04}", file_stem(source))),
@@ -263,9 +204,9 @@ fn line(o: &Outcome, check: bool) -> String {
 
 /// Runs `batch`.
 pub fn run(a: BatchArgs) -> Result<ExitCode> {
-    let cfg = config(&a);
     // Options are checked once, before any field: a bad option is the whole batch's error.
-    cfg.validate()?;
+    a.opts.base_config()?;
+    let cfg = &a.opts;
     let items = items(&a.input)?;
     std::fs::create_dir_all(&a.output).with_context(|| format!("cannot create the folder {}", a.output.display()))?;
     let pool = rayon::ThreadPoolBuilder::new()
@@ -296,7 +237,7 @@ pub fn run(a: BatchArgs) -> Result<ExitCode> {
     let mut outcomes: Vec<Outcome> = Vec::with_capacity(items.len());
     let mut print_error: Option<std::io::Error> = None;
     std::thread::scope(|s| {
-        let (items, stop, cfg, source, outdir) = (&items, &stop, &cfg, a.input.as_path(), a.output.as_path());
+        let (items, stop, cfg, source, outdir) = (&items, &stop, cfg, a.input.as_path(), a.output.as_path());
         s.spawn(move || {
             pool.install(|| {
                 items.par_iter().enumerate().for_each_with(tx, |tx, (i, item)| {

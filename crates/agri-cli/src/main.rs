@@ -12,6 +12,7 @@ mod cmd_plan;
 mod cmd_render;
 mod common;
 mod interrupt;
+mod plan_opts;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;

@@ -205,3 +205,30 @@ fn bad_input_or_option_stops_before_any_field() {
     assert!(String::from_utf8_lossy(&o.stderr).contains("--width"));
     assert!(!out.exists());
 }
+
+/// `batch` takes the fleet and sortie options of `plan` (one option set for both commands): each
+/// plan written is the one `plan` writes with the same options, byte for byte.
+#[test]
+fn fleet_and_sortie_options_give_the_plans_plan_gives() {
+    let dir = tempfile::tempdir().unwrap();
+    let fields = dir.path().join("fields");
+    std::fs::create_dir(&fields).unwrap();
+    for f in ["isoxml_js_arezzo_it.geojson", "fiboa_at_withhole_4p0ha.geojson"] {
+        std::fs::copy(sample(f), fields.join(f)).unwrap();
+    }
+    let opts = ["--vehicles", "2", "--tank-l", "20", "--endurance-min", "12", "--separation", "12"];
+    let out = dir.path().join("out");
+    let o = cli().arg("batch").arg(&fields).arg("-o").arg(&out).args(opts).output().unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    for f in ["isoxml_js_arezzo_it", "fiboa_at_withhole_4p0ha"] {
+        let single = dir.path().join(format!("{f}.single.geojson"));
+        let p = cli().arg("plan").arg(fields.join(format!("{f}.geojson"))).arg("-o").arg(&single).args(opts).output().unwrap();
+        assert!(p.status.success(), "{}", String::from_utf8_lossy(&p.stderr));
+        let batch = std::fs::read(out.join(format!("{f}.plan.geojson"))).unwrap();
+        assert!(batch == std::fs::read(&single).unwrap(), "{f}: batch and plan differ");
+        let doc: serde_json::Value = serde_json::from_slice(&batch).unwrap();
+        let feats = doc["features"].as_array().unwrap();
+        assert!(feats.iter().any(|x| x["properties"]["vehicle"] == 1), "{f}: a second aircraft flies");
+        assert!(feats.iter().any(|x| x["properties"]["sortie"].as_u64().is_some_and(|k| k > 0)), "{f}: several sorties");
+    }
+}
