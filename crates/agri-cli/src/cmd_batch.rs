@@ -14,12 +14,11 @@
 //! the failed fields (2 bad input, 3 cannot be planned, 70 internal).
 
 use crate::plan_opts::PlanOpts;
-use crate::common::{core_exit, read_text, write_atomic, Exit};
+use crate::common::{exit_and_message, read_text, write_atomic, Exit};
 use agri_core::field::{parse_field_geojson, ParseOptions};
 use agri_core::io::plan_geojson::plan_to_geojson;
 use agri_core::path::Summary;
 use agri_core::plan::{plan, plan_path};
-use agri_core::AgriError;
 use anyhow::{Context, Result};
 use clap::Args;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressState, ProgressStyle};
@@ -121,22 +120,6 @@ fn items(input: &Path) -> Result<Vec<Item>> {
     Err(bad(format!("{}: no such folder or file", input.display())))
 }
 
-/// The exit code and one-line message of an error.
-fn classify(e: &anyhow::Error) -> (u8, String) {
-    let code = if let Some(x) = e.downcast_ref::<Exit>() {
-        x.code
-    } else if let Some(c) = e.downcast_ref::<AgriError>() {
-        core_exit(c)
-    } else {
-        2
-    };
-    let mut msg = format!("{e}");
-    for cause in e.chain().skip(1) {
-        msg.push_str(&format!(": {cause}"));
-    }
-    (code, msg.replace('\n', " "))
-}
-
 /// Reads, plans and writes one field.
 fn plan_one(item: &Item, stem: &str, outdir: &Path, opts: &PlanOpts, check: bool) -> Result<Summary> {
     // The result line names the file already: its errors are not prefixed with the path again.
@@ -169,7 +152,7 @@ fn run_one(item: &Item, source: &Path, outdir: &Path, cfg: &PlanOpts, check: boo
     let r = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| plan_one(item, &stem, outdir, cfg, check)));
     let result = match r {
         Ok(Ok(s)) => Ok(s),
-        Ok(Err(e)) => Err(classify(&e)),
+        Ok(Err(e)) => Err(exit_and_message(&e)),
         Err(payload) => {
             let what = payload
                 .downcast_ref::<&str>()

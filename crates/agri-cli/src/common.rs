@@ -41,6 +41,14 @@ pub fn report(e: anyhow::Error) -> ExitCode {
             return ExitCode::SUCCESS;
         }
     }
+    let (code, msg) = exit_and_message(&e);
+    eprintln!("agri-cli: error: {msg}");
+    ExitCode::from(code)
+}
+
+/// The exit code of an error (its [`Exit`], the core error's, else 2: bad input) and its message
+/// on one line, the causes joined with ": ".
+pub fn exit_and_message(e: &anyhow::Error) -> (u8, String) {
     let code = if let Some(x) = e.downcast_ref::<Exit>() {
         x.code
     } else if let Some(c) = e.downcast_ref::<AgriError>() {
@@ -52,8 +60,7 @@ pub fn report(e: anyhow::Error) -> ExitCode {
     for cause in e.chain().skip(1) {
         msg.push_str(&format!(": {cause}"));
     }
-    eprintln!("agri-cli: error: {}", msg.replace('\n', " "));
-    ExitCode::from(code)
+    (code, msg.replace('\n', " "))
 }
 
 /// Reads a text file, naming it in the error.

@@ -8,7 +8,7 @@
 //! the piece after it the previous band's rows, and the two pieces each other (at a corner of
 //! the loop), least.
 
-use super::quad::{bounds, overlap, rect, strip, Quad};
+use super::quad::{bounds, overlap, rect, strip, Quad, QuadGrid};
 use crate::geom::{dist, SweepFrame};
 use geo::Coord;
 
@@ -259,7 +259,6 @@ fn label_by_rows<'a>(sweep: &'a [Coord<f64>], width: f64, rows: &Rows, fallback:
 /// own neighbours along the loop, whose overlap at a corner the cut takes care of).
 fn relabel_by_loops(ls: &mut [Labelled<'_>], width: f64) {
     // Every stretch's strips, and a grid of their boxes.
-    let cell = width.max(1e-6);
     let mut quads: Vec<(usize, usize, Quad)> = Vec::new();
     for (li, l) in ls.iter().enumerate() {
         for k in 0..l.labels.len() {
@@ -268,31 +267,11 @@ fn relabel_by_loops(ls: &mut [Labelled<'_>], width: f64) {
             }
         }
     }
-    let key = |p: Coord<f64>| ((p.x / cell).floor() as i64, (p.y / cell).floor() as i64);
-    let mut grid: std::collections::BTreeMap<(i64, i64), Vec<usize>> = Default::default();
-    for (qi, (_, _, q)) in quads.iter().enumerate() {
-        let (lo, hi) = bounds(q);
-        let (a, b) = (key(lo), key(hi));
-        for gx in a.0..=b.0 {
-            for gy in a.1..=b.1 {
-                grid.entry((gx, gy)).or_default().push(qi);
-            }
-        }
-    }
+    let grid = QuadGrid::new(quads.iter().map(|(_, _, q)| q), width);
     // Pairs of overlapping stretches of loop, far enough apart along their loop.
     let mut pairs: Vec<(usize, usize, usize, usize, f64)> = Vec::new();
     for (qi, (li, k, q)) in quads.iter().enumerate() {
-        let (lo, hi) = bounds(q);
-        let (a, b) = (key(lo), key(hi));
-        let mut seen: Vec<usize> = Vec::new();
-        for gx in a.0..=b.0 {
-            for gy in a.1..=b.1 {
-                seen.extend(grid.get(&(gx, gy)).into_iter().flatten().copied().filter(|&o| o > qi));
-            }
-        }
-        seen.sort_unstable();
-        seen.dedup();
-        for o in seen {
+        for o in grid.later_neighbours(qi, q) {
             let (lj, kj, ref r) = quads[o];
             if lj == *li && (kj as f64 - *k as f64).abs() * ls[lj].step < 2.0 * width {
                 continue;
@@ -532,30 +511,9 @@ pub(super) fn residual(pieces: &[Vec<(Vec<Coord<f64>>, usize)>], frame: SweepFra
             id += 1;
         }
     }
-    let cell = width.max(1e-6);
-    let key = |p: Coord<f64>| ((p.x / cell).floor() as i64, (p.y / cell).floor() as i64);
-    let mut grid: std::collections::BTreeMap<(i64, i64), Vec<usize>> = Default::default();
-    for (qi, (_, _, q)) in quads.iter().enumerate() {
-        let (lo, hi) = bounds(q);
-        let (a, b) = (key(lo), key(hi));
-        for gx in a.0..=b.0 {
-            for gy in a.1..=b.1 {
-                grid.entry((gx, gy)).or_default().push(qi);
-            }
-        }
-    }
+    let grid = QuadGrid::new(quads.iter().map(|(_, _, q)| q), width);
     for (qi, (band, _, q)) in quads.iter().enumerate() {
-        let (lo, hi) = bounds(q);
-        let (a, b) = (key(lo), key(hi));
-        let mut seen: Vec<usize> = Vec::new();
-        for gx in a.0..=b.0 {
-            for gy in a.1..=b.1 {
-                seen.extend(grid.get(&(gx, gy)).into_iter().flatten().copied().filter(|&o| o > qi && quads[o].0 != *band));
-            }
-        }
-        seen.sort_unstable();
-        seen.dedup();
-        for o in seen {
+        for o in grid.later_neighbours(qi, q).into_iter().filter(|&o| quads[o].0 != *band) {
             let area = overlap(q, &quads[o].2);
             if area > AREA_EPS_M2 {
                 charge(*band, quads[o].0, area);

@@ -104,3 +104,47 @@ mod tests {
         assert!(strip(c(1.0, 1.0), c(1.0, 1.0), 1.0).is_none());
     }
 }
+
+/// The quads' bounding boxes on a grid of square cells, to find the quads that may overlap one
+/// without testing every pair.
+pub(super) struct QuadGrid {
+    cell: f64,
+    cells: std::collections::BTreeMap<(i64, i64), Vec<usize>>,
+}
+
+impl QuadGrid {
+    /// The grid of `quads` (indexed in iteration order) with cells `cell` wide (at least 1 µm).
+    pub(super) fn new<'a>(quads: impl IntoIterator<Item = &'a Quad>, cell: f64) -> QuadGrid {
+        let mut g = QuadGrid { cell: cell.max(1e-6), cells: Default::default() };
+        for (qi, q) in quads.into_iter().enumerate() {
+            let (a, b) = g.cell_range(q);
+            for gx in a.0..=b.0 {
+                for gy in a.1..=b.1 {
+                    g.cells.entry((gx, gy)).or_default().push(qi);
+                }
+            }
+        }
+        g
+    }
+
+    /// The grid cells of `q`'s bounding box: (lowest, highest).
+    fn cell_range(&self, q: &Quad) -> ((i64, i64), (i64, i64)) {
+        let key = |p: Coord<f64>| ((p.x / self.cell).floor() as i64, (p.y / self.cell).floor() as i64);
+        let (lo, hi) = bounds(q);
+        (key(lo), key(hi))
+    }
+
+    /// The quads after `qi` whose boxes share a grid cell with `q`'s, ascending, each once.
+    pub(super) fn later_neighbours(&self, qi: usize, q: &Quad) -> Vec<usize> {
+        let (a, b) = self.cell_range(q);
+        let mut seen: Vec<usize> = Vec::new();
+        for gx in a.0..=b.0 {
+            for gy in a.1..=b.1 {
+                seen.extend(self.cells.get(&(gx, gy)).into_iter().flatten().copied().filter(|&o| o > qi));
+            }
+        }
+        seen.sort_unstable();
+        seen.dedup();
+        seen
+    }
+}
