@@ -63,37 +63,55 @@ pub fn build_rows(
     // which is sprayed twice (on the headland). Try a few phases, keep the least spray length.
     let h = ymax - ymin;
     let centred = 0.5 * ((h / width).ceil().max(1.0) * width - h);
-    let mut centred_tiling: Option<(f64, Vec<(usize, f64, f64, f64)>)> = None;
-    let mut best: Option<(f64, Vec<(usize, f64, f64, f64)>)> = None;
+    // (level: d in steps of R / (2 BAND_PHASES), total row length, rows); level 0 is centred.
+    let mut tilings: Vec<(usize, f64, Vec<(usize, f64, f64, f64)>)> = Vec::new();
     // Phases are offsets from the centred tiling, in pairs ±d, so that the set is the same when
     // the sweep frame is turned half a turn (the centred tiling is symmetric about the middle).
     for k in 0..=2 * BAND_PHASES {
-        let d = width * ((k + 1) / 2) as f64 / (2 * BAND_PHASES) as f64;
+        let level = (k + 1) / 2;
+        let d = width * level as f64 / (2 * BAND_PHASES) as f64;
         let shift = centred + if k % 2 == 1 { d } else { -d };
         let y0 = ymin - shift.rem_euclid(width);
         let n = (((ymax - y0) / width).ceil().max(1.0)) as usize;
         let ranges = band_ranges(cells, width, y0, n);
         let total: f64 = ranges.iter().map(|r| r.2 - r.1).sum();
-        if k == 0 {
-            centred_tiling = Some((total, ranges));
-        } else if best.as_ref().is_none_or(|b| total < b.0) {
-            best = Some((total, ranges));
-        }
+        tilings.push((level, total, ranges));
     }
-    // The least spray length of the shifted phases, where it saves enough over the centred one.
-    // A chain of replacements each by the gain would depend on the order of the phases, which
-    // turning the field half a turn reverses.
-    let chosen = match (centred_tiling, best) {
-        (Some(c), Some(b)) => Some(if b.0 < c.0 - PHASE_MIN_GAIN_M { b } else { c }),
-        (c, b) => c.or(b),
-    };
-    let Some((_, ranges)) = chosen else { return vec![] };
+    let chosen = choose_phase(tilings);
+    let Some(ranges) = chosen else { return vec![] };
     ranges
         .into_iter()
         .filter_map(|(j, x0, x1, blo)| {
             cut_around_small(j, blo + 0.5 * width, x0, x1, type_a, blo, blo + width, clearance)
         })
         .collect()
+}
+
+/// The rows of the phase to fly, from the tilings of `build_rows` (level 0, the centred one,
+/// first). Shifted phases within [`PHASE_MIN_GAIN_M`] of the least length are candidates; the
+/// smallest shift with one candidate is taken (or with two, at ±R/2: one tiling), and replaces
+/// the centred phase only if it saves the gain. Every step is unchanged by turning the field
+/// half a turn, which swaps +d and −d: a chain of replacements depended on the phases' order,
+/// and a pair ±d of equal length has no choice between them that survives the turn (the
+/// centred phase, or a larger shift, is taken instead).
+fn choose_phase(tilings: Vec<(usize, f64, Vec<(usize, f64, f64, f64)>)>) -> Option<Vec<(usize, f64, f64, f64)>> {
+    let mut tilings = tilings.into_iter();
+    let (_, centred_total, centred) = tilings.next()?;
+    let shifted: Vec<_> = tilings.collect();
+    let least = shifted.iter().map(|t| t.1).fold(f64::INFINITY, f64::min);
+    let candidate = |t: &(usize, f64, Vec<(usize, f64, f64, f64)>)| t.1 <= least + PHASE_MIN_GAIN_M;
+    let pick = (1..=BAND_PHASES).find_map(|level| {
+        let mut at = shifted.iter().filter(|t| t.0 == level && candidate(t));
+        match (at.next(), at.next()) {
+            (Some(t), None) => Some(t),
+            (Some(t), Some(_)) if level == BAND_PHASES => Some(t), // ±R/2: the same tiling
+            _ => None,
+        }
+    });
+    match pick {
+        Some(t) if t.1 < centred_total - PHASE_MIN_GAIN_M => Some(t.2.clone()),
+        _ => Some(centred),
+    }
 }
 
 /// The best shifted phase replaces the centred one only if it saves this much row length, m:
