@@ -22,7 +22,7 @@ use agri_core::geom::dist;
 use agri_core::path::timing::Speeds;
 use agri_core::path::{Plan, SegmentKind};
 use agri_core::plan::{plan, plan_path, PlanConfig};
-use agri_core::route::sortie::{cut, within_limits, Limits, RefillSpace, Strategy};
+use agri_core::route::sortie::{cut, within_limits, Limits, Refill, RefillSpace, Strategy};
 use geo::Coord;
 
 fn spray_lines(p: &Plan) -> Vec<Vec<Coord<f64>>> {
@@ -157,8 +157,70 @@ fn one_limit_binds(rows: &[agri_core::path::SortieSummary], lim: &Limits) -> boo
     body.iter().all(|r| r.volume_l >= lim.tank_l * (1.0 - 1e-6)) || body.iter().all(|r| r.flight_time_s >= lim.flight_s - 1.0)
 }
 
+/// Where the aircraft refills on the public fields.
+#[derive(Clone, Copy, PartialEq)]
+enum Mode {
+    /// At the uncut mission's start.
+    Start,
+    /// On the field's edge, a crew following.
+    Edge,
+}
+
+/// The take-off and landing points of `p`'s sorties with [`Refill::Edge`]: every one on the
+/// field's edge (a field ring, to 1 mm), each sortie taking off where the one before landed, and
+/// not before the crew could have driven there (at least the straight line from the take-off
+/// point of the sortie before, at `crew_mps`) and refilled. The problems found, if any.
+pub fn edge_problems(p: &Plan, field: &agri_core::field::Field, crew_mps: f64, refill_s: f64) -> Vec<String> {
+    use std::collections::BTreeMap;
+    let on_edge = |c: Coord<f64>| {
+        field.boundary.0.iter().any(|part| {
+            part.exterior().0.windows(2).any(|w| dist(agri_core::geom::closest_on_segment(c, w[0], w[1]), c) < 1e-3)
+        })
+    };
+    let mut out = Vec::new();
+    let mut wps: BTreeMap<(u32, u32), Vec<&agri_core::path::Waypoint>> = BTreeMap::new();
+    for w in &p.waypoints {
+        wps.entry((w.vehicle, w.sortie)).or_default().push(w);
+    }
+    // Per aircraft, the sortie before: where and when it took off, where it landed.
+    let mut before: BTreeMap<u32, (Coord<f64>, f64, Coord<f64>)> = BTreeMap::new();
+    for (&(v, k), w) in &wps {
+        let (first, last) = (w[0], w[w.len() - 1]);
+        for (what, c) in [("takes off", first.pos), ("lands", last.pos)] {
+            if !on_edge(c) {
+                out.push(format!("vehicle {v} sortie {k} {what} off the field's edge at ({:.2}, {:.2})", c.x, c.y));
+            }
+        }
+        if let Some(&(off, t_off, landed)) = before.get(&v) {
+            if dist(landed, first.pos) > 1e-6 {
+                out.push(format!("vehicle {v} sortie {k} takes off {:.2} m from where the sortie before landed", dist(landed, first.pos)));
+            }
+            let crew = t_off + dist(off, landed) / crew_mps + refill_s;
+            if first.t_s < crew - 1e-6 {
+                out.push(format!("vehicle {v} sortie {k} takes off at {:.1} s, before its crew can be there and refill ({crew:.1} s)", first.t_s));
+            }
+        }
+        before.insert(v, (first.pos, first.t_s, last.pos));
+    }
+    out
+}
+
 #[test]
 fn every_public_field_in_sorties() {
+    public_fields_in_sorties(Mode::Start);
+}
+
+/// Refilled along the field's edge, a crew following: no field is out of reach (the 500 ha
+/// fields included), every sortie takes off where the one before landed, on the edge, and not
+/// before its crew can be there; the same invariants as above otherwise. The table's summary
+/// line counts the fields within one of the issue's bound with the uncut flight time,
+/// max(⌈total volume / tank⌉, ⌈uncut flight time / usable endurance⌉).
+#[test]
+fn every_public_field_in_sorties_refilled_along_the_edge() {
+    public_fields_in_sorties(Mode::Edge);
+}
+
+fn public_fields_in_sorties(mode: Mode) {
     let started = std::time::Instant::now();
     let files = public_fields();
     assert!(files.len() >= 50, "expected the sample fields in fields/, found {}", files.len());
@@ -167,8 +229,9 @@ fn every_public_field_in_sorties() {
     let mut max_seam = 0.0f64;
     let mut mixed = Vec::new();
     let mut within_one = 0;
-    println!("| field | ha | sorties | ⌈V/tank⌉ | ⌈T uncut/E⌉ | ⌈T greedy/E⌉ | max L | max flight min | out+back % | uncut min | sorties min | greedy min (n) | fastest min (n) | Δ coverage % | Δ overlap % |");
-    println!("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|");
+    let (mut within_literal, mut beyond_literal) = (0, Vec::new());
+    println!("| field | ha | sorties | ⌈V/tank⌉ | ⌈T uncut/E⌉ | ⌈T greedy/E⌉ | max L | max flight min | out+back % | uncut min | sorties min | greedy min (n) | fastest min (n) | crew wait % | Δ coverage % | Δ overlap % |");
+    println!("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|");
     // SORTIES_FIELDS=a,b limits the run to the fields whose name contains one of them.
     let only: Vec<String> = std::env::var("SORTIES_FIELDS").map(|v| v.split(',').map(String::from).collect()).unwrap_or_default();
     for f in files.iter().filter(|f| only.is_empty() || only.iter().any(|o| stem(f).contains(o.as_str()))) {
@@ -180,11 +243,16 @@ fn every_public_field_in_sorties() {
         c.tank_l = Some(20.0);
         c.rate_l_ha = 20.0;
         c.endurance_min = Some(12.0);
+        c.refill_edge = mode == Mode::Edge;
         let lim = Limits::from_config(&c).unwrap();
         let uncut = plan(&input.field, &base).unwrap();
         let ha = uncut.summary.sprayable_area_m2 / 1e4;
         let p = match plan(&input.field, &c) {
             Ok(p) => p,
+            Err(e) if mode == Mode::Edge => {
+                failures.push(format!("{name}: {e}"));
+                continue;
+            }
             Err(e) => {
                 // Out of reach only where the straight line to the farthest spray point and
                 // back alone takes longer than the usable flight time: no cut can help there.
@@ -216,8 +284,8 @@ fn every_public_field_in_sorties() {
         let space = RefillSpace::new(&input.field, &c).unwrap();
         let speeds = Speeds { spray: c.speed_mps, transit: c.transit_speed_mps, accel: c.accel_mps2 };
         let (mut g, mut fast) = (path.clone(), path);
-        cut(&mut g, &space, &lim, &speeds, None, Strategy::Greedy).unwrap();
-        cut(&mut fast, &space, &lim, &speeds, None, Strategy::Fastest).unwrap();
+        cut(&mut g, &space, &lim, &speeds, Refill::from_config(&c), Strategy::Greedy).unwrap();
+        cut(&mut fast, &space, &lim, &speeds, Refill::from_config(&c), Strategy::Fastest).unwrap();
         let count = |q: &Plan| q.summary.sorties.as_ref().map_or(0, |r| r.len());
         // The flight time the work takes when each sortie flies until a limit, the flights out and
         // back included (the "total time" with what no sortie avoids; not a strict lower
@@ -225,10 +293,12 @@ fn every_public_field_in_sorties() {
         let needed: f64 = g.summary.sorties.as_ref().unwrap().iter().map(|r| r.flight_time_s).sum();
         let lb_f = (needed / lim.flight_s).ceil() as usize;
         let end = |q: &Plan| q.waypoints.iter().map(|w| w.t_s).fold(0.0, f64::max);
+        let flown: f64 = rows.iter().map(|r| r.flight_time_s).sum();
+        let wait_pct = 100.0 * (end(&p) - flown - c.refill_s * (n - 1) as f64).max(0.0) / end(&p).max(1e-9);
         let d_cov = p.summary.coverage_pct - uncut.summary.coverage_pct;
         let d_ovl = p.summary.overlap_pct - uncut.summary.overlap_pct;
         println!(
-            "| {name} | {ha:.1} | {n} | {lb_v} | {lb_t} | {lb_f} | {:.2} | {:.2} | {:.0} | {:.1} | {:.1} | {:.1} ({}) | {:.1} ({}) | {:.0e} | {:.0e} |",
+            "| {name} | {ha:.1} | {n} | {lb_v} | {lb_t} | {lb_f} | {:.2} | {:.2} | {:.0} | {:.1} | {:.1} | {:.1} ({}) | {:.1} ({}) | {wait_pct:.1} | {:.0e} | {:.0e} |",
             rows.iter().map(|r| r.volume_l).fold(0.0, f64::max),
             rows.iter().map(|r| r.flight_time_s).fold(0.0, f64::max) / 60.0,
             travel_pct(&p),
@@ -244,9 +314,15 @@ fn every_public_field_in_sorties() {
         if !within_limits(&rows, &lim) {
             failures.push(format!("{name}: a sortie over the limits"));
         }
-        // The refill point is the uncut mission's start (no home, no --refill).
-        for problem in limits_problems(&p, &lim, Some(uncut.segments[0].points[0])) {
+        // The refill point is the uncut mission's start (no home, no --refill), or the edge.
+        let at = (mode == Mode::Start).then(|| uncut.segments[0].points[0]);
+        for problem in limits_problems(&p, &lim, at) {
             failures.push(format!("{name}: {problem}"));
+        }
+        if mode == Mode::Edge {
+            for problem in edge_problems(&p, &input.field, c.crew_speed_mps, c.refill_s) {
+                failures.push(format!("{name}: {problem}"));
+            }
         }
         if !rebuilds(&spray_lines(&uncut), &spray_lines(&p)) {
             failures.push(format!("{name}: the sorties' spray does not rebuild the uncut plan's"));
@@ -261,6 +337,12 @@ fn every_public_field_in_sorties() {
         // Within one of the bound wherever one limit ends every greedy sortie; elsewhere the limit
         // that binds changes along the path (the tank near the refill point, the battery far
         // from it or along long transits between cells) and no bound of this form holds.
+        // The bound itself, with the uncut flight time: reported.
+        if n <= lb_v.max(lb_t) + 1 {
+            within_literal += 1;
+        } else {
+            beyond_literal.push(format!("{name} {n}/{}", lb_v.max(lb_t)));
+        }
         let lb = lb_v.max(lb_f);
         if n <= lb + 1 {
             within_one += 1;
@@ -274,6 +356,7 @@ fn every_public_field_in_sorties() {
         }
     }
     println!("\nwithin one of the bound: {within_one}; beyond it, with the binding limit changing along the path (sorties/bound): {mixed:?}");
+    println!("within one of max(⌈V/tank⌉, ⌈T uncut/E⌉): {within_literal}; beyond it (sorties/bound): {beyond_literal:?}");
     println!("out of reach: {out_of_reach:?}; largest overlap from split lines {max_seam:.1e} %; {:.1} s", started.elapsed().as_secs_f64());
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
@@ -287,7 +370,7 @@ mod random_fields {
     use agri_core::path::timing::Speeds;
     use agri_core::path::SegmentKind;
     use agri_core::plan::{plan, plan_path, PlanConfig};
-    use agri_core::route::sortie::{cut, within_limits, Limits, RefillSpace, Strategy as Cut};
+    use agri_core::route::sortie::{cut, within_limits, Limits, Refill, RefillSpace, Strategy as Cut};
     use geo::Coord;
     use agri_core::AgriError;
     use geo::{LineString, MultiPolygon, Polygon};
@@ -320,6 +403,8 @@ mod random_fields {
         reserve: f64,
         refill_s: f64,
         refill: Option<(f64, f64)>,
+        /// Refill along the field's edge instead (then `refill` is not used).
+        edge: bool,
     }
 
     fn case() -> impl Strategy<Value = Case> {
@@ -327,10 +412,10 @@ mod random_fields {
             (60.0..250.0f64, prop::collection::vec(0.0..1.0f64, 5..30), prop::collection::vec((0.0..1.0f64, 0.0..1.0f64, 0.02..0.08f64), 0..3)),
             (3.0..10.0f64, 0.0..180.0f64, 0u32..2),
             (prop::option::of(0.5..40.0f64), 5.0..40.0f64, prop::option::of(2.0..20.0f64), 0.0..0.4f64, 0.0..300.0f64),
-            prop::option::of((-1.5..1.5f64, -1.5..1.5f64)),
+            (prop::option::of((-1.5..1.5f64, -1.5..1.5f64)), prop::bool::weighted(0.3)),
         )
             .prop_filter("a tank or a battery", |(_, _, (t, _, e, _, _), _)| t.is_some() || e.is_some())
-            .prop_map(|((size, radii, holes), (width, angle, headland), (tank, rate, endurance, reserve, refill_s), refill)| Case {
+            .prop_map(|((size, radii, holes), (width, angle, headland), (tank, rate, endurance, reserve, refill_s), (refill, edge))| Case {
                 size,
                 radii,
                 holes,
@@ -343,6 +428,7 @@ mod random_fields {
                 reserve,
                 refill_s,
                 refill,
+                edge,
             })
     }
 
@@ -377,7 +463,8 @@ mod random_fields {
             let Ok(uncut) = plan(&f, &base) else { return Ok(()) }; // fields too narrow for the width
             let mut cfg = base.clone();
             (cfg.tank_l, cfg.rate_l_ha, cfg.endurance_min, cfg.reserve, cfg.refill_s) = (c.tank, c.rate, c.endurance, c.reserve, c.refill_s);
-            cfg.refill = c.refill.map(|(x, y)| Coord { x: x * c.size, y: y * c.size });
+            cfg.refill = if c.edge { None } else { c.refill.map(|(x, y)| Coord { x: x * c.size, y: y * c.size }) };
+            cfg.refill_edge = c.edge;
             let lim = Limits::from_config(&cfg).unwrap();
             let refill = cfg.refill.unwrap_or(uncut.segments[0].points[0]);
             let p = match plan(&f, &cfg) {
@@ -386,8 +473,9 @@ mod random_fields {
                     // Only where some spray point is so far that flying there and back along the
                     // free space takes most of the flight time.
                     let space = RefillSpace::new(&f, &cfg).unwrap();
+                    let from = |q: Coord<f64>| if c.edge { space.landing(q).unwrap_or(q) } else { refill };
                     let far = uncut.segments.iter().filter(|s| s.kind == SegmentKind::Spray).flat_map(|s| s.points.iter())
-                        .map(|&q| agri_core::geom::polyline_length(&space.path(refill, q))).fold(0.0, f64::max);
+                        .map(|&q| agri_core::geom::polyline_length(&space.path(from(q), q))).fold(0.0, f64::max);
                     prop_assert!(2.0 * far / cfg.transit_speed_mps > 0.8 * lim.flight_s, "{m}: farthest {far:.0} m");
                     return Ok(());
                 }
@@ -395,24 +483,29 @@ mod random_fields {
             };
             let rows = p.summary.sorties.clone().unwrap();
             prop_assert!(within_limits(&rows, &lim), "{rows:?}");
-            let problems = limits_problems(&p, &lim, Some(refill));
+            let mut problems = limits_problems(&p, &lim, (!c.edge).then_some(refill));
+            if c.edge {
+                problems.extend(super::edge_problems(&p, &f, cfg.crew_speed_mps, c.refill_s));
+            }
             prop_assert!(problems.is_empty(), "{problems:?}");
             prop_assert!(rebuilds(&spray_lines(&uncut), &spray_lines(&p)));
             prop_assert!((p.summary.coverage_pct - uncut.summary.coverage_pct).abs() < 1e-5);
             let seam = 100.0 * split_overlap_m2(&spray_lines(&uncut), &spray_lines(&p), c.width) / uncut.summary.sprayable_area_m2;
             prop_assert!((p.summary.overlap_pct - uncut.summary.overlap_pct - seam).abs() < 1e-5);
-            // Every sortie takes off and lands at the refill point; the time includes the refills.
+            // Every sortie takes off and lands at the refill point; the time includes the refills
+            // (and, on the edge, the waits for the crew).
             for k in 0..rows.len() as u32 {
                 let w: Vec<_> = p.waypoints.iter().filter(|w| w.sortie == k).collect();
-                prop_assert!(dist(w[0].pos, refill) < 1e-9 && dist(w[w.len() - 1].pos, refill) < 1e-9);
+                prop_assert!(c.edge || (dist(w[0].pos, refill) < 1e-9 && dist(w[w.len() - 1].pos, refill) < 1e-9));
             }
             let flown: f64 = rows.iter().map(|r| r.flight_time_s).sum();
-            prop_assert!((p.summary.est_time_s - flown - c.refill_s * (rows.len() - 1) as f64).abs() < 1e-6);
+            let waits = p.summary.est_time_s - flown - c.refill_s * (rows.len() - 1) as f64;
+            prop_assert!(if c.edge { waits > -1e-6 } else { waits.abs() < 1e-6 }, "{waits} s unaccounted for");
             // Counts: never more than the greedy cut; within one of the bound where one limit binds.
             let mut g = plan_path(&f, &cfg).unwrap();
             let space = RefillSpace::new(&f, &cfg).unwrap();
             let speeds = Speeds { spray: cfg.speed_mps, transit: cfg.transit_speed_mps, accel: cfg.accel_mps2 };
-            cut(&mut g, &space, &lim, &speeds, cfg.refill, Cut::Greedy).unwrap();
+            cut(&mut g, &space, &lim, &speeds, Refill::from_config(&cfg), Cut::Greedy).unwrap();
             let n = rows.len();
             prop_assert!(n <= g.summary.sorties.as_ref().unwrap().len());
             let greedy_rows = g.summary.sorties.as_ref().unwrap();

@@ -278,5 +278,27 @@ pub fn plan_field(data: &[u8]) {
     // Several aircraft now and then (0 and 65 must be refused).
     cfg.vehicles = pick(&mut u, &[1, 1, 1, 1, 2, 3, 8, 0, 65]);
     cfg.separation_m = number(&mut u, scale, &[10.0, 10.0, 0.0, 1.0, 50.0]);
+    // Sorties now and then: a tank, a battery or both, refilled at the start, a point or the edge.
+    if u.ratio(1, 4).unwrap_or(false) {
+        if u.ratio(2, 3).unwrap_or(false) {
+            cfg.tank_l = Some(number(&mut u, 1.0, &[20.0, 5.0, 300.0]));
+        }
+        if cfg.tank_l.is_none() || u.ratio(1, 2).unwrap_or(false) {
+            cfg.endurance_min = Some(number(&mut u, 1.0, &[12.0, 3.0, 0.5, 60.0]));
+        }
+        cfg.refill_s = number(&mut u, 1.0, &[120.0, 0.0, 30.0]);
+        match pick(&mut u, &[0, 0, 1, 2, 2]) {
+            1 => {
+                let rx = size * f64::from(u.arbitrary::<i8>().unwrap_or(0)) / 64.0;
+                let ry = size * f64::from(u.arbitrary::<i8>().unwrap_or(0)) / 64.0;
+                cfg.refill = Some(geo::Coord { x: rx, y: ry });
+            }
+            2 => {
+                cfg.refill_edge = true;
+                cfg.crew_speed_mps = number(&mut u, 1.0, &[3.0, 0.5, 30.0]);
+            }
+            _ => {}
+        }
+    }
     plan_and_check(&input.field, &cfg);
 }

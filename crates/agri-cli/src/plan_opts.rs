@@ -87,10 +87,16 @@ pub struct PlanOpts {
     /// Time on the ground between two sorties (refill and battery swap), s.
     #[arg(long, default_value_t = 120.0)]
     pub refill_s: f64,
-    /// Refill point, lon,lat (x,y for a local field): every sortie takes off and lands there
-    /// (default: --home, else the mission start).
-    #[arg(long, value_parser = parse_pair, allow_hyphen_values = true)]
-    pub refill: Option<[f64; 2]>,
+    /// Where sorties refill: a point lon,lat (x,y for a local field) where every sortie takes
+    /// off and lands, or `edge`: anywhere on the field's edge, a ground crew driving along it
+    /// behind the aircraft (each sortie lands at the edge point nearest where it stops and takes
+    /// off again from there). Default: --home, else the mission start.
+    #[arg(long, value_parser = parse_refill, allow_hyphen_values = true)]
+    pub refill: Option<RefillArg>,
+    /// Speed of the ground crew along the field's edge with `--refill edge`, m/s: an aircraft
+    /// that lands before its crew arrives waits on the ground.
+    #[arg(long, default_value_t = agri_core::plan::DEFAULT_CREW_SPEED_MPS)]
+    pub crew_speed: f64,
     /// Most field vertices accepted.
     #[arg(long, default_value_t = agri_core::limits::DEFAULT_MAX_VERTICES)]
     pub max_vertices: usize,
@@ -131,6 +137,8 @@ impl PlanOpts {
             // The library ignores a refill point without limits; on the command line it is a mistake.
             return Err(AgriError::option("refill", "is used only with sorties: give --tank-l or --endurance-min too"));
         }
+        cfg.refill_edge = self.refill == Some(RefillArg::Edge);
+        cfg.crew_speed_mps = self.crew_speed;
         cfg.vehicles = self.vehicles;
         cfg.separation_m = self.separation;
         cfg.validate()?;
@@ -142,7 +150,10 @@ impl PlanOpts {
     pub fn config(&self, frame: &LocalFrame) -> Result<PlanConfig, AgriError> {
         let mut cfg = self.base_config()?;
         let local = |p: &[f64; 2]| frame.to_local(Coord { x: p[0], y: p[1] });
-        cfg.refill = self.refill.as_ref().map(local);
+        cfg.refill = match &self.refill {
+            Some(RefillArg::Point(p)) => Some(local(p)),
+            Some(RefillArg::Edge) | None => None,
+        };
         let homes: Vec<Coord<f64>> = self.home.iter().map(local).collect();
         match homes.as_slice() {
             [] => {}
@@ -151,4 +162,21 @@ impl PlanOpts {
         }
         Ok(cfg)
     }
+}
+
+/// The value of `--refill`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum RefillArg {
+    /// A refill point, lon,lat (x,y for a local field).
+    Point([f64; 2]),
+    /// Anywhere on the field's edge.
+    Edge,
+}
+
+/// Parses `--refill`: `edge`, or a point as [`parse_pair`] reads it.
+pub fn parse_refill(s: &str) -> std::result::Result<RefillArg, String> {
+    if s.trim().eq_ignore_ascii_case("edge") {
+        return Ok(RefillArg::Edge);
+    }
+    parse_pair(s).map(RefillArg::Point).map_err(|e| format!("{e}, or edge"))
 }

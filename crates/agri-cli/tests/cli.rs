@@ -239,3 +239,52 @@ fn sorties_from_the_cli_write_one_mission_per_sortie() {
     assert_refused(&square, &["--refill", "8.03,52.36"], &["refill", "--tank-l"]);
     assert_refused(&square, &["--tank-l", "20", "--refill-s", "1e9"], &["refill-s"]);
 }
+
+/// `--refill edge`: every sortie's mission takes off where the one before landed (the first
+/// item, `NAV_TAKEOFF`, at the last one's `NAV_LAND`), no two sorties take off at one point
+/// (the crew moves along the edge), the plan passes `check`; a bad value of `--refill` or of
+/// `--crew-speed`, and the edge with a refill point's limits missing, are refused.
+#[test]
+fn sorties_refilled_along_the_edge_take_off_where_the_last_landed() {
+    let dir = tempfile::tempdir().unwrap();
+    let field = fields().join("isoxml_net_hansenhof_de.geojson");
+    let o = Command::new(bin())
+        .current_dir(dir.path())
+        .arg("plan")
+        .arg(&field)
+        .args(["--json", "--tank-l", "20", "--endurance-min", "12", "--refill", "edge", "-o", "p.geojson", "--mission", "m.plan"])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let summary: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let n = summary["sorties"].as_array().expect("the summary lists the sorties").len();
+    assert!(n >= 8, "8.5 ha at 1 ha a tank: {n} sorties");
+    const NAV_TAKEOFF: u64 = 22;
+    const NAV_LAND: u64 = 21;
+    let point = |item: &serde_json::Value| [item["params"][4].as_f64().unwrap(), item["params"][5].as_f64().unwrap()];
+    let (mut landed, mut take_offs): (Option<[f64; 2]>, Vec<[f64; 2]>) = (None, Vec::new());
+    for k in 0..n {
+        let text = std::fs::read_to_string(dir.path().join(format!("m_s{k}.plan"))).unwrap();
+        let mission: serde_json::Value = serde_json::from_str(&text).unwrap();
+        let items = mission["mission"]["items"].as_array().unwrap();
+        let (first, last) = (&items[0], &items[items.len() - 1]);
+        assert_eq!(first["command"].as_u64(), Some(NAV_TAKEOFF), "m_s{k}.plan");
+        assert_eq!(last["command"].as_u64(), Some(NAV_LAND), "m_s{k}.plan");
+        if let Some(l) = landed {
+            let d = ((point(first)[0] - l[0]).hypot(point(first)[1] - l[1])) * 111_000.0;
+            assert!(d < 0.01, "m_s{k}.plan takes off {d:.3} m from where m_s{}.plan landed", k - 1);
+        }
+        landed = Some(point(last));
+        take_offs.push(point(first));
+    }
+    take_offs.sort_by(|a, b| a.partial_cmp(b).unwrap());
+    take_offs.dedup();
+    assert!(take_offs.len() > n / 2, "{} take-off points for {n} sorties", take_offs.len());
+    let c = Command::new(bin()).current_dir(dir.path()).arg("check").arg(&field).arg("p.geojson").output().unwrap();
+    assert!(c.status.success(), "{}", String::from_utf8_lossy(&c.stderr));
+    let square = polygon(&[SQUARE]);
+    assert_refused(&square, &["--refill", "edge"], &["refill", "--tank-l"]);
+    let (code, err, out) = plan_text(&square, &["--tank-l", "20", "--refill", "kerb"]);
+    assert!(code == 2 && !out && err.contains("--refill") && err.contains("edge"), "{code}: {err}");
+    assert_refused(&square, &["--tank-l", "20", "--refill", "edge", "--crew-speed", "0"], &["crew-speed", "positive"]);
+}

@@ -85,6 +85,14 @@ pub struct PlanConfig {
     /// Refill point, local metres: every sortie takes off and lands there; `None`: `home`, else
     /// each aircraft's mission start. Default None.
     pub refill: Option<Coord<f64>>,
+    /// Refill along the field's edge: a ground crew follows each aircraft along the outer
+    /// boundary of the field, and every sortie lands at the point of the edge nearest where it
+    /// stops spraying and takes off again from there ([`crate::route::sortie::Refill::Edge`]).
+    /// Excludes `refill`. Default false.
+    pub refill_edge: bool,
+    /// Speed of that ground crew along the edge, m/s: an aircraft that lands before its crew
+    /// arrives waits on the ground. Default 3 (about 11 km/h on a field track).
+    pub crew_speed_mps: f64,
 }
 
 impl PlanConfig {
@@ -115,6 +123,8 @@ impl PlanConfig {
             reserve: 0.2,
             refill_s: 120.0,
             refill: None,
+            refill_edge: false,
+            crew_speed_mps: DEFAULT_CREW_SPEED_MPS,
         }
     }
 
@@ -233,9 +243,16 @@ impl PlanConfig {
         if self.refill.is_some_and(|r| !(r.x.is_finite() && r.y.is_finite())) {
             return Err(AgriError::option("refill", "must be finite coordinates"));
         }
+        if self.refill_edge && self.refill.is_some() {
+            return Err(AgriError::option("refill", "give a refill point or the field's edge, not both"));
+        }
+        positive("crew-speed", self.crew_speed_mps)?;
         Ok(())
     }
 }
+
+/// Default speed of the ground crew that follows an aircraft along the field's edge, m/s.
+pub const DEFAULT_CREW_SPEED_MPS: f64 = 3.0;
 
 /// Longest time on the ground between two sorties, s: a day. Beyond it the mission time's sums
 /// lose their meaning (and at 1e308 they overflow to infinity).

@@ -38,6 +38,17 @@ pub fn dist(a: Coord<f64>, b: Coord<f64>) -> f64 {
     (a.x - b.x).hypot(a.y - b.y)
 }
 
+/// The point of the segment a-b nearest `x` (a itself when the segment has no length).
+pub fn closest_on_segment(x: Coord<f64>, a: Coord<f64>, b: Coord<f64>) -> Coord<f64> {
+    let (dx, dy) = (b.x - a.x, b.y - a.y);
+    let l2 = dx * dx + dy * dy;
+    if !(l2 > 0.0) {
+        return a;
+    }
+    let t = (((x.x - a.x) * dx + (x.y - a.y) * dy) / l2).clamp(0.0, 1.0);
+    Coord { x: a.x + t * dx, y: a.y + t * dy }
+}
+
 /// Length of a polyline.
 pub fn polyline_length(pts: &[Coord<f64>]) -> f64 {
     pts.windows(2).map(|w| dist(w[0], w[1])).sum()

@@ -21,9 +21,11 @@
 //!   starts where the next spray line starts; the turn or transit between them is not flown.
 //!
 //! The order of the work is kept: the cut only chooses where sorties end and resume. Every
-//! sortie takes off and lands at the refill point. Aircraft are cut one by one (a fleet plan's
-//! segments carry their `vehicle`; each aircraft keeps its take-off time) with one refill point,
-//! or each at its own mission start.
+//! sortie takes off and lands at the refill point ([`Refill::Point`], or each aircraft's mission
+//! start), or, refilled along the field's edge ([`Refill::Edge`]), lands at the edge point
+//! nearest where it stops and takes off from there again, a ground crew driving along the edge
+//! behind it. Aircraft are cut one by one (a fleet plan's segments carry their `vehicle`; each
+//! aircraft keeps its take-off time).
 //!
 //! # Limits
 //!
@@ -42,7 +44,7 @@
 //! Each aircraft's mission time: the sum of its sorties' flight times plus the refill time on
 //! the ground between two sorties. With the work fixed, that is the time of the flights out and
 //! back, the stops at the cuts, the turns and transits skipped at cuts between spray lines, and
-//! `refill_s` × (sorties − 1). The candidate cuts are every gap between two spray lines and, from
+//! `refill_s` × (sorties − 1), and on the edge the waits for the crew. The candidate cuts are every gap between two spray lines and, from
 //! every sortie start, the furthest point the limits allow (where the tank or the battery runs
 //! out, found exactly: the cut may fall anywhere in a line). A dynamic programme over the number
 //! of sorties chooses among them; after each sortie it keeps the states that are Pareto-best in
@@ -169,16 +171,114 @@ impl Limits {
     }
 }
 
-/// The field's free space, part by part, for the flights between the refill point and the work.
+/// Where an aircraft lands to refill between two sorties.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Refill {
+    /// Each aircraft's mission start (its home when the plan has one): every sortie takes off
+    /// and lands there.
+    Start,
+    /// One point, local metres: every sortie of every aircraft takes off and lands there.
+    Point(Coord<f64>),
+    /// Anywhere on the field's edge: a ground crew drives along the outer boundary of the field
+    /// behind each aircraft. A sortie lands at the point of the edge nearest where it stops
+    /// spraying ([`RefillSpace::landing`]: on the boundary of the field part, out of every
+    /// obstacle's clearance; or at that of a point within [`REPATH_NEAR_M`] whose route it
+    /// reuses) and the next one takes off from there; the first takes off from the
+    /// edge point nearest the first spray line. While an aircraft flies, its crew drives from
+    /// the take-off point to the landing point along the edge (the shorter way round;
+    /// [`RefillSpace::crew_drive_m`]) at `crew_speed_mps`; an aircraft that lands first waits
+    /// on the ground for it, and the wait is in the waypoint times.
+    Edge {
+        /// The crew's speed along the edge, m/s.
+        crew_speed_mps: f64,
+    },
+}
+
+impl Refill {
+    /// The refill of `cfg`: the edge with `cfg.refill_edge`, else `cfg.refill`, else the start.
+    pub fn from_config(cfg: &PlanConfig) -> Refill {
+        match (cfg.refill_edge, cfg.refill) {
+            (true, _) => Refill::Edge { crew_speed_mps: cfg.crew_speed_mps },
+            (false, Some(r)) => Refill::Point(r),
+            (false, None) => Refill::Start,
+        }
+    }
+}
+
+/// The field's free space, part by part, for the flights between the refill point and the work,
+/// and the part's edge where the aircraft may land ([`Refill::Edge`]).
 pub struct RefillSpace {
     parts: Vec<FreeSpace>,
+    edges: Vec<Edge>,
 }
+
+/// The edge of one field part: its exterior ring and the pieces of it out of the obstacles'
+/// clearance (where an aircraft may land).
+struct Edge {
+    /// The exterior ring, closed.
+    ring: Vec<Coord<f64>>,
+    /// Arc length along the ring before vertex i, m (the last entry is the ring's length).
+    arc: Vec<f64>,
+    /// The ring's pieces outside the keep-out polygons.
+    landable: Vec<Vec<Coord<f64>>>,
+}
+
+impl Edge {
+    fn new(ring: &geo::LineString<f64>, keep_out: &MultiPolygon<f64>) -> Edge {
+        use geo::BooleanOps;
+        let ring: Vec<Coord<f64>> = ring.0.clone();
+        let mut arc = Vec::with_capacity(ring.len());
+        let mut s = 0.0;
+        for (i, &c) in ring.iter().enumerate() {
+            if i > 0 {
+                s += dist(ring[i - 1], c);
+            }
+            arc.push(s);
+        }
+        let mls = geo::MultiLineString::new(vec![geo::LineString::new(ring.clone())]);
+        let landable = if keep_out.0.is_empty() {
+            vec![ring.clone()]
+        } else {
+            keep_out
+                .clip_with_fill_rule(&mls, true, geo::algorithm::bool_ops::FillRule::NonZero)
+                .0
+                .into_iter()
+                .map(|l| l.0)
+                .filter(|l| l.len() >= 2)
+                .collect()
+        };
+        Edge { ring, arc, landable }
+    }
+
+    /// The point of `pts` (a polyline) nearest `x`, its distance, and the index of its leg.
+    fn nearest_on(pts: &[Coord<f64>], x: Coord<f64>) -> Option<(Coord<f64>, f64, usize)> {
+        let mut best: Option<(Coord<f64>, f64, usize)> = None;
+        for (i, w) in pts.windows(2).enumerate() {
+            let q = crate::geom::closest_on_segment(x, w[0], w[1]);
+            let d = dist(q, x);
+            if best.is_none_or(|b| d < b.1) {
+                best = Some((q, d, i));
+            }
+        }
+        best
+    }
+
+    /// Arc length along the ring of `x` (a point on it) and its distance from the ring.
+    fn arc_of(&self, x: Coord<f64>) -> Option<(f64, f64)> {
+        let (q, d, i) = Self::nearest_on(&self.ring, x)?;
+        Some((self.arc[i] + dist(self.ring[i], q), d))
+    }
+}
+
+/// A point this close to a ring counts as on it, m (the clipped pieces' round-off).
+const ON_EDGE_M: f64 = 1e-3;
 
 impl RefillSpace {
     /// The free space of every part of `field` as the planner builds it (field part minus the
     /// obstacles grown by the clearance), in local metres.
     pub fn new(field: &Field, cfg: &PlanConfig) -> Result<RefillSpace> {
         let mut parts = Vec::new();
+        let mut edges = Vec::new();
         for part in &field.boundary.0 {
             let sub = Field {
                 boundary: MultiPolygon::new(vec![part.clone()]),
@@ -186,13 +286,60 @@ impl RefillSpace {
                 no_spray: field.no_spray.clone(),
             };
             match crate::region::build(&sub, cfg.width_m, cfg.clearance_m) {
-                Ok(r) => parts.push(FreeSpace::new(&r.outer, &r.keep_out)?),
+                Ok(r) => {
+                    parts.push(FreeSpace::new(&r.outer, &r.keep_out)?);
+                    edges.push(Edge::new(part.exterior(), &r.keep_out));
+                }
                 // A part with nothing to plan has no work to fly to either.
                 Err(AgriError::Planning(_)) => {}
                 Err(e) => return Err(e),
             }
         }
-        Ok(RefillSpace { parts })
+        Ok(RefillSpace { parts, edges })
+    }
+
+    /// Where an aircraft working at `x` lands on the field's edge ([`Refill::Edge`]): the
+    /// nearest point of the edge of the field part that holds `x` (of every part when none holds
+    /// it) that lies out of every obstacle's clearance. `None` when no such edge point exists
+    /// (obstacles cover the whole edge).
+    pub fn landing(&self, x: Coord<f64>) -> Option<Coord<f64>> {
+        let holding: Vec<usize> = (0..self.parts.len()).filter(|&i| self.parts[i].contains(x)).collect();
+        let pool: Vec<usize> = if holding.is_empty() { (0..self.edges.len()).collect() } else { holding };
+        let mut best: Option<(Coord<f64>, f64)> = None;
+        for e in pool.iter().filter_map(|&i| self.edges.get(i)) {
+            for piece in &e.landable {
+                if let Some((q, d, _)) = Edge::nearest_on(piece, x) {
+                    if best.is_none_or(|b| d < b.1) {
+                        best = Some((q, d));
+                    }
+                }
+            }
+        }
+        best.map(|b| b.0)
+    }
+
+    /// How far the ground crew drives from `a` to `b`, m: along the ring, the shorter way round,
+    /// when both lie on the edge of one field part; else the straight line (between parts).
+    pub fn crew_drive_m(&self, a: Coord<f64>, b: Coord<f64>) -> f64 {
+        self.drive_between(a, self.edge_pos(a), b, self.edge_pos(b))
+    }
+
+    /// The ring of the part whose edge `c` lies on (to [`ON_EDGE_M`]), and the arc length of
+    /// `c` along it.
+    fn edge_pos(&self, c: Coord<f64>) -> Option<(usize, f64)> {
+        self.edges.iter().enumerate().find_map(|(i, e)| e.arc_of(c).filter(|(_, d)| *d <= ON_EDGE_M).map(|(s, _)| (i, s)))
+    }
+
+    /// [`Self::crew_drive_m`] with the points' [`Self::edge_pos`] known.
+    fn drive_between(&self, a: Coord<f64>, pa: Option<(usize, f64)>, b: Coord<f64>, pb: Option<(usize, f64)>) -> f64 {
+        match (pa, pb) {
+            (Some((ra, sa)), Some((rb, sb))) if ra == rb => {
+                let total = self.edges.get(ra).and_then(|e| e.arc.last()).copied().unwrap_or(0.0);
+                let along = (sa - sb).abs();
+                along.min(total - along).max(0.0)
+            }
+            _ => dist(a, b),
+        }
     }
 
     /// The flight from `from` to `to`: the shortest path in the free space of the part that
@@ -244,17 +391,22 @@ impl RefillSpace {
 }
 
 /// Cuts `plan` into sorties with the limits of `cfg` (nothing to do without a tank or an
-/// endurance): the [`Strategy::Optimised`] cut of [`cut`], the refill point being `cfg.refill`,
-/// else each aircraft's mission start (its home when the plan has one). With `cfg.refill` the
-/// plan's home becomes the refill point (every sortie takes off and lands there).
+/// endurance): the [`Strategy::Optimised`] cut of [`cut`], with the refill of
+/// [`Refill::from_config`]. With `cfg.refill` the plan's home becomes the refill point (every
+/// sortie takes off and lands there); with `cfg.refill_edge` the plan has no home (each sortie
+/// takes off where the one before landed).
 pub fn cut_plan(plan: &mut Plan, field: &Field, cfg: &PlanConfig) -> Result<()> {
     let Some(limits) = Limits::from_config(cfg) else { return Ok(()) };
     let started = std::time::Instant::now();
     let space = RefillSpace::new(field, cfg)?;
     let speeds = Speeds { spray: cfg.speed_mps, transit: cfg.transit_speed_mps, accel: cfg.accel_mps2 };
-    cut(plan, &space, &limits, &speeds, cfg.refill, Strategy::Optimised)?;
-    if cfg.refill.is_some() {
-        plan.home = cfg.refill;
+    let refill = Refill::from_config(cfg);
+    cut(plan, &space, &limits, &speeds, refill, Strategy::Optimised)?;
+    match refill {
+        Refill::Point(r) => plan.home = Some(r),
+        // Every sortie takes off where the one before landed: no one home for the missions.
+        Refill::Edge { .. } => plan.home = None,
+        Refill::Start => {}
     }
     plan.summary.plan_ms += started.elapsed().as_secs_f64() * 1e3;
     Ok(())
@@ -262,7 +414,7 @@ pub fn cut_plan(plan: &mut Plan, field: &Field, cfg: &PlanConfig) -> Result<()> 
 
 /// Cuts every aircraft's path of `plan` into sorties (see the module documentation): replaces
 /// its segments and waypoints (each carrying its `sortie`) and fills `summary.sorties`.
-/// `refill`: the refill point; `None`: each aircraft's mission start.
+/// `refill`: where the sorties land and take off again.
 ///
 /// Errors: [`AgriError::Planning`] when some resume point cannot be reached and left again
 /// within the flight time (the refill point is too far for the endurance);
@@ -272,7 +424,7 @@ pub fn cut(
     space: &RefillSpace,
     limits: &Limits,
     speeds: &Speeds,
-    refill: Option<Coord<f64>>,
+    refill: Refill,
     strategy: Strategy,
 ) -> Result<()> {
     let mut by: BTreeMap<u32, Vec<Segment>> = BTreeMap::new();
@@ -289,9 +441,12 @@ pub fn cut(
     let mut rows = Vec::new();
     for (vehicle, segs) in by {
         let Some(start) = segs.first().and_then(|s| s.points.first()).copied() else { continue };
-        let r = refill.unwrap_or(start);
+        let site = match refill {
+            Refill::Start => Refill::Point(start),
+            other => other,
+        };
         let t_start = t0.get(&vehicle).copied().unwrap_or(0.0);
-        let Some(work) = Work::new(&segs, speeds, r, plan.width_m) else {
+        let Some(work) = Work::new(&segs, speeds, site, plan.width_m) else {
             // Nothing sprayed: one sortie, flown as planned.
             let w = waypoints(&segs, speeds, t_start);
             rows.push(row(vehicle, 0, &segs, &w, limits));
@@ -358,7 +513,7 @@ fn best_build(
 ) -> Result<(Vec<Segment>, Vec<Waypoint>, Vec<SortieSummary>)> {
     let built = |s: Strategy| -> Result<_> {
         let cuts = work.plan_cuts(space, lim, s)?;
-        Ok(work.build(&cuts, vehicle, speeds, t_start, limits))
+        Ok(work.build(&cuts, space, vehicle, speeds, t_start, limits))
     };
     let mine = built(strategy)?;
     if strategy == Strategy::Greedy {

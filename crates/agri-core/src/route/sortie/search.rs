@@ -3,7 +3,7 @@
 
 use super::work::{Pos, Route, Sortie, Work};
 use super::{
-    Limits, RefillSpace, Strategy, BEAM, BISECTION_STEPS, MAX_BACKOFF_STEPS, MAX_SORTIES, MIN_BACKOFF_S, REPATH_NEAR_M,
+    Limits, Refill, RefillSpace, Strategy, BEAM, BISECTION_STEPS, MAX_BACKOFF_STEPS, MAX_SORTIES, MIN_BACKOFF_S, REPATH_NEAR_M,
     TIME_EPS_S, VOLUME_REL_EPS,
 };
 use crate::error::{AgriError, Result};
@@ -36,11 +36,12 @@ struct Node {
     out: Option<Route>,
 }
 
-/// Routes from the refill point: shortest-path queries, kept as anchors on a grid of
+/// Routes from the refill point (with [`Refill::Edge`], from the landing point on the edge
+/// nearest the point routed to): shortest-path queries, kept as anchors on a grid of
 /// [`REPATH_NEAR_M`] cells, and anchors moved to nearby points ([`RefillSpace::repath`]).
 struct Router<'a> {
     space: &'a RefillSpace,
-    refill: Coord<f64>,
+    refill: Refill,
     vt: f64,
     accel: f64,
     anchors: BTreeMap<(i64, i64), Vec<Route>>,
@@ -81,16 +82,52 @@ impl Router<'_> {
                 return r.clone();
             }
             if let Some(p) = self.space.repath(&r.pts, x) {
-                return Route::new(p, self.vt, self.accel);
+                return Route { edge: r.edge, ..Route::new(p, self.vt, self.accel) };
             }
         }
-        let r = Route::new(self.space.path(self.refill, x), self.vt, self.accel);
+        let from = match self.refill {
+            Refill::Point(r) => r,
+            Refill::Edge { .. } | Refill::Start => self.space.landing(x).unwrap_or(x),
+        };
+        let mut r = Route::new(self.space.path(from, x), self.vt, self.accel);
+        if let Refill::Edge { .. } = self.refill {
+            r.edge = self.space.edge_pos(from);
+        }
         self.anchors.entry((cx, cy)).or_default().push(r.clone());
         r
     }
+
+    /// The route to `x` from where `back` (a route to a nearby point) starts: the take-off of the
+    /// sortie after a cut between two spray lines, from where the sortie before landed. With a
+    /// refill point, simply [`Router::route`].
+    fn route_after(&mut self, back: &Route, x: Coord<f64>) -> Route {
+        let Refill::Edge { .. } = self.refill else { return self.route(x) };
+        if back.end() == Some(x) {
+            return back.clone();
+        }
+        if let Some(p) = self.space.repath(&back.pts, x) {
+            return Route { edge: back.edge, ..Route::new(p, self.vt, self.accel) };
+        }
+        let from = back.pts.first().copied().unwrap_or(x);
+        Route { edge: back.edge, ..Route::new(self.space.path(from, x), self.vt, self.accel) }
+    }
+}
+
+/// Straight distance from `p` to where it would land on the edge (0 when nothing is landable).
+fn landing_dist(router: &Router, p: Coord<f64>) -> f64 {
+    router.space.landing(p).map_or(0.0, |q| dist(p, q))
 }
 
 impl Work {
+    /// A lower bound of the straight distance from `q` to where a sortie ending there lands: the
+    /// refill point's distance, 0 on the edge (the nearest edge point costs a scan of the rings).
+    fn to_refill_at_least(&self, q: Coord<f64>) -> f64 {
+        match self.refill {
+            Refill::Point(r) => dist(q, r),
+            Refill::Edge { .. } | Refill::Start => 0.0,
+        }
+    }
+
     /// How far a sortie that resumes at `p`, flying out along `out`, can go. `strict`: a cut in
     /// a line never splits the overlap of its strips (see [`Work::cut_overlaps`]).
     fn reach(&self, router: &mut Router, lim: &Limits, p: Pos, out: &Route, strict: bool) -> Reach {
@@ -103,7 +140,7 @@ impl Work {
         let bound = |i: usize, off: f64| {
             let l = &self.legs[i];
             let q = self.point(Pos { leg: i, off });
-            base + self.fly[i] + off / l.v + self.stops[i] + dist(q, self.refill) / self.vt + l.v.min(self.vt) / a2
+            base + self.fly[i] + off / l.v + self.stops[i] + self.to_refill_at_least(q) / self.vt + l.v.min(self.vt) / a2
         };
         let mut limit = self.finish();
         for i in p.leg..self.legs.len() {
@@ -278,7 +315,7 @@ impl Work {
                     }
                 }
                 let g_mid = reach.mid.as_ref().map(|(m, t, rt)| {
-                    let g = node.g + t + lim.refill_s;
+                    let g = node.g + t + self.crew_wait(space, out, rt, *t) + lim.refill_s;
                     let n = Node { end: *m, res: *m, g, prev: Some(ni), back: Some(rt.clone()), out: Some(rt.clone()) };
                     ((1u8, self.along_at(*m).to_bits()), n)
                 });
@@ -303,7 +340,7 @@ impl Work {
                     // the volume is checked here as the time is.
                     let volume = (self.spray_at(gap.end) - self.spray_at(node.res)) * lim.l_per_m;
                     if t <= e && volume <= lim.tank_l * (1.0 + VOLUME_REL_EPS) {
-                        let g = node.g + t + lim.refill_s;
+                        let g = node.g + t + self.crew_wait(space, out, &back, t) + lim.refill_s;
                         relax((0, gi as u64), Node { end: gap.end, res: gap.res, g, prev: Some(ni), back: Some(back), out: None });
                         if greedy {
                             break;
@@ -326,7 +363,11 @@ impl Work {
                     let r = match &res_rt[gi] {
                         Some(r) => r.clone(),
                         None => {
-                            let r = router.route(self.point(n.res));
+                            let at = self.point(n.res);
+                            let r = match n.back.as_ref() {
+                                Some(back) => router.route_after(back, at),
+                                None => router.route(at),
+                            };
                             res_rt[gi] = Some(r.clone());
                             r
                         }
@@ -372,13 +413,20 @@ impl Work {
                     "more than {MAX_SORTIES} sorties: the tank or the endurance is too small for this field"
                 )));
             }
+            let (far, fix) = match self.refill {
+                Refill::Point(r) => (
+                    format!("{:.0} m from the refill point", dist(p, r)),
+                    "move the refill point closer (--refill), refill along the field's edge (--refill edge),",
+                ),
+                Refill::Edge { .. } | Refill::Start => (
+                    format!("{:.0} m from the field's edge", landing_dist(&*router, p)),
+                    "",
+                ),
+            };
             return Err(AgriError::Planning(format!(
-                "no sortie can resume at ({:.1}, {:.1}), {:.0} m from the refill point, and fly back within {:.0} s \
-                 (endurance × (1 − reserve)): move the refill point closer (--refill), or raise --endurance-min or lower --reserve",
-                p.x,
-                p.y,
-                dist(p, self.refill),
-                lim.flight_s
+                "no sortie can resume at ({:.1}, {:.1}), {far}, and fly back within {:.0} s \
+                 (endurance × (1 − reserve)): {fix} raise --endurance-min or lower --reserve",
+                p.x, p.y, lim.flight_s
             )));
         };
         let sortie = |n: &Node, end: Pos, back: Route| -> Result<Sortie> {

@@ -151,9 +151,9 @@ fn optimised_cuts_at_row_ends_near_the_refill_point() {
     let lim = Limits::from_config(&c).unwrap();
     let speeds = Speeds { spray: c.speed_mps, transit: c.transit_speed_mps, accel: c.accel_mps2 };
     let mut greedy = path.clone();
-    cut(&mut greedy, &space, &lim, &speeds, c.refill, Strategy::Greedy).unwrap();
+    cut(&mut greedy, &space, &lim, &speeds, Refill::from_config(&c), Strategy::Greedy).unwrap();
     let mut optimised = path;
-    cut(&mut optimised, &space, &lim, &speeds, c.refill, Strategy::Optimised).unwrap();
+    cut(&mut optimised, &space, &lim, &speeds, Refill::from_config(&c), Strategy::Optimised).unwrap();
     let end = |p: &Plan| p.waypoints.last().unwrap().t_s;
     assert!(end(&optimised) < end(&greedy) - 1.0, "optimised {} s, greedy {} s", end(&optimised), end(&greedy));
     assert!((end(&opt) - end(&optimised)).abs() < 1e-9);
@@ -226,4 +226,69 @@ fn geojson_and_missions_per_sortie() {
     let doc = plan_to_geojson(&q, &LocalFrame::Local);
     assert!(doc["features"].as_array().unwrap().iter().all(|x| x["properties"].get("sortie").is_none()));
     assert_eq!(plan_geo_from_plan(&q, &LocalFrame::Local, origin).unwrap().routes[0].sortie, None);
+}
+
+#[test]
+fn landing_on_the_edge_keeps_out_of_obstacles_and_the_crew_drives_round_the_ring() {
+    // A pole 3 m inside the south edge (radius 2, clearance 1): the edge within 3 m of it is
+    // no place to land.
+    let pole = r#",{"type":"Feature","properties":{"role":"obstacle","radius_m":2},"geometry":{"type":"Point","coordinates":[200,3]}}"#;
+    let f = field("[[[0,0],[400,0],[400,200],[0,200],[0,0]]]", pole);
+    let space = RefillSpace::new(&f, &PlanConfig::new(5.0)).unwrap();
+    let l = space.landing(Coord { x: 200.0, y: 20.0 }).unwrap();
+    assert!(l.y.abs() < 1e-9, "on the south edge: {l:?}");
+    assert!(dist(l, Coord { x: 200.0, y: 3.0 }) >= 3.0 - 1e-6, "{l:?} is inside the pole's clearance");
+    assert!(dist(l, Coord { x: 200.0, y: 3.0 }) < 3.2, "{l:?}: the nearest point out of the clearance");
+    // Away from the pole, the foot of the perpendicular.
+    let l = space.landing(Coord { x: 390.0, y: 100.0 }).unwrap();
+    assert!(dist(l, Coord { x: 400.0, y: 100.0 }) < 1e-9, "{l:?}");
+    // The crew drives along the ring (1200 m round), the shorter way.
+    let p = |x, y| Coord { x, y };
+    assert!((space.crew_drive_m(p(10.0, 0.0), p(390.0, 0.0)) - 380.0).abs() < 1e-6);
+    assert!((space.crew_drive_m(p(10.0, 0.0), p(0.0, 10.0)) - 20.0).abs() < 1e-6);
+    assert!((space.crew_drive_m(p(200.0, 0.0), p(200.0, 200.0)) - 600.0).abs() < 1e-6);
+    // Off the ring: the straight line.
+    assert!((space.crew_drive_m(p(-30.0, 0.0), p(0.0, 40.0)) - 50.0).abs() < 1e-6);
+}
+
+#[test]
+fn sorties_refilled_along_the_edge_land_near_the_work_and_wait_for_the_crew() {
+    // Rows 1,000 m long, a tank for 1.5 rows: each sortie lands on the edge nearest its cut.
+    let f = rect(1000.0, 300.0);
+    let mut c = cfg(Some(1.5 * 1000.0 * 5.0 * 20.0 / 1e4), None);
+    c.refill_edge = true;
+    c.refill_s = 30.0;
+    let (uncut, cutp) = check_sorties(&f, &c);
+    let rows = cutp.summary.sorties.clone().unwrap();
+    assert!(rows.len() >= 4, "{} sorties", rows.len());
+    assert!(cutp.home.is_none(), "no one home for sorties that move along the edge");
+    let space = RefillSpace::new(&f, &c).unwrap();
+    let on_edge = |q: Coord<f64>| q.x.abs() < 1e-6 || (q.x - 1000.0).abs() < 1e-6 || q.y.abs() < 1e-6 || (q.y - 300.0).abs() < 1e-6;
+    let mut expected_end = 0.0;
+    let mut prev: Option<(&Waypoint, &Waypoint)> = None;
+    for k in 0..rows.len() as u32 {
+        let w: Vec<&Waypoint> = cutp.waypoints.iter().filter(|w| w.sortie == k).collect();
+        let (first, last) = (w[0], w[w.len() - 1]);
+        assert!(on_edge(first.pos) && on_edge(last.pos), "sortie {k}: {:?} to {:?}", first.pos, last.pos);
+        // It lands at the edge point nearest the last point sprayed (the cut), or at that of a
+        // point within REPATH_NEAR_M whose route it reuses.
+        let cut = w[w.iter().rposition(|x| x.spray).unwrap() + 1].pos; // where the last spray leg ends
+        let nearest = dist(space.landing(cut).unwrap(), cut);
+        assert!(dist(cut, last.pos) <= nearest + REPATH_NEAR_M + 1e-6, "sortie {k}: {} m, nearest {nearest} m", dist(cut, last.pos));
+        if let Some((pf, pl)) = prev {
+            assert!(dist(pl.pos, first.pos) < 1e-9, "sortie {k} takes off where {} landed", k - 1);
+            let crew = pf.t_s + space.crew_drive_m(pf.pos, pl.pos) / c.crew_speed_mps;
+            assert!((first.t_s - (pl.t_s.max(crew) + 30.0)).abs() < 1e-6, "sortie {k}: refill after the crew arrives");
+        }
+        prev = Some((first, last));
+        expected_end = last.t_s;
+    }
+    assert!((cutp.summary.est_time_s - expected_end).abs() < 1e-6);
+    // Shorter flights out and back than from the mission start.
+    let mut s = c.clone();
+    s.refill_edge = false;
+    let from_start = plan(&f, &s).unwrap();
+    let flown = |p: &Plan| p.summary.sorties.as_ref().unwrap().iter().map(|r| r.distance_m).sum::<f64>();
+    assert!(flown(&cutp) < flown(&from_start), "{} m against {} m", flown(&cutp), flown(&from_start));
+    assert!(uncut.summary.coverage_pct > 99.0);
 }

@@ -1,7 +1,7 @@
 //! The work of one aircraft as the cut sees it: its legs, positions along it, the time model's
 //! terms summed leg by leg, where a cut may fall, and the sorties' segments and waypoints.
 
-use super::{row, Limits, CUT_CLEAR_M, JOIN_ANGLE_RAD, LOCAL_WIDTHS, OVERLAP_EPS_M2};
+use super::{row, Limits, Refill, RefillSpace, CUT_CLEAR_M, JOIN_ANGLE_RAD, LOCAL_WIDTHS, OVERLAP_EPS_M2};
 use crate::geom::{dist, SAME_POINT_M};
 use crate::path::timing::{waypoints, Speeds, STOP_TURN_DEG};
 use crate::path::{Segment, SegmentKind, SortieSummary, Waypoint};
@@ -47,6 +47,9 @@ pub(super) struct Route {
     pub(super) last: Coord<f64>,
     /// No leg at all: the point is the refill point.
     pub(super) empty: bool,
+    /// With [`Refill::Edge`]: the field ring the route starts on and the arc length of its start
+    /// along it (for the crew's drive).
+    pub(super) edge: Option<(usize, f64)>,
 }
 
 impl Route {
@@ -64,7 +67,7 @@ impl Route {
                 last = u;
             }
         }
-        Route { pts: Rc::new(pts), time, last, empty }
+        Route { pts: Rc::new(pts), time, last, empty, edge: None }
     }
 
     pub(super) fn end(&self) -> Option<Coord<f64>> {
@@ -112,7 +115,8 @@ pub(super) struct Work {
     pub(super) closed_bent: Vec<bool>,
     /// Half the spray width, m.
     pub(super) half_w: f64,
-    pub(super) refill: Coord<f64>,
+    /// Where sorties land: a point, or the field's edge (never [`Refill::Start`]).
+    pub(super) refill: Refill,
     /// Transit speed, m/s.
     pub(super) vt: f64,
     pub(super) accel: f64,
@@ -120,7 +124,7 @@ pub(super) struct Work {
 
 impl Work {
     /// The work of the path `segs` (from its first spray leg to its last); `None` without any.
-    pub(super) fn new(segs: &[Segment], speeds: &Speeds, refill: Coord<f64>, width: f64) -> Option<Work> {
+    pub(super) fn new(segs: &[Segment], speeds: &Speeds, refill: Refill, width: f64) -> Option<Work> {
         let mut legs = Vec::new();
         for (si, s) in segs.iter().enumerate() {
             let v = speeds.of(s.kind).max(1e-3);
@@ -371,6 +375,14 @@ impl Work {
         }
     }
 
+    /// How long an aircraft that took off along `out` and lands after `flight_s` along `back`
+    /// waits on the ground for its crew ([`Refill::Edge`]; 0 otherwise), s.
+    pub(super) fn crew_wait(&self, space: &RefillSpace, out: &Route, back: &Route, flight_s: f64) -> f64 {
+        let Refill::Edge { crew_speed_mps } = self.refill else { return 0.0 };
+        let (Some(&a), Some(&b)) = (out.pts.first(), back.pts.first()) else { return 0.0 };
+        (space.drive_between(a, out.edge, b, back.edge) / crew_speed_mps - flight_s).max(0.0)
+    }
+
     /// The work's segments from `p` to `q`, the pieces of each original segment.
     pub(super) fn extract(&self, p: Pos, q: Pos, vehicle: u32, sortie: u32) -> Vec<Segment> {
         let mut out: Vec<Segment> = Vec::new();
@@ -394,10 +406,12 @@ impl Work {
     }
 
     /// The sorties' segments, waypoints (from `t_start`, `refill_s` on the ground between two)
-    /// and summary rows.
+    /// and summary rows. With [`Refill::Edge`] the refill starts only once the crew, driving
+    /// along the edge from the sortie's take-off point, has reached its landing point.
     pub(super) fn build(
         &self,
         cuts: &[Sortie],
+        space: &RefillSpace,
         vehicle: u32,
         speeds: &Speeds,
         t_start: f64,
@@ -423,7 +437,8 @@ impl Work {
                 x.sortie = sortie;
             }
             rows.push(row(vehicle, sortie, &s, &w, limits));
-            t = w.last().map_or(t, |x| x.t_s) + limits.refill_s;
+            let (took_off, landed) = (w.first().map_or(t, |x| x.t_s), w.last().map_or(t, |x| x.t_s));
+            t = landed + self.crew_wait(space, &c.out, &c.back, landed - took_off) + limits.refill_s;
             segs.extend(s);
             wps.extend(w);
         }
