@@ -490,3 +490,16 @@ fn bad_options_are_refused() {
         assert!(matches!(build_missions(&pg, &opts), Err(AgriError::InvalidOptions { .. })));
     }
 }
+
+/// A plan of waypoints only (no path lines), cut into sorties: KML draws every sortie's route,
+/// not the first one alone.
+#[test]
+fn kml_of_waypoints_only_draws_every_sortie() {
+    let wp = |lon: f64, lat: f64| GeoWaypoint { lon, lat, spray: false, speed_mps: None, t_s: None, leg: None };
+    let route = |k: u32, lon: f64| GeoRoute { vehicle: 0, sortie: Some(k), waypoints: vec![wp(lon, 52.0), wp(lon + 0.001, 52.0)] };
+    let pg = PlanGeo { routes: vec![route(0, 8.0), route(1, 8.01)], lines: vec![], home: None, width_m: Some(5.0) };
+    let kml = to_kml("sorties", &pg, None, 3.0);
+    let doc = roxmltree::Document::parse(&kml).expect("well-formed XML");
+    let names: Vec<&str> = doc.descendants().filter(|n| n.has_tag_name("Placemark")).filter_map(|p| p.children().find(|c| c.has_tag_name("name")).and_then(|n| n.text())).collect();
+    assert_eq!(names, ["sortie 0 route", "sortie 1 route"]);
+}

@@ -105,12 +105,13 @@ pub fn to_kml(name: &str, plan: &PlanGeo, fence: Option<&GeoFence>, altitude_m: 
         let _ = writeln!(s, "<Folder><name>Vehicle {v}</name>");
         let mut lines: Vec<_> = plan.lines.iter().filter(|l| l.vehicle == v).collect();
         if lines.is_empty() {
-            // A plan with waypoints only: draw the route, one line per leg state.
-            if let Some(r) = plan.routes.iter().find(|r| r.vehicle == v) {
+            // A plan with waypoints only: draw each of its routes (one per sortie).
+            for r in plan.routes.iter().filter(|r| r.vehicle == v) {
                 let pts: Vec<[f64; 2]> = r.waypoints.iter().map(|w| [w.lon, w.lat]).collect();
+                let name = r.sortie.map_or("route".to_string(), |k| format!("sortie {k} route"));
                 let _ = writeln!(
                     s,
-                    "<Placemark><name>route</name><styleUrl>#transit</styleUrl><LineString><altitudeMode>relativeToGround</altitudeMode><coordinates>{}</coordinates></LineString></Placemark>",
+                    "<Placemark><name>{name}</name><styleUrl>#transit</styleUrl><LineString><altitudeMode>relativeToGround</altitudeMode><coordinates>{}</coordinates></LineString></Placemark>",
                     coords(&pts, Some(altitude_m), false)
                 );
             }
