@@ -142,6 +142,12 @@ fn plan_one(item: &Item, stem: &str, outdir: &Path, opts: &PlanOpts, check: bool
     Ok(p.summary)
 }
 
+thread_local! {
+    /// True while this thread plans a field, inside [`run_one`]'s `catch_unwind`: a panic there
+    /// is reported on the field's line, so the panic hook keeps quiet about it.
+    static IN_FIELD: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
+}
+
 /// Runs one field, turning errors and panics into an outcome.
 fn run_one(item: &Item, source: &Path, outdir: &Path, cfg: &PlanOpts, check: bool) -> Outcome {
     let (label, stem) = match item {
@@ -149,7 +155,9 @@ fn run_one(item: &Item, source: &Path, outdir: &Path, cfg: &PlanOpts, check: boo
         Item::Line(n, _) => (format!("{}:{n}", file_name(source)), format!("{}-{n:04}", file_stem(source))),
     };
     let output = format!("{stem}.plan.geojson");
+    IN_FIELD.with(|f| f.set(true));
     let r = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| plan_one(item, &stem, outdir, cfg, check)));
+    IN_FIELD.with(|f| f.set(false));
     let result = match r {
         Ok(Ok(s)) => Ok(s),
         Ok(Err(e)) => Err(exit_and_message(&e)),
@@ -211,9 +219,15 @@ pub fn run(a: BatchArgs) -> Result<ExitCode> {
         bar.set_draw_target(ProgressDrawTarget::hidden());
     }
 
-    // Panics are reported on the field's line: keep the default hook from printing them too.
-    let hook = std::panic::take_hook();
-    std::panic::set_hook(Box::new(|_| {}));
+    // Panics while planning a field are reported on the field's line: keep the hook from
+    // printing those too. Any other panic (ours, outside a field) goes to the hook as before.
+    let hook = std::sync::Arc::new(std::panic::take_hook());
+    let outer = std::sync::Arc::clone(&hook);
+    std::panic::set_hook(Box::new(move |info| {
+        if !IN_FIELD.with(|f| f.get()) {
+            outer(info);
+        }
+    }));
     let started = Instant::now();
     let stop = AtomicBool::new(false);
     let (tx, rx) = std::sync::mpsc::channel::<(usize, Outcome)>();
@@ -248,7 +262,10 @@ pub fn run(a: BatchArgs) -> Result<ExitCode> {
             }
         }
     });
-    std::panic::set_hook(hook);
+    drop(std::panic::take_hook());
+    if let Ok(h) = std::sync::Arc::try_unwrap(hook) {
+        std::panic::set_hook(h);
+    }
     bar.finish_and_clear();
     if let Some(e) = print_error {
         return Err(e.into());
