@@ -1,7 +1,7 @@
 //! `agri-cli check`: the independent checker on any plan that follows the output contract.
 
 use crate::common::{read_field, read_text};
-use agri_core::check::{check, min_separation, CheckOptions, DEFAULT_SEPARATION_DT_S};
+use agri_core::check::{check, check_separation, CheckOptions};
 use agri_core::io::plan_in::parse_plan_geojson;
 use anyhow::Result;
 use clap::Args;
@@ -42,14 +42,10 @@ pub fn run(a: CheckArgs) -> Result<ExitCode> {
     let mut rep = check(&input.field, &doc.lines, &opts)?;
     let own = doc.properties.get("summary").and_then(|s| s.get("separation_m")).and_then(|v| v.as_f64());
     let limit = a.separation.or(own).unwrap_or(agri_core::route::fleet::DEFAULT_SEPARATION_M);
-    if !(limit.is_finite() && limit >= 0.0) {
-        anyhow::bail!(agri_core::AgriError::option("separation", format!("must be zero or a positive number, got {limit}")));
-    }
     // Separation between aircraft, from the waypoint times (None: never two airborne at once).
-    let separation = min_separation(&doc.waypoints, DEFAULT_SEPARATION_DT_S);
-    if let Some(d) = separation.filter(|d| limit > 0.0 && *d < limit) {
-        rep.errors.push(format!("two aircraft come {d:.2} m close, less than the separation of {limit} m"));
-    }
+    let sep = check_separation(&doc.waypoints, limit)?;
+    let separation = sep.min_separation_m;
+    rep.errors.extend(sep.error);
     if a.json {
         let mut v = serde_json::to_value(&rep)?;
         if let Some(m) = v.as_object_mut() {

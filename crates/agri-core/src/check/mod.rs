@@ -4,7 +4,8 @@
 
 //!
 //! [`check`] measures the geometry of the path lines (see its docs for every figure);
-//! [`min_separation`] measures the distance between vehicles over time from timed waypoints.
+//! [`min_separation`] measures the distance between vehicles over time from timed waypoints, and
+//! [`check_separation`] compares it with the separation required.
 //! The semantics are those of the reference checker `plancheck.py` (shapely): the sprayable area
 //! is the union of the field parts minus the obstacles (a Circle as a 64-gon on the circle, as
 //! shapely's default buffer makes it) minus the no-spray zones; each spray line sprays a strip
@@ -39,7 +40,7 @@ mod separation;
 mod strips;
 
 pub use run::check;
-pub use separation::{min_separation, DEFAULT_SEPARATION_DT_S, MAX_SAMPLES_PER_PAIR};
+pub use separation::{check_separation, min_separation, SeparationCheck, DEFAULT_SEPARATION_DT_S, MAX_SAMPLES_PER_PAIR};
 
 use crate::path::SegmentKind;
 use geo::LineString;

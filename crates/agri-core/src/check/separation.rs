@@ -6,6 +6,7 @@
 //! of vehicles is compared only over the time both are airborne, `[max(first t), min(last t))`,
 //! sampled every `dt_s` seconds from the start of that window.
 
+use crate::error::AgriError;
 use crate::io::plan_in::PlanWaypoint;
 use geo::Coord;
 use std::collections::BTreeMap;
@@ -76,6 +77,54 @@ pub fn min_separation(waypoints: &[PlanWaypoint], dt_s: f64) -> Option<f64> {
         }
     }
     best
+}
+
+/// The separation verdict on a plan's timed waypoints, as `agri-cli check` and the Python
+/// binding's `Plan.check()` give it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SeparationCheck {
+    /// Smallest distance between two aircraft while both are airborne, m ([`min_separation`]
+    /// sampled every [`DEFAULT_SEPARATION_DT_S`]); `None`: never two airborne at once.
+    pub min_separation_m: Option<f64>,
+    /// The separation required, m (0: not checked).
+    pub required_m: f64,
+    /// The error when two aircraft come closer than required.
+    pub error: Option<String>,
+}
+
+/// Measures the separation of `waypoints` and compares it with `required_m` (0: not checked).
+///
+/// # Errors
+///
+/// [`AgriError::InvalidOptions`] (option `separation`) when `required_m` is negative or not a
+/// finite number.
+///
+/// # Examples
+///
+/// ```
+/// use agri_core::check::check_separation;
+/// use agri_core::io::plan_in::PlanWaypoint;
+/// use geo::coord;
+///
+/// let wp = |vehicle, x: f64, y: f64, t| PlanWaypoint {
+///     pos: coord! {x: x, y: y}, vehicle, seq: 0, spray: false, speed_mps: None, t_s: Some(t),
+/// };
+/// let wps = [wp(0, 0.0, 0.0, 0.0), wp(0, 100.0, 0.0, 10.0), wp(1, 0.0, 8.0, 0.0), wp(1, 100.0, 8.0, 10.0)];
+/// let c = check_separation(&wps, 10.0)?;
+/// assert_eq!(c.min_separation_m, Some(8.0));
+/// assert!(c.error.is_some());
+/// assert!(check_separation(&wps, 5.0)?.error.is_none());
+/// # Ok::<(), agri_core::AgriError>(())
+/// ```
+pub fn check_separation(waypoints: &[PlanWaypoint], required_m: f64) -> Result<SeparationCheck, AgriError> {
+    if !(required_m.is_finite() && required_m >= 0.0) {
+        return Err(AgriError::option("separation", format!("must be zero or a positive number, got {required_m}")));
+    }
+    let min = min_separation(waypoints, DEFAULT_SEPARATION_DT_S);
+    let error = min
+        .filter(|d| required_m > 0.0 && *d < required_m)
+        .map(|d| format!("two aircraft come {d:.2} m close, less than the separation of {required_m} m"));
+    Ok(SeparationCheck { min_separation_m: min, required_m, error })
 }
 
 /// Smallest sampled distance between two tracks over their common airborne window.
