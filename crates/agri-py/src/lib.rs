@@ -15,7 +15,7 @@ pub mod plan_obj;
 pub mod state;
 
 use crate::errors::{guard, to_py};
-use crate::options::{plan_config, precheck, PlanArgs};
+use crate::options::{plan_config, precheck, PlanArgs, RefillArg};
 use crate::plan_obj::{parse_input, PyPlan};
 use crate::state::Settings;
 use pyo3::prelude::*;
@@ -26,6 +26,8 @@ const _: () = assert!(agri_core::route::fleet::DEFAULT_SEPARATION_M == 10.0);
 // The limits' defaults are written out in the signature below (and in the stubs) for the same
 // reason: they must stay the core's.
 const _: () = assert!(agri_core::limits::DEFAULT_MAX_VERTICES == 200_000 && agri_core::limits::DEFAULT_MAX_ROWS == 50_000);
+// So are the sortie options' defaults (rate_l_ha = 20, reserve = 0.2, refill_s = 120): checked
+// against `PlanConfig::new` by the test below.
 
 /// Plans the field in GeoJSON `text` (as `agri-cli plan` reads a file) and returns the `Plan`.
 /// The options are the CLI's, with the CLI's defaults. The GIL is released while the field is
@@ -33,7 +35,8 @@ const _: () = assert!(agri_core::limits::DEFAULT_MAX_VERTICES == 200_000 && agri
 #[pyfunction]
 #[pyo3(signature = (text, *, width = 5.0, algo = "boustrophedon", vehicles = 1, speed = 5.0, transit_speed = 8.0,
     turn_radius = 0.0, clearance = 1.0, angle = None, direction_cost = "time", div = 2, headland = 1, home = None,
-    origin = None, max_vertices = 200_000, max_rows = 50_000, homes = None, separation = 10.0))]
+    origin = None, max_vertices = 200_000, max_rows = 50_000, homes = None, separation = 10.0, tank_l = None,
+    rate_l_ha = 20.0, endurance_min = None, reserve = 0.2, refill_s = 120.0, refill = None))]
 #[allow(clippy::too_many_arguments)]
 fn plan_geojson(
     py: Python<'_>,
@@ -55,6 +58,12 @@ fn plan_geojson(
     max_rows: i64,
     homes: Option<Vec<(f64, f64)>>,
     separation: f64,
+    tank_l: Option<f64>,
+    rate_l_ha: f64,
+    endurance_min: Option<f64>,
+    reserve: f64,
+    refill_s: f64,
+    refill: Option<RefillArg>,
 ) -> PyResult<PyPlan> {
     let args = PlanArgs {
         algo: algo.to_string(),
@@ -73,6 +82,12 @@ fn plan_geojson(
         vehicles,
         homes,
         separation,
+        tank_l,
+        rate_l_ha,
+        endurance_min,
+        reserve,
+        refill_s,
+        refill,
     };
     precheck(&args).map_err(to_py)?;
     let origin = origin.map(|(x, y)| [x, y]);
@@ -92,6 +107,16 @@ fn plan_geojson(
         })
     })
     .map_err(to_py)
+}
+
+#[cfg(test)]
+mod tests {
+    /// The defaults written out in `plan_geojson`'s signature are the core's.
+    #[test]
+    fn sortie_defaults_are_the_cores() {
+        let c = agri_core::plan::PlanConfig::new(5.0);
+        assert_eq!((c.tank_l, c.rate_l_ha, c.endurance_min, c.reserve, c.refill_s, c.refill), (None, 20.0, None, 0.2, 120.0, None));
+    }
 }
 
 /// The module.

@@ -45,6 +45,27 @@ pub struct PlanArgs {
     pub homes: Option<Vec<(f64, f64)>>,
     /// `separation`, m: the smallest distance kept between two aircraft.
     pub separation: f64,
+    /// `tank_l`, litres: cut the mission into sorties that each fit the tank.
+    pub tank_l: Option<f64>,
+    /// `rate_l_ha`, litres per hectare (with `tank_l`).
+    pub rate_l_ha: f64,
+    /// `endurance_min`, minutes of flight per battery: cut the mission into sorties that each
+    /// fit it.
+    pub endurance_min: Option<f64>,
+    /// `reserve`: share of the endurance kept in the battery at landing, 0 to below 1.
+    pub reserve: f64,
+    /// `refill_s`, s: time on the ground between two sorties.
+    pub refill_s: f64,
+    /// `refill`: where every sortie takes off and lands.
+    pub refill: Option<RefillArg>,
+}
+
+/// The `refill` argument as Python gives it. A new kind of refill is a new variant here and an
+/// arm in [`refill`], the one place that turns it into the configuration.
+#[derive(Debug, Clone, Copy, PartialEq, pyo3::FromPyObject)]
+pub enum RefillArg {
+    /// A refill point (lon, lat), or (x, y) for a local field.
+    Point((f64, f64)),
 }
 
 /// `v` as an integer in `lo..=hi`, else an option error naming `name`.
@@ -69,6 +90,10 @@ pub fn precheck(a: &PlanArgs) -> Result<(), AgriError> {
     algorithm(&a.algo)?;
     direction_cost(&a.direction_cost)?;
     vehicles(a.vehicles)?;
+    if a.refill.is_some() && a.tank_l.is_none() && a.endurance_min.is_none() {
+        // The core ignores a refill point without limits; as for `agri-cli plan`, it is a mistake.
+        return Err(AgriError::option("refill", "is used only with sorties: give --tank-l or --endurance-min too"));
+    }
     Ok(())
 }
 
@@ -119,8 +144,21 @@ pub fn plan_config(a: &PlanArgs, frame: &LocalFrame) -> Result<PlanConfig, AgriE
     if let Some(hs) = &a.homes {
         cfg.homes = hs.iter().map(|&h| home_point("homes", h, frame)).collect::<Result<_, _>>()?;
     }
-    // The core's plan() checks the rest (the number of homes, the separation).
+    (cfg.tank_l, cfg.rate_l_ha, cfg.endurance_min, cfg.reserve, cfg.refill_s) =
+        (a.tank_l, a.rate_l_ha, a.endurance_min, a.reserve, a.refill_s);
+    refill(a.refill, frame, &mut cfg)?;
+    // The core's plan() checks the rest (the number of homes, the separation, the sortie
+    // options' ranges).
     Ok(cfg)
+}
+
+/// Puts `refill` into `cfg`, in the field's local metres: the one place that reads it.
+fn refill(r: Option<RefillArg>, frame: &LocalFrame, cfg: &mut PlanConfig) -> Result<(), AgriError> {
+    match r {
+        None => cfg.refill = None,
+        Some(RefillArg::Point(p)) => cfg.refill = Some(home_point("refill", p, frame)?),
+    }
+    Ok(())
 }
 
 /// Mission options as Python gave them (the CLI's `--altitude`, `--sprayer`, ...).
@@ -208,4 +246,9 @@ pub fn mission_options(a: &MissionArgs, spray_speed_mps: f64, transit_speed_mps:
 /// A vehicle index from Python.
 pub fn vehicle_index(v: i64) -> Result<u32, AgriError> {
     int_in("vehicle", v, 0, i64::from(u32::MAX))
+}
+
+/// A sortie index from Python.
+pub fn sortie_index(k: i64) -> Result<u32, AgriError> {
+    int_in("sortie", k, 0, i64::from(u32::MAX))
 }

@@ -2,15 +2,16 @@
 //! (GeoJSON, waypoints, checker report, mission files, pictures).
 
 use crate::errors::{guard, to_py};
-use crate::options::{mission_options, vehicle_index, MissionArgs};
+use crate::options::{mission_options, sortie_index, vehicle_index, MissionArgs};
 use crate::state::{self, Settings};
-use agri_core::check::{check, CheckOptions};
+use agri_core::check::{check, check_separation, CheckOptions};
+use agri_core::route::fleet::DEFAULT_SEPARATION_M;
 use agri_core::field::{parse_field_geojson, FieldInput, LocalFrame, ParseOptions};
 use agri_core::io::plan_geojson::plan_to_geojson;
-use agri_core::io::plan_in::parse_plan_geojson;
+use agri_core::io::plan_in::{parse_plan_geojson, PlanWaypoint};
 use agri_core::mission::fence::geofence_from_field;
 use agri_core::mission::read::plan_geo_from_plan;
-use agri_core::mission::{build_missions, csv, kml, qgc, wpl};
+use agri_core::mission::{build_missions, csv, kml, qgc, wpl, GeoFence, Mission, MissionOptions};
 use agri_core::path::Plan as CorePlan;
 use agri_core::AgriError;
 use pyo3::prelude::*;
@@ -90,26 +91,64 @@ impl PyPlan {
         v.len()
     }
 
-    fn missions_text(&self, format: &str, vehicle: u32, opts: &MissionArgs) -> Result<String, AgriError> {
+    /// The mission options and geofence, and the missions of every vehicle and sortie in
+    /// vehicle and sortie order (`agri-cli plan --mission` builds them the same way); `None`
+    /// for KML, which draws the whole plan in one map (its text is the second value).
+    fn build(&self, format: &str, opts: &MissionArgs) -> Result<(Built, Option<String>), AgriError> {
+        if !matches!(format, "qgc" | "wpl" | "kml" | "csv") {
+            return Err(AgriError::option("format", format!("must be \"qgc\", \"wpl\", \"kml\" or \"csv\", got {format:?}")));
+        }
         let mo = mission_options(opts, self.settings.speed_mps, self.settings.transit_speed_mps)?;
         let origin = self.settings.origin;
         let pg = plan_geo_from_plan(&self.plan, &self.input.frame, origin)?;
         let fence = geofence_from_field(&self.input.field, &self.input.frame, origin, self.plan.width_m)?;
         if format == "kml" {
             let name = self.input.name.clone().unwrap_or_else(|| "plan".to_string());
-            return Ok(kml::to_kml(&name, &pg, (!fence.inclusion.is_empty()).then_some(&fence), mo.altitude_m));
+            let text = kml::to_kml(&name, &pg, (!fence.inclusion.is_empty()).then_some(&fence), mo.altitude_m);
+            return Ok((Built { missions: Vec::new(), fence, options: mo }, Some(text)));
         }
         let missions = build_missions(&pg, &mo)?;
-        let m = missions
-            .iter()
-            .find(|m| m.vehicle == vehicle)
-            .ok_or_else(|| AgriError::option("vehicle", format!("the plan has no vehicle {vehicle}")))?;
+        Ok((Built { missions, fence, options: mo }, None))
+    }
+
+    /// One mission as text in `format` ("qgc", "wpl" or "csv").
+    fn mission_text(format: &str, m: &Mission, b: &Built) -> Result<String, AgriError> {
         match format {
-            "qgc" => Ok(qgc::to_qgc_plan(m, &fence, mo.firmware_type, mo.vehicle_type)),
+            "qgc" => Ok(qgc::to_qgc_plan(m, &b.fence, b.options.firmware_type, b.options.vehicle_type)),
             "wpl" => Ok(wpl::to_wpl(m)),
             "csv" => Ok(csv::to_csv(m)),
-            _ => Err(AgriError::option("format", format!("must be \"qgc\", \"wpl\", \"kml\" or \"csv\", got {format:?}"))),
+            _ => Err(AgriError::option("format", format!("must be \"qgc\", \"wpl\" or \"csv\", got {format:?}"))),
         }
+    }
+
+    /// The mission of `vehicle`'s sortie `sortie` (`None`: its only mission).
+    fn missions_text(&self, format: &str, vehicle: u32, sortie: Option<u32>, opts: &MissionArgs) -> Result<String, AgriError> {
+        let (b, kml) = self.build(format, opts)?;
+        if let Some(text) = kml {
+            return Ok(text);
+        }
+        let mine: Vec<&Mission> = b.missions.iter().filter(|m| m.vehicle == vehicle).collect();
+        if mine.is_empty() {
+            return Err(AgriError::option("vehicle", format!("the plan has no vehicle {vehicle}")));
+        }
+        let m = match sortie {
+            None if mine.len() == 1 => mine[0],
+            None => {
+                return Err(AgriError::option(
+                    "sortie",
+                    format!(
+                        "vehicle {vehicle}'s mission is cut into {} sorties: give sortie=0 to {} (or use missions() for all)",
+                        mine.len(),
+                        mine.len() - 1
+                    ),
+                ))
+            }
+            // A plan not cut into sorties is its vehicles' sortie 0 (as its segments say).
+            Some(k) => mine.iter().copied().find(|m| m.route.sortie.unwrap_or(0) == k).ok_or_else(|| {
+                AgriError::option("sortie", format!("vehicle {vehicle} has no sortie {k} (it has {})", mine.len()))
+            })?,
+        };
+        Self::mission_text(format, m, &b)
     }
 
     fn render_bytes(&self, fmt: agri_render::Format, width: u32, height: Option<u32>, title: Option<String>) -> Result<Vec<u8>, AgriError> {
@@ -121,6 +160,16 @@ impl PyPlan {
         let doc = parse_plan_geojson(&self.geojson_text(), &self.input.frame)?;
         agri_render::render_bytes(&self.input.field, &doc, &self.input.frame, fmt, &o)
     }
+}
+
+/// Missions built for one format and one set of mission options.
+struct Built {
+    /// One per vehicle and sortie, in vehicle and sortie order.
+    missions: Vec<Mission>,
+    /// The field's geofence.
+    fence: GeoFence,
+    /// The options they were built with.
+    options: MissionOptions,
 }
 
 /// Reads the field text of a state back (the same parse as the plan was made from).
@@ -185,32 +234,57 @@ impl PyPlan {
         a.call_method1("reshape", (shape,))?.call_method0("copy")
     }
 
-    /// Runs the independent checker (as `agri-cli check`) on the plan's lines and returns its
-    /// report as a dict: coverage_pct, overlap_pct, outside_spray_pct, lengths by kind,
-    /// min_obstacle_distance_m, obstacle_crossings, outside_field_path_m, errors (a list of
-    /// strings; empty for a good plan), ...  `clearance` is the distance the path must keep from
-    /// obstacles, m (the CLI's default 0).
-    #[pyo3(signature = (clearance = 0.0))]
-    fn check<'py>(&self, py: Python<'py>, clearance: f64) -> PyResult<Bound<'py, PyAny>> {
+    /// Runs the independent checker (as `agri-cli check`) on the plan's lines and waypoints and
+    /// returns its report as a dict: coverage_pct, overlap_pct, outside_spray_pct, lengths by
+    /// kind, min_obstacle_distance_m, obstacle_crossings, outside_field_path_m, vehicles,
+    /// min_separation_m (the closest two aircraft come while both are airborne, sampled from the
+    /// waypoint times as `agri-cli check` samples them; None unless two fly at once), errors (a
+    /// list of strings; empty for a good plan), ...  `clearance` is the distance the path must
+    /// keep from obstacles, m (the CLI's default 0); `separation` the distance two aircraft must
+    /// keep, m (0: not checked; default: the separation the plan was made with, else 10).
+    #[pyo3(signature = (clearance = 0.0, separation = None))]
+    fn check<'py>(&self, py: Python<'py>, clearance: f64, separation: Option<f64>) -> PyResult<Bound<'py, PyAny>> {
         let rep = py
             .detach(|| {
                 guard(|| {
                     let lines = agri_core::summary::path_lines(&self.plan);
                     let mut o = CheckOptions::DEFAULT.with_width(self.plan.width_m);
                     o.clearance_m = clearance;
-                    let r = check(&self.input.field, &lines, &o)?;
-                    serde_json::to_value(&r).map_err(|e| AgriError::Internal(e.to_string()))
+                    let mut r = check(&self.input.field, &lines, &o)?;
+                    // The waypoints as the checker reads them from the plan GeoJSON (in flight
+                    // order, so the index is each vehicle's `seq`).
+                    let wps: Vec<PlanWaypoint> = (self.plan.waypoints.iter().enumerate())
+                        .map(|(i, w)| PlanWaypoint {
+                            pos: w.pos,
+                            vehicle: w.vehicle,
+                            seq: i as u64,
+                            spray: w.spray,
+                            speed_mps: Some(w.speed_mps),
+                            t_s: Some(w.t_s),
+                        })
+                        .collect();
+                    let required = separation.or(self.plan.summary.separation_m).unwrap_or(DEFAULT_SEPARATION_M);
+                    let sep = check_separation(&wps, required)?;
+                    r.errors.extend(sep.error);
+                    let mut v = serde_json::to_value(&r).map_err(|e| AgriError::Internal(e.to_string()))?;
+                    if let Some(m) = v.as_object_mut() {
+                        m.insert("min_separation_m".into(), serde_json::json!(sep.min_separation_m));
+                    }
+                    Ok(v)
                 })
             })
             .map_err(to_py)?;
         json_to_py(py, &rep)
     }
 
-    /// The mission for the aircraft as text: `format` "qgc" (QGroundControl .plan JSON), "wpl"
-    /// (MAVLink QGC WPL 110), "kml" (every vehicle in one map) or "csv"; `vehicle` picks the
-    /// aircraft. The other options are those of `agri-cli export`. A field in local metres needs
-    /// `origin` given to `plan()`.
-    #[pyo3(signature = (format = "qgc", *, vehicle = 0, altitude = 3.0, sprayer = "sprayer", servo_channel = 9,
+    /// The mission for one aircraft as text: `format` "qgc" (QGroundControl .plan JSON), "wpl"
+    /// (MAVLink QGC WPL 110), "kml" (every vehicle and sortie in one map) or "csv"; `vehicle`
+    /// picks the aircraft and `sortie` its sortie when the plan is cut into sorties (None: the
+    /// aircraft's only mission, an error when it flies several sorties; 0 is the whole mission
+    /// of a plan not cut). The text is that of the file `agri-cli plan --mission` writes for it.
+    /// The other options are those of `agri-cli export`. A field in local metres needs `origin`
+    /// given to `plan()`.
+    #[pyo3(signature = (format = "qgc", *, vehicle = 0, sortie = None, altitude = 3.0, sprayer = "sprayer", servo_channel = 9,
         pwm_on = 1900, pwm_off = 1100, relay = 0, end = "land", firmware = "ardupilot", vehicle_type = "quad"))]
     #[allow(clippy::too_many_arguments)]
     fn mission(
@@ -218,6 +292,7 @@ impl PyPlan {
         py: Python<'_>,
         format: &str,
         vehicle: i64,
+        sortie: Option<i64>,
         altitude: f64,
         sprayer: &str,
         servo_channel: i64,
@@ -240,7 +315,59 @@ impl PyPlan {
             vehicle_type: vehicle_type.to_string(),
         };
         let format = format.to_string();
-        py.detach(|| guard(|| self.missions_text(&format, vehicle_index(vehicle)?, &args))).map_err(to_py)
+        py.detach(|| {
+            guard(|| {
+                let sortie = sortie.map(sortie_index).transpose()?;
+                self.missions_text(&format, vehicle_index(vehicle)?, sortie, &args)
+            })
+        })
+        .map_err(to_py)
+    }
+
+    /// Every mission of the plan, one per aircraft and sortie in aircraft and sortie order, as
+    /// (vehicle, sortie, text) tuples: `sortie` is None for a plan not cut into sorties. The
+    /// texts are those of the files `agri-cli plan --mission NAME.EXT` writes (NAME_v0_s1.EXT is
+    /// vehicle 0's sortie 1). `format` is "qgc", "wpl" or "csv" (a KML map holds every mission:
+    /// `mission("kml")`); the options are `mission()`'s.
+    #[pyo3(signature = (format = "qgc", *, altitude = 3.0, sprayer = "sprayer", servo_channel = 9,
+        pwm_on = 1900, pwm_off = 1100, relay = 0, end = "land", firmware = "ardupilot", vehicle_type = "quad"))]
+    #[allow(clippy::too_many_arguments)]
+    fn missions(
+        &self,
+        py: Python<'_>,
+        format: &str,
+        altitude: f64,
+        sprayer: &str,
+        servo_channel: i64,
+        pwm_on: i64,
+        pwm_off: i64,
+        relay: i64,
+        end: &str,
+        firmware: &str,
+        vehicle_type: &str,
+    ) -> PyResult<Vec<(u32, Option<u32>, String)>> {
+        let args = MissionArgs {
+            altitude,
+            sprayer: sprayer.to_string(),
+            servo_channel,
+            pwm_on,
+            pwm_off,
+            relay,
+            end: end.to_string(),
+            firmware: firmware.to_string(),
+            vehicle_type: vehicle_type.to_string(),
+        };
+        let format = format.to_string();
+        py.detach(|| {
+            guard(|| {
+                if format == "kml" {
+                    return Err(AgriError::option("format", "a KML map holds every mission: use mission(\"kml\")"));
+                }
+                let (b, _) = self.build(&format, &args)?;
+                b.missions.iter().map(|m| Ok((m.vehicle, m.route.sortie, Self::mission_text(&format, m, &b)?))).collect()
+            })
+        })
+        .map_err(to_py)
     }
 
     /// A picture of the plan over its field, as `agri-cli render` draws it: SVG text for

@@ -7,7 +7,7 @@
 `plan()` plans a field (GeoJSON text or dict, a path, a shapely Polygon/MultiPolygon, or any
 object with ``__geo_interface__``) and returns a `Plan`: the summary as attributes,
 ``to_geojson()``, ``__geo_interface__``, ``waypoints`` (a numpy array of lon, lat, t_s, spray),
-``check()``, ``mission()`` and ``render()``. Errors are `AgriError` and its subclasses
+``check()``, ``mission()``, ``missions()`` and ``render()``. Errors are `AgriError` and its subclasses
 `InvalidFieldError`, `InvalidOptionError` and `PlanningError`, with the core's message. The GIL is
 released while planning, so a thread pool plans many fields at once.
 """
@@ -66,6 +66,12 @@ def plan(
     max_rows: int = 50_000,
     homes: Optional[typing.Sequence[typing.Sequence[float]]] = None,
     separation: float = 10.0,
+    tank_l: Optional[float] = None,
+    rate_l_ha: float = 20.0,
+    endurance_min: Optional[float] = None,
+    reserve: float = 0.2,
+    refill_s: float = 120.0,
+    refill: Optional[typing.Sequence[float]] = None,
 ) -> Plan:
     """Plans a spray mission over `field` and returns the `Plan`.
 
@@ -86,6 +92,15 @@ def plan(
     `home` take-off and landing point every aircraft shares, or `homes` one per aircraft, and
     `origin` of the local frame (lon, lat), `max_vertices`
     and `max_rows` work limits.
+
+    Sorties: with `tank_l` (tank capacity, litres, at `rate_l_ha` litres per hectare, default
+    20) or `endurance_min` (flight time per battery, minutes, of which the share `reserve`,
+    default 0.2, stays in the battery) the mission is cut into sorties that each fit; `refill_s`
+    is the time on the ground between two (default 120 s), and `refill` (lon, lat; x, y for a
+    local field) the point every sortie takes off from and lands at (default: `home`, else the
+    mission start). A `refill` without `tank_l` or `endurance_min` is an `InvalidOptionError`,
+    as on the command line. The plan's `sorties` lists every sortie, and
+    ``mission(vehicle=, sortie=)`` or ``missions()`` give each one's mission.
 
     Raises `InvalidFieldError` (the field), `InvalidOptionError` (an option's value),
     `PlanningError` (nothing can be planned, or a limit is reached), `AgriError` (anything else
@@ -112,4 +127,10 @@ def plan(
         max_rows=max_rows,
         homes=None if homes is None else [p for h in homes if (p := pair(h, "homes")) is not None],
         separation=separation,
+        tank_l=tank_l,
+        rate_l_ha=rate_l_ha,
+        endurance_min=endurance_min,
+        reserve=reserve,
+        refill_s=refill_s,
+        refill=pair(refill, "refill"),
     )

@@ -41,12 +41,13 @@ class Plan:
     def summary(self) -> dict[str, Any]: ...
     @property
     def waypoints(self) -> npt.NDArray[np.float64]: ...
-    def check(self, clearance: float = 0.0) -> dict[str, Any]: ...
+    def check(self, clearance: float = 0.0, separation: Optional[float] = None) -> dict[str, Any]: ...
     def mission(
         self,
         format: Literal["qgc", "wpl", "kml", "csv"] = "qgc",
         *,
         vehicle: int = 0,
+        sortie: Optional[int] = None,
         altitude: float = 3.0,
         sprayer: Literal["sprayer", "servo", "relay"] = "sprayer",
         servo_channel: int = 9,
@@ -57,6 +58,20 @@ class Plan:
         firmware: Literal["ardupilot", "px4"] = "ardupilot",
         vehicle_type: Literal["quad", "heli", "hexa", "octo"] = "quad",
     ) -> str: ...
+    def missions(
+        self,
+        format: Literal["qgc", "wpl", "csv"] = "qgc",
+        *,
+        altitude: float = 3.0,
+        sprayer: Literal["sprayer", "servo", "relay"] = "sprayer",
+        servo_channel: int = 9,
+        pwm_on: int = 1900,
+        pwm_off: int = 1100,
+        relay: int = 0,
+        end: Literal["land", "rtl"] = "land",
+        firmware: Literal["ardupilot", "px4"] = "ardupilot",
+        vehicle_type: Literal["quad", "heli", "hexa", "octo"] = "quad",
+    ) -> list[Tuple[int, Optional[int], str]]: ...
     @overload
     def render(
         self, format: Literal["svg"] = "svg", *, width: int = 1600, height: Optional[int] = None, title: Optional[str] = None
@@ -139,5 +154,11 @@ def plan_geojson(
     max_rows: int = 50000,
     homes: Optional[list[Tuple[float, float]]] = None,
     separation: float = 10.0,
+    tank_l: Optional[float] = None,
+    rate_l_ha: float = 20.0,
+    endurance_min: Optional[float] = None,
+    reserve: float = 0.2,
+    refill_s: float = 120.0,
+    refill: Optional[Tuple[float, float]] = None,
 ) -> Plan: ...
 def _plan_from_state(state: bytes) -> Plan: ...
