@@ -58,14 +58,18 @@ pub struct PlanArgs {
     pub refill_s: f64,
     /// `refill`: where every sortie takes off and lands.
     pub refill: Option<RefillArg>,
+    /// `crew_speed`, m/s: the ground crew's speed along the edge with `refill="edge"`.
+    pub crew_speed: f64,
 }
 
 /// The `refill` argument as Python gives it. A new kind of refill is a new variant here and an
 /// arm in [`refill`], the one place that turns it into the configuration.
-#[derive(Debug, Clone, Copy, PartialEq, pyo3::FromPyObject)]
+#[derive(Debug, Clone, PartialEq, pyo3::FromPyObject)]
 pub enum RefillArg {
     /// A refill point (lon, lat), or (x, y) for a local field.
     Point((f64, f64)),
+    /// A word: "edge" (anywhere on the field's edge, a ground crew following) is the only one.
+    Word(String),
 }
 
 /// `v` as an integer in `lo..=hi`, else an option error naming `name`.
@@ -146,18 +150,23 @@ pub fn plan_config(a: &PlanArgs, frame: &LocalFrame) -> Result<PlanConfig, AgriE
     }
     (cfg.tank_l, cfg.rate_l_ha, cfg.endurance_min, cfg.reserve, cfg.refill_s) =
         (a.tank_l, a.rate_l_ha, a.endurance_min, a.reserve, a.refill_s);
-    refill(a.refill, frame, &mut cfg)?;
+    refill(a.refill.clone(), a.crew_speed, frame, &mut cfg)?;
     // The core's plan() checks the rest (the number of homes, the separation, the sortie
     // options' ranges).
     Ok(cfg)
 }
 
 /// Puts `refill` into `cfg`, in the field's local metres: the one place that reads it.
-fn refill(r: Option<RefillArg>, frame: &LocalFrame, cfg: &mut PlanConfig) -> Result<(), AgriError> {
+fn refill(r: Option<RefillArg>, crew_speed: f64, frame: &LocalFrame, cfg: &mut PlanConfig) -> Result<(), AgriError> {
     match r {
         None => cfg.refill = None,
         Some(RefillArg::Point(p)) => cfg.refill = Some(home_point("refill", p, frame)?),
+        Some(RefillArg::Word(w)) if w == "edge" => cfg.refill_edge = true,
+        Some(RefillArg::Word(w)) => {
+            return Err(AgriError::option("refill", format!("must be a point (lon, lat) or \"edge\", got {w:?}")))
+        }
     }
+    cfg.crew_speed_mps = crew_speed;
     Ok(())
 }
 

@@ -134,8 +134,9 @@ def test_sorties_pickle(cut: agriplan.Plan) -> None:
         {"tank_l": 4.0, "rate_l_ha": 15.0, "refill": REFILL},
         {"endurance_min": 4.0, "home": REFILL},
         {"tank_l": 6.0, "vehicles": 2, "home": REFILL, "separation": 12.0},
+        {"tank_l": 4.0, "endurance_min": 6.0, "refill": "edge", "crew_speed": 1.5},
     ],
-    ids=["tank-and-battery", "refill-point", "battery-and-home", "two-aircraft"],
+    ids=["tank-and-battery", "refill-point", "battery-and-home", "two-aircraft", "edge"],
 )
 def test_sorties_match_the_cli(opts: Dict[str, Any], tmp_path: Path, cli: Path) -> None:
     out, mission = tmp_path / "p.geojson", tmp_path / "m.plan"
@@ -182,10 +183,14 @@ def sortie_options(draw: Any) -> Dict[str, Any]:
         o["endurance_min"] = draw(st.floats(1.5, 20.0))
         o["reserve"] = draw(st.floats(0.0, 0.5))
     o["refill_s"] = draw(st.floats(0.0, 600.0))
-    if draw(st.booleans()):
+    refill = draw(st.sampled_from(["start", "point", "edge"]))
+    if refill == "point":
         # Inside the smallest rectangle: a refill point outside the field makes transits the
         # checker reports as outside the field (as a home outside it does).
         o["refill"] = (draw(st.floats(1.0, 59.0)), draw(st.floats(1.0, 39.0)))
+    elif refill == "edge":
+        o["refill"] = "edge"
+        o["crew_speed"] = draw(st.floats(0.5, 10.0))
     o["vehicles"] = draw(st.integers(1, 3))
     return o
 
@@ -222,6 +227,9 @@ BAD: List[Tuple[Dict[str, Any], str]] = [
     ({"tank_l": 10.0, "refill": (math.nan, 0.0)}, "refill"),
     ({"tank_l": 10.0, "refill": (1.0, 2.0, 3.0)}, "refill"),
     ({"tank_l": 10.0, "refill": "here"}, "refill"),
+    ({"refill": "edge"}, "refill"),
+    ({"tank_l": 10.0, "refill": "edge", "crew_speed": 0.0}, "crew-speed"),
+    ({"tank_l": 10.0, "refill": "edge", "crew_speed": math.nan}, "crew-speed"),
 ]
 
 

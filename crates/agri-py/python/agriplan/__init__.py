@@ -17,7 +17,7 @@ from __future__ import annotations
 # Any and Sequence are spelt with their module: stubtest on Python 3.9 checks names imported
 # into a module as if they were the module's own.
 import typing
-from typing import Literal, Optional
+from typing import Literal, Optional, Union
 
 from ._agriplan import (
     AgriError,
@@ -71,7 +71,8 @@ def plan(
     endurance_min: Optional[float] = None,
     reserve: float = 0.2,
     refill_s: float = 120.0,
-    refill: Optional[typing.Sequence[float]] = None,
+    refill: Union[typing.Sequence[float], Literal["edge"], None] = None,
+    crew_speed: float = 3.0,
 ) -> Plan:
     """Plans a spray mission over `field` and returns the `Plan`.
 
@@ -98,7 +99,9 @@ def plan(
     default 0.2, stays in the battery) the mission is cut into sorties that each fit; `refill_s`
     is the time on the ground between two (default 120 s), and `refill` (lon, lat; x, y for a
     local field) the point every sortie takes off from and lands at (default: `home`, else the
-    mission start). A `refill` without `tank_l` or `endurance_min` is an `InvalidOptionError`,
+    mission start), or ``"edge"``: anywhere on the field's edge, a ground crew driving along it
+    behind the aircraft at `crew_speed` m/s (default 3); each sortie then lands at the edge point
+    nearest where it stops and the next one takes off there. A `refill` without `tank_l` or `endurance_min` is an `InvalidOptionError`,
     as on the command line. The plan's `sorties` lists every sortie, and
     ``mission(vehicle=, sortie=)`` or ``missions()`` give each one's mission.
 
@@ -132,5 +135,6 @@ def plan(
         endurance_min=endurance_min,
         reserve=reserve,
         refill_s=refill_s,
-        refill=pair(refill, "refill"),
+        refill=refill if isinstance(refill, str) else pair(refill, "refill"),
+        crew_speed=crew_speed,
     )

@@ -1,6 +1,6 @@
 """Type stubs of the native module agriplan._agriplan (checked by mypy.stubtest)."""
 
-from typing import Any, Literal, Optional, Tuple, final, overload
+from typing import Any, Literal, Optional, Tuple, Union, final, overload
 
 import numpy as np
 import numpy.typing as npt
@@ -159,6 +159,7 @@ def plan_geojson(
     endurance_min: Optional[float] = None,
     reserve: float = 0.2,
     refill_s: float = 120.0,
-    refill: Optional[Tuple[float, float]] = None,
+    refill: Union[Tuple[float, float], str, None] = None,
+    crew_speed: float = 3.0,
 ) -> Plan: ...
 def _plan_from_state(state: bytes) -> Plan: ...
