@@ -210,6 +210,43 @@ fn legs_outside_the_free_space_crossed_obstacles() {
     }
 }
 
+/// Fuzz target plan_field, first run with sorties drawn
+/// (`fuzz/regressions/plan_field/too_many_sorties_refused_before_the_crossing_check.bin`): a raw
+/// path that crosses an obstacle on a leg outside the free space (between field parts) counted
+/// as a bug unless `plan` refused it with a planning error; with a tank of 2.2e-308 L `plan`
+/// refuses the options first (more sorties than the limit), and with sorties that fit it may cut
+/// the crossing leg out. The library was right and the harness now takes any refusal, or a plan
+/// that keeps the invariants. Checked here on the walled field of the test above.
+#[test]
+fn sorties_refused_or_cut_before_a_crossing_leg_is_flown() {
+    let walled = r#"{"type":"FeatureCollection","properties":{"crs":"local"},"features":[
+      {"type":"Feature","properties":{},"geometry":{"type":"MultiPolygon","coordinates":[
+        [[[0,0],[100,0],[100,100],[0,100],[0,0]]],[[[300,0],[400,0],[400,100],[300,100],[300,0]]]]}},
+      {"type":"Feature","properties":{"role":"obstacle"},"geometry":{"type":"Polygon","coordinates":[
+        [[100,-1000],[160,-1000],[160,1000],[100,1000],[100,-1000]]]}}]}"#;
+    let field = field_of(walled);
+    let mut tiny = PlanConfig::new(10.0);
+    tiny.tank_l = Some(2.2250738585072014e-308);
+    match plan(&field, &tiny) {
+        Err(AgriError::Limit(m)) => assert!(m.contains("sorties"), "{m}"),
+        other => panic!("expected the sortie limit, got {other:?}"),
+    }
+    for (tank, edge) in [(5.0, false), (5.0, true), (30.0, false), (30.0, true)] {
+        let mut cfg = PlanConfig::new(10.0);
+        cfg.tank_l = Some(tank);
+        cfg.refill_edge = edge;
+        match plan(&field, &cfg) {
+            Ok(p) => {
+                if let Err(m) = invariants::plan_invariants(&field, &p) {
+                    panic!("tank {tank} L, edge {edge}: {m}");
+                }
+            }
+            Err(AgriError::Planning(_)) => {}
+            Err(e) => panic!("tank {tank} L, edge {edge}: {e}"),
+        }
+    }
+}
+
 /// Fuzz target formats: a 195-byte .shp whose record header declares huge part and point counts
 /// made the shapefile reader allocate what it declared (over 4 GB: libFuzzer's out-of-memory
 /// limit). Now every record's declared counts are checked against its size first.

@@ -58,9 +58,18 @@ pub fn plan_and_check(field: &Field, cfg: &PlanConfig) {
             if let Err(m) = invariants::plan_invariants(field, &p) {
                 // Known and guarded: the legs outside the free space (from and to a home point,
                 // between the parts of a MultiPolygon field) are flown straight and may cross an
-                // obstacle; `plan` refuses such a plan (its checker is the safety net). What must
-                // never happen is `plan` returning it.
-                let guarded = m.contains("on a leg outside the free space") && matches!(plan(field, cfg), Err(AgriError::Planning(_)));
+                // obstacle; `plan` refuses such a plan (its checker is the safety net), or refuses
+                // the options first (too many sorties), or cuts it into sorties that no longer
+                // fly that leg (the flights home are dropped). What must never happen is `plan`
+                // returning a plan that breaks the invariants.
+                let guarded = m.contains("on a leg outside the free space")
+                    && match plan(field, cfg) {
+                        Err(e) => {
+                            no_internal(&e, "plan");
+                            true
+                        }
+                        Ok(q) => invariants::plan_invariants(field, &q).is_ok(),
+                    };
                 if !guarded {
                     panic!("plan invariant broken: {m}\nconfig: {cfg:?}");
                 }
