@@ -18,8 +18,9 @@ use crate::route::transit::FreeSpace;
 use crate::swath::direction::{candidates, costs, pick};
 use crate::plan::Algorithm;
 use crate::swath::grid::grid_rows;
-use crate::swath::{build_rows, chain_rows, RowCell};
-use geo::{Area, BooleanOps, Coord, LineString, MapCoords, MultiPolygon, Polygon};
+use crate::swath::cell_poly::cell_polygons;
+use crate::swath::{build_rows, chain_rows};
+use geo::{Area, Coord, LineString, MapCoords, MultiPolygon, Polygon};
 
 /// What planning one field part gives.
 struct PartPlan {
@@ -164,7 +165,9 @@ fn plan_part(field: &Field, cfg: &PlanConfig, start: Option<Coord<f64>>) -> Resu
     // Without headland passes the rows reach into the rim as far as the strip stays inside; the
     // cells are then cut from the whole sweepable region.
     let cell_region_s = if cfg.headland == 0 { to_s(&regions.sweepable) } else { swath_s.clone() };
-    let (rows, cell_region_s) = match cfg.algorithm {
+    // The decomposition the rows were laid over, when it is of the cells' region (their
+    // polygons are then built from it).
+    let (rows, cell_region_s, mono) = match cfg.algorithm {
         Algorithm::Grid => {
             // Configuration space of the spray line: the strip stays inside (paper eq. 10).
             let config = crate::region::offset(&regions.sweepable, -(w / 2.0 + CONFIG_MARGIN_M));
@@ -173,15 +176,16 @@ fn plan_part(field: &Field, cfg: &PlanConfig, start: Option<Coord<f64>>) -> Resu
             crate::limits::check_grid_estimate(&config_s, w, cfg.div, cfg.max_waypoints)?;
             let centre = frame.to_sweep(vertex_mean(field));
             let rows = grid_rows(&decompose(&config_s), w, cfg.div, centre, &small_s, cfg.clearance_m);
-            (rows, config_s)
+            (rows, config_s, None)
         }
         Algorithm::Boustrophedon if cfg.headland == 0 => {
             crate::limits::check_rows_estimate(&cell_region_s, w, cfg.max_rows)?;
-            (crate::swath::inside::rows_inside(&cell_region_s, &keep_out_s, w, &small_s, cfg.clearance_m), cell_region_s)
+            (crate::swath::inside::rows_inside(&cell_region_s, &keep_out_s, w, &small_s, cfg.clearance_m), cell_region_s, None)
         }
         Algorithm::Boustrophedon => {
             crate::limits::check_rows_estimate(&swath_s, w, cfg.max_rows)?;
-            (build_rows(&decompose(&swath_s), w, &small_s, cfg.clearance_m), cell_region_s)
+            let mono = decompose(&swath_s);
+            (build_rows(&mono, w, &small_s, cfg.clearance_m), cell_region_s, Some(mono))
         }
     };
     if rows.len() > cfg.max_rows {
@@ -276,7 +280,7 @@ fn plan_part(field: &Field, cfg: &PlanConfig, start: Option<Coord<f64>>) -> Resu
         .into_iter()
         .map(|s| Segment { points: s.points.iter().map(|&c| frame.from_sweep(c)).collect(), ..s })
         .collect();
-    let cells = cell_polygons(&row_cells, &cell_region_s, w)
+    let cells = cell_polygons(&row_cells, &cell_region_s, w, mono.as_deref())
         .iter()
         .map(|p| frame.poly_from_sweep(p))
         .collect();
@@ -330,35 +334,4 @@ fn row_polyline(start: Coord<f64>, end: Coord<f64>, step: Option<f64>) -> Vec<Co
         return vec![start, end];
     }
     (0..=n).map(|k| Coord { x: start.x + (end.x - start.x) * k as f64 / n as f64, y: start.y }).collect()
-}
-
-/// Each cell's share of the swath region: the region cut by the cell's staircase of row
-/// rectangles (sweep frame).
-fn cell_polygons(cells: &[RowCell], region: &MultiPolygon<f64>, w: f64) -> Vec<Polygon<f64>> {
-    let mut out = Vec::new();
-    for c in cells {
-        if c.rows.is_empty() {
-            continue;
-        }
-        let mut right: Vec<Coord<f64>> = Vec::new();
-        let mut left: Vec<Coord<f64>> = Vec::new();
-        for r in &c.rows {
-            let (lo, hi) = (r.y - w / 2.0, r.y + w / 2.0);
-            right.push(Coord { x: r.x1, y: lo });
-            right.push(Coord { x: r.x1, y: hi });
-            left.push(Coord { x: r.x0, y: lo });
-            left.push(Coord { x: r.x0, y: hi });
-        }
-        left.reverse();
-        right.extend(left);
-        right.dedup();
-        let stair = Polygon::new(LineString::from(right), vec![]);
-        // Clip the region to the staircase's bounding box first (linear time), so that the
-        // boolean operation only sees the few edges near the cell.
-        let Some(bb) = geo::BoundingRect::bounding_rect(&stair) else { continue };
-        let near = crate::geom::clip::clip_to_rect(region, bb);
-        let piece = near.intersection(&MultiPolygon::new(vec![stair]));
-        out.extend(piece.0);
-    }
-    out
 }

@@ -1,5 +1,6 @@
 //! Swaths: the rows of spray laid over the decomposition, and the choice of driving direction.
 
+pub mod cell_poly;
 pub mod direction;
 pub mod grid;
 pub mod inside;
