@@ -147,7 +147,11 @@ fn direct_polygons(monotone: &[MonotoneCell], cells: &[RowCell], w: f64) -> Vec<
                 let ylo = m.y_min().max(c.rows[p.first].y - w / 2.0);
                 let yhi = m.y_max().min(c.rows[p.last].y + w / 2.0);
                 if yhi > ylo {
-                    rings.push(clipped_ring(m, ylo, yhi)?);
+                    let mut ring = clipped_ring(m, ylo, yhi)?;
+                    // Fewer edges to join; a corner where pieces meet is never collinear (else
+                    // the join finds a dangling edge and the boolean takes over).
+                    simplify(&mut ring);
+                    rings.push(ring);
                 }
             }
             let joined = match rings.len() {
@@ -334,7 +338,8 @@ fn simplify(pts: &mut Vec<Coord<f64>>) {
 fn collinear(a: Coord<f64>, b: Coord<f64>, c: Coord<f64>) -> bool {
     let (dx, dy) = (c.x - a.x, c.y - a.y);
     let cross = (b.x - a.x) * dy - (b.y - a.y) * dx;
-    cross.abs() <= COLLINEAR_M * dx.hypot(dy)
+    // |cross| / |c − a| is the distance of b from the line; squared, to spare a square root.
+    cross * cross <= COLLINEAR_M * COLLINEAR_M * (dx * dx + dy * dy)
 }
 
 #[cfg(test)]
