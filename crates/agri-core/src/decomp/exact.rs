@@ -167,6 +167,12 @@ pub fn decompose(region: &MultiPolygon<f64>) -> Vec<MonotoneCell> {
     let mut next_edge = 0;
     let mut prev: Vec<Trap> = Vec::new();
     let mut prev_y1 = f64::NAN;
+    // Buffers of one slab, reused from slab to slab (a region has a slab per vertex height).
+    let mut xs: Vec<(f64, usize)> = Vec::new();
+    let mut cur: Vec<Trap> = Vec::new();
+    let mut up_count: Vec<usize> = Vec::new();
+    // Per trapezoid of the slab: how many of the previous slab's it overlaps, and the last one.
+    let mut down: Vec<(usize, usize)> = Vec::new();
     for k in 0..ys.len().saturating_sub(1) {
         let (y0, y1) = (ys[k], ys[k + 1]);
         active.retain(|&e| edges[e].hi.y > y0);
@@ -177,16 +183,19 @@ pub fn decompose(region: &MultiPolygon<f64>) -> Vec<MonotoneCell> {
             next_edge += 1;
         }
         let ym = 0.5 * (y0 + y1);
-        let mut xs: Vec<(f64, usize)> = active.iter().map(|&e| (edges[e].x_at(ym), e)).collect();
+        xs.clear();
+        xs.extend(active.iter().map(|&e| (edges[e].x_at(ym), e)));
         xs.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
-        let mut cur: Vec<Trap> = Vec::with_capacity(xs.len() / 2);
+        cur.clear();
         for pair in xs.chunks_exact(2) {
             cur.push(Trap { left: pair[0].1, right: pair[1].1, cell: usize::MAX });
         }
         // Neighbours across y0: overlap of the previous slab's tops with this slab's bottoms.
         let continuous = prev_y1 == y0;
-        let mut up_count = vec![0usize; prev.len()];
-        let mut down: Vec<Vec<usize>> = vec![Vec::new(); cur.len()];
+        up_count.clear();
+        up_count.resize(prev.len(), 0);
+        down.clear();
+        down.resize(cur.len(), (0, usize::MAX));
         if continuous {
             let (mut i, mut j) = (0, 0);
             while i < prev.len() && j < cur.len() {
@@ -194,7 +203,7 @@ pub fn decompose(region: &MultiPolygon<f64>) -> Vec<MonotoneCell> {
                 let (b0, b1) = (edges[cur[j].left].x_at(y0), edges[cur[j].right].x_at(y0));
                 if a1.min(b1) - a0.max(b0) > tol {
                     up_count[i] += 1;
-                    down[j].push(i);
+                    down[j] = (down[j].0 + 1, i);
                 }
                 if a1 < b1 {
                     i += 1;
@@ -206,8 +215,8 @@ pub fn decompose(region: &MultiPolygon<f64>) -> Vec<MonotoneCell> {
         for (j, t) in cur.iter_mut().enumerate() {
             let (l0, r0) = (edges[t.left].lo_at(y0), edges[t.right].lo_at(y0));
             let (l1, r1) = (edges[t.left].lo_at(y1), edges[t.right].lo_at(y1));
-            let joined = match down[j].as_slice() {
-                [i] if up_count[*i] == 1 => Some(prev[*i].cell),
+            let joined = match down[j] {
+                (1, i) if up_count[i] == 1 => Some(prev[i].cell),
                 _ => None,
             };
             match joined {
@@ -225,7 +234,7 @@ pub fn decompose(region: &MultiPolygon<f64>) -> Vec<MonotoneCell> {
                 }
             }
         }
-        prev = cur;
+        std::mem::swap(&mut prev, &mut cur);
         prev_y1 = y1;
     }
     cells
