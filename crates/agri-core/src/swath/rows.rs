@@ -65,6 +65,8 @@ pub fn build_rows(
     let centred = 0.5 * ((h / width).ceil().max(1.0) * width - h);
     // (level: d in steps of R / (2 BAND_PHASES), total row length, rows); level 0 is centred.
     let mut tilings: Vec<(usize, f64, Vec<(usize, f64, f64, f64)>)> = Vec::new();
+    // Where each tiling's bands start, and how many there are.
+    let mut starts: Vec<(f64, usize)> = Vec::new();
     // Phases are offsets from the centred tiling, in pairs ±d, so that the set is the same when
     // the sweep frame is turned half a turn (the centred tiling is symmetric about the middle).
     for k in 0..=2 * BAND_PHASES {
@@ -73,7 +75,11 @@ pub fn build_rows(
         let shift = centred + if k % 2 == 1 { d } else { -d };
         let y0 = ymin - shift.rem_euclid(width);
         let n = (((ymax - y0) / width).ceil().max(1.0)) as usize;
-        let ranges = band_ranges(cells, width, y0, n);
+        // ±R/2 is one tiling: when its two phases start the bands at the very same height, the
+        // ranges are those already found.
+        let same = tilings.iter().zip(&starts).find(|(_, s)| **s == (y0, n)).map(|(t, _)| t.2.clone());
+        starts.push((y0, n));
+        let ranges = same.unwrap_or_else(|| band_ranges(cells, width, y0, n));
         let total: f64 = ranges.iter().map(|r| r.2 - r.1).sum();
         tilings.push((level, total, ranges));
     }
