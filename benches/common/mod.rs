@@ -14,7 +14,7 @@ use agri_core::plan::PlanConfig;
 use agri_core::region::{build as build_regions, Regions, SmallObstacle};
 use agri_core::route::order::{order_cells, order_loops, row_order};
 use agri_core::route::transit::FreeSpace;
-use agri_core::swath::direction::{candidates, costs, pick};
+use agri_core::swath::direction::{candidates_and_costs, pick};
 use agri_core::swath::{build_rows, chain_rows, Row, RowCell};
 use geo::{Area, Coord, LineString, MapCoords, MultiPolygon, Polygon};
 
@@ -76,9 +76,8 @@ pub struct Prepared {
 
 /// The direction search (`pipeline::choose_bearing`).
 pub fn direction(region: &MultiPolygon<f64>, cfg: &PlanConfig) -> f64 {
-    let bs = candidates(region);
     let turn_s = cfg.width_m / cfg.speed_mps + 2.0 * cfg.speed_mps / cfg.accel_mps2;
-    let c = costs(region, &bs, cfg.direction_cost, cfg.width_m, turn_s, 0.0);
+    let (bs, c) = candidates_and_costs(region, cfg.direction_cost, cfg.width_m, turn_s, 0.0);
     pick(&bs, &c).map(|b| b.0).unwrap_or(0.0)
 }
 

@@ -15,7 +15,7 @@ use crate::plan::PlanConfig;
 use crate::region::{build as build_regions, SmallObstacle};
 use crate::route::order::{order_cells, order_loops, row_order};
 use crate::route::transit::FreeSpace;
-use crate::swath::direction::{candidates, costs, pick};
+use crate::swath::direction::{candidates_and_costs, pick};
 use crate::plan::Algorithm;
 use crate::swath::grid::grid_rows;
 use crate::swath::cell_poly::cell_polygons;
@@ -133,9 +133,8 @@ fn choose_bearing(region: &MultiPolygon<f64>, cfg: &PlanConfig) -> f64 {
     if let Some(a) = cfg.angle_deg {
         return a.rem_euclid(180.0);
     }
-    let bs = candidates(region);
     let turn_s = cfg.width_m / cfg.speed_mps + 2.0 * cfg.speed_mps / cfg.accel_mps2;
-    let c = costs(region, &bs, cfg.direction_cost, cfg.width_m, turn_s, 0.0);
+    let (bs, c) = candidates_and_costs(region, cfg.direction_cost, cfg.width_m, turn_s, 0.0);
     pick(&bs, &c).map(|b| b.0).unwrap_or(0.0)
 }
 

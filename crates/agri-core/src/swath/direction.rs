@@ -70,7 +70,29 @@ fn theta_of(bearing: f64) -> f64 {
 
 /// Candidate bearings: every edge direction of `region` and every whole degree, sorted.
 pub fn candidates(region: &MultiPolygon<f64>) -> Vec<f64> {
-    let mut c: Vec<f64> = folded_edges(region).iter().map(|e| bearing_of(e.0)).collect();
+    candidates_of(&folded_edges(region))
+}
+
+/// The candidates of [`candidates`] and their costs under `cost` (see [`costs`]), with the
+/// region's edges sorted by direction once for both.
+pub fn candidates_and_costs(
+    region: &MultiPolygon<f64>,
+    cost: DirectionCost,
+    width: f64,
+    turn_s: f64,
+    spray_s: f64,
+) -> (Vec<f64>, Vec<f64>) {
+    let edges = folded_edges(region);
+    let bearings = candidates_of(&edges);
+    let c = match cost {
+        DirectionCost::Time => time_costs(projected_lengths_of(&edges, &bearings), width, turn_s, spray_s),
+        DirectionCost::Eq21 => bearings.iter().map(|&b| eq21_cost(region, b)).collect(),
+    };
+    (bearings, c)
+}
+
+fn candidates_of(edges: &[(f64, f64, f64)]) -> Vec<f64> {
+    let mut c: Vec<f64> = edges.iter().map(|e| bearing_of(e.0)).collect();
     c.extend((0..180).map(f64::from));
     c.sort_by(f64::total_cmp);
     c.dedup_by(|a, b| (*a - *b).abs() < 1e-9);
@@ -80,7 +102,11 @@ pub fn candidates(region: &MultiPolygon<f64>) -> Vec<f64> {
 /// Σₑ |e × u| for every bearing in `bearings` (any order): the boundary length projected across
 /// each direction, in one sweep over the sorted edge directions.
 pub fn projected_lengths(region: &MultiPolygon<f64>, bearings: &[f64]) -> Vec<f64> {
-    let edges = folded_edges(region);
+    projected_lengths_of(&folded_edges(region), bearings)
+}
+
+/// [`projected_lengths`] over the edges of [`folded_edges`].
+fn projected_lengths_of(edges: &[(f64, f64, f64)], bearings: &[f64]) -> Vec<f64> {
     let mut order: Vec<usize> = (0..bearings.len()).collect();
     let thetas: Vec<f64> = bearings.iter().map(|&b| theta_of(b)).collect();
     order.sort_by(|&i, &j| thetas[i].total_cmp(&thetas[j]));
@@ -121,12 +147,14 @@ pub fn eq21_cost(region: &MultiPolygon<f64>, bearing: f64) -> f64 {
 /// offset (the spray time) for the time cost.
 pub fn costs(region: &MultiPolygon<f64>, bearings: &[f64], cost: DirectionCost, width: f64, turn_s: f64, spray_s: f64) -> Vec<f64> {
     match cost {
-        DirectionCost::Time => projected_lengths(region, bearings)
-            .into_iter()
-            .map(|p| spray_s + turn_s * p / (2.0 * width))
-            .collect(),
+        DirectionCost::Time => time_costs(projected_lengths(region, bearings), width, turn_s, spray_s),
         DirectionCost::Eq21 => bearings.iter().map(|&b| eq21_cost(region, b)).collect(),
     }
+}
+
+/// The time cost of each projected length.
+fn time_costs(projected: Vec<f64>, width: f64, turn_s: f64, spray_s: f64) -> Vec<f64> {
+    projected.into_iter().map(|p| spray_s + turn_s * p / (2.0 * width)).collect()
 }
 
 /// The best bearing of `bearings` for the given costs: lowest cost, ties to the lowest bearing.
@@ -170,6 +198,16 @@ mod tests {
         let c21 = costs(&r, &b, DirectionCost::Eq21, 5.0, 10.0, 0.0);
         let (best21, _) = pick(&b, &c21).unwrap();
         assert!((best21 - 90.0).abs() < 1e-9 || (best21 - 0.0).abs() < 1e-9);
+    }
+
+    #[test]
+    fn candidates_and_costs_are_the_two_calls() {
+        let r = rect(100.0, 10.0);
+        for cost in [DirectionCost::Time, DirectionCost::Eq21] {
+            let b = candidates(&r);
+            let c = costs(&r, &b, cost, 5.0, 10.0, 3.0);
+            assert_eq!(candidates_and_costs(&r, cost, 5.0, 10.0, 3.0), (b, c));
+        }
     }
 
     #[test]
