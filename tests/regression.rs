@@ -174,8 +174,8 @@ fn clearance_1e300_panicked_in_the_buffer() {
 /// Fuzz target plan_field: the legs flown outside the free space go straight: between the parts
 /// of a MultiPolygon field, and from and to a home point inside an obstacle or behind one. They
 /// crossed obstacles, and `plan` returned such plans. Now `plan` refuses any plan its checker finds
-/// crossing an obstacle (a planning error, exit 3); routing those legs around obstacles outside
-/// the field is left to do.
+/// crossing an obstacle (a planning error, exit 3), and such legs go round the obstacles where a
+/// way exists within 100 m of the field (`route::between`; the next test): here none does.
 #[test]
 fn legs_outside_the_free_space_crossed_obstacles() {
     // Two parts with a wall between them that touches the first: every way across crosses it.
@@ -207,6 +207,34 @@ fn legs_outside_the_free_space_crossed_obstacles() {
         Err(AgriError::Planning(m)) => assert!(m.contains("obstacle"), "{m}"),
         Ok(p) => panic!("a plan from inside the pole: {:?}", invariants::plan_invariants(&field, &p)),
         Err(e) => panic!("expected a planning error, got {e}"),
+    }
+}
+
+/// The transit from one part of a field to the next, straight, crossed a wall that reaches
+/// across the gap between the parts from below (the walled field of the test above with the wall
+/// ending at y = 60), and `plan` refused every direction but one. It now goes round the wall's
+/// end (`route::between`), and every direction plans with no crossing.
+#[test]
+fn a_wall_across_the_gap_between_parts_is_flown_round() {
+    let field = field_of(
+        r#"{"type":"FeatureCollection","properties":{"crs":"local"},"features":[
+      {"type":"Feature","properties":{},"geometry":{"type":"MultiPolygon","coordinates":[
+        [[[0,0],[100,0],[100,100],[0,100],[0,0]]],[[[130,0],[230,0],[230,100],[130,100],[130,0]]]]}},
+      {"type":"Feature","properties":{"role":"obstacle"},"geometry":{"type":"Polygon","coordinates":[
+        [[100,-1000],[160,-1000],[160,60],[100,60],[100,-1000]]]}}]}"#,
+    );
+    for angle in [0.0, 30.0, 60.0, 90.0, 150.0] {
+        let cfg = PlanConfig::new(5.0).with_angle(angle);
+        let p = plan(&field, &cfg).unwrap_or_else(|e| panic!("{angle}°: {e}"));
+        assert!(p.summary.coverage_pct > 99.0, "{angle}°: {}", p.summary.coverage_pct);
+        if let Err(m) = invariants::plan_invariants(&field, &p) {
+            panic!("{angle}°: {m}");
+        }
+        // Only the gap between the parts (30 m) is flown outside, a little more where the way
+        // across is slanted.
+        let rep = agri_core::check::check(&field, &agri_core::summary::path_lines(&p), &agri_core::check::CheckOptions::DEFAULT).unwrap();
+        assert_eq!(rep.obstacle_crossings, 0, "{angle}°");
+        assert!(rep.outside_field_path_m < 40.0, "{angle}°: {} m outside", rep.outside_field_path_m);
     }
 }
 

@@ -13,6 +13,7 @@ use crate::path::timing::{waypoints, Speeds};
 use crate::path::{Plan, Segment, SegmentKind};
 use crate::plan::PlanConfig;
 use crate::region::{build as build_regions, SmallObstacle};
+use crate::route::between;
 use crate::route::order::{order_cells, order_loops, row_order};
 use crate::route::transit::FreeSpace;
 use crate::swath::direction::{candidates_and_costs, pick};
@@ -63,7 +64,7 @@ pub fn plan_with_spaces(field: &Field, cfg: &PlanConfig) -> Result<(Plan, Vec<Pa
             obstacles: field.obstacles.clone(),
             no_spray: field.no_spray.clone(),
         };
-        let pp = match plan_part(&sub, cfg, pos) {
+        let mut pp = match plan_part(&sub, cfg, pos) {
             Ok(Some(pp)) => pp,
             Ok(None) => continue,
             Err(AgriError::Planning(m)) if m == crate::region::NOTHING_SPRAYABLE => {
@@ -72,12 +73,19 @@ pub fn plan_with_spaces(field: &Field, cfg: &PlanConfig) -> Result<(Plan, Vec<Pa
             }
             Err(e) => return Err(e),
         };
+        // The way in from home or from the part before goes straight to the part's nearest free
+        // point: round the obstacles instead where that enters one.
+        if let Some(s) = pp.segments.first_mut().filter(|s| pos.is_some() && s.kind == SegmentKind::Transit) {
+            s.points = between::keep_out_of_obstacles(field, cfg.width_m, cfg.clearance_m, std::mem::take(&mut s.points));
+        }
         if let (Some(last), Some(first)) =
             (segments.last().and_then(|s| s.points.last()), pp.segments.first().and_then(|s| s.points.first()))
         {
-            // Between field parts the transit necessarily leaves the field.
+            // Between field parts the transit necessarily leaves the field: straight, or round
+            // the obstacles where the straight line would enter one.
             if dist(*last, *first) > 0.0 {
-                segments.push(Segment { kind: SegmentKind::Transit, vehicle: 0, sortie: 0, points: vec![*last, *first] });
+                let points = between::between_parts(field, cfg.width_m, cfg.clearance_m, *last, *first);
+                segments.push(Segment { kind: SegmentKind::Transit, vehicle: 0, sortie: 0, points });
             }
         }
         pos = pp.segments.last().and_then(|s| s.points.last().copied()).or(pos);

@@ -1,5 +1,6 @@
 //! Routing: shortest obstacle-free transits, cell order.
 
+pub mod between;
 pub mod fleet;
 pub mod order;
 pub mod sortie;
