@@ -36,7 +36,7 @@ const _: () = assert!(agri_core::limits::DEFAULT_MAX_VERTICES == 200_000 && agri
 #[pyo3(signature = (text, *, width = 5.0, algo = "boustrophedon", vehicles = 1, speed = 5.0, transit_speed = 8.0,
     turn_radius = 0.0, clearance = 1.0, angle = None, direction_cost = "time", div = 2, headland = 1, home = None,
     origin = None, max_vertices = 200_000, max_rows = 50_000, homes = None, separation = 10.0, tank_l = None,
-    rate_l_ha = 20.0, endurance_min = None, reserve = 0.2, refill_s = 120.0, refill = None, crew_speed = 3.0))]
+    rate_l_ha = 20.0, endurance_min = None, reserve = 0.2, refill_s = 120.0, refill = None, crew_speed = 3.0, max_waypoints = 1_000_000))]
 #[allow(clippy::too_many_arguments)]
 fn plan_geojson(
     py: Python<'_>,
@@ -65,6 +65,7 @@ fn plan_geojson(
     refill_s: f64,
     refill: Option<RefillArg>,
     crew_speed: f64,
+    max_waypoints: i64,
 ) -> PyResult<PyPlan> {
     let args = PlanArgs {
         algo: algo.to_string(),
@@ -90,6 +91,7 @@ fn plan_geojson(
         refill_s,
         refill,
         crew_speed,
+        max_waypoints,
     };
     precheck(&args).map_err(to_py)?;
     let origin = origin.map(|(x, y)| [x, y]);
@@ -119,6 +121,7 @@ mod tests {
         let c = agri_core::plan::PlanConfig::new(5.0);
         assert_eq!((c.tank_l, c.rate_l_ha, c.endurance_min, c.reserve, c.refill_s, c.refill), (None, 20.0, None, 0.2, 120.0, None));
         assert_eq!((c.refill_edge, c.crew_speed_mps), (false, 3.0));
+        assert_eq!((c.max_vertices, c.max_rows, c.max_waypoints), (200_000, 50_000, 1_000_000));
     }
 }
 

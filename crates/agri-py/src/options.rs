@@ -38,6 +38,8 @@ pub struct PlanArgs {
     pub max_vertices: i64,
     /// `max_rows`.
     pub max_rows: i64,
+    /// `max_waypoints`.
+    pub max_waypoints: i64,
     /// `vehicles`: the number of aircraft.
     pub vehicles: i64,
     /// `homes`: one take-off and landing point per aircraft (lon, lat), or (x, y) for a local
@@ -140,6 +142,7 @@ pub fn plan_config(a: &PlanArgs, frame: &LocalFrame) -> Result<PlanConfig, AgriE
     cfg.headland = int_in("headland", a.headland, 0, i64::from(u32::MAX))?;
     cfg.max_vertices = int_in("max-vertices", a.max_vertices, 0, i64::MAX)?;
     cfg.max_rows = int_in("max-rows", a.max_rows, 0, i64::MAX)?;
+    cfg.max_waypoints = int_in("max-waypoints", a.max_waypoints, 0, i64::MAX)?;
     cfg.vehicles = vehicles(a.vehicles)?;
     cfg.separation_m = a.separation;
     if let Some(h) = a.home {

@@ -110,6 +110,14 @@ def test_planning_error_on_a_limit(tmp_path: Path, cli: Path) -> None:
         agriplan.plan(SMALL_FIELD, max_rows=2)
     r = run_cli(cli, ["plan", str(SMALL_FIELD), "--max-vertices", "10", "-o", str(tmp_path / "p.geojson")])
     assert r.returncode == 2 and "limit exceeded" in r.stderr
+    # The waypoint limit, as the CLI's --max-waypoints: the same message.
+    with pytest.raises(agriplan.PlanningError, match="max-waypoints") as ei:
+        agriplan.plan(SMALL_FIELD, max_waypoints=10)
+    r = run_cli(cli, ["plan", str(SMALL_FIELD), "--max-waypoints", "10", "-o", str(tmp_path / "p.geojson")])
+    assert r.returncode == 2 and str(ei.value) in r.stderr, (str(ei.value), r.stderr)
+    assert agriplan.plan(SMALL_FIELD, max_waypoints=100_000).n_swaths > 0
+    with pytest.raises(agriplan.InvalidOptionError, match="max-waypoints"):
+        agriplan.plan(SMALL_FIELD, max_waypoints=-1)
 
 
 def test_output_option_errors() -> None:

@@ -73,6 +73,7 @@ def plan(
     refill_s: float = 120.0,
     refill: Union[typing.Sequence[float], Literal["edge"], None] = None,
     crew_speed: float = 3.0,
+    max_waypoints: int = 1_000_000,
 ) -> Plan:
     """Plans a spray mission over `field` and returns the `Plan`.
 
@@ -91,8 +92,8 @@ def plan(
     obstacles (m), `angle` fixed driving direction (degrees clockwise from north; None searches),
     `direction_cost` "time" or "eq21", `div` the grid planner's accuracy, `headland` passes,
     `home` take-off and landing point every aircraft shares, or `homes` one per aircraft, and
-    `origin` of the local frame (lon, lat), `max_vertices`
-    and `max_rows` work limits.
+    `origin` of the local frame (lon, lat), `max_vertices`,
+    `max_rows` and `max_waypoints` work limits.
 
     Sorties: with `tank_l` (tank capacity, litres, at `rate_l_ha` litres per hectare, default
     20) or `endurance_min` (flight time per battery, minutes, of which the share `reserve`,
@@ -137,4 +138,5 @@ def plan(
         refill_s=refill_s,
         refill=refill if isinstance(refill, str) else pair(refill, "refill"),
         crew_speed=crew_speed,
+        max_waypoints=max_waypoints,
     )

@@ -161,5 +161,6 @@ def plan_geojson(
     refill_s: float = 120.0,
     refill: Union[Tuple[float, float], str, None] = None,
     crew_speed: float = 3.0,
+    max_waypoints: int = 1000000,
 ) -> Plan: ...
 def _plan_from_state(state: bytes) -> Plan: ...
