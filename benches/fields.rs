@@ -30,7 +30,11 @@ fn files() -> Vec<PathBuf> {
     match std::env::var_os("AGRI_BENCH_FIELDS") {
         Some(dir) => {
             let mut v: Vec<PathBuf> = std::fs::read_dir(&dir)
-                .map(|rd| rd.filter_map(|e| e.ok().map(|e| e.path())).filter(|p| p.extension().is_some_and(|x| x == "geojson")).collect())
+                .map(|rd| {
+                    rd.filter_map(|e| e.ok().map(|e| e.path()))
+                        .filter(|p| p.extension().is_some_and(|x| x == "geojson"))
+                        .collect()
+                })
                 .unwrap_or_default();
             v.sort();
             v
@@ -100,11 +104,27 @@ fn main() {
     let mut cov: Vec<f64> = rows.iter().map(|r| r.2).collect();
     let med_cov = median(&mut cov);
     println!();
-    println!("{} fields, plan_path single-threaded, width 5 m{}", rows.len(), if timed { "" } else { " (one untimed-mode run each: cargo test)" });
+    println!(
+        "{} fields, plan_path single-threaded, width 5 m{}",
+        rows.len(),
+        if timed { "" } else { " (one untimed-mode run each: cargo test)" }
+    );
     println!("| | agri (plan_path, CPU time) | Fields2Cover 2.1 | ratio |");
     println!("|---|---|---|---|");
     println!("| median field | {:.2} ms | {:.2} s | {:.0}× |", med, F2C_S.0, F2C_S.0 * 1e3 / med);
-    println!("| fastest field | {:.2} ms ({}) | {:.2} s | {:.0}× |", fastest.1, fastest.0, F2C_S.1, F2C_S.1 * 1e3 / fastest.1);
-    println!("| slowest field | {:.2} ms ({}) | {:.0} s | {:.0}× |", slowest.1, slowest.0, F2C_S.2, F2C_S.2 * 1e3 / slowest.1);
+    println!(
+        "| fastest field | {:.2} ms ({}) | {:.2} s | {:.0}× |",
+        fastest.1,
+        fastest.0,
+        F2C_S.1,
+        F2C_S.1 * 1e3 / fastest.1
+    );
+    println!(
+        "| slowest field | {:.2} ms ({}) | {:.0} s | {:.0}× |",
+        slowest.1,
+        slowest.0,
+        F2C_S.2,
+        F2C_S.2 * 1e3 / slowest.1
+    );
     println!("| median coverage | {:.2} % | | |", med_cov);
 }

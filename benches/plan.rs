@@ -12,8 +12,8 @@ use agri_core::field::{parse_field_geojson, ParseOptions};
 use agri_core::plan::{plan, plan_path, Algorithm, PlanConfig};
 use common::CpuTime;
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
-use std::time::Duration;
 use std::hint::black_box;
+use std::time::Duration;
 
 /// (label, file): small, typical (near the median size and vertex count), largest.
 const FIELDS: &[(&str, &str)] = &[
@@ -43,7 +43,9 @@ fn whole_plans(c: &mut Criterion<CpuTime>) {
     for (label, file) in FIELDS {
         let field = load(file);
         let cfg = PlanConfig::new(5.0);
-        g.bench_with_input(BenchmarkId::from_parameter(label), &field, |b, f| b.iter(|| plan(black_box(f), &cfg).unwrap()));
+        g.bench_with_input(BenchmarkId::from_parameter(label), &field, |b, f| {
+            b.iter(|| plan(black_box(f), &cfg).unwrap())
+        });
     }
     g.finish();
     let mut g = c.benchmark_group("grid_by_div");
@@ -52,7 +54,9 @@ fn whole_plans(c: &mut Criterion<CpuTime>) {
         let mut cfg = PlanConfig::new(5.0);
         cfg.algorithm = Algorithm::Grid;
         cfg.div = div;
-        g.bench_with_input(BenchmarkId::from_parameter(div), &field, |b, f| b.iter(|| plan_path(black_box(f), &cfg).unwrap()));
+        g.bench_with_input(BenchmarkId::from_parameter(div), &field, |b, f| {
+            b.iter(|| plan_path(black_box(f), &cfg).unwrap())
+        });
     }
     g.finish();
 }

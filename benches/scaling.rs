@@ -13,7 +13,9 @@ mod common;
 
 use agri_core::field::Field;
 use agri_core::plan::{plan_path, PlanConfig};
-use common::{bench_mode, fit_exponent, holes_field, median, stage_times, thread_cpu_time, vertex_count, wavy_field, STAGES};
+use common::{
+    bench_mode, fit_exponent, holes_field, median, stage_times, thread_cpu_time, vertex_count, wavy_field, STAGES,
+};
 use std::hint::black_box;
 use std::time::Duration;
 
@@ -62,7 +64,13 @@ fn series(name: &str, what: &str, one: &str, sizes: &[usize], make: fn(usize) ->
         let rest = whole - stages.iter().sum::<f64>();
         let per = if n > 0 { format!("{:.2}", t * 1e6 / n as f64) } else { String::new() };
         let cols: Vec<String> = stages.iter().map(|&x| share(x)).collect();
-        println!("| {n} | {} | {:.3} | {per} | {} | {} |", vertex_count(&field), t * 1e3, cols.join(" | "), share(rest.max(0.0)));
+        println!(
+            "| {n} | {} | {:.3} | {per} | {} | {} |",
+            vertex_count(&field),
+            t * 1e3,
+            cols.join(" | "),
+            share(rest.max(0.0))
+        );
         pts.push((n as f64, t));
     }
     let show = |k: Option<f64>| k.map(|k| format!("{k:.2}")).unwrap_or_else(|| "-".into());

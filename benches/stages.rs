@@ -97,7 +97,9 @@ fn stages(c: &mut Criterion<CpuTime>) {
 
     let mut g = c.benchmark_group("whole_plan");
     for (label, f, _) in &all {
-        g.bench_with_input(BenchmarkId::from_parameter(label), f, |b, f| b.iter(|| plan_path(black_box(f), &cfg).unwrap()));
+        g.bench_with_input(BenchmarkId::from_parameter(label), f, |b, f| {
+            b.iter(|| plan_path(black_box(f), &cfg).unwrap())
+        });
     }
     g.finish();
 }

@@ -78,7 +78,9 @@ fn main() {
     }
 
     println!("\n## Headland passes (boustrophedon, width 5 m)\n");
-    println!("| passes | median coverage % | worst coverage % | median overlap % | max outside % | total est. time h |");
+    println!(
+        "| passes | median coverage % | worst coverage % | median overlap % | max outside % | total est. time h |"
+    );
     println!("|---|---|---|---|---|---|");
     for h in [0u32, 1, 2] {
         let cfg = PlanConfig::new(5.0).with_headland(h);

@@ -9,6 +9,13 @@ if ! command -v cargo >/dev/null 2>&1; then
     exit 1
 fi
 
+echo "== cargo fmt --check (rustfmt.toml; run cargo fmt --all to fix)"
+if cargo fmt --version >/dev/null 2>&1; then
+    cargo fmt --all --check
+else
+    echo "rustfmt is not installed: format check skipped (rustup component add rustfmt)" >&2
+fi
+
 echo "== cargo test (workspace: unit, integration, property and doc tests)"
 cargo test --workspace --all-targets
 cargo test --workspace --doc

@@ -143,7 +143,11 @@ fn every_bad_input_gets_its_stated_outcome() {
     let mut failures = Vec::new();
     let cases = manifest();
     for case in cases {
-        let label = format!("{} {}", case["file"].as_str().unwrap_or("?"), case.get("options").map(|o| o.to_string()).unwrap_or_default());
+        let label = format!(
+            "{} {}",
+            case["file"].as_str().unwrap_or("?"),
+            case.get("options").map(|o| o.to_string()).unwrap_or_default()
+        );
         let want = case["expect"].as_str().unwrap_or("?").to_string();
         let msg = case["message"].as_str().unwrap_or("").to_string();
         let c = case.clone();

@@ -76,7 +76,10 @@ fn run(with_home: bool) -> Vec<String> {
             worst_cov = worst_cov.min(rep.coverage_pct);
             cells.push(format!("{:.1} ({:.3})", ms / 60.0, ratio));
             if rep.coverage_pct < MIN_COVERAGE_PCT || rep.coverage_pct < one.summary.coverage_pct - COVERAGE_TOL_PCT {
-                failures.push(format!("{label}: coverage {:.3} %, one aircraft {:.3} %", rep.coverage_pct, one.summary.coverage_pct));
+                failures.push(format!(
+                    "{label}: coverage {:.3} %, one aircraft {:.3} %",
+                    rep.coverage_pct, one.summary.coverage_pct
+                ));
             }
             if rep.outside_spray_pct > MAX_OUTSIDE_PCT {
                 failures.push(format!("{label}: outside {:.3} %", rep.outside_spray_pct));
@@ -183,7 +186,9 @@ fn sorties_per_aircraft_keep_the_separation() {
             let rep = check(&input.field, &doc.lines, &CheckOptions::DEFAULT).unwrap();
             assert!(rep.errors.is_empty(), "{name} K={k}: {:?}", rep.errors);
             assert!((rep.coverage_pct - free.summary.coverage_pct).abs() < COVERAGE_TOL_PCT, "{name} K={k}");
-            assert!((p.summary.spray_length_m - free.summary.spray_length_m).abs() < 1e-6 * free.summary.spray_length_m);
+            assert!(
+                (p.summary.spray_length_m - free.summary.spray_length_m).abs() < 1e-6 * free.summary.spray_length_m
+            );
             assert!(rep.inter_vehicle_overlap_pct.unwrap_or(0.0) <= MAX_INTER_OVERLAP_PCT, "{name} K={k}");
             // The refills and the holds make the fleet slower than without limits, not faster.
             assert!(p.summary.makespan_s.unwrap() > free.summary.makespan_s.unwrap(), "{name} K={k}");

@@ -286,16 +286,28 @@ fn fleet_rules(c: &Case, k: u32, home: bool) -> Result<(), TestCaseError> {
     prop_assert_eq!(rep.obstacle_crossings, 0, "{:?}", rep.errors);
     prop_assert!(rep.outside_field_path_m <= 0.0, "{:?}", rep.errors);
     prop_assert!(rep.outside_spray_pct < 0.01, "outside {}", rep.outside_spray_pct);
-    prop_assert!(rep.coverage_pct >= one.summary.coverage_pct - 0.01, "coverage {} vs {}", rep.coverage_pct, one.summary.coverage_pct);
+    prop_assert!(
+        rep.coverage_pct >= one.summary.coverage_pct - 0.01,
+        "coverage {} vs {}",
+        rep.coverage_pct,
+        one.summary.coverage_pct
+    );
     let inter = rep.inter_vehicle_overlap_pct.unwrap_or(0.0);
     prop_assert!(inter <= 0.1, "overlap between aircraft {inter} %");
     let sep = agri_core::check::min_separation(&doc.waypoints, agri_core::check::DEFAULT_SEPARATION_DT_S);
     prop_assert!(sep.is_none_or(|d| d >= cfg.separation_m), "sampled {sep:?}");
-    prop_assert!(p.summary.min_separation_m.is_none_or(|d| d >= cfg.separation_m), "exact {:?}", p.summary.min_separation_m);
+    prop_assert!(
+        p.summary.min_separation_m.is_none_or(|d| d >= cfg.separation_m),
+        "exact {:?}",
+        p.summary.min_separation_m
+    );
     let rows = p.summary.vehicles.clone().unwrap_or_default();
     prop_assert_eq!(rows.len(), k as usize);
     let spray: f64 = rows.iter().map(|r| r.spray_length_m).sum();
-    prop_assert!((spray - one.summary.spray_length_m).abs() <= 1e-6 * one.summary.spray_length_m.max(1.0), "spray {spray}");
+    prop_assert!(
+        (spray - one.summary.spray_length_m).abs() <= 1e-6 * one.summary.spray_length_m.max(1.0),
+        "spray {spray}"
+    );
     let (ms, lb) = (p.summary.makespan_s.unwrap(), p.summary.makespan_lower_bound_s.unwrap());
     prop_assert!(ms.is_finite() && lb > 0.0 && ms >= 0.5 * lb, "makespan {ms}, bound {lb}");
     Ok(())

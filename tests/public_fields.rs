@@ -19,8 +19,8 @@ fn every_public_field_is_covered_and_safe() {
     println!("|---|---|---|---|---|---|---|---|---|---|---|");
     for f in &files {
         let text = std::fs::read_to_string(f).unwrap();
-        let input = parse_field_geojson(&text, &ParseOptions::default())
-            .unwrap_or_else(|e| panic!("{}: {e}", f.display()));
+        let input =
+            parse_field_geojson(&text, &ParseOptions::default()).unwrap_or_else(|e| panic!("{}: {e}", f.display()));
         let cfg = PlanConfig::new(5.0);
         let p = plan(&input.field, &cfg).unwrap_or_else(|e| panic!("{}: {e}", f.display()));
         // An independent look with the checker's own defaults (clearance 0, 5 cm / 1 cm tolerances).

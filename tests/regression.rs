@@ -164,11 +164,16 @@ fn clearance_1e300_panicked_in_the_buffer() {
         let mut cfg = PlanConfig::new(5.0).with_clearance(c);
         cfg.turn_radius_m = r;
         match plan_path(&field, &cfg) {
-            Err(AgriError::InvalidOptions { option, .. }) => assert!(option == "clearance" || option == "turn-radius", "{option}"),
+            Err(AgriError::InvalidOptions { option, .. }) => {
+                assert!(option == "clearance" || option == "turn-radius", "{option}")
+            }
             other => panic!("clearance {c}, turn radius {r}: expected an invalid option, got {other:?}"),
         }
     }
-    assert!(plan_checked(&field, &PlanConfig::new(5.0).with_clearance(1e6)).is_err(), "a clearance over the whole field leaves nothing");
+    assert!(
+        plan_checked(&field, &PlanConfig::new(5.0).with_clearance(1e6)).is_err(),
+        "a clearance over the whole field leaves nothing"
+    );
 }
 
 /// Fuzz target plan_field: the legs flown outside the free space go straight: between the parts
@@ -232,7 +237,12 @@ fn a_wall_across_the_gap_between_parts_is_flown_round() {
         }
         // Only the gap between the parts (30 m) is flown outside, a little more where the way
         // across is slanted.
-        let rep = agri_core::check::check(&field, &agri_core::summary::path_lines(&p), &agri_core::check::CheckOptions::DEFAULT).unwrap();
+        let rep = agri_core::check::check(
+            &field,
+            &agri_core::summary::path_lines(&p),
+            &agri_core::check::CheckOptions::DEFAULT,
+        )
+        .unwrap();
         assert_eq!(rep.obstacle_crossings, 0, "{angle}°");
         assert!(rep.outside_field_path_m < 40.0, "{angle}°: {} m outside", rep.outside_field_path_m);
     }
@@ -280,8 +290,14 @@ fn sorties_refused_or_cut_before_a_crossing_leg_is_flown() {
 /// limit). Now every record's declared counts are checked against its size first.
 #[test]
 fn shapefile_record_declaring_huge_counts_exhausted_memory() {
-    let bytes = std::fs::read(Path::new(env!("CARGO_MANIFEST_DIR")).join("fuzz/regressions/formats/shapefile_record_declaring_huge_counts.shp")).unwrap();
-    let e = agri_formats::import_field(&agri_formats::Input::new("f.shp", &bytes), &Default::default()).unwrap_err().to_string();
+    let bytes = std::fs::read(
+        Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("fuzz/regressions/formats/shapefile_record_declaring_huge_counts.shp"),
+    )
+    .unwrap();
+    let e = agri_formats::import_field(&agri_formats::Input::new("f.shp", &bytes), &Default::default())
+        .unwrap_err()
+        .to_string();
     assert!(e.contains("do not fit") || e.contains("run past the end"), "{e}");
     // The valid shapefiles of the corpus still read.
     let ok = std::fs::read(Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/bad_inputs/shp_alone_ok.shp")).unwrap();

@@ -64,7 +64,8 @@ pub fn rebuilds(uncut: &[Vec<Coord<f64>>], cut: &[Vec<Coord<f64>>]) -> bool {
 fn strip_area(pts: &[Coord<f64>], width: f64) -> f64 {
     use geo::algorithm::buffer::{BufferStyle, LineCap, LineJoin};
     use geo::{Area, Buffer, LineString};
-    let style = BufferStyle::new(width / 2.0).line_cap(LineCap::Butt).line_join(LineJoin::Round(std::f64::consts::PI / 32.0));
+    let style =
+        BufferStyle::new(width / 2.0).line_cap(LineCap::Butt).line_join(LineJoin::Round(std::f64::consts::PI / 32.0));
     LineString::new(pts.to_vec()).buffer_with_style(style).unsigned_area()
 }
 
@@ -101,7 +102,9 @@ fn travel_pct(p: &Plan) -> f64 {
         by.entry((w.vehicle, w.sortie)).or_default().push(w);
     }
     for w in by.values() {
-        let (Some(first), Some(last)) = (w.iter().position(|x| x.spray), w.iter().rposition(|x| x.spray)) else { continue };
+        let (Some(first), Some(last)) = (w.iter().position(|x| x.spray), w.iter().rposition(|x| x.spray)) else {
+            continue;
+        };
         let (t0, t1) = (w[0].t_s, w[w.len() - 1].t_s);
         travel += (w[first].t_s - t0) + (t1 - w.get(last + 1).map_or(t1, |x| x.t_s));
         total += t1 - t0;
@@ -133,7 +136,11 @@ pub fn limits_problems(p: &Plan, lim: &Limits, refill: Option<Coord<f64>>) -> Ve
     for (&(v, k), w) in &wps {
         let (first, last) = (w[0], w[w.len() - 1]);
         if last.t_s - first.t_s > lim.flight_s + 1e-6 {
-            out.push(format!("vehicle {v} sortie {k}: {:.1} s in the air, at most {:.1} s", last.t_s - first.t_s, lim.flight_s));
+            out.push(format!(
+                "vehicle {v} sortie {k}: {:.1} s in the air, at most {:.1} s",
+                last.t_s - first.t_s,
+                lim.flight_s
+            ));
         }
         if let Some(r) = refill {
             if dist(first.pos, r) > 1e-6 || dist(last.pos, r) > 1e-6 {
@@ -142,7 +149,11 @@ pub fn limits_problems(p: &Plan, lim: &Limits, refill: Option<Coord<f64>>) -> Ve
         }
         if let Some(&t) = landed.get(&v) {
             if first.t_s - t < lim.refill_s - 1e-6 {
-                out.push(format!("vehicle {v} sortie {k}: takes off {:.1} s after the last landing, refill {} s", first.t_s - t, lim.refill_s));
+                out.push(format!(
+                    "vehicle {v} sortie {k}: takes off {:.1} s after the last landing, refill {} s",
+                    first.t_s - t,
+                    lim.refill_s
+                ));
             }
         }
         landed.insert(v, last.t_s);
@@ -154,7 +165,8 @@ pub fn limits_problems(p: &Plan, lim: &Limits, refill: Option<Coord<f64>>) -> Ve
 /// or the flight time used up (to a second, the search's resolution with stops).
 fn one_limit_binds(rows: &[agri_core::path::SortieSummary], lim: &Limits) -> bool {
     let body = &rows[..rows.len().saturating_sub(1)];
-    body.iter().all(|r| r.volume_l >= lim.tank_l * (1.0 - 1e-6)) || body.iter().all(|r| r.flight_time_s >= lim.flight_s - 1.0)
+    body.iter().all(|r| r.volume_l >= lim.tank_l * (1.0 - 1e-6))
+        || body.iter().all(|r| r.flight_time_s >= lim.flight_s - 1.0)
 }
 
 /// Where the aircraft refills on the public fields.
@@ -193,7 +205,10 @@ pub fn edge_problems(p: &Plan, field: &agri_core::field::Field, crew_mps: f64, r
         }
         if let Some(&(off, t_off, landed)) = before.get(&v) {
             if dist(landed, first.pos) > 1e-6 {
-                out.push(format!("vehicle {v} sortie {k} takes off {:.2} m from where the sortie before landed", dist(landed, first.pos)));
+                out.push(format!(
+                    "vehicle {v} sortie {k} takes off {:.2} m from where the sortie before landed",
+                    dist(landed, first.pos)
+                ));
             }
             let crew = t_off + dist(off, landed) / crew_mps + refill_s;
             if first.t_s < crew - 1e-6 {
@@ -233,7 +248,8 @@ fn public_fields_in_sorties(mode: Mode) {
     println!("| field | ha | sorties | ⌈V/tank⌉ | ⌈T uncut/E⌉ | ⌈T greedy/E⌉ | max L | max flight min | out+back % | uncut min | sorties min | greedy min (n) | fastest min (n) | crew wait % | Δ coverage % | Δ overlap % |");
     println!("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|");
     // SORTIES_FIELDS=a,b limits the run to the fields whose name contains one of them.
-    let only: Vec<String> = std::env::var("SORTIES_FIELDS").map(|v| v.split(',').map(String::from).collect()).unwrap_or_default();
+    let only: Vec<String> =
+        std::env::var("SORTIES_FIELDS").map(|v| v.split(',').map(String::from).collect()).unwrap_or_default();
     for f in files.iter().filter(|f| only.is_empty() || only.iter().any(|o| stem(f).contains(o.as_str()))) {
         let text = std::fs::read_to_string(f).unwrap();
         let input = parse_field_geojson(&text, &ParseOptions::default()).unwrap();
@@ -329,9 +345,11 @@ fn public_fields_in_sorties(mode: Mode) {
         }
         // The spray is the same: coverage equal, and the overlap too but for the self-overlap of
         // split lines, which the checker counted once inside one line.
-        let seam = 100.0 * split_overlap_m2(&spray_lines(&uncut), &spray_lines(&p), 5.0) / uncut.summary.sprayable_area_m2;
+        let seam =
+            100.0 * split_overlap_m2(&spray_lines(&uncut), &spray_lines(&p), 5.0) / uncut.summary.sprayable_area_m2;
         if d_cov.abs() > 1e-5 || (d_ovl - seam).abs() > 1e-5 {
-            failures.push(format!("{name}: coverage {d_cov:+e} %, overlap {d_ovl:+e} % ({seam:+e} % from split lines)"));
+            failures
+                .push(format!("{name}: coverage {d_cov:+e} %, overlap {d_ovl:+e} % ({seam:+e} % from split lines)"));
         }
         max_seam = max_seam.max(seam);
         // Within one of the bound wherever one limit ends every greedy sortie; elsewhere the limit
@@ -352,27 +370,39 @@ fn public_fields_in_sorties(mode: Mode) {
             mixed.push(format!("{name} {n}/{lb}"));
         }
         if n > count(&g) || end(&p) > end(&g) + 1e-6 || end(&fast) > end(&p) + 1e-6 {
-            failures.push(format!("{name}: optimised {n} sorties {:.1} s, greedy {} {:.1} s, fastest {} {:.1} s", end(&p), count(&g), end(&g), count(&fast), end(&fast)));
+            failures.push(format!(
+                "{name}: optimised {n} sorties {:.1} s, greedy {} {:.1} s, fastest {} {:.1} s",
+                end(&p),
+                count(&g),
+                end(&g),
+                count(&fast),
+                end(&fast)
+            ));
         }
     }
     println!("\nwithin one of the bound: {within_one}; beyond it, with the binding limit changing along the path (sorties/bound): {mixed:?}");
-    println!("within one of max(⌈V/tank⌉, ⌈T uncut/E⌉): {within_literal}; beyond it (sorties/bound): {beyond_literal:?}");
-    println!("out of reach: {out_of_reach:?}; largest overlap from split lines {max_seam:.1e} %; {:.1} s", started.elapsed().as_secs_f64());
+    println!(
+        "within one of max(⌈V/tank⌉, ⌈T uncut/E⌉): {within_literal}; beyond it (sorties/bound): {beyond_literal:?}"
+    );
+    println!(
+        "out of reach: {out_of_reach:?}; largest overlap from split lines {max_seam:.1e} %; {:.1} s",
+        started.elapsed().as_secs_f64()
+    );
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
 
 mod random_fields {
     //! Property tests over random fields (star polygons with round obstacles) and random vehicle
     //! limits: the same invariants as on the public fields.
-    use super::{limits_problems, one_limit_binds, rebuilds, spray_lines, split_overlap_m2};
+    use super::{limits_problems, one_limit_binds, rebuilds, split_overlap_m2, spray_lines};
     use agri_core::field::{Field, Obstacle, ObstacleShape};
     use agri_core::geom::dist;
     use agri_core::path::timing::Speeds;
     use agri_core::path::SegmentKind;
     use agri_core::plan::{plan, plan_path, PlanConfig};
     use agri_core::route::sortie::{cut, within_limits, Limits, Refill, RefillSpace, Strategy as Cut};
-    use geo::Coord;
     use agri_core::AgriError;
+    use geo::Coord;
     use geo::{LineString, MultiPolygon, Polygon};
     use proptest::prelude::*;
 
@@ -409,27 +439,38 @@ mod random_fields {
 
     fn case() -> impl Strategy<Value = Case> {
         (
-            (60.0..250.0f64, prop::collection::vec(0.0..1.0f64, 5..30), prop::collection::vec((0.0..1.0f64, 0.0..1.0f64, 0.02..0.08f64), 0..3)),
+            (
+                60.0..250.0f64,
+                prop::collection::vec(0.0..1.0f64, 5..30),
+                prop::collection::vec((0.0..1.0f64, 0.0..1.0f64, 0.02..0.08f64), 0..3),
+            ),
             (3.0..10.0f64, 0.0..180.0f64, 0u32..2),
             (prop::option::of(0.5..40.0f64), 5.0..40.0f64, prop::option::of(2.0..20.0f64), 0.0..0.4f64, 0.0..300.0f64),
             (prop::option::of((-1.5..1.5f64, -1.5..1.5f64)), prop::bool::weighted(0.3)),
         )
             .prop_filter("a tank or a battery", |(_, _, (t, _, e, _, _), _)| t.is_some() || e.is_some())
-            .prop_map(|((size, radii, holes), (width, angle, headland), (tank, rate, endurance, reserve, refill_s), (refill, edge))| Case {
-                size,
-                radii,
-                holes,
-                width,
-                angle,
-                headland,
-                tank,
-                rate,
-                endurance,
-                reserve,
-                refill_s,
-                refill,
-                edge,
-            })
+            .prop_map(
+                |(
+                    (size, radii, holes),
+                    (width, angle, headland),
+                    (tank, rate, endurance, reserve, refill_s),
+                    (refill, edge),
+                )| Case {
+                    size,
+                    radii,
+                    holes,
+                    width,
+                    angle,
+                    headland,
+                    tank,
+                    rate,
+                    endurance,
+                    reserve,
+                    refill_s,
+                    refill,
+                    edge,
+                },
+            )
     }
 
     fn field(c: &Case) -> Field {
@@ -440,7 +481,10 @@ mod random_fields {
             .map(|(i, &(r, a, rad))| {
                 let (r, a) = (0.3 * c.size * r, std::f64::consts::TAU * a);
                 Obstacle {
-                    shape: ObstacleShape::Circle { centre: Coord { x: r * a.cos(), y: r * a.sin() }, radius: rad * c.size },
+                    shape: ObstacleShape::Circle {
+                        centre: Coord { x: r * a.cos(), y: r * a.sin() },
+                        radius: rad * c.size,
+                    },
                     source: format!("obstacle {i}"),
                 }
             })

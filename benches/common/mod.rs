@@ -86,7 +86,8 @@ pub fn prepare(field: &Field, cfg: &PlanConfig) -> Prepared {
     let w = cfg.width_m;
     let regions = build_regions(field, w, cfg.clearance_m).expect("regions");
     let (loops, swath_region) = headland(&regions.sweepable, w, cfg.headland);
-    let search_region = if swath_region.unsigned_area() > 0.0 { swath_region.clone() } else { regions.sweepable.clone() };
+    let search_region =
+        if swath_region.unsigned_area() > 0.0 { swath_region.clone() } else { regions.sweepable.clone() };
     let bearing = direction(&search_region, cfg);
     let frame = SweepFrame::from_bearing(bearing);
     let outer_s = frame.mp_to_sweep(&regions.outer);
@@ -97,7 +98,21 @@ pub fn prepare(field: &Field, cfg: &PlanConfig) -> Prepared {
     let rows = build_rows(&cells, w, &small_s, cfg.clearance_m);
     let row_cells = chain_rows(rows.clone());
     let free = FreeSpace::new(&outer_s, &keep_out_s).expect("free space");
-    Prepared { regions, loops, search_region, bearing, frame, outer_s, keep_out_s, swath_s, small_s, cells, rows, row_cells, free }
+    Prepared {
+        regions,
+        loops,
+        search_region,
+        bearing,
+        frame,
+        outer_s,
+        keep_out_s,
+        swath_s,
+        small_s,
+        cells,
+        rows,
+        row_cells,
+        free,
+    }
 }
 
 /// Type A obstacles in the sweep frame.
@@ -185,7 +200,11 @@ pub fn wavy_field(n: usize) -> Field {
             Coord { x: r * t.cos(), y: r * t.sin() }
         })
         .collect();
-    Field { boundary: MultiPolygon::new(vec![Polygon::new(LineString::from(pts), vec![])]), obstacles: vec![], no_spray: vec![] }
+    Field {
+        boundary: MultiPolygon::new(vec![Polygon::new(LineString::from(pts), vec![])]),
+        obstacles: vec![],
+        no_spray: vec![],
+    }
 }
 
 /// Side of the square field of the hole-count benchmark, m (1,280 m: 164 ha, room for a 32 × 32
@@ -197,10 +216,7 @@ pub const HOLES_SIDE_M: f64 = 1280.0;
 /// up to ±8 m (so that no two holes line up exactly), filled row by row from the bottom left.
 pub fn holes_field(h: usize) -> Field {
     let s = HOLES_SIDE_M;
-    let boundary = Polygon::new(
-        LineString::from(vec![(0.0, 0.0), (s, 0.0), (s, s), (0.0, s), (0.0, 0.0)]),
-        vec![],
-    );
+    let boundary = Polygon::new(LineString::from(vec![(0.0, 0.0), (s, 0.0), (s, s), (0.0, s), (0.0, 0.0)]), vec![]);
     let per_row = 32usize;
     let mut seed: u64 = 0x9E37_79B9_7F4A_7C15;
     let mut next = || {
@@ -221,7 +237,10 @@ pub fn holes_field(h: usize) -> Field {
                     Coord { x: c.x + 7.0 * t.cos(), y: c.y + 7.0 * t.sin() }
                 })
                 .collect();
-            Obstacle { shape: ObstacleShape::Polygon(Polygon::new(LineString::from(ring), vec![])), source: format!("hole {k}") }
+            Obstacle {
+                shape: ObstacleShape::Polygon(Polygon::new(LineString::from(ring), vec![])),
+                source: format!("hole {k}"),
+            }
         })
         .collect();
     Field { boundary: MultiPolygon::new(vec![boundary]), obstacles, no_spray: vec![] }
@@ -296,7 +315,9 @@ impl criterion::measurement::ValueFormatter for CpuFormatter {
     fn scale_throughputs(&self, typical: f64, t: &criterion::Throughput, values: &mut [f64]) -> &'static str {
         let n = match *t {
             criterion::Throughput::Elements(n) | criterion::Throughput::ElementsAndBytes { elements: n, .. } => n,
-            criterion::Throughput::Bytes(n) | criterion::Throughput::BytesDecimal(n) | criterion::Throughput::Bits(n) => n,
+            criterion::Throughput::Bytes(n)
+            | criterion::Throughput::BytesDecimal(n)
+            | criterion::Throughput::Bits(n) => n,
         } as f64;
         let _ = typical;
         for v in values {
@@ -350,7 +371,8 @@ pub fn stage_times(field: &Field, cfg: &PlanConfig) -> (Vec<f64>, f64) {
     let t = thread_cpu_time();
     let (loops, swath_region) = headland(&regions.sweepable, w, cfg.headland);
     out.push(ms(t));
-    let search_region = if swath_region.unsigned_area() > 0.0 { swath_region.clone() } else { regions.sweepable.clone() };
+    let search_region =
+        if swath_region.unsigned_area() > 0.0 { swath_region.clone() } else { regions.sweepable.clone() };
     let t = thread_cpu_time();
     let bearing = direction(&search_region, cfg);
     out.push(ms(t));
@@ -368,7 +390,21 @@ pub fn stage_times(field: &Field, cfg: &PlanConfig) -> (Vec<f64>, f64) {
     let t = thread_cpu_time();
     let free = FreeSpace::new(&outer_s, &keep_out_s).expect("free space");
     out.push(ms(t));
-    let p = Prepared { regions, loops, search_region, bearing, frame, outer_s, keep_out_s, swath_s, small_s, cells, rows, row_cells, free };
+    let p = Prepared {
+        regions,
+        loops,
+        search_region,
+        bearing,
+        frame,
+        outer_s,
+        keep_out_s,
+        swath_s,
+        small_s,
+        cells,
+        rows,
+        row_cells,
+        free,
+    };
     let t = thread_cpu_time();
     std::hint::black_box(route(&p, cfg));
     out.push(ms(t));

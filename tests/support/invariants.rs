@@ -47,7 +47,8 @@ pub fn plan_invariants(field: &Field, plan: &Plan) -> Result<(), String> {
         }
         *last = w.t_s;
     }
-    let rep = check(field, &path_lines(plan), &CheckOptions::DEFAULT).map_err(|e| format!("the checker failed: {e}"))?;
+    let rep =
+        check(field, &path_lines(plan), &CheckOptions::DEFAULT).map_err(|e| format!("the checker failed: {e}"))?;
     // The legs the planner flies outside the free space, where it must leave the field: from and
     // to a home point (which may lie outside the field: each aircraft's first and last transit,
     // and with sorties those of every sortie), and the transits from one part of a MultiPolygon
@@ -62,7 +63,11 @@ pub fn plan_invariants(field: &Field, plan: &Plan) -> Result<(), String> {
     // The part of the field (by index) a point lies in or on; None outside every part.
     let part_of = |c: geo::Coord<f64>| {
         use geo::Intersects;
-        field.boundary.0.iter().position(|p| geo::Polygon::new(p.exterior().clone(), vec![]).intersects(&geo::Point::from(c)))
+        field
+            .boundary
+            .0
+            .iter()
+            .position(|p| geo::Polygon::new(p.exterior().clone(), vec![]).intersects(&geo::Point::from(c)))
     };
     // A transit from one part to another; a transit inside one part must stay in it.
     let between_parts = |l: &agri_core::check::PathLine| {
@@ -83,7 +88,8 @@ pub fn plan_invariants(field: &Field, plan: &Plan) -> Result<(), String> {
     let mut inner_rep = None;
     let mut inner_check = || -> Result<agri_core::check::CheckReport, String> {
         if inner_rep.is_none() {
-            inner_rep = Some(check(field, &inner, &CheckOptions::DEFAULT).map_err(|e| format!("the checker failed: {e}"))?);
+            inner_rep =
+                Some(check(field, &inner, &CheckOptions::DEFAULT).map_err(|e| format!("the checker failed: {e}"))?);
         }
         Ok(inner_rep.clone().unwrap_or_default())
     };
@@ -91,7 +97,10 @@ pub fn plan_invariants(field: &Field, plan: &Plan) -> Result<(), String> {
         if inner_check()?.obstacle_crossings > 0 {
             return Err(format!("{} obstacle crossings: {:?}", rep.obstacle_crossings, rep.errors));
         }
-        return Err(format!("{} obstacle crossings on a leg outside the free space: {:?}", rep.obstacle_crossings, rep.errors));
+        return Err(format!(
+            "{} obstacle crossings on a leg outside the free space: {:?}",
+            rep.obstacle_crossings, rep.errors
+        ));
     }
     if rep.outside_field_path_m > 0.0 {
         let outside = inner_check()?.outside_field_path_m;

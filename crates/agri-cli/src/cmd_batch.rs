@@ -13,8 +13,8 @@
 //! is a terminal. The exit code is 0 when every field was planned, else the largest exit code of
 //! the failed fields (2 bad input, 3 cannot be planned, 70 internal).
 
-use crate::plan_opts::PlanOpts;
 use crate::common::{exit_and_message, read_text, write_atomic, Exit};
+use crate::plan_opts::PlanOpts;
 use agri_core::field::{parse_field_geojson, ParseOptions};
 use agri_core::io::plan_geojson::plan_to_geojson;
 use agri_core::path::Summary;
@@ -71,7 +71,9 @@ struct Outcome {
 }
 
 fn is_lines_file(p: &Path) -> bool {
-    p.extension().and_then(|e| e.to_str()).is_some_and(|e| matches!(e.to_ascii_lowercase().as_str(), "geojsonl" | "jsonl" | "ndjson"))
+    p.extension()
+        .and_then(|e| e.to_str())
+        .is_some_and(|e| matches!(e.to_ascii_lowercase().as_str(), "geojsonl" | "jsonl" | "ndjson"))
 }
 
 fn file_name(p: &Path) -> String {

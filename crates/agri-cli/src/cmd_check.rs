@@ -67,7 +67,10 @@ pub fn run(a: CheckArgs) -> Result<ExitCode> {
         );
         if let Some(d) = separation {
             let inter = rep.inter_vehicle_overlap_pct.unwrap_or(0.0);
-            println!("{} aircraft: closest {d:.2} m apart (separation {limit} m), sprayed by two {inter:.4} %", rep.vehicles);
+            println!(
+                "{} aircraft: closest {d:.2} m apart (separation {limit} m), sprayed by two {inter:.4} %",
+                rep.vehicles
+            );
         }
         for e in &rep.errors {
             println!("error: {e}");

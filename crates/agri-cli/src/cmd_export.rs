@@ -8,8 +8,8 @@ use agri_core::field::FieldInput;
 use agri_core::mission::fence::geofence_from_field;
 use agri_core::mission::read::{plan_geo_from_geojson, plan_geo_from_plan, PlanReadOptions};
 use agri_core::mission::{
-    build_missions, csv, kml, qgc, wpl, GeoFence, Mission, MissionEnd, MissionOptions, PlanGeo, SprayerControl, MAV_AUTOPILOT_ARDUPILOTMEGA,
-    MAV_AUTOPILOT_PX4,
+    build_missions, csv, kml, qgc, wpl, GeoFence, Mission, MissionEnd, MissionOptions, PlanGeo, SprayerControl,
+    MAV_AUTOPILOT_ARDUPILOTMEGA, MAV_AUTOPILOT_PX4,
 };
 use agri_core::path::Plan;
 use anyhow::Result;
@@ -137,7 +137,11 @@ impl MissionArgs {
             FirmwareArg::Ardupilot => MAV_AUTOPILOT_ARDUPILOTMEGA,
             FirmwareArg::Px4 => {
                 if matches!(sprayer, SprayerControl::Sprayer) {
-                    return Err(Exit { code: 2, message: "PX4 does not implement MAV_CMD_DO_SPRAYER: use --sprayer servo or relay".into() }.into());
+                    return Err(Exit {
+                        code: 2,
+                        message: "PX4 does not implement MAV_CMD_DO_SPRAYER: use --sprayer servo or relay".into(),
+                    }
+                    .into());
                 }
                 MAV_AUTOPILOT_PX4
             }
@@ -212,13 +216,22 @@ fn vehicle_path(out: &Path, v: u32, sortie: Option<u32>, several: bool) -> PathB
 
 /// Builds the missions of `pg` and writes them to `out` in `format` (from the extension when
 /// `None`); returns the files written.
-pub fn write_plan_geo(out: &Path, format: Option<MissionFormat>, pg: &PlanGeo, fence: &GeoFence, opts: &MissionOptions) -> Result<Vec<PathBuf>> {
+pub fn write_plan_geo(
+    out: &Path,
+    format: Option<MissionFormat>,
+    pg: &PlanGeo,
+    fence: &GeoFence,
+    opts: &MissionOptions,
+) -> Result<Vec<PathBuf>> {
     let format = match format.or_else(|| MissionFormat::from_path(out)) {
         Some(f) => f,
         None => {
             return Err(Exit {
                 code: 2,
-                message: format!("{}: cannot tell the mission format from the extension (.plan, .waypoints, .kml, .csv): give --format", out.display()),
+                message: format!(
+                "{}: cannot tell the mission format from the extension (.plan, .waypoints, .kml, .csv): give --format",
+                out.display()
+            ),
             }
             .into())
         }

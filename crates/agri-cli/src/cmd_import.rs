@@ -50,8 +50,11 @@ pub struct ImportArgs {
 fn siblings_of(dir: PathBuf) -> impl Fn(&str) -> Option<Vec<u8>> {
     move |name: &str| {
         let rd = std::fs::read_dir(&dir).ok()?;
-        let mut hits: Vec<PathBuf> =
-            rd.flatten().filter(|e| e.file_name().to_string_lossy().eq_ignore_ascii_case(name)).map(|e| e.path()).collect();
+        let mut hits: Vec<PathBuf> = rd
+            .flatten()
+            .filter(|e| e.file_name().to_string_lossy().eq_ignore_ascii_case(name))
+            .map(|e| e.path())
+            .collect();
         hits.sort();
         hits.first().and_then(|p| std::fs::read(p).ok())
     }
@@ -68,7 +71,8 @@ fn main_file(p: &Path) -> Result<PathBuf> {
             return Ok(e.path());
         }
     }
-    Err(Exit { code: 2, message: format!("{} is a folder without TASKDATA.XML: give the field file", p.display()) }.into())
+    Err(Exit { code: 2, message: format!("{} is a folder without TASKDATA.XML: give the field file", p.display()) }
+        .into())
 }
 
 fn import_error(path: &Path, e: ImportError) -> anyhow::Error {
@@ -113,7 +117,11 @@ pub fn run(a: ImportArgs) -> Result<ExitCode> {
         Ok(_) => {}
         Err(AgriError::Internal(m)) => eprintln!("agri-cli: warning: the imported field could not be checked ({m})"),
         Err(e) => {
-            return Err(Exit { code: 2, message: format!("{}: field {}: the imported field is not valid: {e}", path.display(), imported.field) }.into())
+            return Err(Exit {
+                code: 2,
+                message: format!("{}: field {}: the imported field is not valid: {e}", path.display(), imported.field),
+            }
+            .into())
         }
     }
     for n in &imported.notes {
@@ -122,7 +130,13 @@ pub fn run(a: ImportArgs) -> Result<ExitCode> {
     match &a.output {
         Some(out) => {
             write_atomic(out, text.as_bytes())?;
-            eprintln!("{}: field {} ({}) written to {}", path.display(), imported.field, imported.format.as_str(), out.display());
+            eprintln!(
+                "{}: field {} ({}) written to {}",
+                path.display(),
+                imported.field,
+                imported.format.as_str(),
+                out.display()
+            );
         }
         None => println!("{text}"),
     }

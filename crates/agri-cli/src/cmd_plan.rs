@@ -1,8 +1,8 @@
 //! `agri-cli plan`: plan a field and write the plan GeoJSON.
 
 use crate::common::{parse_pair, read_field, write_atomic};
-use agri_core::io::plan_geojson::plan_to_geojson;
 use crate::plan_opts::PlanOpts;
+use agri_core::io::plan_geojson::plan_to_geojson;
 use agri_core::plan::plan;
 use anyhow::Result;
 use clap::Args;
@@ -54,7 +54,15 @@ pub fn run(a: PlanArgs) -> Result<ExitCode> {
         write_atomic(out, text.as_bytes())?;
     }
     if let Some(m) = &a.mission {
-        crate::cmd_export::write_missions(m, &p, &input, a.origin, &a.mission_opts, a.opts.speed, a.opts.transit_speed)?;
+        crate::cmd_export::write_missions(
+            m,
+            &p,
+            &input,
+            a.origin,
+            &a.mission_opts,
+            a.opts.speed,
+            a.opts.transit_speed,
+        )?;
     }
     if let Some(r) = &a.render {
         let mut o = crate::cmd_render::default_options(&a.field);
@@ -85,7 +93,8 @@ pub fn run(a: PlanArgs) -> Result<ExitCode> {
             s.plan_ms
         );
         if let (Some(m), Some(r)) = (s.makespan_s, s.makespan_ratio) {
-            let closest = s.min_separation_m.map_or("never airborne together".to_string(), |d| format!("closest {d:.1} m apart"));
+            let closest =
+                s.min_separation_m.map_or("never airborne together".to_string(), |d| format!("closest {d:.1} m apart"));
             eprintln!("{} aircraft: last lands after {m:.0} s ({r:.3} × the lower bound), {closest}", a.opts.vehicles);
         }
         if let Some(rows) = &s.sorties {

@@ -86,8 +86,11 @@ mod tests {
 
     fn input() -> FieldInput {
         let ring = LineString::from(vec![(0.0, 0.0), (80.0, 0.0), (80.0, 50.0), (0.0, 50.0), (0.0, 0.0)]);
-        let field =
-            Field { boundary: MultiPolygon::new(vec![Polygon::new(ring, vec![])]), obstacles: vec![], no_spray: vec![] };
+        let field = Field {
+            boundary: MultiPolygon::new(vec![Polygon::new(ring, vec![])]),
+            obstacles: vec![],
+            no_spray: vec![],
+        };
         FieldInput { field, frame: LocalFrame::Local, name: None }
     }
 

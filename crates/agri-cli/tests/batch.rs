@@ -24,7 +24,9 @@ fn figure(line: &str, key: &str) -> f64 {
 
 /// A local-metres field document.
 fn local(coords: &str) -> String {
-    format!(r#"{{"type":"Feature","properties":{{"crs":"local"}},"geometry":{{"type":"Polygon","coordinates":[{coords}]}}}}"#)
+    format!(
+        r#"{{"type":"Feature","properties":{{"crs":"local"}},"geometry":{{"type":"Polygon","coordinates":[{coords}]}}}}"#
+    )
 }
 
 /// The folder: good fields between broken ones, plus files that are not fields.
@@ -50,7 +52,8 @@ fn folder_with_broken_fields_gets_a_line_per_field_and_plans_the_good_ones() {
     let (dir, out) = (tmp.path().join("in"), tmp.path().join("out"));
     std::fs::create_dir(&dir).unwrap();
     folder(&dir);
-    let o = cli().arg("batch").arg(&dir).arg("-o").arg(&out).args(["--max-vertices", "30", "-j", "2"]).output().unwrap();
+    let o =
+        cli().arg("batch").arg(&dir).arg("-o").arg(&out).args(["--max-vertices", "30", "-j", "2"]).output().unwrap();
     // The worst failure is bad input.
     assert_eq!(o.status.code(), Some(2), "{}", String::from_utf8_lossy(&o.stderr));
     // No progress bar and no panic message when standard error is not a terminal.
@@ -65,7 +68,11 @@ fn folder_with_broken_fields_gets_a_line_per_field_and_plans_the_good_ones() {
         ("error", "e_narrow.geojson", &["--width", "no strip fits", "(exit 2)"]),
         ("error", "f_empty.geojson", &["invalid field: not JSON", "(exit 2)"]),
         ("error", "g_binary.geojson", &["not UTF-8", "g_binary.geojson", "(exit 2)"]),
-        ("error", "h_many_vertices.geojson", &["limit exceeded", "more than the limit of 30", "--max-vertices", "(exit 2)"]),
+        (
+            "error",
+            "h_many_vertices.geojson",
+            &["limit exceeded", "more than the limit of 30", "--max-vertices", "(exit 2)"],
+        ),
         ("ok", "i_good_kiel.geojson", &["coverage"]),
     ];
     for (line, (status, name, parts)) in lines.iter().zip(expect) {
@@ -100,7 +107,8 @@ fn folder_with_broken_fields_gets_a_line_per_field_and_plans_the_good_ones() {
         let features = v["features"].as_array().unwrap();
         assert!(features.iter().any(|x| x["properties"]["kind"] == "spray"), "{f}: no spray line");
     }
-    let results: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("batch.json")).unwrap()).unwrap();
+    let results: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("batch.json")).unwrap()).unwrap();
     assert_eq!(results["n_fields"], 9);
     assert_eq!(results["n_ok"], 3);
     assert_eq!(results["n_failed"], 6);
@@ -154,7 +162,13 @@ fn all_good_exits_zero_and_lines_do_not_depend_on_the_workers() {
     let tmp = tempfile::tempdir().unwrap();
     let dir = tmp.path().join("in");
     std::fs::create_dir(&dir).unwrap();
-    for f in ["isoxml_js_arezzo_it", "isoxml_js_concordia_it", "isoxml_net_kiel_pfd22_de", "isoxml_py_bh_feld_2023_at", "fiboa_nl_near_0p2ha"] {
+    for f in [
+        "isoxml_js_arezzo_it",
+        "isoxml_js_concordia_it",
+        "isoxml_net_kiel_pfd22_de",
+        "isoxml_py_bh_feld_2023_at",
+        "fiboa_nl_near_0p2ha",
+    ] {
         std::fs::copy(sample(&format!("{f}.geojson")), dir.join(format!("{f}.geojson"))).unwrap();
     }
     // Timing figures aside, the lines are the same with one worker and with four.
@@ -200,7 +214,14 @@ fn bad_input_or_option_stops_before_any_field() {
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("no field files"));
     // A bad option fails the whole batch, before anything is written.
-    let o = cli().arg("batch").arg(sample("isoxml_js_arezzo_it.geojson")).arg("-o").arg(&out).arg("--width=-1").output().unwrap();
+    let o = cli()
+        .arg("batch")
+        .arg(sample("isoxml_js_arezzo_it.geojson"))
+        .arg("-o")
+        .arg(&out)
+        .arg("--width=-1")
+        .output()
+        .unwrap();
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("--width"));
     assert!(!out.exists());
@@ -222,13 +243,23 @@ fn fleet_and_sortie_options_give_the_plans_plan_gives() {
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     for f in ["isoxml_js_arezzo_it", "fiboa_at_withhole_4p0ha"] {
         let single = dir.path().join(format!("{f}.single.geojson"));
-        let p = cli().arg("plan").arg(fields.join(format!("{f}.geojson"))).arg("-o").arg(&single).args(opts).output().unwrap();
+        let p = cli()
+            .arg("plan")
+            .arg(fields.join(format!("{f}.geojson")))
+            .arg("-o")
+            .arg(&single)
+            .args(opts)
+            .output()
+            .unwrap();
         assert!(p.status.success(), "{}", String::from_utf8_lossy(&p.stderr));
         let batch = std::fs::read(out.join(format!("{f}.plan.geojson"))).unwrap();
         assert!(batch == std::fs::read(&single).unwrap(), "{f}: batch and plan differ");
         let doc: serde_json::Value = serde_json::from_slice(&batch).unwrap();
         let feats = doc["features"].as_array().unwrap();
         assert!(feats.iter().any(|x| x["properties"]["vehicle"] == 1), "{f}: a second aircraft flies");
-        assert!(feats.iter().any(|x| x["properties"]["sortie"].as_u64().is_some_and(|k| k > 0)), "{f}: several sorties");
+        assert!(
+            feats.iter().any(|x| x["properties"]["sortie"].as_u64().is_some_and(|k| k > 0)),
+            "{f}: several sorties"
+        );
     }
 }

@@ -17,11 +17,15 @@ fn polygon(rings: &[&[(f64, f64)]]) -> String {
     let rs: Vec<String> = rings
         .iter()
         .map(|r| {
-            let pts: Vec<String> = r.iter().map(|(x, y)| format!("[{},{}]", 8.03 + x * 1e-5, 52.36 + y * 1e-5)).collect();
+            let pts: Vec<String> =
+                r.iter().map(|(x, y)| format!("[{},{}]", 8.03 + x * 1e-5, 52.36 + y * 1e-5)).collect();
             format!("[{}]", pts.join(","))
         })
         .collect();
-    format!(r#"{{"type":"Feature","properties":{{}},"geometry":{{"type":"Polygon","coordinates":[{}]}}}}"#, rs.join(","))
+    format!(
+        r#"{{"type":"Feature","properties":{{}},"geometry":{{"type":"Polygon","coordinates":[{}]}}}}"#,
+        rs.join(",")
+    )
 }
 
 const SQUARE: &[(f64, f64)] = &[(0.0, 0.0), (1000.0, 0.0), (1000.0, 1000.0), (0.0, 1000.0), (0.0, 0.0)];
@@ -33,14 +37,7 @@ fn plan_text(text: &str, extra: &[&str]) -> (i32, String, bool) {
     let f = dir.path().join("field.geojson");
     std::fs::write(&f, text).unwrap();
     let out = dir.path().join("plan.geojson");
-    let o = Command::new(bin())
-        .arg("plan")
-        .arg(&f)
-        .arg("-o")
-        .arg(&out)
-        .args(extra)
-        .output()
-        .unwrap();
+    let o = Command::new(bin()).arg("plan").arg(&f).arg("-o").arg(&out).args(extra).output().unwrap();
     let leftovers = std::fs::read_dir(dir.path()).unwrap().count() > 1;
     (o.status.code().unwrap_or(-1), String::from_utf8_lossy(&o.stderr).into_owned(), out.exists() || leftovers)
 }
@@ -70,8 +67,18 @@ fn plans_a_sample_field() {
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let s: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     for k in [
-        "field_area_m2", "sprayable_area_m2", "n_cells", "n_swaths", "spray_length_m", "turn_length_m",
-        "transit_length_m", "path_length_m", "est_time_s", "plan_ms", "coverage_pct", "overlap_pct",
+        "field_area_m2",
+        "sprayable_area_m2",
+        "n_cells",
+        "n_swaths",
+        "spray_length_m",
+        "turn_length_m",
+        "transit_length_m",
+        "path_length_m",
+        "est_time_s",
+        "plan_ms",
+        "coverage_pct",
+        "overlap_pct",
         "outside_spray_pct",
     ] {
         assert!(s.get(k).is_some_and(|v| v.is_number()), "summary lacks {k}");
@@ -79,7 +86,8 @@ fn plans_a_sample_field() {
     assert!(s["coverage_pct"].as_f64().unwrap() > 98.0);
     let plan: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
     let feats = plan["features"].as_array().unwrap();
-    let kinds: std::collections::BTreeSet<&str> = feats.iter().filter_map(|f| f["properties"]["kind"].as_str()).collect();
+    let kinds: std::collections::BTreeSet<&str> =
+        feats.iter().filter_map(|f| f["properties"]["kind"].as_str()).collect();
     for k in ["spray", "turn", "transit", "waypoint", "cell"] {
         assert!(kinds.contains(k), "no {k} feature");
     }
@@ -160,7 +168,8 @@ fn latitude_out_of_range_and_swapped() {
 
 #[test]
 fn hole_outside_the_field() {
-    let hole: &[(f64, f64)] = &[(2000.0, 2000.0), (2100.0, 2000.0), (2100.0, 2100.0), (2000.0, 2100.0), (2000.0, 2000.0)];
+    let hole: &[(f64, f64)] =
+        &[(2000.0, 2000.0), (2100.0, 2000.0), (2100.0, 2100.0), (2000.0, 2100.0), (2000.0, 2000.0)];
     assert_refused(&polygon(&[SQUARE, hole]), &[], &["outside", "ring 1"]);
 }
 
@@ -233,8 +242,14 @@ fn sorties_from_the_cli_write_one_mission_per_sortie() {
     }
     assert!(!dir.path().join("m.plan").exists() && !dir.path().join(format!("m_s{}.plan", sorties.len())).exists());
     // Every feature of the plan carries its sortie.
-    let plan: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(dir.path().join("p.geojson")).unwrap()).unwrap();
-    assert!(plan["features"].as_array().unwrap().iter().filter(|f| f["properties"]["kind"] != "cell").all(|f| f["properties"]["sortie"].is_u64()));
+    let plan: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.path().join("p.geojson")).unwrap()).unwrap();
+    assert!(plan["features"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|f| f["properties"]["kind"] != "cell")
+        .all(|f| f["properties"]["sortie"].is_u64()));
     let square = polygon(&[SQUARE]);
     assert_refused(&square, &["--refill", "8.03,52.36"], &["refill", "--tank-l"]);
     assert_refused(&square, &["--tank-l", "20", "--refill-s", "1e9"], &["refill-s"]);
@@ -252,7 +267,19 @@ fn sorties_refilled_along_the_edge_take_off_where_the_last_landed() {
         .current_dir(dir.path())
         .arg("plan")
         .arg(&field)
-        .args(["--json", "--tank-l", "20", "--endurance-min", "12", "--refill", "edge", "-o", "p.geojson", "--mission", "m.plan"])
+        .args([
+            "--json",
+            "--tank-l",
+            "20",
+            "--endurance-min",
+            "12",
+            "--refill",
+            "edge",
+            "-o",
+            "p.geojson",
+            "--mission",
+            "m.plan",
+        ])
         .output()
         .unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));

@@ -27,7 +27,8 @@ fn corpus() -> PathBuf {
 
 /// Runs `cmd` to the end, or kills it after [`TIME_BOUND`].
 fn run_bounded(mut cmd: Command) -> Result<Output, String> {
-    let mut child = cmd.stdin(Stdio::null()).stdout(Stdio::piped()).stderr(Stdio::piped()).spawn().map_err(|e| e.to_string())?;
+    let mut child =
+        cmd.stdin(Stdio::null()).stdout(Stdio::piped()).stderr(Stdio::piped()).spawn().map_err(|e| e.to_string())?;
     let start = Instant::now();
     loop {
         match child.try_wait() {
@@ -135,7 +136,11 @@ fn every_bad_input_gets_its_exit_code_and_message_from_the_cli() {
     assert!(cases.len() >= 40);
     for case in cases {
         if let Err(e) = cli_case(case, tmp.path()) {
-            failures.push(format!("{} {}: {e}", case["file"], case.get("options").map(|o| o.to_string()).unwrap_or_default()));
+            failures.push(format!(
+                "{} {}: {e}",
+                case["file"],
+                case.get("options").map(|o| o.to_string()).unwrap_or_default()
+            ));
         }
     }
     assert!(failures.is_empty(), "{} cases failed:\n{}", failures.len(), failures.join("\n"));
@@ -188,7 +193,20 @@ fn the_same_input_gives_byte_identical_plan_export_and_render() {
         // plan --mission and --render in one run give the same bytes as the separate commands.
         files.extend(outputs(
             d,
-            &["plan", field, "-o", "q.geojson", "--home", "15.04883911,48.26900216", "--turn-radius", "3", "--mission", "q.plan", "--render", "q.svg"],
+            &[
+                "plan",
+                field,
+                "-o",
+                "q.geojson",
+                "--home",
+                "15.04883911,48.26900216",
+                "--turn-radius",
+                "3",
+                "--mission",
+                "q.plan",
+                "--render",
+                "q.svg",
+            ],
             &["q.geojson", "q.plan", "q.svg"],
         ));
         runs.push(files);
@@ -239,12 +257,18 @@ fn an_interrupted_run_leaves_whole_outputs_or_none() {
         unsafe { libc::kill(child.id() as libc::pid_t, sig) };
         let o = child.wait_with_output().unwrap();
         let code = o.status.code();
-        assert!(matches!(code, Some(0) | Some(130) | None), "after {ms} ms: exit {code:?}: {}", String::from_utf8_lossy(&o.stderr));
+        assert!(
+            matches!(code, Some(0) | Some(130) | None),
+            "after {ms} ms: exit {code:?}: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
         if code != Some(0) {
             interrupted += 1;
         }
-        let mut names: Vec<String> =
-            std::fs::read_dir(tmp.path()).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().to_string()).collect();
+        let mut names: Vec<String> = std::fs::read_dir(tmp.path())
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().to_string())
+            .collect();
         names.sort();
         for n in &names {
             assert!(outs.contains(&n.as_str()), "after {ms} ms: a stray file {n}");

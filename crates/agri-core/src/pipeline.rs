@@ -11,15 +11,15 @@ use crate::headland::{headland, loop_from};
 use crate::path::builder::{clip_polyline, PathBuilder};
 use crate::path::timing::{waypoints, Speeds};
 use crate::path::{Plan, Segment, SegmentKind};
+use crate::plan::Algorithm;
 use crate::plan::PlanConfig;
 use crate::region::{build as build_regions, SmallObstacle};
 use crate::route::between;
 use crate::route::order::{order_cells, order_loops, row_order};
 use crate::route::transit::FreeSpace;
-use crate::swath::direction::{candidates_and_costs, pick};
-use crate::plan::Algorithm;
-use crate::swath::grid::grid_rows;
 use crate::swath::cell_poly::cell_polygons;
+use crate::swath::direction::{candidates_and_costs, pick};
+use crate::swath::grid::grid_rows;
 use crate::swath::{build_rows, chain_rows};
 use geo::{Area, Coord, LineString, MapCoords, MultiPolygon, Polygon};
 
@@ -76,7 +76,8 @@ pub fn plan_with_spaces(field: &Field, cfg: &PlanConfig) -> Result<(Plan, Vec<Pa
         // The way in from home or from the part before goes straight to the part's nearest free
         // point: round the obstacles instead where that enters one.
         if let Some(s) = pp.segments.first_mut().filter(|s| pos.is_some() && s.kind == SegmentKind::Transit) {
-            s.points = between::keep_out_of_obstacles(field, cfg.width_m, cfg.clearance_m, std::mem::take(&mut s.points));
+            s.points =
+                between::keep_out_of_obstacles(field, cfg.width_m, cfg.clearance_m, std::mem::take(&mut s.points));
         }
         if let (Some(last), Some(first)) =
             (segments.last().and_then(|s| s.points.last()), pp.segments.first().and_then(|s| s.points.first()))
@@ -187,7 +188,11 @@ fn plan_part(field: &Field, cfg: &PlanConfig, start: Option<Coord<f64>>) -> Resu
         }
         Algorithm::Boustrophedon if cfg.headland == 0 => {
             crate::limits::check_rows_estimate(&cell_region_s, w, cfg.max_rows)?;
-            (crate::swath::inside::rows_inside(&cell_region_s, &keep_out_s, w, &small_s, cfg.clearance_m), cell_region_s, None)
+            (
+                crate::swath::inside::rows_inside(&cell_region_s, &keep_out_s, w, &small_s, cfg.clearance_m),
+                cell_region_s,
+                None,
+            )
         }
         Algorithm::Boustrophedon => {
             crate::limits::check_rows_estimate(&swath_s, w, cfg.max_rows)?;
@@ -225,10 +230,8 @@ fn plan_part(field: &Field, cfg: &PlanConfig, start: Option<Coord<f64>>) -> Resu
         b.start_at(s);
     }
     // Headland loops first, outermost first, each started near where the aircraft is.
-    let loops_s: Vec<Vec<Coord<f64>>> = loops
-        .iter()
-        .map(|l| l.0.iter().map(|&c| frame.to_sweep(c)).collect())
-        .collect();
+    let loops_s: Vec<Vec<Coord<f64>>> =
+        loops.iter().map(|l| l.0.iter().map(|&c| frame.to_sweep(c)).collect()).collect();
     let keep = (w / 2.0).max(cfg.clearance_m);
     for i in order_loops(&loops_s, start_s) {
         let here = b.position().or(start_s).unwrap_or(loops_s[i][0]);
@@ -305,9 +308,9 @@ fn reachable_component(free: &FreeSpace, start: Option<Coord<f64>>) -> Option<us
     if areas.len() <= 1 {
         return None;
     }
-    start.and_then(|s| free.component(s)).or_else(|| {
-        areas.iter().enumerate().max_by(|a, b| a.1.total_cmp(b.1)).map(|(i, _)| i)
-    })
+    start
+        .and_then(|s| free.component(s))
+        .or_else(|| areas.iter().enumerate().max_by(|a, b| a.1.total_cmp(b.1)).map(|(i, _)| i))
 }
 
 /// Margin added to the grid planner's configuration space inset, m: covers the chord sagitta

@@ -222,7 +222,11 @@ impl PlanConfig {
             if self.homes.len() != self.vehicles as usize {
                 return Err(AgriError::option(
                     "home",
-                    format!("{} homes for {} aircraft: give one shared home or one per aircraft", self.homes.len(), self.vehicles),
+                    format!(
+                        "{} homes for {} aircraft: give one shared home or one per aircraft",
+                        self.homes.len(),
+                        self.vehicles
+                    ),
                 ));
             }
             if self.homes.iter().any(|h| !(h.x.is_finite() && h.y.is_finite())) {
@@ -234,11 +238,17 @@ impl PlanConfig {
         positive("rate-l-ha", self.rate_l_ha)?;
         self.endurance_min.map_or(Ok(()), |v| positive("endurance-min", v))?;
         if !(self.reserve.is_finite() && (0.0..1.0).contains(&self.reserve)) {
-            return Err(AgriError::option("reserve", format!("must be a fraction from 0 to below 1, got {}", self.reserve)));
+            return Err(AgriError::option(
+                "reserve",
+                format!("must be a fraction from 0 to below 1, got {}", self.reserve),
+            ));
         }
         non_negative("refill-s", self.refill_s)?;
         if self.refill_s > MAX_REFILL_S {
-            return Err(AgriError::option("refill-s", format!("must be at most {MAX_REFILL_S} s (a day), got {}", self.refill_s)));
+            return Err(AgriError::option(
+                "refill-s",
+                format!("must be at most {MAX_REFILL_S} s (a day), got {}", self.refill_s),
+            ));
         }
         if self.refill.is_some_and(|r| !(r.x.is_finite() && r.y.is_finite())) {
             return Err(AgriError::option("refill", "must be finite coordinates"));

@@ -137,17 +137,14 @@ pub fn build(field: &Field, width: f64, clearance: f64) -> Result<Regions> {
                 let hull = p.convex_hull();
                 let pts: Vec<Coord<f64>> = hull.exterior().0.clone();
                 match enclosing_circle(&pts) {
-                    Some((c, r)) if r <= width => {
-                        type_a.push(SmallObstacle { polygon: p, centre: c, radius: r })
-                    }
+                    Some((c, r)) if r <= width => type_a.push(SmallObstacle { polygon: p, centre: c, radius: r }),
                     _ => type_b.push(p),
                 }
             }
         }
     }
-    let all_obst: MultiPolygon<f64> = union_all(
-        type_b.iter().chain(type_a.iter().map(|a| &a.polygon)).cloned().collect(),
-    );
+    let all_obst: MultiPolygon<f64> =
+        union_all(type_b.iter().chain(type_a.iter().map(|a| &a.polygon)).cloned().collect());
     let no_spray = union_all(field.no_spray.clone());
     let sprayable = outer.difference(&all_obst).difference(&no_spray);
     if sprayable.unsigned_area() <= 0.0 {
@@ -176,12 +173,8 @@ mod tests {
 
     #[test]
     fn enclosing_circle_of_square_and_triangle() {
-        let sq = [
-            Coord { x: 0.0, y: 0.0 },
-            Coord { x: 2.0, y: 0.0 },
-            Coord { x: 2.0, y: 2.0 },
-            Coord { x: 0.0, y: 2.0 },
-        ];
+        let sq =
+            [Coord { x: 0.0, y: 0.0 }, Coord { x: 2.0, y: 0.0 }, Coord { x: 2.0, y: 2.0 }, Coord { x: 0.0, y: 2.0 }];
         let (c, r) = enclosing_circle(&sq).unwrap();
         assert!((c.x - 1.0).abs() < 1e-9 && (c.y - 1.0).abs() < 1e-9);
         assert!((r - 2f64.sqrt()).abs() < 1e-9);

@@ -13,36 +13,21 @@ use proptest::prelude::*;
 const EPS: f64 = 1e-6;
 
 fn rect(x0: f64, y0: f64, x1: f64, y1: f64) -> Polygon<f64> {
-    Polygon::new(
-        LineString::from(vec![(x0, y0), (x1, y0), (x1, y1), (x0, y1), (x0, y0)]),
-        vec![],
-    )
+    Polygon::new(LineString::from(vec![(x0, y0), (x1, y0), (x1, y1), (x0, y1), (x0, y0)]), vec![])
 }
 
 /// The 100 × 100 m square field.
 fn square() -> Field {
-    Field {
-        boundary: MultiPolygon(vec![rect(0.0, 0.0, 100.0, 100.0)]),
-        obstacles: vec![],
-        no_spray: vec![],
-    }
+    Field { boundary: MultiPolygon(vec![rect(0.0, 0.0, 100.0, 100.0)]), obstacles: vec![], no_spray: vec![] }
 }
 
 fn with_obstacle(mut field: Field, shape: ObstacleShape, source: &str) -> Field {
-    field.obstacles.push(Obstacle {
-        shape,
-        source: source.into(),
-    });
+    field.obstacles.push(Obstacle { shape, source: source.into() });
     field
 }
 
 fn pl(kind: SegmentKind, vehicle: u32, pts: &[(f64, f64)], width_m: Option<f64>) -> PathLine {
-    PathLine {
-        kind,
-        vehicle,
-        line: LineString::from(pts.to_vec()),
-        width_m,
-    }
+    PathLine { kind, vehicle, line: LineString::from(pts.to_vec()), width_m }
 }
 
 fn spray(pts: &[(f64, f64)]) -> PathLine {
@@ -59,11 +44,7 @@ fn boustrophedon() -> Vec<PathLine> {
     let mut lines = Vec::new();
     for k in 0..20 {
         let x = 2.5 + 5.0 * k as f64;
-        let (a, b) = if k % 2 == 0 {
-            (0.0, 100.0)
-        } else {
-            (100.0, 0.0)
-        };
+        let (a, b) = if k % 2 == 0 { (0.0, 100.0) } else { (100.0, 0.0) };
         lines.push(spray(&[(x, a), (x, b)]));
         if k < 19 {
             lines.push(pl(SegmentKind::Turn, 0, &[(x, b), (x + 5.0, b)], None));
@@ -85,40 +66,20 @@ fn exact_cover_of_the_square() {
     let r = run(&square(), &boustrophedon());
     assert!(close(r.sprayable_area_m2, 10_000.0, EPS), "{r:?}");
     assert!(close(r.coverage_pct, 100.0, EPS), "{r:?}");
-    assert!(
-        close(r.overlap_pct, 0.0, EPS) && close(r.outside_spray_pct, 0.0, EPS),
-        "{r:?}"
-    );
+    assert!(close(r.overlap_pct, 0.0, EPS) && close(r.outside_spray_pct, 0.0, EPS), "{r:?}");
     assert!(close(r.spray_length_m, 2000.0, EPS) && close(r.turn_length_m, 95.0, EPS));
     assert!(close(r.path_length_m, 2095.0, EPS) && r.transit_length_m == 0.0);
     assert_eq!((r.n_spray_lines, r.n_turns, r.vehicles), (20, 19, 1));
-    assert!(close(
-        r.lower_bound_spray_length_m.unwrap_or(0.0),
-        2000.0,
-        EPS
-    ));
-    assert_eq!(
-        r.outside_field_path_m, 0.0,
-        "turns run along the boundary, inside the tolerance"
-    );
-    assert_eq!(
-        (
-            r.obstacle_crossings,
-            r.min_obstacle_distance_m,
-            r.inter_vehicle_overlap_pct
-        ),
-        (0, None, None)
-    );
+    assert!(close(r.lower_bound_spray_length_m.unwrap_or(0.0), 2000.0, EPS));
+    assert_eq!(r.outside_field_path_m, 0.0, "turns run along the boundary, inside the tolerance");
+    assert_eq!((r.obstacle_crossings, r.min_obstacle_distance_m, r.inter_vehicle_overlap_pct), (0, None, None));
     assert!(r.errors.is_empty(), "{:?}", r.errors);
 }
 
 #[test]
 fn missing_half_the_swaths_is_half_the_coverage() {
-    let lines: Vec<PathLine> = boustrophedon()
-        .into_iter()
-        .filter(|l| l.kind == SegmentKind::Spray)
-        .step_by(2)
-        .collect();
+    let lines: Vec<PathLine> =
+        boustrophedon().into_iter().filter(|l| l.kind == SegmentKind::Spray).step_by(2).collect();
     let r = run(&square(), &lines);
     assert!(close(r.coverage_pct, 50.0, EPS), "{r:?}");
 }
@@ -145,10 +106,7 @@ fn a_swath_sticking_out_sprays_outside_and_leaves_the_field() {
 #[test]
 fn overlapping_swaths_count_as_overlap() {
     // Strips [0, 5] and [2, 7] across the field: 3 × 100 m² sprayed twice, 7 × 100 covered.
-    let lines = [
-        spray(&[(2.5, 0.0), (2.5, 100.0)]),
-        spray(&[(4.5, 0.0), (4.5, 100.0)]),
-    ];
+    let lines = [spray(&[(2.5, 0.0), (2.5, 100.0)]), spray(&[(4.5, 0.0), (4.5, 100.0)])];
     let r = run(&square(), &lines);
     assert!(close(r.overlap_pct, 3.0, EPS), "{r:?}");
     assert!(close(r.coverage_pct, 7.0, EPS), "{r:?}");
@@ -163,24 +121,13 @@ fn polyline_swath_sprays_its_buffer() {
     let line = spray(&[(2.5, 0.0), (2.5, 97.5), (50.0, 97.5)]);
     let r = run(&square(), &[line]);
     let area = 97.5 * 5.0 + 47.5 * 5.0 - 2.5 * 2.5 + std::f64::consts::PI * 2.5 * 2.5 / 4.0;
-    assert!(
-        close(r.coverage_pct, area / 100.0, 0.01),
-        "{r:?} vs {}",
-        area / 100.0
-    );
-    assert!(
-        close(r.overlap_pct, 0.0, EPS),
-        "a polyline does not overlap itself: {r:?}"
-    );
+    assert!(close(r.coverage_pct, area / 100.0, 0.01), "{r:?} vs {}", area / 100.0);
+    assert!(close(r.overlap_pct, 0.0, EPS), "a polyline does not overlap itself: {r:?}");
 }
 
 #[test]
 fn transit_through_a_hole_is_a_crossing() {
-    let field = with_obstacle(
-        square(),
-        ObstacleShape::Polygon(rect(40.0, 40.0, 60.0, 60.0)),
-        "feature 1",
-    );
+    let field = with_obstacle(square(), ObstacleShape::Polygon(rect(40.0, 40.0, 60.0, 60.0)), "feature 1");
     let through = transit(&[(10.0, 50.0), (90.0, 50.0)]);
     let around = transit(&[(10.0, 70.0), (90.0, 70.0)]);
     let r = run(&field, &[through.clone(), around.clone()]);
@@ -188,28 +135,17 @@ fn transit_through_a_hole_is_a_crossing() {
     assert_eq!(r.obstacle_crossings, 1, "{r:?}");
     assert_eq!(r.min_obstacle_distance_m, Some(0.0));
     assert_eq!(r.errors.len(), 1);
-    assert!(
-        r.errors[0].contains("line 0 (transit, vehicle 0) enters obstacle feature 1"),
-        "{:?}",
-        r.errors
-    );
+    assert!(r.errors[0].contains("line 0 (transit, vehicle 0) enters obstacle feature 1"), "{:?}", r.errors);
     let r = run(&field, &[around]);
     assert_eq!(r.obstacle_crossings, 0);
-    assert!(
-        close(r.min_obstacle_distance_m.unwrap_or(-1.0), 10.0, EPS),
-        "{r:?}"
-    );
+    assert!(close(r.min_obstacle_distance_m.unwrap_or(-1.0), 10.0, EPS), "{r:?}");
     assert!(r.errors.is_empty());
     assert!(close(r.transit_length_m, 80.0, EPS) && close(r.path_length_m, 80.0, EPS));
 }
 
 #[test]
 fn obstacle_tolerance_and_clearance() {
-    let field = with_obstacle(
-        square(),
-        ObstacleShape::Polygon(rect(40.0, 40.0, 60.0, 60.0)),
-        "feature 1",
-    );
+    let field = with_obstacle(square(), ObstacleShape::Polygon(rect(40.0, 40.0, 60.0, 60.0)), "feature 1");
     let at = |y: f64| transit(&[(10.0, y), (90.0, y)]);
     // Grazing the edge or entering less than the 0.05 m tolerance is not a crossing.
     for y in [60.0, 59.97, 40.04] {
@@ -221,67 +157,36 @@ fn obstacle_tolerance_and_clearance() {
     // A 5 m clearance (less the 0.05 m tolerance): 3 or 4 m off the obstacle is a crossing, 5 or
     // 6 m is not.
     let opts = CheckOptions::default().with_clearance(5.0);
-    let n = |y: f64| {
-        check(&field, &[at(y)], &opts)
-            .map(|r| r.obstacle_crossings)
-            .unwrap_or(99)
-    };
+    let n = |y: f64| check(&field, &[at(y)], &opts).map(|r| r.obstacle_crossings).unwrap_or(99);
     assert_eq!((n(63.0), n(66.0), n(36.0), n(35.0)), (1, 0, 1, 0));
     // Without tolerance, grazing the edge counts.
     let opts = CheckOptions::default().with_tol_obstacle(0.0);
-    assert_eq!(
-        check(&field, &[at(60.0)], &opts).map(|r| r.obstacle_crossings),
-        Ok(1)
-    );
+    assert_eq!(check(&field, &[at(60.0)], &opts).map(|r| r.obstacle_crossings), Ok(1));
 }
 
 #[test]
 fn hole_left_in_the_boundary_is_an_obstacle() {
     let mut poly = rect(0.0, 0.0, 100.0, 100.0);
-    poly.interiors_push(LineString::from(vec![
-        (40.0, 40.0),
-        (40.0, 60.0),
-        (60.0, 60.0),
-        (60.0, 40.0),
-        (40.0, 40.0),
-    ]));
-    let field = Field {
-        boundary: MultiPolygon(vec![poly]),
-        obstacles: vec![],
-        no_spray: vec![],
-    };
+    poly.interiors_push(LineString::from(vec![(40.0, 40.0), (40.0, 60.0), (60.0, 60.0), (60.0, 40.0), (40.0, 40.0)]));
+    let field = Field { boundary: MultiPolygon(vec![poly]), obstacles: vec![], no_spray: vec![] };
     let r = run(&field, &[transit(&[(10.0, 50.0), (90.0, 50.0)])]);
     assert!(close(r.sprayable_area_m2, 9_600.0, EPS), "{r:?}");
     assert_eq!(r.obstacle_crossings, 1);
-    assert!(
-        r.errors[0].contains("field part 0 ring 1"),
-        "{:?}",
-        r.errors
-    );
+    assert!(r.errors[0].contains("field part 0 ring 1"), "{:?}", r.errors);
 }
 
 #[test]
 fn turn_leaving_the_field_is_measured() {
     let mut lines = boustrophedon();
     // Replace the last turn by a loop 3 m above the top edge: 3 + 5 + 3 m, less 2 × 0.01 m tolerance.
-    let last_turn = lines
-        .iter()
-        .rposition(|l| l.kind == SegmentKind::Turn)
-        .unwrap_or(0);
-    lines[last_turn] = pl(
-        SegmentKind::Turn,
-        0,
-        &[(92.5, 100.0), (92.5, 103.0), (97.5, 103.0), (97.5, 100.0)],
-        None,
-    );
+    let last_turn = lines.iter().rposition(|l| l.kind == SegmentKind::Turn).unwrap_or(0);
+    lines[last_turn] = pl(SegmentKind::Turn, 0, &[(92.5, 100.0), (92.5, 103.0), (97.5, 103.0), (97.5, 100.0)], None);
     let r = run(&square(), &lines);
     assert!(close(r.outside_field_path_m, 10.98, 1e-4), "{r:?}");
     assert!(close(r.turn_length_m, 18.0 * 5.0 + 11.0, EPS), "{r:?}");
     assert_eq!(r.errors.len(), 1);
     assert!(
-        r.errors[0].contains(&format!(
-            "line {last_turn} (turn, vehicle 0) runs 10.98 m outside"
-        )),
+        r.errors[0].contains(&format!("line {last_turn} (turn, vehicle 0) runs 10.98 m outside")),
         "{:?}",
         r.errors
     );
@@ -294,53 +199,28 @@ fn turn_leaving_the_field_is_measured() {
 
 #[test]
 fn circle_obstacles() {
-    let pole = ObstacleShape::Circle {
-        centre: coord! {x: 50.0, y: 50.0},
-        radius: 5.0,
-    };
+    let pole = ObstacleShape::Circle { centre: coord! {x: 50.0, y: 50.0}, radius: 5.0 };
     let field = with_obstacle(square(), pole, "feature 2");
     let disc = std::f64::consts::PI * 25.0;
     let r = run(&field, &boustrophedon());
     // The circle is a 64-gon on it (as the reference makes it): 0.16 % less than the disc.
     assert!(close(r.sprayable_area_m2, 10_000.0 - disc, 0.15), "{r:?}");
     assert!(close(r.coverage_pct, 100.0, EPS), "{r:?}");
-    assert!(
-        close(
-            r.outside_spray_pct,
-            100.0 * disc / r.sprayable_area_m2,
-            0.002
-        ),
-        "{r:?}"
-    );
+    assert!(close(r.outside_spray_pct, 100.0 * disc / r.sprayable_area_m2, 0.002), "{r:?}");
     // The spray lines x = 47.5 and x = 52.5 pass 2.5 m from the centre: they cross the pole.
     assert_eq!(r.obstacle_crossings, 2, "{r:?}");
-    assert!(
-        r.errors
-            .iter()
-            .any(|e| e.contains("enters obstacle feature 2")),
-        "{:?}",
-        r.errors
-    );
+    assert!(r.errors.iter().any(|e| e.contains("enters obstacle feature 2")), "{:?}", r.errors);
     assert_eq!(r.min_obstacle_distance_m, Some(0.0));
 
     let at = |y: f64| transit(&[(0.0, y), (100.0, y)]);
     let r = run(&field, &[at(57.0)]);
     assert_eq!(r.obstacle_crossings, 0);
     // Distance to the centre minus the radius, exactly.
-    assert!(
-        close(r.min_obstacle_distance_m.unwrap_or(-1.0), 2.0, 1e-12),
-        "{r:?}"
-    );
+    assert!(close(r.min_obstacle_distance_m.unwrap_or(-1.0), 2.0, 1e-12), "{r:?}");
     assert_eq!(run(&field, &[at(53.0)]).obstacle_crossings, 1);
     let opts = CheckOptions::default().with_clearance(3.0);
-    assert_eq!(
-        check(&field, &[at(57.0)], &opts).map(|r| r.obstacle_crossings),
-        Ok(1)
-    );
-    assert_eq!(
-        check(&field, &[at(58.5)], &opts).map(|r| r.obstacle_crossings),
-        Ok(0)
-    );
+    assert_eq!(check(&field, &[at(57.0)], &opts).map(|r| r.obstacle_crossings), Ok(1));
+    assert_eq!(check(&field, &[at(58.5)], &opts).map(|r| r.obstacle_crossings), Ok(0));
 }
 
 #[test]
@@ -350,10 +230,7 @@ fn no_spray_zone_is_outside_spray_not_an_error() {
     let r = run(&field, &boustrophedon());
     assert!(close(r.sprayable_area_m2, 9_900.0, EPS));
     assert!(close(r.coverage_pct, 100.0, EPS));
-    assert!(
-        close(r.outside_spray_pct, 100.0 * 100.0 / 9_900.0, EPS),
-        "{r:?}"
-    );
+    assert!(close(r.outside_spray_pct, 100.0 * 100.0 / 9_900.0, EPS), "{r:?}");
     assert!(r.errors.is_empty());
 }
 
@@ -363,30 +240,14 @@ fn several_vehicles_overlap_between_them() {
     let mut lines = Vec::new();
     for k in 0..20 {
         let x = 2.5 + 5.0 * k as f64;
-        lines.push(pl(
-            SegmentKind::Spray,
-            u32::from(k >= 10),
-            &[(x, 0.0), (x, 100.0)],
-            None,
-        ));
+        lines.push(pl(SegmentKind::Spray, u32::from(k >= 10), &[(x, 0.0), (x, 100.0)], None));
     }
-    lines.push(pl(
-        SegmentKind::Spray,
-        1,
-        &[(47.5, 0.0), (47.5, 100.0)],
-        None,
-    ));
+    lines.push(pl(SegmentKind::Spray, 1, &[(47.5, 0.0), (47.5, 100.0)], None));
     let opts = CheckOptions::default().with_width(5.0);
     let r = check(&square(), &lines, &opts).unwrap_or_default();
     assert_eq!(r.vehicles, 2);
-    assert!(
-        close(r.inter_vehicle_overlap_pct.unwrap_or(-1.0), 5.0, EPS),
-        "{r:?}"
-    );
-    assert!(
-        close(r.overlap_pct, 5.0, EPS) && close(r.coverage_pct, 100.0, EPS),
-        "{r:?}"
-    );
+    assert!(close(r.inter_vehicle_overlap_pct.unwrap_or(-1.0), 5.0, EPS), "{r:?}");
+    assert!(close(r.overlap_pct, 5.0, EPS) && close(r.coverage_pct, 100.0, EPS), "{r:?}");
     // A line's own width wins over the options'.
     lines[0].width_m = Some(1.0);
     let r = check(&square(), &lines, &opts).unwrap_or_default();
@@ -397,30 +258,14 @@ fn several_vehicles_overlap_between_them() {
 fn missing_or_bad_width_is_reported() {
     let lines = [
         pl(SegmentKind::Spray, 0, &[(2.5, 0.0), (2.5, 100.0)], None),
-        pl(
-            SegmentKind::Spray,
-            0,
-            &[(7.5, 0.0), (7.5, 100.0)],
-            Some(-2.0),
-        ),
+        pl(SegmentKind::Spray, 0, &[(7.5, 0.0), (7.5, 100.0)], Some(-2.0)),
         spray(&[(12.5, 0.0), (12.5, 100.0)]),
     ];
     let r = run(&square(), &lines);
     assert_eq!(r.errors.len(), 2, "{:?}", r.errors);
-    assert!(
-        r.errors[0].starts_with("line 0 (spray, vehicle 0): no spray width"),
-        "{:?}",
-        r.errors
-    );
-    assert!(
-        r.errors[1].starts_with("line 1 (spray, vehicle 0): spray width -2"),
-        "{:?}",
-        r.errors
-    );
-    assert!(
-        close(r.coverage_pct, 5.0, EPS),
-        "only the third strip counts: {r:?}"
-    );
+    assert!(r.errors[0].starts_with("line 0 (spray, vehicle 0): no spray width"), "{:?}", r.errors);
+    assert!(r.errors[1].starts_with("line 1 (spray, vehicle 0): spray width -2"), "{:?}", r.errors);
+    assert!(close(r.coverage_pct, 5.0, EPS), "only the third strip counts: {r:?}");
     assert!(close(r.spray_length_m, 300.0, EPS));
     assert_eq!(r.n_spray_lines, 3);
 }
@@ -435,52 +280,21 @@ fn bad_options_and_fields_are_errors() {
         CheckOptions::default().with_tol_obstacle(f64::INFINITY),
         CheckOptions::default().with_tol_boundary(f64::NAN),
     ] {
-        assert!(
-            matches!(
-                check(&square(), &lines, &opts),
-                Err(AgriError::InvalidOptions { .. })
-            ),
-            "{opts:?}"
-        );
+        assert!(matches!(check(&square(), &lines, &opts), Err(AgriError::InvalidOptions { .. })), "{opts:?}");
     }
-    let nan_field = Field {
-        boundary: MultiPolygon(vec![rect(0.0, 0.0, f64::NAN, 100.0)]),
-        obstacles: vec![],
-        no_spray: vec![],
-    };
-    assert!(matches!(
-        check(&nan_field, &lines, &CheckOptions::default()),
-        Err(AgriError::InvalidField { .. })
-    ));
-    let bad_circle = with_obstacle(
-        square(),
-        ObstacleShape::Circle {
-            centre: coord! {x: 1.0, y: 1.0},
-            radius: 0.0,
-        },
-        "f",
-    );
-    assert!(matches!(
-        check(&bad_circle, &lines, &CheckOptions::default()),
-        Err(AgriError::InvalidField { .. })
-    ));
+    let nan_field =
+        Field { boundary: MultiPolygon(vec![rect(0.0, 0.0, f64::NAN, 100.0)]), obstacles: vec![], no_spray: vec![] };
+    assert!(matches!(check(&nan_field, &lines, &CheckOptions::default()), Err(AgriError::InvalidField { .. })));
+    let bad_circle =
+        with_obstacle(square(), ObstacleShape::Circle { centre: coord! {x: 1.0, y: 1.0}, radius: 0.0 }, "f");
+    assert!(matches!(check(&bad_circle, &lines, &CheckOptions::default()), Err(AgriError::InvalidField { .. })));
 }
 
 #[test]
 fn degenerate_lines_do_not_panic() {
-    let nan = pl(
-        SegmentKind::Transit,
-        3,
-        &[(0.0, 0.0), (f64::NAN, 5.0)],
-        None,
-    );
+    let nan = pl(SegmentKind::Transit, 3, &[(0.0, 0.0), (f64::NAN, 5.0)], None);
     let lines = vec![
-        PathLine {
-            kind: SegmentKind::Spray,
-            vehicle: 0,
-            line: LineString::new(vec![]),
-            width_m: Some(5.0),
-        },
+        PathLine { kind: SegmentKind::Spray, vehicle: 0, line: LineString::new(vec![]), width_m: Some(5.0) },
         pl(SegmentKind::Spray, 0, &[(5.0, 5.0)], Some(5.0)),
         pl(SegmentKind::Turn, 0, &[(5.0, 5.0), (5.0, 5.0)], None),
         nan,
@@ -488,53 +302,26 @@ fn degenerate_lines_do_not_panic() {
     ];
     let r = run(&square(), &lines);
     assert_eq!((r.n_spray_lines, r.n_turns, r.vehicles), (2, 1, 2));
-    assert_eq!(
-        (r.coverage_pct, r.path_length_m, r.outside_field_path_m),
-        (0.0, 0.0, 0.0)
-    );
+    assert_eq!((r.coverage_pct, r.path_length_m, r.outside_field_path_m), (0.0, 0.0, 0.0));
     assert_eq!(r.errors.len(), 2, "{:?}", r.errors);
-    assert!(
-        r.errors[0].starts_with("line 3 (transit, vehicle 3): vertex 1"),
-        "{:?}",
-        r.errors
-    );
+    assert!(r.errors[0].starts_with("line 3 (transit, vehicle 3): vertex 1"), "{:?}", r.errors);
     // No lines, an empty field.
-    let empty = Field {
-        boundary: MultiPolygon(vec![]),
-        obstacles: vec![],
-        no_spray: vec![],
-    };
+    let empty = Field { boundary: MultiPolygon(vec![]), obstacles: vec![], no_spray: vec![] };
     let r = run(&empty, &[]);
     assert_eq!((r.sprayable_area_m2, r.coverage_pct), (0.0, 0.0));
     assert_eq!(r.errors.len(), 1, "an empty sprayable area is reported");
     let r = run(&empty, &[transit(&[(0.0, 0.0), (3.0, 4.0)])]);
     assert!(close(r.outside_field_path_m, 5.0, EPS));
     // Degenerate field geometry: a flat boundary, an empty obstacle ring, an empty no-spray zone.
-    let flat = Polygon::new(
-        LineString::from(vec![(0.0, 0.0), (10.0, 0.0), (20.0, 0.0)]),
-        vec![],
-    );
+    let flat = Polygon::new(LineString::from(vec![(0.0, 0.0), (10.0, 0.0), (20.0, 0.0)]), vec![]);
     let mut field = with_obstacle(
-        Field {
-            boundary: MultiPolygon(vec![flat]),
-            obstacles: vec![],
-            no_spray: vec![],
-        },
+        Field { boundary: MultiPolygon(vec![flat]), obstacles: vec![], no_spray: vec![] },
         ObstacleShape::Polygon(Polygon::new(LineString::new(vec![]), vec![])),
         "empty",
     );
-    field
-        .no_spray
-        .push(Polygon::new(LineString::new(vec![]), vec![]));
+    field.no_spray.push(Polygon::new(LineString::new(vec![]), vec![]));
     let r = run(&field, &boustrophedon());
-    assert_eq!(
-        (
-            r.sprayable_area_m2,
-            r.coverage_pct,
-            r.min_obstacle_distance_m
-        ),
-        (0.0, 0.0, None)
-    );
+    assert_eq!((r.sprayable_area_m2, r.coverage_pct, r.min_obstacle_distance_m), (0.0, 0.0, None));
     assert!(close(r.path_length_m, 2095.0, EPS));
 }
 
@@ -558,14 +345,8 @@ fn plan_geojson_end_to_end() {
       ]}"#;
     let plan = parse_plan_geojson(text, &LocalFrame::Local).unwrap_or_default();
     let r = run(&square(), &plan.lines);
-    assert!(
-        close(r.coverage_pct, 100.0, EPS) && r.errors.is_empty(),
-        "{r:?}"
-    );
-    assert!(
-        close(r.inter_vehicle_overlap_pct.unwrap_or(-1.0), 0.0, EPS),
-        "strips only touch: {r:?}"
-    );
+    assert!(close(r.coverage_pct, 100.0, EPS) && r.errors.is_empty(), "{r:?}");
+    assert!(close(r.inter_vehicle_overlap_pct.unwrap_or(-1.0), 0.0, EPS), "strips only touch: {r:?}");
     // Head-on on parallel tracks 50 m apart: they pass each other at t = 5, 50 m apart.
     let d = min_separation(&plan.waypoints, 0.25).unwrap_or(f64::NAN);
     assert!(close(d, 50.0, 1e-9), "{d}");
@@ -589,29 +370,17 @@ fn separation_of_two_simple_tracks() {
         wp(1, coord! {x: 100.0, y: 6.0}, 0.0),
         wp(1, coord! {x: 0.0, y: 6.0}, 10.0),
     ];
-    assert!(close(
-        min_separation(&wps, 0.25).unwrap_or(f64::NAN),
-        6.0,
-        1e-9
-    ));
+    assert!(close(min_separation(&wps, 0.25).unwrap_or(f64::NAN), 6.0, 1e-9));
     // Sampling at 0.3 s misses t = 5 (nearest samples 4.8 and 5.1): 2 × 10 m/s × 0.1 s apart
     // along x, 6 m across.
-    assert!(close(
-        min_separation(&wps, 0.3).unwrap_or(f64::NAN),
-        (4.0f64 + 36.0).sqrt(),
-        1e-9
-    ));
+    assert!(close(min_separation(&wps, 0.3).unwrap_or(f64::NAN), (4.0f64 + 36.0).sqrt(), 1e-9));
 }
 
 #[test]
 fn thousands_of_strips_on_a_577_ha_field_are_fast() {
     // 2402.1 × 2402.1 m ≈ 577 ha; 1201 swaths of 2 m, each split in 4 spray lines, and turns.
     let side = 2402.0;
-    let field = Field {
-        boundary: MultiPolygon(vec![rect(0.0, 0.0, side, side)]),
-        obstacles: vec![],
-        no_spray: vec![],
-    };
+    let field = Field { boundary: MultiPolygon(vec![rect(0.0, 0.0, side, side)]), obstacles: vec![], no_spray: vec![] };
     let mut lines = Vec::new();
     for k in 0..1201 {
         let x = 1.0 + 2.0 * k as f64;
@@ -620,12 +389,7 @@ fn thousands_of_strips_on_a_577_ha_field_are_fast() {
             lines.push(pl(SegmentKind::Spray, 0, &[(x, y0), (x, y1)], Some(2.0)));
         }
         if k < 1200 {
-            lines.push(pl(
-                SegmentKind::Turn,
-                0,
-                &[(x, side), (x + 2.0, side)],
-                None,
-            ));
+            lines.push(pl(SegmentKind::Turn, 0, &[(x, side), (x + 2.0, side)], None));
         }
     }
     let start = std::time::Instant::now();

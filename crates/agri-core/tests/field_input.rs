@@ -1,8 +1,6 @@
 //! Field input from GeoJSON: every refusal names its problem and location; real fields parse.
 
-use agri_core::field::{
-    parse_field_geojson, validate_field, LocalFrame, ObstacleShape, ParseOptions,
-};
+use agri_core::field::{parse_field_geojson, validate_field, LocalFrame, ObstacleShape, ParseOptions};
 use agri_core::AgriError;
 use geo::{Area, Coord};
 use serde_json::{json, Value};
@@ -12,13 +10,7 @@ use serde_json::{json, Value};
 
 /// A closed counter-clockwise rectangle `[lon, lat]` (or metres).
 fn rect(x0: f64, y0: f64, w: f64, h: f64) -> Vec<[f64; 2]> {
-    vec![
-        [x0, y0],
-        [x0 + w, y0],
-        [x0 + w, y0 + h],
-        [x0, y0 + h],
-        [x0, y0],
-    ]
+    vec![[x0, y0], [x0 + w, y0], [x0 + w, y0 + h], [x0, y0 + h], [x0, y0]]
 }
 
 /// The test field: about 700 m x 550 m near 10° E, 50° N.
@@ -60,10 +52,7 @@ fn refused(text: &str) -> (String, String) {
 #[track_caller]
 fn assert_refused(text: &str, problem_has: &str, location: &str) {
     let (p, l) = refused(text);
-    assert!(
-        p.contains(problem_has),
-        "problem {p:?} lacks {problem_has:?}"
-    );
+    assert!(p.contains(problem_has), "problem {p:?} lacks {problem_has:?}");
     assert_eq!(l, location, "location (problem was {p:?})");
 }
 
@@ -91,35 +80,16 @@ fn not_geojson() {
     assert_refused(r#"{"type": "Fature"}"#, "unknown type", "top level");
     assert_refused(r#"{"type": "FeatureCollection"}"#, "features", "top level");
     let f = json!({"type": "Feature", "properties": {}, "geometry": {"type": "Polygon"}});
-    assert_refused(
-        &collection(vec![f]),
-        "no \"coordinates\"",
-        "feature 0 (field)",
-    );
+    assert_refused(&collection(vec![f]), "no \"coordinates\"", "feature 0 (field)");
     let f = json!({"type": "Feature", "properties": {}, "geometry": {"type": "Polygon", "coordinates": [[1, 2]]}});
-    assert_refused(
-        &collection(vec![f]),
-        "position must be an array",
-        "feature 0 (field), exterior ring, vertex 0",
-    );
-    let f = json!({"type": "Feature", "properties": {}, "geometry": {"type": "Polygon", "coordinates": [[[1, 2], [1]]]}});
-    assert_refused(
-        &collection(vec![f]),
-        "2 numbers",
-        "feature 0 (field), exterior ring, vertex 1",
-    );
+    assert_refused(&collection(vec![f]), "position must be an array", "feature 0 (field), exterior ring, vertex 0");
+    let f =
+        json!({"type": "Feature", "properties": {}, "geometry": {"type": "Polygon", "coordinates": [[[1, 2], [1]]]}});
+    assert_refused(&collection(vec![f]), "2 numbers", "feature 0 (field), exterior ring, vertex 1");
     let f = json!({"type": "Feature", "properties": {}, "geometry": {"type": "Polygon", "coordinates": [[[1, 2], ["x", 3]]]}});
-    assert_refused(
-        &collection(vec![f]),
-        "not a number",
-        "feature 0 (field), exterior ring, vertex 1",
-    );
+    assert_refused(&collection(vec![f]), "not a number", "feature 0 (field), exterior ring, vertex 1");
     let f = json!({"type": "Thing", "properties": {}, "geometry": null});
-    assert_refused(
-        &collection(vec![with_feature_ok(), f]),
-        "expected a Feature",
-        "feature 1",
-    );
+    assert_refused(&collection(vec![with_feature_ok(), f]), "expected a Feature", "feature 1");
     let f = json!({"type": "Feature", "properties": {}, "geometry": null});
     assert_refused(&collection(vec![f]), "no geometry", "feature 0 (field)");
 }
@@ -152,42 +122,23 @@ fn wrong_geometry_type_for_role() {
         "wrong geometry type LineString",
         "feature 1 (obstacle)",
     );
-    assert_refused(
-        &pt.to_string(),
-        "wrong geometry type Point for the field",
-        "geometry (field)",
-    );
+    assert_refused(&pt.to_string(), "wrong geometry type Point for the field", "geometry (field)");
     let gc = json!({"type": "GeometryCollection", "geometries": []});
-    assert_refused(
-        &gc.to_string(),
-        "wrong geometry type GeometryCollection",
-        "geometry (field)",
-    );
+    assert_refused(&gc.to_string(), "wrong geometry type GeometryCollection", "geometry (field)");
 }
 
 #[test]
 fn unknown_role() {
-    let mut f = feature(
-        None,
-        polygon(&[rect(LON + 0.001, LAT + 0.001, 0.001, 0.001)]),
-    );
+    let mut f = feature(None, polygon(&[rect(LON + 0.001, LAT + 0.001, 0.001, 0.001)]));
     f["properties"]["role"] = json!("no-spray");
-    assert_refused(
-        &with_field(vec![f]),
-        "unknown role \"no-spray\"",
-        "feature 1, properties.role",
-    );
+    assert_refused(&with_field(vec![f]), "unknown role \"no-spray\"", "feature 1, properties.role");
 }
 
 #[test]
 fn unclosed_ring() {
     let mut r = field_ring();
     r.pop();
-    assert_refused(
-        &polygon(&[r]).to_string(),
-        "not closed",
-        "geometry (field), exterior ring, vertex 3",
-    );
+    assert_refused(&polygon(&[r]).to_string(), "not closed", "geometry (field), exterior ring, vertex 3");
 }
 
 #[test]
@@ -195,16 +146,8 @@ fn fewer_than_three_distinct_vertices() {
     let a = [LON, LAT];
     let b = [LON + 0.01, LAT];
     let r = vec![a, b, b, a, b, a];
-    assert_refused(
-        &polygon(&[r]).to_string(),
-        "fewer than 3 distinct vertices (2)",
-        "geometry (field), exterior ring",
-    );
-    let h = vec![
-        [LON + 0.002, LAT + 0.001],
-        [LON + 0.002, LAT + 0.001],
-        [LON + 0.002, LAT + 0.001],
-    ];
+    assert_refused(&polygon(&[r]).to_string(), "fewer than 3 distinct vertices (2)", "geometry (field), exterior ring");
+    let h = vec![[LON + 0.002, LAT + 0.001], [LON + 0.002, LAT + 0.001], [LON + 0.002, LAT + 0.001]];
     assert_refused(
         &polygon(&[field_ring(), h]).to_string(),
         "fewer than 3 distinct",
@@ -218,17 +161,9 @@ fn nan_and_infinite_numbers() {
     // Vertex 2 is [10.01, 50.005]; write its latitude as NaN.
     let nan = text.replacen("50.005", "NaN", 1);
     assert_ne!(nan, text);
-    assert_refused(
-        &nan,
-        "NaN or infinite number `NaN`",
-        "geometry (field), exterior ring, vertex 2",
-    );
+    assert_refused(&nan, "NaN or infinite number `NaN`", "geometry (field), exterior ring, vertex 2");
     let inf = text.replacen("50.005", "-Infinity", 1);
-    assert_refused(
-        &inf,
-        "`-Infinity`",
-        "geometry (field), exterior ring, vertex 2",
-    );
+    assert_refused(&inf, "`-Infinity`", "geometry (field), exterior ring, vertex 2");
     let big = text.replacen("50.005", "1e999", 1);
     assert_refused(&big, "`1e999`", "geometry (field), exterior ring, vertex 2");
     // In a property that nothing reads, NaN is harmless.
@@ -249,16 +184,9 @@ fn lon_lat_out_of_range_or_swapped() {
     );
     let mut r = field_ring();
     r[2] = [100.0, 95.0];
-    assert_refused(
-        &polygon(&[r]).to_string(),
-        "latitude 95 out of range",
-        "geometry (field), exterior ring, vertex 2",
-    );
+    assert_refused(&polygon(&[r]).to_string(), "latitude 95 out of range", "geometry (field), exterior ring, vertex 2");
     // A field near 120° E, 30° N written [lat, lon].
-    let swapped: Vec<[f64; 2]> = rect(120.0, 30.0, 0.01, 0.01)
-        .iter()
-        .map(|p| [p[1], p[0]])
-        .collect();
+    let swapped: Vec<[f64; 2]> = rect(120.0, 30.0, 0.01, 0.01).iter().map(|p| [p[1], p[0]]).collect();
     assert_refused(
         &polygon(&[swapped]).to_string(),
         "lon/lat apparently swapped",
@@ -268,20 +196,9 @@ fn lon_lat_out_of_range_or_swapped() {
 
 #[test]
 fn self_intersecting_ring() {
-    let bowtie = vec![
-        [LON, LAT],
-        [LON + 0.01, LAT + 0.01],
-        [LON + 0.01, LAT],
-        [LON, LAT + 0.01],
-        [LON, LAT],
-    ];
+    let bowtie = vec![[LON, LAT], [LON + 0.01, LAT + 0.01], [LON + 0.01, LAT], [LON, LAT + 0.01], [LON, LAT]];
     let (p, l) = refused(&polygon(&[bowtie]).to_string());
-    assert!(
-        p.contains("self-intersecting")
-            && p.contains("vertex 0 to 1")
-            && p.contains("vertex 2 to 3"),
-        "{p}"
-    );
+    assert!(p.contains("self-intersecting") && p.contains("vertex 0 to 1") && p.contains("vertex 2 to 3"), "{p}");
     assert_eq!(l, "geometry (field), exterior ring, vertex 0");
     // In a hole of a MultiPolygon's second polygon.
     let hole = vec![
@@ -291,7 +208,8 @@ fn self_intersecting_ring() {
         [LON + 0.002, LAT + 0.003],
         [LON + 0.002, LAT + 0.001],
     ];
-    let mp = json!({"type": "MultiPolygon", "coordinates": [[rect(LON - 0.02, LAT, 0.01, 0.01)], [field_ring(), hole]]});
+    let mp =
+        json!({"type": "MultiPolygon", "coordinates": [[rect(LON - 0.02, LAT, 0.01, 0.01)], [field_ring(), hole]]});
     let (p, l) = refused(&collection(vec![feature(None, mp)]));
     assert!(p.contains("self-intersecting"), "{p}");
     assert_eq!(l, "feature 0 (field), polygon 1, interior ring 1, vertex 0");
@@ -313,30 +231,19 @@ fn ring_touching_itself_at_a_vertex() {
         [x, y],
     ];
     let (p, l) = refused(&polygon(&[r]).to_string());
-    assert!(
-        p.contains("touches itself") && p.contains("vertex 6") && p.contains("vertex 2"),
-        "{p}"
-    );
+    assert!(p.contains("touches itself") && p.contains("vertex 6") && p.contains("vertex 2"), "{p}");
     assert_eq!(l, "geometry (field), exterior ring, vertex 2");
 }
 
 #[test]
 fn zero_area_ring() {
     let line = vec![[LON, LAT], [LON + 0.01, LAT], [LON + 0.02, LAT], [LON, LAT]];
-    assert_refused(
-        &polygon(&[line]).to_string(),
-        "zero-area",
-        "geometry (field), exterior ring",
-    );
+    assert_refused(&polygon(&[line]).to_string(), "zero-area", "geometry (field), exterior ring");
     // A real sliver: 1 km long, 1e-9 m high (area 5e-7 m²): decided in metres.
     let sliver = vec![[0.0, 0.0], [1000.0, 0.0], [500.0, 1e-9], [0.0, 0.0]];
     let mut f = feature(None, polygon(&[sliver]));
     f["properties"]["crs"] = json!("local");
-    assert_refused(
-        &collection(vec![f]),
-        "zero-area",
-        "feature 0 (field), exterior ring",
-    );
+    assert_refused(&collection(vec![f]), "zero-area", "feature 0 (field), exterior ring");
 }
 
 #[test]
@@ -362,16 +269,9 @@ fn obstacle_or_no_spray_wholly_outside_the_field() {
         "no-spray zone wholly outside",
         "feature 1 (no_spray), exterior ring",
     );
-    let mut pole = feature(
-        Some("obstacle"),
-        json!({"type": "Point", "coordinates": [LON + 0.02, LAT]}),
-    );
+    let mut pole = feature(Some("obstacle"), json!({"type": "Point", "coordinates": [LON + 0.02, LAT]}));
     pole["properties"]["radius_m"] = json!(5.0);
-    assert_refused(
-        &with_field(vec![pole]),
-        "obstacle wholly outside",
-        "feature 1 (obstacle)",
-    );
+    assert_refused(&with_field(vec![pole]), "obstacle wholly outside", "feature 1 (obstacle)");
 }
 
 #[test]
@@ -379,10 +279,7 @@ fn holes_overlapping_each_other() {
     let h1 = rect(LON + 0.002, LAT + 0.001, 0.002, 0.002);
     let h2 = rect(LON + 0.003, LAT + 0.001, 0.002, 0.002);
     let (p, l) = refused(&polygon(&[field_ring(), h1, h2]).to_string());
-    assert!(
-        p.contains("holes overlap") && p.contains("interior ring 1"),
-        "{p}"
-    );
+    assert!(p.contains("holes overlap") && p.contains("interior ring 1"), "{p}");
     assert_eq!(l, "geometry (field), interior ring 2");
 }
 
@@ -402,16 +299,10 @@ fn point_obstacle_radius() {
     let pt = json!({"type": "Point", "coordinates": [LON + 0.005, LAT + 0.002]});
     let loc = "feature 1 (obstacle), properties.radius_m";
     let pole = feature(Some("obstacle"), pt.clone());
-    assert_refused(
-        &with_field(vec![pole.clone()]),
-        "needs properties.radius_m",
-        loc,
-    );
-    for (r, msg) in [
-        (json!(0.0), "must be positive"),
-        (json!(-2), "must be positive"),
-        (json!("3"), "must be a number"),
-    ] {
+    assert_refused(&with_field(vec![pole.clone()]), "needs properties.radius_m", loc);
+    for (r, msg) in
+        [(json!(0.0), "must be positive"), (json!(-2), "must be positive"), (json!("3"), "must be a number")]
+    {
         let mut p = pole.clone();
         p["properties"]["radius_m"] = r;
         assert_refused(&with_field(vec![p]), msg, loc);
@@ -437,11 +328,7 @@ fn conflicting_or_unknown_crs() {
         "feature 1 (no_spray), properties.crs",
     );
     f["properties"]["crs"] = json!("EPSG:32632");
-    assert_refused(
-        &collection(vec![f]),
-        "unsupported properties.crs",
-        "feature 0 (field), properties.crs",
-    );
+    assert_refused(&collection(vec![f]), "unsupported properties.crs", "feature 0 (field), properties.crs");
     let legacy = json!({"type": "FeatureCollection", "crs": {"type": "name", "properties": {"name": "urn:ogc:def:crs:EPSG::32632"}}, "features": [with_feature_ok()]});
     assert_refused(&legacy.to_string(), "EPSG::32632", "top level, crs");
     let legacy = json!({"type": "FeatureCollection", "crs": {"type": "name", "properties": {"name": "urn:ogc:def:crs:OGC:1.3:CRS84"}}, "features": [with_feature_ok()]});
@@ -455,8 +342,7 @@ fn origin_choice() {
     match fi.frame {
         LocalFrame::Geodetic { origin } => {
             assert!(
-                (origin[0] - (LON + 0.005)).abs() < 1e-12
-                    && (origin[1] - (LAT + 0.0025)).abs() < 1e-12,
+                (origin[0] - (LON + 0.005)).abs() < 1e-12 && (origin[1] - (LAT + 0.0025)).abs() < 1e-12,
                 "{origin:?}"
             )
         }
@@ -469,48 +355,22 @@ fn origin_choice() {
     let fi = parse(&text).unwrap();
     assert_eq!(fi.frame, LocalFrame::Geodetic { origin: [LON, LAT] });
     assert_eq!(fi.name.as_deref(), Some("Nordfeld"));
-    let first = fi.field.boundary.0[0]
-        .exterior()
-        .0
-        .iter()
-        .copied()
-        .fold(f64::INFINITY, |m, c| m.min(c.x.hypot(c.y)));
+    let first = fi.field.boundary.0[0].exterior().0.iter().copied().fold(f64::INFINITY, |m, c| m.min(c.x.hypot(c.y)));
     assert!(first < 1e-6, "the origin is a vertex: {first}");
-    let opts = ParseOptions {
-        origin: Some([LON + 0.01, LAT]),
-    };
-    assert_eq!(
-        parse_field_geojson(&text, &opts).unwrap().frame,
-        LocalFrame::Geodetic {
-            origin: [LON + 0.01, LAT]
-        }
-    );
+    let opts = ParseOptions { origin: Some([LON + 0.01, LAT]) };
+    assert_eq!(parse_field_geojson(&text, &opts).unwrap().frame, LocalFrame::Geodetic { origin: [LON + 0.01, LAT] });
     // Bad origins.
-    match parse_field_geojson(
-        &text,
-        &ParseOptions {
-            origin: Some([f64::NAN, 0.0]),
-        },
-    ) {
+    match parse_field_geojson(&text, &ParseOptions { origin: Some([f64::NAN, 0.0]) }) {
         Err(AgriError::InvalidOptions { option, .. }) => assert_eq!(option, "origin"),
         other => panic!("{other:?}"),
     }
     c["properties"] = json!({"origin": [LAT, 120.0]});
-    assert_refused(
-        &c.to_string(),
-        "apparently swapped",
-        "collection, properties.origin",
-    );
+    assert_refused(&c.to_string(), "apparently swapped", "collection, properties.origin");
     // An origin 300 km away: the field would not be in a flat frame any more.
-    let opts = ParseOptions {
-        origin: Some([LON + 4.0, LAT]),
-    };
+    let opts = ParseOptions { origin: Some([LON + 4.0, LAT]) };
     match parse_field_geojson(&with_field(vec![]), &opts) {
         Err(AgriError::InvalidField { problem, location }) => {
-            assert!(
-                problem.contains("km from the local frame's origin"),
-                "{problem}"
-            );
+            assert!(problem.contains("km from the local frame's origin"), "{problem}");
             assert_eq!(location, "feature 0 (field), exterior ring, vertex 0");
         }
         other => panic!("{other:?}"),
@@ -519,49 +379,20 @@ fn origin_choice() {
 
 #[test]
 fn local_crs_is_used_as_is() {
-    let ext = vec![
-        [0.5, 0.25],
-        [120.0, 0.25],
-        [120.0, 80.0],
-        [60.0, 100.0],
-        [0.5, 80.0],
-        [0.5, 0.25],
-    ];
-    let hole = vec![
-        [10.0, 10.0],
-        [10.0, 20.0],
-        [20.0, 20.0],
-        [20.0, 10.0],
-        [10.0, 10.0],
-    ];
+    let ext = vec![[0.5, 0.25], [120.0, 0.25], [120.0, 80.0], [60.0, 100.0], [0.5, 80.0], [0.5, 0.25]];
+    let hole = vec![[10.0, 10.0], [10.0, 20.0], [20.0, 20.0], [20.0, 10.0], [10.0, 10.0]];
     let mut f = feature(None, polygon(&[ext.clone(), hole.clone()]));
     f["properties"]["crs"] = json!("local");
     let fi = parse(&collection(vec![f])).unwrap();
     assert_eq!(fi.frame, LocalFrame::Local);
-    let got: Vec<[f64; 2]> = fi.field.boundary.0[0]
-        .exterior()
-        .0
-        .iter()
-        .map(|c| [c.x, c.y])
-        .collect();
-    assert_eq!(
-        got, ext,
-        "counter-clockwise input keeps its order and values"
-    );
+    let got: Vec<[f64; 2]> = fi.field.boundary.0[0].exterior().0.iter().map(|c| [c.x, c.y]).collect();
+    assert_eq!(got, ext, "counter-clockwise input keeps its order and values");
     // Also on the collection; ParseOptions.origin is then ignored.
     let c = json!({"type": "FeatureCollection", "properties": {"crs": "local"}, "features": [feature(None, polygon(&[ext.clone(), hole.clone()]))]});
-    let fi = parse_field_geojson(
-        &c.to_string(),
-        &ParseOptions {
-            origin: Some([LON, LAT]),
-        },
-    )
-    .unwrap();
+    let fi = parse_field_geojson(&c.to_string(), &ParseOptions { origin: Some([LON, LAT]) }).unwrap();
     assert_eq!(fi.frame, LocalFrame::Local);
     // The clockwise hole comes out counter-clockwise, same vertices.
-    let ObstacleShape::Polygon(h) = &fi.field.obstacles[0].shape else {
-        panic!()
-    };
+    let ObstacleShape::Polygon(h) = &fi.field.obstacles[0].shape else { panic!() };
     assert!(h.signed_area() > 0.0);
     assert_eq!(h.unsigned_area(), 100.0);
     assert_eq!(fi.field.obstacles[0].source, "feature 0 (field) ring 1");
@@ -573,14 +404,8 @@ fn metres_not_degrees_decide() {
     let d = 0.5 / 111_320.0;
     let hole = rect(LON + 0.003, LAT + 0.002, d / LAT.to_radians().cos(), d);
     let fi = parse(&polygon(&[field_ring(), hole]).to_string()).unwrap();
-    let ObstacleShape::Polygon(h) = &fi.field.obstacles[0].shape else {
-        panic!()
-    };
-    assert!(
-        (h.unsigned_area() - 0.25).abs() < 0.01,
-        "{}",
-        h.unsigned_area()
-    );
+    let ObstacleShape::Polygon(h) = &fi.field.obstacles[0].shape else { panic!() };
+    assert!((h.unsigned_area() - 0.25).abs() < 0.01, "{}", h.unsigned_area());
     // The field's area in m² matches the geodesic area (0.01° x 0.005° at 50° N ≈ 39.9 ha).
     let a = fi.field.boundary.unsigned_area();
     assert!((a - 398_700.0).abs() < 2_000.0, "{a}");
@@ -592,10 +417,7 @@ fn metres_not_degrees_decide() {
 #[test]
 fn point_obstacles() {
     let at = [LON + 0.005, LAT + 0.002];
-    let mut pole = feature(
-        Some("obstacle"),
-        json!({"type": "Point", "coordinates": at}),
-    );
+    let mut pole = feature(Some("obstacle"), json!({"type": "Point", "coordinates": at}));
     pole["properties"]["radius_m"] = json!(1.5);
     let fi = parse(&with_field(vec![pole])).unwrap();
     assert_eq!(fi.field.obstacles.len(), 1);
@@ -612,21 +434,11 @@ fn point_obstacles() {
         ref s => panic!("{s:?}"),
     }
     // Its position is checked like a ring's.
-    let mut pole = feature(
-        Some("obstacle"),
-        json!({"type": "Point", "coordinates": [LAT, 100.0]}),
-    );
+    let mut pole = feature(Some("obstacle"), json!({"type": "Point", "coordinates": [LAT, 100.0]}));
     pole["properties"]["radius_m"] = json!(1.0);
-    assert_refused(
-        &with_field(vec![pole]),
-        "apparently swapped",
-        "feature 1 (obstacle), point",
-    );
+    assert_refused(&with_field(vec![pole]), "apparently swapped", "feature 1 (obstacle), point");
     // A pole just outside the field whose disc reaches in is kept (the planner clips).
-    let mut pole = feature(
-        Some("obstacle"),
-        json!({"type": "Point", "coordinates": [LON - 0.00001, LAT + 0.002]}),
-    );
+    let mut pole = feature(Some("obstacle"), json!({"type": "Point", "coordinates": [LON - 0.00001, LAT + 0.002]}));
     pole["properties"]["radius_m"] = json!(2.0);
     assert!(parse(&with_field(vec![pole])).is_ok());
 }
@@ -634,20 +446,13 @@ fn point_obstacles() {
 #[test]
 fn multipolygon_fields_and_several_field_features() {
     let hole = rect(LON + 0.002, LAT + 0.001, 0.001, 0.001);
-    let mp = json!({"type": "MultiPolygon", "coordinates": [[rect(LON - 0.02, LAT, 0.01, 0.01)], [field_ring(), hole]]});
+    let mp =
+        json!({"type": "MultiPolygon", "coordinates": [[rect(LON - 0.02, LAT, 0.01, 0.01)], [field_ring(), hole]]});
     let fi = parse(&collection(vec![feature(None, mp.clone())])).unwrap();
     assert_eq!(fi.field.boundary.0.len(), 2);
     assert_eq!(fi.field.obstacles.len(), 1);
-    assert_eq!(
-        fi.field.obstacles[0].source,
-        "feature 0 (field) polygon 1 ring 1"
-    );
-    assert!(fi
-        .field
-        .boundary
-        .0
-        .iter()
-        .all(|p| p.interiors().is_empty() && p.signed_area() > 0.0));
+    assert_eq!(fi.field.obstacles[0].source, "feature 0 (field) polygon 1 ring 1");
+    assert!(fi.field.boundary.0.iter().all(|p| p.interiors().is_empty() && p.signed_area() > 0.0));
     // Bare MultiPolygon.
     assert_eq!(parse(&mp.to_string()).unwrap().field.boundary.0.len(), 2);
     // Two field features, one of them "field" explicitly.
@@ -666,44 +471,23 @@ fn multipolygon_fields_and_several_field_features() {
         feature(None, polygon(&[field_ring()])),
         feature(None, polygon(&[rect(LON + 0.005, LAT, 0.01, 0.005)])),
     ]);
-    assert_refused(
-        &over,
-        "field parts overlap",
-        "feature 1 (field), exterior ring",
-    );
+    assert_refused(&over, "field parts overlap", "feature 1 (field), exterior ring");
     // An empty MultiPolygon.
     let empty = json!({"type": "MultiPolygon", "coordinates": []});
-    assert_refused(
-        &collection(vec![feature(None, empty)]),
-        "no polygons",
-        "feature 0 (field)",
-    );
+    assert_refused(&collection(vec![feature(None, empty)]), "no polygons", "feature 0 (field)");
 }
 
 #[test]
 fn zones_holes_and_allowed_contacts() {
     let ob = feature(
         Some("obstacle"),
-        polygon(&[
-            rect(LON + 0.001, LAT + 0.001, 0.001, 0.001),
-            rect(LON + 0.0012, LAT + 0.0012, 0.0002, 0.0002),
-        ]),
+        polygon(&[rect(LON + 0.001, LAT + 0.001, 0.001, 0.001), rect(LON + 0.0012, LAT + 0.0012, 0.0002, 0.0002)]),
     );
     // No-spray zone partly outside, and one touching the boundary from outside.
-    let ns = feature(
-        Some("no_spray"),
-        polygon(&[rect(LON + 0.009, LAT + 0.001, 0.005, 0.001)]),
-    );
-    let ns2 = feature(
-        Some("no_spray"),
-        polygon(&[rect(LON - 0.001, LAT + 0.001, 0.001, 0.001)]),
-    );
+    let ns = feature(Some("no_spray"), polygon(&[rect(LON + 0.009, LAT + 0.001, 0.005, 0.001)]));
+    let ns2 = feature(Some("no_spray"), polygon(&[rect(LON - 0.001, LAT + 0.001, 0.001, 0.001)]));
     let fi = parse(&with_field(vec![ob, ns, ns2])).unwrap();
-    assert_eq!(
-        fi.field.obstacles.len(),
-        1,
-        "the obstacle's own hole is ignored"
-    );
+    assert_eq!(fi.field.obstacles.len(), 1, "the obstacle's own hole is ignored");
     assert_eq!(fi.field.obstacles[0].source, "feature 1 (obstacle)");
     assert_eq!(fi.field.no_spray.len(), 2);
     // Holes touching the exterior, partly outside, touching each other, collinear vertices.
@@ -720,11 +504,7 @@ fn zones_holes_and_allowed_contacts() {
     ];
     let fi = parse(&polygon(&[ext, h1, h2, h3]).to_string()).unwrap();
     assert_eq!(fi.field.obstacles.len(), 3);
-    assert_eq!(
-        fi.field.boundary.0[0].exterior().0.len(),
-        6,
-        "collinear vertex kept"
-    );
+    assert_eq!(fi.field.boundary.0[0].exterior().0.len(), 6, "collinear vertex kept");
 }
 
 #[test]
@@ -744,15 +524,10 @@ fn repeated_vertices_removed_and_clockwise_rings_turned() {
 
 #[test]
 fn validate_field_on_a_model() {
-    let fi =
-        parse(&polygon(&[field_ring(), rect(LON + 0.002, LAT + 0.001, 0.001, 0.001)]).to_string())
-            .unwrap();
+    let fi = parse(&polygon(&[field_ring(), rect(LON + 0.002, LAT + 0.001, 0.001, 0.001)]).to_string()).unwrap();
     validate_field(&fi.field).unwrap();
     let mut bad = fi.field.clone();
-    bad.obstacles[0].shape = ObstacleShape::Circle {
-        centre: Coord { x: 1e6, y: 0.0 },
-        radius: 1.0,
-    };
+    bad.obstacles[0].shape = ObstacleShape::Circle { centre: Coord { x: 1e6, y: 0.0 }, radius: 1.0 };
     match validate_field(&bad) {
         Err(AgriError::InvalidField { problem, location }) => {
             assert!(problem.contains("wholly outside"), "{problem}");
@@ -774,12 +549,7 @@ fn real_fields() -> Vec<(String, String)> {
         .unwrap()
         .map(|e| e.unwrap().path())
         .filter(|p| p.extension().is_some_and(|e| e == "geojson"))
-        .map(|p| {
-            (
-                p.file_stem().unwrap().to_string_lossy().into_owned(),
-                std::fs::read_to_string(&p).unwrap(),
-            )
-        })
+        .map(|p| (p.file_stem().unwrap().to_string_lossy().into_owned(), std::fs::read_to_string(&p).unwrap()))
         .collect();
     v.sort();
     v
@@ -788,8 +558,7 @@ fn real_fields() -> Vec<(String, String)> {
 #[test]
 fn all_real_fields_parse_and_validate() {
     let index: Value =
-        serde_json::from_str(&std::fs::read_to_string(fields_dir().join("index.json")).unwrap())
-            .unwrap();
+        serde_json::from_str(&std::fs::read_to_string(fields_dir().join("index.json")).unwrap()).unwrap();
     let fields = real_fields();
     assert_eq!(fields.len(), 55);
     let mut failures = Vec::new();
@@ -802,25 +571,10 @@ fn all_real_fields_parse_and_validate() {
             }
         };
         validate_field(&fi.field).unwrap();
-        let meta = index
-            .as_array()
-            .unwrap()
-            .iter()
-            .find(|m| m["name"] == name.as_str())
-            .unwrap();
+        let meta = index.as_array().unwrap().iter().find(|m| m["name"] == name.as_str()).unwrap();
         assert_eq!(fi.name.as_deref(), Some(name.as_str()));
-        assert_eq!(
-            fi.field.obstacles.len() as u64,
-            meta["n_holes"].as_u64().unwrap(),
-            "{name}"
-        );
-        let verts: usize = fi
-            .field
-            .boundary
-            .0
-            .iter()
-            .map(|p| p.exterior().0.len() - 1)
-            .sum::<usize>()
+        assert_eq!(fi.field.obstacles.len() as u64, meta["n_holes"].as_u64().unwrap(), "{name}");
+        let verts: usize = fi.field.boundary.0.iter().map(|p| p.exterior().0.len() - 1).sum::<usize>()
             + fi.field
                 .obstacles
                 .iter()
@@ -841,17 +595,9 @@ fn all_real_fields_parse_and_validate() {
             .sum();
         let ha = (fi.field.boundary.unsigned_area() - holes) / 1e4;
         let want = meta["area_ha"].as_f64().unwrap();
-        assert!(
-            (ha - want).abs() <= 1e-3 * want + 1e-3,
-            "{name}: {ha} ha, index says {want}"
-        );
+        assert!((ha - want).abs() <= 1e-3 * want + 1e-3, "{name}: {ha} ha, index says {want}");
     }
-    assert!(
-        failures.is_empty(),
-        "{} real fields refused:\n{}",
-        failures.len(),
-        failures.join("\n")
-    );
+    assert!(failures.is_empty(), "{} real fields refused:\n{}", failures.len(), failures.join("\n"));
 }
 
 #[test]
@@ -862,10 +608,7 @@ fn round_trip_to_local_and_back() {
         let mut worst: f64 = 0.0;
         for ring in v["geometry"]["coordinates"].as_array().unwrap() {
             for p in ring.as_array().unwrap() {
-                let c = Coord {
-                    x: p[0].as_f64().unwrap(),
-                    y: p[1].as_f64().unwrap(),
-                };
+                let c = Coord { x: p[0].as_f64().unwrap(), y: p[1].as_f64().unwrap() };
                 let b = fi.frame.to_input(fi.frame.to_local(c));
                 worst = worst.max((b.x - c.x).abs()).max((b.y - c.y).abs());
             }

@@ -29,7 +29,10 @@ fn field() -> Field {
         boundary: MultiPolygon::new(vec![rect(0.0, 0.0, 120.0, 70.0)]),
         obstacles: vec![
             Obstacle { shape: ObstacleShape::Polygon(rect(50.0, 25.0, 70.0, 45.0)), source: "building".into() },
-            Obstacle { shape: ObstacleShape::Circle { centre: Coord { x: 100.0, y: 15.0 }, radius: 0.5 }, source: "pole".into() },
+            Obstacle {
+                shape: ObstacleShape::Circle { centre: Coord { x: 100.0, y: 15.0 }, radius: 0.5 },
+                source: "pole".into(),
+            },
         ],
         no_spray: vec![],
     }
@@ -58,7 +61,12 @@ fn raw_waypoints(text: &str, vehicle: u64) -> Vec<(f64, f64, bool)> {
         .filter(|f| f["properties"]["kind"] == "waypoint" && f["properties"]["vehicle"].as_u64() == Some(vehicle))
         .map(|f| {
             let c = &f["geometry"]["coordinates"];
-            (f["properties"]["seq"].as_u64().unwrap(), c[0].as_f64().unwrap(), c[1].as_f64().unwrap(), f["properties"]["spray"].as_bool().unwrap())
+            (
+                f["properties"]["seq"].as_u64().unwrap(),
+                c[0].as_f64().unwrap(),
+                c[1].as_f64().unwrap(),
+                f["properties"]["spray"].as_bool().unwrap(),
+            )
         })
         .collect();
     w.sort_by_key(|x| x.0);
@@ -73,7 +81,12 @@ fn raw_lines(text: &str, kind: &str) -> Vec<Vec<[f64; 2]>> {
         .iter()
         .filter(|f| f["properties"]["kind"] == kind)
         .map(|f| {
-            f["geometry"]["coordinates"].as_array().unwrap().iter().map(|c| [c[0].as_f64().unwrap(), c[1].as_f64().unwrap()]).collect()
+            f["geometry"]["coordinates"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(|c| [c[0].as_f64().unwrap(), c[1].as_f64().unwrap()])
+                .collect()
         })
         .collect()
 }
@@ -99,7 +112,9 @@ fn parse_wpl(text: &str) -> (Vec<Item>, Item) {
         assert_eq!(f[11], "1", "autocontinue of line {i}");
         let mut p = [0.0; 7];
         for k in 0..7 {
-            p[k] = f[4 + k].parse::<f64>().unwrap_or_else(|_| panic!("param {} of line {i} is a number: {:?}", k + 1, f[4 + k]));
+            p[k] = f[4 + k]
+                .parse::<f64>()
+                .unwrap_or_else(|_| panic!("param {} of line {i} is a number: {:?}", k + 1, f[4 + k]));
             assert!(p[k].is_finite());
         }
         items.push(Item { frame: f[2].parse().unwrap(), command: f[3].parse().unwrap(), p });
@@ -143,7 +158,11 @@ fn parse_qgc(text: &str) -> (Vec<Item>, [f64; 2], Value) {
                 x => x.as_f64().expect("param is a number"),
             };
         }
-        out.push(Item { command: it["command"].as_u64().unwrap() as u16, frame: it["frame"].as_u64().unwrap() as u8, p });
+        out.push(Item {
+            command: it["command"].as_u64().unwrap() as u16,
+            frame: it["frame"].as_u64().unwrap() as u8,
+            p,
+        });
     }
     let g = &v["geoFence"];
     assert_eq!(g["version"], 2);
@@ -287,16 +306,24 @@ fn qgc_plan_has_every_key_and_matches_the_plan() {
     assert_eq!(polys[1]["inclusion"], false);
     assert!(v["geoFence"]["circles"].as_array().unwrap().is_empty());
     for p in polys {
-        let pts: Vec<[f64; 2]> = p["polygon"].as_array().unwrap().iter().map(|c| [c[1].as_f64().unwrap(), c[0].as_f64().unwrap()]).collect();
+        let pts: Vec<[f64; 2]> =
+            p["polygon"].as_array().unwrap().iter().map(|c| [c[1].as_f64().unwrap(), c[0].as_f64().unwrap()]).collect();
         assert_eq!(pts.len(), 4, "rectangles, open rings");
         let a2: f64 = (0..4).map(|i| pts[i][0] * pts[(i + 1) % 4][1] - pts[(i + 1) % 4][0] * pts[i][1]).sum();
         assert!(a2 < 0.0, "fence polygons are clockwise");
     }
     // The inclusion polygon is the field: its corners map back to the local rectangle.
     let frame = LocalFrame::Geodetic { origin: ORIGIN };
-    let corner = polys[0]["polygon"].as_array().unwrap().iter().map(|c| frame.to_local(Coord { x: c[1].as_f64().unwrap(), y: c[0].as_f64().unwrap() }));
+    let corner = polys[0]["polygon"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|c| frame.to_local(Coord { x: c[1].as_f64().unwrap(), y: c[0].as_f64().unwrap() }));
     for c in corner {
-        assert!((c.x.abs() < 1e-3 || (c.x - 120.0).abs() < 1e-3) && (c.y.abs() < 1e-3 || (c.y - 70.0).abs() < 1e-3), "corner {c:?}");
+        assert!(
+            (c.x.abs() < 1e-3 || (c.x - 120.0).abs() < 1e-3) && (c.y.abs() < 1e-3 || (c.y - 70.0).abs() < 1e-3),
+            "corner {c:?}"
+        );
     }
 }
 
@@ -304,7 +331,9 @@ fn qgc_plan_has_every_key_and_matches_the_plan() {
 fn servo_and_relay_options() {
     let (text, _) = plan_text();
     let pg = plan_geo_from_geojson(&text, &PlanReadOptions::default()).unwrap();
-    for ctl in [SprayerControl::Servo { channel: 9, pwm_on: 1900, pwm_off: 1100 }, SprayerControl::Relay { instance: 2 }] {
+    for ctl in
+        [SprayerControl::Servo { channel: 9, pwm_on: 1900, pwm_off: 1100 }, SprayerControl::Relay { instance: 2 }]
+    {
         let opts = MissionOptions { sprayer: ctl, ..MissionOptions::default() };
         let m = &build_missions(&pg, &opts).unwrap()[0];
         let (items, _) = parse_wpl(&to_wpl(m));
@@ -462,7 +491,10 @@ fn kml_styles_spray_and_transit_apart() {
     // Spray line coordinates are the plan's, to 1e-7 degrees.
     let first_spray = doc
         .descendants()
-        .find(|n| n.has_tag_name("Placemark") && n.descendants().any(|c| c.has_tag_name("styleUrl") && c.text() == Some("#spray")))
+        .find(|n| {
+            n.has_tag_name("Placemark")
+                && n.descendants().any(|c| c.has_tag_name("styleUrl") && c.text() == Some("#spray"))
+        })
         .unwrap();
     let coords = first_spray.descendants().find(|n| n.has_tag_name("coordinates")).unwrap().text().unwrap();
     let pts: Vec<[f64; 2]> = coords
@@ -496,10 +528,18 @@ fn bad_options_are_refused() {
 #[test]
 fn kml_of_waypoints_only_draws_every_sortie() {
     let wp = |lon: f64, lat: f64| GeoWaypoint { lon, lat, spray: false, speed_mps: None, t_s: None, leg: None };
-    let route = |k: u32, lon: f64| GeoRoute { vehicle: 0, sortie: Some(k), waypoints: vec![wp(lon, 52.0), wp(lon + 0.001, 52.0)] };
+    let route = |k: u32, lon: f64| GeoRoute {
+        vehicle: 0,
+        sortie: Some(k),
+        waypoints: vec![wp(lon, 52.0), wp(lon + 0.001, 52.0)],
+    };
     let pg = PlanGeo { routes: vec![route(0, 8.0), route(1, 8.01)], lines: vec![], home: None, width_m: Some(5.0) };
     let kml = to_kml("sorties", &pg, None, 3.0);
     let doc = roxmltree::Document::parse(&kml).expect("well-formed XML");
-    let names: Vec<&str> = doc.descendants().filter(|n| n.has_tag_name("Placemark")).filter_map(|p| p.children().find(|c| c.has_tag_name("name")).and_then(|n| n.text())).collect();
+    let names: Vec<&str> = doc
+        .descendants()
+        .filter(|n| n.has_tag_name("Placemark"))
+        .filter_map(|p| p.children().find(|c| c.has_tag_name("name")).and_then(|n| n.text()))
+        .collect();
     assert_eq!(names, ["sortie 0 route", "sortie 1 route"]);
 }

@@ -50,7 +50,12 @@ fn points(lsg: Node, what: &str) -> Result<Ring, ImportError> {
         let lon = p.attribute("D").and_then(|v| v.trim().parse::<f64>().ok());
         match (lon, lat) {
             (Some(lon), Some(lat)) => out.push([lon, lat]),
-            _ => return Err(ImportError::invalid(FORMAT, format!("{what}, point {i}: no numeric C (north) and D (east)"))),
+            _ => {
+                return Err(ImportError::invalid(
+                    FORMAT,
+                    format!("{what}, point {i}: no numeric C (north) and D (east)"),
+                ))
+            }
         }
     }
     check_lonlat(&out, what).map_err(|e| ImportError::invalid(FORMAT, e))?;
@@ -73,7 +78,8 @@ fn corridor(line: &[[f64; 2]], r: f64) -> Option<Ring> {
     let (lon0, lat0) = (first[0], first[1]);
     let k = EARTH_RADIUS_M.to_radians();
     let cos = lat0.to_radians().cos().max(1e-6);
-    let ls: geo::LineString<f64> = line.iter().map(|p| geo::Coord { x: (p[0] - lon0) * k * cos, y: (p[1] - lat0) * k }).collect();
+    let ls: geo::LineString<f64> =
+        line.iter().map(|p| geo::Coord { x: (p[0] - lon0) * k * cos, y: (p[1] - lat0) * k }).collect();
     let mp = ls.buffer(r);
     let poly = mp.0.into_iter().next()?;
     let ring: Ring = poly.exterior().0.iter().map(|c| [lon0 + c.x / (k * cos), lat0 + c.y / k]).collect();
@@ -96,7 +102,11 @@ fn read_pfd(pfd: Node, opts: &ImportOptions) -> Result<Candidate, ImportError> {
     for (k, pln) in pfd.children().filter(|n| n.is_element() && n.tag_name().name() == "PLN").enumerate() {
         let t = attr_u32(pln, "A").unwrap_or(0);
         let pname = pln.attribute("B").map(str::trim).filter(|s| !s.is_empty());
-        let what = format!("partfield {label}, polygon {} (type {t}{})", k + 1, pname.map(|n| format!(" \"{n}\"")).unwrap_or_default());
+        let what = format!(
+            "partfield {label}, polygon {} (type {t}{})",
+            k + 1,
+            pname.map(|n| format!(" \"{n}\"")).unwrap_or_default()
+        );
         let role = match t {
             1 => None,
             4 | 6 | 12 => Some(Role::Obstacle),
@@ -137,7 +147,8 @@ fn read_pfd(pfd: Node, opts: &ImportOptions) -> Result<Candidate, ImportError> {
     }
     let orphans = attach_holes(&mut c.parts, holes);
     if !orphans.is_empty() {
-        c.notes.push(format!("partfield {label}: {} interior ring(s) lie in no exterior ring: left out", orphans.len()));
+        c.notes
+            .push(format!("partfield {label}: {} interior ring(s) lie in no exterior ring: left out", orphans.len()));
     }
     for (j, lsg) in pfd.children().filter(|n| n.is_element() && n.tag_name().name() == "LSG").enumerate() {
         let lt = attr_u32(lsg, "A").unwrap_or(0);
@@ -154,7 +165,10 @@ fn read_pfd(pfd: Node, opts: &ImportOptions) -> Result<Candidate, ImportError> {
                 None => degenerate += 1,
             }
         } else if let Some(r) = corridor(&pts, opts.point_radius_m) {
-            c.notes.push(format!("{what}: an open obstacle line, kept as a corridor {} m either side", opts.point_radius_m));
+            c.notes.push(format!(
+                "{what}: an open obstacle line, kept as a corridor {} m either side",
+                opts.point_radius_m
+            ));
             c.extras.push(Extra { role: Role::Obstacle, geom: ExtraGeom::Area(r), source: what });
         } else {
             degenerate += 1;
@@ -164,7 +178,11 @@ fn read_pfd(pfd: Node, opts: &ImportOptions) -> Result<Candidate, ImportError> {
     for (j, p) in pfd.children().filter(|n| n.is_element() && n.tag_name().name() == "PNT").enumerate() {
         let t = attr_u32(p, "A").unwrap_or(0);
         let pname = p.attribute("B").map(str::trim).filter(|s| !s.is_empty());
-        let what = format!("partfield {label}, point {} (type {t}{})", j + 1, pname.map(|n| format!(" \"{n}\"")).unwrap_or_default());
+        let what = format!(
+            "partfield {label}, point {} (type {t}{})",
+            j + 1,
+            pname.map(|n| format!(" \"{n}\"")).unwrap_or_default()
+        );
         let lat = p.attribute("C").and_then(|v| v.trim().parse::<f64>().ok());
         let lon = p.attribute("D").and_then(|v| v.trim().parse::<f64>().ok());
         let (Some(lon), Some(lat)) = (lon, lat) else {
@@ -172,14 +190,21 @@ fn read_pfd(pfd: Node, opts: &ImportOptions) -> Result<Candidate, ImportError> {
         };
         check_lonlat(&[[lon, lat]], &what).map_err(|e| ImportError::invalid(FORMAT, e))?;
         match t {
-            5 => c.extras.push(Extra { role: Role::Obstacle, geom: ExtraGeom::Point { at: [lon, lat], radius_m: opts.point_radius_m }, source: what }),
+            5 => c.extras.push(Extra {
+                role: Role::Obstacle,
+                geom: ExtraGeom::Point { at: [lon, lat], radius_m: opts.point_radius_m },
+                source: what,
+            }),
             3 => access.push(format!("{lon},{lat}")),
             _ => *ignored.entry(format!("point of type {t}")).or_default() += 1,
         }
     }
     let n_points = c.extras.iter().filter(|e| matches!(e.geom, ExtraGeom::Point { .. })).count();
     if n_points > 0 {
-        c.notes.push(format!("partfield {label}: {n_points} point obstacle(s) given a radius of {} m (ISOXML points carry no size)", opts.point_radius_m));
+        c.notes.push(format!(
+            "partfield {label}: {n_points} point obstacle(s) given a radius of {} m (ISOXML points carry no size)",
+            opts.point_radius_m
+        ));
     }
     if !access.is_empty() {
         c.notes.push(format!("partfield {label}: field access at {} (usable as --home)", access.join(" and ")));
@@ -199,11 +224,18 @@ fn read_pfd(pfd: Node, opts: &ImportOptions) -> Result<Candidate, ImportError> {
 }
 
 /// Reads `TASKDATA.XML` text; `sibling` gives the external files beside it.
-pub fn read(text: &str, sibling: &dyn Fn(&str) -> Option<Vec<u8>>, opts: &ImportOptions) -> Result<Parsed, ImportError> {
+pub fn read(
+    text: &str,
+    sibling: &dyn Fn(&str) -> Option<Vec<u8>>,
+    opts: &ImportOptions,
+) -> Result<Parsed, ImportError> {
     let doc = parse_xml(text, FORMAT)?;
     let root = doc.root_element();
     if root.tag_name().name() != "ISO11783_TaskData" {
-        return Err(ImportError::invalid(FORMAT, format!("the root element is <{}>, not <ISO11783_TaskData>", root.tag_name().name())));
+        return Err(ImportError::invalid(
+            FORMAT,
+            format!("the root element is <{}>, not <ISO11783_TaskData>", root.tag_name().name()),
+        ));
     }
     let mut parsed = Parsed::default();
     let version = root.attribute("VersionMajor").unwrap_or("?");
@@ -225,7 +257,8 @@ pub fn read(text: &str, sibling: &dyn Fn(&str) -> Option<Vec<u8>>, opts: &Import
         let Some(xtext) = text_of(&bytes) else {
             return Err(ImportError::invalid(FORMAT, format!("external file {file} is not UTF-8 text")));
         };
-        let xdoc = parse_xml(xtext, FORMAT).map_err(|e| ImportError::invalid(FORMAT, format!("external file {file}: {e}")))?;
+        let xdoc =
+            parse_xml(xtext, FORMAT).map_err(|e| ImportError::invalid(FORMAT, format!("external file {file}: {e}")))?;
         for pfd in xdoc.root_element().children().filter(|n| n.is_element() && n.tag_name().name() == "PFD") {
             candidates.push(read_pfd(pfd, opts)?);
         }
@@ -244,7 +277,10 @@ pub fn read(text: &str, sibling: &dyn Fn(&str) -> Option<Vec<u8>>, opts: &Import
         parsed.notes.push(format!("external files not found beside TASKDATA.XML: {}", missing.join(", ")));
     }
     if candidates.is_empty() {
-        return Err(ImportError::invalid(FORMAT, format!("the task data (version {version}) holds no partfield (PFD)")));
+        return Err(ImportError::invalid(
+            FORMAT,
+            format!("the task data (version {version}) holds no partfield (PFD)"),
+        ));
     }
     parsed.candidates = candidates;
     Ok(parsed)

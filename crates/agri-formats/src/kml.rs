@@ -25,8 +25,10 @@ const OBSTACLE_WORDS: [&str; 3] = ["obstacle", "hindernis", "障碍"];
 /// Words that make a placemark a no-spray zone (rule 3), lower case.
 const NO_SPRAY_WORDS: [&str; 5] = ["no spray", "no-spray", "nospray", "no_spray", "buffer"];
 /// Words that suggest, without deciding, that a placemark is not a field.
-const SUGGEST_WORDS: [&str; 14] =
-    ["tree", "pole", "pylon", "mast", "tower", "building", "house", "shed", "barn", "pond", "dam", "water", "trough", "power"];
+const SUGGEST_WORDS: [&str; 14] = [
+    "tree", "pole", "pylon", "mast", "tower", "building", "house", "shed", "barn", "pond", "dam", "water", "trough",
+    "power",
+];
 
 fn child<'a, 'i>(n: Node<'a, 'i>, name: &str) -> Option<Node<'a, 'i>> {
     n.children().find(|c| c.is_element() && c.tag_name().name() == name)
@@ -165,7 +167,10 @@ pub fn read(text: &str, opts: &ImportOptions) -> Result<Parsed, ImportError> {
     let doc = parse_xml(text, FORMAT)?;
     let root = doc.root_element();
     if root.tag_name().name() != "kml" {
-        return Err(ImportError::invalid(FORMAT, format!("the root element is <{}>, not <kml>", root.tag_name().name())));
+        return Err(ImportError::invalid(
+            FORMAT,
+            format!("the root element is <{}>, not <kml>", root.tag_name().name()),
+        ));
     }
     let mut parsed = Parsed::default();
     let named = |list: &[String], name: &Option<String>, id: Option<&str>| {
@@ -197,7 +202,10 @@ pub fn read(text: &str, opts: &ImportOptions) -> Result<Parsed, ImportError> {
         } else if let Some(r) = ext.iter().find(|(n, _)| n == "role").and_then(|(_, v)| role_from_text(v)) {
             r
         } else {
-            let texts: Vec<&str> = std::iter::once(label.as_str()).chain(folders.iter().map(String::as_str)).chain([style.as_str()]).collect();
+            let texts: Vec<&str> = std::iter::once(label.as_str())
+                .chain(folders.iter().map(String::as_str))
+                .chain([style.as_str()])
+                .collect();
             if texts.iter().any(|t| has_word(t, &OBSTACLE_WORDS)) {
                 Some(Role::Obstacle)
             } else if texts.iter().any(|t| has_word(t, &NO_SPRAY_WORDS)) {
@@ -225,7 +233,11 @@ pub fn read(text: &str, opts: &ImportOptions) -> Result<Parsed, ImportError> {
                 }
                 for at in g.points {
                     if role == Role::Obstacle {
-                        parsed.loose.push(Extra { role, geom: ExtraGeom::Point { at, radius_m: radius }, source: what.clone() });
+                        parsed.loose.push(Extra {
+                            role,
+                            geom: ExtraGeom::Point { at, radius_m: radius },
+                            source: what.clone(),
+                        });
                     } else {
                         parsed.notes.push(format!("{what}: a no-spray point has no area: left out"));
                     }
@@ -233,7 +245,11 @@ pub fn read(text: &str, opts: &ImportOptions) -> Result<Parsed, ImportError> {
             }
             None => {
                 if !g.points.is_empty() {
-                    let hint = if has_word(&label, &SUGGEST_WORDS) { " (to make it a point obstacle: --obstacle NAME)" } else { "" };
+                    let hint = if has_word(&label, &SUGGEST_WORDS) {
+                        " (to make it a point obstacle: --obstacle NAME)"
+                    } else {
+                        ""
+                    };
                     parsed.notes.push(format!("{what}: a point is not a field: left out{hint}"));
                 }
                 if !g.polys.is_empty() {

@@ -127,7 +127,13 @@ pub struct ImportOptions {
 
 impl Default for ImportOptions {
     fn default() -> Self {
-        ImportOptions { partfield: None, obstacles: vec![], no_spray: vec![], point_radius_m: DEFAULT_POINT_RADIUS_M, local: false }
+        ImportOptions {
+            partfield: None,
+            obstacles: vec![],
+            no_spray: vec![],
+            point_radius_m: DEFAULT_POINT_RADIUS_M,
+            local: false,
+        }
     }
 }
 
@@ -183,13 +189,19 @@ pub fn detect_format(input: &Input) -> Result<Format, ImportError> {
         return Ok(Format::GeoJson);
     }
     let upper: String = t.chars().take(40).collect::<String>().to_ascii_uppercase();
-    let body = upper.strip_prefix("SRID=").map(|s| s.split_once(';').map_or("", |(_, r)| r)).unwrap_or(&upper).trim_start();
-    for kw in ["POLYGON", "MULTIPOLYGON", "GEOMETRYCOLLECTION", "POINT", "MULTIPOINT", "LINESTRING", "MULTILINESTRING"] {
+    let body =
+        upper.strip_prefix("SRID=").map(|s| s.split_once(';').map_or("", |(_, r)| r)).unwrap_or(&upper).trim_start();
+    for kw in ["POLYGON", "MULTIPOLYGON", "GEOMETRYCOLLECTION", "POINT", "MULTIPOINT", "LINESTRING", "MULTILINESTRING"]
+    {
         if body.starts_with(kw) {
             return Ok(Format::Wkt);
         }
     }
-    if upper.starts_with("PROJCS[") || upper.starts_with("GEOGCS[") || upper.starts_with("PROJCRS[") || upper.starts_with("GEOGCRS[") {
+    if upper.starts_with("PROJCS[")
+        || upper.starts_with("GEOGCS[")
+        || upper.starts_with("PROJCRS[")
+        || upper.starts_with("GEOGCRS[")
+    {
         return Err(ImportError::invalid(
             "Shapefile",
             format!("{} is the .prj (coordinate system) of a shapefile: give the .shp", input.name),
@@ -216,7 +228,10 @@ fn binary_hint(input: &Input) -> String {
         return format!("{} is UTF-16 text: save it as UTF-8", input.name);
     }
     if lower.ends_with(".dbf") || lower.ends_with(".shx") {
-        return format!("{} is a side file of a shapefile: give the .shp (with its .dbf and .prj beside it)", input.name);
+        return format!(
+            "{} is a side file of a shapefile: give the .shp (with its .dbf and .prj beside it)",
+            input.name
+        );
     }
     if b.starts_with(b"%PDF") {
         return format!("{} is a PDF document, not field data", input.name);
@@ -225,10 +240,16 @@ fn binary_hint(input: &Input) -> String {
         return format!("{} is an image, not field data", input.name);
     }
     if b.starts_with(b"SQLite format 3") {
-        return format!("{} is an SQLite database (GeoPackage?): export the field as KML, Shapefile or GeoJSON", input.name);
+        return format!(
+            "{} is an SQLite database (GeoPackage?): export the field as KML, Shapefile or GeoJSON",
+            input.name
+        );
     }
     if lower.ends_with(".shp") {
-        return format!("{} is named .shp but is not a shapefile (its first bytes are not the shapefile code 9994)", input.name);
+        return format!(
+            "{} is named .shp but is not a shapefile (its first bytes are not the shapefile code 9994)",
+            input.name
+        );
     }
     format!("{} is binary data that is none of KMZ, zipped ISOXML, Shapefile", input.name)
 }
@@ -243,7 +264,8 @@ pub(crate) fn xml_root(text: &str) -> Result<String, String> {
 /// Parses a well-formed XML document (DTDs allowed, never fetched).
 pub(crate) fn parse_xml<'a>(text: &'a str, format: &str) -> Result<roxmltree::Document<'a>, ImportError> {
     let opts = roxmltree::ParsingOptions { allow_dtd: true, ..Default::default() };
-    roxmltree::Document::parse_with_options(text, opts).map_err(|e| ImportError::invalid(format, format!("not well-formed XML: {e}")))
+    roxmltree::Document::parse_with_options(text, opts)
+        .map_err(|e| ImportError::invalid(format, format!("not well-formed XML: {e}")))
 }
 
 fn read_all(input: &Input, opts: &ImportOptions) -> Result<(Format, Parsed), ImportError> {
@@ -263,7 +285,16 @@ fn entry(c: &Candidate, local: bool) -> FieldEntry {
     let area = if c.parts.is_empty() {
         None
     } else if local {
-        Some(c.parts.iter().map(|p| (model::signed_area2(&p.exterior).abs() - p.holes.iter().map(|h| model::signed_area2(h).abs()).sum::<f64>()) / 2.0).sum())
+        Some(
+            c.parts
+                .iter()
+                .map(|p| {
+                    (model::signed_area2(&p.exterior).abs()
+                        - p.holes.iter().map(|h| model::signed_area2(h).abs()).sum::<f64>())
+                        / 2.0
+                })
+                .sum(),
+        )
     } else {
         Some(c.parts.iter().map(model::area_m2).sum())
     };
@@ -283,7 +314,10 @@ fn entry(c: &Candidate, local: bool) -> FieldEntry {
 pub fn list_fields(input: &Input, opts: &ImportOptions) -> Result<(Format, Vec<FieldEntry>), ImportError> {
     let (format, parsed) = read_all(input, opts)?;
     if format == Format::GeoJson {
-        return Err(ImportError::invalid("GeoJSON", "already the project's field format: give it to `agri-cli plan` as it is"));
+        return Err(ImportError::invalid(
+            "GeoJSON",
+            "already the project's field format: give it to `agri-cli plan` as it is",
+        ));
     }
     Ok((format, parsed.candidates.iter().map(|c| entry(c, parsed.local)).collect()))
 }
@@ -296,7 +330,8 @@ fn norm(s: &str) -> String {
 /// with a boundary.
 fn choose(parsed: &Parsed, format: &str, sel: Option<&str>) -> Result<usize, ImportError> {
     let entries: Vec<FieldEntry> = parsed.candidates.iter().map(|c| entry(c, parsed.local)).collect();
-    let with_boundary: Vec<usize> = (0..parsed.candidates.len()).filter(|&i| !parsed.candidates[i].parts.is_empty()).collect();
+    let with_boundary: Vec<usize> =
+        (0..parsed.candidates.len()).filter(|&i| !parsed.candidates[i].parts.is_empty()).collect();
     let idx = match sel {
         Some(s) => {
             let by_id: Vec<usize> = (0..parsed.candidates.len())
@@ -305,16 +340,22 @@ fn choose(parsed: &Parsed, format: &str, sel: Option<&str>) -> Result<usize, Imp
                     c.id == s.trim() || c.aliases.iter().any(|a| a == s.trim())
                 })
                 .collect();
-            let by_name: Vec<usize> =
-                (0..parsed.candidates.len()).filter(|&i| parsed.candidates[i].name.as_deref().map(norm) == Some(norm(s))).collect();
+            let by_name: Vec<usize> = (0..parsed.candidates.len())
+                .filter(|&i| parsed.candidates[i].name.as_deref().map(norm) == Some(norm(s)))
+                .collect();
             match (by_id.as_slice(), by_name.as_slice()) {
                 ([i], _) => *i,
                 ([], [i]) => *i,
                 ([], []) => {
-                    return Err(ImportError::NoSuchField { format: format.into(), problem: format!("no field has the id or name {s:?}"), fields: entries })
+                    return Err(ImportError::NoSuchField {
+                        format: format.into(),
+                        problem: format!("no field has the id or name {s:?}"),
+                        fields: entries,
+                    })
                 }
                 (_, _) => {
-                    let ids: Vec<&str> = by_id.iter().chain(by_name.iter()).map(|&i| parsed.candidates[i].id.as_str()).collect();
+                    let ids: Vec<&str> =
+                        by_id.iter().chain(by_name.iter()).map(|&i| parsed.candidates[i].id.as_str()).collect();
                     return Err(ImportError::NoSuchField {
                         format: format.into(),
                         problem: format!("{s:?} names several fields (ids {}): choose by id", ids.join(", ")),
@@ -329,7 +370,11 @@ fn choose(parsed: &Parsed, format: &str, sel: Option<&str>) -> Result<usize, Imp
                 let why = if parsed.candidates.is_empty() {
                     "the file holds no field (no polygon)".to_string()
                 } else {
-                    format!("none of its {} fields has a boundary: {}", entries.len(), entries.iter().map(|e| e.to_string()).collect::<Vec<_>>().join("; "))
+                    format!(
+                        "none of its {} fields has a boundary: {}",
+                        entries.len(),
+                        entries.iter().map(|e| e.to_string()).collect::<Vec<_>>().join("; ")
+                    )
                 };
                 let mut problem = why;
                 for n in parsed.notes.iter().take(3) {
@@ -350,12 +395,25 @@ fn choose(parsed: &Parsed, format: &str, sel: Option<&str>) -> Result<usize, Imp
 /// Imports one field from the input as field GeoJSON.
 pub fn import_field(input: &Input, opts: &ImportOptions) -> Result<Imported, ImportError> {
     if !(opts.point_radius_m.is_finite() && opts.point_radius_m > 0.0) {
-        return Err(ImportError::invalid("options", format!("--point-radius must be a positive number of metres, got {}", opts.point_radius_m)));
+        return Err(ImportError::invalid(
+            "options",
+            format!("--point-radius must be a positive number of metres, got {}", opts.point_radius_m),
+        ));
     }
     let (format, parsed) = read_all(input, opts)?;
     if format == Format::GeoJson {
-        let v: Value = serde_json::from_slice(input.bytes).map_err(|e| ImportError::invalid("GeoJSON", format!("not valid JSON: {e}")))?;
-        let field = FieldEntry { id: "1".into(), name: None, area_m2: None, declared_area_m2: None, parts: 1, holes: 0, obstacles: 0, no_spray: 0 };
+        let v: Value = serde_json::from_slice(input.bytes)
+            .map_err(|e| ImportError::invalid("GeoJSON", format!("not valid JSON: {e}")))?;
+        let field = FieldEntry {
+            id: "1".into(),
+            name: None,
+            area_m2: None,
+            declared_area_m2: None,
+            parts: 1,
+            holes: 0,
+            obstacles: 0,
+            no_spray: 0,
+        };
         return Ok(Imported { format, field, geojson: v, notes: vec!["GeoJSON passed through as it is".into()] });
     }
     let fname = format.as_str();

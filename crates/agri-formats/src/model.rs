@@ -175,7 +175,9 @@ pub fn extra_meets(e: &Extra, parts: &[Poly]) -> bool {
         let poly = geo_polygon(&p.exterior);
         match &e.geom {
             ExtraGeom::Area(r) => poly.intersects(&geo_polygon(r)),
-            ExtraGeom::Point { at, .. } => poly.contains(&Point::new(at[0], at[1])) || poly.intersects(&Point::new(at[0], at[1])),
+            ExtraGeom::Point { at, .. } => {
+                poly.contains(&Point::new(at[0], at[1])) || poly.intersects(&Point::new(at[0], at[1]))
+            }
         }
     })
 }

@@ -162,10 +162,33 @@ fn squash(s: &str) -> String {
 /// Datums within a metre or two of WGS84 (plate motion since their epoch aside): used as WGS84.
 /// Names squashed to lower-case letters and digits, ESRI's `D_` prefix removed.
 const WGS84_LIKE: [&str; 27] = [
-    "wgs84", "wgs1984", "worldgeodeticsystem1984", "etrs1989", "etrs89", "europeanterrestrialreferencesystem1989",
-    "etrf", "nad1983", "nad83", "northamerican1983", "northamericandatum1983", "gda1994", "gda94", "gda2020",
-    "geocentricdatumofaustralia", "nzgd2000", "newzealandgeodeticdatum2000", "sirgas", "itrf", "rgf1993",
-    "reseaugeodesiquefrancais1993", "cgcs2000", "china2000", "jgd2000", "jgd2011", "japanesegeodeticdatum20", "hartebeesthoek94",
+    "wgs84",
+    "wgs1984",
+    "worldgeodeticsystem1984",
+    "etrs1989",
+    "etrs89",
+    "europeanterrestrialreferencesystem1989",
+    "etrf",
+    "nad1983",
+    "nad83",
+    "northamerican1983",
+    "northamericandatum1983",
+    "gda1994",
+    "gda94",
+    "gda2020",
+    "geocentricdatumofaustralia",
+    "nzgd2000",
+    "newzealandgeodeticdatum2000",
+    "sirgas",
+    "itrf",
+    "rgf1993",
+    "reseaugeodesiquefrancais1993",
+    "cgcs2000",
+    "china2000",
+    "jgd2000",
+    "jgd2011",
+    "japanesegeodeticdatum20",
+    "hartebeesthoek94",
 ];
 
 fn datum_is_wgs84_like(name: &str) -> bool {
@@ -228,7 +251,9 @@ pub fn crs_from_prj(text: &str) -> Result<(Crs, Vec<String>), String> {
     let spheroid = datum.find("SPHEROID").or_else(|| datum.find("ELLIPSOID")).ok_or("DATUM without SPHEROID")?;
     let a = spheroid.num(1).filter(|a| *a > 0.0).ok_or("SPHEROID without a semi-major axis")?;
     let rf = spheroid.num(2).unwrap_or(0.0);
-    let towgs: Option<Vec<f64>> = datum.find("TOWGS84").map(|t| t.children().iter().filter_map(|c| if let Wkt::Num(v) = c { Some(*v) } else { None }).collect());
+    let towgs: Option<Vec<f64>> = datum
+        .find("TOWGS84")
+        .map(|t| t.children().iter().filter_map(|c| if let Wkt::Num(v) = c { Some(*v) } else { None }).collect());
     let dname = datum.name();
     let pm_deg = geog.find("PRIMEM").and_then(|p| p.num(1)).unwrap_or(0.0);
     // Angular unit: radians per unit (degree 0.0174532925199433).
@@ -270,14 +295,18 @@ pub fn crs_from_prj(text: &str) -> Result<(Crs, Vec<String>), String> {
     let lin = proj.find("UNIT").and_then(|u| u.num(1)).filter(|v| *v > 0.0).unwrap_or(1.0);
     let param = |names: &[&str]| -> Option<f64> {
         proj.children().iter().find_map(|c| {
-            (c.key().is_some_and(|k| k.eq_ignore_ascii_case("PARAMETER")) && names.iter().any(|n| squash(&c.name()) == squash(n)))
-                .then(|| c.num(1))
-                .flatten()
+            (c.key().is_some_and(|k| k.eq_ignore_ascii_case("PARAMETER"))
+                && names.iter().any(|n| squash(&c.name()) == squash(n)))
+            .then(|| c.num(1))
+            .flatten()
         })
     };
     let fe = param(&["false_easting"]).unwrap_or(0.0) * lin;
     let fn_ = param(&["false_northing"]).unwrap_or(0.0) * lin;
-    let lon0 = to_deg(param(&["central_meridian", "longitude_of_origin", "longitude_of_center", "longitude_of_centre"]).unwrap_or(0.0));
+    let lon0 = to_deg(
+        param(&["central_meridian", "longitude_of_origin", "longitude_of_center", "longitude_of_centre"])
+            .unwrap_or(0.0),
+    );
     let lat0 = to_deg(param(&["latitude_of_origin", "latitude_of_center", "latitude_of_centre"]).unwrap_or(0.0));
     let k0 = param(&["scale_factor", "scale_factor_at_projection_centre"]).unwrap_or(1.0);
     let sp1 = param(&["standard_parallel_1"]).map(to_deg);
@@ -293,7 +322,9 @@ pub fn crs_from_prj(text: &str) -> Result<(Crs, Vec<String>), String> {
         }
     } else if m.starts_with("mercator") {
         match sp1 {
-            Some(ts) if m.ends_with("2sp") || (m == "mercator" && ts != 0.0) => format!("+proj=merc +lat_ts={ts} +lon_0={lon0} +x_0={fe} +y_0={fn_}"),
+            Some(ts) if m.ends_with("2sp") || (m == "mercator" && ts != 0.0) => {
+                format!("+proj=merc +lat_ts={ts} +lon_0={lon0} +x_0={fe} +y_0={fn_}")
+            }
             _ => format!("+proj=merc +lon_0={lon0} +k={k0} +x_0={fe} +y_0={fn_}"),
         }
     } else if m.contains("obliquestereographic") || m.contains("doublestereographic") {
@@ -302,7 +333,12 @@ pub fn crs_from_prj(text: &str) -> Result<(Crs, Vec<String>), String> {
         format!("+proj=aea +lat_1={} +lat_2={} {common}", sp1.unwrap_or(lat0), sp2.unwrap_or(lat0))
     } else if m.contains("lambertazimuthalequalarea") {
         format!("+proj=laea {common}")
-    } else if m.contains("swissobliquecylindrical") || (m.contains("hotine") && param(&["azimuth"]).is_some_and(|a| (to_deg(a) - 90.0).abs() < 1e-9) && lat0 > 45.0 && lat0 < 48.0) {
+    } else if m.contains("swissobliquecylindrical")
+        || (m.contains("hotine")
+            && param(&["azimuth"]).is_some_and(|a| (to_deg(a) - 90.0).abs() < 1e-9)
+            && lat0 > 45.0
+            && lat0 < 48.0)
+    {
         format!("+proj=somerc {common} +k_0={k0}")
     } else if m.contains("hotine") || m.contains("obliquemercator") {
         let alpha = to_deg(param(&["azimuth"]).ok_or("oblique Mercator without azimuth")?);
@@ -327,7 +363,8 @@ pub fn to_lonlat(def: &str, pts: &mut [[f64; 2]]) -> Result<(), String> {
     let src_is_geo = src.is_latlong();
     for p in pts.iter_mut() {
         let mut q = if src_is_geo { (p[0].to_radians(), p[1].to_radians(), 0.0) } else { (p[0], p[1], 0.0) };
-        proj4rs::transform::transform(&src, &dst, &mut q).map_err(|e| format!("({}, {}) cannot be mapped to lon/lat: {e}", p[0], p[1]))?;
+        proj4rs::transform::transform(&src, &dst, &mut q)
+            .map_err(|e| format!("({}, {}) cannot be mapped to lon/lat: {e}", p[0], p[1]))?;
         let (lon, lat) = (q.0.to_degrees(), q.1.to_degrees());
         if !(lon.is_finite() && lat.is_finite() && (-180.0..=180.0).contains(&lon) && (-90.0..=90.0).contains(&lat)) {
             return Err(format!("({}, {}) maps outside the Earth: is the .prj the right one?", p[0], p[1]));

@@ -40,7 +40,8 @@ fn check_record_sizes(shp: &[u8]) -> Result<(), ImportError> {
         let bad = |what: String| ImportError::invalid(FORMAT, format!("record {n}: {what}"));
         let words = be(at + 4).unwrap_or(-1);
         let content = at + 8;
-        let len = usize::try_from(words.saturating_mul(2)).map_err(|_| bad(format!("a negative content length ({words} words)")))?;
+        let len = usize::try_from(words.saturating_mul(2))
+            .map_err(|_| bad(format!("a negative content length ({words} words)")))?;
         if content + len > shp.len() {
             return Err(bad(format!("{len} bytes of content run past the end of the file ({} bytes)", shp.len())));
         }
@@ -49,7 +50,9 @@ fn check_record_sizes(shp: &[u8]) -> Result<(), ImportError> {
         // bounding box.
         // (parts, points, fixed bytes, bytes per part, bytes per point) of the smallest content.
         let (parts, points, fixed, part_bytes, point_bytes) = match shape_type {
-            3 | 5 | 13 | 15 | 23 | 25 => (le(content + 36).unwrap_or(0), le(content + 40).unwrap_or(0), 44i64, 4i64, 16i64),
+            3 | 5 | 13 | 15 | 23 | 25 => {
+                (le(content + 36).unwrap_or(0), le(content + 40).unwrap_or(0), 44i64, 4i64, 16i64)
+            }
             8 | 18 | 28 => (0, le(content + 36).unwrap_or(0), 40i64, 0i64, 16i64),
             // MultiPatch: each part has its first point's index and its part type.
             31 => (le(content + 36).unwrap_or(0), le(content + 40).unwrap_or(0), 44i64, 8i64, 16i64),
@@ -141,7 +144,12 @@ fn map_ring(m: &Mapping, r: &mut Ring, what: &str) -> Result<(), ImportError> {
 }
 
 /// Reads a shapefile: `shp` bytes, and `.dbf` / `.prj` through `sibling` (by the same stem).
-pub fn read(shp: &[u8], name: &str, sibling: &dyn Fn(&str) -> Option<Vec<u8>>, opts: &ImportOptions) -> Result<Parsed, ImportError> {
+pub fn read(
+    shp: &[u8],
+    name: &str,
+    sibling: &dyn Fn(&str) -> Option<Vec<u8>>,
+    opts: &ImportOptions,
+) -> Result<Parsed, ImportError> {
     let file = name.rsplit(['/', '\\']).next().unwrap_or(name);
     let stem = match file.rfind('.') {
         Some(i) => &file[..i],
@@ -151,10 +159,16 @@ pub fn read(shp: &[u8], name: &str, sibling: &dyn Fn(&str) -> Option<Vec<u8>>, o
 }
 
 /// Reads a shapefile from its parts.
-pub fn read_parts(shp: &[u8], dbf: Option<Vec<u8>>, prj: Option<Vec<u8>>, opts: &ImportOptions) -> Result<Parsed, ImportError> {
+pub fn read_parts(
+    shp: &[u8],
+    dbf: Option<Vec<u8>>,
+    prj: Option<Vec<u8>>,
+    opts: &ImportOptions,
+) -> Result<Parsed, ImportError> {
     let mut parsed = Parsed::default();
     check_record_sizes(shp)?;
-    let reader = shapefile::ShapeReader::new(Cursor::new(shp)).map_err(|e| ImportError::invalid(FORMAT, format!("the .shp cannot be read: {e}")))?;
+    let reader = shapefile::ShapeReader::new(Cursor::new(shp))
+        .map_err(|e| ImportError::invalid(FORMAT, format!("the .shp cannot be read: {e}")))?;
     let mut reader = reader;
     let mut shapes = Vec::new();
     for (i, s) in reader.iter_shapes().enumerate() {
@@ -167,16 +181,22 @@ pub fn read_parts(shp: &[u8], dbf: Option<Vec<u8>>, prj: Option<Vec<u8>>, opts: 
     let mut field_names: Vec<String> = Vec::new();
     match dbf {
         Some(bytes) => {
-            let mut r = shapefile::dbase::Reader::new(Cursor::new(bytes)).map_err(|e| ImportError::invalid(FORMAT, format!("the .dbf cannot be read: {e}")))?;
+            let mut r = shapefile::dbase::Reader::new(Cursor::new(bytes))
+                .map_err(|e| ImportError::invalid(FORMAT, format!("the .dbf cannot be read: {e}")))?;
             field_names = r.fields().iter().map(|f| f.name().to_string()).collect();
             for (i, rec) in r.iter_records().enumerate() {
                 if i >= MAX_RECORDS {
                     break;
                 }
-                records.push(rec.map_err(|e| ImportError::invalid(FORMAT, format!("the .dbf, record {}: {e}", i + 1)))?);
+                records
+                    .push(rec.map_err(|e| ImportError::invalid(FORMAT, format!("the .dbf, record {}: {e}", i + 1)))?);
             }
             if records.len() != shapes.len() {
-                parsed.notes.push(format!("the .dbf has {} records for {} shapes: attributes matched by order", records.len(), shapes.len()));
+                parsed.notes.push(format!(
+                    "the .dbf has {} records for {} shapes: attributes matched by order",
+                    records.len(),
+                    shapes.len()
+                ));
             }
         }
         None => parsed.notes.push("no .dbf beside the .shp: records have no names or roles".into()),
@@ -215,7 +235,8 @@ pub fn read_parts(shp: &[u8], dbf: Option<Vec<u8>>, prj: Option<Vec<u8>>, opts: 
         }
     };
     let named = |list: &[String], n: &Option<String>, num: usize| {
-        list.iter().any(|x| n.as_deref().is_some_and(|n| n.eq_ignore_ascii_case(x.trim())) || x.trim() == num.to_string())
+        list.iter()
+            .any(|x| n.as_deref().is_some_and(|n| n.eq_ignore_ascii_case(x.trim())) || x.trim() == num.to_string())
     };
     let mut lines = 0;
     let mut unmarked_points = 0;
@@ -237,14 +258,18 @@ pub fn read_parts(shp: &[u8], dbf: Option<Vec<u8>>, prj: Option<Vec<u8>>, opts: 
                 _ => None,
             }
         };
-        let radius = get(&radius_field).and_then(value_num).filter(|r| r.is_finite() && *r > 0.0).unwrap_or(opts.point_radius_m);
+        let radius =
+            get(&radius_field).and_then(value_num).filter(|r| r.is_finite() && *r > 0.0).unwrap_or(opts.point_radius_m);
         let g = geom_of(shape);
         if g.lines {
             lines += 1;
         }
         let mut polys = Vec::new();
         for (mut ext, holes) in g.polys {
-            let Some(mut e) = clean_ring(&ext).map_err(|e| ImportError::invalid(FORMAT, format!("{what}: {e}")))? else { continue };
+            let Some(mut e) = clean_ring(&ext).map_err(|e| ImportError::invalid(FORMAT, format!("{what}: {e}")))?
+            else {
+                continue;
+            };
             map_ring(&mapping, &mut e, &what)?;
             ext = e;
             let mut hs = Vec::new();
@@ -265,7 +290,11 @@ pub fn read_parts(shp: &[u8], dbf: Option<Vec<u8>>, prj: Option<Vec<u8>>, opts: 
                 }
                 if role == Role::Obstacle {
                     for at in points {
-                        parsed.loose.push(Extra { role, geom: ExtraGeom::Point { at, radius_m: radius }, source: what.clone() });
+                        parsed.loose.push(Extra {
+                            role,
+                            geom: ExtraGeom::Point { at, radius_m: radius },
+                            source: what.clone(),
+                        });
                     }
                 }
             }
@@ -274,7 +303,12 @@ pub fn read_parts(shp: &[u8], dbf: Option<Vec<u8>>, prj: Option<Vec<u8>>, opts: 
                     unmarked_points += 1;
                 }
                 if !polys.is_empty() {
-                    parsed.candidates.push(Candidate { id: num.to_string(), name: rname, parts: polys, ..Default::default() });
+                    parsed.candidates.push(Candidate {
+                        id: num.to_string(),
+                        name: rname,
+                        parts: polys,
+                        ..Default::default()
+                    });
                 }
             }
         }

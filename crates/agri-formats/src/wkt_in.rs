@@ -71,9 +71,13 @@ pub fn read(text: &str, opts: &ImportOptions) -> Result<Parsed, ImportError> {
         t = rest.trim();
     }
     if nesting(t) > MAX_NESTING {
-        return Err(ImportError::invalid(FORMAT, format!("parentheses nested {} deep, more than the {MAX_NESTING} a field can need", nesting(t))));
+        return Err(ImportError::invalid(
+            FORMAT,
+            format!("parentheses nested {} deep, more than the {MAX_NESTING} a field can need", nesting(t)),
+        ));
     }
-    let g = Geometry::<f64>::try_from_wkt_str(t).map_err(|e| ImportError::invalid(FORMAT, format!("not valid WKT: {e}")))?;
+    let g = Geometry::<f64>::try_from_wkt_str(t)
+        .map_err(|e| ImportError::invalid(FORMAT, format!("not valid WKT: {e}")))?;
     let local = opts.local;
     let mut notes = Vec::new();
     match &g {
@@ -114,7 +118,10 @@ pub fn read(text: &str, opts: &ImportOptions) -> Result<Parsed, ImportError> {
             }
         }
         other => {
-            return Err(ImportError::invalid(FORMAT, format!("a {} is not a field: a field is a POLYGON or MULTIPOLYGON", geometry_name(other))))
+            return Err(ImportError::invalid(
+                FORMAT,
+                format!("a {} is not a field: a field is a POLYGON or MULTIPOLYGON", geometry_name(other)),
+            ))
         }
     }
     parsed.notes = notes;

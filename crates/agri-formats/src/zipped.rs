@@ -15,7 +15,8 @@ struct Zip {
 }
 
 fn open(bytes: &[u8]) -> Result<Zip, ImportError> {
-    let archive = zip::ZipArchive::new(Cursor::new(bytes.to_vec())).map_err(|e| ImportError::invalid("zip", format!("the zip cannot be read: {e}")))?;
+    let archive = zip::ZipArchive::new(Cursor::new(bytes.to_vec()))
+        .map_err(|e| ImportError::invalid("zip", format!("the zip cannot be read: {e}")))?;
     let mut names: Vec<String> = archive.file_names().map(str::to_string).collect();
     names.sort();
     Ok(Zip { names, archive })
@@ -28,7 +29,9 @@ impl Zip {
             return Err(ImportError::invalid("zip", format!("entry {name} is larger than {MAX_ENTRY_BYTES} bytes")));
         }
         let mut out = Vec::new();
-        f.take(MAX_ENTRY_BYTES + 1).read_to_end(&mut out).map_err(|e| ImportError::invalid("zip", format!("entry {name}: {e}")))?;
+        f.take(MAX_ENTRY_BYTES + 1)
+            .read_to_end(&mut out)
+            .map_err(|e| ImportError::invalid("zip", format!("entry {name}: {e}")))?;
         if out.len() as u64 > MAX_ENTRY_BYTES {
             return Err(ImportError::invalid("zip", format!("entry {name} is larger than {MAX_ENTRY_BYTES} bytes")));
         }
@@ -40,7 +43,9 @@ impl Zip {
     fn with_suffix(&self, suffix: &str) -> Vec<String> {
         self.names
             .iter()
-            .filter(|n| !n.ends_with('/') && !n.starts_with("__MACOSX/") && base(n).to_ascii_lowercase().ends_with(suffix))
+            .filter(|n| {
+                !n.ends_with('/') && !n.starts_with("__MACOSX/") && base(n).to_ascii_lowercase().ends_with(suffix)
+            })
             .cloned()
             .collect()
     }
@@ -73,7 +78,10 @@ fn one(list: Vec<String>, what: &str, format: &str) -> Result<String, ImportErro
     match list.as_slice() {
         [one] => Ok(one.clone()),
         [] => Err(ImportError::invalid(format, format!("the zip holds no {what}"))),
-        many => Err(ImportError::invalid(format, format!("the zip holds {} {what} files ({}): unzip it and give one", many.len(), many.join(", ")))),
+        many => Err(ImportError::invalid(
+            format,
+            format!("the zip holds {} {what} files ({}): unzip it and give one", many.len(), many.join(", ")),
+        )),
     }
 }
 
@@ -106,7 +114,9 @@ pub fn read(bytes: &[u8], format: Format, opts: &ImportOptions) -> Result<Parsed
         Format::IsoXmlZip => {
             let entry = one(taskdata(&z), "TASKDATA.XML", fname)?;
             let data = z.read(&entry)?;
-            let text = text_of(&data).ok_or_else(|| ImportError::invalid(fname, format!("{entry} is not UTF-8 text")))?.to_string();
+            let text = text_of(&data)
+                .ok_or_else(|| ImportError::invalid(fname, format!("{entry} is not UTF-8 text")))?
+                .to_string();
             let cell = std::cell::RefCell::new(z);
             let sib = |name: &str| cell.borrow_mut().beside(&entry, name);
             let mut p = isoxml::read(&text, &sib, opts)?;
@@ -116,9 +126,15 @@ pub fn read(bytes: &[u8], format: Format, opts: &ImportOptions) -> Result<Parsed
         Format::Kmz => {
             let kmls = z.with_suffix(".kml");
             // KMZ convention: the main document is doc.kml at the root, or else the first .kml.
-            let entry = kmls.iter().find(|n| n.eq_ignore_ascii_case("doc.kml")).cloned().or_else(|| kmls.first().cloned()).unwrap_or_default();
+            let entry = kmls
+                .iter()
+                .find(|n| n.eq_ignore_ascii_case("doc.kml"))
+                .cloned()
+                .or_else(|| kmls.first().cloned())
+                .unwrap_or_default();
             let data = z.read(&entry)?;
-            let text = text_of(&data).ok_or_else(|| ImportError::invalid(fname, format!("{entry} is not UTF-8 text")))?;
+            let text =
+                text_of(&data).ok_or_else(|| ImportError::invalid(fname, format!("{entry} is not UTF-8 text")))?;
             let mut p = kml::read(text, opts)?;
             if kmls.len() > 1 {
                 p.notes.push(format!("read {entry}; the other KML files of the zip ({}) left out", kmls.len() - 1));

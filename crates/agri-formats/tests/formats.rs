@@ -151,7 +151,12 @@ fn shapefile_refusals_say_why() {
     let field = Geo::Poly(pts(&c["xy"]["field"]), vec![]);
     // NAD27 without a shift.
     let nad27 = r#"GEOGCS["GCS_North_American_1927",DATUM["D_North_American_1927",SPHEROID["Clarke_1866",6378206.4,294.9786982]],PRIMEM["Greenwich",0.0],UNIT["Degree",0.0174532925199433]]"#;
-    let p = write_shapefile(&dir, "nad27", &[("a", "", Geo::Poly(vec![[-90.0, 40.0], [-89.99, 40.0], [-89.99, 40.01]], vec![]))], Some(nad27));
+    let p = write_shapefile(
+        &dir,
+        "nad27",
+        &[("a", "", Geo::Poly(vec![[-90.0, 40.0], [-89.99, 40.0], [-89.99, 40.01]], vec![]))],
+        Some(nad27),
+    );
     let e = import_path(&p, &ImportOptions::default()).unwrap_err();
     assert!(matches!(e, ImportError::Unsupported { .. }) && e.to_string().contains("TOWGS84"), "{e}");
     // A projection not handled.
@@ -181,7 +186,8 @@ fn shapefile_lonlat_records_points_and_choice() {
     let dir = tmpdir("lonlat");
     let a = vec![[10.0, 50.0], [10.002, 50.0], [10.002, 50.0015], [10.0, 50.0015]];
     let b = vec![[10.003, 50.0], [10.005, 50.0], [10.005, 50.0015], [10.003, 50.0015]];
-    let p = write_shapefile(&dir, "two", &[("West", "", Geo::Poly(a, vec![])), ("East", "", Geo::Poly(b, vec![]))], None);
+    let p =
+        write_shapefile(&dir, "two", &[("West", "", Geo::Poly(a, vec![])), ("East", "", Geo::Poly(b, vec![]))], None);
     let e = import_path(&p, &ImportOptions::default()).unwrap_err();
     assert!(matches!(&e, ImportError::Ambiguous { fields, .. } if fields.len() == 2), "{e}");
     let i = import_path(&p, &pick("East")).unwrap();
@@ -251,14 +257,21 @@ fn wkt_polygons() {
     assert_eq!(i.geojson["properties"]["crs"], "local");
     assert!((i.field.area_m2.unwrap() - 20000.0).abs() < 1e-6);
     // Refusals.
-    assert!(matches!(wkt("SRID=25832;POLYGON((0 0, 1 0, 1 1, 0 0))", &ImportOptions::default()), Err(ImportError::Unsupported { .. })));
+    assert!(matches!(
+        wkt("SRID=25832;POLYGON((0 0, 1 0, 1 1, 0 0))", &ImportOptions::default()),
+        Err(ImportError::Unsupported { .. })
+    ));
     assert!(wkt("POINT(10 50)", &ImportOptions::default()).unwrap_err().to_string().contains("not a field"));
-    assert!(wkt("POLYGON((10 50, 10.01 50", &ImportOptions::default()).unwrap_err().to_string().contains("not valid WKT"));
+    assert!(wkt("POLYGON((10 50, 10.01 50", &ImportOptions::default())
+        .unwrap_err()
+        .to_string()
+        .contains("not valid WKT"));
     let e = wkt("POLYGON((10 50, 10 50, 10.01 50, 10 50))", &ImportOptions::default()).unwrap_err();
     assert!(e.to_string().contains("no field") || e.to_string().contains("no boundary"), "{e}");
 }
 
-const KML_HEAD: &str = r#"<?xml version="1.0" encoding="UTF-8"?><kml xmlns="http://www.opengis.net/kml/2.2"><Document><name>farm</name>"#;
+const KML_HEAD: &str =
+    r#"<?xml version="1.0" encoding="UTF-8"?><kml xmlns="http://www.opengis.net/kml/2.2"><Document><name>farm</name>"#;
 
 fn kml_polygon(name: &str, extra: &str, ring: &str) -> String {
     format!("<Placemark><name>{name}</name>{extra}<Polygon><outerBoundaryIs><LinearRing><coordinates>{ring}</coordinates></LinearRing></outerBoundaryIs></Polygon></Placemark>")
@@ -290,7 +303,11 @@ fn kml_roles_by_clear_rules() {
 
 #[test]
 fn kml_suggestive_names_are_flagged_not_guessed() {
-    let doc = format!("{KML_HEAD}{}{}</Document></kml>", kml_polygon("Paddock 1", "", FIELD), kml_polygon("Big tree", "", INNER1));
+    let doc = format!(
+        "{KML_HEAD}{}{}</Document></kml>",
+        kml_polygon("Paddock 1", "", FIELD),
+        kml_polygon("Big tree", "", INNER1)
+    );
     let e = import_field(&Input::new("farm.kml", doc.as_bytes()), &ImportOptions::default()).unwrap_err();
     assert!(matches!(&e, ImportError::Ambiguous { fields, .. } if fields.len() == 2), "{e}");
     let tree = import_field(&Input::new("farm.kml", doc.as_bytes()), &pick("Big tree")).unwrap();
@@ -368,7 +385,11 @@ fn wrong_formats_get_clear_errors() {
     assert!(e.to_string().contains("without TASKDATA.XML") && e.to_string().contains("readme.txt"), "{e}");
     let e = import_field(&Input::new("k.kml", br#"<kml xmlns="http://www.opengis.net/kml/2.2"><Placemark><Polygon><outerBoundaryIs><LinearRing><coordinates>500000,5500000 500100,5500000 500100,5500100</coordinates></LinearRing></outerBoundaryIs></Polygon></Placemark></kml>"#), &ImportOptions::default()).unwrap_err();
     assert!(e.to_string().contains("not WGS84 lon/lat"), "{e}");
-    let e = import_field(&Input::new("k.kml", br#"<kml><Document><name>none</name></Document></kml>"#), &ImportOptions::default()).unwrap_err();
+    let e = import_field(
+        &Input::new("k.kml", br#"<kml><Document><name>none</name></Document></kml>"#),
+        &ImportOptions::default(),
+    )
+    .unwrap_err();
     assert!(e.to_string().contains("no field"), "{e}");
     let opts = ImportOptions { point_radius_m: -1.0, ..ImportOptions::default() };
     assert!(wkt("POLYGON((10 50, 10.01 50, 10.01 50.01, 10 50))", &opts).is_err());

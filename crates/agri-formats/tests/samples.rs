@@ -33,7 +33,11 @@ fn cpp_arena_kml_three_plots_and_a_take_off_point() {
     check_contract(&i.geojson);
     // 0.004° x 0.003° at 41.8°N.
     assert!((area_ha(&i) - 11.08).abs() < 0.02, "{}", area_ha(&i));
-    assert!(i.notes.iter().any(|n| n.contains("起飞点") && n.contains("point")), "the take-off point is noted: {:?}", i.notes);
+    assert!(
+        i.notes.iter().any(|n| n.contains("起飞点") && n.contains("point")),
+        "the take-off point is noted: {:?}",
+        i.notes
+    );
     let by_number = import_raw("cpp-arena__shili_nongtian.kml", &pick("1")).unwrap();
     assert_eq!(by_number.field.name.as_deref(), Some("地块A（凹多边形）"));
     assert_eq!(check_contract(&by_number.geojson)[0].len(), 7, "L-shaped plot: 6 vertices, closed");
@@ -42,7 +46,8 @@ fn cpp_arena_kml_three_plots_and_a_take_off_point() {
 #[test]
 fn isoxml_dotnet_all_fields_moved() {
     ambiguous("isoxml-dotnet__AllFieldsMoved_Or_Simplified_Out__TASKDATA.XML", 2);
-    let i = import_raw("isoxml-dotnet__AllFieldsMoved_Or_Simplified_Out__TASKDATA.XML", &pick("FieldWithHoles")).unwrap();
+    let i =
+        import_raw("isoxml-dotnet__AllFieldsMoved_Or_Simplified_Out__TASKDATA.XML", &pick("FieldWithHoles")).unwrap();
     check_contract(&i.geojson);
     assert_eq!(n_holes(&i.geojson), 2);
 }
@@ -67,7 +72,9 @@ fn isoxml_dotnet_plugfest_partfields_obstacles_holes() {
     assert!((area_ha(&h) - 25.7152).abs() < 0.01, "{}", area_ha(&h));
     // The name of PFD-3 is also PFD-5's: refused, by name, with the ids.
     match import_raw(name, &pick("25.77ha with holes")) {
-        Err(ImportError::NoSuchField { problem, .. }) => assert!(problem.contains("PFD-3") && problem.contains("PFD-5"), "{problem}"),
+        Err(ImportError::NoSuchField { problem, .. }) => {
+            assert!(problem.contains("PFD-3") && problem.contains("PFD-5"), "{problem}")
+        }
         other => panic!("{other:?}"),
     }
     // PFD-6 NAFTA: two holes, an obstacle area, an open obstacle line (a corridor), a point.
@@ -108,7 +115,9 @@ fn isoxml_dotnet_coding_data_edge_cases() {
 fn isoxml_dotnet_corrupt_stream_lower_case_task_data() {
     let name = "isoxml-dotnet__CorruptStream_TC_130609_1847__TaskData.xml";
     ambiguous(name, 5);
-    for (id, reference) in [("Fuchsbau", "isoxml_net_fuchsbau_de.geojson"), ("PFD-3", "isoxml_net_hansenhof_de.geojson")] {
+    for (id, reference) in
+        [("Fuchsbau", "isoxml_net_fuchsbau_de.geojson"), ("PFD-3", "isoxml_net_hansenhof_de.geojson")]
+    {
         let i = import_raw(name, &pick(id)).unwrap();
         same_vertices(&check_contract(&i.geojson)[0], &reference_exterior(reference));
     }
@@ -143,7 +152,9 @@ fn isoxml_dotnet_multi_fields() {
 fn isoxml_dotnet_broken_time_logs_kiel() {
     let name = "isoxml-dotnet__TimeLogs_BrokenTimeLogs__TASKDATA.XML";
     ambiguous(name, 21);
-    for (id, reference) in [("PFD-18", "isoxml_net_kiel_pfd18_de.geojson"), ("PFD-22", "isoxml_net_kiel_pfd22_de.geojson")] {
+    for (id, reference) in
+        [("PFD-18", "isoxml_net_kiel_pfd18_de.geojson"), ("PFD-22", "isoxml_net_kiel_pfd22_de.geojson")]
+    {
         let i = import_raw(name, &pick(id)).unwrap();
         same_vertices(&check_contract(&i.geojson)[0], &reference_exterior(reference));
     }
@@ -216,12 +227,14 @@ fn isoxml_py_deutz_multi_file_folder() {
     same_vertices(&check_contract(&i.geojson)[0], &reference_exterior("isoxml_py_deutz_testfeld_at.geojson"));
     // Without the folder around it, the partfields are missing: refused, saying where they are.
     let bytes = std::fs::read(&path).unwrap();
-    let e = agri_formats::import_field(&agri_formats::Input::new("TASKDATA.XML", &bytes), &ImportOptions::default()).unwrap_err();
+    let e = agri_formats::import_field(&agri_formats::Input::new("TASKDATA.XML", &bytes), &ImportOptions::default())
+        .unwrap_err();
     let m = e.to_string();
     assert!(m.contains("PFD00000.XML") && m.contains("folder"), "{m}");
     // The side files alone are refused with a pointer to TASKDATA.XML.
     let pfd = std::fs::read(raw("isoxml-py__v4_deutz_export/PFD00000.XML")).unwrap();
-    let e = agri_formats::import_field(&agri_formats::Input::new("PFD00000.XML", &pfd), &ImportOptions::default()).unwrap_err();
+    let e = agri_formats::import_field(&agri_formats::Input::new("PFD00000.XML", &pfd), &ImportOptions::default())
+        .unwrap_err();
     assert!(e.to_string().contains("TASKDATA.XML"), "{e}");
 }
 

@@ -25,7 +25,8 @@ use pyo3::prelude::*;
 const _: () = assert!(agri_core::route::fleet::DEFAULT_SEPARATION_M == 10.0);
 // The limits' defaults are written out in the signature below (and in the stubs) for the same
 // reason: they must stay the core's.
-const _: () = assert!(agri_core::limits::DEFAULT_MAX_VERTICES == 200_000 && agri_core::limits::DEFAULT_MAX_ROWS == 50_000);
+const _: () =
+    assert!(agri_core::limits::DEFAULT_MAX_VERTICES == 200_000 && agri_core::limits::DEFAULT_MAX_ROWS == 50_000);
 // So are the sortie options' defaults (rate_l_ha = 20, reserve = 0.2, refill_s = 120): checked
 // against `PlanConfig::new` by the test below.
 
@@ -119,7 +120,10 @@ mod tests {
     #[test]
     fn sortie_defaults_are_the_cores() {
         let c = agri_core::plan::PlanConfig::new(5.0);
-        assert_eq!((c.tank_l, c.rate_l_ha, c.endurance_min, c.reserve, c.refill_s, c.refill), (None, 20.0, None, 0.2, 120.0, None));
+        assert_eq!(
+            (c.tank_l, c.rate_l_ha, c.endurance_min, c.reserve, c.refill_s, c.refill),
+            (None, 20.0, None, 0.2, 120.0, None)
+        );
         assert_eq!((c.refill_edge, c.crew_speed_mps), (false, 3.0));
         assert_eq!((c.max_vertices, c.max_rows, c.max_waypoints), (200_000, 50_000, 1_000_000));
     }

@@ -197,7 +197,11 @@ pub struct MissionArgs {
 }
 
 /// The core's mission options, validated as `agri-cli export` validates them.
-pub fn mission_options(a: &MissionArgs, spray_speed_mps: f64, transit_speed_mps: f64) -> Result<MissionOptions, AgriError> {
+pub fn mission_options(
+    a: &MissionArgs,
+    spray_speed_mps: f64,
+    transit_speed_mps: f64,
+) -> Result<MissionOptions, AgriError> {
     let u16_opt = |name: &str, v: i64| int_in::<u16>(name, v, 0, i64::from(u16::MAX));
     let sprayer = match a.sprayer.as_str() {
         "sprayer" => SprayerControl::Sprayer,
@@ -209,7 +213,9 @@ pub fn mission_options(a: &MissionArgs, spray_speed_mps: f64, transit_speed_mps:
             SprayerControl::Servo { channel: u16_opt("servo-channel", a.servo_channel)?, pwm_on, pwm_off }
         }
         "relay" => SprayerControl::Relay { instance: u16_opt("relay", a.relay)? },
-        s => return Err(AgriError::option("sprayer", format!("must be \"sprayer\", \"servo\" or \"relay\", got {s:?}"))),
+        s => {
+            return Err(AgriError::option("sprayer", format!("must be \"sprayer\", \"servo\" or \"relay\", got {s:?}")))
+        }
     };
     let firmware_type = match a.firmware.as_str() {
         "ardupilot" => MAV_AUTOPILOT_ARDUPILOTMEGA,

@@ -5,7 +5,6 @@ use crate::errors::{guard, to_py};
 use crate::options::{mission_options, sortie_index, vehicle_index, MissionArgs};
 use crate::state::{self, Settings};
 use agri_core::check::{check, check_separation, CheckOptions};
-use agri_core::route::fleet::DEFAULT_SEPARATION_M;
 use agri_core::field::{parse_field_geojson, FieldInput, LocalFrame, ParseOptions};
 use agri_core::io::plan_geojson::plan_to_geojson;
 use agri_core::io::plan_in::{parse_plan_geojson, PlanWaypoint};
@@ -13,6 +12,7 @@ use agri_core::mission::fence::geofence_from_field;
 use agri_core::mission::read::plan_geo_from_plan;
 use agri_core::mission::{build_missions, csv, kml, qgc, wpl, GeoFence, Mission, MissionOptions};
 use agri_core::path::Plan as CorePlan;
+use agri_core::route::fleet::DEFAULT_SEPARATION_M;
 use agri_core::AgriError;
 use pyo3::prelude::*;
 use pyo3::types::{PyBytes, PyDict, PyList, PyString, PyTuple};
@@ -96,7 +96,10 @@ impl PyPlan {
     /// for KML, which draws the whole plan in one map (its text is the second value).
     fn build(&self, format: &str, opts: &MissionArgs) -> Result<(Built, Option<String>), AgriError> {
         if !matches!(format, "qgc" | "wpl" | "kml" | "csv") {
-            return Err(AgriError::option("format", format!("must be \"qgc\", \"wpl\", \"kml\" or \"csv\", got {format:?}")));
+            return Err(AgriError::option(
+                "format",
+                format!("must be \"qgc\", \"wpl\", \"kml\" or \"csv\", got {format:?}"),
+            ));
         }
         let mo = mission_options(opts, self.settings.speed_mps, self.settings.transit_speed_mps)?;
         let origin = self.settings.origin;
@@ -122,7 +125,13 @@ impl PyPlan {
     }
 
     /// The mission of `vehicle`'s sortie `sortie` (`None`: its only mission).
-    fn missions_text(&self, format: &str, vehicle: u32, sortie: Option<u32>, opts: &MissionArgs) -> Result<String, AgriError> {
+    fn missions_text(
+        &self,
+        format: &str,
+        vehicle: u32,
+        sortie: Option<u32>,
+        opts: &MissionArgs,
+    ) -> Result<String, AgriError> {
         let (b, kml) = self.build(format, opts)?;
         if let Some(text) = kml {
             return Ok(text);
@@ -151,7 +160,13 @@ impl PyPlan {
         Self::mission_text(format, m, &b)
     }
 
-    fn render_bytes(&self, fmt: agri_render::Format, width: u32, height: Option<u32>, title: Option<String>) -> Result<Vec<u8>, AgriError> {
+    fn render_bytes(
+        &self,
+        fmt: agri_render::Format,
+        width: u32,
+        height: Option<u32>,
+        title: Option<String>,
+    ) -> Result<Vec<u8>, AgriError> {
         let mut o = agri_render::RenderOptions::default();
         o.width_px = width;
         o.height_px = height;
@@ -364,7 +379,10 @@ impl PyPlan {
                     return Err(AgriError::option("format", "a KML map holds every mission: use mission(\"kml\")"));
                 }
                 let (b, _) = self.build(&format, &args)?;
-                b.missions.iter().map(|m| Ok((m.vehicle, m.route.sortie, Self::mission_text(&format, m, &b)?))).collect()
+                b.missions
+                    .iter()
+                    .map(|m| Ok((m.vehicle, m.route.sortie, Self::mission_text(&format, m, &b)?)))
+                    .collect()
             })
         })
         .map_err(to_py)
@@ -408,7 +426,13 @@ impl PyPlan {
         let s = &self.plan.summary;
         format!(
             "<agriplan.Plan {} width {} m: {} cells, {} swaths, coverage {:.2} %, path {:.0} m, {:.0} s>",
-            self.plan.algorithm, self.plan.width_m, s.n_cells, s.n_swaths, s.coverage_pct, s.path_length_m, s.est_time_s
+            self.plan.algorithm,
+            self.plan.width_m,
+            s.n_cells,
+            s.n_swaths,
+            s.coverage_pct,
+            s.path_length_m,
+            s.est_time_s
         )
     }
 

@@ -284,20 +284,34 @@ mod tests {
     use super::*;
 
     fn sample() -> (Plan, Settings) {
-        let mut p = Plan { algorithm: "grid".into(), width_m: 5.0, angles_deg: vec![0.1 + 0.2, -3.5], ..Default::default() };
+        let mut p =
+            Plan { algorithm: "grid".into(), width_m: 5.0, angles_deg: vec![0.1 + 0.2, -3.5], ..Default::default() };
         p.segments.push(Segment {
             kind: SegmentKind::Turn,
             vehicle: 0,
             sortie: 2,
             points: vec![Coord { x: 1.0 / 3.0, y: 2.0 }, Coord { x: -0.0, y: 1e300 }],
         });
-        p.waypoints.push(Waypoint { pos: Coord { x: 1.0, y: 2.0 }, spray: true, speed_mps: 5.0, t_s: 0.7, vehicle: 0, sortie: 2 });
+        p.waypoints.push(Waypoint {
+            pos: Coord { x: 1.0, y: 2.0 },
+            spray: true,
+            speed_mps: 5.0,
+            t_s: 0.7,
+            vehicle: 0,
+            sortie: 2,
+        });
         let ring = LineString::from(vec![(0.0, 0.0), (1.0, 0.0), (1.0, 1.0), (0.0, 0.0)]);
         p.cells.push(Polygon::new(ring.clone(), vec![ring]));
         p.home = Some(Coord { x: 0.5, y: 0.25 });
         p.summary.coverage_pct = 99.123_456_789_012_34;
         p.summary.n_cells = 1;
-        let s = Settings { field_text: "{\"é\":1}".into(), origin: Some([7.1, 50.2]), clearance_m: 1.0, speed_mps: 5.0, transit_speed_mps: 8.0 };
+        let s = Settings {
+            field_text: "{\"é\":1}".into(),
+            origin: Some([7.1, 50.2]),
+            clearance_m: 1.0,
+            speed_mps: 5.0,
+            transit_speed_mps: 8.0,
+        };
         (p, s)
     }
 

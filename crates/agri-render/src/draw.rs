@@ -67,10 +67,7 @@ pub fn map(svg: &mut Svg, scene: &Scene<'_>, lay: &Layout) {
     svg.open_g(r#"clip-path="url(#mapclip)""#);
     svg.path(
         &multi_data(lay, &scene.boundary),
-        &format!(
-            r#"class="field" fill="{}" fill-rule="evenodd" stroke="none""#,
-            style::FIELD_FILL
-        ),
+        &format!(r#"class="field" fill="{}" fill-rule="evenodd" stroke="none""#, style::FIELD_FILL),
     );
     cells(svg, scene, lay);
     if !scene.no_spray.is_empty() {
@@ -124,10 +121,7 @@ fn cells(svg: &mut Svg, scene: &Scene<'_>, lay: &Layout) {
     if scene.cells.is_empty() {
         return;
     }
-    svg.open_g(&format!(
-        r#"class="cells" fill-rule="evenodd" fill-opacity="{}" stroke="none""#,
-        style::CELL_OPACITY
-    ));
+    svg.open_g(&format!(r#"class="cells" fill-rule="evenodd" fill-opacity="{}" stroke="none""#, style::CELL_OPACITY));
     for (i, (_, c)) in scene.cells.iter().enumerate() {
         let fill = style::CELL_FILLS[i % style::CELL_FILLS.len()];
         svg.path(&polygon_data(lay, c), &format!(r#"fill="{fill}""#));
@@ -174,9 +168,7 @@ fn strips(svg: &mut Svg, scene: &Scene<'_>, lay: &Layout) {
 fn outline_data(lay: &Layout, o: &Outline) -> (String, Option<(Coord<f64>, f64)>) {
     match o {
         Outline::Polygons(mp) => (multi_data(lay, mp), None),
-        Outline::Circle { centre, radius } => {
-            (String::new(), Some((lay.px(*centre), radius * lay.scale)))
-        }
+        Outline::Circle { centre, radius } => (String::new(), Some((lay.px(*centre), radius * lay.scale))),
     }
 }
 
@@ -208,10 +200,7 @@ fn obstacles(svg: &mut Svg, scene: &Scene<'_>, lay: &Layout) {
             ObstacleType::A => (style::OBST_A_FILL, style::OBST_A_STROKE),
             ObstacleType::B => (style::OBST_B_FILL, style::OBST_B_STROKE),
         };
-        let attrs = format!(
-            r#"fill="{fill}" fill-rule="evenodd" stroke="{stroke}" stroke-width="{}""#,
-            num(1.0 * u)
-        );
+        let attrs = format!(r#"fill="{fill}" fill-rule="evenodd" stroke="{stroke}" stroke-width="{}""#, num(1.0 * u));
         match outline_data(lay, &o.outline) {
             (_, Some((c, r))) => svg.circle(c, r, &attrs),
             (d, None) => svg.path(&d, &attrs),
@@ -221,11 +210,7 @@ fn obstacles(svg: &mut Svg, scene: &Scene<'_>, lay: &Layout) {
             svg.circle(
                 lay.px(o.centre),
                 SMALL_MARKER_U * u,
-                &format!(
-                    r#"fill="{fill}" stroke="{}" stroke-width="{}""#,
-                    style::BACKGROUND,
-                    num(0.8 * u)
-                ),
+                &format!(r#"fill="{fill}" stroke="{}" stroke-width="{}""#, style::BACKGROUND, num(0.8 * u)),
             );
         }
     }
@@ -253,37 +238,22 @@ fn lines(svg: &mut Svg, scene: &Scene<'_>, lay: &Layout, kind: SegmentKind) {
     ));
     for l in mine {
         let colour = style::line_colour(kind, vehicle_index(scene, l.vehicle), several);
-        svg.path(
-            &path_data(&lay.pxs(&l.line.0), false),
-            &format!(r#"stroke="{colour}""#),
-        );
+        svg.path(&path_data(&lay.pxs(&l.line.0), false), &format!(r#"stroke="{colour}""#));
     }
     svg.close_g();
 }
 
 /// The point at fraction `t` of the length of a pixel polyline and the unit direction there.
 fn along(pts: &[Coord<f64>], t: f64) -> Option<(Coord<f64>, Coord<f64>)> {
-    let total: f64 = pts
-        .windows(2)
-        .map(|w| (w[1].x - w[0].x).hypot(w[1].y - w[0].y))
-        .sum();
+    let total: f64 = pts.windows(2).map(|w| (w[1].x - w[0].x).hypot(w[1].y - w[0].y)).sum();
     let mut left = total * t.clamp(0.0, 1.0);
     for w in pts.windows(2) {
         let (a, b) = (w[0], w[1]);
         let len = (b.x - a.x).hypot(b.y - a.y);
         if len > 0.0 && left <= len {
             let t = left / len;
-            let d = Coord {
-                x: (b.x - a.x) / len,
-                y: (b.y - a.y) / len,
-            };
-            return Some((
-                Coord {
-                    x: a.x + t * (b.x - a.x),
-                    y: a.y + t * (b.y - a.y),
-                },
-                d,
-            ));
+            let d = Coord { x: (b.x - a.x) / len, y: (b.y - a.y) / len };
+            return Some((Coord { x: a.x + t * (b.x - a.x), y: a.y + t * (b.y - a.y) }, d));
         }
         left -= len;
     }
@@ -295,9 +265,7 @@ fn dist2(a: Coord<f64>, b: Coord<f64>) -> f64 {
 }
 
 fn px_length(pts: &[Coord<f64>]) -> f64 {
-    pts.windows(2)
-        .map(|w| (w[1].x - w[0].x).hypot(w[1].y - w[0].y))
-        .sum()
+    pts.windows(2).map(|w| (w[1].x - w[0].x).hypot(w[1].y - w[0].y)).sum()
 }
 
 /// Evenly picks at most `max` of `n` items (their indices), centred in each stride.
@@ -312,26 +280,11 @@ pub fn pick_evenly(n: usize, max: usize) -> Vec<usize> {
 /// Arrow triangle path at `p` pointing along `d`, half-length `a`.
 pub fn arrow_data(p: Coord<f64>, d: Coord<f64>, a: f64) -> String {
     let n = Coord { x: -d.y, y: d.x };
-    let tip = Coord {
-        x: p.x + d.x * a,
-        y: p.y + d.y * a,
-    };
-    let back = Coord {
-        x: p.x - d.x * a,
-        y: p.y - d.y * a,
-    };
-    let l = Coord {
-        x: back.x + n.x * a * 0.75,
-        y: back.y + n.y * a * 0.75,
-    };
-    let r = Coord {
-        x: back.x - n.x * a * 0.75,
-        y: back.y - n.y * a * 0.75,
-    };
-    let notch = Coord {
-        x: p.x - d.x * a * 0.4,
-        y: p.y - d.y * a * 0.4,
-    };
+    let tip = Coord { x: p.x + d.x * a, y: p.y + d.y * a };
+    let back = Coord { x: p.x - d.x * a, y: p.y - d.y * a };
+    let l = Coord { x: back.x + n.x * a * 0.75, y: back.y + n.y * a * 0.75 };
+    let r = Coord { x: back.x - n.x * a * 0.75, y: back.y - n.y * a * 0.75 };
+    let notch = Coord { x: p.x - d.x * a * 0.4, y: p.y - d.y * a * 0.4 };
     path_data(&[tip, l, notch, r], true)
 }
 
@@ -343,15 +296,8 @@ fn arrows(svg: &mut Svg, scene: &Scene<'_>, lay: &Layout) {
         style::BACKGROUND,
         num(0.7 * lay.u)
     ));
-    for (kind, max) in [
-        (SegmentKind::Spray, MAX_SPRAY_ARROWS),
-        (SegmentKind::Transit, MAX_TRANSIT_ARROWS),
-    ] {
-        let min_len = if kind == SegmentKind::Spray {
-            ARROW_MIN_LEN
-        } else {
-            2.0 * ARROW_MIN_LEN
-        } * a;
+    for (kind, max) in [(SegmentKind::Spray, MAX_SPRAY_ARROWS), (SegmentKind::Transit, MAX_TRANSIT_ARROWS)] {
+        let min_len = if kind == SegmentKind::Spray { ARROW_MIN_LEN } else { 2.0 * ARROW_MIN_LEN } * a;
         let eligible: Vec<(&PathLine, Vec<Coord<f64>>)> = scene
             .lines
             .iter()
@@ -440,19 +386,10 @@ fn markers(svg: &mut Svg, scene: &Scene<'_>, lay: &Layout) {
     let several = scene.vehicles.len() > 1;
     let mut list = Vec::new();
     if let Some(h) = scene.home {
-        list.push(Marker {
-            at: lay.px(h),
-            fill: style::HOME_FILL,
-            shape: MarkerShape::House,
-            label: "H".into(),
-        });
+        list.push(Marker { at: lay.px(h), fill: style::HOME_FILL, shape: MarkerShape::House, label: "H".into() });
     }
     for e in &scene.ends {
-        let suffix = if several {
-            e.vehicle.to_string()
-        } else {
-            String::new()
-        };
+        let suffix = if several { e.vehicle.to_string() } else { String::new() };
         list.push(Marker {
             at: lay.px(e.start),
             fill: style::START_FILL,
@@ -474,20 +411,13 @@ fn markers(svg: &mut Svg, scene: &Scene<'_>, lay: &Layout) {
         let mut at = m.at;
         let mut tries = 0;
         while tries < 8 && placed.iter().any(|p| (p.x - at.x).hypot(p.y - at.y) < gap) {
-            at = Coord {
-                x: at.x + gap * 0.8,
-                y: at.y - gap * 0.8,
-            };
+            at = Coord { x: at.x + gap * 0.8, y: at.y - gap * 0.8 };
             tries += 1;
         }
         if tries > 0 {
             svg.path(
                 &path_data(&[m.at, at], false),
-                &format!(
-                    r#"stroke="{}" stroke-width="{}" fill="none""#,
-                    m.fill,
-                    num(1.0 * u)
-                ),
+                &format!(r#"stroke="{}" stroke-width="{}" fill="none""#, m.fill, num(1.0 * u)),
             );
             svg.circle(m.at, 2.0 * u, &format!(r#"fill="{}""#, m.fill));
         }
@@ -499,56 +429,26 @@ fn markers(svg: &mut Svg, scene: &Scene<'_>, lay: &Layout) {
 
 fn marker(svg: &mut Svg, m: &Marker, at: Coord<f64>, u: f64) {
     let s = MARKER_U * u;
-    let attrs = format!(
-        r#"fill="{}" stroke="{}" stroke-width="{}""#,
-        m.fill,
-        style::BACKGROUND,
-        num(1.2 * u)
-    );
+    let attrs = format!(r#"fill="{}" stroke="{}" stroke-width="{}""#, m.fill, style::BACKGROUND, num(1.2 * u));
     match m.shape {
         MarkerShape::Circle => svg.circle(at, s, &attrs),
         MarkerShape::Square => svg.rect(at.x - s, at.y - s, 2.0 * s, 2.0 * s, &attrs),
         MarkerShape::House => svg.path(
             &path_data(
                 &[
-                    Coord {
-                        x: at.x,
-                        y: at.y - 1.25 * s,
-                    },
-                    Coord {
-                        x: at.x + s,
-                        y: at.y - 0.3 * s,
-                    },
-                    Coord {
-                        x: at.x + s,
-                        y: at.y + s,
-                    },
-                    Coord {
-                        x: at.x - s,
-                        y: at.y + s,
-                    },
-                    Coord {
-                        x: at.x - s,
-                        y: at.y - 0.3 * s,
-                    },
+                    Coord { x: at.x, y: at.y - 1.25 * s },
+                    Coord { x: at.x + s, y: at.y - 0.3 * s },
+                    Coord { x: at.x + s, y: at.y + s },
+                    Coord { x: at.x - s, y: at.y + s },
+                    Coord { x: at.x - s, y: at.y - 0.3 * s },
                 ],
                 true,
             ),
             &attrs,
         ),
     }
-    let f = if m.label.chars().count() > 1 {
-        0.95 * s
-    } else {
-        1.25 * s
-    };
-    svg.text(
-        at.x,
-        at.y + 0.36 * f,
-        f,
-        r##"fill="#ffffff" text-anchor="middle" font-weight="bold""##,
-        &m.label,
-    );
+    let f = if m.label.chars().count() > 1 { 0.95 * s } else { 1.25 * s };
+    svg.text(at.x, at.y + 0.36 * f, f, r##"fill="#ffffff" text-anchor="middle" font-weight="bold""##, &m.label);
 }
 
 #[cfg(test)]
@@ -567,11 +467,7 @@ mod tests {
 
     #[test]
     fn halfway_of_an_l() {
-        let pts = [
-            Coord { x: 0.0, y: 0.0 },
-            Coord { x: 10.0, y: 0.0 },
-            Coord { x: 10.0, y: 10.0 },
-        ];
+        let pts = [Coord { x: 0.0, y: 0.0 }, Coord { x: 10.0, y: 0.0 }, Coord { x: 10.0, y: 10.0 }];
         let (p, d) = along(&pts, 0.5).unwrap();
         assert!((p.x - 10.0).abs() < 1e-9 && p.y.abs() < 1e-9);
         assert!((d.x - 1.0).abs() < 1e-9);

@@ -79,9 +79,7 @@ impl Layout {
             Some(h) => h as f64,
             None => {
                 let map_h = (avail_w * bh / bw).clamp(legend_h - 2.0 * inset, MAX_AUTO_ASPECT * w);
-                (title_h + m + map_h + 2.0 * inset + m)
-                    .round()
-                    .min(crate::MAX_SIDE_PX as f64)
+                (title_h + m + map_h + 2.0 * inset + m).round().min(crate::MAX_SIDE_PX as f64)
             }
         };
         let avail_h = (h - title_h - 2.0 * m - 2.0 * inset).max(1.0);
@@ -90,29 +88,12 @@ impl Layout {
         // Centre the drawing in the map box.
         let draw_w = bw * scale;
         let draw_h = bh * scale;
-        let origin_px = Coord {
-            x: map[0] + inset + (avail_w - draw_w) / 2.0,
-            y: map[1] + inset + (avail_h - draw_h) / 2.0,
-        };
-        let origin_m = Coord {
-            x: scene.bbox.min().x,
-            y: scene.bbox.max().y,
-        };
+        let origin_px =
+            Coord { x: map[0] + inset + (avail_w - draw_w) / 2.0, y: map[1] + inset + (avail_h - draw_h) / 2.0 };
+        let origin_m = Coord { x: scene.bbox.min().x, y: scene.bbox.max().y };
         let legend = [map[2] + m, title_h + m, w - m, h - m];
         let title = [m, m * 0.5, w - m, title_h];
-        Layout {
-            w_px: opts.width_px,
-            h_px: h as u32,
-            w,
-            h,
-            u,
-            map,
-            legend,
-            title,
-            scale,
-            origin_px,
-            origin_m,
-        }
+        Layout { w_px: opts.width_px, h_px: h as u32, w, h, u, map, legend, title, scale, origin_px, origin_m }
     }
 
     /// True when single swaths can be drawn at this scale (see [`MIN_SWATH_PX`]).

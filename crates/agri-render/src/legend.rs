@@ -135,11 +135,7 @@ fn glyph(svg: &mut Svg, scene: &Scene<'_>, e: &Entry, x: f64, y: f64, u: f64) {
     let w = GLYPH_W_U * u;
     let several = scene.vehicles.len() > 1;
     // With several vehicles colour means the vehicle: the kinds are shown in a neutral colour.
-    let strip_c = if several {
-        style::LEGEND_NEUTRAL
-    } else {
-        style::strip_colour(0, false)
-    };
+    let strip_c = if several { style::LEGEND_NEUTRAL } else { style::strip_colour(0, false) };
     let line_c = |k: SegmentKind| {
         if several {
             style::LEGEND_NEUTRAL
@@ -169,20 +165,8 @@ fn glyph(svg: &mut Svg, scene: &Scene<'_>, e: &Entry, x: f64, y: f64, u: f64) {
                 style::CELL_STROKE,
                 num(1.4 * u)
             );
-            svg.rect(
-                x,
-                y - 7.0 * u,
-                w / 2.0,
-                14.0 * u,
-                &format!(r#"fill="{}" {a}"#, style::CELL_FILLS[0]),
-            );
-            svg.rect(
-                x + w / 2.0,
-                y - 7.0 * u,
-                w / 2.0,
-                14.0 * u,
-                &format!(r#"fill="{}" {a}"#, style::CELL_FILLS[1]),
-            );
+            svg.rect(x, y - 7.0 * u, w / 2.0, 14.0 * u, &format!(r#"fill="{}" {a}"#, style::CELL_FILLS[0]));
+            svg.rect(x + w / 2.0, y - 7.0 * u, w / 2.0, 14.0 * u, &format!(r#"fill="{}" {a}"#, style::CELL_FILLS[1]));
             svg.text(
                 x + w / 4.0,
                 y + 4.0 * u,
@@ -203,18 +187,10 @@ fn glyph(svg: &mut Svg, scene: &Scene<'_>, e: &Entry, x: f64, y: f64, u: f64) {
             y - band / 2.0,
             w,
             band,
-            &format!(
-                r#"fill="{}" fill-opacity="{}""#,
-                strip_c,
-                style::STRIP_OPACITY
-            ),
+            &format!(r#"fill="{}" fill-opacity="{}""#, strip_c, style::STRIP_OPACITY),
         ),
         Entry::Overlap => {
-            let a = format!(
-                r#"fill="{}" fill-opacity="{}""#,
-                strip_c,
-                style::STRIP_OPACITY
-            );
+            let a = format!(r#"fill="{}" fill-opacity="{}""#, strip_c, style::STRIP_OPACITY);
             svg.rect(x, y - band / 2.0 - 3.0 * u, w, band, &a);
             svg.rect(x, y - band / 2.0 + 3.0 * u, w, band, &a);
         }
@@ -249,18 +225,10 @@ fn glyph(svg: &mut Svg, scene: &Scene<'_>, e: &Entry, x: f64, y: f64, u: f64) {
         Entry::Arrow => {
             svg.path(
                 &seg(0.0, w),
-                &format!(
-                    r#"fill="none" stroke="{}" stroke-width="{}""#,
-                    line_c(SegmentKind::Spray),
-                    num(u)
-                ),
+                &format!(r#"fill="none" stroke="{}" stroke-width="{}""#, line_c(SegmentKind::Spray), num(u)),
             );
             svg.path(
-                &arrow_data(
-                    Coord { x: x + w / 2.0, y },
-                    Coord { x: 1.0, y: 0.0 },
-                    6.0 * u,
-                ),
+                &arrow_data(Coord { x: x + w / 2.0, y }, Coord { x: 1.0, y: 0.0 }, 6.0 * u),
                 &format!(
                     r#"fill="{}" stroke="{}" stroke-width="{}""#,
                     line_c(SegmentKind::Spray),
@@ -272,24 +240,14 @@ fn glyph(svg: &mut Svg, scene: &Scene<'_>, e: &Entry, x: f64, y: f64, u: f64) {
         Entry::ObstacleA(_) => svg.circle(
             Coord { x: x + w / 2.0, y },
             5.0 * u,
-            &format!(
-                r#"fill="{}" stroke="{}" stroke-width="{}""#,
-                style::OBST_A_FILL,
-                style::OBST_A_STROKE,
-                num(u)
-            ),
+            &format!(r#"fill="{}" stroke="{}" stroke-width="{}""#, style::OBST_A_FILL, style::OBST_A_STROKE, num(u)),
         ),
         Entry::ObstacleB => svg.rect(
             x + 4.0 * u,
             y - 7.0 * u,
             w - 8.0 * u,
             14.0 * u,
-            &format!(
-                r#"fill="{}" stroke="{}" stroke-width="{}""#,
-                style::OBST_B_FILL,
-                style::OBST_B_STROKE,
-                num(u)
-            ),
+            &format!(r#"fill="{}" stroke="{}" stroke-width="{}""#, style::OBST_B_FILL, style::OBST_B_STROKE, num(u)),
         ),
         Entry::Ring(_) => svg.rect(
             x + 2.0 * u,
@@ -310,11 +268,7 @@ fn glyph(svg: &mut Svg, scene: &Scene<'_>, e: &Entry, x: f64, y: f64, u: f64) {
             y - 7.0 * u,
             w,
             14.0 * u,
-            &format!(
-                r#"fill="url(#nospray)" stroke="{}" stroke-width="{}""#,
-                style::NO_SPRAY_STROKE,
-                num(1.3 * u)
-            ),
+            &format!(r#"fill="url(#nospray)" stroke="{}" stroke-width="{}""#, style::NO_SPRAY_STROKE, num(1.3 * u)),
         ),
         Entry::Home | Entry::Start | Entry::End => {
             let (fill, t) = match e {
@@ -324,32 +278,19 @@ fn glyph(svg: &mut Svg, scene: &Scene<'_>, e: &Entry, x: f64, y: f64, u: f64) {
             };
             let c = Coord { x: x + w / 2.0, y };
             let s = 8.0 * u;
-            let a = format!(
-                r#"fill="{fill}" stroke="{}" stroke-width="{}""#,
-                style::BACKGROUND,
-                num(1.2 * u)
-            );
+            let a = format!(r#"fill="{fill}" stroke="{}" stroke-width="{}""#, style::BACKGROUND, num(1.2 * u));
             match e {
                 Entry::Start => svg.circle(c, s, &a),
                 _ => svg.rect(c.x - s, c.y - s, 2.0 * s, 2.0 * s, &a),
             }
-            svg.text(
-                c.x,
-                c.y + 0.45 * s,
-                1.25 * s,
-                r##"fill="#ffffff" text-anchor="middle" font-weight="bold""##,
-                t,
-            );
+            svg.text(c.x, c.y + 0.45 * s, 1.25 * s, r##"fill="#ffffff" text-anchor="middle" font-weight="bold""##, t);
         }
         Entry::Vehicle(_, i) => svg.rect(
             x,
             y - 5.0 * u,
             w,
             10.0 * u,
-            &format!(
-                r#"fill="{}""#,
-                style::VEHICLE_COLOURS[i % style::VEHICLE_COLOURS.len()]
-            ),
+            &format!(r#"fill="{}""#, style::VEHICLE_COLOURS[i % style::VEHICLE_COLOURS.len()]),
         ),
     }
 }
@@ -414,11 +355,7 @@ pub fn fmt_area(m2: f64) -> String {
 /// The two title lines: the name with the plan's settings, and the summary figures.
 pub fn title_lines(scene: &Scene<'_>, title: Option<&str>) -> (String, String) {
     let f = &scene.figures;
-    let mut head = title
-        .filter(|t| !t.trim().is_empty())
-        .unwrap_or("Spray plan")
-        .trim()
-        .to_string();
+    let mut head = title.filter(|t| !t.trim().is_empty()).unwrap_or("Spray plan").trim().to_string();
     let mut bits = Vec::new();
     if let Some(a) = &f.algorithm {
         bits.push(a.clone());
@@ -427,18 +364,10 @@ pub fn title_lines(scene: &Scene<'_>, title: Option<&str>) -> (String, String) {
         bits.push(format!("spray width {} m", num(w)));
     }
     if !f.angles_deg.is_empty() {
-        let a: Vec<String> = f
-            .angles_deg
-            .iter()
-            .map(|a| format!("{}°", num((a * 10.0).round() / 10.0)))
-            .collect();
+        let a: Vec<String> = f.angles_deg.iter().map(|a| format!("{}°", num((a * 10.0).round() / 10.0))).collect();
         bits.push(format!(
             "{} {} (from north, clockwise)",
-            if a.len() > 1 {
-                "directions"
-            } else {
-                "direction"
-            },
+            if a.len() > 1 { "directions" } else { "direction" },
             a.join(", ")
         ));
     }
@@ -494,13 +423,7 @@ pub fn title(svg: &mut Svg, scene: &Scene<'_>, lay: &Layout, title: Option<&str>
     let avail = x1 - x0;
     let f1 = fit_font(&head, avail, TITLE_FONT_U * lay.u);
     let f2 = fit_font(&summary, avail, SUMMARY_FONT_U * lay.u);
-    svg.text(
-        x0,
-        y0 + 1.1 * TITLE_FONT_U * lay.u,
-        f1,
-        &format!(r#"fill="{}" font-weight="bold""#, style::TEXT),
-        &head,
-    );
+    svg.text(x0, y0 + 1.1 * TITLE_FONT_U * lay.u, f1, &format!(r#"fill="{}" font-weight="bold""#, style::TEXT), &head);
     svg.text(
         x0,
         y0 + (1.25 * TITLE_FONT_U + 1.35 * SUMMARY_FONT_U) * lay.u,
@@ -531,32 +454,16 @@ pub fn legend(svg: &mut Svg, scene: &Scene<'_>, lay: &Layout) {
         y0,
         x1 - x0,
         y1 - y0,
-        &format!(
-            r##"fill="#fafafa" stroke="#c8ccd2" stroke-width="{}" rx="{}""##,
-            num(u),
-            num(4.0 * u)
-        ),
+        &format!(r##"fill="#fafafa" stroke="#c8ccd2" stroke-width="{}" rx="{}""##, num(u), num(4.0 * u)),
     );
-    svg.text(
-        x0 + pad,
-        y0 + pad + f,
-        1.1 * f,
-        &format!(r#"fill="{}" font-weight="bold""#, style::TEXT),
-        "Legend",
-    );
+    svg.text(x0 + pad, y0 + pad + f, 1.1 * f, &format!(r#"fill="{}" font-weight="bold""#, style::TEXT), "Legend");
     let mut y = y0 + pad + 2.6 * f;
     let text_x = x0 + pad + (GLYPH_W_U + 10.0) * u;
     let avail = x1 - pad - text_x;
     for e in &rows {
         glyph(svg, scene, e, x0 + pad, y, u);
         let t = label(e);
-        svg.text(
-            text_x,
-            y + 0.36 * f,
-            fit_font(&t, avail, f),
-            &format!(r#"fill="{}""#, style::TEXT),
-            &t,
-        );
+        svg.text(text_x, y + 0.36 * f, fit_font(&t, avail, f), &format!(r#"fill="{}""#, style::TEXT), &t);
         y += LEGEND_ROW_U * u;
     }
     // Scale bar below the rows, the north arrow to its right.
@@ -567,73 +474,35 @@ pub fn legend(svg: &mut Svg, scene: &Scene<'_>, lay: &Layout) {
     let bx = x0 + pad;
     let bh = 6.0 * u;
     let ta = format!(r#"fill="{}""#, style::TEXT);
-    svg.text(
-        bx,
-        y + 0.6 * f,
-        f,
-        &format!(r#"fill="{}""#, style::TEXT_DIM),
-        "scale, north up",
-    );
+    svg.text(bx, y + 0.6 * f, f, &format!(r#"fill="{}""#, style::TEXT_DIM), "scale, north up");
     let by = y + 1.4 * f + bh;
     for i in 0..4 {
-        let fill = if i % 2 == 0 {
-            style::TEXT
-        } else {
-            style::BACKGROUND
-        };
+        let fill = if i % 2 == 0 { style::TEXT } else { style::BACKGROUND };
         svg.rect(
             bx + len_px * i as f64 / 4.0,
             by - bh,
             len_px / 4.0,
             bh,
-            &format!(
-                r#"fill="{fill}" stroke="{}" stroke-width="{}""#,
-                style::TEXT,
-                num(0.8 * u)
-            ),
+            &format!(r#"fill="{fill}" stroke="{}" stroke-width="{}""#, style::TEXT, num(0.8 * u)),
         );
     }
     svg.text(bx, by + 1.2 * f, f, &ta, "0");
-    svg.text(
-        bx + len_px,
-        by + 1.2 * f,
-        f,
-        &format!(r#"{ta} text-anchor="end""#),
-        &fmt_length(len_m),
-    );
+    svg.text(bx + len_px, by + 1.2 * f, f, &format!(r#"{ta} text-anchor="end""#), &fmt_length(len_m));
     let nx = x1 - pad - north_w / 2.0;
     let ny = by - 2.0 * u;
     svg.path(
         &path_data(
             &[
-                Coord {
-                    x: nx,
-                    y: ny - 16.0 * u,
-                },
-                Coord {
-                    x: nx + 8.0 * u,
-                    y: ny + 10.0 * u,
-                },
-                Coord {
-                    x: nx,
-                    y: ny + 5.0 * u,
-                },
-                Coord {
-                    x: nx - 8.0 * u,
-                    y: ny + 10.0 * u,
-                },
+                Coord { x: nx, y: ny - 16.0 * u },
+                Coord { x: nx + 8.0 * u, y: ny + 10.0 * u },
+                Coord { x: nx, y: ny + 5.0 * u },
+                Coord { x: nx - 8.0 * u, y: ny + 10.0 * u },
             ],
             true,
         ),
         &format!(r#"fill="{}""#, style::TEXT),
     );
-    svg.text(
-        nx,
-        ny - 19.0 * u,
-        1.1 * f,
-        &format!(r#"{ta} text-anchor="middle" font-weight="bold""#),
-        "N",
-    );
+    svg.text(nx, ny - 19.0 * u, 1.1 * f, &format!(r#"{ta} text-anchor="middle" font-weight="bold""#), "N");
 }
 
 #[cfg(test)]

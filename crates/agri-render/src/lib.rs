@@ -49,19 +49,13 @@ pub enum Format {
 impl Format {
     /// The format named by a file's extension (`.svg` or `.png`, any case).
     pub fn from_path(path: &Path) -> Result<Format> {
-        let ext = path
-            .extension()
-            .and_then(|e| e.to_str())
-            .map(str::to_ascii_lowercase);
+        let ext = path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
         match ext.as_deref() {
             Some("svg") => Ok(Format::Svg),
             Some("png") => Ok(Format::Png),
             _ => Err(AgriError::option(
                 "output",
-                format!(
-                    "{}: the picture's file name must end in .svg or .png",
-                    path.display()
-                ),
+                format!("{}: the picture's file name must end in .svg or .png", path.display()),
             )),
         }
     }
@@ -85,33 +79,19 @@ pub struct RenderOptions {
 
 impl Default for RenderOptions {
     fn default() -> Self {
-        RenderOptions {
-            width_px: DEFAULT_WIDTH_PX,
-            height_px: None,
-            clearance_m: 1.0,
-            width_m: None,
-            title: None,
-        }
+        RenderOptions { width_px: DEFAULT_WIDTH_PX, height_px: None, clearance_m: 1.0, width_m: None, title: None }
     }
 }
 
 fn check_side(name: &str, v: u32) -> Result<()> {
     if !(MIN_SIDE_PX..=MAX_SIDE_PX).contains(&v) {
-        return Err(AgriError::option(
-            name,
-            format!("{v} px is outside {MIN_SIDE_PX}..={MAX_SIDE_PX}"),
-        ));
+        return Err(AgriError::option(name, format!("{v} px is outside {MIN_SIDE_PX}..={MAX_SIDE_PX}")));
     }
     Ok(())
 }
 
 /// Draws `plan` over `field` as SVG text. `frame` is the field's (it maps the plan's `home`).
-pub fn render_svg(
-    field: &Field,
-    plan: &PlanDoc,
-    frame: &LocalFrame,
-    opts: &RenderOptions,
-) -> Result<String> {
+pub fn render_svg(field: &Field, plan: &PlanDoc, frame: &LocalFrame, opts: &RenderOptions) -> Result<String> {
     check_side("width", opts.width_px)?;
     if let Some(h) = opts.height_px {
         check_side("height", h)?;

@@ -120,37 +120,21 @@ pub struct Scene<'a> {
 impl Scene<'_> {
     /// The spray width of a line: its own, else the plan's.
     pub fn line_width(&self, l: &PathLine) -> Option<f64> {
-        l.width_m
-            .filter(|w| w.is_finite() && *w > 0.0)
-            .or(self.width_m)
+        l.width_m.filter(|w| w.is_finite() && *w > 0.0).or(self.width_m)
     }
 }
 
 /// Classifies an obstacle and grows its clearance ring.
-fn obstacle_view(
-    shape: &ObstacleShape,
-    width: Option<f64>,
-    clearance: f64,
-) -> Option<ObstacleView> {
+fn obstacle_view(shape: &ObstacleShape, width: Option<f64>, clearance: f64) -> Option<ObstacleView> {
     // Without a width nothing can be called small: every obstacle is drawn as type B.
     let limit = width.unwrap_or(-1.0);
     match shape {
         ObstacleShape::Circle { centre, radius } => {
-            let kind = if *radius <= limit {
-                ObstacleType::A
-            } else {
-                ObstacleType::B
-            };
+            let kind = if *radius <= limit { ObstacleType::A } else { ObstacleType::B };
             Some(ObstacleView {
                 kind,
-                outline: Outline::Circle {
-                    centre: *centre,
-                    radius: *radius,
-                },
-                ring: Outline::Circle {
-                    centre: *centre,
-                    radius: radius + clearance,
-                },
+                outline: Outline::Circle { centre: *centre, radius: *radius },
+                ring: Outline::Circle { centre: *centre, radius: radius + clearance },
                 centre: *centre,
                 radius: *radius,
             })
@@ -159,17 +143,9 @@ fn obstacle_view(
             let p = Polygon::new(p.exterior().clone(), vec![]);
             let hull = p.convex_hull();
             let (c, r) = enclosing_circle(&hull.exterior().0)?;
-            let kind = if r <= limit {
-                ObstacleType::A
-            } else {
-                ObstacleType::B
-            };
+            let kind = if r <= limit { ObstacleType::A } else { ObstacleType::B };
             let mp = MultiPolygon::new(vec![p]);
-            let ring = if clearance > 0.0 {
-                offset(&mp, clearance)
-            } else {
-                mp.clone()
-            };
+            let ring = if clearance > 0.0 { offset(&mp, clearance) } else { mp.clone() };
             Some(ObstacleView {
                 kind,
                 outline: Outline::Polygons(mp),
@@ -190,14 +166,8 @@ fn extend(bbox: &mut Option<Rect<f64>>, r: Option<Rect<f64>>) {
         *bbox = Some(match *bbox {
             None => r,
             Some(b) => Rect::new(
-                Coord {
-                    x: b.min().x.min(r.min().x),
-                    y: b.min().y.min(r.min().y),
-                },
-                Coord {
-                    x: b.max().x.max(r.max().x),
-                    y: b.max().y.max(r.max().y),
-                },
+                Coord { x: b.min().x.min(r.min().x), y: b.min().y.min(r.min().y) },
+                Coord { x: b.max().x.max(r.max().x), y: b.max().y.max(r.max().y) },
             ),
         });
     }
@@ -207,22 +177,14 @@ fn outline_rect(o: &Outline) -> Option<Rect<f64>> {
     match o {
         Outline::Polygons(mp) => mp.bounding_rect(),
         Outline::Circle { centre, radius } => Some(Rect::new(
-            Coord {
-                x: centre.x - radius,
-                y: centre.y - radius,
-            },
-            Coord {
-                x: centre.x + radius,
-                y: centre.y + radius,
-            },
+            Coord { x: centre.x - radius, y: centre.y - radius },
+            Coord { x: centre.x + radius, y: centre.y + radius },
         )),
     }
 }
 
 fn line_length(pts: &[Coord<f64>]) -> f64 {
-    pts.windows(2)
-        .map(|w| (w[1].x - w[0].x).hypot(w[1].y - w[0].y))
-        .sum()
+    pts.windows(2).map(|w| (w[1].x - w[0].x).hypot(w[1].y - w[0].y)).sum()
 }
 
 /// The home point of a plan: `properties.home`, in the plan's (input) coordinates.
@@ -237,80 +199,32 @@ fn home_of(doc: &PlanDoc, frame: &LocalFrame) -> Option<Coord<f64>> {
 }
 
 /// Builds the scene of a field and a plan.
-pub fn build<'a>(
-    field: &'a Field,
-    doc: &'a PlanDoc,
-    frame: &LocalFrame,
-    opts: &RenderOptions,
-) -> Result<Scene<'a>> {
+pub fn build<'a>(field: &'a Field, doc: &'a PlanDoc, frame: &LocalFrame, opts: &RenderOptions) -> Result<Scene<'a>> {
     if !(opts.clearance_m.is_finite() && opts.clearance_m >= 0.0) {
-        return Err(AgriError::option(
-            "clearance",
-            "must be a finite number >= 0",
-        ));
+        return Err(AgriError::option("clearance", "must be a finite number >= 0"));
     }
     if let Some(w) = opts.width_m {
         if !(w.is_finite() && w > 0.0) {
-            return Err(AgriError::option(
-                "spray-width",
-                "must be a finite number > 0",
-            ));
+            return Err(AgriError::option("spray-width", "must be a finite number > 0"));
         }
     }
-    let line_w = doc
-        .lines
-        .iter()
-        .filter(|l| l.kind == SegmentKind::Spray)
-        .find_map(|l| l.width_m);
-    let width_m = opts
-        .width_m
-        .or(doc.width_m)
-        .or(line_w)
-        .filter(|w| w.is_finite() && *w > 0.0);
-    let boundary = MultiPolygon::new(
-        field
-            .boundary
-            .0
-            .iter()
-            .map(|p| Polygon::new(p.exterior().clone(), vec![]))
-            .collect(),
-    );
-    let obstacles: Vec<ObstacleView> = field
-        .obstacles
-        .iter()
-        .filter_map(|o| obstacle_view(&o.shape, width_m, opts.clearance_m))
-        .collect();
+    let line_w = doc.lines.iter().filter(|l| l.kind == SegmentKind::Spray).find_map(|l| l.width_m);
+    let width_m = opts.width_m.or(doc.width_m).or(line_w).filter(|w| w.is_finite() && *w > 0.0);
+    let boundary =
+        MultiPolygon::new(field.boundary.0.iter().map(|p| Polygon::new(p.exterior().clone(), vec![])).collect());
+    let obstacles: Vec<ObstacleView> =
+        field.obstacles.iter().filter_map(|o| obstacle_view(&o.shape, width_m, opts.clearance_m)).collect();
     let mut vehicles: Vec<u32> = doc.lines.iter().map(|l| l.vehicle).collect();
     vehicles.sort_unstable();
     vehicles.dedup();
     let mut ends = Vec::new();
     for &v in &vehicles {
-        let mine: Vec<&PathLine> = doc
-            .lines
-            .iter()
-            .filter(|l| l.vehicle == v && l.line.0.len() >= 2)
-            .collect();
-        let sprays: Vec<&&PathLine> = mine
-            .iter()
-            .filter(|l| l.kind == SegmentKind::Spray)
-            .collect();
-        let first = sprays
-            .first()
-            .map(|l| &l.line)
-            .or(mine.first().map(|l| &l.line));
-        let last = sprays
-            .last()
-            .map(|l| &l.line)
-            .or(mine.last().map(|l| &l.line));
-        if let (Some(f), Some(l)) = (
-            first.and_then(|f| f.0.first()),
-            last.and_then(|l| l.0.last()),
-        ) {
-            ends.push(VehicleEnds {
-                vehicle: v,
-                start: *f,
-                end: *l,
-            });
+        let mine: Vec<&PathLine> = doc.lines.iter().filter(|l| l.vehicle == v && l.line.0.len() >= 2).collect();
+        let sprays: Vec<&&PathLine> = mine.iter().filter(|l| l.kind == SegmentKind::Spray).collect();
+        let first = sprays.first().map(|l| &l.line).or(mine.first().map(|l| &l.line));
+        let last = sprays.last().map(|l| &l.line).or(mine.last().map(|l| &l.line));
+        if let (Some(f), Some(l)) = (first.and_then(|f| f.0.first()), last.and_then(|l| l.0.last())) {
+            ends.push(VehicleEnds { vehicle: v, start: *f, end: *l });
         }
     }
     let home = home_of(doc, frame);
@@ -330,47 +244,21 @@ pub fn build<'a>(
         extend(&mut bbox, Some(Rect::new(h, h)));
     }
     let Some(b) = bbox else {
-        return Err(AgriError::field(
-            "nothing to draw: the field has no boundary and the plan no line",
-            "field",
-        ));
+        return Err(AgriError::field("nothing to draw: the field has no boundary and the plan no line", "field"));
     };
-    if ![b.min().x, b.min().y, b.max().x, b.max().y]
-        .iter()
-        .all(|v| v.is_finite())
-    {
-        return Err(AgriError::field(
-            "coordinates are not finite numbers",
-            "field or plan",
-        ));
+    if ![b.min().x, b.min().y, b.max().x, b.max().y].iter().all(|v| v.is_finite()) {
+        return Err(AgriError::field("coordinates are not finite numbers", "field or plan"));
     }
     let (cx, cy) = ((b.min().x + b.max().x) / 2.0, (b.min().y + b.max().y) / 2.0);
     let hw = (b.width() / 2.0).max(MIN_EXTENT_M / 2.0);
     let hh = (b.height() / 2.0).max(MIN_EXTENT_M / 2.0);
-    let bbox = Rect::new(
-        Coord {
-            x: cx - hw,
-            y: cy - hh,
-        },
-        Coord {
-            x: cx + hw,
-            y: cy + hh,
-        },
-    );
+    let bbox = Rect::new(Coord { x: cx - hw, y: cy - hh }, Coord { x: cx + hw, y: cy + hh });
 
     let empty = serde_json::Map::new();
-    let summary = doc
-        .properties
-        .get("summary")
-        .and_then(Value::as_object)
-        .unwrap_or(&empty);
+    let summary = doc.properties.get("summary").and_then(Value::as_object).unwrap_or(&empty);
     let measured_len: f64 = doc.lines.iter().map(|l| line_length(&l.line.0)).sum();
     let figures = Figures {
-        algorithm: doc
-            .properties
-            .get("algorithm")
-            .and_then(Value::as_str)
-            .map(str::to_string),
+        algorithm: doc.properties.get("algorithm").and_then(Value::as_str).map(str::to_string),
         angles_deg: doc
             .properties
             .get("angles_deg")
@@ -383,11 +271,7 @@ pub fn build<'a>(
         overlap_pct: f64_of(summary, "overlap_pct"),
         path_length_m: f64_of(summary, "path_length_m").unwrap_or(measured_len),
         est_time_s: f64_of(summary, "est_time_s"),
-        n_cells: summary
-            .get("n_cells")
-            .and_then(Value::as_u64)
-            .map(|n| n as usize)
-            .unwrap_or(doc.cells.len()),
+        n_cells: summary.get("n_cells").and_then(Value::as_u64).map(|n| n as usize).unwrap_or(doc.cells.len()),
         n_swaths: summary.get("n_swaths").and_then(Value::as_u64),
     };
     Ok(Scene {

@@ -15,9 +15,7 @@ pub const CELL_STROKE: &str = "#3d4450";
 pub const CELL_TEXT: &str = "#3c4350";
 /// Cell fills, cycled: light, distinct neighbours. Kept pale on purpose: under the green strips a
 /// strong fill turns the sprayed area grey or brown, and coverage must read first.
-pub const CELL_FILLS: [&str; 6] = [
-    "#dbe9f6", "#fde9c9", "#e4f2d9", "#f3dcef", "#fff6bf", "#d9f1ef",
-];
+pub const CELL_FILLS: [&str; 6] = ["#dbe9f6", "#fde9c9", "#e4f2d9", "#f3dcef", "#fff6bf", "#d9f1ef"];
 /// Opacity of cell fills.
 pub const CELL_OPACITY: &str = "0.8";
 /// Type B obstacle fill and stroke.
@@ -53,9 +51,8 @@ pub const TEXT_DIM: &str = "#4a4f57";
 pub const LEGEND_NEUTRAL: &str = "#555b66";
 
 /// Colours of vehicles when there are several (a colour-blind-friendly set).
-pub const VEHICLE_COLOURS: [&str; 8] = [
-    "#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b", "#e377c2", "#17becf",
-];
+pub const VEHICLE_COLOURS: [&str; 8] =
+    ["#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b", "#e377c2", "#17becf"];
 
 /// The colour of a line of `kind` flown by vehicle index `vi` (its rank among the vehicles).
 /// With one vehicle the kinds get their own colours; with several each vehicle has one colour

@@ -57,13 +57,7 @@ pub fn path_data(pts: &[Coord<f64>], closed: bool) -> String {
         return d;
     }
     for (i, p) in pts.iter().enumerate() {
-        let _ = write!(
-            d,
-            "{}{} {}",
-            if i == 0 { "M" } else { "L" },
-            num(p.x),
-            num(p.y)
-        );
+        let _ = write!(d, "{}{} {}", if i == 0 { "M" } else { "L" }, num(p.x), num(p.y));
     }
     if closed {
         d.push('Z');
@@ -122,12 +116,7 @@ impl Svg {
 
     /// A circle.
     pub fn circle(&mut self, c: Coord<f64>, r: f64, attrs: &str) {
-        self.raw(&format!(
-            r#"<circle cx="{}" cy="{}" r="{}" {attrs}/>"#,
-            num(c.x),
-            num(c.y),
-            num(r)
-        ));
+        self.raw(&format!(r#"<circle cx="{}" cy="{}" r="{}" {attrs}/>"#, num(c.x), num(c.y), num(r)));
     }
 
     /// A rectangle.
@@ -182,9 +171,6 @@ mod tests {
     #[test]
     fn path_data_of_short_input_is_empty() {
         assert_eq!(path_data(&[Coord { x: 0.0, y: 0.0 }], false), "");
-        assert_eq!(
-            path_data(&[Coord { x: 0.0, y: 0.0 }, Coord { x: 1.0, y: 2.5 }], true),
-            "M0 0L1 2.5Z"
-        );
+        assert_eq!(path_data(&[Coord { x: 0.0, y: 0.0 }, Coord { x: 1.0, y: 2.5 }], true), "M0 0L1 2.5Z");
     }
 }

@@ -28,8 +28,7 @@ fn tokens(s: &str) -> (Vec<String>, Vec<f64>) {
     let b: Vec<char> = s.chars().collect();
     let mut i = 0;
     while i < b.len() {
-        let starts_num = b[i].is_ascii_digit()
-            || (b[i] == '-' && b.get(i + 1).is_some_and(|c| c.is_ascii_digit()));
+        let starts_num = b[i].is_ascii_digit() || (b[i] == '-' && b.get(i + 1).is_some_and(|c| c.is_ascii_digit()));
         if starts_num {
             let mut j = i + 1;
             while j < b.len() && (b[j].is_ascii_digit() || b[j] == '.') {
@@ -55,23 +54,16 @@ fn golden_svg_is_stable() {
     if std::env::var_os("UPDATE_GOLDEN").is_some() {
         std::fs::write(&path, &svg).unwrap();
     }
-    let golden =
-        std::fs::read_to_string(&path).expect("golden file (run with UPDATE_GOLDEN=1 to write it)");
+    let golden = std::fs::read_to_string(&path).expect("golden file (run with UPDATE_GOLDEN=1 to write it)");
     let (t1, n1) = tokens(&svg);
     let (t2, n2) = tokens(&golden);
-    assert_eq!(
-        t1, t2,
-        "the SVG's text differs from {GOLDEN} (UPDATE_GOLDEN=1 rewrites it)"
-    );
+    assert_eq!(t1, t2, "the SVG's text differs from {GOLDEN} (UPDATE_GOLDEN=1 rewrites it)");
     assert_eq!(n1.len(), n2.len());
     for (i, (a, b)) in n1.iter().zip(&n2).enumerate() {
         assert!((a - b).abs() < NUM_TOL, "number {i}: {a} vs golden {b}");
     }
     // Same input, same bytes.
-    assert_eq!(
-        svg,
-        render_svg(&field(), &plan(1), &FRAME, &opts(900, None)).unwrap()
-    );
+    assert_eq!(svg, render_svg(&field(), &plan(1), &FRAME, &opts(900, None)).unwrap());
 }
 
 #[test]
@@ -89,21 +81,12 @@ fn svg_parses_as_xml_and_shows_every_part() {
         .flat_map(|g| g.children().filter(|c| c.has_tag_name("path")))
         .collect();
     assert_eq!(bands.len(), 8);
-    let widths: Vec<f64> = bands
-        .iter()
-        .filter_map(|b| b.attribute("stroke-width")?.parse().ok())
-        .collect();
+    let widths: Vec<f64> = bands.iter().filter_map(|b| b.attribute("stroke-width")?.parse().ok()).collect();
     assert_eq!(widths.len(), 8);
-    assert!(
-        widths.windows(2).all(|w| (w[0] - w[1]).abs() < 0.02),
-        "bands all of one width: {widths:?}"
-    );
+    assert!(widths.windows(2).all(|w| (w[0] - w[1]).abs() < 0.02), "bands all of one width: {widths:?}");
     // Title with the summary, legend rows for everything present.
-    let texts: Vec<String> = doc
-        .descendants()
-        .filter(|n| n.has_tag_name("text"))
-        .filter_map(|n| n.text().map(str::to_string))
-        .collect();
+    let texts: Vec<String> =
+        doc.descendants().filter(|n| n.has_tag_name("text")).filter_map(|n| n.text().map(str::to_string)).collect();
     let all = texts.join("\n");
     for want in [
         "small test field",
@@ -131,11 +114,7 @@ fn svg_parses_as_xml_and_shows_every_part() {
 fn several_vehicles_get_their_own_colours() {
     let svg = render_svg(&field(), &plan(2), &FRAME, &opts(900, None)).unwrap();
     let doc = roxmltree::Document::parse(&svg).unwrap();
-    let all: String = doc
-        .descendants()
-        .filter_map(|n| n.text())
-        .collect::<Vec<_>>()
-        .join("\n");
+    let all: String = doc.descendants().filter_map(|n| n.text()).collect::<Vec<_>>().join("\n");
     assert!(all.contains("vehicle 0") && all.contains("vehicle 1") && all.contains("2 vehicles"));
     assert!(all.contains("S1") && all.contains("E1"));
     let band_colours: std::collections::BTreeSet<&str> = doc
@@ -148,24 +127,14 @@ fn several_vehicles_get_their_own_colours() {
 
 #[test]
 fn png_decodes_to_the_requested_size() {
-    let bytes = render_bytes(
-        &field(),
-        &plan(1),
-        &FRAME,
-        Format::Png,
-        &opts(640, Some(480)),
-    )
-    .unwrap();
+    let bytes = render_bytes(&field(), &plan(1), &FRAME, Format::Png, &opts(640, Some(480))).unwrap();
     let dec = png::Decoder::new(std::io::Cursor::new(bytes));
     let mut reader = dec.read_info().unwrap();
     let mut buf = vec![0; reader.output_buffer_size().unwrap()];
     let info = reader.next_frame(&mut buf).unwrap();
     assert_eq!((info.width, info.height), (640, 480));
     // Not blank: some pixels are far from white.
-    let dark = buf
-        .chunks(info.line_size / info.width as usize)
-        .filter(|p| p.iter().take(3).all(|&v| v < 100))
-        .count();
+    let dark = buf.chunks(info.line_size / info.width as usize).filter(|p| p.iter().take(3).all(|&v| v < 100)).count();
     assert!(dark > 100, "only {dark} dark pixels");
 }
 
@@ -173,22 +142,10 @@ fn png_decodes_to_the_requested_size() {
 fn automatic_height_follows_the_field() {
     let svg = render_svg(&field(), &plan(1), &FRAME, &opts(1000, None)).unwrap();
     let doc = roxmltree::Document::parse(&svg).unwrap();
-    let h: u32 = doc
-        .root_element()
-        .attribute("height")
-        .unwrap()
-        .parse()
-        .unwrap();
-    assert!(
-        (300..1000).contains(&h),
-        "a 100 x 60 m field on a 1000 px canvas: height {h}"
-    );
+    let h: u32 = doc.root_element().attribute("height").unwrap().parse().unwrap();
+    assert!((300..1000).contains(&h), "a 100 x 60 m field on a 1000 px canvas: height {h}");
     let bytes = render_bytes(&field(), &plan(1), &FRAME, Format::Png, &opts(1000, None)).unwrap();
-    let info = png::Decoder::new(std::io::Cursor::new(bytes))
-        .read_info()
-        .unwrap()
-        .info()
-        .clone();
+    let info = png::Decoder::new(std::io::Cursor::new(bytes)).read_info().unwrap().info().clone();
     assert_eq!((info.width, info.height), (1000, h));
 }
 
@@ -198,15 +155,9 @@ fn bad_options_and_empty_input_are_errors() {
     assert!(matches!(e, AgriError::InvalidOptions { .. }), "{e}");
     let mut o = opts(800, None);
     o.clearance_m = f64::NAN;
-    assert!(matches!(
-        render_svg(&field(), &plan(1), &FRAME, &o),
-        Err(AgriError::InvalidOptions { .. })
-    ));
-    let empty = agri_core::field::Field {
-        boundary: geo::MultiPolygon::new(vec![]),
-        obstacles: vec![],
-        no_spray: vec![],
-    };
+    assert!(matches!(render_svg(&field(), &plan(1), &FRAME, &o), Err(AgriError::InvalidOptions { .. })));
+    let empty =
+        agri_core::field::Field { boundary: geo::MultiPolygon::new(vec![]), obstacles: vec![], no_spray: vec![] };
     assert!(render_svg(&empty, &Default::default(), &FRAME, &opts(800, None)).is_err());
     assert!(Format::from_path(Path::new("a.PNG")).is_ok_and(|f| f == Format::Png));
     assert!(Format::from_path(Path::new("a.svg")).is_ok_and(|f| f == Format::Svg));
@@ -229,21 +180,10 @@ fn obstacles_are_classified_by_enclosing_circle_against_the_width() {
     let kinds: Vec<ObstacleType> = s.obstacles.iter().map(|o| o.kind).collect();
     assert_eq!(kinds, vec![ObstacleType::B, ObstacleType::A]);
     // The building's ring is 1 m out: 22 m x 18 m plus rounded corners.
-    let Outline::Polygons(ring) = &s.obstacles[0].ring else {
-        panic!("polygon ring")
-    };
+    let Outline::Polygons(ring) = &s.obstacles[0].ring else { panic!("polygon ring") };
     let r = geo::BoundingRect::bounding_rect(ring).unwrap();
-    assert!(
-        (r.width() - 22.0).abs() < 0.01 && (r.height() - 18.0).abs() < 0.01,
-        "{r:?}"
-    );
-    assert_eq!(
-        s.obstacles[1].ring,
-        Outline::Circle {
-            centre: common::c(25.0, 30.0),
-            radius: 1.5
-        }
-    );
+    assert!((r.width() - 22.0).abs() < 0.01 && (r.height() - 18.0).abs() < 0.01, "{r:?}");
+    assert_eq!(s.obstacles[1].ring, Outline::Circle { centre: common::c(25.0, 30.0), radius: 1.5 });
     // With a spray width of 0.4 m the pole (radius 0.5 m) is type B too.
     let mut o = opts(800, None);
     o.width_m = Some(0.4);
@@ -269,10 +209,7 @@ fn dump_pictures_when_asked() {
 }
 
 /// The groups of one class in the SVG, and their child elements.
-fn class_children<'a>(
-    doc: &'a roxmltree::Document<'a>,
-    class: &str,
-) -> Vec<roxmltree::Node<'a, 'a>> {
+fn class_children<'a>(doc: &'a roxmltree::Document<'a>, class: &str) -> Vec<roxmltree::Node<'a, 'a>> {
     doc.descendants()
         .filter(|n| n.has_tag_name("g") && n.attribute("class") == Some(class))
         .flat_map(|g| g.children().filter(|c| c.is_element()))
@@ -293,11 +230,7 @@ fn a_large_field_keeps_arrows_sparse_and_leaves_out_merged_lines() {
     p.lines = (0..400)
         .flat_map(|i| {
             let x = 2.5 + 5.0 * i as f64;
-            let (a, b) = if i % 2 == 0 {
-                (2.5, 1997.5)
-            } else {
-                (1997.5, 2.5)
-            };
+            let (a, b) = if i % 2 == 0 { (2.5, 1997.5) } else { (1997.5, 2.5) };
             let spray = PathLine {
                 kind: SegmentKind::Spray,
                 vehicle: 0,
@@ -315,15 +248,8 @@ fn a_large_field_keeps_arrows_sparse_and_leaves_out_merged_lines() {
         .collect();
     let svg = render_svg(&f, &p, &FRAME, &opts(1600, None)).unwrap();
     let doc = roxmltree::Document::parse(&svg).unwrap();
-    assert_eq!(
-        class_children(&doc, "strips").len(),
-        400,
-        "every strip is drawn"
-    );
-    assert!(
-        class_children(&doc, "lines-spray").is_empty()
-            && class_children(&doc, "lines-turn").is_empty()
-    );
+    assert_eq!(class_children(&doc, "strips").len(), 400, "every strip is drawn");
+    assert!(class_children(&doc, "lines-spray").is_empty() && class_children(&doc, "lines-turn").is_empty());
     let arrows = class_children(&doc, "arrows").len();
     assert!((10..=40).contains(&arrows), "{arrows} arrows");
     assert!(svg.contains("swaths too dense to draw"));

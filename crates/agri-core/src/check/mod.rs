@@ -40,7 +40,9 @@ mod separation;
 mod strips;
 
 pub use run::check;
-pub use separation::{check_separation, min_separation, SeparationCheck, DEFAULT_SEPARATION_DT_S, MAX_SAMPLES_PER_PAIR};
+pub use separation::{
+    check_separation, min_separation, SeparationCheck, DEFAULT_SEPARATION_DT_S, MAX_SAMPLES_PER_PAIR,
+};
 
 use crate::path::SegmentKind;
 use geo::LineString;
@@ -152,4 +154,3 @@ pub struct CheckReport {
     /// Errors found: one line each (obstacle crossed, path outside the field, ...). Empty = OK.
     pub errors: Vec<String>,
 }
-

@@ -9,8 +9,8 @@ use crate::error::{AgriError, Result};
 use crate::field::{Field, ObstacleShape};
 use geo::algorithm::buffer::{BufferStyle, LineJoin};
 use geo::{
-    unary_union, Area, BooleanOps, BoundingRect, Buffer, Coord, Intersects, Line, LineString,
-    MultiPolygon, Polygon, Rect,
+    unary_union, Area, BooleanOps, BoundingRect, Buffer, Coord, Intersects, Line, LineString, MultiPolygon, Polygon,
+    Rect,
 };
 use rstar::primitives::{GeomWithData, Rectangle};
 use rstar::{RTree, AABB};
@@ -68,10 +68,7 @@ pub(crate) fn check_ring(ring: &LineString<f64>, location: &str) -> Result<()> {
     for (i, c) in ring.0.iter().enumerate() {
         if !coord_ok(*c) {
             return Err(AgriError::field(
-                format!(
-                    "coordinate ({}, {}) is not finite or beyond {MAX_COORD_M} m",
-                    c.x, c.y
-                ),
+                format!("coordinate ({}, {}) is not finite or beyond {MAX_COORD_M} m", c.x, c.y),
                 format!("{location}, vertex {i}"),
             ));
         }
@@ -90,10 +87,7 @@ pub(crate) fn circle_polygon(centre: Coord<f64>, radius: f64) -> Polygon<f64> {
     let coords: Vec<Coord<f64>> = (0..n)
         .map(|i| {
             let a = std::f64::consts::TAU * i as f64 / n as f64;
-            Coord {
-                x: centre.x + radius * a.cos(),
-                y: centre.y + radius * a.sin(),
-            }
+            Coord { x: centre.x + radius * a.cos(), y: centre.y + radius * a.sin() }
         })
         .collect();
     // Polygon::new closes the ring.
@@ -110,19 +104,13 @@ pub(crate) fn offset(mp: &MultiPolygon<f64>, d: f64) -> MultiPolygon<f64> {
 }
 
 /// The crossing core of `mp`: inflated by `clearance`, then shrunk by `tol` (as the reference does).
-fn crossing_core(
-    mp: &MultiPolygon<f64>,
-    clearance: f64,
-    tol: f64,
-) -> Vec<(Polygon<f64>, Rect<f64>)> {
+fn crossing_core(mp: &MultiPolygon<f64>, clearance: f64, tol: f64) -> Vec<(Polygon<f64>, Rect<f64>)> {
     with_bboxes(offset(&offset(mp, clearance), -tol))
 }
 
 /// Pairs each polygon with its bounding box (polygons without one are dropped: they are empty).
 pub(crate) fn with_bboxes(mp: MultiPolygon<f64>) -> Vec<(Polygon<f64>, Rect<f64>)> {
-    mp.0.into_iter()
-        .filter_map(|p| p.bounding_rect().map(|r| (p, r)))
-        .collect()
+    mp.0.into_iter().filter_map(|p| p.bounding_rect().map(|r| (p, r))).collect()
 }
 
 /// Orients `p` (exterior counter-clockwise, holes clockwise) as a one-polygon MultiPolygon.
@@ -132,12 +120,7 @@ fn oriented(p: Polygon<f64>) -> MultiPolygon<f64> {
 
 impl Region {
     /// Builds the region of `field` for the given clearance and tolerances (already validated).
-    pub(crate) fn build(
-        field: &Field,
-        clearance: f64,
-        tol_obstacle: f64,
-        tol_boundary: f64,
-    ) -> Result<Self> {
+    pub(crate) fn build(field: &Field, clearance: f64, tol_obstacle: f64, tol_boundary: f64) -> Result<Self> {
         let mut parts = Vec::new();
         let mut obstacles = Vec::new();
         for (i, part) in field.boundary.0.iter().enumerate() {
@@ -147,10 +130,7 @@ impl Region {
             for (j, ring) in part.interiors().iter().enumerate() {
                 let source = format!("field part {i} ring {}", j + 1);
                 check_ring(ring, &source)?;
-                obstacles.push((
-                    source,
-                    ObstacleShape::Polygon(Polygon::new(ring.clone(), vec![])),
-                ));
+                obstacles.push((source, ObstacleShape::Polygon(Polygon::new(ring.clone(), vec![]))));
             }
         }
         for o in &field.obstacles {
@@ -158,19 +138,16 @@ impl Region {
                 ObstacleShape::Polygon(p) => {
                     check_ring(p.exterior(), &format!("obstacle {}", o.source))?;
                     // Only the exterior ring counts (see `ObstacleShape::Polygon`).
-                    obstacles.push((
-                        o.source.clone(),
-                        ObstacleShape::Polygon(Polygon::new(p.exterior().clone(), vec![])),
-                    ));
+                    obstacles
+                        .push((o.source.clone(), ObstacleShape::Polygon(Polygon::new(p.exterior().clone(), vec![]))));
                 }
                 ObstacleShape::Circle { centre, radius } => {
-                    if !coord_ok(*centre)
-                        || !radius.is_finite()
-                        || *radius <= 0.0
-                        || *radius > MAX_COORD_M
-                    {
+                    if !coord_ok(*centre) || !radius.is_finite() || *radius <= 0.0 || *radius > MAX_COORD_M {
                         return Err(AgriError::field(
-                            format!("circle centre ({}, {}) radius {radius}: need a finite centre and a positive radius", centre.x, centre.y),
+                            format!(
+                                "circle centre ({}, {}) radius {radius}: need a finite centre and a positive radius",
+                                centre.x, centre.y
+                            ),
                             format!("obstacle {}", o.source),
                         ));
                     }
@@ -201,25 +178,14 @@ impl Region {
             let Some(bbox) = (match &shape {
                 ObstacleShape::Polygon(p) => p.bounding_rect(),
                 ObstacleShape::Circle { centre, radius } => Some(Rect::new(
-                    Coord {
-                        x: centre.x - radius,
-                        y: centre.y - radius,
-                    },
-                    Coord {
-                        x: centre.x + radius,
-                        y: centre.y + radius,
-                    },
+                    Coord { x: centre.x - radius, y: centre.y - radius },
+                    Coord { x: centre.x + radius, y: centre.y + radius },
                 )),
             }) else {
                 continue; // an empty ring: nothing to avoid
             };
             let core = crossing_core(&mp, clearance, tol_obstacle);
-            checked.push(CheckObstacle {
-                source,
-                shape,
-                bbox,
-                core,
-            });
+            checked.push(CheckObstacle { source, shape, bbox, core });
             obstacle_polys.push(mp);
         }
         let obstacle_union = unary_union(&obstacle_polys);
@@ -238,15 +204,7 @@ impl Region {
         let field_tol_bbox = field_tol.bounding_rect();
         let field_tol_edges = EdgeIndex::new(&field_tol);
         let core = crossing_core(&obstacle_union, clearance, tol_obstacle);
-        Ok(Region {
-            allowed,
-            allowed_area,
-            field_tol,
-            field_tol_edges,
-            field_tol_bbox,
-            core,
-            obstacles: checked,
-        })
+        Ok(Region { allowed, allowed_area, field_tol, field_tol_edges, field_tol_bbox, core, obstacles: checked })
     }
 }
 
@@ -270,9 +228,7 @@ impl EdgeIndex {
                     GeomWithData::new(r, l)
                 })
                 .collect();
-        EdgeIndex {
-            tree: RTree::bulk_load(edges),
-        }
+        EdgeIndex { tree: RTree::bulk_load(edges) }
     }
 
     /// True when a segment of `ls` meets (crosses or touches) an edge: decided with geo's robust
@@ -280,9 +236,7 @@ impl EdgeIndex {
     pub(crate) fn touches(&self, ls: &LineString<f64>) -> bool {
         ls.lines().any(|seg| {
             let env = AABB::from_corners([seg.start.x, seg.start.y], [seg.end.x, seg.end.y]);
-            self.tree
-                .locate_in_envelope_intersecting(&env)
-                .any(|e| e.data.intersects(&seg))
+            self.tree.locate_in_envelope_intersecting(&env).any(|e| e.data.intersects(&seg))
         })
     }
 }

@@ -8,8 +8,8 @@ use crate::error::{AgriError, Result};
 use crate::field::{Field, ObstacleShape};
 use crate::path::SegmentKind;
 use geo::{
-    unary_union, Area, BooleanOps, BoundingRect, Distance, Euclidean, Intersects, Length,
-    LineString, MultiLineString, MultiPolygon, Point, Rect,
+    unary_union, Area, BooleanOps, BoundingRect, Distance, Euclidean, Intersects, Length, LineString, MultiLineString,
+    MultiPolygon, Point, Rect,
 };
 use std::collections::{BTreeMap, BTreeSet};
 
@@ -52,17 +52,9 @@ const OUTSIDE_NOISE_M: f64 = 1e-6;
 /// coordinate or a circle without a positive radius.
 pub fn check(field: &Field, lines: &[PathLine], opts: &CheckOptions) -> Result<CheckReport> {
     validate_options(opts)?;
-    let region = Region::build(
-        field,
-        opts.clearance_m,
-        opts.tol_obstacle_m,
-        opts.tol_boundary_m,
-    )?;
+    let region = Region::build(field, opts.clearance_m, opts.tol_obstacle_m, opts.tol_boundary_m)?;
     let area = region.allowed_area;
-    let mut r = CheckReport {
-        sprayable_area_m2: area,
-        ..CheckReport::default()
-    };
+    let mut r = CheckReport { sprayable_area_m2: area, ..CheckReport::default() };
     let mut vehicles = BTreeSet::new();
     let mut strips: Vec<MultiPolygon<f64>> = Vec::new();
     let mut by_vehicle: BTreeMap<u32, Vec<MultiPolygon<f64>>> = BTreeMap::new();
@@ -78,9 +70,7 @@ pub fn check(field: &Field, lines: &[PathLine], opts: &CheckOptions) -> Result<C
         }
         let label = format!("line {i} ({}, vehicle {})", pl.kind.as_str(), pl.vehicle);
         if let Some(j) = pl.line.0.iter().position(|c| !coord_ok(*c)) {
-            r.errors.push(format!(
-                "{label}: vertex {j} is not finite or beyond {MAX_COORD_M} m; line ignored"
-            ));
+            r.errors.push(format!("{label}: vertex {j} is not finite or beyond {MAX_COORD_M} m; line ignored"));
             continue;
         }
         let ls = LineString::new(dedup(&pl.line));
@@ -117,11 +107,9 @@ pub fn check(field: &Field, lines: &[PathLine], opts: &CheckOptions) -> Result<C
         let out = outside_length(&region, &ls, bbox, len);
         r.outside_field_path_m += out;
         if out > OUTSIDE_NOISE_M {
-            r.errors
-                .push(format!("{label} runs {out:.2} m outside the field"));
+            r.errors.push(format!("{label} runs {out:.2} m outside the field"));
         }
-        r.min_obstacle_distance_m =
-            obstacle_distance(&region, &ls, bbox, r.min_obstacle_distance_m);
+        r.min_obstacle_distance_m = obstacle_distance(&region, &ls, bbox, r.min_obstacle_distance_m);
     }
     r.path_length_m = r.spray_length_m + r.turn_length_m + r.transit_length_m;
     r.vehicles = vehicles.len();
@@ -146,8 +134,7 @@ pub fn check(field: &Field, lines: &[PathLine], opts: &CheckOptions) -> Result<C
         let w = opts.width_m.or(first_width);
         r.lower_bound_spray_length_m = w.map(|w| area / w);
     } else {
-        r.errors
-            .push("the field has no sprayable area (obstacles and no-spray zones cover it)".into());
+        r.errors.push("the field has no sprayable area (obstacles and no-spray zones cover it)".into());
     }
     Ok(r)
 }
@@ -156,22 +143,14 @@ pub fn check(field: &Field, lines: &[PathLine], opts: &CheckOptions) -> Result<C
 fn validate_options(opts: &CheckOptions) -> Result<()> {
     if let Some(w) = opts.width_m {
         if !w.is_finite() || w <= 0.0 || w > MAX_COORD_M {
-            return Err(AgriError::option(
-                "width",
-                format!("{w} is not a positive spray width"),
-            ));
+            return Err(AgriError::option("width", format!("{w} is not a positive spray width")));
         }
     }
-    for (name, v) in [
-        ("clearance", opts.clearance_m),
-        ("tol-obstacle", opts.tol_obstacle_m),
-        ("tol-boundary", opts.tol_boundary_m),
-    ] {
+    for (name, v) in
+        [("clearance", opts.clearance_m), ("tol-obstacle", opts.tol_obstacle_m), ("tol-boundary", opts.tol_boundary_m)]
+    {
         if !v.is_finite() || !(0.0..=MAX_COORD_M).contains(&v) {
-            return Err(AgriError::option(
-                name,
-                format!("{v} is not a distance ≥ 0"),
-            ));
+            return Err(AgriError::option(name, format!("{v} is not a distance ≥ 0")));
         }
     }
     Ok(())
@@ -182,18 +161,13 @@ fn spray_width(pl: &PathLine, opts: &CheckOptions) -> std::result::Result<f64, S
     match pl.width_m.or(opts.width_m) {
         None => Err("no spray width: give the line a width_m or pass a width".into()),
         Some(w) if w.is_finite() && w > 0.0 && w <= MAX_COORD_M => Ok(w),
-        Some(w) => Err(format!(
-            "spray width {w} is not a positive number; strip ignored"
-        )),
+        Some(w) => Err(format!("spray width {w} is not a positive number; strip ignored")),
     }
 }
 
 /// True when two rectangles share a point.
 fn rects_meet(a: Rect<f64>, b: Rect<f64>) -> bool {
-    a.min().x <= b.max().x
-        && b.min().x <= a.max().x
-        && a.min().y <= b.max().y
-        && b.min().y <= a.max().y
+    a.min().x <= b.max().x && b.min().x <= a.max().x && a.min().y <= b.max().y && b.min().y <= a.max().y
 }
 
 /// Distance between two rectangles (0 when they meet): a lower bound of the distance between
@@ -205,60 +179,33 @@ fn rect_distance(a: Rect<f64>, b: Rect<f64>) -> f64 {
 }
 
 /// When `ls` enters the crossing core of the obstacles, the sources of the obstacles it enters.
-fn crossing(
-    region: &Region,
-    ls: &LineString<f64>,
-    bbox: Rect<f64>,
-    clearance: f64,
-) -> Option<String> {
-    let hits = |core: &[(geo::Polygon<f64>, Rect<f64>)]| {
-        core.iter()
-            .any(|(p, pb)| rects_meet(bbox, *pb) && p.intersects(ls))
-    };
+fn crossing(region: &Region, ls: &LineString<f64>, bbox: Rect<f64>, clearance: f64) -> Option<String> {
+    let hits =
+        |core: &[(geo::Polygon<f64>, Rect<f64>)]| core.iter().any(|(p, pb)| rects_meet(bbox, *pb) && p.intersects(ls));
     if !hits(&region.core) {
         return None;
     }
-    let mut names: Vec<&str> = region
-        .obstacles
-        .iter()
-        .filter(|o| hits(&o.core))
-        .map(|o| o.source.as_str())
-        .collect();
+    let mut names: Vec<&str> = region.obstacles.iter().filter(|o| hits(&o.core)).map(|o| o.source.as_str()).collect();
     if names.is_empty() {
         // The union's core can be larger than the obstacles' cores one by one (obstacles that touch
         // or lie within twice the clearance): name those the line comes within the clearance of.
-        names = region
-            .obstacles
-            .iter()
-            .filter(|o| distance_to(o, ls) <= clearance)
-            .map(|o| o.source.as_str())
-            .collect();
+        names =
+            region.obstacles.iter().filter(|o| distance_to(o, ls) <= clearance).map(|o| o.source.as_str()).collect();
     }
-    Some(if names.is_empty() {
-        "(union of obstacles)".into()
-    } else {
-        names.join(", ")
-    })
+    Some(if names.is_empty() { "(union of obstacles)".into() } else { names.join(", ") })
 }
 
 /// Exact distance from `ls` to an obstacle (0 when it enters it).
 fn distance_to(o: &super::region::CheckObstacle, ls: &LineString<f64>) -> f64 {
     match &o.shape {
         ObstacleShape::Polygon(p) => Euclidean.distance(ls, p),
-        ObstacleShape::Circle { centre, radius } => {
-            (Euclidean.distance(ls, &Point(*centre)) - radius).max(0.0)
-        }
+        ObstacleShape::Circle { centre, radius } => (Euclidean.distance(ls, &Point(*centre)) - radius).max(0.0),
     }
 }
 
 /// The smaller of `best` and the distance from `ls` to each obstacle (obstacles whose bounding box
 /// is no closer than `best` are skipped: they cannot improve it).
-fn obstacle_distance(
-    region: &Region,
-    ls: &LineString<f64>,
-    bbox: Rect<f64>,
-    best: Option<f64>,
-) -> Option<f64> {
+fn obstacle_distance(region: &Region, ls: &LineString<f64>, bbox: Rect<f64>, best: Option<f64>) -> Option<f64> {
     let mut best = best;
     for o in &region.obstacles {
         if best.is_some_and(|b| rect_distance(bbox, o.bbox) >= b) {

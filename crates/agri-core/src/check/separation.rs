@@ -52,10 +52,7 @@ pub fn min_separation(waypoints: &[PlanWaypoint], dt_s: f64) -> Option<f64> {
         if !t.is_finite() || !w.pos.x.is_finite() || !w.pos.y.is_finite() {
             continue;
         }
-        by_vehicle
-            .entry(w.vehicle)
-            .or_default()
-            .push((t, w.seq, w.pos));
+        by_vehicle.entry(w.vehicle).or_default().push((t, w.seq, w.pos));
     }
     if by_vehicle.len() < 2 {
         return None;
@@ -162,10 +159,7 @@ fn position(track: &Track, cursor: &mut usize, t: f64) -> Coord<f64> {
         *cursor += 1;
     }
     let Some(&(t0, p0)) = track.get(*cursor) else {
-        return Coord {
-            x: f64::NAN,
-            y: f64::NAN,
-        };
+        return Coord { x: f64::NAN, y: f64::NAN };
     };
     if t <= t0 {
         return p0;
@@ -174,10 +168,7 @@ fn position(track: &Track, cursor: &mut usize, t: f64) -> Coord<f64> {
         // t0 < t < t1 here, so the division is safe.
         Some(&(t1, p1)) => {
             let f = (t - t0) / (t1 - t0);
-            Coord {
-                x: p0.x + f * (p1.x - p0.x),
-                y: p0.y + f * (p1.y - p0.y),
-            }
+            Coord { x: p0.x + f * (p1.x - p0.x), y: p0.y + f * (p1.y - p0.y) }
         }
         None => p0,
     }
@@ -189,14 +180,7 @@ mod tests {
     use geo::coord;
 
     fn wp(vehicle: u32, seq: u64, x: f64, y: f64, t: Option<f64>) -> PlanWaypoint {
-        PlanWaypoint {
-            pos: coord! {x: x, y: y},
-            vehicle,
-            seq,
-            spray: false,
-            speed_mps: None,
-            t_s: t,
-        }
+        PlanWaypoint { pos: coord! {x: x, y: y}, vehicle, seq, spray: false, speed_mps: None, t_s: t }
     }
 
     #[test]

@@ -38,18 +38,13 @@ pub(crate) fn strip(points: &[Coord<f64>], width: f64) -> (MultiPolygon<f64>, f6
                 return (MultiPolygon(vec![]), 0.0);
             }
             // Left normal of a → b, scaled to half the width.
-            let n = Coord {
-                x: -dy / len * half,
-                y: dx / len * half,
-            };
+            let n = Coord { x: -dy / len * half, y: dx / len * half };
             let ring = vec![*a - n, *b - n, *b + n, *a + n, *a - n];
             let rect = Polygon::new(LineString::new(ring), vec![]);
             (orient_all(MultiPolygon(vec![rect])), len * width)
         }
         _ => {
-            let style = BufferStyle::new(half)
-                .line_cap(LineCap::Butt)
-                .line_join(LineJoin::Round(ROUND_JOIN_ANGLE));
+            let style = BufferStyle::new(half).line_cap(LineCap::Butt).line_join(LineJoin::Round(ROUND_JOIN_ANGLE));
             let mp = orient_all(LineString::new(points.to_vec()).buffer_with_style(style));
             let area = mp.unsigned_area();
             (mp, area)
@@ -73,11 +68,7 @@ mod tests {
     fn polyline_strip_is_two_rectangles_and_a_round_join() {
         // An L: 10 m east then 10 m north, width 2. Butt caps; the outer corner is a quarter disc
         // of radius 1, the inner corner overlaps once: area = 2·10·2 − 1·1 + π/4 ≈ 39.785.
-        let pts = [
-            coord! {x: 0.0, y: 0.0},
-            coord! {x: 10.0, y: 0.0},
-            coord! {x: 10.0, y: 10.0},
-        ];
+        let pts = [coord! {x: 0.0, y: 0.0}, coord! {x: 10.0, y: 0.0}, coord! {x: 10.0, y: 10.0}];
         let (_, area) = strip(&pts, 2.0);
         let exact = 40.0 - 1.0 + std::f64::consts::FRAC_PI_4;
         assert!((area - exact).abs() < 0.01, "area {area}, expected {exact}");

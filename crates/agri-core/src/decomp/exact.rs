@@ -298,7 +298,17 @@ mod tests {
     fn u_shape_splits_at_the_dividing_point() {
         // A U open to the top: the inner bottom vertex pair is a dividing point.
         let r = poly(
-            &[(0.0, 0.0), (9.0, 0.0), (9.0, 9.0), (6.0, 9.0), (6.0, 3.0), (3.0, 3.0), (3.0, 9.0), (0.0, 9.0), (0.0, 0.0)],
+            &[
+                (0.0, 0.0),
+                (9.0, 0.0),
+                (9.0, 9.0),
+                (6.0, 9.0),
+                (6.0, 3.0),
+                (3.0, 3.0),
+                (3.0, 9.0),
+                (0.0, 9.0),
+                (0.0, 0.0),
+            ],
             &[],
         );
         let cells = decompose(&r);

@@ -38,13 +38,9 @@ use geojson::{GeometryValue, JsonObject, Position};
 use serde_json::{Map, Value};
 
 use crate::error::{AgriError, Result};
-use crate::field::json_scan::{
-    check_coordinates, nonfinite_problem, nonfinite_token, parse_json, ring_label,
-};
+use crate::field::json_scan::{check_coordinates, nonfinite_problem, nonfinite_token, parse_json, ring_label};
 use crate::field::sweep::orient;
-use crate::field::validate::{
-    check_radius, remove_repeats, validate_rings, FieldRings, Part, Ring, Zone, ZoneKind,
-};
+use crate::field::validate::{check_radius, remove_repeats, validate_rings, FieldRings, Part, Ring, Zone, ZoneKind};
 use crate::field::{Field, LocalFrame, Obstacle, ObstacleShape};
 
 /// Farthest a vertex may lie from the local frame's origin: the azimuthal equidistant frame's
@@ -106,10 +102,7 @@ enum Crs {
 /// A geometry as read, input coordinates.
 enum Shape {
     /// One polygon (Polygon) or several (MultiPolygon), each a list of rings.
-    Polygons {
-        polys: Vec<Vec<Vec<Position>>>,
-        multi: bool,
-    },
+    Polygons { polys: Vec<Vec<Vec<Position>>>, multi: bool },
     /// A Point obstacle.
     Circle { at: [f64; 2], radius: f64 },
 }
@@ -145,12 +138,7 @@ pub fn parse_field_geojson(text: &str, opts: &ParseOptions) -> Result<FieldInput
     let name = coll_props
         .as_ref()
         .and_then(|p| p.get("name"))
-        .or_else(|| {
-            items
-                .iter()
-                .filter(|i| i.role == Role::Field)
-                .find_map(|i| i.props.get("name"))
-        })
+        .or_else(|| items.iter().filter(|i| i.role == Role::Field).find_map(|i| i.props.get("name")))
         .and_then(Value::as_str)
         .map(str::to_string);
 
@@ -173,44 +161,26 @@ pub fn parse_field_geojson(text: &str, opts: &ParseOptions) -> Result<FieldInput
 
     let frame = match crs {
         Crs::Local => LocalFrame::Local,
-        Crs::LonLat => LocalFrame::Geodetic {
-            origin: choose_origin(opts, coll_props.as_ref(), &items, &rings)?,
-        },
+        Crs::LonLat => LocalFrame::Geodetic { origin: choose_origin(opts, coll_props.as_ref(), &items, &rings)? },
     };
 
     let mut fr = FieldRings::default();
-    let mut field = Field {
-        boundary: MultiPolygon(vec![]),
-        obstacles: vec![],
-        no_spray: vec![],
-    };
+    let mut field = Field { boundary: MultiPolygon(vec![]), obstacles: vec![], no_spray: vec![] };
     for (item, polys) in items.iter().zip(&rings) {
         match &item.shape {
             Shape::Circle { at, radius } => {
                 let label = format!("{}, point", item.base);
-                check_input_coord(at[0], at[1], crs)
-                    .map_err(|p| AgriError::field(p, label.clone()))?;
+                check_input_coord(at[0], at[1], crs).map_err(|p| AgriError::field(p, label.clone()))?;
                 let centre = to_local(&frame, Coord { x: at[0], y: at[1] }, &label)?;
-                fr.zones.push(Zone::Circle {
-                    centre,
-                    radius: *radius,
-                    label: item.base.clone(),
-                });
+                fr.zones.push(Zone::Circle { centre, radius: *radius, label: item.base.clone() });
                 field.obstacles.push(Obstacle {
-                    shape: ObstacleShape::Circle {
-                        centre,
-                        radius: *radius,
-                    },
+                    shape: ObstacleShape::Circle { centre, radius: *radius },
                     source: item.base.clone(),
                 });
             }
             Shape::Polygons { multi, .. } => {
                 for (p, poly) in polys.iter().enumerate() {
-                    let source = if *multi {
-                        format!("{} polygon {p}", item.base)
-                    } else {
-                        item.base.clone()
-                    };
+                    let source = if *multi { format!("{} polygon {p}", item.base) } else { item.base.clone() };
                     let Some(ext_in) = poly.first() else { continue };
                     let exterior = project_ring(&frame, ext_in)?;
                     match item.role {
@@ -228,10 +198,9 @@ pub fn parse_field_geojson(text: &str, opts: &ParseOptions) -> Result<FieldInput
                             fr.parts.push(Part { exterior, holes });
                         }
                         Role::Obstacle => {
-                            field.obstacles.push(Obstacle {
-                                shape: ObstacleShape::Polygon(exterior.polygon_ccw()),
-                                source,
-                            });
+                            field
+                                .obstacles
+                                .push(Obstacle { shape: ObstacleShape::Polygon(exterior.polygon_ccw()), source });
                             fr.zones.push(Zone::Polygon(ZoneKind::Obstacle, exterior));
                         }
                         Role::NoSpray => {
@@ -266,24 +235,13 @@ fn read_document(doc: Value) -> Result<(Option<JsonObject>, Vec<Item>)> {
             let props = object_member(&mut top, "properties", "collection properties")?;
             let features = match top.remove("features") {
                 Some(Value::Array(a)) => a,
-                _ => {
-                    return Err(AgriError::field(
-                        "not GeoJSON: FeatureCollection without a \"features\" array",
-                        TOP,
-                    ))
-                }
+                _ => return Err(AgriError::field("not GeoJSON: FeatureCollection without a \"features\" array", TOP)),
             };
             if features.is_empty() {
-                return Err(AgriError::field(
-                    "empty FeatureCollection (no features)",
-                    TOP,
-                ));
+                return Err(AgriError::field("empty FeatureCollection (no features)", TOP));
             }
-            let items = features
-                .into_iter()
-                .enumerate()
-                .map(|(i, f)| read_feature(i, f))
-                .collect::<Result<Vec<_>>>()?;
+            let items =
+                features.into_iter().enumerate().map(|(i, f)| read_feature(i, f)).collect::<Result<Vec<_>>>()?;
             check_has_field(&items)?;
             Ok((props, items))
         }
@@ -299,28 +257,13 @@ fn read_document(doc: Value) -> Result<(Option<JsonObject>, Vec<Item>)> {
             let g: geojson::Geometry = serde_json::from_value(geometry)
                 .map_err(|e| AgriError::field(format!("not GeoJSON: {e}"), base.clone()))?;
             let shape = polygons(g.value, &base)?;
-            Ok((
-                None,
-                vec![Item {
-                    base,
-                    role: Role::Field,
-                    shape,
-                    props: Map::new(),
-                }],
-            ))
+            Ok((None, vec![Item { base, role: Role::Field, shape, props: Map::new() }]))
         }
-        "Point" | "MultiPoint" | "LineString" | "MultiLineString" | "GeometryCollection" => {
-            Err(AgriError::field(
-                format!(
-                    "wrong geometry type {ty} for the field (expected Polygon or MultiPolygon)"
-                ),
-                "geometry (field)",
-            ))
-        }
-        other => Err(AgriError::field(
-            format!("not GeoJSON: unknown type \"{other}\""),
-            TOP,
+        "Point" | "MultiPoint" | "LineString" | "MultiLineString" | "GeometryCollection" => Err(AgriError::field(
+            format!("wrong geometry type {ty} for the field (expected Polygon or MultiPolygon)"),
+            "geometry (field)",
         )),
+        other => Err(AgriError::field(format!("not GeoJSON: unknown type \"{other}\""), TOP)),
     }
 }
 
@@ -336,11 +279,7 @@ fn check_has_field(items: &[Item]) -> Result<()> {
 }
 
 /// Removes `key` from `obj`: an object, or absent / null.
-fn object_member(
-    obj: &mut Map<String, Value>,
-    key: &str,
-    what: &str,
-) -> Result<Option<JsonObject>> {
+fn object_member(obj: &mut Map<String, Value>, key: &str, what: &str) -> Result<Option<JsonObject>> {
     match obj.remove(key) {
         None | Some(Value::Null) => Ok(None),
         Some(Value::Object(m)) => Ok(Some(m)),
@@ -351,25 +290,12 @@ fn object_member(
 fn read_feature(i: usize, v: Value) -> Result<Item> {
     let here = format!("feature {i}");
     let Some(obj) = v.as_object() else {
-        return Err(AgriError::field(
-            "not GeoJSON: a feature must be an object",
-            here,
-        ));
+        return Err(AgriError::field("not GeoJSON: a feature must be an object", here));
     };
     match obj.get("type").and_then(Value::as_str) {
         Some("Feature") => {}
-        Some(t) => {
-            return Err(AgriError::field(
-                format!("not GeoJSON: expected a Feature, found type \"{t}\""),
-                here,
-            ))
-        }
-        None => {
-            return Err(AgriError::field(
-                "not GeoJSON: a feature needs \"type\": \"Feature\"",
-                here,
-            ))
-        }
+        Some(t) => return Err(AgriError::field(format!("not GeoJSON: expected a Feature, found type \"{t}\""), here)),
+        None => return Err(AgriError::field("not GeoJSON: a feature needs \"type\": \"Feature\"", here)),
     }
     let role = match obj.get("properties") {
         None | Some(Value::Null) => Role::Field,
@@ -381,77 +307,49 @@ fn read_feature(i: usize, v: Value) -> Result<Item> {
         None | Some(Value::Null) => return Err(AgriError::field("feature has no geometry", base)),
         Some(g) => g,
     };
-    let gtype = geometry
-        .get("type")
-        .and_then(Value::as_str)
-        .unwrap_or("(none)")
-        .to_string();
+    let gtype = geometry.get("type").and_then(Value::as_str).unwrap_or("(none)").to_string();
     let allowed = match role {
         Role::Obstacle => matches!(gtype.as_str(), "Polygon" | "MultiPolygon" | "Point"),
         Role::Field | Role::NoSpray => matches!(gtype.as_str(), "Polygon" | "MultiPolygon"),
     };
     if !allowed {
-        let expected = if role == Role::Obstacle {
-            "Polygon, MultiPolygon or Point"
-        } else {
-            "Polygon or MultiPolygon"
-        };
+        let expected =
+            if role == Role::Obstacle { "Polygon, MultiPolygon or Point" } else { "Polygon or MultiPolygon" };
         return Err(AgriError::field(
-            format!(
-                "wrong geometry type {gtype} for role \"{}\" (expected {expected})",
-                role.name()
-            ),
+            format!("wrong geometry type {gtype} for role \"{}\" (expected {expected})", role.name()),
             base,
         ));
     }
     check_coordinates(geometry, &gtype, &base)?;
-    let feature: geojson::Feature = serde_json::from_value(v)
-        .map_err(|e| AgriError::field(format!("not GeoJSON: {e}"), base.clone()))?;
+    let feature: geojson::Feature =
+        serde_json::from_value(v).map_err(|e| AgriError::field(format!("not GeoJSON: {e}"), base.clone()))?;
     let props = feature.properties.unwrap_or_default();
     let Some(g) = feature.geometry else {
         return Err(AgriError::field("feature has no geometry", base));
     };
     let shape = match g.value {
         GeometryValue::Point { coordinates } => {
-            let at = xy(&coordinates).ok_or_else(|| {
-                AgriError::field("position needs 2 numbers [x, y]", format!("{base}, point"))
-            })?;
+            let at = xy(&coordinates)
+                .ok_or_else(|| AgriError::field("position needs 2 numbers [x, y]", format!("{base}, point")))?;
             let radius = read_radius(&props, &base)?;
             Shape::Circle { at, radius }
         }
         other => polygons(other, &base)?,
     };
-    Ok(Item {
-        base,
-        role,
-        shape,
-        props,
-    })
+    Ok(Item { base, role, shape, props })
 }
 
 fn polygons(g: GeometryValue, base: &str) -> Result<Shape> {
     match g {
-        GeometryValue::Polygon { coordinates } => Ok(Shape::Polygons {
-            polys: vec![coordinates],
-            multi: false,
-        }),
+        GeometryValue::Polygon { coordinates } => Ok(Shape::Polygons { polys: vec![coordinates], multi: false }),
         GeometryValue::MultiPolygon { coordinates } => {
             if coordinates.is_empty() {
-                return Err(AgriError::field(
-                    "MultiPolygon has no polygons",
-                    base.to_string(),
-                ));
+                return Err(AgriError::field("MultiPolygon has no polygons", base.to_string()));
             }
-            Ok(Shape::Polygons {
-                polys: coordinates,
-                multi: true,
-            })
+            Ok(Shape::Polygons { polys: coordinates, multi: true })
         }
         other => Err(AgriError::field(
-            format!(
-                "wrong geometry type {} (expected Polygon or MultiPolygon)",
-                other.type_name()
-            ),
+            format!("wrong geometry type {} (expected Polygon or MultiPolygon)", other.type_name()),
             base.to_string(),
         )),
     }
@@ -465,16 +363,11 @@ fn read_role(props: &JsonObject, here: &str) -> Result<Role> {
             "obstacle" => Ok(Role::Obstacle),
             "no_spray" => Ok(Role::NoSpray),
             other => Err(AgriError::field(
-                format!(
-                    "unknown role \"{other}\" (expected \"field\", \"obstacle\" or \"no_spray\")"
-                ),
+                format!("unknown role \"{other}\" (expected \"field\", \"obstacle\" or \"no_spray\")"),
                 format!("{here}, properties.role"),
             )),
         },
-        Some(_) => Err(AgriError::field(
-            "properties.role must be a string",
-            format!("{here}, properties.role"),
-        )),
+        Some(_) => Err(AgriError::field("properties.role must be a string", format!("{here}, properties.role"))),
     }
 }
 
@@ -482,22 +375,14 @@ fn read_radius(props: &JsonObject, base: &str) -> Result<f64> {
     let loc = format!("{base}, properties.radius_m");
     let v = match props.get("radius_m") {
         None | Some(Value::Null) => {
-            return Err(AgriError::field(
-                "a Point obstacle needs properties.radius_m (metres)",
-                loc,
-            ))
+            return Err(AgriError::field("a Point obstacle needs properties.radius_m (metres)", loc))
         }
         Some(v) => v,
     };
     if let Some(tok) = nonfinite_token(v) {
-        return Err(AgriError::field(
-            format!("radius_m is {}", nonfinite_problem(tok)),
-            loc,
-        ));
+        return Err(AgriError::field(format!("radius_m is {}", nonfinite_problem(tok)), loc));
     }
-    let r = v.as_f64().ok_or_else(|| {
-        AgriError::field(format!("radius_m must be a number (got {v})"), loc.clone())
-    })?;
+    let r = v.as_f64().ok_or_else(|| AgriError::field(format!("radius_m must be a number (got {v})"), loc.clone()))?;
     check_radius(r, &loc)?;
     Ok(r)
 }
@@ -518,17 +403,17 @@ fn read_crs(props: &JsonObject, loc: &str) -> Result<Option<Crs>> {
         Some(v) => v,
     };
     let Some(s) = v.as_str() else {
-        return Err(AgriError::field(
-            "properties.crs must be a string",
-            format!("{loc}, properties.crs"),
-        ));
+        return Err(AgriError::field("properties.crs must be a string", format!("{loc}, properties.crs")));
     };
     let lower = s.to_ascii_lowercase();
     match lower.as_str() {
         "local" => Ok(Some(Crs::Local)),
-        "wgs84" | "epsg:4326" | "crs84" | "ogc:crs84" | "urn:ogc:def:crs:ogc:1.3:crs84" | "urn:ogc:def:crs:epsg::4326" => {
-            Ok(Some(Crs::LonLat))
-        }
+        "wgs84"
+        | "epsg:4326"
+        | "crs84"
+        | "ogc:crs84"
+        | "urn:ogc:def:crs:ogc:1.3:crs84"
+        | "urn:ogc:def:crs:epsg::4326" => Ok(Some(Crs::LonLat)),
         _ => Err(AgriError::field(
             format!("unsupported properties.crs \"{s}\" (use \"local\" for metres, or leave it out for WGS84 lon/lat)"),
             format!("{loc}, properties.crs"),
@@ -547,11 +432,7 @@ fn choose_crs(coll: Option<&JsonObject>, items: &[Item]) -> Result<Crs> {
     for it in items {
         per_item.push(read_crs(&it.props, &it.base)?);
     }
-    let first_field =
-        items
-            .iter()
-            .zip(&per_item)
-            .find_map(|(it, c)| if it.role == Role::Field { *c } else { None });
+    let first_field = items.iter().zip(&per_item).find_map(|(it, c)| if it.role == Role::Field { *c } else { None });
     let crs = coll_crs.or(first_field).unwrap_or(Crs::LonLat);
     for (it, c) in items.iter().zip(&per_item) {
         if let Some(c) = c {
@@ -572,10 +453,7 @@ fn check_legacy_crs_member(member: Option<&Value>) -> Result<()> {
     let Some(v) = member.filter(|v| !v.is_null()) else {
         return Ok(());
     };
-    let name = v
-        .pointer("/properties/name")
-        .and_then(Value::as_str)
-        .unwrap_or("");
+    let name = v.pointer("/properties/name").and_then(Value::as_str).unwrap_or("");
     let lower = name.to_ascii_lowercase();
     if lower.contains("crs84") || lower.ends_with(":4326") {
         return Ok(());
@@ -615,19 +493,14 @@ fn read_origin(v: &Value, loc: &str) -> Result<[f64; 2]> {
         return Err(bad("origin must be an array [lon, lat]".into()));
     };
     if a.len() != 2 {
-        return Err(bad(format!(
-            "origin must be [lon, lat] (has {} elements)",
-            a.len()
-        )));
+        return Err(bad(format!("origin must be [lon, lat] (has {} elements)", a.len())));
     }
     let mut o = [0.0; 2];
     for (k, n) in a.iter().enumerate() {
         if let Some(tok) = nonfinite_token(n) {
             return Err(bad(nonfinite_problem(tok)));
         }
-        o[k] = n
-            .as_f64()
-            .ok_or_else(|| bad(format!("origin element is not a number ({n})")))?;
+        o[k] = n.as_f64().ok_or_else(|| bad(format!("origin element is not a number ({n})")))?;
     }
     check_lonlat(o[0], o[1]).map_err(bad)?;
     Ok(o)
@@ -676,16 +549,8 @@ fn choose_origin(
     if lon_max - lon_min > 180.0 {
         // Across the antimeridian: the box that does not go round the world.
         let shifted = |x: f64| if x < 0.0 { x + 360.0 } else { x };
-        let smin = lons
-            .iter()
-            .copied()
-            .map(shifted)
-            .fold(f64::INFINITY, f64::min);
-        let smax = lons
-            .iter()
-            .copied()
-            .map(shifted)
-            .fold(f64::NEG_INFINITY, f64::max);
+        let smin = lons.iter().copied().map(shifted).fold(f64::INFINITY, f64::min);
+        let smax = lons.iter().copied().map(shifted).fold(f64::NEG_INFINITY, f64::max);
         lon = (smin + smax) / 2.0;
         if lon > 180.0 {
             lon -= 360.0;
@@ -705,9 +570,7 @@ fn check_input_coord(x: f64, y: f64, crs: Crs) -> std::result::Result<(), String
             if !(x.is_finite() && y.is_finite()) {
                 Err("coordinate is NaN or infinite".to_string())
             } else if x.abs() > MAX_LOCAL_COORD_M || y.abs() > MAX_LOCAL_COORD_M {
-                Err(format!(
-                    "local coordinate beyond {MAX_LOCAL_COORD_M:e} m: not metres"
-                ))
+                Err(format!("local coordinate beyond {MAX_LOCAL_COORD_M:e} m: not metres"))
             } else {
                 Ok(())
             }
@@ -724,8 +587,7 @@ fn prepare_ring(positions: &[Position], label: String, crs: Crs) -> Result<InRin
     let mut pts = Vec::with_capacity(positions.len());
     for (i, p) in positions.iter().enumerate() {
         let at = || format!("{label}, vertex {i}");
-        let [x, y] =
-            xy(p).ok_or_else(|| AgriError::field("position needs 2 numbers [x, y]", at()))?;
+        let [x, y] = xy(p).ok_or_else(|| AgriError::field("position needs 2 numbers [x, y]", at()))?;
         check_input_coord(x, y, crs).map_err(|prob| AgriError::field(prob, at()))?;
         pts.push(Coord { x, y });
     }
@@ -740,10 +602,7 @@ fn prepare_ring(positions: &[Position], label: String, crs: Crs) -> Result<InRin
     sorted.sort_by(|a, b| a.x.total_cmp(&b.x).then(a.y.total_cmp(&b.y)));
     sorted.dedup();
     if sorted.len() < 3 {
-        return Err(AgriError::field(
-            format!("fewer than 3 distinct vertices ({})", sorted.len()),
-            label,
-        ));
+        return Err(AgriError::field(format!("fewer than 3 distinct vertices ({})", sorted.len()), label));
     }
     pts.truncate(last);
     let mut index: Vec<usize> = (0..pts.len()).collect();
@@ -751,14 +610,8 @@ fn prepare_ring(positions: &[Position], label: String, crs: Crs) -> Result<InRin
     // Edges are straight in the input coordinates (RFC 7946 §3.1.1): a ring on one line there
     // has no area, even though the projection of its vertices may bend it (a parallel does).
     if let [p0, p1, ..] = pts[..] {
-        if pts
-            .iter()
-            .all(|&p| orient(p0, p1, p) == Orientation::Collinear)
-        {
-            return Err(AgriError::field(
-                "zero-area ring (all vertices on one line)",
-                label,
-            ));
+        if pts.iter().all(|&p| orient(p0, p1, p) == Orientation::Collinear) {
+            return Err(AgriError::field("zero-area ring (all vertices on one line)", label));
         }
     }
     Ok(InRing { pts, index, label })
@@ -767,10 +620,7 @@ fn prepare_ring(positions: &[Position], label: String, crs: Crs) -> Result<InRin
 /// Input coordinates to local metres (`-0.0` made `0.0`), refusing points far from the origin.
 fn to_local(frame: &LocalFrame, c: Coord<f64>, loc: &str) -> Result<Coord<f64>> {
     let l = frame.to_local(c);
-    let l = Coord {
-        x: l.x + 0.0,
-        y: l.y + 0.0,
-    };
+    let l = Coord { x: l.x + 0.0, y: l.y + 0.0 };
     if frame.is_geodetic() {
         let d = l.x.hypot(l.y);
         if !d.is_finite() || d > MAX_FRAME_RADIUS_M {
@@ -796,9 +646,5 @@ fn project_ring(frame: &LocalFrame, r: &InRing) -> Result<Ring> {
     }
     let mut index = r.index.clone();
     remove_repeats(&mut pts, &mut index);
-    Ok(Ring {
-        pts,
-        label: r.label.clone(),
-        input_index: index,
-    })
+    Ok(Ring { pts, label: r.label.clone(), input_index: index })
 }

@@ -33,19 +33,9 @@ pub(crate) fn parse_json(text: &str) -> Result<Value> {
 
 fn json_error(e: &serde_json::Error) -> AgriError {
     let msg = e.to_string();
-    let msg = msg
-        .rsplit_once(" at line ")
-        .map(|(m, _)| m.to_string())
-        .unwrap_or(msg);
-    let hint = if msg.contains("out of range") {
-        " (a number too large: infinite)"
-    } else {
-        ""
-    };
-    AgriError::field(
-        format!("not JSON: {msg}{hint}"),
-        format!("line {}, column {}", e.line(), e.column()),
-    )
+    let msg = msg.rsplit_once(" at line ").map(|(m, _)| m.to_string()).unwrap_or(msg);
+    let hint = if msg.contains("out of range") { " (a number too large: infinite)" } else { "" };
+    AgriError::field(format!("not JSON: {msg}{hint}"), format!("line {}, column {}", e.line(), e.column()))
 }
 
 /// The original token when `v` is a tagged non-finite number.
@@ -67,11 +57,7 @@ fn is_nonfinite(token: &str) -> bool {
     if matches!(t.as_str(), "nan" | "inf" | "infinity") {
         return true;
     }
-    let starts_numeric = token
-        .trim_start_matches('-')
-        .bytes()
-        .next()
-        .is_some_and(|b| b.is_ascii_digit());
+    let starts_numeric = token.trim_start_matches('-').bytes().next().is_some_and(|b| b.is_ascii_digit());
     starts_numeric && token.parse::<f64>().is_ok_and(|x| !x.is_finite())
 }
 
@@ -128,9 +114,7 @@ fn tag_nonfinite(text: &str) -> Option<String> {
 /// Names a ring for messages: `feature 0 (field), polygon 1, interior ring 2`. `polygon` is
 /// `Some` for the parts of a MultiPolygon; ring 0 is the exterior, ring k > 0 `interior ring k`.
 pub(crate) fn ring_label(base: &str, polygon: Option<usize>, ring: usize) -> String {
-    let poly = polygon
-        .map(|p| format!(", polygon {p}"))
-        .unwrap_or_default();
+    let poly = polygon.map(|p| format!(", polygon {p}")).unwrap_or_default();
     if ring == 0 {
         format!("{base}{poly}, exterior ring")
     } else {
@@ -141,12 +125,9 @@ pub(crate) fn ring_label(base: &str, polygon: Option<usize>, ring: usize) -> Str
 /// Checks the `coordinates` of a Point, Polygon or MultiPolygon geometry object: nested arrays of
 /// the right depth, each position holding at least two numbers. `base` names the feature.
 pub(crate) fn check_coordinates(geometry: &Value, gtype: &str, base: &str) -> Result<()> {
-    let coords = geometry.get("coordinates").ok_or_else(|| {
-        AgriError::field(
-            format!("{gtype} has no \"coordinates\" member"),
-            base.to_string(),
-        )
-    })?;
+    let coords = geometry
+        .get("coordinates")
+        .ok_or_else(|| AgriError::field(format!("{gtype} has no \"coordinates\" member"), base.to_string()))?;
     match gtype {
         "Point" => check_position(coords, &format!("{base}, point")),
         "Polygon" => check_polygon(coords, base, None),
@@ -162,8 +143,7 @@ pub(crate) fn check_coordinates(geometry: &Value, gtype: &str, base: &str) -> Re
 }
 
 fn as_array<'a>(v: &'a Value, what: &str, location: &str) -> Result<&'a Vec<Value>> {
-    v.as_array()
-        .ok_or_else(|| AgriError::field(format!("{what} must be an array"), location.to_string()))
+    v.as_array().ok_or_else(|| AgriError::field(format!("{what} must be an array"), location.to_string()))
 }
 
 fn check_polygon(v: &Value, base: &str, polygon: Option<usize>) -> Result<()> {
@@ -195,16 +175,10 @@ fn check_position(v: &Value, location: &str) -> Result<()> {
     }
     for n in nums {
         if let Some(tok) = nonfinite_token(n) {
-            return Err(AgriError::field(
-                nonfinite_problem(tok),
-                location.to_string(),
-            ));
+            return Err(AgriError::field(nonfinite_problem(tok), location.to_string()));
         }
         if !n.is_number() {
-            return Err(AgriError::field(
-                format!("coordinate is not a number ({n})"),
-                location.to_string(),
-            ));
+            return Err(AgriError::field(format!("coordinate is not a number ({n})"), location.to_string()));
         }
     }
     Ok(())
@@ -239,13 +213,7 @@ mod tests {
 
     #[test]
     fn ring_labels() {
-        assert_eq!(
-            ring_label("feature 0 (field)", None, 0),
-            "feature 0 (field), exterior ring"
-        );
-        assert_eq!(
-            ring_label("feature 0 (field)", Some(1), 2),
-            "feature 0 (field), polygon 1, interior ring 2"
-        );
+        assert_eq!(ring_label("feature 0 (field)", None, 0), "feature 0 (field), exterior ring");
+        assert_eq!(ring_label("feature 0 (field)", Some(1), 2), "feature 0 (field), polygon 1, interior ring 2");
     }
 }

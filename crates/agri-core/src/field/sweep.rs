@@ -51,16 +51,8 @@ pub(crate) fn meet(p1: Coord<f64>, p2: Coord<f64>, q1: Coord<f64>, q2: Coord<f64
     if o1 == col && o2 == col && o3 == col && o4 == col {
         let (pa, pb) = sorted(p1, p2);
         let (qa, qb) = sorted(q1, q2);
-        let lo = if lex_cmp(pa, qa) == Ordering::Greater {
-            pa
-        } else {
-            qa
-        };
-        let hi = if lex_cmp(pb, qb) == Ordering::Less {
-            pb
-        } else {
-            qb
-        };
+        let lo = if lex_cmp(pa, qa) == Ordering::Greater { pa } else { qa };
+        let hi = if lex_cmp(pb, qb) == Ordering::Less { pb } else { qb };
         return match lex_cmp(lo, hi) {
             Ordering::Less => Meet::Overlap,
             Ordering::Equal => Meet::Point,
@@ -188,10 +180,7 @@ pub(crate) fn find_self_intersection(ring: &[Coord<f64>]) -> Sweep {
             return Sweep::Inconsistent;
         };
         let below = status.range(..*s).next_back().copied();
-        let above = status
-            .range((Bound::Excluded(*s), Bound::Unbounded))
-            .next()
-            .copied();
+        let above = status.range((Bound::Excluded(*s), Bound::Unbounded)).next().copied();
         if kind == 0 {
             if !status.remove(s) {
                 return Sweep::Inconsistent;

@@ -48,19 +48,11 @@ impl Ring {
     #[cfg(test)]
     pub(crate) fn new(pts: Vec<Coord<f64>>, label: String) -> Self {
         let input_index = (0..pts.len()).collect();
-        Ring {
-            pts,
-            label,
-            input_index,
-        }
+        Ring { pts, label, input_index }
     }
 
     fn at_vertex(&self, i: usize) -> String {
-        format!(
-            "{}, vertex {}",
-            self.label,
-            self.input_index.get(i).copied().unwrap_or(i)
-        )
+        format!("{}, vertex {}", self.label, self.input_index.get(i).copied().unwrap_or(i))
     }
 
     fn input_vertex(&self, i: usize) -> usize {
@@ -181,43 +173,28 @@ pub fn validate_field(field: &Field) -> Result<()> {
     for (k, poly) in field.boundary.0.iter().enumerate() {
         let label = format!("boundary part {k}");
         if !poly.interiors().is_empty() {
-            return Err(AgriError::field(
-                "boundary part has interior rings (holes belong in Field.obstacles)",
-                label,
-            ));
+            return Err(AgriError::field("boundary part has interior rings (holes belong in Field.obstacles)", label));
         }
-        rings.parts.push(Part {
-            exterior: ring_of(&poly.exterior().0, format!("{label}, exterior ring")),
-            holes: vec![],
-        });
+        rings
+            .parts
+            .push(Part { exterior: ring_of(&poly.exterior().0, format!("{label}, exterior ring")), holes: vec![] });
     }
     for ob in &field.obstacles {
         match &ob.shape {
-            ObstacleShape::Polygon(p) => rings.zones.push(Zone::Polygon(
-                ZoneKind::Obstacle,
-                ring_of(&p.exterior().0, ob.source.clone()),
-            )),
+            ObstacleShape::Polygon(p) => {
+                rings.zones.push(Zone::Polygon(ZoneKind::Obstacle, ring_of(&p.exterior().0, ob.source.clone())))
+            }
             ObstacleShape::Circle { centre, radius } => {
                 if !(centre.x.is_finite() && centre.y.is_finite()) {
-                    return Err(AgriError::field(
-                        "circle centre is NaN or infinite",
-                        ob.source.clone(),
-                    ));
+                    return Err(AgriError::field("circle centre is NaN or infinite", ob.source.clone()));
                 }
                 check_radius(*radius, &ob.source)?;
-                rings.zones.push(Zone::Circle {
-                    centre: *centre,
-                    radius: *radius,
-                    label: ob.source.clone(),
-                });
+                rings.zones.push(Zone::Circle { centre: *centre, radius: *radius, label: ob.source.clone() });
             }
         }
     }
     for (k, p) in field.no_spray.iter().enumerate() {
-        rings.zones.push(Zone::Polygon(
-            ZoneKind::NoSpray,
-            ring_of(&p.exterior().0, format!("no-spray zone {k}")),
-        ));
+        rings.zones.push(Zone::Polygon(ZoneKind::NoSpray, ring_of(&p.exterior().0, format!("no-spray zone {k}"))));
     }
     validate_rings(&rings)
 }
@@ -230,13 +207,13 @@ pub(crate) fn check_radius(radius: f64, location: &str) -> Result<()> {
     }
     let max = crate::field::geojson_in::MAX_LOCAL_COORD_M;
     if radius > max {
-        return Err(AgriError::field(format!("radius_m {radius} is more than {max:e} m: not a pole or a tree"), location));
-    }
-    if radius <= 0.0 {
         return Err(AgriError::field(
-            format!("radius_m must be positive (got {radius})"),
+            format!("radius_m {radius} is more than {max:e} m: not a pole or a tree"),
             location,
         ));
+    }
+    if radius <= 0.0 {
+        return Err(AgriError::field(format!("radius_m must be positive (got {radius})"), location));
     }
     Ok(())
 }
@@ -245,11 +222,7 @@ fn ring_of(closed: &[Coord<f64>], label: String) -> Ring {
     let mut pts = closed.to_vec();
     let mut index: Vec<usize> = (0..pts.len()).collect();
     remove_repeats(&mut pts, &mut index);
-    Ring {
-        pts,
-        label,
-        input_index: index,
-    }
+    Ring { pts, label, input_index: index }
 }
 
 /// Validates every ring, then the relations between rings.
@@ -274,34 +247,19 @@ pub(crate) fn validate_rings(f: &FieldRings) -> Result<()> {
 /// Checks one ring (local metres, open, without consecutive duplicates).
 pub(crate) fn check_ring(r: &Ring) -> Result<()> {
     let pts = &r.pts;
-    if let Some(i) = pts
-        .iter()
-        .position(|p| !(p.x.is_finite() && p.y.is_finite()))
-    {
-        return Err(AgriError::field(
-            "coordinate is NaN or infinite",
-            r.at_vertex(i),
-        ));
+    if let Some(i) = pts.iter().position(|p| !(p.x.is_finite() && p.y.is_finite())) {
+        return Err(AgriError::field("coordinate is NaN or infinite", r.at_vertex(i)));
     }
     let mut order: Vec<usize> = (0..pts.len()).collect();
     order.sort_by(|&a, &b| lex_cmp(pts[a], pts[b]).then(a.cmp(&b)));
     let distinct = 1 + order.windows(2).filter(|w| pts[w[0]] != pts[w[1]]).count();
     if pts.len() < 3 || distinct < 3 {
         let d = if pts.is_empty() { 0 } else { distinct };
-        return Err(AgriError::field(
-            format!("fewer than 3 distinct vertices ({d})"),
-            r.label.clone(),
-        ));
+        return Err(AgriError::field(format!("fewer than 3 distinct vertices ({d})"), r.label.clone()));
     }
     let (p0, p1) = (pts[0], pts[1]);
-    if pts
-        .iter()
-        .all(|&p| orient(p0, p1, p) == Orientation::Collinear)
-    {
-        return Err(AgriError::field(
-            "zero-area ring (all vertices on one line)",
-            r.label.clone(),
-        ));
+    if pts.iter().all(|&p| orient(p0, p1, p) == Orientation::Collinear) {
+        return Err(AgriError::field("zero-area ring (all vertices on one line)", r.label.clone()));
     }
     if let Some(w) = order.windows(2).find(|w| pts[w[0]] == pts[w[1]]) {
         let (i, j) = (w[0].min(w[1]), w[0].max(w[1]));
@@ -321,28 +279,22 @@ pub(crate) fn check_ring(r: &Ring) -> Result<()> {
         Sweep::Contact(a, b) => {
             return Err(AgriError::field(
                 format!(
-                "self-intersecting ring: edge from vertex {} to {} meets edge from vertex {} to {}",
-                r.input_vertex(a),
-                r.input_vertex((a + 1) % n),
-                r.input_vertex(b),
-                r.input_vertex((b + 1) % n)
-            ),
+                    "self-intersecting ring: edge from vertex {} to {} meets edge from vertex {} to {}",
+                    r.input_vertex(a),
+                    r.input_vertex((a + 1) % n),
+                    r.input_vertex(b),
+                    r.input_vertex((b + 1) % n)
+                ),
                 r.at_vertex(a),
             ))
         }
         Sweep::Inconsistent => {
-            return Err(AgriError::Internal(format!(
-                "self-intersection sweep inconsistent on {}",
-                r.label
-            )))
+            return Err(AgriError::Internal(format!("self-intersection sweep inconsistent on {}", r.label)))
         }
     }
     let area = r.signed_area().abs();
     if area <= ZERO_AREA_M2 {
-        return Err(AgriError::field(
-            format!("zero-area ring ({area:.3e} m²)"),
-            r.label.clone(),
-        ));
+        return Err(AgriError::field(format!("zero-area ring ({area:.3e} m²)"), r.label.clone()));
     }
     Ok(())
 }
@@ -357,14 +309,8 @@ struct BBox {
 impl BBox {
     fn of(pts: &[Coord<f64>]) -> BBox {
         let mut b = BBox {
-            min: Coord {
-                x: f64::INFINITY,
-                y: f64::INFINITY,
-            },
-            max: Coord {
-                x: f64::NEG_INFINITY,
-                y: f64::NEG_INFINITY,
-            },
+            min: Coord { x: f64::INFINITY, y: f64::INFINITY },
+            max: Coord { x: f64::NEG_INFINITY, y: f64::NEG_INFINITY },
         };
         for p in pts {
             b.min.x = b.min.x.min(p.x);
@@ -377,22 +323,13 @@ impl BBox {
 
     fn grown(&self, d: f64) -> BBox {
         BBox {
-            min: Coord {
-                x: self.min.x - d,
-                y: self.min.y - d,
-            },
-            max: Coord {
-                x: self.max.x + d,
-                y: self.max.y + d,
-            },
+            min: Coord { x: self.min.x - d, y: self.min.y - d },
+            max: Coord { x: self.max.x + d, y: self.max.y + d },
         }
     }
 
     fn overlaps(&self, o: &BBox) -> bool {
-        self.min.x <= o.max.x
-            && o.min.x <= self.max.x
-            && self.min.y <= o.max.y
-            && o.min.y <= self.max.y
+        self.min.x <= o.max.x && o.min.x <= self.max.x && self.min.y <= o.max.y && o.min.y <= self.max.y
     }
 }
 
@@ -436,10 +373,7 @@ fn check_relations(f: &FieldRings) -> Result<()> {
     for (p, part) in f.parts.iter().enumerate() {
         for h in &part.holes {
             if separate(&h.polygon_ccw(), &h.bbox(), &exteriors[p], &ext_boxes[p]) {
-                return Err(AgriError::field(
-                    "hole wholly outside the field's exterior ring",
-                    h.label.clone(),
-                ));
+                return Err(AgriError::field("hole wholly outside the field's exterior ring", h.label.clone()));
             }
         }
     }
@@ -452,10 +386,7 @@ fn check_relations(f: &FieldRings) -> Result<()> {
         let a = overlap_area(&hole_polys[i], &hole_polys[j]);
         if a > OVERLAP_AREA_M2 {
             return Err(AgriError::field(
-                format!(
-                    "holes overlap ({a:.3} m² in common with {})",
-                    holes[i].label
-                ),
+                format!("holes overlap ({a:.3} m² in common with {})", holes[i].label),
                 holes[j].label.clone(),
             ));
         }
@@ -482,32 +413,18 @@ fn check_relations(f: &FieldRings) -> Result<()> {
         match z {
             Zone::Polygon(kind, r) => {
                 let (zp, zb) = (r.polygon_ccw(), r.bbox());
-                if exteriors
-                    .iter()
-                    .zip(&ext_boxes)
-                    .all(|(e, eb)| separate(&zp, &zb, e, eb))
-                {
-                    return Err(AgriError::field(
-                        format!("{} wholly outside the field", kind.name()),
-                        r.label.clone(),
-                    ));
+                if exteriors.iter().zip(&ext_boxes).all(|(e, eb)| separate(&zp, &zb, e, eb)) {
+                    return Err(AgriError::field(format!("{} wholly outside the field", kind.name()), r.label.clone()));
                 }
             }
-            Zone::Circle {
-                centre,
-                radius,
-                label,
-            } => {
+            Zone::Circle { centre, radius, label } => {
                 let c = Point::from(*centre);
                 let near = exteriors.iter().any(|e| {
                     let d: f64 = Euclidean.distance(&c, e);
                     d <= *radius + TOUCH_DISTANCE_M
                 });
                 if !near {
-                    return Err(AgriError::field(
-                        "obstacle wholly outside the field",
-                        label.clone(),
-                    ));
+                    return Err(AgriError::field("obstacle wholly outside the field", label.clone()));
                 }
             }
         }
@@ -520,17 +437,11 @@ mod tests {
     use super::*;
 
     fn ring(pts: &[(f64, f64)], label: &str) -> Ring {
-        Ring::new(
-            pts.iter().map(|&(x, y)| Coord { x, y }).collect(),
-            label.to_string(),
-        )
+        Ring::new(pts.iter().map(|&(x, y)| Coord { x, y }).collect(), label.to_string())
     }
 
     fn square(x0: f64, y0: f64, s: f64, label: &str) -> Ring {
-        ring(
-            &[(x0, y0), (x0 + s, y0), (x0 + s, y0 + s), (x0, y0 + s)],
-            label,
-        )
+        ring(&[(x0, y0), (x0 + s, y0), (x0 + s, y0 + s), (x0, y0 + s)], label)
     }
 
     fn problem(e: AgriError) -> (String, String) {
@@ -560,117 +471,59 @@ mod tests {
         let (p, l) = problem(check_ring(&ring(&[(0., 0.), (1., 0.), (2., 0.)], "r")).unwrap_err());
         assert!(p.contains("zero-area"), "{p}");
         assert_eq!(l, "r");
-        let (p, l) =
-            problem(check_ring(&ring(&[(0., 0.), (1., 1.), (1., 0.), (0., 1.)], "r")).unwrap_err());
+        let (p, l) = problem(check_ring(&ring(&[(0., 0.), (1., 1.), (1., 0.), (0., 1.)], "r")).unwrap_err());
         assert!(p.contains("self-intersecting"), "{p}");
         assert_eq!(l, "r, vertex 0");
-        let pinch = ring(
-            &[(0., 0.), (1., 1.), (2., 0.), (2., 2.), (1., 1.), (0., 2.)],
-            "r",
-        );
+        let pinch = ring(&[(0., 0.), (1., 1.), (2., 0.), (2., 2.), (1., 1.), (0., 2.)], "r");
         let (p, l) = problem(check_ring(&pinch).unwrap_err());
         assert!(p.contains("touches itself"), "{p}");
         assert_eq!(l, "r, vertex 1");
         let tiny = ring(&[(0., 0.), (1e-3, 0.), (1e-3, 1e-4)], "t");
-        assert!(problem(check_ring(&tiny).unwrap_err())
-            .0
-            .contains("zero-area"));
+        assert!(problem(check_ring(&tiny).unwrap_err()).0.contains("zero-area"));
     }
 
     #[test]
     fn relations() {
         let ext = square(0.0, 0.0, 100.0, "ext");
         let mk = |holes: Vec<Ring>, zones: Vec<Zone>| FieldRings {
-            parts: vec![Part {
-                exterior: ext.clone(),
-                holes,
-            }],
+            parts: vec![Part { exterior: ext.clone(), holes }],
             zones,
         };
         assert!(
-            validate_rings(&mk(
-                vec![square(10., 10., 5., "h1"), square(15., 10., 5., "h2")],
-                vec![]
-            ))
-            .is_ok(),
+            validate_rings(&mk(vec![square(10., 10., 5., "h1"), square(15., 10., 5., "h2")], vec![])).is_ok(),
             "touching holes"
         );
         let (p, l) = problem(
-            validate_rings(&mk(
-                vec![square(10., 10., 5., "h1"), square(12., 10., 5., "h2")],
-                vec![],
-            ))
-            .unwrap_err(),
+            validate_rings(&mk(vec![square(10., 10., 5., "h1"), square(12., 10., 5., "h2")], vec![])).unwrap_err(),
         );
         assert!(p.contains("holes overlap") && p.contains("h1"), "{p}");
         assert_eq!(l, "h2");
-        let (p, l) =
-            problem(validate_rings(&mk(vec![square(200., 10., 5., "h")], vec![])).unwrap_err());
+        let (p, l) = problem(validate_rings(&mk(vec![square(200., 10., 5., "h")], vec![])).unwrap_err());
         assert!(p.contains("wholly outside"), "{p}");
         assert_eq!(l, "h");
-        assert!(
-            validate_rings(&mk(vec![square(95., 10., 10., "h")], vec![])).is_ok(),
-            "partly outside"
-        );
+        assert!(validate_rings(&mk(vec![square(95., 10., 10., "h")], vec![])).is_ok(), "partly outside");
         let z = Zone::Polygon(ZoneKind::NoSpray, square(100., 0., 5., "z"));
-        assert!(
-            validate_rings(&mk(vec![], vec![z])).is_ok(),
-            "touching from outside"
-        );
+        assert!(validate_rings(&mk(vec![], vec![z])).is_ok(), "touching from outside");
         let z = Zone::Polygon(ZoneKind::NoSpray, square(100.001, 0., 5., "z"));
         let (p, l) = problem(validate_rings(&mk(vec![], vec![z])).unwrap_err());
         assert!(p.contains("no-spray zone wholly outside"), "{p}");
         assert_eq!(l, "z");
-        let c = Zone::Circle {
-            centre: Coord { x: 101.0, y: 50.0 },
-            radius: 2.0,
-            label: "c".into(),
-        };
+        let c = Zone::Circle { centre: Coord { x: 101.0, y: 50.0 }, radius: 2.0, label: "c".into() };
         assert!(validate_rings(&mk(vec![], vec![c])).is_ok());
-        let c = Zone::Circle {
-            centre: Coord { x: 103.0, y: 50.0 },
-            radius: 2.0,
-            label: "c".into(),
-        };
-        assert_eq!(
-            problem(validate_rings(&mk(vec![], vec![c])).unwrap_err()).1,
-            "c"
-        );
+        let c = Zone::Circle { centre: Coord { x: 103.0, y: 50.0 }, radius: 2.0, label: "c".into() };
+        assert_eq!(problem(validate_rings(&mk(vec![], vec![c])).unwrap_err()).1, "c");
     }
 
     #[test]
     fn parts_must_not_overlap() {
-        let a = Part {
-            exterior: square(0., 0., 100., "a"),
-            holes: vec![square(10., 10., 50., "a hole")],
-        };
-        let island = Part {
-            exterior: square(20., 20., 10., "island"),
-            holes: vec![],
-        };
-        let (p, l) = problem(
-            validate_rings(&FieldRings {
-                parts: vec![a.clone(), island],
-                zones: vec![],
-            })
-            .unwrap_err(),
-        );
-        assert!(
-            p.contains("field parts overlap") && p.contains("hole"),
-            "{p}"
-        );
+        let a = Part { exterior: square(0., 0., 100., "a"), holes: vec![square(10., 10., 50., "a hole")] };
+        let island = Part { exterior: square(20., 20., 10., "island"), holes: vec![] };
+        let (p, l) =
+            problem(validate_rings(&FieldRings { parts: vec![a.clone(), island], zones: vec![] }).unwrap_err());
+        assert!(p.contains("field parts overlap") && p.contains("hole"), "{p}");
         assert_eq!(l, "island");
-        let b = Part {
-            exterior: square(90., 90., 50., "b"),
-            holes: vec![],
-        };
-        let (p, l) = problem(
-            validate_rings(&FieldRings {
-                parts: vec![a, b],
-                zones: vec![],
-            })
-            .unwrap_err(),
-        );
+        let b = Part { exterior: square(90., 90., 50., "b"), holes: vec![] };
+        let (p, l) = problem(validate_rings(&FieldRings { parts: vec![a, b], zones: vec![] }).unwrap_err());
         assert!(p.contains("field parts overlap"), "{p}");
         assert_eq!(l, "b");
     }

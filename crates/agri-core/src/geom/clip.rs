@@ -14,7 +14,8 @@ fn clip_ring(ring: &[Coord<f64>], rect: Rect<f64>) -> Vec<Coord<f64>> {
     };
     // A ring wholly inside or wholly outside the rectangle is what the four passes would give,
     // found with one scan and no allocation: the region cut for one cell is mostly such rings.
-    let (mut bl, mut bh) = (Coord { x: f64::INFINITY, y: f64::INFINITY }, Coord { x: f64::NEG_INFINITY, y: f64::NEG_INFINITY });
+    let (mut bl, mut bh) =
+        (Coord { x: f64::INFINITY, y: f64::INFINITY }, Coord { x: f64::NEG_INFINITY, y: f64::NEG_INFINITY });
     let mut finite = true;
     for p in open {
         finite &= p.x.is_finite() && p.y.is_finite();
@@ -128,7 +129,8 @@ mod tests {
         // Across a side: cut there.
         let across = clip_ring(&sq(8.0, 2.0, 4.0).0, r);
         assert!(across.iter().all(|p| p.x <= 10.0) && across.iter().any(|p| p.x == 10.0), "{across:?}");
-        let poly = MultiPolygon::new(vec![Polygon::new(sq(-5.0, -5.0, 30.0), vec![inside.clone(), sq(40.0, 40.0, 1.0)])]);
+        let poly =
+            MultiPolygon::new(vec![Polygon::new(sq(-5.0, -5.0, 30.0), vec![inside.clone(), sq(40.0, 40.0, 1.0)])]);
         let c = clip_to_rect(&poly, r);
         assert_eq!(c.0.len(), 1);
         assert_eq!(c.0[0].interiors().len(), 1, "the hole outside the rectangle is dropped");

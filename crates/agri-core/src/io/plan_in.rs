@@ -81,8 +81,7 @@ pub struct PlanDoc {
 /// # Ok::<(), agri_core::AgriError>(())
 /// ```
 pub fn parse_plan_geojson(text: &str, frame: &LocalFrame) -> Result<PlanDoc> {
-    let doc: Value = serde_json::from_str(text)
-        .map_err(|e| AgriError::field(format!("not JSON: {e}"), "plan"))?;
+    let doc: Value = serde_json::from_str(text).map_err(|e| AgriError::field(format!("not JSON: {e}"), "plan"))?;
     let mut plan = PlanDoc::default();
     let features: Vec<&Value> = match doc.get("type").and_then(Value::as_str) {
         Some("FeatureCollection") => {
@@ -93,29 +92,18 @@ pub fn parse_plan_geojson(text: &str, frame: &LocalFrame) -> Result<PlanDoc> {
                     _ => return Err(AgriError::field("properties is not an object", "plan")),
                 }
             }
-            plan.width_m = opt_number(&plan.properties, "width_m")
-                .map_err(|p| AgriError::field(p, "plan properties"))?;
+            plan.width_m =
+                opt_number(&plan.properties, "width_m").map_err(|p| AgriError::field(p, "plan properties"))?;
             match doc.get("features") {
                 Some(Value::Array(a)) => a.iter().collect(),
-                _ => {
-                    return Err(AgriError::field(
-                        "a FeatureCollection needs a features array",
-                        "plan",
-                    ))
-                }
+                _ => return Err(AgriError::field("a FeatureCollection needs a features array", "plan")),
             }
         }
         Some("Feature") => vec![&doc],
-        _ => {
-            return Err(AgriError::field(
-                "not a GeoJSON FeatureCollection or Feature",
-                "plan",
-            ))
-        }
+        _ => return Err(AgriError::field("not a GeoJSON FeatureCollection or Feature", "plan")),
     };
     for (n, f) in features.into_iter().enumerate() {
-        feature(&mut plan, f, frame)
-            .map_err(|problem| AgriError::field(problem, format!("plan feature {n}")))?;
+        feature(&mut plan, f, frame).map_err(|problem| AgriError::field(problem, format!("plan feature {n}")))?;
     }
     Ok(plan)
 }
@@ -155,9 +143,7 @@ fn feature(plan: &mut PlanDoc, f: &Value, frame: &LocalFrame) -> std::result::Re
         _ => return Err("the feature has no geometry object".into()),
     };
     let gtype = geometry.get("type").and_then(Value::as_str).unwrap_or("");
-    let coords = geometry
-        .get("coordinates")
-        .ok_or("the geometry has no coordinates")?;
+    let coords = geometry.get("coordinates").ok_or("the geometry has no coordinates")?;
     match kind {
         Kind::Path(kind) => {
             let vehicle = opt_u32(props, "vehicle")?.unwrap_or(0);
@@ -176,12 +162,7 @@ fn feature(plan: &mut PlanDoc, f: &Value, frame: &LocalFrame) -> std::result::Re
                     ))
                 }
             };
-            plan.lines.extend(parts.into_iter().map(|line| PathLine {
-                kind,
-                vehicle,
-                line,
-                width_m,
-            }));
+            plan.lines.extend(parts.into_iter().map(|line| PathLine { kind, vehicle, line, width_m }));
         }
         Kind::Waypoint => {
             if gtype != "Point" {
@@ -217,17 +198,13 @@ fn feature(plan: &mut PlanDoc, f: &Value, frame: &LocalFrame) -> std::result::Re
 
 /// `v` as an array, or a message naming `what`.
 fn array<'a>(v: &'a Value, what: &str) -> std::result::Result<&'a Vec<Value>, String> {
-    v.as_array()
-        .ok_or_else(|| format!("{what} is not an array"))
+    v.as_array().ok_or_else(|| format!("{what} is not an array"))
 }
 
 /// A position mapped to local metres.
 fn position(v: &Value, frame: &LocalFrame) -> std::result::Result<Coord<f64>, String> {
     let a = array(v, "a position")?;
-    let (Some(x), Some(y)) = (
-        a.first().and_then(Value::as_f64),
-        a.get(1).and_then(Value::as_f64),
-    ) else {
+    let (Some(x), Some(y)) = (a.first().and_then(Value::as_f64), a.get(1).and_then(Value::as_f64)) else {
         return Err(format!("position {v} is not [x, y]"));
     };
     if !x.is_finite() || !y.is_finite() {
@@ -256,10 +233,7 @@ fn positions(v: &Value, frame: &LocalFrame) -> std::result::Result<Vec<Coord<f64
 fn line(v: &Value, frame: &LocalFrame) -> std::result::Result<LineString<f64>, String> {
     let pts = positions(v, frame)?;
     if pts.len() < 2 {
-        return Err(format!(
-            "a LineString needs at least 2 positions, it has {}",
-            pts.len()
-        ));
+        return Err(format!("a LineString needs at least 2 positions, it has {}", pts.len()));
     }
     Ok(LineString::new(pts))
 }
@@ -270,10 +244,7 @@ fn polygon(v: &Value, frame: &LocalFrame) -> std::result::Result<Polygon<f64>, S
     for (i, r) in array(v, "Polygon coordinates")?.iter().enumerate() {
         let pts = positions(r, frame).map_err(|e| format!("ring {i}: {e}"))?;
         if pts.len() < 3 {
-            return Err(format!(
-                "ring {i} needs at least 3 positions, it has {}",
-                pts.len()
-            ));
+            return Err(format!("ring {i} needs at least 3 positions, it has {}", pts.len()));
         }
         rings.push(LineString::new(pts));
     }
@@ -286,11 +257,7 @@ fn polygon(v: &Value, frame: &LocalFrame) -> std::result::Result<Polygon<f64>, S
 fn opt_number(props: &Map<String, Value>, key: &str) -> std::result::Result<Option<f64>, String> {
     match props.get(key) {
         None | Some(Value::Null) => Ok(None),
-        Some(v) => v
-            .as_f64()
-            .filter(|x| x.is_finite())
-            .map(Some)
-            .ok_or_else(|| format!("{key} {v} is not a number")),
+        Some(v) => v.as_f64().filter(|x| x.is_finite()).map(Some).ok_or_else(|| format!("{key} {v} is not a number")),
     }
 }
 
@@ -344,33 +311,18 @@ mod tests {
         "#);
         let plan = parse_plan_geojson(&text, &LocalFrame::Local).unwrap_or_default();
         assert_eq!(plan.width_m, Some(4.0));
-        assert_eq!(
-            plan.properties.get("algorithm").and_then(Value::as_str),
-            Some("x")
-        );
+        assert_eq!(plan.properties.get("algorithm").and_then(Value::as_str), Some("x"));
         assert_eq!(plan.lines.len(), 3);
         let l0 = &plan.lines[0];
-        assert_eq!(
-            (l0.kind, l0.vehicle, l0.width_m),
-            (SegmentKind::Spray, 0, Some(6.0))
-        );
+        assert_eq!((l0.kind, l0.vehicle, l0.width_m), (SegmentKind::Spray, 0, Some(6.0)));
         assert_eq!(l0.line.0[1], Coord { x: 0.0, y: 10.0 });
         let l2 = &plan.lines[2];
-        assert_eq!(
-            (l2.kind, l2.vehicle, l2.width_m, l2.line.0.len()),
-            (SegmentKind::Transit, 2, Some(4.0), 3)
-        );
+        assert_eq!((l2.kind, l2.vehicle, l2.width_m, l2.line.0.len()), (SegmentKind::Transit, 2, Some(4.0), 3));
         assert_eq!(plan.waypoints.len(), 2);
         let w = &plan.waypoints[0];
-        assert_eq!(
-            (w.vehicle, w.seq, w.spray, w.speed_mps, w.t_s),
-            (1, 7, true, Some(5.0), Some(12.5))
-        );
+        assert_eq!((w.vehicle, w.seq, w.spray, w.speed_mps, w.t_s), (1, 7, true, Some(5.0), Some(12.5)));
         let w = &plan.waypoints[1];
-        assert_eq!(
-            (w.vehicle, w.seq, w.spray, w.speed_mps, w.t_s),
-            (0, 1, false, None, None)
-        );
+        assert_eq!((w.vehicle, w.seq, w.spray, w.speed_mps, w.t_s), (0, 1, false, None, None));
         assert_eq!(w.pos, Coord { x: 1.0, y: 2.0 });
         assert_eq!(plan.cells.len(), 2);
         assert_eq!((plan.cells[0].0, plan.cells[1].0), (3, 1));
@@ -382,9 +334,7 @@ mod tests {
     fn single_feature_and_geodetic_frame() {
         let text = r#"{"type": "Feature", "properties": {"kind": "turn"},
             "geometry": {"type": "LineString", "coordinates": [[10, 50], [10.001, 50]]}}"#;
-        let frame = LocalFrame::Geodetic {
-            origin: [10.0, 50.0],
-        };
+        let frame = LocalFrame::Geodetic { origin: [10.0, 50.0] };
         let plan = parse_plan_geojson(text, &frame).unwrap_or_default();
         assert_eq!(plan.lines.len(), 1);
         let end = plan.lines[0].line.0[1];
@@ -405,14 +355,8 @@ mod tests {
         for bad in [
             spray(r#"{"type": "Point", "coordinates": [0, 0]}"#, ""),
             spray(r#"{"type": "LineString", "coordinates": [[0, 0]]}"#, ""),
-            spray(
-                r#"{"type": "LineString", "coordinates": [[0, "a"], [1, 1]]}"#,
-                "",
-            ),
-            spray(
-                r#"{"type": "LineString", "coordinates": [[0], [1, 1]]}"#,
-                "",
-            ),
+            spray(r#"{"type": "LineString", "coordinates": [[0, "a"], [1, 1]]}"#, ""),
+            spray(r#"{"type": "LineString", "coordinates": [[0], [1, 1]]}"#, ""),
             spray(r#"{"type": "LineString"}"#, ""),
             spray("null", ""),
             spray(ls, r#", "vehicle": -1"#),
@@ -422,33 +366,21 @@ mod tests {
         ] {
             assert_eq!(err_location(&bad), "plan feature 1", "{bad}");
         }
-        let wp = fc(
-            r#"{"type": "Feature", "properties": {"kind": "waypoint", "seq": -3},
-            "geometry": {"type": "Point", "coordinates": [0, 0]}}"#,
-        );
+        let wp = fc(r#"{"type": "Feature", "properties": {"kind": "waypoint", "seq": -3},
+            "geometry": {"type": "Point", "coordinates": [0, 0]}}"#);
         assert_eq!(err_location(&wp), "plan feature 0");
-        let wp = fc(
-            r#"{"type": "Feature", "properties": {"kind": "waypoint", "spray": 1},
-            "geometry": {"type": "Point", "coordinates": [0, 0]}}"#,
-        );
+        let wp = fc(r#"{"type": "Feature", "properties": {"kind": "waypoint", "spray": 1},
+            "geometry": {"type": "Point", "coordinates": [0, 0]}}"#);
         assert_eq!(err_location(&wp), "plan feature 0");
         let cell = fc(r#"{"type": "Feature", "properties": {"kind": "cell"},
             "geometry": {"type": "Polygon", "coordinates": [[[0, 0], [1, 0]]]}}"#);
         assert_eq!(err_location(&cell), "plan feature 0");
-        for bad in [
-            "",
-            "[1, 2]",
-            r#"{"type": "Point", "coordinates": [0, 0]}"#,
-            r#"{"type": "FeatureCollection"}"#,
-        ] {
+        for bad in ["", "[1, 2]", r#"{"type": "Point", "coordinates": [0, 0]}"#, r#"{"type": "FeatureCollection"}"#] {
             assert_eq!(err_location(bad), "plan", "{bad}");
         }
         let geo = r#"{"type": "Feature", "properties": {"kind": "turn"},
             "geometry": {"type": "LineString", "coordinates": [[200, 0], [0, 0]]}}"#;
         let frame = LocalFrame::Geodetic { origin: [0.0, 0.0] };
-        assert!(matches!(
-            parse_plan_geojson(geo, &frame),
-            Err(AgriError::InvalidField { .. })
-        ));
+        assert!(matches!(parse_plan_geojson(geo, &frame), Err(AgriError::InvalidField { .. })));
     }
 }

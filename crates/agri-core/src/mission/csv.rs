@@ -19,11 +19,7 @@ pub fn to_csv(m: &Mission) -> String {
     let n = m.route.waypoints.len();
     for (i, w) in m.route.waypoints.iter().enumerate() {
         let last = i + 1 == n;
-        let speed = if last {
-            0.0
-        } else {
-            w.leg_speed(m.spray_speed_mps, m.transit_speed_mps)
-        };
+        let speed = if last { 0.0 } else { w.leg_speed(m.spray_speed_mps, m.transit_speed_mps) };
         let t = w.t_s.filter(|t| t.is_finite()).map(|t| format!("{}", round_to(t, 3))).unwrap_or_default();
         let _ = writeln!(
             s,

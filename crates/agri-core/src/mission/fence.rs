@@ -46,12 +46,20 @@ fn clockwise(mut pts: Vec<[f64; 2]>) -> Vec<[f64; 2]> {
 /// `width_m` (which decides type A from type B).
 ///
 /// A field in local metres ([`LocalFrame::Local`]) needs `origin` to be placed on the Earth.
-pub fn geofence_from_field(field: &Field, frame: &LocalFrame, origin: Option<[f64; 2]>, width_m: f64) -> Result<GeoFence> {
+pub fn geofence_from_field(
+    field: &Field,
+    frame: &LocalFrame,
+    origin: Option<[f64; 2]>,
+    width_m: f64,
+) -> Result<GeoFence> {
     let frame = match (frame, origin) {
         (LocalFrame::Geodetic { .. }, _) => *frame,
         (LocalFrame::Local, Some(o)) => LocalFrame::Geodetic { origin: o },
         (LocalFrame::Local, None) => {
-            return Err(AgriError::option("origin", "the field is in local metres; a geofence needs lon/lat: give --origin lon,lat"))
+            return Err(AgriError::option(
+                "origin",
+                "the field is in local metres; a geofence needs lon/lat: give --origin lon,lat",
+            ))
         }
     };
     let mut fence = GeoFence::default();

@@ -73,7 +73,9 @@ fn polygon_placemark(out: &mut String, name: &str, style: &str, ring: &[[f64; 2]
 /// The plan (and, when given, the field from `fence`) as a KML document.
 pub fn to_kml(name: &str, plan: &PlanGeo, fence: Option<&GeoFence>, altitude_m: f64) -> String {
     let mut s = String::new();
-    s.push_str("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<kml xmlns=\"http://www.opengis.net/kml/2.2\">\n<Document>\n");
+    s.push_str(
+        "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<kml xmlns=\"http://www.opengis.net/kml/2.2\">\n<Document>\n",
+    );
     let _ = writeln!(s, "<name>{}</name>", xml_escape(name));
     for (id, line, width, fill) in STYLES {
         let _ = write!(s, "<Style id=\"{id}\"><LineStyle><color>{line}</color><width>{width}</width></LineStyle>");
@@ -98,7 +100,8 @@ pub fn to_kml(name: &str, plan: &PlanGeo, fence: Option<&GeoFence>, altitude_m: 
         }
         s.push_str("</Folder>\n");
     }
-    let mut vehicles: Vec<u32> = plan.lines.iter().map(|l| l.vehicle).chain(plan.routes.iter().map(|r| r.vehicle)).collect();
+    let mut vehicles: Vec<u32> =
+        plan.lines.iter().map(|l| l.vehicle).chain(plan.routes.iter().map(|r| r.vehicle)).collect();
     vehicles.sort_unstable();
     vehicles.dedup();
     for v in vehicles {

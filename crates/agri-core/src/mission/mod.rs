@@ -137,7 +137,10 @@ impl MissionOptions {
     /// Checks the ranges: finite positive altitude and speeds, non-negative radius.
     pub fn validate(&self) -> Result<()> {
         if !(self.altitude_m.is_finite() && self.altitude_m > 0.0) {
-            return Err(AgriError::option("altitude", format!("must be a positive number of metres, got {}", self.altitude_m)));
+            return Err(AgriError::option(
+                "altitude",
+                format!("must be a positive number of metres, got {}", self.altitude_m),
+            ));
         }
         for (name, v) in [("speed", self.spray_speed_mps), ("transit-speed", self.transit_speed_mps)] {
             if !(v.is_finite() && v > 0.0) {
@@ -145,7 +148,10 @@ impl MissionOptions {
             }
         }
         if !(self.accept_radius_m.is_finite() && self.accept_radius_m >= 0.0) {
-            return Err(AgriError::option("accept-radius", format!("must be 0 or more metres, got {}", self.accept_radius_m)));
+            return Err(AgriError::option(
+                "accept-radius",
+                format!("must be 0 or more metres, got {}", self.accept_radius_m),
+            ));
         }
         Ok(())
     }
@@ -260,12 +266,7 @@ impl MissionItem {
     }
 
     fn action(command: u16, p1: f64, p2: f64, p3: f64, p4: f64) -> Self {
-        MissionItem {
-            command,
-            frame: MAV_FRAME_MISSION,
-            params: [p1, p2, p3, p4, 0.0, 0.0, 0.0],
-            autocontinue: true,
-        }
+        MissionItem { command, frame: MAV_FRAME_MISSION, params: [p1, p2, p3, p4, 0.0, 0.0, 0.0], autocontinue: true }
     }
 
     /// True for a command that switches the spray on.
@@ -365,7 +366,11 @@ pub fn build_mission(route: &GeoRoute, home: Option<[f64; 2]>, opts: &MissionOpt
         return Err(AgriError::Planning(format!("vehicle {} has no waypoints to fly", route.vehicle)));
     };
     if wps.len() > MAX_WAYPOINTS {
-        return Err(AgriError::Limit(format!("vehicle {} has {} waypoints, more than {MAX_WAYPOINTS}", route.vehicle, wps.len())));
+        return Err(AgriError::Limit(format!(
+            "vehicle {} has {} waypoints, more than {MAX_WAYPOINTS}",
+            route.vehicle,
+            wps.len()
+        )));
     }
     let home = home.unwrap_or([first.lon, first.lat]);
     check_lonlat(home[0], home[1], "home")?;
@@ -373,7 +378,10 @@ pub fn build_mission(route: &GeoRoute, home: Option<[f64; 2]>, opts: &MissionOpt
     let leg_speed = |w: &GeoWaypoint| -> Result<f64> {
         let v = w.leg_speed(opts.spray_speed_mps, opts.transit_speed_mps);
         if !v.is_finite() {
-            return Err(AgriError::field(format!("speed {v} is not finite"), format!("vehicle {} waypoint", route.vehicle)));
+            return Err(AgriError::field(
+                format!("speed {v} is not finite"),
+                format!("vehicle {} waypoint", route.vehicle),
+            ));
         }
         Ok(v)
     };

@@ -38,7 +38,8 @@ fn latlon(p: [f64; 2]) -> Value {
 /// The geoFence object of a plan.
 pub fn geofence_json(fence: &GeoFence) -> Value {
     let mut polygons = Vec::new();
-    for (ring, inclusion) in fence.inclusion.iter().map(|r| (r, true)).chain(fence.exclusion.iter().map(|r| (r, false))) {
+    for (ring, inclusion) in fence.inclusion.iter().map(|r| (r, true)).chain(fence.exclusion.iter().map(|r| (r, false)))
+    {
         polygons.push(json!({
             "inclusion": inclusion,
             "polygon": ring.iter().map(|&p| latlon(p)).collect::<Vec<_>>(),

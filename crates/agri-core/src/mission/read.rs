@@ -90,10 +90,8 @@ pub fn plan_geo_from_geojson(text: &str, opts: &PlanReadOptions) -> Result<PlanG
     } else {
         ToLonLat { local: None }
     };
-    let features = obj
-        .get("features")
-        .and_then(Value::as_array)
-        .ok_or_else(|| err("no `features` array", "the plan file"))?;
+    let features =
+        obj.get("features").and_then(Value::as_array).ok_or_else(|| err("no `features` array", "the plan file"))?;
     let mut lines = Vec::new();
     // (vehicle, sortie) -> [(seq or file index, file index, waypoint)]
     type Numbered = Vec<(u64, usize, GeoWaypoint)>;
@@ -196,16 +194,15 @@ pub fn routes_from_lines(lines: &[GeoLine]) -> Vec<GeoRoute> {
 ///
 /// A plan in local metres ([`LocalFrame::Local`]) is refused unless `origin` places it.
 pub fn plan_geo_from_plan(plan: &Plan, frame: &LocalFrame, origin: Option<[f64; 2]>) -> Result<PlanGeo> {
-    let frame = match (frame, origin) {
-        (LocalFrame::Geodetic { .. }, _) => *frame,
-        (LocalFrame::Local, Some(o)) => LocalFrame::Geodetic { origin: o },
-        (LocalFrame::Local, None) => {
-            return Err(AgriError::option(
+    let frame =
+        match (frame, origin) {
+            (LocalFrame::Geodetic { .. }, _) => *frame,
+            (LocalFrame::Local, Some(o)) => LocalFrame::Geodetic { origin: o },
+            (LocalFrame::Local, None) => return Err(AgriError::option(
                 "origin",
                 "the field is in local metres; mission files need lon/lat: give --origin lon,lat of the field's (0, 0)",
-            ))
-        }
-    };
+            )),
+        };
     let ll = |c: Coord<f64>| {
         let p = frame.to_input(c);
         [p.x, p.y]

@@ -84,7 +84,12 @@ impl<'a> PathBuilder<'a> {
         if self.segments.is_empty() {
             // A zero-length marker is not a segment; remember the start as a degenerate transit
             // only if another segment follows (see `position`).
-            self.segments.push(Segment { kind: SegmentKind::Transit, vehicle: self.vehicle, sortie: 0, points: vec![p] });
+            self.segments.push(Segment {
+                kind: SegmentKind::Transit,
+                vehicle: self.vehicle,
+                sortie: 0,
+                points: vec![p],
+            });
         }
     }
 
@@ -127,10 +132,8 @@ pub fn clip_polyline(pts: &[Coord<f64>], small: &[SmallObstacle], keep: f64) -> 
     for w in pts.windows(2) {
         let (a, b) = (w[0], w[1]);
         // Parameter intervals of the segment inside any disc, merged.
-        let mut cuts: Vec<(f64, f64)> = small
-            .iter()
-            .filter_map(|o| segment_disc(a, b, o.centre, o.radius + keep))
-            .collect();
+        let mut cuts: Vec<(f64, f64)> =
+            small.iter().filter_map(|o| segment_disc(a, b, o.centre, o.radius + keep)).collect();
         cuts.sort_by(|x, y| x.0.total_cmp(&y.0));
         let mut t = 0.0;
         for (t0, t1) in cuts {

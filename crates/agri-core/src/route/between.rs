@@ -26,7 +26,8 @@ pub fn enters_obstacle(field: &Field, a: Coord<f64>, b: Coord<f64>) -> bool {
         ObstacleShape::Circle { centre, radius } => dist(closest_on_segment(*centre, a, b), *centre) <= *radius,
         ObstacleShape::Polygon(p) => hits_polygon(&Polygon::new(p.exterior().clone(), vec![])),
     });
-    obstacle || field.boundary.0.iter().flat_map(|p| p.interiors()).any(|r| hits_polygon(&Polygon::new(r.clone(), vec![])))
+    obstacle
+        || field.boundary.0.iter().flat_map(|p| p.interiors()).any(|r| hits_polygon(&Polygon::new(r.clone(), vec![])))
 }
 
 /// The shortest path from `a` to `z` round the obstacles of `field` grown by `clearance`, in the
@@ -46,7 +47,13 @@ pub fn around(field: &Field, width: f64, clearance: f64, a: Coord<f64>, z: Coord
 /// `[last, first]` when that straight segment enters no obstacle of `field`, else the way
 /// [`around`] the obstacles grown by `clearance`; still `[last, first]` when there is none (the
 /// planner's checker then refuses the plan).
-pub fn between_parts(field: &Field, width: f64, clearance: f64, last: Coord<f64>, first: Coord<f64>) -> Vec<Coord<f64>> {
+pub fn between_parts(
+    field: &Field,
+    width: f64,
+    clearance: f64,
+    last: Coord<f64>,
+    first: Coord<f64>,
+) -> Vec<Coord<f64>> {
     if !enters_obstacle(field, last, first) {
         return vec![last, first];
     }

@@ -327,7 +327,10 @@ impl RefillSpace {
     /// The ring of the part whose edge `c` lies on (to [`ON_EDGE_M`]), and the arc length of
     /// `c` along it.
     fn edge_pos(&self, c: Coord<f64>) -> Option<(usize, f64)> {
-        self.edges.iter().enumerate().find_map(|(i, e)| e.arc_of(c).filter(|(_, d)| *d <= ON_EDGE_M).map(|(s, _)| (i, s)))
+        self.edges
+            .iter()
+            .enumerate()
+            .find_map(|(i, e)| e.arc_of(c).filter(|(_, d)| *d <= ON_EDGE_M).map(|(s, _)| (i, s)))
     }
 
     /// [`Self::crew_drive_m`] with the points' [`Self::edge_pos`] known.
@@ -520,7 +523,9 @@ fn best_build(
         return Ok(mine);
     }
     let Ok(greedy) = built(Strategy::Greedy) else { return Ok(mine) };
-    let end = |b: &(Vec<Segment>, Vec<Waypoint>, Vec<SortieSummary>)| b.1.iter().map(|w| w.t_s).fold(f64::NEG_INFINITY, f64::max);
+    let end = |b: &(Vec<Segment>, Vec<Waypoint>, Vec<SortieSummary>)| {
+        b.1.iter().map(|w| w.t_s).fold(f64::NEG_INFINITY, f64::max)
+    };
     let better = match strategy {
         Strategy::Fastest => end(&greedy) < end(&mine),
         _ => (greedy.2.len(), end(&greedy)) < (mine.2.len(), end(&mine)),

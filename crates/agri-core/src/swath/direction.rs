@@ -145,7 +145,14 @@ pub fn eq21_cost(region: &MultiPolygon<f64>, bearing: f64) -> f64 {
 
 /// Costs of `bearings` under `cost`, with `turn_s` the time of one turn and `spray_s` a constant
 /// offset (the spray time) for the time cost.
-pub fn costs(region: &MultiPolygon<f64>, bearings: &[f64], cost: DirectionCost, width: f64, turn_s: f64, spray_s: f64) -> Vec<f64> {
+pub fn costs(
+    region: &MultiPolygon<f64>,
+    bearings: &[f64],
+    cost: DirectionCost,
+    width: f64,
+    turn_s: f64,
+    spray_s: f64,
+) -> Vec<f64> {
     match cost {
         DirectionCost::Time => time_costs(projected_lengths(region, bearings), width, turn_s, spray_s),
         DirectionCost::Eq21 => bearings.iter().map(|&b| eq21_cost(region, b)).collect(),
@@ -221,9 +228,8 @@ mod tests {
         let fast = projected_lengths(&r, &bs);
         for (i, &b) in bs.iter().enumerate() {
             let t = theta_of(b);
-            let brute: f64 = crate::geom::ring_edges(&r)
-                .map(|(a, c)| ((c.y - a.y) * t.cos() - (c.x - a.x) * t.sin()).abs())
-                .sum();
+            let brute: f64 =
+                crate::geom::ring_edges(&r).map(|(a, c)| ((c.y - a.y) * t.cos() - (c.x - a.x) * t.sin()).abs()).sum();
             assert!((fast[i] - brute).abs() < 1e-6 * brute.max(1.0), "{b}: {} vs {brute}", fast[i]);
         }
     }

@@ -113,9 +113,8 @@ pub fn grid_rows(
 ) -> Vec<Row> {
     let div = div.max(1);
     let g = width / div as f64;
-    let (ymin, ymax) = config.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), c| {
-        (lo.min(c.y_min()), hi.max(c.y_max()))
-    });
+    let (ymin, ymax) =
+        config.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), c| (lo.min(c.y_min()), hi.max(c.y_max())));
     if !(ymin.is_finite() && ymax > ymin) {
         return vec![];
     }
@@ -155,8 +154,7 @@ pub fn grid_rows(
                     let inside = trap.keeps(p, 0.0);
                     let blocked = inside
                         && hulls.iter().any(|(h, a)| {
-                            (p.x - a.centre.x).abs() <= a.radius + margin_a + width
-                                && h.near_obstacle(p, margin_a)
+                            (p.x - a.centre.x).abs() <= a.radius + margin_a + width && h.near_obstacle(p, margin_a)
                         });
                     if inside && !blocked {
                         run = Some(match run {

@@ -47,15 +47,9 @@ pub struct RowCell {
 
 /// Builds the rows of `cells` (sweep frame) for spray width `width`, cut around type A obstacles
 /// (in the sweep frame). `clearance` is the distance the aircraft keeps from obstacles.
-pub fn build_rows(
-    cells: &[MonotoneCell],
-    width: f64,
-    type_a: &[SmallObstacle],
-    clearance: f64,
-) -> Vec<Row> {
-    let (ymin, ymax) = cells.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), c| {
-        (lo.min(c.y_min()), hi.max(c.y_max()))
-    });
+pub fn build_rows(cells: &[MonotoneCell], width: f64, type_a: &[SmallObstacle], clearance: f64) -> Vec<Row> {
+    let (ymin, ymax) =
+        cells.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), c| (lo.min(c.y_min()), hi.max(c.y_max())));
     if !(ymin.is_finite() && ymax.is_finite()) || ymax <= ymin || !(width > 0.0) {
         return vec![];
     }
@@ -290,10 +284,7 @@ pub fn chain_rows(rows: Vec<Row>) -> Vec<RowCell> {
         cells[c].push(i);
     }
     let mut rows: Vec<Option<Row>> = rows.into_iter().map(Some).collect();
-    cells
-        .into_iter()
-        .map(|ids| RowCell { rows: ids.into_iter().filter_map(|i| rows[i].take()).collect() })
-        .collect()
+    cells.into_iter().map(|ids| RowCell { rows: ids.into_iter().filter_map(|i| rows[i].take()).collect() }).collect()
 }
 
 #[cfg(test)]

@@ -14,10 +14,7 @@ pub fn c(x: f64, y: f64) -> Coord<f64> {
 }
 
 pub fn rect(x0: f64, y0: f64, x1: f64, y1: f64) -> Polygon<f64> {
-    Polygon::new(
-        LineString::from(vec![c(x0, y0), c(x1, y0), c(x1, y1), c(x0, y1), c(x0, y0)]),
-        vec![],
-    )
+    Polygon::new(LineString::from(vec![c(x0, y0), c(x1, y0), c(x1, y1), c(x0, y1), c(x0, y0)]), vec![])
 }
 
 /// A 100 m × 60 m field with a 20 m × 16 m building (type B), a pole of radius 0.5 m (type A) and
@@ -26,15 +23,9 @@ pub fn field() -> Field {
     Field {
         boundary: MultiPolygon::new(vec![rect(0.0, 0.0, 100.0, 60.0)]),
         obstacles: vec![
+            Obstacle { shape: ObstacleShape::Polygon(rect(60.0, 20.0, 80.0, 36.0)), source: "feature 0 ring 1".into() },
             Obstacle {
-                shape: ObstacleShape::Polygon(rect(60.0, 20.0, 80.0, 36.0)),
-                source: "feature 0 ring 1".into(),
-            },
-            Obstacle {
-                shape: ObstacleShape::Circle {
-                    centre: c(25.0, 30.0),
-                    radius: 0.5,
-                },
+                shape: ObstacleShape::Circle { centre: c(25.0, 30.0), radius: 0.5 },
                 source: "feature 1".into(),
             },
         ],
@@ -47,11 +38,7 @@ fn line(kind: SegmentKind, vehicle: u32, pts: &[(f64, f64)]) -> PathLine {
         kind,
         vehicle,
         line: LineString::from(pts.iter().map(|&(x, y)| c(x, y)).collect::<Vec<_>>()),
-        width_m: if kind == SegmentKind::Spray {
-            Some(5.0)
-        } else {
-            None
-        },
+        width_m: if kind == SegmentKind::Spray { Some(5.0) } else { None },
     }
 }
 
@@ -69,11 +56,7 @@ pub fn plan(vehicles: u32) -> PlanDoc {
         }
     }
     let v2 = if vehicles > 1 { 1 } else { 0 };
-    lines.push(line(
-        SegmentKind::Transit,
-        v2,
-        &[(21.5, 49.5), (50.0, 45.0), (85.0, 45.0), (87.5, 57.5)],
-    ));
+    lines.push(line(SegmentKind::Transit, v2, &[(21.5, 49.5), (50.0, 45.0), (85.0, 45.0), (87.5, 57.5)]));
     let xs2 = [87.5, 92.5, 97.5];
     for (i, &x) in xs2.iter().enumerate() {
         let (a, b) = if i % 2 == 0 { (57.5, 2.5) } else { (2.5, 57.5) };
@@ -111,10 +94,7 @@ pub fn plan(vehicles: u32) -> PlanDoc {
     PlanDoc {
         lines,
         waypoints,
-        cells: vec![
-            (0, rect(0.0, 0.0, 60.0, 52.0)),
-            (1, rect(80.0, 0.0, 100.0, 60.0)),
-        ],
+        cells: vec![(0, rect(0.0, 0.0, 60.0, 52.0)), (1, rect(80.0, 0.0, 100.0, 60.0))],
         width_m: Some(5.0),
         properties: props.as_object().cloned().unwrap_or_default(),
     }

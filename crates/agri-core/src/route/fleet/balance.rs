@@ -125,7 +125,8 @@ impl Context<'_> {
             })
             .collect();
         let makespan = finish.iter().copied().fold(0.0, f64::max);
-        let routes = routes.into_iter().zip(&chosen).map(|(r, &(_, a))| if a == 1 { reversed(&r) } else { r }).collect();
+        let routes =
+            routes.into_iter().zip(&chosen).map(|(r, &(_, a))| if a == 1 { reversed(&r) } else { r }).collect();
         let residual = residual.iter().copied().fold(0.0, f64::max);
         Candidate { routes, delays: chosen.iter().map(|c| c.0).collect(), makespan, finish, idx, residual }
     }
@@ -181,7 +182,8 @@ impl Context<'_> {
             let cand = self.plan(idx, &runs, &res);
             let flying: Vec<f64> =
                 self.fliers.iter().filter(|&&v| !cand.routes[v].is_empty()).map(|&v| cand.finish[v]).collect();
-            let spread = flying.iter().copied().fold(0.0, f64::max) - flying.iter().copied().fold(f64::INFINITY, f64::min);
+            let spread =
+                flying.iter().copied().fold(0.0, f64::max) - flying.iter().copied().fold(f64::INFINITY, f64::min);
             for (b, &v) in self.fliers.iter().enumerate() {
                 let lower = if b == 0 { ylo } else { cand.idx.get(b - 1).map_or(yhi, |&c| self.height(c)) };
                 let upper = cand.idx.get(b).map_or(yhi, |&c| self.height(c));

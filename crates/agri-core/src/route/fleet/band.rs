@@ -155,7 +155,15 @@ pub(super) fn free_path(spaces: &[PartSpace], from: Coord<f64>, to: Coord<f64>) 
             // The ends exactly as given (the frame's round trip moves them by round-off).
             p.into_iter()
                 .enumerate()
-                .map(|(i, c)| if i == 0 { from } else if i + 1 == n { to } else { s.frame.from_sweep(c) })
+                .map(|(i, c)| {
+                    if i == 0 {
+                        from
+                    } else if i + 1 == n {
+                        to
+                    } else {
+                        s.frame.from_sweep(c)
+                    }
+                })
                 .collect()
         }
         _ => vec![from, to],
@@ -195,7 +203,12 @@ mod tests {
         let c = |x: f64, y: f64| Coord { x, y };
         // Twenty equal rows.
         let segs: Vec<Segment> = (0..20)
-            .map(|r| Segment { kind: SegmentKind::Spray, vehicle: 0, sortie: 0, points: vec![c(0.0, r as f64 * 5.0), c(100.0, r as f64 * 5.0)] })
+            .map(|r| Segment {
+                kind: SegmentKind::Spray,
+                vehicle: 0,
+                sortie: 0,
+                points: vec![c(0.0, r as f64 * 5.0), c(100.0, r as f64 * 5.0)],
+            })
             .collect();
         let p = Profile::build(&segs, frame, speeds, 0.0, 95.0, 1.25);
         let heights: Vec<f64> = (0..19).map(|r| r as f64 * 5.0 + 2.5).collect();

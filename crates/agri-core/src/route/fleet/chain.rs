@@ -192,7 +192,8 @@ mod tests {
         let kinds: Vec<SegmentKind> = r.iter().map(|s| s.kind).collect();
         assert_eq!(kinds, vec![Transit, Spray, Transit, Spray, Transit]);
         // A tour and its reverse cost the same: either way, 5 m out, 5 m across, √50 m back.
-        let transit: f64 = r.iter().filter(|s| s.kind == Transit).map(|s| crate::geom::polyline_length(&s.points)).sum();
+        let transit: f64 =
+            r.iter().filter(|s| s.kind == Transit).map(|s| crate::geom::polyline_length(&s.points)).sum();
         assert!((transit - (10.0 + 50f64.sqrt())).abs() < 1e-9, "{transit}");
         assert_eq!(r.first().and_then(|s| s.points.first()), Some(&home));
         assert_eq!(r.last().and_then(|s| s.points.last()), Some(&home));

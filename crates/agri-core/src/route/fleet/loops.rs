@@ -97,7 +97,8 @@ impl<'a> Walk<'a> {
             acc += dist(w[0], w[1]);
             s.push(acc);
         }
-        let closed = pts.len() > 3 && pts.first().zip(pts.last()).is_some_and(|(a, b)| dist(*a, *b) <= crate::geom::SAME_POINT_M);
+        let closed = pts.len() > 3
+            && pts.first().zip(pts.last()).is_some_and(|(a, b)| dist(*a, *b) <= crate::geom::SAME_POINT_M);
         Walk { pts, s, half, closed }
     }
 
@@ -201,21 +202,19 @@ pub(super) fn cut(
     fallback: &[&dyn Fn(Coord<f64>, usize) -> usize],
 ) -> Vec<Vec<(Vec<Coord<f64>>, usize)>> {
     let sweeps: Vec<Vec<Coord<f64>>> = loops.iter().map(|l| l.iter().map(|&c| frame.to_sweep(c)).collect()).collect();
-    let mut ls: Vec<Labelled<'_>> = sweeps
-        .iter()
-        .zip(fallback)
-        .map(|(sw, fb)| label_by_rows(sw, width, rows, *fb))
-        .collect();
+    let mut ls: Vec<Labelled<'_>> =
+        sweeps.iter().zip(fallback).map(|(sw, fb)| label_by_rows(sw, width, rows, *fb)).collect();
     relabel_by_loops(&mut ls, width);
-    loops
-        .iter()
-        .zip(&ls)
-        .map(|(local, l)| pieces(local, l, rows, width))
-        .collect()
+    loops.iter().zip(&ls).map(|(local, l)| pieces(local, l, rows, width)).collect()
 }
 
 /// The stretches of one loop labelled by the rows they overlap, the rest filled in.
-fn label_by_rows<'a>(sweep: &'a [Coord<f64>], width: f64, rows: &Rows, fallback: &dyn Fn(Coord<f64>, usize) -> usize) -> Labelled<'a> {
+fn label_by_rows<'a>(
+    sweep: &'a [Coord<f64>],
+    width: f64,
+    rows: &Rows,
+    fallback: &dyn Fn(Coord<f64>, usize) -> usize,
+) -> Labelled<'a> {
     let walk = Walk::new(sweep, 0.5 * width);
     let total = walk.total();
     let n = if total > 0.0 { ((total / (STRETCH_WIDTHS * width)).ceil() as usize).clamp(1, 1 << 22) } else { 0 };
@@ -334,11 +333,14 @@ fn cross_area(ls: &[Labelled<'_>], pairs: &Pairs, labels: &[Vec<usize>]) -> f64 
 /// of a notch narrower than the spray, a hole's headland close to the rim's); each fold takes
 /// the band whose rows it overlaps most (stretches of a fold that overlaps no row keep theirs).
 fn fold_labels(ls: &[Labelled<'_>], pairs: &Pairs, width: f64) -> Vec<Vec<usize>> {
-    let base: Vec<usize> = ls.iter().scan(0, |acc, l| {
-        let b = *acc;
-        *acc += l.labels.len();
-        Some(b)
-    }).collect();
+    let base: Vec<usize> = ls
+        .iter()
+        .scan(0, |acc, l| {
+            let b = *acc;
+            *acc += l.labels.len();
+            Some(b)
+        })
+        .collect();
     let total: usize = ls.iter().map(|l| l.labels.len()).sum();
     let mut parent: Vec<usize> = (0..total).collect();
     fn find(p: &mut [usize], mut x: usize) -> usize {
@@ -382,7 +384,8 @@ fn fold_labels(ls: &[Labelled<'_>], pairs: &Pairs, width: f64) -> Vec<Vec<usize>
 /// Stretch by stretch, each to the band it overlaps most (rows and other stretches), until
 /// nothing changes (a few passes at most).
 fn refine_labels(ls: &[Labelled<'_>], pairs: &Pairs, labels: &mut [Vec<usize>]) {
-    let mut partners: Vec<Vec<Vec<(usize, usize, f64)>>> = ls.iter().map(|l| vec![Vec::new(); l.labels.len()]).collect();
+    let mut partners: Vec<Vec<Vec<(usize, usize, f64)>>> =
+        ls.iter().map(|l| vec![Vec::new(); l.labels.len()]).collect();
     for &(li, k, lj, kj, area) in pairs {
         partners[li][k].push((lj, kj, area));
         partners[lj][kj].push((li, k, area));
@@ -483,7 +486,13 @@ fn pieces(local: &[Coord<f64>], l: &Labelled<'_>, rows: &Rows, width: f64) -> Ve
 /// What the strips of the loop pieces (`pieces[i]`: loop i's pieces with their bands, local
 /// metres) overlap of other bands' strips (rows, and other pieces), m², attributed to each cut
 /// between the two bands (`n_cuts` of them; rows never overlap rows).
-pub(super) fn residual(pieces: &[Vec<(Vec<Coord<f64>>, usize)>], frame: SweepFrame, width: f64, rows: &Rows, n_cuts: usize) -> Vec<f64> {
+pub(super) fn residual(
+    pieces: &[Vec<(Vec<Coord<f64>>, usize)>],
+    frame: SweepFrame,
+    width: f64,
+    rows: &Rows,
+    n_cuts: usize,
+) -> Vec<f64> {
     let mut out = vec![0.0; n_cuts];
     let mut charge = |a: usize, b: usize, area: f64| {
         let (lo, hi) = (a.min(b), a.max(b).min(n_cuts));

@@ -218,7 +218,11 @@ fn share(field: &Field, single: &Plan, spaces: &[PartSpace], cfg: &PlanConfig) -
             vehicle: v as u32,
             mission_time_s: t(wps.last()) - t(wps.first()),
             // + 0.0: an empty sum is −0.0.
-            spray_length_m: segs.iter().filter(|s| s.kind == SegmentKind::Spray).map(|s| polyline_length(&s.points)).sum::<f64>()
+            spray_length_m: segs
+                .iter()
+                .filter(|s| s.kind == SegmentKind::Spray)
+                .map(|s| polyline_length(&s.points))
+                .sum::<f64>()
                 + 0.0,
             sprayed_area_m2: 0.0,
         });
@@ -320,7 +324,8 @@ pub fn fill_areas(plan: &mut Plan) -> Result<()> {
         let mine: Vec<_> =
             lines.iter().filter(|l| l.vehicle == row.vehicle && l.kind == SegmentKind::Spray).cloned().collect();
         let Some(rect) = bounding_rect(&mine, plan.width_m) else { continue };
-        let field = Field { boundary: geo::MultiPolygon::new(vec![rect.to_polygon()]), obstacles: vec![], no_spray: vec![] };
+        let field =
+            Field { boundary: geo::MultiPolygon::new(vec![rect.to_polygon()]), obstacles: vec![], no_spray: vec![] };
         let rep = check(&field, &mine, &opts)?;
         row.sprayed_area_m2 = (rep.coverage_pct + rep.outside_spray_pct) / 100.0 * rep.sprayable_area_m2;
     }

@@ -166,7 +166,8 @@ fn row_pieces(pts: &[Coord<f64>], frame: SweepFrame, cuts: &[Cut], width: f64) -
     out.into_iter()
         .filter(|p| p.len() >= 2)
         .map(|p| {
-            let m = frame.to_sweep(Coord { x: 0.5 * (p[0].x + p[p.len() - 1].x), y: 0.5 * (p[0].y + p[p.len() - 1].y) });
+            let m =
+                frame.to_sweep(Coord { x: 0.5 * (p[0].x + p[p.len() - 1].x), y: 0.5 * (p[0].y + p[p.len() - 1].y) });
             let band = row_band(y, m.x, cuts, width);
             (p, band)
         })
@@ -226,7 +227,10 @@ pub(super) fn runs(
     // Every row's pieces, with their bands.
     let row_parts: Vec<Option<Vec<(Vec<Coord<f64>>, usize)>>> = work
         .iter()
-        .map(|s| (s.kind == SegmentKind::Spray && is_row(&s.points, frame)).then(|| row_pieces(&s.points, frame, cuts, width)))
+        .map(|s| {
+            (s.kind == SegmentKind::Spray && is_row(&s.points, frame))
+                .then(|| row_pieces(&s.points, frame, cuts, width))
+        })
         .collect();
     let rows = Rows::new(
         row_parts
@@ -245,8 +249,10 @@ pub(super) fn runs(
         (0..work.len()).filter(|&i| work[i].kind == SegmentKind::Spray && !is_row(&work[i].points, frame)).collect();
     let sweeps: Vec<Vec<Coord<f64>>> =
         loop_idx.iter().map(|&i| work[i].points.iter().map(|&c| frame.to_sweep(c)).collect()).collect();
-    let sides: Vec<f64> =
-        loop_idx.iter().map(|&i| if cuts.is_empty() { 0.0 } else { field_side(&work[i].points, probe, outside) }).collect();
+    let sides: Vec<f64> = loop_idx
+        .iter()
+        .map(|&i| if cuts.is_empty() { 0.0 } else { field_side(&work[i].points, probe, outside) })
+        .collect();
     // A stretch of loop that overlaps nothing goes by the height of its strip's inner edge.
     let heights = &heights;
     let fallbacks: Vec<Box<dyn Fn(Coord<f64>, usize) -> usize + '_>> = sweeps
@@ -377,7 +383,12 @@ mod tests {
         let (rs, _) = runs(&segs, frame, 5.0, &[Cut { y: 10.0, x }], 7.5, &never);
         let sprays: Vec<(usize, f64)> = rs
             .iter()
-            .flat_map(|r| r.segments.iter().filter(|s| s.kind == SegmentKind::Spray).map(move |s| (r.band, crate::geom::polyline_length(&s.points))))
+            .flat_map(|r| {
+                r.segments
+                    .iter()
+                    .filter(|s| s.kind == SegmentKind::Spray)
+                    .map(move |s| (r.band, crate::geom::polyline_length(&s.points)))
+            })
             .collect();
         assert_eq!(sprays.len(), 5, "{sprays:?}");
         let below: f64 = sprays.iter().filter(|s| s.0 == 0).map(|s| s.1).sum();

@@ -262,7 +262,14 @@ fn closest(fixed: &[(usize, &Track)], set: &[(f64, usize)], tv: &Track, dv: f64,
 
 /// The earliest take-off delay, below `limit`, of track `tv` that keeps it `need` from the
 /// `fixed` tracks (their delays in `set`); `None` when there is none below `limit`.
-fn earliest(fixed: &[(usize, &Track)], set: &[(f64, usize)], tv: &Track, need: f64, vmax: f64, limit: f64) -> Option<f64> {
+fn earliest(
+    fixed: &[(usize, &Track)],
+    set: &[(f64, usize)],
+    tv: &Track,
+    need: f64,
+    vmax: f64,
+    limit: f64,
+) -> Option<f64> {
     let mut dv = 0.0;
     for _ in 0..MAX_DELAY_TRIES {
         if dv >= limit {

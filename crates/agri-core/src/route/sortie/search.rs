@@ -3,8 +3,8 @@
 
 use super::work::{Pos, Route, Sortie, Work};
 use super::{
-    Limits, Refill, RefillSpace, Strategy, BEAM, BISECTION_STEPS, MAX_BACKOFF_STEPS, MAX_SORTIES, MIN_BACKOFF_S, REPATH_NEAR_M,
-    TIME_EPS_S, VOLUME_REL_EPS,
+    Limits, Refill, RefillSpace, Strategy, BEAM, BISECTION_STEPS, MAX_BACKOFF_STEPS, MAX_SORTIES, MIN_BACKOFF_S,
+    REPATH_NEAR_M, TIME_EPS_S, VOLUME_REL_EPS,
 };
 use crate::error::{AgriError, Result};
 use crate::geom::{dist, SAME_POINT_M};
@@ -140,7 +140,11 @@ impl Work {
         let bound = |i: usize, off: f64| {
             let l = &self.legs[i];
             let q = self.point(Pos { leg: i, off });
-            base + self.fly[i] + off / l.v + self.stops[i] + self.to_refill_at_least(q) / self.vt + l.v.min(self.vt) / a2
+            base + self.fly[i]
+                + off / l.v
+                + self.stops[i]
+                + self.to_refill_at_least(q) / self.vt
+                + l.v.min(self.vt) / a2
         };
         let mut limit = self.finish();
         for i in p.leg..self.legs.len() {
@@ -256,7 +260,8 @@ impl Work {
 
     /// The sorties chosen by `strategy`.
     pub(super) fn plan_cuts(&self, space: &RefillSpace, lim: &Limits, strategy: Strategy) -> Result<Vec<Sortie>> {
-        let mut router = Router { space, refill: self.refill, vt: self.vt, accel: self.accel, anchors: BTreeMap::new() };
+        let mut router =
+            Router { space, refill: self.refill, vt: self.vt, accel: self.accel, anchors: BTreeMap::new() };
         let router = &mut router;
         let start = Pos { leg: 0, off: 0.0 };
         let greedy = strategy == Strategy::Greedy;
@@ -341,7 +346,10 @@ impl Work {
                     let volume = (self.spray_at(gap.end) - self.spray_at(node.res)) * lim.l_per_m;
                     if t <= e && volume <= lim.tank_l * (1.0 + VOLUME_REL_EPS) {
                         let g = node.g + t + self.crew_wait(space, out, &back, t) + lim.refill_s;
-                        relax((0, gi as u64), Node { end: gap.end, res: gap.res, g, prev: Some(ni), back: Some(back), out: None });
+                        relax(
+                            (0, gi as u64),
+                            Node { end: gap.end, res: gap.res, g, prev: Some(ni), back: Some(back), out: None },
+                        );
                         if greedy {
                             break;
                         }
@@ -418,10 +426,9 @@ impl Work {
                     format!("{:.0} m from the refill point", dist(p, r)),
                     "move the refill point closer (--refill), refill along the field's edge (--refill edge),",
                 ),
-                Refill::Edge { .. } | Refill::Start => (
-                    format!("{:.0} m from the field's edge", landing_dist(&*router, p)),
-                    "",
-                ),
+                Refill::Edge { .. } | Refill::Start => {
+                    (format!("{:.0} m from the field's edge", landing_dist(&*router, p)), "")
+                }
             };
             return Err(AgriError::Planning(format!(
                 "no sortie can resume at ({:.1}, {:.1}), {far}, and fly back within {:.0} s \

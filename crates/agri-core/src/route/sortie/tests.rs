@@ -1,7 +1,7 @@
 use super::*;
+use crate::field::{parse_field_geojson, ParseOptions};
 use crate::geom::dist;
 use crate::path::{SegmentKind, Waypoint};
-use crate::field::{parse_field_geojson, ParseOptions};
 use crate::plan::{plan, plan_path};
 
 fn field(json_coords: &str, extra: &str) -> Field {
@@ -263,7 +263,9 @@ fn sorties_refilled_along_the_edge_land_near_the_work_and_wait_for_the_crew() {
     assert!(rows.len() >= 4, "{} sorties", rows.len());
     assert!(cutp.home.is_none(), "no one home for sorties that move along the edge");
     let space = RefillSpace::new(&f, &c).unwrap();
-    let on_edge = |q: Coord<f64>| q.x.abs() < 1e-6 || (q.x - 1000.0).abs() < 1e-6 || q.y.abs() < 1e-6 || (q.y - 300.0).abs() < 1e-6;
+    let on_edge = |q: Coord<f64>| {
+        q.x.abs() < 1e-6 || (q.x - 1000.0).abs() < 1e-6 || q.y.abs() < 1e-6 || (q.y - 300.0).abs() < 1e-6
+    };
     let mut expected_end = 0.0;
     let mut prev: Option<(&Waypoint, &Waypoint)> = None;
     for k in 0..rows.len() as u32 {
@@ -274,7 +276,11 @@ fn sorties_refilled_along_the_edge_land_near_the_work_and_wait_for_the_crew() {
         // point within REPATH_NEAR_M whose route it reuses.
         let cut = w[w.iter().rposition(|x| x.spray).unwrap() + 1].pos; // where the last spray leg ends
         let nearest = dist(space.landing(cut).unwrap(), cut);
-        assert!(dist(cut, last.pos) <= nearest + REPATH_NEAR_M + 1e-6, "sortie {k}: {} m, nearest {nearest} m", dist(cut, last.pos));
+        assert!(
+            dist(cut, last.pos) <= nearest + REPATH_NEAR_M + 1e-6,
+            "sortie {k}: {} m, nearest {nearest} m",
+            dist(cut, last.pos)
+        );
         if let Some((pf, pl)) = prev {
             assert!(dist(pl.pos, first.pos) < 1e-9, "sortie {k} takes off where {} landed", k - 1);
             let crew = pf.t_s + space.crew_drive_m(pf.pos, pl.pos) / c.crew_speed_mps;

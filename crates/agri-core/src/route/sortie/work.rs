@@ -445,4 +445,3 @@ impl Work {
         (segs, wps, rows)
     }
 }
-

@@ -8,10 +8,7 @@ use geo::orient::{Direction, Orient};
 use geo::{Coord, LineString, MultiPolygon, Polygon};
 use rstar::{PointDistance, RTree, RTreeObject, AABB};
 use spade::handles::{FixedFaceHandle, FixedVertexHandle, PossiblyOuterTag};
-use spade::{
-    ConstrainedDelaunayTriangulation, HierarchyHintGenerator, Point2, PositionInTriangulation,
-    Triangulation,
-};
+use spade::{ConstrainedDelaunayTriangulation, HierarchyHintGenerator, Point2, PositionInTriangulation, Triangulation};
 use std::collections::BTreeMap;
 
 /// "No face / no vertex" in the index arrays.
@@ -190,8 +187,7 @@ impl Mesh {
         let mut verts: Vec<Point2<f64>> = Vec::new();
         let mut ring_edges: Vec<[usize; 2]> = Vec::new();
         for poly in &w.0 {
-            let rings = std::iter::once((poly.exterior(), true))
-                .chain(poly.interiors().iter().map(|r| (r, false)));
+            let rings = std::iter::once((poly.exterior(), true)).chain(poly.interiors().iter().map(|r| (r, false)));
             for (ring, ccw) in rings {
                 let pts = clean_ring(ring, ccw);
                 let ids: Vec<usize> = pts
@@ -220,8 +216,8 @@ impl Mesh {
     fn triangulate(verts: &[Point2<f64>], ring_edges: &[[usize; 2]]) -> Result<Cdt> {
         let internal = |e: spade::InsertionError| AgriError::Internal(format!("triangulation: {e:?}"));
         let mut conflicts = Vec::new();
-        let mut cdt = Cdt::try_bulk_load_cdt(verts.to_vec(), ring_edges.to_vec(), |e| conflicts.push(e))
-            .map_err(internal)?;
+        let mut cdt =
+            Cdt::try_bulk_load_cdt(verts.to_vec(), ring_edges.to_vec(), |e| conflicts.push(e)).map_err(internal)?;
         if cdt.num_vertices() != verts.len() {
             // Spade merged vertices we consider distinct: insert one by one instead.
             cdt = Cdt::new();
@@ -297,15 +293,11 @@ impl Mesh {
                 }
             }
         }
-        let region_inside: Vec<bool> =
-            votes.iter().zip(&touches_outer).map(|(v, t)| !*t && *v > 0).collect();
-        let inside: Vec<bool> = region
-            .iter()
-            .map(|r| *r != NONE && region_inside.get(*r as usize).copied().unwrap_or(false))
-            .collect();
+        let region_inside: Vec<bool> = votes.iter().zip(&touches_outer).map(|(v, t)| !*t && *v > 0).collect();
+        let inside: Vec<bool> =
+            region.iter().map(|r| *r != NONE && region_inside.get(*r as usize).copied().unwrap_or(false)).collect();
 
-        let pts: Vec<Coord<f64>> =
-            cdt.vertices().map(|v| Coord { x: v.position().x, y: v.position().y }).collect();
+        let pts: Vec<Coord<f64>> = cdt.vertices().map(|v| Coord { x: v.position().x, y: v.position().y }).collect();
         let mut tri = vec![[NONE; 3]; nf];
         let mut nbr = vec![[NONE; 3]; nf];
         for f in cdt.inner_faces() {

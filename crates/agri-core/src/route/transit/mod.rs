@@ -80,10 +80,7 @@ pub struct FreeSpace {
 impl std::fmt::Debug for FreeSpace {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         let inside = self.mesh.inside.iter().filter(|b| **b).count();
-        f.debug_struct("FreeSpace")
-            .field("vertices", &self.mesh.pts.len())
-            .field("triangles_in_w", &inside)
-            .finish()
+        f.debug_struct("FreeSpace").field("vertices", &self.mesh.pts.len()).field("triangles_in_w", &inside).finish()
     }
 }
 
@@ -127,11 +124,7 @@ impl FreeSpace {
     /// are the same.
     pub fn component(&self, p: Coord<f64>) -> Option<usize> {
         let l = self.mesh.locate(p);
-        l.faces
-            .iter()
-            .filter_map(|f| self.mesh.comp.get(*f as usize).copied())
-            .find(|c| *c != NONE)
-            .map(|c| c as usize)
+        l.faces.iter().filter_map(|f| self.mesh.comp.get(*f as usize).copied()).find(|c| *c != NONE).map(|c| c as usize)
     }
 
     /// Area of each connected component of W, m², by component index.

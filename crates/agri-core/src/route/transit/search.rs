@@ -264,9 +264,7 @@ impl Search<'_> {
         let target = self.target;
         if self.is_target(n.face) {
             let (dl, dr, dt) = (dist(r, l), dist(r, rr), dist(r, target));
-            if cross(l - r, target - r) <= CONE_SLACK * dl * dt
-                && cross(rr - r, target - r) >= -CONE_SLACK * dr * dt
-            {
+            if cross(l - r, target - r) <= CONE_SLACK * dl * dt && cross(rr - r, target - r) >= -CONE_SLACK * dr * dt {
                 self.push_final(n.root, g + dt);
             }
         }

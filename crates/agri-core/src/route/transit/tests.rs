@@ -22,8 +22,7 @@ fn all_free(fs: &FreeSpace, p: &[Coord<f64>]) -> bool {
 }
 
 fn square_with_block() -> FreeSpace {
-    FreeSpace::new(&mp(vec![rect(0.0, 0.0, 100.0, 100.0)]), &mp(vec![rect(40.0, 40.0, 60.0, 60.0)]))
-        .unwrap()
+    FreeSpace::new(&mp(vec![rect(0.0, 0.0, 100.0, 100.0)]), &mp(vec![rect(40.0, 40.0, 60.0, 60.0)])).unwrap()
 }
 
 /// The U: a 100 × 100 square with a slot 20 wide from the top down to y = 30.
@@ -132,8 +131,7 @@ fn endpoints_outside_w() {
 #[test]
 fn unreachable_and_degenerate_inputs() {
     // A wall across the field.
-    let fs = FreeSpace::new(&mp(vec![rect(0.0, 0.0, 100.0, 100.0)]), &mp(vec![rect(49.0, -5.0, 51.0, 105.0)]))
-        .unwrap();
+    let fs = FreeSpace::new(&mp(vec![rect(0.0, 0.0, 100.0, 100.0)]), &mp(vec![rect(49.0, -5.0, 51.0, 105.0)])).unwrap();
     assert_eq!(fs.shortest_path(c(10.0, 50.0), c(90.0, 50.0)), None);
     assert!(fs.shortest_path(c(10.0, 50.0), c(10.0, 90.0)).is_some());
     // Empty, degenerate and non-finite input.
@@ -147,8 +145,7 @@ fn unreachable_and_degenerate_inputs() {
     let nan = polygon![(x: 0.0, y: 0.0), (x: f64::NAN, y: 0.0), (x: 1.0, y: 1.0)];
     assert!(FreeSpace::new(&mp(vec![nan]), &mp(vec![])).is_err());
     // Keep-out covering everything.
-    let fs = FreeSpace::new(&mp(vec![rect(0.0, 0.0, 10.0, 10.0)]), &mp(vec![rect(-1.0, -1.0, 11.0, 11.0)]))
-        .unwrap();
+    let fs = FreeSpace::new(&mp(vec![rect(0.0, 0.0, 10.0, 10.0)]), &mp(vec![rect(-1.0, -1.0, 11.0, 11.0)])).unwrap();
     assert!(fs.is_empty());
     assert_eq!(fs.shortest_path(c(1.0, 1.0), c(9.0, 9.0)), None);
 }
@@ -169,7 +166,10 @@ fn overlapping_keep_outs_stay_keep_out() {
 
 #[test]
 fn holes_of_outer_are_keep_out() {
-    let field = Polygon::new(rect(0.0, 0.0, 100.0, 100.0).exterior().clone(), vec![rect(40.0, 40.0, 60.0, 60.0).exterior().clone()]);
+    let field = Polygon::new(
+        rect(0.0, 0.0, 100.0, 100.0).exterior().clone(),
+        vec![rect(40.0, 40.0, 60.0, 60.0).exterior().clone()],
+    );
     let fs = FreeSpace::new(&mp(vec![field]), &mp(vec![])).unwrap();
     assert!(!fs.segment_is_free(c(20.0, 50.0), c(80.0, 50.0)));
     let p = fs.shortest_path(c(20.0, 50.0), c(80.0, 50.0)).unwrap();
