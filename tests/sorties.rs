@@ -514,8 +514,16 @@ mod random_fields {
             let p = match plan(&f, &cfg) {
                 Ok(p) => p,
                 Err(AgriError::Planning(m)) => {
-                    // Only where some spray point is so far that flying there and back along the
-                    // free space takes most of the flight time.
+                    // A tank that sprays less than two widths may end near a bend of the line
+                    // everywhere after some point (a cut keeps half a width off a right-angled
+                    // bend): refused, naming the tank when it is the only limit.
+                    let tank_m = lim.tank_l / lim.l_per_m;
+                    if tank_m < 2.0 * c.width && m.contains("no sortie can resume") {
+                        prop_assert!(lim.flight_s.is_finite() || m.contains("--tank-l"), "{m}");
+                        return Ok(());
+                    }
+                    // Otherwise only where some spray point is so far that flying there and back
+                    // along the free space takes most of the flight time.
                     let space = RefillSpace::new(&f, &cfg).unwrap();
                     let from = |q: Coord<f64>| if c.edge { space.landing(q).unwrap_or(q) } else { refill };
                     let far = uncut.segments.iter().filter(|s| s.kind == SegmentKind::Spray).flat_map(|s| s.points.iter())

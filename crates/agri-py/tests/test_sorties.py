@@ -201,9 +201,14 @@ def test_every_sortie_within_limits_on_random_rectangles(w: float, h: float, o: 
     try:
         p = agriplan.plan(field, **o)
     except agriplan.PlanningError as e:
-        # A spray point beyond a flight there and back on one battery is refused, never flown.
+        # A spray point beyond a flight there and back on one battery is refused, never flown;
+        # so is a tank that sprays less than two widths, which may end near a bend of the line
+        # everywhere (a cut keeps half a width off a right-angled bend).
         note(f"refused: {e}")
-        assert "endurance_min" in o and "no sortie can resume" in str(e), str(e)
+        tank_m = o["tank_l"] / (o["width"] * o["rate_l_ha"] / 1e4) if "tank_l" in o else math.inf
+        by_battery = "endurance_min" in o and "fly back within" in str(e)
+        by_tank = tank_m < 2.0 * o["width"] and "--tank-l" in str(e)
+        assert "no sortie can resume" in str(e) and (by_battery or by_tank), str(e)
         return
     assert_within_limits(p, o)
     assert p.check()["errors"] == []

@@ -421,6 +421,18 @@ impl Work {
                     "more than {MAX_SORTIES} sorties: the tank or the endurance is too small for this field"
                 )));
             }
+            if !lim.flight_s.is_finite() {
+                // Only the tank limits: what it sprays ends too close to a bend of the line
+                // everywhere after this point to be cut there (a cut keeps off bends).
+                return Err(AgriError::Planning(format!(
+                    "no sortie can resume at ({:.1}, {:.1}) and stop where its spray line may be split: the tank's {:.1} m of \
+                     spray end within the clearance a cut keeps from the line's bends (half the spray width at a right \
+                     angle): raise --tank-l or lower --rate-l-ha",
+                    p.x,
+                    p.y,
+                    lim.tank_l / lim.l_per_m
+                )));
+            }
             let (far, fix) = match self.refill {
                 Refill::Point(r) => (
                     format!("{:.0} m from the refill point", dist(p, r)),

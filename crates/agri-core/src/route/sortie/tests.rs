@@ -298,3 +298,20 @@ fn sorties_refilled_along_the_edge_land_near_the_work_and_wait_for_the_crew() {
     assert!(flown(&cutp) < flown(&from_start), "{} m against {} m", flown(&cutp), flown(&from_start));
     assert!(uncut.summary.coverage_pct > 99.0);
 }
+
+#[test]
+fn a_tank_too_small_to_reach_past_a_bend_is_refused_naming_the_tank() {
+    // Width 11 on a 60 m × 40 m field: a 0.5 L tank at 42 L/ha sprays 10.8 m, which ends within
+    // the 5.5 m a cut keeps from the headland's right-angled bends wherever it resumes near one.
+    let f = rect(60.0, 40.0);
+    let mut c = PlanConfig::new(11.0);
+    (c.tank_l, c.rate_l_ha, c.refill_s) = (Some(0.5), 42.0, 0.0);
+    match plan(&f, &c) {
+        Err(AgriError::Planning(m)) => assert!(m.contains("--tank-l") && m.contains("10.8 m"), "{m}"),
+        other => panic!("expected a planning error naming the tank, got {other:?}"),
+    }
+    // A tank for 1.6 widths plans.
+    c.tank_l = Some(0.8);
+    let (_, p) = check_sorties(&f, &c);
+    assert!(p.summary.sorties.unwrap().len() > 10);
+}
