@@ -94,14 +94,19 @@ fn split_overlap_m2(uncut: &[Vec<Coord<f64>>], cut: &[Vec<Coord<f64>>], width: f
     extra
 }
 
-/// Share of the sorties' flight time spent flying out to the work and back, %.
-fn travel_pct(p: &Plan) -> f64 {
-    let (mut travel, mut total) = (0.0, 0.0);
+/// The waypoints of `p` by (vehicle, sortie), each sortie's in flight order.
+fn by_sortie(p: &Plan) -> std::collections::BTreeMap<(u32, u32), Vec<&agri_core::path::Waypoint>> {
     let mut by: std::collections::BTreeMap<(u32, u32), Vec<&agri_core::path::Waypoint>> = Default::default();
     for w in &p.waypoints {
         by.entry((w.vehicle, w.sortie)).or_default().push(w);
     }
-    for w in by.values() {
+    by
+}
+
+/// Share of the sorties' flight time spent flying out to the work and back, %.
+fn travel_pct(p: &Plan) -> f64 {
+    let (mut travel, mut total) = (0.0, 0.0);
+    for w in by_sortie(p).values() {
         let (Some(first), Some(last)) = (w.iter().position(|x| x.spray), w.iter().rposition(|x| x.spray)) else {
             continue;
         };
@@ -128,10 +133,7 @@ pub fn limits_problems(p: &Plan, lim: &Limits, refill: Option<Coord<f64>>) -> Ve
             out.push(format!("vehicle {v} sortie {k}: {:.3} L sprayed, tank {} L", len * lim.l_per_m, lim.tank_l));
         }
     }
-    let mut wps: BTreeMap<(u32, u32), Vec<&agri_core::path::Waypoint>> = BTreeMap::new();
-    for w in &p.waypoints {
-        wps.entry((w.vehicle, w.sortie)).or_default().push(w);
-    }
+    let wps = by_sortie(p);
     let mut landed: BTreeMap<u32, f64> = BTreeMap::new();
     for (&(v, k), w) in &wps {
         let (first, last) = (w[0], w[w.len() - 1]);
@@ -190,10 +192,7 @@ pub fn edge_problems(p: &Plan, field: &agri_core::field::Field, crew_mps: f64, r
         })
     };
     let mut out = Vec::new();
-    let mut wps: BTreeMap<(u32, u32), Vec<&agri_core::path::Waypoint>> = BTreeMap::new();
-    for w in &p.waypoints {
-        wps.entry((w.vehicle, w.sortie)).or_default().push(w);
-    }
+    let wps = by_sortie(p);
     // Per aircraft, the sortie before: where and when it took off, where it landed.
     let mut before: BTreeMap<u32, (Coord<f64>, f64, Coord<f64>)> = BTreeMap::new();
     for (&(v, k), w) in &wps {
