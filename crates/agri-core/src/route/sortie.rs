@@ -14,9 +14,10 @@
 //!   of the sorties' spray lines is the uncut plan's, some lines split in two. Such cuts keep
 //!   [`CUT_CLEAR_M`] off the line's vertices, more near bends, and stay out of stretches of a
 //!   polyline (headland loops) whose strips would overlap across the cut, and out of closed
-//!   loops whose seam overlaps itself; only where nothing else fits (a loop longer than a
-//!   sortie) is such a line cut anyway (the checker then counts the loop's own overlap there,
-//!   which it counted once inside the one line);
+//!   loops whose seam overlaps itself; such a line is cut anyway where nothing else fits (a
+//!   loop longer than a sortie), and where that saves a sortie (see below). The spray is the
+//!   same, but the checker then counts the strip's overlap with itself there, which it counted
+//!   once inside the one line, as overlap between two lines;
 //! * or **between two spray lines**: the sortie ends where one spray line ends and the next one
 //!   starts where the next spray line starts; the turn or transit between them is not flown.
 //!
@@ -52,6 +53,10 @@
 //! takes the fewest sorties it finds and, among cuts with that many, the shortest mission. So a
 //! cut at the end of a row near the refill point, with the tank nearly empty, wins over flying
 //! on until the tank is dry and back from the far end, whenever that costs no extra sortie.
+//! When that takes more sorties than max(⌈volume / tank⌉, ⌈flight time of the work / flight
+//! time allowed⌉), the programme runs again with the furthest cut that splits a strip's overlap
+//! with itself (in a closed loop whose seam overlaps, on the inner side of a curve) as a
+//! candidate too, and that cut is kept only if it has fewer sorties.
 //! The front is a heuristic (a state further along is not always better placed: its resume
 //! point may lie far from the refill point), so the greedy cut is made too and kept when it has
 //! fewer sorties or, as many, a shorter mission: the optimised cut is never worse than greedy.
@@ -514,18 +519,31 @@ fn best_build(
     t_start: f64,
     limits: &Limits,
 ) -> Result<(Vec<Segment>, Vec<Waypoint>, Vec<SortieSummary>)> {
-    let built = |s: Strategy| -> Result<_> {
-        let cuts = work.plan_cuts(space, lim, s)?;
+    let built = |s: Strategy, loose: bool| -> Result<_> {
+        let cuts = work.plan_cuts(space, lim, s, loose)?;
         Ok(work.build(&cuts, space, vehicle, speeds, t_start, limits))
     };
-    let mine = built(strategy)?;
+    let mut mine = built(strategy, false)?;
     if strategy == Strategy::Greedy {
         return Ok(mine);
     }
-    let Ok(greedy) = built(Strategy::Greedy) else { return Ok(mine) };
     let end = |b: &(Vec<Segment>, Vec<Waypoint>, Vec<SortieSummary>)| {
         b.1.iter().map(|w| w.t_s).fold(f64::NEG_INFINITY, f64::max)
     };
+    // More sorties than the tank or the work's flight time needs: try cuts that split a strip's
+    // overlap with itself too, kept only when they save a sortie (the fastest cut: when faster).
+    if mine.2.len() > work.sorties_at_least(lim) {
+        if let Ok(loose) = built(strategy, true) {
+            let better = match strategy {
+                Strategy::Fastest => end(&loose) < end(&mine),
+                _ => loose.2.len() < mine.2.len(),
+            };
+            if better {
+                mine = loose;
+            }
+        }
+    }
+    let Ok(greedy) = built(Strategy::Greedy, false) else { return Ok(mine) };
     let better = match strategy {
         Strategy::Fastest => end(&greedy) < end(&mine),
         _ => (greedy.2.len(), end(&greedy)) < (mine.2.len(), end(&mine)),

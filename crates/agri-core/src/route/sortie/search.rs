@@ -258,8 +258,18 @@ impl Work {
         r
     }
 
-    /// The sorties chosen by `strategy`.
-    pub(super) fn plan_cuts(&self, space: &RefillSpace, lim: &Limits, strategy: Strategy) -> Result<Vec<Sortie>> {
+    /// The sorties chosen by `strategy`. `loose`: besides the furthest clean cut in a line, the
+    /// furthest cut at all is a candidate too, one that splits a strip's overlap with itself
+    /// (a closed headland loop's seam, the inner side of a curve; see [`Work::cut_overlaps`]):
+    /// the same spray, which the checker counts as overlap between two lines where it counted it
+    /// once inside one.
+    pub(super) fn plan_cuts(
+        &self,
+        space: &RefillSpace,
+        lim: &Limits,
+        strategy: Strategy,
+        loose: bool,
+    ) -> Result<Vec<Sortie>> {
         let mut router =
             Router { space, refill: self.refill, vt: self.vt, accel: self.accel, anchors: BTreeMap::new() };
         let router = &mut router;
@@ -357,6 +367,19 @@ impl Work {
                 }
                 if let Some((k, n)) = g_mid {
                     relax(k, n);
+                }
+                if loose && reach.finish.is_none() {
+                    let free = reach_at(router, false);
+                    let further = |m: &Pos| {
+                        reach.mid.as_ref().is_none_or(|(c, _, _)| self.along_at(*m) > self.along_at(*c) + SAME_POINT_M)
+                    };
+                    if let Some((m, t, rt)) = free.mid.as_ref().filter(|(m, _, _)| free.finish.is_none() && further(m))
+                    {
+                        let g = node.g + t + self.crew_wait(space, out, rt, *t) + lim.refill_s;
+                        let n =
+                            Node { end: *m, res: *m, g, prev: Some(ni), back: Some(rt.clone()), out: Some(rt.clone()) };
+                        relax((1u8, self.along_at(*m).to_bits()), n);
+                    }
                 }
             }
             if cand.is_empty() || (strategy != Strategy::Fastest && best.is_some()) {

@@ -315,3 +315,48 @@ fn a_tank_too_small_to_reach_past_a_bend_is_refused_naming_the_tank() {
     let (_, p) = check_sorties(&f, &c);
     assert!(p.summary.sorties.unwrap().len() > 10);
 }
+
+#[test]
+fn a_cut_in_a_loop_whose_seam_overlaps_is_made_only_when_it_saves_a_sortie() {
+    // A 200 m line, a closed 400 m square loop whose seam is at a corner (its two ends' strips
+    // overlap there, so a clean cut never falls in it), a 100 m line: 700 m at 0.01 L/m with a
+    // 3.5 L tank (350 m) needs 2 sorties.
+    let f = rect(1000.0, 1000.0);
+    let c = cfg(Some(3.5), None);
+    let lim = Limits::from_config(&c).unwrap();
+    let space = RefillSpace::new(&f, &c).unwrap();
+    let speeds = Speeds { spray: c.speed_mps, transit: c.transit_speed_mps, accel: c.accel_mps2 };
+    let p = |x: f64, y: f64| Coord { x, y };
+    let seg = |kind, points| Segment { kind, vehicle: 0, sortie: 0, points };
+    let segs = vec![
+        seg(SegmentKind::Spray, vec![p(100.0, 100.0), p(300.0, 100.0)]),
+        seg(SegmentKind::Transit, vec![p(300.0, 100.0), p(100.0, 200.0)]),
+        seg(
+            SegmentKind::Spray,
+            vec![p(100.0, 200.0), p(200.0, 200.0), p(200.0, 300.0), p(100.0, 300.0), p(100.0, 200.0)],
+        ),
+        seg(SegmentKind::Transit, vec![p(100.0, 200.0), p(100.0, 400.0)]),
+        seg(SegmentKind::Spray, vec![p(100.0, 400.0), p(200.0, 400.0)]),
+    ];
+    let refill = Refill::Point(p(0.0, 0.0));
+    let work = Work::new(&segs, &speeds, refill, c.width_m).unwrap();
+    assert!(work.closed_bent.iter().any(|&b| b), "the loop's seam overlaps");
+    assert_eq!(work.sorties_at_least(&lim), 2);
+    // Clean cuts only: the first sortie stops before the loop, the second inside it (nothing
+    // clean fits there), a third finishes.
+    let strict = work.plan_cuts(&space, &lim, Strategy::Optimised, false).unwrap();
+    assert_eq!(strict.len(), 3);
+    // With the loop's cuts: two sorties, and the cut is what `cut` keeps.
+    let loose = work.plan_cuts(&space, &lim, Strategy::Optimised, true).unwrap();
+    assert_eq!(loose.len(), 2);
+    let mut plan = Plan { segments: segs.clone(), ..plan_path(&f, &PlanConfig::new(5.0)).unwrap() };
+    plan.waypoints = waypoints(&plan.segments, &speeds, 0.0);
+    cut(&mut plan, &space, &lim, &speeds, refill, Strategy::Optimised).unwrap();
+    let rows = plan.summary.sorties.clone().unwrap();
+    assert_eq!(rows.len(), 2);
+    assert!(within_limits(&rows, &lim));
+    let pieces = spray_lines(&plan);
+    let whole: Vec<Vec<Coord<f64>>> =
+        segs.iter().filter(|s| s.kind == SegmentKind::Spray).map(|s| s.points.clone()).collect();
+    assert!(rebuilds(&whole, &pieces));
+}

@@ -218,6 +218,16 @@ impl Work {
         Some(w)
     }
 
+    /// A lower bound of the number of sorties: max(⌈volume / tank⌉, ⌈flight time of the work /
+    /// flight time allowed⌉), at least 1.
+    pub(super) fn sorties_at_least(&self, lim: &Limits) -> usize {
+        let n = self.legs.len();
+        let by_volume = self.sprayed[n] * lim.l_per_m / lim.tank_l;
+        let by_time = self.fly[n] / lim.flight_s;
+        // Saturating: both are finite and below MAX_SORTIES where this is asked.
+        (by_volume.max(by_time).ceil() as usize).max(1)
+    }
+
     pub(super) fn finish(&self) -> Pos {
         let leg = self.legs.len() - 1;
         Pos { leg, off: self.legs[leg].len }
