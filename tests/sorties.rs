@@ -3,8 +3,9 @@
 //! width 5 and default options otherwise.
 //!
 //! Asserts on every field: every sortie within tank and endurance (endurance × (1 − reserve));
-//! the sorties' spray lines rebuild the uncut plan's exactly (same lines in the same order,
-//! split only at points on their edges), so coverage is the uncut plan's and so is the overlap,
+//! the sorties' spray lines rebuild the uncut plan's exactly (every line tiled by pieces that
+//! abut, split only at points on its edges, in any order: a folded work order flies parts of
+//! rows out of turn), so coverage is the uncut plan's and so is the overlap,
 //! but for what the checker newly counts where a line whose strip overlaps itself (a closed
 //! headland loop near its seam) had to be split; the optimised cut has no more sorties than the
 //! greedy one (each sortie flown until a limit) and is no slower, the fastest no slower than it;
@@ -22,42 +23,17 @@ use agri_core::geom::dist;
 use agri_core::path::timing::Speeds;
 use agri_core::path::{Plan, SegmentKind};
 use agri_core::plan::{plan, plan_path, PlanConfig};
-use agri_core::route::sortie::{cut, within_limits, Limits, Refill, RefillSpace, Strategy};
+use agri_core::route::sortie::{cut, line_pieces, within_limits, Limits, Refill, RefillSpace, Strategy};
 use geo::Coord;
 
 fn spray_lines(p: &Plan) -> Vec<Vec<Coord<f64>>> {
     p.segments.iter().filter(|s| s.kind == SegmentKind::Spray).map(|s| s.points.clone()).collect()
 }
 
-/// True when the cut spray pieces, in order, rebuild the uncut spray lines exactly.
+/// True when the cut spray pieces tile the uncut spray lines exactly, in any order
+/// ([`line_pieces`]).
 pub fn rebuilds(uncut: &[Vec<Coord<f64>>], cut: &[Vec<Coord<f64>>]) -> bool {
-    let mut pieces = cut.iter();
-    for line in uncut {
-        let mut j = 0;
-        let mut at = line[0];
-        while j + 1 < line.len() {
-            let Some(piece) = pieces.next() else { return false };
-            if piece.first() != Some(&at) {
-                return false;
-            }
-            for (k, &c) in piece.iter().enumerate().skip(1) {
-                if j + 1 < line.len() && c == line[j + 1] {
-                    j += 1;
-                } else if k + 1 == piece.len() {
-                    let (a, b) = (line[j], line[j + 1]);
-                    let t = ((c.x - a.x) * (b.x - a.x) + (c.y - a.y) * (b.y - a.y)) / dist(a, b).powi(2);
-                    let foot = Coord { x: a.x + t * (b.x - a.x), y: a.y + t * (b.y - a.y) };
-                    if !(0.0 < t && t < 1.0 && dist(foot, c) < 1e-9) {
-                        return false;
-                    }
-                } else {
-                    return false;
-                }
-                at = c;
-            }
-        }
-    }
-    pieces.next().is_none()
+    line_pieces(uncut, cut).is_some()
 }
 
 /// The area of the strip sprayed along `pts` (flat ends, round joins, as the checker sprays).
@@ -74,21 +50,11 @@ fn strip_area(pts: &[Coord<f64>], width: f64) -> f64 {
 /// the overlap counts once the line is split in pieces. Σ over split lines of (pieces' strip
 /// areas − the line's strip area). `cut` rebuilds `uncut` (see [`rebuilds`]).
 fn split_overlap_m2(uncut: &[Vec<Coord<f64>>], cut: &[Vec<Coord<f64>>], width: f64) -> f64 {
+    let Some(by_line) = line_pieces(uncut, cut) else { return f64::NAN };
     let mut extra = 0.0;
-    let mut pieces = cut.iter();
-    for line in uncut {
-        let mut mine: Vec<&Vec<Coord<f64>>> = Vec::new();
-        let mut n_pts = 0;
-        for p in pieces.by_ref() {
-            mine.push(p);
-            n_pts += p.len() - 1;
-            // k pieces hold the line's legs plus one per split point: (len − 1) + (k − 1).
-            if n_pts + 1 >= line.len() + mine.len() - 1 && p.last() == line.last() {
-                break;
-            }
-        }
+    for (line, mine) in uncut.iter().zip(by_line) {
         if mine.len() > 1 && line.len() > 2 {
-            extra += mine.iter().map(|p| strip_area(p, width)).sum::<f64>() - strip_area(line, width);
+            extra += mine.iter().map(|&i| strip_area(&cut[i], width)).sum::<f64>() - strip_area(line, width);
         }
     }
     extra

@@ -21,7 +21,10 @@
 //! * or **between two spray lines**: the sortie ends where one spray line ends and the next one
 //!   starts where the next spray line starts; the turn or transit between them is not flown.
 //!
-//! The order of the work is kept: the cut only chooses where sorties end and resume. Every
+//! The order of the work is kept: the cut only chooses where sorties end and resume. The one
+//! exception is refilled along the edge, where rows longer than a tank's spray are also cut in a
+//! folded order (row pieces out of turn, see `route/sortie/fold.rs`) and that order is kept when it has fewer sorties; [`line_pieces`] checks that the
+//! pieces still tile the uncut plan's lines. Every
 //! sortie takes off and lands at the refill point ([`Refill::Point`], or each aircraft's mission
 //! start), or, refilled along the field's edge ([`Refill::Edge`]), lands at the edge point
 //! nearest where it stops and takes off from there again, a ground crew driving along the edge
@@ -77,8 +80,12 @@ use geo::{Coord, MultiPolygon};
 use std::collections::BTreeMap;
 use work::Work;
 
+mod fold;
+mod pieces;
 mod search;
 mod work;
+
+pub use pieces::line_pieces;
 
 /// A cut inside a spray line keeps this far from the line's vertices, m: the pieces then have no
 /// leg shorter than 1 cm (whose heading, computed from nearly equal points, could flip the time
@@ -473,25 +480,27 @@ pub fn cut(
                 by_volume.max(by_time).ceil()
             )));
         }
-        let mut lim = *limits;
-        let mut done = None;
-        // The sum of times of the cut and the time model's agree to round-off; should a stop
-        // decision at a 10° bend still differ, the cut is made again with the excess kept free.
-        for _ in 0..3 {
-            let (s, w, rs) = best_build(&work, space, &lim, strategy, vehicle, speeds, t_start, limits)?;
-            if rs.iter().any(|x| x.volume_l > limits.tank_l * (1.0 + VOLUME_REL_EPS)) {
-                return Err(AgriError::Internal(format!("vehicle {vehicle}: a sortie's volume overruns the tank")));
+        let (mut s, mut w, mut rs) = cut_work(&work, space, limits, strategy, vehicle, speeds, t_start)?;
+        // Rows longer than a tank's spray, refilled on the edge: the folded work order too,
+        // kept when it has fewer sorties (the fastest cut: when it is faster).
+        let folded = match (refill, strategy) {
+            (Refill::Edge { .. }, Strategy::Optimised | Strategy::Fastest) => {
+                fold::fold_rows(&segs, space, limits, speeds, plan.width_m)
             }
-            let excess = rs.iter().map(|x| x.flight_time_s - limits.flight_s).fold(f64::NEG_INFINITY, f64::max);
-            if excess <= 0.0 {
-                done = Some((s, w, rs));
-                break;
-            }
-            lim.flight_s -= excess + 1e-3;
-        }
-        let Some((s, w, rs)) = done else {
-            return Err(AgriError::Internal(format!("vehicle {vehicle}: the sorties' flight times overrun the limit")));
+            _ => None,
         };
+        if let Some(f) = folded.as_deref().and_then(|f| Work::new(f, speeds, site, plan.width_m)) {
+            if let Ok(other) = cut_work(&f, space, limits, strategy, vehicle, speeds, t_start) {
+                let end = |w: &[Waypoint]| w.iter().map(|x| x.t_s).fold(f64::NEG_INFINITY, f64::max);
+                let better = match strategy {
+                    Strategy::Fastest => end(&other.1) < end(&w),
+                    _ => (other.2.len(), end(&other.1)) < (rs.len(), end(&w)),
+                };
+                if better {
+                    (s, w, rs) = other;
+                }
+            }
+        }
         segments.extend(s);
         wps.extend(w);
         rows.extend(rs);
@@ -500,6 +509,33 @@ pub fn cut(
     plan.waypoints = wps;
     plan.summary.sorties = Some(rows);
     Ok(())
+}
+
+/// Cuts `work` with `strategy` and builds its sorties within `limits`. The sum of times of the
+/// cut and the time model's agree to round-off; should a stop decision at a 10° bend still
+/// differ, the cut is made again with the excess kept free.
+fn cut_work(
+    work: &Work,
+    space: &RefillSpace,
+    limits: &Limits,
+    strategy: Strategy,
+    vehicle: u32,
+    speeds: &Speeds,
+    t_start: f64,
+) -> Result<(Vec<Segment>, Vec<Waypoint>, Vec<SortieSummary>)> {
+    let mut lim = *limits;
+    for _ in 0..3 {
+        let (s, w, rs) = best_build(work, space, &lim, strategy, vehicle, speeds, t_start, limits)?;
+        if rs.iter().any(|x| x.volume_l > limits.tank_l * (1.0 + VOLUME_REL_EPS)) {
+            return Err(AgriError::Internal(format!("vehicle {vehicle}: a sortie's volume overruns the tank")));
+        }
+        let excess = rs.iter().map(|x| x.flight_time_s - limits.flight_s).fold(f64::NEG_INFINITY, f64::max);
+        if excess <= 0.0 {
+            return Ok((s, w, rs));
+        }
+        lim.flight_s -= excess + 1e-3;
+    }
+    Err(AgriError::Internal(format!("vehicle {vehicle}: the sorties' flight times overrun the limit")))
 }
 
 /// Cuts `work` with `strategy` and builds its sorties. The optimiser's Pareto front (work done

@@ -20,37 +20,9 @@ fn spray_lines(p: &Plan) -> Vec<Vec<Coord<f64>>> {
     p.segments.iter().filter(|s| s.kind == SegmentKind::Spray).map(|s| s.points.clone()).collect()
 }
 
-/// True when the cut spray pieces, in order, rebuild the uncut spray lines exactly: each line's
-/// vertices in order, split only at points on its edges, the pieces of a line abutting.
+/// True when the cut spray pieces tile the uncut spray lines exactly ([`line_pieces`]).
 fn rebuilds(uncut: &[Vec<Coord<f64>>], cut: &[Vec<Coord<f64>>]) -> bool {
-    let mut pieces = cut.iter();
-    for line in uncut {
-        let mut j = 0; // last vertex of `line` reached
-        let mut at = line[0];
-        while j + 1 < line.len() {
-            let Some(piece) = pieces.next() else { return false };
-            if piece.first() != Some(&at) {
-                return false;
-            }
-            for (k, &c) in piece.iter().enumerate().skip(1) {
-                if j + 1 < line.len() && c == line[j + 1] {
-                    j += 1;
-                } else if k + 1 == piece.len() {
-                    // A split point: on the edge (line[j], line[j + 1]), strictly inside.
-                    let (a, b) = (line[j], line[j + 1]);
-                    let t = ((c.x - a.x) * (b.x - a.x) + (c.y - a.y) * (b.y - a.y)) / dist(a, b).powi(2);
-                    let foot = Coord { x: a.x + t * (b.x - a.x), y: a.y + t * (b.y - a.y) };
-                    if !(0.0 < t && t < 1.0 && dist(foot, c) < 1e-9) {
-                        return false;
-                    }
-                } else {
-                    return false;
-                }
-                at = c;
-            }
-        }
-    }
-    pieces.next().is_none()
+    line_pieces(uncut, cut).is_some()
 }
 
 fn cfg(tank: Option<f64>, endurance: Option<f64>) -> PlanConfig {
@@ -359,4 +331,100 @@ fn a_cut_in_a_loop_whose_seam_overlaps_is_made_only_when_it_saves_a_sortie() {
     let whole: Vec<Vec<Coord<f64>>> =
         segs.iter().filter(|s| s.kind == SegmentKind::Spray).map(|s| s.points.clone()).collect();
     assert!(rebuilds(&whole, &pieces));
+}
+
+#[test]
+fn rows_longer_than_a_tank_are_folded_so_that_sorties_end_on_the_edge() {
+    // A field like a large one scaled down by five: rows 512 m long, a tank for 400 m of spray
+    // (4 L at 20 L/ha, 5 m), and a battery that leaves little beside a tank's spraying for the
+    // flights out and back (edge refill). Unfolded, cuts deep in mid-row follow each other and
+    // sorties stop on the battery with spray left.
+    let f = rect(512.0, 450.0);
+    let mut c = cfg(Some(4.0), Some(2.7));
+    c.refill_edge = true;
+    let lim = Limits::from_config(&c).unwrap();
+    let space = RefillSpace::new(&f, &c).unwrap();
+    let speeds = Speeds { spray: c.speed_mps, transit: c.transit_speed_mps, accel: c.accel_mps2 };
+    let uncut = plan_path(&f, &c).unwrap();
+    let folded = fold::fold_rows(&uncut.segments, &space, &lim, &speeds, c.width_m).expect("folds made");
+    let refill = Refill::from_config(&c);
+    let count = |segs: &[Segment]| {
+        let w = Work::new(segs, &speeds, refill, c.width_m).unwrap();
+        cut_work(&w, &space, &lim, Strategy::Optimised, 0, &speeds, 0.0).unwrap().2.len()
+    };
+    let (plain, fold) = (count(&uncut.segments), count(&folded));
+    let spray_m: f64 = spray_lines(&uncut).iter().map(|l| crate::geom::polyline_length(l)).sum();
+    let volume = spray_m * lim.l_per_m;
+    let bound = (volume / lim.tank_l).ceil() as usize;
+    assert!(fold < plain && fold <= bound + 1, "folded {fold}, plain {plain}, bound {bound}");
+    // The folded order sprays the same: every row tiled by its pieces, each in the row's
+    // direction, and every new turn in the free space.
+    assert!(rebuilds(&spray_lines(&uncut), &spray_lines(&Plan { segments: folded.clone(), ..uncut.clone() })));
+    for s in folded.iter().filter(|s| s.kind != SegmentKind::Spray) {
+        assert!(s.points.windows(2).all(|w| space.free(w[0], w[1])), "{:?}", s.points);
+    }
+    // And `plan` keeps the better order.
+    let p = plan(&f, &c).unwrap();
+    assert_eq!(p.summary.sorties.as_ref().map(|r| r.len()), Some(fold));
+    check_sorties(&f, &c);
+}
+
+mod folded_rows {
+    //! Property test of the folded work order over random rectangles whose rows are longer than
+    //! a tank's spray: the same spray, turns in the free space, sorties within the limits, never
+    //! more sorties than the work order as planned.
+    use super::*;
+    use proptest::prelude::*;
+
+    proptest! {
+        #![proptest_config(ProptestConfig { cases: 24, ..ProptestConfig::default() })]
+
+        #[test]
+        fn folds_spray_the_same_and_never_cost_a_sortie(
+            len in 150.0..600.0f64,
+            h in 60.0..400.0f64,
+            width in 3.0..8.0f64,
+            angle in 0.0..180.0f64,
+            headland in 0u32..2,
+            tank_share in 0.3..1.5f64,
+            spare_share in 0.1..0.8f64,
+        ) {
+            let f = rect(len, h);
+            let mut c = PlanConfig::new(width).with_angle(angle).with_headland(headland);
+            c.refill_edge = true;
+            // A tank for tank_share of the field's length, a battery for its spraying and
+            // spare_share of that again.
+            let tank_m = tank_share * len;
+            c.tank_l = Some(tank_m * width * c.rate_l_ha / 1e4);
+            let spray_s = tank_m / c.speed_mps;
+            c.endurance_min = Some(spray_s * (1.0 + spare_share) / 60.0 / (1.0 - c.reserve));
+            let Ok(uncut) = plan_path(&f, &c) else { return Ok(()) };
+            let lim = Limits::from_config(&c).unwrap();
+            let space = RefillSpace::new(&f, &c).unwrap();
+            let speeds = Speeds { spray: c.speed_mps, transit: c.transit_speed_mps, accel: c.accel_mps2 };
+            let Some(folded) = fold::fold_rows(&uncut.segments, &space, &lim, &speeds, c.width_m) else { return Ok(()) };
+            let as_plan = Plan { segments: folded.clone(), ..uncut.clone() };
+            prop_assert!(rebuilds(&spray_lines(&uncut), &spray_lines(&as_plan)));
+            for s in folded.iter().filter(|s| s.kind != SegmentKind::Spray) {
+                prop_assert!(s.points.windows(2).all(|w| space.free(w[0], w[1])), "{:?}", s.points);
+            }
+            // The path stays connected: each segment starts where the one before ended.
+            prop_assert!(folded.windows(2).all(|w| w[0].points.last() == w[1].points.first()));
+            let refill = Refill::from_config(&c);
+            let cut_of = |segs: &[Segment]| {
+                let w = Work::new(segs, &speeds, refill, c.width_m).unwrap();
+                cut_work(&w, &space, &lim, super::Strategy::Optimised, 0, &speeds, 0.0)
+            };
+            let (Ok(plain), folded_cut) = (cut_of(&uncut.segments), cut_of(&folded)) else { return Ok(()) };
+            if let Ok(fc) = &folded_cut {
+                prop_assert!(within_limits(&fc.2, &lim));
+            }
+            let mut p = uncut.clone();
+            cut(&mut p, &space, &lim, &speeds, refill, super::Strategy::Optimised).unwrap();
+            let n = p.summary.sorties.as_ref().unwrap().len();
+            prop_assert!(n <= plain.2.len());
+            prop_assert!(folded_cut.as_ref().map_or(true, |fc| n <= fc.2.len()));
+            prop_assert!(rebuilds(&spray_lines(&uncut), &spray_lines(&p)));
+        }
+    }
 }

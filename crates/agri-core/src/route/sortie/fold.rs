@@ -1,0 +1,241 @@
+//! Folded rows: a work order for sorties refilled along the field's edge, where rows are longer
+//! than what a tank sprays.
+//!
+//! On such rows a sortie that flies until its tank is empty stops in mid-row, up to half a row
+//! from the edge, and the next one resumes there. When two such cuts follow each other deep in
+//! the field, the flights out and back no longer fit beside a tank's worth of spraying, and the
+//! sortie stops on the battery with spray left in the tank. Over a field of 500 ha with rows of
+//! 2.5 km that wastes some 7 tanks.
+//!
+//! A fold rewrites three consecutive rows j, j+1, j+2 of a back-and-forth, entered at the end X
+//! of row j with R metres of spray left in the tank (the cut every tank's worth of spray makes,
+//! simulated), and m = R / 2:
+//!
+//! 1. row j from X for m, a turn in mid-field onto row j+1, and row j+1 back to X: the tank runs
+//!    out at the edge;
+//! 2. row j+2 whole, from X to the far end X̄;
+//! 3. at X̄, the rest of row j+1 to the fold, the turn back onto row j, and the rest of row j
+//!    back to X̄; then on to row j+3, which is entered at X̄ as before.
+//!
+//! Every piece is flown in its row's own direction, and the pieces of a row abut at the fold, so
+//! the spray is the uncut plan's. A fold is made where the sortie in progress resumed deeper in
+//! the field than [`FOLD_DEPTH_SHARE`] of the distance the spare flight time covers (flight time
+//! less a tank's spray time, at the transit speed): its cut then lands at the edge rather than
+//! deep in the next row. The cut is made on both work orders and the better is kept
+//! ([`super::cut`]), so folding never costs a sortie.
+
+use super::{Limits, RefillSpace};
+use crate::geom::dist;
+use crate::path::timing::Speeds;
+use crate::path::{Segment, SegmentKind};
+use geo::Coord;
+
+/// A fold is made where the sortie in progress resumed deeper than this share of the distance
+/// its spare flight time covers at the transit speed. On a model field (rows 2.56 km, a 20 L
+/// tank at 20 L/ha, 12 min at 20 % reserve) shares from 0.3 to 0.5 cut the tanks left unused
+/// from 7.5 to under 1; below 0.2 folds are made where they do not help.
+pub const FOLD_DEPTH_SHARE: f64 = 0.4;
+
+/// A fold keeps this far from a row's ends, m, and folds shorter than this are not made.
+const FOLD_MARGIN_M: f64 = 1.0;
+
+/// Rows count as parallel when their directions' dot product is beyond this.
+const PARALLEL_DOT: f64 = 0.999_999;
+
+/// Relative tolerance of the spacing between neighbouring rows (the spray width).
+const SPACING_REL: f64 = 1e-3;
+
+/// The work order `segs` (one aircraft's path, local metres) with its rows folded where that
+/// lets a sortie end at the edge; `None` when no fold is made (no tank and battery both, no spare
+/// flight time, no row longer than what is left in the tank).
+pub(super) fn fold_rows(
+    segs: &[Segment],
+    space: &RefillSpace,
+    lim: &Limits,
+    speeds: &Speeds,
+    width: f64,
+) -> Option<Vec<Segment>> {
+    if !(lim.tank_l.is_finite() && lim.flight_s.is_finite() && lim.l_per_m > 0.0 && width > 0.0) {
+        return None;
+    }
+    let tank_m = lim.tank_l / lim.l_per_m;
+    let spare_s = lim.flight_s - tank_m / speeds.spray.max(1e-3);
+    if !(tank_m.is_finite() && spare_s > 0.0) {
+        return None;
+    }
+    let deep = FOLD_DEPTH_SHARE * speeds.transit * spare_s;
+    let depth = |p: Coord<f64>| space.landing(p).map_or(0.0, |q| dist(p, q));
+    let mut sim = TankPhase { tank_m, used: 0.0, resumed_at: 0.0 };
+    let mut out: Vec<Segment> = Vec::with_capacity(segs.len() + 16);
+    let mut folds = 0usize;
+    let mut i = 0;
+    while i < segs.len() {
+        let s = &segs[i];
+        if let Some(f) = Fold::at(segs, i, width) {
+            let left = tank_m - sim.used;
+            if sim.resumed_at > deep && left >= 2.0 * FOLD_MARGIN_M {
+                if let Some(pieces) = f.pieces(left, space) {
+                    for p in pieces {
+                        if p.kind == SegmentKind::Spray {
+                            sim.spray(&p.points, &depth);
+                        }
+                        out.push(Segment { vehicle: s.vehicle, sortie: s.sortie, ..p });
+                    }
+                    folds += 1;
+                    i += 6;
+                    continue;
+                }
+            }
+        }
+        if s.kind == SegmentKind::Spray {
+            sim.spray(&s.points, &depth);
+        }
+        out.push(s.clone());
+        i += 1;
+    }
+    (folds > 0).then_some(out)
+}
+
+/// The cut every tank's worth of spray makes, simulated along the work order.
+struct TankPhase {
+    /// Spray per tank, m.
+    tank_m: f64,
+    /// Spray since the last cut, m.
+    used: f64,
+    /// Distance from the last cut to where its sortie lands on the edge, m.
+    resumed_at: f64,
+}
+
+impl TankPhase {
+    fn spray(&mut self, pts: &[Coord<f64>], depth: &impl Fn(Coord<f64>) -> f64) {
+        for w in pts.windows(2) {
+            let len = dist(w[0], w[1]);
+            let mut done = 0.0;
+            // Cuts within the leg (a tank's worth may be shorter than the leg).
+            while self.used + (len - done) >= self.tank_m * (1.0 - 1e-12) && len > 0.0 {
+                done += self.tank_m - self.used;
+                let t = (done / len).min(1.0);
+                let at = Coord { x: w[0].x + t * (w[1].x - w[0].x), y: w[0].y + t * (w[1].y - w[0].y) };
+                self.resumed_at = depth(at);
+                self.used = 0.0;
+                if done >= len {
+                    break;
+                }
+            }
+            self.used += (len - done).max(0.0);
+        }
+    }
+}
+
+/// Three rows of a back-and-forth, the turns between them and the turn to the fourth row:
+/// `segs[i..i + 6]` = row j, turn, row j+1, turn, row j+2, turn; `segs[i + 6]` = row j+3.
+struct Fold {
+    /// Row j: from X to X̄.
+    r0: (Coord<f64>, Coord<f64>),
+    /// Row j+1: from X̄ to X.
+    r1: (Coord<f64>, Coord<f64>),
+    /// The turn from row j+1 to row j+2 at X, kept.
+    t1: Segment,
+    /// Row j+2: from X to X̄.
+    r2: Segment,
+    /// Where row j+3 starts.
+    next: Coord<f64>,
+}
+
+impl Fold {
+    /// The rows starting at `segs[i]` when they are a back-and-forth of straight rows `width`
+    /// apart, each turn joining the end of one row to the start of the next.
+    fn at(segs: &[Segment], i: usize, width: f64) -> Option<Fold> {
+        let s = segs.get(i..i + 7)?;
+        let kinds = [
+            SegmentKind::Spray,
+            SegmentKind::Turn,
+            SegmentKind::Spray,
+            SegmentKind::Turn,
+            SegmentKind::Spray,
+            SegmentKind::Turn,
+            SegmentKind::Spray,
+        ];
+        if s.iter().zip(kinds).any(|(g, k)| g.kind != k) || s.iter().any(|g| g.vehicle != s[0].vehicle) {
+            return None;
+        }
+        let row = |g: &Segment| match g.points.as_slice() {
+            [a, b] if dist(*a, *b) > 2.0 * FOLD_MARGIN_M => Some((*a, *b)),
+            _ => None,
+        };
+        let (r0, r1, r2) = (row(&s[0])?, row(&s[2])?, row(&s[4])?);
+        // Each turn joins the row before to the row after.
+        for k in [1, 3, 5] {
+            let (a, b) = (s[k].points.first()?, s[k].points.last()?);
+            if Some(a) != s[k - 1].points.last() || Some(b) != s[k + 1].points.first() {
+                return None;
+            }
+        }
+        let u = unit(r0.0, r0.1)?;
+        let dot = |p: (Coord<f64>, Coord<f64>)| unit(p.0, p.1).map_or(0.0, |v| v.x * u.x + v.y * u.y);
+        if dot(r1) > -PARALLEL_DOT || dot(r2) < PARALLEL_DOT {
+            return None;
+        }
+        // Signed offsets across row j: w and 2w, on the same side.
+        let across = |p: Coord<f64>| (p.x - r0.0.x) * -u.y + (p.y - r0.0.y) * u.x;
+        let (o1, o2) = (across(r1.0), across(r2.0));
+        let near = |o: f64, want: f64| (o.abs() - want).abs() <= SPACING_REL * want;
+        if !(near(o1, width) && near(o2, 2.0 * width) && o1.signum() == o2.signum()) {
+            return None;
+        }
+        Some(Fold { r0, r1, t1: s[3].clone(), r2: s[4].clone(), next: *s[6].points.first()? })
+    }
+
+    /// The folded pieces, the fold placed so that the spray from X to it along row j and back
+    /// along row j+1 is `left` metres; `None` when the fold falls within [`FOLD_MARGIN_M`] of a
+    /// row's end or a new turn is not free.
+    fn pieces(&self, left: f64, space: &RefillSpace) -> Option<Vec<Segment>> {
+        let (a0, b0) = self.r0;
+        let (a1, b1) = self.r1;
+        let len0 = dist(a0, b0);
+        let u = unit(a0, b0)?;
+        // Row j+1's X end lies `lead` before row j's along the rows (ends on a slanted edge).
+        let lead = (a0.x - b1.x) * u.x + (a0.y - b1.y) * u.y;
+        let m = (left - lead) / 2.0;
+        if !(FOLD_MARGIN_M..=len0 - FOLD_MARGIN_M).contains(&m) {
+            return None;
+        }
+        let p0 = Coord { x: a0.x + u.x * m, y: a0.y + u.y * m };
+        // The foot of p0 on row j+1, measured from its X end b1 (row j+1 runs X̄ → X).
+        let len1 = dist(a1, b1);
+        let t = (p0.x - b1.x) * u.x + (p0.y - b1.y) * u.y;
+        if !(FOLD_MARGIN_M..=len1 - FOLD_MARGIN_M).contains(&t) {
+            return None;
+        }
+        let p1 = Coord { x: b1.x + u.x * t, y: b1.y + u.y * t };
+        let spray = |a, b| Segment { kind: SegmentKind::Spray, vehicle: 0, sortie: 0, points: vec![a, b] };
+        let turn = |a: Coord<f64>, b: Coord<f64>| -> Option<Segment> {
+            let points = if space.free(a, b) { vec![a, b] } else { space.path(a, b) };
+            points.windows(2).all(|w| space.free(w[0], w[1])).then_some(Segment {
+                kind: SegmentKind::Turn,
+                vehicle: 0,
+                sortie: 0,
+                points,
+            })
+        };
+        let x_bar2 = *self.r2.points.last()?;
+        Some(vec![
+            spray(a0, p0),
+            turn(p0, p1)?,
+            spray(p1, b1),
+            self.t1.clone(),
+            self.r2.clone(),
+            turn(x_bar2, a1)?,
+            spray(a1, p1),
+            turn(p1, p0)?,
+            spray(p0, b0),
+            turn(b0, self.next)?,
+        ])
+    }
+}
+
+/// The unit vector from `a` to `b`; `None` when they coincide.
+fn unit(a: Coord<f64>, b: Coord<f64>) -> Option<Coord<f64>> {
+    let l = dist(a, b);
+    (l > 0.0).then(|| Coord { x: (b.x - a.x) / l, y: (b.y - a.y) / l })
+}
