@@ -36,6 +36,38 @@ pub fn rebuilds(uncut: &[Vec<Coord<f64>>], cut: &[Vec<Coord<f64>>]) -> bool {
     line_pieces(uncut, cut).is_some()
 }
 
+/// True when the cut spray pieces, in order, rebuild the uncut spray lines exactly: what every
+/// cut but a folded one keeps (the work order).
+pub fn rebuilds_in_order(uncut: &[Vec<Coord<f64>>], cut: &[Vec<Coord<f64>>]) -> bool {
+    let mut pieces = cut.iter();
+    for line in uncut {
+        let mut j = 0;
+        let mut at = line[0];
+        while j + 1 < line.len() {
+            let Some(piece) = pieces.next() else { return false };
+            if piece.first() != Some(&at) {
+                return false;
+            }
+            for (k, &c) in piece.iter().enumerate().skip(1) {
+                if j + 1 < line.len() && c == line[j + 1] {
+                    j += 1;
+                } else if k + 1 == piece.len() {
+                    let (a, b) = (line[j], line[j + 1]);
+                    let t = ((c.x - a.x) * (b.x - a.x) + (c.y - a.y) * (b.y - a.y)) / dist(a, b).powi(2);
+                    let foot = Coord { x: a.x + t * (b.x - a.x), y: a.y + t * (b.y - a.y) };
+                    if !(0.0 < t && t < 1.0 && dist(foot, c) < 1e-9) {
+                        return false;
+                    }
+                } else {
+                    return false;
+                }
+                at = c;
+            }
+        }
+    }
+    pieces.next().is_none()
+}
+
 /// The area of the strip sprayed along `pts` (flat ends, round joins, as the checker sprays).
 fn strip_area(pts: &[Coord<f64>], width: f64) -> f64 {
     use geo::algorithm::buffer::{BufferStyle, LineCap, LineJoin};
@@ -305,7 +337,12 @@ fn public_fields_in_sorties(mode: Mode) {
                 failures.push(format!("{name}: {problem}"));
             }
         }
-        if !rebuilds(&spray_lines(&uncut), &spray_lines(&p)) {
+        // From a refill point the work order is kept; on the edge rows may be folded.
+        let rebuilt = match mode {
+            Mode::Start => rebuilds_in_order(&spray_lines(&uncut), &spray_lines(&p)),
+            Mode::Edge => rebuilds(&spray_lines(&uncut), &spray_lines(&p)),
+        };
+        if !rebuilt {
             failures.push(format!("{name}: the sorties' spray does not rebuild the uncut plan's"));
         }
         // The spray is the same: coverage equal, and the overlap too but for the self-overlap of
@@ -510,7 +547,9 @@ mod random_fields {
                 problems.extend(super::edge_problems(&p, &f, cfg.crew_speed_mps, c.refill_s));
             }
             prop_assert!(problems.is_empty(), "{problems:?}");
+            // The work order is kept but where rows are folded (on the edge).
             prop_assert!(rebuilds(&spray_lines(&uncut), &spray_lines(&p)));
+            prop_assert!(c.edge || super::rebuilds_in_order(&spray_lines(&uncut), &spray_lines(&p)));
             prop_assert!((p.summary.coverage_pct - uncut.summary.coverage_pct).abs() < 1e-5);
             let seam = 100.0 * split_overlap_m2(&spray_lines(&uncut), &spray_lines(&p), c.width) / uncut.summary.sprayable_area_m2;
             prop_assert!((p.summary.overlap_pct - uncut.summary.overlap_pct - seam).abs() < 1e-5);

@@ -22,9 +22,10 @@
 //!   starts where the next spray line starts; the turn or transit between them is not flown.
 //!
 //! The order of the work is kept: the cut only chooses where sorties end and resume. The one
-//! exception is refilled along the edge, where rows longer than a tank's spray are also cut in a
-//! folded order (row pieces out of turn, see `route/sortie/fold.rs`) and that order is kept when it has fewer sorties; [`line_pieces`] checks that the
-//! pieces still tile the uncut plan's lines. Every
+//! exception is refilled along the edge, where rows longer than a tank's spray are also cut in
+//! a folded order (row pieces out of turn, see `route/sortie/fold.rs`), and that order is kept
+//! when it has fewer sorties or as many and a shorter mission (with [`Strategy::Fastest`]: a
+//! shorter mission); [`line_pieces`] checks that the pieces still tile the uncut lines. Every
 //! sortie takes off and lands at the refill point ([`Refill::Point`], or each aircraft's mission
 //! start), or, refilled along the field's edge ([`Refill::Edge`]), lands at the edge point
 //! nearest where it stops and takes off from there again, a ground crew driving along the edge
@@ -59,7 +60,8 @@
 //! When that takes more sorties than max(⌈volume / tank⌉, ⌈flight time of the work / flight
 //! time allowed⌉), the programme runs again with the furthest cut that splits a strip's overlap
 //! with itself (in a closed loop whose seam overlaps, on the inner side of a curve) as a
-//! candidate too, and that cut is kept only if it has fewer sorties.
+//! candidate too, and that cut is kept only if it has fewer sorties ([`Strategy::Fastest`]:
+//! only if it is faster).
 //! The front is a heuristic (a state further along is not always better placed: its resume
 //! point may lie far from the refill point), so the greedy cut is made too and kept when it has
 //! fewer sorties or, as many, a shorter mission: the optimised cut is never worse than greedy.
@@ -481,8 +483,9 @@ pub fn cut(
             )));
         }
         let (mut s, mut w, mut rs) = cut_work(&work, space, limits, strategy, vehicle, speeds, t_start)?;
-        // Rows longer than a tank's spray, refilled on the edge: the folded work order too,
-        // kept when it has fewer sorties (the fastest cut: when it is faster).
+        // Rows longer than a tank's spray, refilled on the edge: the folded work order too, kept
+        // when it has fewer sorties or as many and a shorter mission (the fastest cut: when it
+        // is faster).
         let folded = match (refill, strategy) {
             (Refill::Edge { .. }, Strategy::Optimised | Strategy::Fastest) => {
                 fold::fold_rows(&segs, space, limits, speeds, plan.width_m)

@@ -22,7 +22,8 @@
 //! the field than [`FOLD_DEPTH_SHARE`] of the distance the spare flight time covers (flight time
 //! less a tank's spray time, at the transit speed): its cut then lands at the edge rather than
 //! deep in the next row. The cut is made on both work orders and the better is kept
-//! ([`super::cut`]), so folding never costs a sortie.
+//! ([`super::cut`]: fewer sorties, then the shorter mission; with [`super::Strategy::Fastest`]
+//! the shorter mission), so the optimised cut never takes more sorties for folding.
 
 use super::{Limits, RefillSpace};
 use crate::geom::dist;
@@ -108,7 +109,15 @@ struct TankPhase {
 
 impl TankPhase {
     fn spray(&mut self, pts: &[Coord<f64>], depth: &impl Fn(Coord<f64>) -> f64) {
+        // A tank this small against a leg would take more steps than there can be sorties (the
+        // cut refuses such limits before; this keeps the walk bounded on its own).
+        if !(self.tank_m > 0.0) {
+            return;
+        }
         for w in pts.windows(2) {
+            if dist(w[0], w[1]) / self.tank_m > super::MAX_SORTIES as f64 {
+                return;
+            }
             let len = dist(w[0], w[1]);
             let mut done = 0.0;
             // Cuts within the leg (a tank's worth may be shorter than the leg).
@@ -201,13 +210,15 @@ impl Fold {
             return None;
         }
         let p0 = Coord { x: a0.x + u.x * m, y: a0.y + u.y * m };
-        // The foot of p0 on row j+1, measured from its X end b1 (row j+1 runs X̄ → X).
+        // The foot of p0 on row j+1, measured from its X end b1 along row j+1's own direction
+        // (row j+1 runs X̄ → X; rows within PARALLEL_DOT of parallel need not be exactly so).
         let len1 = dist(a1, b1);
-        let t = (p0.x - b1.x) * u.x + (p0.y - b1.y) * u.y;
+        let u1 = unit(b1, a1)?;
+        let t = (p0.x - b1.x) * u1.x + (p0.y - b1.y) * u1.y;
         if !(FOLD_MARGIN_M..=len1 - FOLD_MARGIN_M).contains(&t) {
             return None;
         }
-        let p1 = Coord { x: b1.x + u.x * t, y: b1.y + u.y * t };
+        let p1 = Coord { x: b1.x + u1.x * t, y: b1.y + u1.y * t };
         let spray = |a, b| Segment { kind: SegmentKind::Spray, vehicle: 0, sortie: 0, points: vec![a, b] };
         let turn = |a: Coord<f64>, b: Coord<f64>| -> Option<Segment> {
             let points = if space.free(a, b) { vec![a, b] } else { space.path(a, b) };

@@ -8,6 +8,16 @@ use std::collections::HashMap;
 /// A point strictly inside a leg counts as on it within this distance of its foot, m.
 const ON_LEG_M: f64 = 1e-9;
 
+/// Two pieces abut when the arc positions of one's end and the next one's start differ by no
+/// more than this, m (besides being the same point bit for bit).
+const ABUT_M: f64 = 1e-6;
+
+/// Side of the grid cells that index the legs for pieces starting inside one, m.
+const GRID_M: f64 = 25.0;
+
+/// The legs (line, leg) whose bounding boxes cover each grid cell.
+type LegGrid = HashMap<(i64, i64), Vec<(usize, usize)>>;
+
 /// For each line of `uncut`, the indices into `cut` of the pieces that make it up, in order along
 /// the line; `None` unless the pieces tile the lines exactly. Each piece must follow one line:
 /// start at one of its vertices or at a point on one of its legs, pass through its next vertices
@@ -66,7 +76,36 @@ pub fn line_pieces(uncut: &[Vec<Coord<f64>>], cut: &[Vec<Coord<f64>>]) -> Option
         let end = arc[l][k];
         (end > start).then_some((start, end))
     };
-    let mut per_line: Vec<Vec<(f64, usize)>> = vec![Vec::new(); uncut.len()];
+    // The legs by the grid cells their bounding boxes cover, built on the first piece that
+    // starts inside a leg (cuts in lines; a plan without any never builds it).
+    let cell = |c: Coord<f64>| ((c.x / GRID_M).floor() as i64, (c.y / GRID_M).floor() as i64);
+    let mut grid: Option<LegGrid> = None;
+    let build_grid = || {
+        let mut g = LegGrid::new();
+        for (l, line) in uncut.iter().enumerate() {
+            for (k, w) in line.windows(2).enumerate() {
+                let (lo, hi) = (
+                    cell(Coord { x: w[0].x.min(w[1].x), y: w[0].y.min(w[1].y) }),
+                    cell(Coord { x: w[0].x.max(w[1].x), y: w[0].y.max(w[1].y) }),
+                );
+                // Saturating casts: a leg spanning absurdly many cells is indexed in one.
+                let span = (hi.0.saturating_sub(lo.0))
+                    .saturating_add(1)
+                    .saturating_mul((hi.1.saturating_sub(lo.1)).saturating_add(1));
+                if !(1..=1_000_000).contains(&span) {
+                    g.entry(lo).or_default().push((l, k));
+                    continue;
+                }
+                for x in lo.0..=hi.0 {
+                    for y in lo.1..=hi.1 {
+                        g.entry((x, y)).or_default().push((l, k));
+                    }
+                }
+            }
+        }
+        g
+    };
+    let mut per_line: Vec<Vec<(f64, f64, usize)>> = vec![Vec::new(); uncut.len()];
     for (pi, p) in cut.iter().enumerate() {
         let first = *p.first()?;
         if p.len() < 2 {
@@ -80,36 +119,36 @@ pub fn line_pieces(uncut: &[Vec<Coord<f64>>], cut: &[Vec<Coord<f64>>]) -> Option
             }
         }
         if placed.is_none() {
-            'lines: for (l, line) in uncut.iter().enumerate() {
-                for k in 0..line.len() - 1 {
-                    if let Some(s) = inside(l, k, first) {
-                        if let Some(r) = walk(p, l, k, Some(s)) {
-                            placed = Some((l, r));
-                            break 'lines;
-                        }
+            let g = grid.get_or_insert_with(build_grid);
+            for &(l, k) in g.get(&cell(first)).into_iter().flatten() {
+                if let Some(s) = inside(l, k, first) {
+                    if let Some(r) = walk(p, l, k, Some(s)) {
+                        placed = Some((l, r));
+                        break;
                     }
                 }
             }
         }
-        let (l, (s0, _)) = placed?;
-        per_line[l].push((s0, pi));
+        let (l, (s0, s1)) = placed?;
+        per_line[l].push((s0, s1, pi));
     }
     let mut out = Vec::with_capacity(uncut.len());
     for (l, mut ps) in per_line.into_iter().enumerate() {
         ps.sort_by(|a, b| a.0.total_cmp(&b.0));
         let line = &uncut[l];
-        let mut at = *line.first()?;
-        for &(_, pi) in &ps {
+        let (mut at, mut at_s) = (*line.first()?, 0.0);
+        for &(s0, s1, pi) in &ps {
             let p = &cut[pi];
-            if p.first() != Some(&at) {
+            if p.first() != Some(&at) || (s0 - at_s).abs() > ABUT_M {
                 return None;
             }
-            at = *p.last()?;
+            (at, at_s) = (*p.last()?, s1);
         }
-        if ps.is_empty() || Some(&at) != line.last() {
+        let total = *arc[l].last()?;
+        if ps.is_empty() || Some(&at) != line.last() || (at_s - total).abs() > ABUT_M {
             return None;
         }
-        out.push(ps.into_iter().map(|(_, pi)| pi).collect());
+        out.push(ps.into_iter().map(|(_, _, pi)| pi).collect());
     }
     Some(out)
 }
@@ -150,6 +189,18 @@ mod tests {
             vec![c(0.0, 0.0), c(2.0, 0.0), c(2.0, 1.0)],
             vec![c(2.0, 1.0), c(2.0, 2.0), c(1.0, 2.0)],
         ];
-        assert_eq!(line_pieces(&[sq], &cut), Some(vec![vec![1, 2, 0]]));
+        assert_eq!(line_pieces(std::slice::from_ref(&sq), &cut), Some(vec![vec![1, 2, 0]]));
+        // The whole loop twice is an overlap, not a tiling.
+        assert_eq!(line_pieces(std::slice::from_ref(&sq), &[sq.clone(), sq.clone()]), None);
+        assert_eq!(line_pieces(std::slice::from_ref(&sq), std::slice::from_ref(&sq)), Some(vec![vec![0]]));
+    }
+
+    #[test]
+    fn a_line_through_one_point_twice_is_not_tiled_by_skipping_the_loop() {
+        let line = vec![c(0.0, 0.0), c(1.0, 0.0), c(1.0, 1.0), c(0.0, 1.0), c(1.0, 0.0), c(2.0, 0.0)];
+        let skip = vec![vec![c(0.0, 0.0), c(1.0, 0.0)], vec![c(1.0, 0.0), c(2.0, 0.0)]];
+        assert_eq!(line_pieces(std::slice::from_ref(&line), &skip), None);
+        let whole = vec![line[..5].to_vec(), vec![c(1.0, 0.0), c(2.0, 0.0)]];
+        assert_eq!(line_pieces(&[line], &whole), Some(vec![vec![0, 1]]));
     }
 }

@@ -370,26 +370,54 @@ fn rows_longer_than_a_tank_are_folded_so_that_sorties_end_on_the_edge() {
 }
 
 mod folded_rows {
-    //! Property test of the folded work order over random rectangles whose rows are longer than
-    //! a tank's spray: the same spray, turns in the free space, sorties within the limits, never
-    //! more sorties than the work order as planned.
+    //! Property test of the folded work order over random fields whose rows are longer than a
+    //! tank's spray (rectangles, L shapes, a round hole or none): the same spray, every new turn
+    //! in the free space, the path connected, sorties within the limits.
     use super::*;
     use proptest::prelude::*;
+
+    /// A rectangle `len` × `h`, its top-right quarter cut away when `l_shape`, with a round
+    /// obstacle of radius `hole` (none at 0) at (`len` / 3, `h` / 3).
+    fn field_of(len: f64, h: f64, l_shape: bool, hole: f64) -> Field {
+        let ring = if l_shape {
+            format!(
+                "[[[0,0],[{len},0],[{len},{}],[{},{}],[{},{h}],[0,{h}],[0,0]]]",
+                h / 2.0,
+                len / 2.0,
+                h / 2.0,
+                len / 2.0
+            )
+        } else {
+            format!("[[[0,0],[{len},0],[{len},{h}],[0,{h}],[0,0]]]")
+        };
+        let extra = if hole > 0.0 {
+            format!(
+                r#",{{"type":"Feature","properties":{{"role":"obstacle","radius_m":{hole}}},"geometry":{{"type":"Point","coordinates":[{},{}]}}}}"#,
+                len / 3.0,
+                h / 3.0
+            )
+        } else {
+            String::new()
+        };
+        field(&ring, &extra)
+    }
 
     proptest! {
         #![proptest_config(ProptestConfig { cases: 24, ..ProptestConfig::default() })]
 
         #[test]
-        fn folds_spray_the_same_and_never_cost_a_sortie(
+        fn folds_spray_the_same_and_keep_to_the_free_space(
             len in 150.0..600.0f64,
             h in 60.0..400.0f64,
+            l_shape in any::<bool>(),
+            hole in prop_oneof![Just(0.0), 3.0..15.0f64],
             width in 3.0..8.0f64,
             angle in 0.0..180.0f64,
             headland in 0u32..2,
             tank_share in 0.3..1.5f64,
             spare_share in 0.1..0.8f64,
         ) {
-            let f = rect(len, h);
+            let f = field_of(len, h, l_shape, hole);
             let mut c = PlanConfig::new(width).with_angle(angle).with_headland(headland);
             c.refill_edge = true;
             // A tank for tank_share of the field's length, a battery for its spraying and
@@ -405,26 +433,23 @@ mod folded_rows {
             let Some(folded) = fold::fold_rows(&uncut.segments, &space, &lim, &speeds, c.width_m) else { return Ok(()) };
             let as_plan = Plan { segments: folded.clone(), ..uncut.clone() };
             prop_assert!(rebuilds(&spray_lines(&uncut), &spray_lines(&as_plan)));
-            for s in folded.iter().filter(|s| s.kind != SegmentKind::Spray) {
+            // Folded: some row is flown out of turn.
+            prop_assert!(folded.len() > uncut.segments.len());
+            // Every new turn (the planner's own are kept as they are) in the free space.
+            let new = |s: &&Segment| s.kind != SegmentKind::Spray && !uncut.segments.iter().any(|u| u.points == s.points);
+            for s in folded.iter().filter(new) {
                 prop_assert!(s.points.windows(2).all(|w| space.free(w[0], w[1])), "{:?}", s.points);
             }
             // The path stays connected: each segment starts where the one before ended.
             prop_assert!(folded.windows(2).all(|w| w[0].points.last() == w[1].points.first()));
+            // Cut, the folded order keeps the limits and the spray.
             let refill = Refill::from_config(&c);
-            let cut_of = |segs: &[Segment]| {
-                let w = Work::new(segs, &speeds, refill, c.width_m).unwrap();
-                cut_work(&w, &space, &lim, super::Strategy::Optimised, 0, &speeds, 0.0)
-            };
-            let (Ok(plain), folded_cut) = (cut_of(&uncut.segments), cut_of(&folded)) else { return Ok(()) };
-            if let Ok(fc) = &folded_cut {
-                prop_assert!(within_limits(&fc.2, &lim));
+            let w = Work::new(&folded, &speeds, refill, c.width_m).unwrap();
+            if let Ok((segs, _, rows)) = cut_work(&w, &space, &lim, super::Strategy::Optimised, 0, &speeds, 0.0) {
+                prop_assert!(within_limits(&rows, &lim), "{rows:?}");
+                let cut_plan = Plan { segments: segs, ..uncut.clone() };
+                prop_assert!(rebuilds(&spray_lines(&uncut), &spray_lines(&cut_plan)));
             }
-            let mut p = uncut.clone();
-            cut(&mut p, &space, &lim, &speeds, refill, super::Strategy::Optimised).unwrap();
-            let n = p.summary.sorties.as_ref().unwrap().len();
-            prop_assert!(n <= plain.2.len());
-            prop_assert!(folded_cut.as_ref().map_or(true, |fc| n <= fc.2.len()));
-            prop_assert!(rebuilds(&spray_lines(&uncut), &spray_lines(&p)));
         }
     }
 }

@@ -224,7 +224,8 @@ impl Work {
         let n = self.legs.len();
         let by_volume = self.sprayed[n] * lim.l_per_m / lim.tank_l;
         let by_time = self.fly[n] / lim.flight_s;
-        // Saturating: both are finite and below MAX_SORTIES where this is asked.
+        // A saturating cast: with a flight time cut down to nothing the bound is huge, or NaN
+        // (then 0), and the floor of 1 holds.
         (by_volume.max(by_time).ceil() as usize).max(1)
     }
 
