@@ -9,9 +9,11 @@ if ! command -v cargo >/dev/null 2>&1; then
     exit 1
 fi
 
-echo "== cargo fmt --check (rustfmt.toml; run cargo fmt --all to fix)"
+echo "== cargo fmt --check, workspace and fuzz/ (rustfmt.toml; run cargo fmt --all to fix)"
 if cargo fmt --version >/dev/null 2>&1; then
     cargo fmt --all --check
+    # The fuzz targets are a workspace of their own.
+    cargo fmt --manifest-path fuzz/Cargo.toml --all --check
 else
     echo "rustfmt is not installed: format check skipped (rustup component add rustfmt)" >&2
 fi

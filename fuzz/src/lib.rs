@@ -87,11 +87,7 @@ pub fn plan_and_check(field: &Field, cfg: &PlanConfig) {
 /// A configuration scaled to the field: the width is a fiftieth of its larger extent (clamped to
 /// the planner's range), so that any field gets a few dozen rows.
 pub fn scaled_config(field: &Field) -> PlanConfig {
-    let span = field
-        .boundary
-        .bounding_rect()
-        .map(|r| r.width().max(r.height()))
-        .unwrap_or(100.0);
+    let span = field.boundary.bounding_rect().map(|r| r.width().max(r.height())).unwrap_or(100.0);
     let mut cfg = PlanConfig::new((span / 50.0).clamp(1e-3, 1000.0));
     cfg.max_rows = FUZZ_MAX_ROWS;
     cfg.max_vertices = FUZZ_MAX_VERTICES;
