@@ -42,6 +42,63 @@ fn cross(o: Coord<f64>, a: Coord<f64>, b: Coord<f64>) -> f64 {
     (a.x - o.x) * (b.y - o.y) - (a.y - o.y) * (b.x - o.x)
 }
 
+/// Most vertices a quad clipped by the four sides of another can have, whatever the round-off:
+/// a clip by a half-plane keeps the vertices inside and adds one at each of its crossings, at
+/// most ⌊n / 2⌋ more than the n there were (4 → 6 → 9 → 13 → 19).
+const CLIPPED_MAX: usize = 19;
+
+/// A polygon being clipped, held on the stack (the overlap search clips millions of quads).
+struct Clipped {
+    pts: [Coord<f64>; CLIPPED_MAX],
+    n: usize,
+}
+
+impl Clipped {
+    const EMPTY: Clipped = Clipped { pts: [Coord { x: 0.0, y: 0.0 }; CLIPPED_MAX], n: 0 };
+
+    fn of(q: &Quad) -> Clipped {
+        let mut c = Clipped::EMPTY;
+        for &p in q {
+            c.push(p);
+        }
+        c
+    }
+
+    /// Adds a vertex (never more than [`CLIPPED_MAX`]: see there).
+    fn push(&mut self, p: Coord<f64>) {
+        if let Some(slot) = self.pts.get_mut(self.n) {
+            *slot = p;
+            self.n += 1;
+        }
+    }
+
+    fn points(&self) -> &[Coord<f64>] {
+        self.pts.get(..self.n).unwrap_or(&[])
+    }
+
+    /// Writes to `out` the part to the left of the line c0 → c1 (Sutherland–Hodgman); returns
+    /// its number of vertices.
+    fn clip_into(&self, c0: Coord<f64>, c1: Coord<f64>, out: &mut Clipped) -> usize {
+        out.n = 0;
+        let input = self.points();
+        let Some(&last) = input.last() else { return 0 };
+        let mut prev = last;
+        for &cur in input {
+            let (dp, dc) = (cross(c0, c1, prev), cross(c0, c1, cur));
+            if dc >= 0.0 {
+                if dp < 0.0 {
+                    out.push(intersect(prev, cur, dp, dc));
+                }
+                out.push(cur);
+            } else if dp >= 0.0 {
+                out.push(intersect(prev, cur, dp, dc));
+            }
+            prev = cur;
+        }
+        out.n
+    }
+}
+
 /// Area both quads cover (Sutherland–Hodgman clipping of one by the other, both convex).
 pub(super) fn overlap(p: &Quad, q: &Quad) -> f64 {
     let (pl, ph) = bounds(p);
@@ -49,28 +106,16 @@ pub(super) fn overlap(p: &Quad, q: &Quad) -> f64 {
     if pl.x >= qh.x || ql.x >= ph.x || pl.y >= qh.y || ql.y >= ph.y {
         return 0.0;
     }
-    let mut poly: Vec<Coord<f64>> = p.to_vec();
+    // Clipped back and forth between two buffers: after the four sides of `q`, in `a`.
+    let (mut a, mut b) = (Clipped::of(p), Clipped::EMPTY);
     for k in 0..4 {
         let (c0, c1) = (q[k], q[(k + 1) % 4]);
-        let input = std::mem::take(&mut poly);
-        let Some(&last) = input.last() else { return 0.0 };
-        let mut prev = last;
-        for &cur in &input {
-            let (dp, dc) = (cross(c0, c1, prev), cross(c0, c1, cur));
-            if dc >= 0.0 {
-                if dp < 0.0 {
-                    poly.push(intersect(prev, cur, dp, dc));
-                }
-                poly.push(cur);
-            } else if dp >= 0.0 {
-                poly.push(intersect(prev, cur, dp, dc));
-            }
-            prev = cur;
-        }
-        if poly.len() < 3 {
+        let n = if k % 2 == 0 { a.clip_into(c0, c1, &mut b) } else { b.clip_into(c0, c1, &mut a) };
+        if n < 3 {
             return 0.0;
         }
     }
+    let poly = a.points();
     let n = poly.len();
     let twice: f64 = (0..n).map(|i| poly[i].x * poly[(i + 1) % n].y - poly[(i + 1) % n].x * poly[i].y).sum();
     (0.5 * twice).max(0.0)
