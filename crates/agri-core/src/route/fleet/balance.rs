@@ -66,10 +66,8 @@ pub(super) struct Context<'a> {
     pub homes: &'a [Option<Coord<f64>>],
     /// The aircraft flying the bands, bottom band first.
     pub fliers: &'a [usize],
-    /// How far to probe for a loop's field side, m.
-    pub probe: f64,
-    /// True for a point off the sprayable side.
-    pub outside: &'a dyn Fn(Coord<f64>) -> bool,
+    /// The loops of `segments`, prepared for every set of cuts.
+    pub loops: &'a own::Loops,
     /// Separation to keep (with its margin), m; 0: none.
     pub need: f64,
     /// Fastest speed of the time model, m/s.
@@ -88,7 +86,7 @@ impl Context<'_> {
                 Some(own::Cut { y, x: own::share_x(self.segments, self.frame, self.width, y, f) })
             })
             .collect();
-        own::runs(self.segments, self.frame, self.width, &cuts, self.probe, self.outside)
+        own::runs(self.segments, self.frame, self.width, &cuts, self.loops)
     }
 
     /// Height of a cut (its line; the shared row above it counts by its share).

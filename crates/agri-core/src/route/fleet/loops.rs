@@ -79,8 +79,8 @@ impl Rows {
 }
 
 /// A loop in the sweep frame with its arc length.
-struct Walk<'a> {
-    pts: &'a [Coord<f64>],
+struct Walk {
+    pts: Vec<Coord<f64>>,
     /// Arc length at each vertex.
     s: Vec<f64>,
     half: f64,
@@ -88,8 +88,8 @@ struct Walk<'a> {
     closed: bool,
 }
 
-impl<'a> Walk<'a> {
-    fn new(pts: &'a [Coord<f64>], half: f64) -> Self {
+impl Walk {
+    fn new(pts: Vec<Coord<f64>>, half: f64) -> Self {
         let mut s = Vec::with_capacity(pts.len());
         let mut acc = 0.0;
         s.push(0.0);
@@ -163,10 +163,72 @@ impl<'a> Walk<'a> {
     }
 }
 
-/// One loop being labelled: its walk in the sweep frame and the label of each stretch.
-struct Labelled<'a> {
-    walk: Walk<'a>,
+/// One loop walked in stretches.
+struct Stretched {
+    /// Its vertices, local metres.
+    local: Vec<Coord<f64>>,
+    /// Its walk in the sweep frame.
+    walk: Walk,
+    /// Arc length of a stretch, m.
     step: f64,
+    /// Each stretch's strips (one for each leg of the loop it spans), sweep frame.
+    strips: Vec<Vec<Quad>>,
+}
+
+impl Stretched {
+    /// The loop `local` (local metres) of spray width `width`, walked in `frame`.
+    fn new(local: &[Coord<f64>], frame: SweepFrame, width: f64) -> Self {
+        let walk = Walk::new(local.iter().map(|&c| frame.to_sweep(c)).collect(), 0.5 * width);
+        let total = walk.total();
+        let n = if total > 0.0 { ((total / (STRETCH_WIDTHS * width)).ceil() as usize).clamp(1, 1 << 22) } else { 0 };
+        let step = if n > 0 { total / n as f64 } else { 0.0 };
+        let strips = (0..n).map(|k| walk.quads(k as f64 * step, (k + 1) as f64 * step)).collect();
+        Stretched { local: local.to_vec(), walk, step, strips }
+    }
+}
+
+/// Overlapping stretches of loop: (loop, stretch, loop, stretch, area m²).
+type Pair = (usize, usize, usize, usize, f64);
+
+/// A stretch of loop that overlaps others: (loop, stretch, and each (loop, stretch, area m²) it
+/// overlaps).
+type Partners = (usize, usize, Vec<(usize, usize, f64)>);
+
+/// The loops to cut, walked in stretches, with the pairs of stretches whose strips overlap and
+/// the folds they make. None of it depends on where the bands are cut: it is made once per fleet
+/// plan and shared by every set of cuts tried (see [`cut`]), where it was made again for each.
+pub(super) struct Stretches {
+    /// The loops, in the order given.
+    loops: Vec<Stretched>,
+    /// Stretches of loop that overlap each other (see [`overlapping_stretches`]).
+    pairs: Vec<Pair>,
+    /// The same by stretch: each stretch that overlaps others, in loop and stretch order.
+    partners: Vec<Partners>,
+    /// The folds of two stretches or more (see [`folds`]).
+    folds: Vec<Vec<(usize, usize)>>,
+    /// Spray width, m.
+    width: f64,
+}
+
+impl Stretches {
+    /// The loops `loops` (their vertices in local metres) of spray width `width`, walked in the
+    /// sweep frame `frame`.
+    pub fn new(loops: &[&[Coord<f64>]], frame: SweepFrame, width: f64) -> Self {
+        let loops: Vec<Stretched> = loops.iter().map(|l| Stretched::new(l, frame, width)).collect();
+        let pairs = overlapping_stretches(&loops, width);
+        let partners = partners(&loops, &pairs);
+        let folds = folds(&loops, &pairs, width);
+        Stretches { loops, pairs, partners, folds, width }
+    }
+
+    /// Each loop's vertices in the sweep frame, in the order given.
+    pub fn sweeps(&self) -> impl Iterator<Item = &[Coord<f64>]> + '_ {
+        self.loops.iter().map(|l| &l.walk.pts[..])
+    }
+}
+
+/// One loop being labelled: the label of each of its stretches.
+struct Labelled {
     labels: Vec<usize>,
     /// Each stretch's overlap with the rows of each band: (band, area).
     row_score: Vec<Vec<(usize, f64)>>,
@@ -190,40 +252,30 @@ fn argmax(score: &[(usize, f64)]) -> Option<usize> {
     best.map(|b| b.0)
 }
 
-/// Cuts loops (their vertices in local metres, `loops[i]` with its `fallback[i]`) among the
-/// bands: for each loop, its pieces in flight order, each with its band. `rows`: every row's
-/// strip; `fallback(p, leg)`: the band of a stretch at sweep-frame point `p` on `leg` that
-/// overlaps nothing labelled.
+/// Cuts the loops of `st` (`st`'s loop i with its `fallback[i]`) among the bands: for each loop,
+/// its pieces (local metres) in flight order, each with its band. `rows`: every row's strip;
+/// `fallback(p, leg)`: the band of a stretch at sweep-frame point `p` on `leg` that overlaps
+/// nothing labelled.
 pub(super) fn cut(
-    loops: &[&[Coord<f64>]],
-    frame: SweepFrame,
-    width: f64,
+    st: &Stretches,
     rows: &Rows,
     fallback: &[&dyn Fn(Coord<f64>, usize) -> usize],
 ) -> Vec<Vec<(Vec<Coord<f64>>, usize)>> {
-    let sweeps: Vec<Vec<Coord<f64>>> = loops.iter().map(|l| l.iter().map(|&c| frame.to_sweep(c)).collect()).collect();
-    let mut ls: Vec<Labelled<'_>> =
-        sweeps.iter().zip(fallback).map(|(sw, fb)| label_by_rows(sw, width, rows, *fb)).collect();
-    relabel_by_loops(&mut ls, width);
-    loops.iter().zip(&ls).map(|(local, l)| pieces(local, l, rows, width)).collect()
+    let mut ls: Vec<Labelled> = st.loops.iter().zip(fallback).map(|(l, fb)| label_by_rows(l, rows, *fb)).collect();
+    relabel_by_loops(&mut ls, st);
+    ls.iter().enumerate().map(|(li, lab)| pieces(st, li, &lab.labels, rows)).collect()
 }
 
 /// The stretches of one loop labelled by the rows they overlap, the rest filled in.
-fn label_by_rows<'a>(
-    sweep: &'a [Coord<f64>],
-    width: f64,
-    rows: &Rows,
-    fallback: &dyn Fn(Coord<f64>, usize) -> usize,
-) -> Labelled<'a> {
-    let walk = Walk::new(sweep, 0.5 * width);
-    let total = walk.total();
-    let n = if total > 0.0 { ((total / (STRETCH_WIDTHS * width)).ceil() as usize).clamp(1, 1 << 22) } else { 0 };
-    let step = if n > 0 { total / n as f64 } else { 0.0 };
-    let row_score: Vec<Vec<(usize, f64)>> = (0..n)
-        .map(|k| {
+fn label_by_rows(l: &Stretched, rows: &Rows, fallback: &dyn Fn(Coord<f64>, usize) -> usize) -> Labelled {
+    let (walk, step, n) = (&l.walk, l.step, l.strips.len());
+    let row_score: Vec<Vec<(usize, f64)>> = l
+        .strips
+        .iter()
+        .map(|strips| {
             let mut score = Vec::new();
-            for q in walk.quads(k as f64 * step, (k + 1) as f64 * step) {
-                rows.shared(&q, None, &mut |b, a| add(&mut score, b, a));
+            for q in strips {
+                rows.shared(q, None, &mut |b, a| add(&mut score, b, a));
             }
             score
         })
@@ -250,29 +302,27 @@ fn label_by_rows<'a>(
         }
         k = end;
     }
-    Labelled { walk, step, labels: labels.into_iter().map(|l| l.unwrap_or(0)).collect(), row_score }
+    Labelled { labels: labels.into_iter().map(|l| l.unwrap_or(0)).collect(), row_score }
 }
 
-/// Loops that overlap each other (in a narrow gap, around a hole near the rim) vote too: a
-/// stretch takes the band it overlaps most, rows and other stretches of loop together (not its
-/// own neighbours along the loop, whose overlap at a corner the cut takes care of).
-fn relabel_by_loops(ls: &mut [Labelled<'_>], width: f64) {
+/// Pairs of stretches of loop whose strips overlap, far enough apart along their loop (not a
+/// stretch's own neighbours, whose overlap at a corner the cut takes care of).
+fn overlapping_stretches(loops: &[Stretched], width: f64) -> Vec<Pair> {
     // Every stretch's strips, and a grid of their boxes.
     let mut quads: Vec<(usize, usize, Quad)> = Vec::new();
-    for (li, l) in ls.iter().enumerate() {
-        for k in 0..l.labels.len() {
-            for q in l.walk.quads(k as f64 * l.step, (k + 1) as f64 * l.step) {
-                quads.push((li, k, q));
+    for (li, l) in loops.iter().enumerate() {
+        for (k, strips) in l.strips.iter().enumerate() {
+            for q in strips {
+                quads.push((li, k, *q));
             }
         }
     }
     let grid = QuadGrid::new(quads.iter().map(|(_, _, q)| q), width);
-    // Pairs of overlapping stretches of loop, far enough apart along their loop.
-    let mut pairs: Vec<(usize, usize, usize, usize, f64)> = Vec::new();
+    let mut pairs: Vec<Pair> = Vec::new();
     for (qi, (li, k, q)) in quads.iter().enumerate() {
         for o in grid.later_neighbours(qi, q) {
             let (lj, kj, ref r) = quads[o];
-            if lj == *li && (kj as f64 - *k as f64).abs() * ls[lj].step < 2.0 * width {
+            if lj == *li && (kj as f64 - *k as f64).abs() * loops[lj].step < 2.0 * width {
                 continue;
             }
             let area = overlap(q, r);
@@ -281,6 +331,14 @@ fn relabel_by_loops(ls: &mut [Labelled<'_>], width: f64) {
             }
         }
     }
+    pairs
+}
+
+/// Loops that overlap each other (in a narrow gap, around a hole near the rim) vote too: a
+/// stretch takes the band it overlaps most, rows and other stretches of loop together (not its
+/// own neighbours along the loop, whose overlap at a corner the cut takes care of).
+fn relabel_by_loops(ls: &mut [Labelled], st: &Stretches) {
+    let pairs = &st.pairs;
     if pairs.is_empty() {
         return;
     }
@@ -288,15 +346,15 @@ fn relabel_by_loops(ls: &mut [Labelled<'_>], width: f64) {
     // given to the band whose rows they overlap most; each then refined stretch by stretch. The
     // one leaving the least area sprayed by two bands wins.
     let start: Vec<Vec<usize>> = ls.iter().map(|l| l.labels.clone()).collect();
-    let folds = fold_labels(ls, &pairs, width);
+    let folds = fold_labels(ls, st);
     let mut best: Option<(f64, Vec<Vec<usize>>)> = None;
     for init in [start, folds] {
         for refine in [false, true] {
             let mut labels = init.clone();
             if refine {
-                refine_labels(ls, &pairs, &mut labels);
+                refine_labels(ls, &st.partners, &mut labels);
             }
-            let e = cross_area(ls, &pairs, &labels);
+            let e = cross_area(ls, pairs, &labels);
             if best.as_ref().is_none_or(|b| e < b.0 - AREA_EPS_M2) {
                 best = Some((e, labels));
             }
@@ -309,12 +367,12 @@ fn relabel_by_loops(ls: &mut [Labelled<'_>], width: f64) {
     }
 }
 
-/// Overlapping stretch pairs: (loop, stretch, loop, stretch, area).
-type Pairs = [(usize, usize, usize, usize, f64)];
+/// Overlapping stretch pairs.
+type Pairs = [Pair];
 
 /// Area the stretches leave sprayed by two bands with `labels`: their overlap with other bands'
 /// rows and with stretches labelled otherwise.
-fn cross_area(ls: &[Labelled<'_>], pairs: &Pairs, labels: &[Vec<usize>]) -> f64 {
+fn cross_area(ls: &[Labelled], pairs: &Pairs, labels: &[Vec<usize>]) -> f64 {
     let mut e = 0.0;
     for (l, lab) in ls.iter().zip(labels) {
         for (score, &b) in l.row_score.iter().zip(lab) {
@@ -329,19 +387,42 @@ fn cross_area(ls: &[Labelled<'_>], pairs: &Pairs, labels: &[Vec<usize>]) -> f64 
     e
 }
 
+/// Each stretch that overlaps others (see [`overlapping_stretches`]) with the stretches it
+/// overlaps, in loop and stretch order.
+fn partners(loops: &[Stretched], pairs: &[Pair]) -> Vec<Partners> {
+    let mut by: Vec<Vec<Vec<(usize, usize, f64)>>> = loops.iter().map(|l| vec![Vec::new(); l.strips.len()]).collect();
+    for &(li, k, lj, kj, area) in pairs {
+        if let Some(p) = by.get_mut(li).and_then(|l| l.get_mut(k)) {
+            p.push((lj, kj, area));
+        }
+        if let Some(p) = by.get_mut(lj).and_then(|l| l.get_mut(kj)) {
+            p.push((li, k, area));
+        }
+    }
+    let mut out = Vec::new();
+    for (li, l) in by.into_iter().enumerate() {
+        for (k, p) in l.into_iter().enumerate() {
+            if !p.is_empty() {
+                out.push((li, k, p));
+            }
+        }
+    }
+    out
+}
+
 /// Stretches that overlap each other by a quarter of a stretch or more form folds (the two sides
-/// of a notch narrower than the spray, a hole's headland close to the rim's); each fold takes
-/// the band whose rows it overlaps most (stretches of a fold that overlaps no row keep theirs).
-fn fold_labels(ls: &[Labelled<'_>], pairs: &Pairs, width: f64) -> Vec<Vec<usize>> {
-    let base: Vec<usize> = ls
+/// of a notch narrower than the spray, a hole's headland close to the rim's): the folds of two
+/// stretches or more, each as its (loop, stretch) in loop and stretch order.
+fn folds(loops: &[Stretched], pairs: &[Pair], width: f64) -> Vec<Vec<(usize, usize)>> {
+    let base: Vec<usize> = loops
         .iter()
         .scan(0, |acc, l| {
             let b = *acc;
-            *acc += l.labels.len();
+            *acc += l.strips.len();
             Some(b)
         })
         .collect();
-    let total: usize = ls.iter().map(|l| l.labels.len()).sum();
+    let total: usize = loops.iter().map(|l| l.strips.len()).sum();
     let mut parent: Vec<usize> = (0..total).collect();
     fn find(p: &mut [usize], mut x: usize) -> usize {
         while p[x] != x {
@@ -351,7 +432,7 @@ fn fold_labels(ls: &[Labelled<'_>], pairs: &Pairs, width: f64) -> Vec<Vec<usize>
         x
     }
     for &(li, k, lj, kj, area) in pairs {
-        let strong = FOLD_SHARE * width * ls[li].step.min(ls[lj].step);
+        let strong = FOLD_SHARE * width * loops[li].step.min(loops[lj].step);
         if area >= strong {
             let (a, b) = (find(&mut parent, base[li] + k), find(&mut parent, base[lj] + kj));
             if a != b {
@@ -359,53 +440,53 @@ fn fold_labels(ls: &[Labelled<'_>], pairs: &Pairs, width: f64) -> Vec<Vec<usize>
             }
         }
     }
-    let mut score: std::collections::BTreeMap<usize, Vec<(usize, f64)>> = Default::default();
-    for (li, l) in ls.iter().enumerate() {
-        for (k, sc) in l.row_score.iter().enumerate() {
-            let root = find(&mut parent, base[li] + k);
-            let e = score.entry(root).or_default();
-            for &(b, a) in sc {
-                add(e, b, a);
-            }
+    let mut by_root: std::collections::BTreeMap<usize, Vec<(usize, usize)>> = Default::default();
+    for (li, l) in loops.iter().enumerate() {
+        for k in 0..l.strips.len() {
+            by_root.entry(find(&mut parent, base[li] + k)).or_default().push((li, k));
         }
     }
+    by_root.into_values().filter(|f| f.len() > 1).collect()
+}
+
+/// Each fold (see [`folds`]) takes the band whose rows it overlaps most; stretches of a fold that
+/// overlaps no row keep theirs, and so does a stretch alone (it has the band of its rows).
+fn fold_labels(ls: &[Labelled], st: &Stretches) -> Vec<Vec<usize>> {
     let mut out: Vec<Vec<usize>> = ls.iter().map(|l| l.labels.clone()).collect();
-    for (li, l) in ls.iter().enumerate() {
-        for k in 0..l.labels.len() {
-            let root = find(&mut parent, base[li] + k);
-            if let Some(b) = score.get(&root).and_then(|s| argmax(s)) {
-                out[li][k] = b;
+    for fold in &st.folds {
+        let mut score = Vec::new();
+        for &(li, k) in fold {
+            for &(b, a) in ls.get(li).and_then(|l| l.row_score.get(k)).into_iter().flatten() {
+                add(&mut score, b, a);
+            }
+        }
+        if let Some(b) = argmax(&score) {
+            for &(li, k) in fold {
+                if let Some(x) = out.get_mut(li).and_then(|o| o.get_mut(k)) {
+                    *x = b;
+                }
             }
         }
     }
     out
 }
 
-/// Stretch by stretch, each to the band it overlaps most (rows and other stretches), until
-/// nothing changes (a few passes at most).
-fn refine_labels(ls: &[Labelled<'_>], pairs: &Pairs, labels: &mut [Vec<usize>]) {
-    let mut partners: Vec<Vec<Vec<(usize, usize, f64)>>> =
-        ls.iter().map(|l| vec![Vec::new(); l.labels.len()]).collect();
-    for &(li, k, lj, kj, area) in pairs {
-        partners[li][k].push((lj, kj, area));
-        partners[lj][kj].push((li, k, area));
-    }
+/// Stretch by stretch, each to the band it overlaps most (rows and other stretches: `partners`),
+/// until nothing changes (a few passes at most).
+fn refine_labels(ls: &[Labelled], partners: &[Partners], labels: &mut [Vec<usize>]) {
     for _ in 0..RELABEL_PASSES {
         let mut changed = false;
-        for li in 0..ls.len() {
-            for k in 0..ls[li].labels.len() {
-                if partners[li][k].is_empty() {
-                    continue;
+        for (li, k, others) in partners {
+            let mut score = ls.get(*li).and_then(|l| l.row_score.get(*k)).cloned().unwrap_or_default();
+            for &(lj, kj, area) in others {
+                if let Some(&b) = labels.get(lj).and_then(|l| l.get(kj)) {
+                    add(&mut score, b, area);
                 }
-                let mut score = ls[li].row_score[k].clone();
-                for &(lj, kj, area) in &partners[li][k] {
-                    add(&mut score, labels[lj][kj], area);
-                }
-                if let Some(b) = argmax(&score) {
-                    if b != labels[li][k] {
-                        labels[li][k] = b;
-                        changed = true;
-                    }
+            }
+            if let (Some(b), Some(x)) = (argmax(&score), labels.get_mut(*li).and_then(|l| l.get_mut(*k))) {
+                if b != *x {
+                    *x = b;
+                    changed = true;
                 }
             }
         }
@@ -415,15 +496,16 @@ fn refine_labels(ls: &[Labelled<'_>], pairs: &Pairs, labels: &mut [Vec<usize>]) 
     }
 }
 
-/// The pieces of one labelled loop (`local`: its vertices in local metres), each with its band,
-/// cut where the overlap is least around each change of label.
-fn pieces(local: &[Coord<f64>], l: &Labelled<'_>, rows: &Rows, width: f64) -> Vec<(Vec<Coord<f64>>, usize)> {
-    let n = l.labels.len();
+/// The pieces of loop `li` of `st` (local metres) with the labels `labels` of its stretches, each
+/// with its band, cut where the overlap is least around each change of label.
+fn pieces(st: &Stretches, li: usize, labels: &[usize], rows: &Rows) -> Vec<(Vec<Coord<f64>>, usize)> {
+    let Some(l) = st.loops.get(li) else { return Vec::new() };
+    let (local, n) = (&l.local[..], labels.len());
     if local.len() < 2 || n == 0 {
         return Vec::new();
     }
-    let (walk, step) = (&l.walk, l.step);
-    let label = |k: usize| l.labels.get(k).copied().unwrap_or(0);
+    let (walk, step, width) = (&l.walk, l.step, st.width);
+    let label = |k: usize| labels.get(k).copied().unwrap_or(0);
     let mut cuts: Vec<(f64, usize)> = Vec::new(); // (arc length, band after the cut)
     let mut lo = 0.0_f64;
     for k in 1..n {
@@ -536,7 +618,7 @@ pub(super) fn residual(
 /// `b1` overlaps least: the piece before it (up to two widths of it) with `b1`'s rows, the piece
 /// after it with `b0`'s rows, and the two with each other. `u0`, where the labels change, unless
 /// another place overlaps less; the cut stays within [`CUT_REACH_WIDTHS`] of it.
-fn best_cut(walk: &Walk<'_>, rows: &Rows, (a, z): (f64, f64), u0: f64, (b0, b1): (usize, usize), width: f64) -> f64 {
+fn best_cut(walk: &Walk, rows: &Rows, (a, z): (f64, f64), u0: f64, (b0, b1): (usize, usize), width: f64) -> f64 {
     // The pieces either side end at the neighbouring cuts: the search window's ends.
     let (start, end) = (a, z);
     let u0 = u0.clamp(a, z.max(a));
@@ -592,13 +674,10 @@ mod tests {
         Coord { x, y }
     }
 
-    #[test]
-    fn a_slanted_side_is_cut_between_the_row_ends_it_meets() {
-        // Rows 5 m apart end on a slanted edge x = 50 + y (45°); the headland runs 2.5 m outside
-        // the swath region along it. Band 0 below y = 10, band 1 above.
-        let frame = SweepFrame::from_bearing(90.0);
+    /// Rows 5 m apart ending on a slanted edge x = 50 + y (45°), band 0 below y = 10 and band 1
+    /// above, and the headland along it, its centre line half a width beyond the swath edge.
+    fn slanted_side() -> (Vec<RowStrip>, Vec<Coord<f64>>) {
         let half = 2.5;
-        let s2 = std::f64::consts::SQRT_2;
         let rows: Vec<RowStrip> = (0..4)
             .map(|r| {
                 let y = 2.5 + 5.0 * r as f64;
@@ -606,12 +685,21 @@ mod tests {
                 RowStrip { y, x0: 0.0, x1: 50.0 + y + half, band: usize::from(y > 10.0) }
             })
             .collect();
+        let off = half * std::f64::consts::SQRT_2;
+        (rows, vec![c(50.0 + off, 0.0), c(70.0 + off, 20.0)])
+    }
+
+    fn fb(p: Coord<f64>, _: usize) -> usize {
+        usize::from(p.y > 10.0)
+    }
+
+    #[test]
+    fn a_slanted_side_is_cut_between_the_row_ends_it_meets() {
+        let frame = SweepFrame::from_bearing(90.0);
+        let half = 2.5;
+        let (rows, pts) = slanted_side();
         let rows = Rows::new(rows, half);
-        // The loop's centre line lies half a width beyond the swath edge.
-        let off = half * s2;
-        let pts = vec![c(50.0 + off, 0.0), c(70.0 + off, 20.0)];
-        let fb = |p: Coord<f64>, _: usize| usize::from(p.y > 10.0);
-        let pieces = cut(&[&pts[..]], frame, 5.0, &rows, &[&fb]).remove(0);
+        let pieces = cut(&Stretches::new(&[&pts[..]], frame, 5.0), &rows, &[&fb]).remove(0);
         assert_eq!(pieces.len(), 2, "{pieces:?}");
         assert_eq!((pieces[0].1, pieces[1].1), (0, 1));
         // No piece overlaps the other band's rows.

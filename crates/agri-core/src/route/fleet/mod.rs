@@ -158,6 +158,9 @@ fn share(field: &Field, single: &Plan, spaces: &[PartSpace], cfg: &PlanConfig) -
     let outside = |p: Coord<f64>| -> bool {
         !spaces.iter().any(|s| s.free.contains(s.frame.to_sweep(p))) || field.no_spray.iter().any(|z| z.contains(&p))
     };
+    // The loops are cut anew for every set of cuts tried; what does not depend on the cuts is
+    // made here once.
+    let loops = own::Loops::new(&single.segments, frame, w, probe, &outside);
     let need = if cfg.separation_m > 0.0 { cfg.separation_m + SEPARATION_MARGIN_M } else { 0.0 };
     // Area the bands may spray both, per cut: a small share of what the plan sprays.
     let sprayed: f64 =
@@ -181,8 +184,7 @@ fn share(field: &Field, single: &Plan, spaces: &[PartSpace], cfg: &PlanConfig) -
             span: (ylo, yhi),
             homes: &homes,
             fliers: &fliers,
-            probe,
-            outside: &outside,
+            loops: &loops,
             need,
             vmax: cfg.speed_mps.max(cfg.transit_speed_mps),
             budget,

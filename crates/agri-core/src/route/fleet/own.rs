@@ -203,17 +203,47 @@ fn field_side(pts: &[Coord<f64>], probe: f64, outside: &dyn Fn(Coord<f64>) -> bo
     (vote.signum()) as f64
 }
 
+/// True for a spray line that is not a swath row of `frame`: a headland loop (or another part's
+/// line, driven in another direction), which [`loops::cut`] shares out.
+fn is_loop(s: &Segment, frame: SweepFrame) -> bool {
+    s.kind == SegmentKind::Spray && !is_row(&s.points, frame)
+}
+
+/// The loops of the single aircraft's path, with what [`runs`] needs of them for any set of cuts:
+/// which side of each the field lies on, and their stretches and the overlaps between them
+/// ([`loops::Stretches`]). None of it changes with the cuts, so it is made once per fleet plan.
+pub(super) struct Loops {
+    /// Which side of each loop the field lies on (see [`field_side`]), in flight order.
+    sides: Vec<f64>,
+    /// The loops walked in stretches, in flight order.
+    stretches: loops::Stretches,
+}
+
+impl Loops {
+    /// The loops of `segments` (flight order) in the sweep frame `frame`, spray width `width`;
+    /// `probe` and `outside` find the field's side of each (see [`field_side`]).
+    pub fn new(
+        segments: &[Segment],
+        frame: SweepFrame,
+        width: f64,
+        probe: f64,
+        outside: &dyn Fn(Coord<f64>) -> bool,
+    ) -> Self {
+        let pts: Vec<&[Coord<f64>]> = segments.iter().filter(|s| is_loop(s, frame)).map(|s| &s.points[..]).collect();
+        let sides = pts.iter().map(|p| field_side(p, probe, outside)).collect();
+        Loops { sides, stretches: loops::Stretches::new(&pts, frame, width) }
+    }
+}
+
 /// The single aircraft's `segments` (flight order) shared out among the bands cut at the sorted
 /// heights `cuts`: its runs, in flight order, and the area each cut leaves sprayed by both bands
-/// it separates, m² (see [`loops::residual`]). `probe` and `outside` find the field's side of a
-/// loop (see [`field_side`]).
+/// it separates, m² (see [`loops::residual`]). `loops`: the loops of the same `segments`.
 pub(super) fn runs(
     segments: &[Segment],
     frame: SweepFrame,
     width: f64,
     cuts: &[Cut],
-    probe: f64,
-    outside: &dyn Fn(Coord<f64>) -> bool,
+    loops: &Loops,
 ) -> (Vec<Run>, Vec<f64>) {
     let heights: Vec<f64> = cuts.iter().map(|c| c.y).collect();
     let (Some(first), Some(last)) = (
@@ -245,19 +275,13 @@ pub(super) fn runs(
         0.5 * width,
     );
     // The loops, cut all together (they may overlap each other).
-    let loop_idx: Vec<usize> =
-        (0..work.len()).filter(|&i| work[i].kind == SegmentKind::Spray && !is_row(&work[i].points, frame)).collect();
-    let sweeps: Vec<Vec<Coord<f64>>> =
-        loop_idx.iter().map(|&i| work[i].points.iter().map(|&c| frame.to_sweep(c)).collect()).collect();
-    let sides: Vec<f64> = loop_idx
-        .iter()
-        .map(|&i| if cuts.is_empty() { 0.0 } else { field_side(&work[i].points, probe, outside) })
-        .collect();
+    let loop_idx: Vec<usize> = (0..work.len()).filter(|&i| is_loop(&work[i], frame)).collect();
     // A stretch of loop that overlaps nothing goes by the height of its strip's inner edge.
     let heights = &heights;
-    let fallbacks: Vec<Box<dyn Fn(Coord<f64>, usize) -> usize + '_>> = sweeps
-        .iter()
-        .zip(&sides)
+    let fallbacks: Vec<Box<dyn Fn(Coord<f64>, usize) -> usize + '_>> = loops
+        .stretches
+        .sweeps()
+        .zip(&loops.sides)
         .map(|(sweep, &side)| {
             Box::new(move |p: Coord<f64>, leg: usize| -> usize {
                 let (a, b) = (sweep[leg], sweep[(leg + 1).min(sweep.len() - 1)]);
@@ -272,7 +296,7 @@ pub(super) fn runs(
     let cut_loops = if cuts.is_empty() {
         loop_pts.iter().map(|p| vec![(p.to_vec(), 0)]).collect()
     } else {
-        loops::cut(&loop_pts, frame, width, &rows, &fb_refs)
+        loops::cut(&loops.stretches, &rows, &fb_refs)
     };
     let residual = loops::residual(&cut_loops, frame, width, &rows, cuts.len());
     let mut cut_loops = cut_loops.into_iter();
@@ -342,7 +366,8 @@ mod tests {
             segs.push(seg(SegmentKind::Spray, vec![c(5.0, y), c(95.0, y)]));
         }
         let outside = |p: Coord<f64>| !(0.0..=100.0).contains(&p.x) || !(0.0..=40.0).contains(&p.y);
-        let (rs, res) = runs(&segs, frame, 5.0, &[Cut { y: 20.0, x: f64::NEG_INFINITY }], 7.5, &outside);
+        let loops = Loops::new(&segs, frame, 5.0, 7.5, &outside);
+        let (rs, res) = runs(&segs, frame, 5.0, &[Cut { y: 20.0, x: f64::NEG_INFINITY }], &loops);
         assert!(res[0] < 1e-6, "{res:?}");
         // The loop in four pieces (bottom and lower sides, the upper sides and top, then the
         // lower left side and bottom again), the rows in two runs.
@@ -369,8 +394,9 @@ mod tests {
         let cuts = cut_heights(&segs, frame, 5.0);
         assert_eq!(cuts, vec![5.0, 10.0, 15.0]);
         let never = |_: Coord<f64>| false;
+        let loops = Loops::new(&segs, frame, 5.0, 7.5, &never);
         let cut = |y: f64| Cut { y, x: f64::NEG_INFINITY };
-        let (rs, res) = runs(&segs, frame, 5.0, &[cut(10.0)], 7.5, &never);
+        let (rs, res) = runs(&segs, frame, 5.0, &[cut(10.0)], &loops);
         assert_eq!(res, vec![0.0]);
         assert_eq!(rs.len(), 2);
         assert_eq!((rs[0].band, rs[0].segments.len()), (0, 3), "two rows and the turn between");
@@ -380,7 +406,7 @@ mod tests {
         // goes below. Row 2 runs 0 → 50: its first 20 m go to band 0.
         let x = share_x(&segs, frame, 5.0, 10.0, 0.4);
         assert!((x - 20.0).abs() < 1e-9, "{x}");
-        let (rs, _) = runs(&segs, frame, 5.0, &[Cut { y: 10.0, x }], 7.5, &never);
+        let (rs, _) = runs(&segs, frame, 5.0, &[Cut { y: 10.0, x }], &loops);
         let sprays: Vec<(usize, f64)> = rs
             .iter()
             .flat_map(|r| {
