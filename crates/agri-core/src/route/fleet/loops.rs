@@ -11,6 +11,8 @@
 use super::quad::{bounds, overlap, rect, strip, Quad, QuadGrid};
 use crate::geom::{dist, SweepFrame};
 use geo::Coord;
+use std::cell::RefCell;
+use std::collections::HashMap;
 
 /// Stretches of loop labelled one by one, in spray widths: fine enough to follow the row ends.
 const STRETCH_WIDTHS: f64 = 0.25;
@@ -31,6 +33,9 @@ const RELABEL_PASSES: usize = 4;
 const FOLD_SHARE: f64 = 0.25;
 /// The two pieces at a cut are checked against each other this many widths either side.
 const MUTUAL_WIDTHS: f64 = 2.0;
+/// The box a cut search reads the rows in is this much larger than its strips, m: far above the
+/// round-off between a strip of part of a leg and the strip of the whole leg.
+const REACH_MARGIN_M: f64 = 1e-3;
 
 /// A swath row's strip, sweep frame.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -43,6 +48,13 @@ pub(super) struct RowStrip {
     pub x1: f64,
     /// Its band.
     pub band: usize,
+}
+
+impl RowStrip {
+    /// The row as bits (equal bits, the same row).
+    fn bits(&self) -> [u64; 4] {
+        [self.y.to_bits(), self.x0.to_bits(), self.x1.to_bits(), self.band as u64]
+    }
 }
 
 /// Rows sorted by height, for lookups near a quad.
@@ -75,6 +87,19 @@ impl Rows {
                 acc(r.band, a);
             }
         }
+    }
+
+    /// The rows of band `b0` or `b1` whose strips reach into the box `lo`–`hi`, as bits, in the
+    /// order [`Self::shared`] meets them: all it can find of those bands for a quad in the box.
+    fn near(&self, (lo, hi): (Coord<f64>, Coord<f64>), (b0, b1): (usize, usize)) -> Vec<[u64; 4]> {
+        let start = self.rows.partition_point(|r| r.y + self.half < lo.y);
+        self.rows
+            .iter()
+            .skip(start)
+            .take_while(|r| r.y - self.half <= hi.y)
+            .filter(|r| (r.band == b0 || r.band == b1) && r.x1 >= lo.x && r.x0 <= hi.x)
+            .map(RowStrip::bits)
+            .collect()
     }
 }
 
@@ -194,9 +219,25 @@ type Pair = (usize, usize, usize, usize, f64);
 /// overlaps).
 type Partners = (usize, usize, Vec<(usize, usize, f64)>);
 
+/// What one [`best_cut`] search reads, as bits: its loop, window, labels' change and bands, and
+/// the rows of those bands within its reach (see [`cut_reach`]). Equal keys, equal searches.
+#[derive(PartialEq, Eq, Hash)]
+struct CutSearch {
+    /// The loop.
+    lp: usize,
+    /// The neighbouring cuts and where the labels change: arc lengths.
+    window: [u64; 3],
+    /// The bands before and after the cut.
+    bands: (usize, usize),
+    /// The rows of those bands within reach ([`Rows::near`]).
+    rows: Vec<[u64; 4]>,
+}
+
 /// The loops to cut, walked in stretches, with the pairs of stretches whose strips overlap and
-/// the folds they make. None of it depends on where the bands are cut: it is made once per fleet
-/// plan and shared by every set of cuts tried (see [`cut`]), where it was made again for each.
+/// the cut searches made on them. None of it depends on where the bands are cut: it is made once
+/// per fleet plan and shared by every set of cuts tried (see [`cut`]), where it was made again
+/// for each and each search run again (a new set of cuts moves one cut: most loops change band
+/// where they did, between the same rows).
 pub(super) struct Stretches {
     /// The loops, in the order given.
     loops: Vec<Stretched>,
@@ -208,6 +249,8 @@ pub(super) struct Stretches {
     folds: Vec<Vec<(usize, usize)>>,
     /// Spray width, m.
     width: f64,
+    /// The cut searches made so far, with where each put its cut.
+    searched: RefCell<HashMap<CutSearch, f64>>,
 }
 
 impl Stretches {
@@ -218,12 +261,38 @@ impl Stretches {
         let pairs = overlapping_stretches(&loops, width);
         let partners = partners(&loops, &pairs);
         let folds = folds(&loops, &pairs, width);
-        Stretches { loops, pairs, partners, folds, width }
+        Stretches { loops, pairs, partners, folds, width, searched: RefCell::new(HashMap::new()) }
     }
 
     /// Each loop's vertices in the sweep frame, in the order given.
     pub fn sweeps(&self) -> impl Iterator<Item = &[Coord<f64>]> + '_ {
         self.loops.iter().map(|l| &l.walk.pts[..])
+    }
+
+    /// How many different cut searches have been run.
+    #[cfg(test)]
+    fn searches(&self) -> usize {
+        self.searched.borrow().len()
+    }
+
+    /// [`best_cut`] on loop `li`, run once for what it reads: again, its cut is looked up.
+    fn best_cut(&self, li: usize, rows: &Rows, window: (f64, f64), u0: f64, bands: (usize, usize)) -> f64 {
+        let Some(l) = self.loops.get(li) else { return u0 };
+        let reach = cut_reach(&l.walk, window, u0, self.width);
+        let key = CutSearch {
+            lp: li,
+            window: [window.0.to_bits(), window.1.to_bits(), u0.to_bits()],
+            bands,
+            rows: reach.map(|r| rows.near(r, bands)).unwrap_or_default(),
+        };
+        if let Some(&u) = self.searched.try_borrow().ok().as_ref().and_then(|m| m.get(&key)) {
+            return u;
+        }
+        let u = best_cut(&l.walk, rows, window, u0, bands, self.width);
+        if let Ok(mut m) = self.searched.try_borrow_mut() {
+            m.insert(key, u);
+        }
+        u
     }
 }
 
@@ -504,7 +573,7 @@ fn pieces(st: &Stretches, li: usize, labels: &[usize], rows: &Rows) -> Vec<(Vec<
     if local.len() < 2 || n == 0 {
         return Vec::new();
     }
-    let (walk, step, width) = (&l.walk, l.step, st.width);
+    let (walk, step) = (&l.walk, l.step);
     let label = |k: usize| labels.get(k).copied().unwrap_or(0);
     let mut cuts: Vec<(f64, usize)> = Vec::new(); // (arc length, band after the cut)
     let mut lo = 0.0_f64;
@@ -515,7 +584,7 @@ fn pieces(st: &Stretches, li: usize, labels: &[usize], rows: &Rows) -> Vec<(Vec<
         }
         let next_change = (k + 1..n).find(|&j| label(j) != b1).unwrap_or(n);
         let u0 = k as f64 * step;
-        let u = best_cut(walk, rows, (lo, next_change as f64 * step), u0, (b0, b1), width);
+        let u = st.best_cut(li, rows, (lo, next_change as f64 * step), u0, (b0, b1));
         cuts.push((u, b1));
         lo = u;
     }
@@ -528,7 +597,7 @@ fn pieces(st: &Stretches, li: usize, labels: &[usize], rows: &Rows) -> Vec<(Vec<
         let first_cut = cuts.first().map_or(total, |c| c.0);
         let last_cut = cuts.last().map_or(0.0, |c| c.0);
         // Arc lengths past the seam are negative before it.
-        let u = best_cut(walk, rows, (last_cut - total, first_cut), 0.0, (b0, b1), width);
+        let u = st.best_cut(li, rows, (last_cut - total, first_cut), 0.0, (b0, b1));
         if u > CUT_VERTEX_KEEP_M {
             cuts.insert(0, (u, b1));
             first_band = b0;
@@ -614,6 +683,32 @@ pub(super) fn residual(
     out
 }
 
+/// Where [`best_cut`] may put a cut from band to band between the neighbouring cuts `(a, z)`, the
+/// labels changing at `u0`: (`u0` kept within them, lowest, highest).
+fn cut_window((a, z): (f64, f64), u0: f64, width: f64) -> (f64, f64, f64) {
+    let u0 = u0.clamp(a, z.max(a));
+    (u0, a.max(u0 - CUT_REACH_WIDTHS * width), z.min(u0 + CUT_REACH_WIDTHS * width))
+}
+
+/// The box holding every strip [`best_cut`] weighs for the same arguments, enlarged by
+/// [`REACH_MARGIN_M`]; `None` when it weighs none.
+fn cut_reach(walk: &Walk, (start, end): (f64, f64), u0: f64, width: f64) -> Option<(Coord<f64>, Coord<f64>)> {
+    let (_, a, z) = cut_window((start, end), u0, width);
+    if z <= a {
+        return None;
+    }
+    // The pieces it weighs lie between two widths before the lowest place and two after the
+    // highest, within the neighbouring cuts.
+    let quads = walk.quads_wrapped((a - MUTUAL_WIDTHS * width).max(start), (z + MUTUAL_WIDTHS * width).min(end));
+    let mut boxes = quads.iter().map(bounds);
+    let first = boxes.next()?;
+    let (lo, hi) = boxes.fold(first, |(lo, hi), (l, h)| {
+        (Coord { x: lo.x.min(l.x), y: lo.y.min(l.y) }, Coord { x: hi.x.max(h.x), y: hi.y.max(h.y) })
+    });
+    let m = REACH_MARGIN_M;
+    Some((Coord { x: lo.x - m, y: lo.y - m }, Coord { x: hi.x + m, y: hi.y + m }))
+}
+
 /// The arc length in [a, z] (between the neighbouring cuts) where a cut from band `b0` to band
 /// `b1` overlaps least: the piece before it (up to two widths of it) with `b1`'s rows, the piece
 /// after it with `b0`'s rows, and the two with each other. `u0`, where the labels change, unless
@@ -621,8 +716,7 @@ pub(super) fn residual(
 fn best_cut(walk: &Walk, rows: &Rows, (a, z): (f64, f64), u0: f64, (b0, b1): (usize, usize), width: f64) -> f64 {
     // The pieces either side end at the neighbouring cuts: the search window's ends.
     let (start, end) = (a, z);
-    let u0 = u0.clamp(a, z.max(a));
-    let (a, z) = (a.max(u0 - CUT_REACH_WIDTHS * width), z.min(u0 + CUT_REACH_WIDTHS * width));
+    let (u0, a, z) = cut_window((a, z), u0, width);
     if z <= a {
         return u0;
     }
@@ -712,5 +806,24 @@ mod tests {
             }
             assert!(wrong < 1e-3, "band {band}: {wrong} m² on the other band's rows");
         }
+    }
+
+    #[test]
+    fn a_cut_search_is_run_once_for_the_rows_it_reads() {
+        // The slanted side cut again on the same rows (the next set of cuts of a fleet plan, which
+        // leaves this loop's bands alone): no search runs again, and the pieces are the same.
+        let frame = SweepFrame::from_bearing(90.0);
+        let (strips, pts) = slanted_side();
+        let st = Stretches::new(&[&pts[..]], frame, 5.0);
+        let first = cut(&st, &Rows::new(strips.clone(), 2.5), &[&fb]);
+        let searched = st.searches();
+        assert!(searched > 0);
+        assert_eq!(cut(&st, &Rows::new(strips.clone(), 2.5), &[&fb]), first);
+        assert_eq!(st.searches(), searched);
+        // The upper band's rows a metre shorter, within the search's reach: it runs again.
+        let shorter: Vec<RowStrip> =
+            strips.iter().map(|r| RowStrip { x1: r.x1 - f64::from(r.band as u8), ..*r }).collect();
+        cut(&st, &Rows::new(shorter, 2.5), &[&fb]);
+        assert_eq!(st.searches(), searched + 1);
     }
 }
