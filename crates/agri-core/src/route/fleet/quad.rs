@@ -148,6 +148,37 @@ mod tests {
         assert!((overlap(&a, &s) - want).abs() < 1e-9);
         assert!(strip(c(1.0, 1.0), c(1.0, 1.0), 1.0).is_none());
     }
+
+    #[test]
+    fn the_grid_finds_every_overlapping_pair() {
+        // Strips 2 wide, short and up to 300 long in every direction: the pairs the grid offers
+        // hold every pair that overlaps, as testing every pair finds them.
+        let mut seed = 11u64;
+        let mut rnd = || {
+            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let quads: Vec<Quad> = (0..300)
+            .filter_map(|i| {
+                let a = c(400.0 * rnd(), 400.0 * rnd());
+                let (len, dir) = (if i % 10 == 0 { 300.0 } else { 5.0 } * rnd(), std::f64::consts::TAU * rnd());
+                strip(a, c(a.x + len * dir.cos(), a.y + len * dir.sin()), 1.0)
+            })
+            .collect();
+        let grid = QuadGrid::new(&quads, 2.0);
+        let mut found = 0;
+        for (i, p) in quads.iter().enumerate() {
+            let near = grid.later_neighbours(i, p);
+            assert!(near.windows(2).all(|w| w[0] < w[1]) && near.iter().all(|&j| j > i));
+            for (j, q) in quads.iter().enumerate().skip(i + 1) {
+                if overlap(p, q) > 0.0 {
+                    assert!(near.contains(&j), "{i} and {j} overlap, not offered");
+                    found += 1;
+                }
+            }
+        }
+        assert!(found > 20, "{found}");
+    }
 }
 
 /// The quads' bounding boxes on a grid of square cells, to find the quads that may overlap one
@@ -158,9 +189,22 @@ pub(super) struct QuadGrid {
 }
 
 impl QuadGrid {
-    /// The grid of `quads` (indexed in iteration order) with cells `cell` wide (at least 1 µm).
+    /// The grid of `quads` (indexed in iteration order) with cells `cell` wide at least (and 1 µm),
+    /// and as wide as the quads' boxes are long on average: on cells much smaller than its quads
+    /// (the strips of whole legs, hundreds of metres long, at a width of a few metres) a grid
+    /// holds a long quad in hundreds of cells and finds two long quads once in every cell they
+    /// share.
     pub(super) fn new<'a>(quads: impl IntoIterator<Item = &'a Quad>, cell: f64) -> QuadGrid {
-        let mut g = QuadGrid { cell: cell.max(1e-6), cells: Default::default() };
+        let quads: Vec<&Quad> = quads.into_iter().collect();
+        let mean_side = quads
+            .iter()
+            .map(|q| {
+                let (lo, hi) = bounds(q);
+                (hi.x - lo.x).max(hi.y - lo.y)
+            })
+            .sum::<f64>()
+            / quads.len().max(1) as f64;
+        let mut g = QuadGrid { cell: cell.max(mean_side).max(1e-6), cells: Default::default() };
         for (qi, q) in quads.into_iter().enumerate() {
             let (a, b) = g.cell_range(q);
             for gx in a.0..=b.0 {
