@@ -349,3 +349,73 @@ fn two_aircraft_on_a_three_row_paddock_sprayed_its_row_ends_twice() {
     assert_eq!(two.segments.iter().filter(|s| s.vehicle == 0).count(), one.segments.len());
     assert!((two.summary.coverage_pct - one.summary.coverage_pct).abs() < 1e-9);
 }
+
+/// Fuzz target plan_field, a slow input (`fuzz/slow/plan_field/fleet_loops_8_aircraft_width_50.bin`,
+/// the field below): 8 aircraft at 50 m on two parts took 5 s, nearly all of it cutting the loops
+/// among the bands (the headland loops, and the second part's lines, driven in another direction)
+/// for each of the 132 sets of cuts the balance search tries: their stretches and the overlaps
+/// between them were made again, and the same cut searches run again, for each. Now made once a
+/// plan, and each search once for what it reads (1.0 s). No time is asserted here: the fleet plan
+/// keeps what the fleet tests ask of one, the single aircraft's spray shared out whole, the
+/// separation at every instant, no obstacle crossed.
+#[test]
+fn fleet_loops_8_aircraft_width_50_were_cut_anew_for_every_set_of_cuts() {
+    let field = field_of(
+        r#"
+      {"type":"FeatureCollection","properties":{"crs":"local"},"features":[
+      {"type":"Feature","properties":{"role":"field"},"geometry":{"type":"Polygon","coordinates":[[[101.25,149.375],
+      [-105,546.875],[-824.375,559.0625],[-831.875,-159.6875],[-906.5625,-1337.1875],[23.75,-123.125],[1532.1875,
+      -1038.75],[1925.625,369.6875],[101.25,149.375]],[[-620.3125,199.375],[-793.75,202.1875],[-714.375,-36.25],
+      [-713.4375,-37.8125],[-713.125,-38.4375],[-712.8125,-52.5],[-637.1875,-131.25],[-673.4375,-45.3125],[-593.125,
+      28.125],[-620.3125,199.375]],[[-234.6875,-409.375],[-140.3125,-409.375],[-140.3125,-390.625],[-234.6875,
+      -390.625],[-234.6875,-409.375]]]}},
+      {"type":"Feature","properties":{"role":"field"},"geometry":{"type":"Polygon","coordinates":[[[5481.25,
+      548.125],[5839.6875,1352.8125],[5155,377.1875],[5435.3125,1903.75],[5115.9375,1949.375],[4793.4375,1941.875],
+      [4476.5625,1881.5625],[4174.0625,1769.6875],[3894.0625,1609.6875],[3644.375,1405.625],[3431.25,1163.4375],
+      [3261.25,889.375],[3138.75,590.9375],[3066.875,276.5625],[3047.5,-45.3125],[3081.5625,-366.25],[3168.125,
+      -676.875],[4564.0625,-249.0625],[4428.75,-466.25],[4508.125,-559.6875],[3970.3125,-1659.375],[4505,
+      -1204.0625],[4786.875,-932.8125],[4953.75,-775],[5186.5625,-1754.6875],[5269.0625,-967.1875],[5646.875,
+      -1385.9375],[5070.9375,-103.4375],[5571.5625,-592.8125],[5037.8125,-28.125],[6759.6875,-900],[6270.9375,
+      -403.4375],[5007.8125,-1.25],[5007.8125,0.3125],[5007.8125,1.5625],[5007.5,2.8125],[5006.875,3.75],[5005.9375,
+      5],[5481.25,548.125]]]}},
+      {"type":"Feature","properties":{"role":"obstacle","radius_m":60},"geometry":{"type":"Point",
+      "coordinates":[-15.625,-15.625]}},
+      {"type":"Feature","properties":{"role":"obstacle","radius_m":60},"geometry":{"type":"Point",
+      "coordinates":[-15.625,-15.625]}},
+      {"type":"Feature","properties":{"role":"obstacle","radius_m":60},"geometry":{"type":"Point",
+      "coordinates":[-15.625,-15.625]}}]}"#,
+    );
+    let mut cfg = PlanConfig::new(50.0).with_vehicles(8).with_headland(2).with_clearance(20.0);
+    cfg.turn_radius_m = 25.0;
+    cfg.separation_m = 200.0;
+    cfg.div = 3;
+    let mut single = cfg.clone();
+    single.vehicles = 1;
+    let one = plan(&field, &single).expect("one aircraft plans");
+    let p = plan(&field, &cfg).expect("the fleet plans");
+    if let Err(m) = invariants::plan_invariants(&field, &p) {
+        panic!("invariant broken: {m}");
+    }
+    let rows = p.summary.vehicles.as_ref().expect("a row per aircraft");
+    assert_eq!(rows.len(), 8);
+    assert!(rows.iter().filter(|r| r.spray_length_m > 0.0).count() >= 2, "{rows:?}");
+    // The separation at every instant: exactly from the times, and as the checker samples the file.
+    let sep = p.summary.min_separation_m.unwrap_or(f64::INFINITY);
+    assert!(sep >= cfg.separation_m, "aircraft {sep} m apart");
+    let frame = agri_core::field::LocalFrame::Local;
+    let file = serde_json::to_string(&agri_core::io::plan_geojson::plan_to_geojson(&p, &frame)).unwrap();
+    let doc = agri_core::io::plan_in::parse_plan_geojson(&file, &frame).unwrap();
+    let sampled = agri_core::check::min_separation(&doc.waypoints, agri_core::check::DEFAULT_SEPARATION_DT_S);
+    assert!(sampled.unwrap_or(f64::INFINITY) >= cfg.separation_m, "the checker finds {sampled:?} m");
+    // The single aircraft's spray, shared: the same length, the same coverage, nothing sprayed by
+    // two aircraft beyond the fleet tests' 0.1 %, nothing outside.
+    let rep = agri_core::check::check(&field, &doc.lines, &agri_core::check::CheckOptions::DEFAULT).unwrap();
+    let (len, len1) = (p.summary.spray_length_m, one.summary.spray_length_m);
+    assert!((len - len1).abs() < 1e-6 * len1, "spray {len} m, one aircraft {len1} m");
+    assert!((rep.coverage_pct - one.summary.coverage_pct).abs() < 0.01, "{} %", rep.coverage_pct);
+    assert!(rep.inter_vehicle_overlap_pct.unwrap_or(0.0) <= 0.1, "{:?}", rep.inter_vehicle_overlap_pct);
+    assert!(rep.outside_spray_pct <= 0.5, "{} %", rep.outside_spray_pct);
+    // No obstacle crossed; only the transits from one part to the other leave the field.
+    assert_eq!(rep.obstacle_crossings, 0, "{:?}", rep.errors);
+    assert!(rep.errors.iter().all(|e| e.contains("(transit,") && e.contains("outside the field")), "{:?}", rep.errors);
+}
