@@ -473,13 +473,11 @@ pub fn cut(
         };
         // Refused at once when even full sorties could not do the work in MAX_SORTIES (the
         // search would otherwise run that many layers before it gave up).
-        let n = work.legs.len();
-        let by_volume = work.sprayed[n] * limits.l_per_m / limits.tank_l;
-        let by_time = work.fly[n] / limits.flight_s;
-        if by_volume.max(by_time) > MAX_SORTIES as f64 {
+        let needed = work.sorties_needed(limits);
+        if needed > MAX_SORTIES as f64 {
             return Err(AgriError::Limit(format!(
                 "vehicle {vehicle}: the work needs more than {MAX_SORTIES} sorties (at least {:.0}): the tank or the endurance is too small for this field",
-                by_volume.max(by_time).ceil()
+                needed.ceil()
             )));
         }
         let (mut s, mut w, mut rs) = cut_work(&work, space, limits, strategy, vehicle, speeds, t_start)?;

@@ -329,11 +329,13 @@ impl Work {
                         reach = reach_at(router, false);
                     }
                 }
-                let g_mid = reach.mid.as_ref().map(|(m, t, rt)| {
+                // The state after a sortie that ends in a line at m (the next resumes there).
+                let mid_node = |(m, t, rt): &(Pos, f64, Route)| {
                     let g = node.g + t + self.crew_wait(space, out, rt, *t) + lim.refill_s;
                     let n = Node { end: *m, res: *m, g, prev: Some(ni), back: Some(rt.clone()), out: Some(rt.clone()) };
                     ((1u8, self.along_at(*m).to_bits()), n)
-                });
+                };
+                let g_mid = reach.mid.as_ref().map(mid_node);
                 if greedy {
                     if let Some((k, n)) = g_mid {
                         relax(k, n);
@@ -373,12 +375,9 @@ impl Work {
                     let further = |m: &Pos| {
                         reach.mid.as_ref().is_none_or(|(c, _, _)| self.along_at(*m) > self.along_at(*c) + SAME_POINT_M)
                     };
-                    if let Some((m, t, rt)) = free.mid.as_ref().filter(|(m, _, _)| free.finish.is_none() && further(m))
-                    {
-                        let g = node.g + t + self.crew_wait(space, out, rt, *t) + lim.refill_s;
-                        let n =
-                            Node { end: *m, res: *m, g, prev: Some(ni), back: Some(rt.clone()), out: Some(rt.clone()) };
-                        relax((1u8, self.along_at(*m).to_bits()), n);
+                    if let Some(cut) = free.mid.as_ref().filter(|(m, _, _)| free.finish.is_none() && further(m)) {
+                        let (k, n) = mid_node(cut);
+                        relax(k, n);
                     }
                 }
             }

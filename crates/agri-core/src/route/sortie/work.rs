@@ -218,15 +218,20 @@ impl Work {
         Some(w)
     }
 
-    /// A lower bound of the number of sorties: max(⌈volume / tank⌉, ⌈flight time of the work /
-    /// flight time allowed⌉), at least 1.
-    pub(super) fn sorties_at_least(&self, lim: &Limits) -> usize {
+    /// The sorties the work needs at least, unrounded: max(volume / tank, flight time of the
+    /// work / flight time allowed).
+    pub(super) fn sorties_needed(&self, lim: &Limits) -> f64 {
         let n = self.legs.len();
         let by_volume = self.sprayed[n] * lim.l_per_m / lim.tank_l;
         let by_time = self.fly[n] / lim.flight_s;
+        by_volume.max(by_time)
+    }
+
+    /// A lower bound of the number of sorties: ⌈[`Self::sorties_needed`]⌉, at least 1.
+    pub(super) fn sorties_at_least(&self, lim: &Limits) -> usize {
         // A saturating cast: with a flight time cut down to nothing the bound is huge, or NaN
         // (then 0), and the floor of 1 holds.
-        (by_volume.max(by_time).ceil() as usize).max(1)
+        (self.sorties_needed(lim).ceil() as usize).max(1)
     }
 
     pub(super) fn finish(&self) -> Pos {
