@@ -176,6 +176,13 @@ fn clearance_1e300_panicked_in_the_buffer() {
     );
 }
 
+/// Two parts with a wall between them that touches the first: every way across crosses it.
+const WALLED: &str = r#"{"type":"FeatureCollection","properties":{"crs":"local"},"features":[
+  {"type":"Feature","properties":{},"geometry":{"type":"MultiPolygon","coordinates":[
+    [[[0,0],[100,0],[100,100],[0,100],[0,0]]],[[[300,0],[400,0],[400,100],[300,100],[300,0]]]]}},
+  {"type":"Feature","properties":{"role":"obstacle"},"geometry":{"type":"Polygon","coordinates":[
+    [[100,-1000],[160,-1000],[160,1000],[100,1000],[100,-1000]]]}}]}"#;
+
 /// Fuzz target plan_field: the legs flown outside the free space go straight: between the parts
 /// of a MultiPolygon field, and from and to a home point inside an obstacle or behind one. They
 /// crossed obstacles, and `plan` returned such plans. Now `plan` refuses any plan its checker finds
@@ -183,13 +190,7 @@ fn clearance_1e300_panicked_in_the_buffer() {
 /// way exists within 100 m of the field (`route::between`; the next test): here none does.
 #[test]
 fn legs_outside_the_free_space_crossed_obstacles() {
-    // Two parts with a wall between them that touches the first: every way across crosses it.
-    let walled = r#"{"type":"FeatureCollection","properties":{"crs":"local"},"features":[
-      {"type":"Feature","properties":{},"geometry":{"type":"MultiPolygon","coordinates":[
-        [[[0,0],[100,0],[100,100],[0,100],[0,0]]],[[[300,0],[400,0],[400,100],[300,100],[300,0]]]]}},
-      {"type":"Feature","properties":{"role":"obstacle"},"geometry":{"type":"Polygon","coordinates":[
-        [[100,-1000],[160,-1000],[160,1000],[100,1000],[100,-1000]]]}}]}"#;
-    let field = field_of(walled);
+    let field = field_of(WALLED);
     // The raw path (no checker) crosses the wall on the transit between the parts...
     let raw = plan_path(&field, &PlanConfig::new(10.0)).expect("a raw path");
     let e = invariants::plan_invariants(&field, &raw).unwrap_err();
@@ -257,12 +258,7 @@ fn a_wall_across_the_gap_between_parts_is_flown_round() {
 /// that keeps the invariants. Checked here on the walled field of the test above.
 #[test]
 fn sorties_refused_or_cut_before_a_crossing_leg_is_flown() {
-    let walled = r#"{"type":"FeatureCollection","properties":{"crs":"local"},"features":[
-      {"type":"Feature","properties":{},"geometry":{"type":"MultiPolygon","coordinates":[
-        [[[0,0],[100,0],[100,100],[0,100],[0,0]]],[[[300,0],[400,0],[400,100],[300,100],[300,0]]]]}},
-      {"type":"Feature","properties":{"role":"obstacle"},"geometry":{"type":"Polygon","coordinates":[
-        [[100,-1000],[160,-1000],[160,1000],[100,1000],[100,-1000]]]}}]}"#;
-    let field = field_of(walled);
+    let field = field_of(WALLED);
     let mut tiny = PlanConfig::new(10.0);
     tiny.tank_l = Some(2.2250738585072014e-308);
     match plan(&field, &tiny) {
