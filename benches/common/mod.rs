@@ -83,21 +83,40 @@ pub fn direction(region: &MultiPolygon<f64>, cfg: &PlanConfig) -> f64 {
 
 /// Runs every stage once and keeps each one's output.
 pub fn prepare(field: &Field, cfg: &PlanConfig) -> Prepared {
+    prepare_timing(field, cfg, None)
+}
+
+/// Runs `stage`; with `times`, pushes its CPU time there, ms.
+fn timed<T>(times: &mut Option<&mut Vec<f64>>, stage: impl FnOnce() -> T) -> T {
+    let t = thread_cpu_time();
+    let out = stage();
+    if let Some(v) = times.as_deref_mut() {
+        v.push(thread_cpu_time().saturating_sub(t).as_secs_f64() * 1e3);
+    }
+    out
+}
+
+/// [`prepare`], pushing to `times` the CPU time of each stage of [`STAGES`] but the route (the
+/// frame changes between them untimed).
+fn prepare_timing(field: &Field, cfg: &PlanConfig, mut times: Option<&mut Vec<f64>>) -> Prepared {
     let w = cfg.width_m;
-    let regions = build_regions(field, w, cfg.clearance_m).expect("regions");
-    let (loops, swath_region) = headland(&regions.sweepable, w, cfg.headland);
+    let regions = timed(&mut times, || build_regions(field, w, cfg.clearance_m).expect("regions"));
+    let (loops, swath_region) = timed(&mut times, || headland(&regions.sweepable, w, cfg.headland));
     let search_region =
         if swath_region.unsigned_area() > 0.0 { swath_region.clone() } else { regions.sweepable.clone() };
-    let bearing = direction(&search_region, cfg);
+    let bearing = timed(&mut times, || direction(&search_region, cfg));
     let frame = SweepFrame::from_bearing(bearing);
     let outer_s = frame.mp_to_sweep(&regions.outer);
     let keep_out_s = frame.mp_to_sweep(&regions.keep_out);
     let swath_s = frame.mp_to_sweep(&swath_region);
     let small_s = sweep_small(&regions, &frame);
-    let cells = decompose(&swath_s);
-    let rows = build_rows(&cells, w, &small_s, cfg.clearance_m);
-    let row_cells = chain_rows(rows.clone());
-    let free = FreeSpace::new(&outer_s, &keep_out_s).expect("free space");
+    let cells = timed(&mut times, || decompose(&swath_s));
+    let (rows, row_cells) = timed(&mut times, || {
+        let rows = build_rows(&cells, w, &small_s, cfg.clearance_m);
+        let row_cells = chain_rows(rows.clone());
+        (rows, row_cells)
+    });
+    let free = timed(&mut times, || FreeSpace::new(&outer_s, &keep_out_s).expect("free space"));
     Prepared {
         regions,
         loops,
@@ -363,48 +382,8 @@ pub const STAGES: [&str; 7] = ["regions", "headland", "direction", "decompositio
 /// frame changes).
 pub fn stage_times(field: &Field, cfg: &PlanConfig) -> (Vec<f64>, f64) {
     let ms = |t: std::time::Duration| thread_cpu_time().saturating_sub(t).as_secs_f64() * 1e3;
-    let w = cfg.width_m;
     let mut out = Vec::with_capacity(STAGES.len());
-    let t = thread_cpu_time();
-    let regions = build_regions(field, w, cfg.clearance_m).expect("regions");
-    out.push(ms(t));
-    let t = thread_cpu_time();
-    let (loops, swath_region) = headland(&regions.sweepable, w, cfg.headland);
-    out.push(ms(t));
-    let search_region =
-        if swath_region.unsigned_area() > 0.0 { swath_region.clone() } else { regions.sweepable.clone() };
-    let t = thread_cpu_time();
-    let bearing = direction(&search_region, cfg);
-    out.push(ms(t));
-    let frame = SweepFrame::from_bearing(bearing);
-    let (outer_s, keep_out_s, swath_s) =
-        (frame.mp_to_sweep(&regions.outer), frame.mp_to_sweep(&regions.keep_out), frame.mp_to_sweep(&swath_region));
-    let small_s = sweep_small(&regions, &frame);
-    let t = thread_cpu_time();
-    let cells = decompose(&swath_s);
-    out.push(ms(t));
-    let t = thread_cpu_time();
-    let rows = build_rows(&cells, w, &small_s, cfg.clearance_m);
-    let row_cells = chain_rows(rows.clone());
-    out.push(ms(t));
-    let t = thread_cpu_time();
-    let free = FreeSpace::new(&outer_s, &keep_out_s).expect("free space");
-    out.push(ms(t));
-    let p = Prepared {
-        regions,
-        loops,
-        search_region,
-        bearing,
-        frame,
-        outer_s,
-        keep_out_s,
-        swath_s,
-        small_s,
-        cells,
-        rows,
-        row_cells,
-        free,
-    };
+    let p = prepare_timing(field, cfg, Some(&mut out));
     let t = thread_cpu_time();
     std::hint::black_box(route(&p, cfg));
     out.push(ms(t));
