@@ -72,9 +72,10 @@ pub(super) fn fold_rows(
     let mut i = 0;
     while i < segs.len() {
         let s = &segs[i];
-        if let Some(f) = Fold::at(segs, i, width) {
-            let left = tank_m - sim.used;
-            if sim.resumed_at > deep && left >= 2.0 * FOLD_MARGIN_M {
+        // The rows are only looked at where a fold is wanted (Fold::at copies two segments).
+        let left = tank_m - sim.used;
+        if sim.resumed_at > deep && left >= 2.0 * FOLD_MARGIN_M {
+            if let Some(f) = Fold::at(segs, i, width) {
                 if let Some(pieces) = f.pieces(left, space) {
                     for p in pieces {
                         if p.kind == SegmentKind::Spray {
