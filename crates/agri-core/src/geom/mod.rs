@@ -33,6 +33,13 @@ pub fn exterior_only(p: &Polygon<f64>) -> Polygon<f64> {
     Polygon::new(p.exterior().clone(), vec![])
 }
 
+/// `v` limited to [`lo`, `hi`] without the panics of `f64::clamp` (which asserts `lo <= hi` and
+/// that neither is NaN): `lo` wins where `hi < lo`, and a NaN bound limits nothing. A NaN `v`
+/// comes out as `hi` (as `lo` where `hi` is NaN too).
+pub fn clamp_soft(v: f64, lo: f64, hi: f64) -> f64 {
+    v.min(hi).max(lo)
+}
+
 /// Euclidean distance of two coordinates.
 pub fn dist(a: Coord<f64>, b: Coord<f64>) -> f64 {
     (a.x - b.x).hypot(a.y - b.y)
@@ -52,4 +59,22 @@ pub fn closest_on_segment(x: Coord<f64>, a: Coord<f64>, b: Coord<f64>) -> Coord<
 /// Length of a polyline.
 pub fn polyline_length(pts: &[Coord<f64>]) -> f64 {
     pts.windows(2).map(|w| dist(w[0], w[1])).sum()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::clamp_soft;
+
+    #[test]
+    fn clamp_soft_limits_like_clamp_and_never_panics() {
+        assert_eq!(clamp_soft(5.0, 0.0, 1.0), 1.0);
+        assert_eq!(clamp_soft(-5.0, 0.0, 1.0), 0.0);
+        assert_eq!(clamp_soft(0.5, 0.0, 1.0), 0.5);
+        // Where f64::clamp panics: bounds the wrong way round, NaN bounds, a NaN value.
+        assert_eq!(clamp_soft(0.5, 1.0, 0.0), 1.0);
+        assert_eq!(clamp_soft(0.5, f64::NAN, 1.0), 0.5);
+        assert_eq!(clamp_soft(0.5, 0.0, f64::NAN), 0.5);
+        assert_eq!(clamp_soft(f64::NAN, 0.0, 1.0), 1.0);
+        assert_eq!(clamp_soft(f64::NAN, 0.0, f64::NAN), 0.0);
+    }
 }

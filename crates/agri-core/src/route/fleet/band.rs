@@ -8,7 +8,7 @@
 //! delay, and what its own route costs beyond the profile's estimate) comes out equal.
 
 use super::clock::Clock;
-use crate::geom::SweepFrame;
+use crate::geom::{clamp_soft, SweepFrame};
 use crate::path::timing::Speeds;
 use crate::path::{Segment, SegmentKind};
 use crate::pipeline::PartSpace;
@@ -50,7 +50,7 @@ impl Profile {
                 for w in s.points.windows(2) {
                     let t = clock.leg(w[0], w[1], s.kind);
                     let (ya, yb) = (frame.to_sweep(w[0]).y, frame.to_sweep(w[1]).y);
-                    let (lo, hi) = (ya.min(yb).clamp(y0, y1), ya.max(yb).clamp(y0, y1));
+                    let (lo, hi) = (clamp_soft(ya.min(yb), y0, y1), clamp_soft(ya.max(yb), y0, y1));
                     if hi - lo <= 1e-9 * step {
                         bins[bin(lo)] += t;
                         continue;
@@ -83,7 +83,7 @@ impl Profile {
     /// Time flown below `y`, s (linear inside a bin).
     pub fn at(&self, y: f64) -> f64 {
         let n = self.cum.len() - 1;
-        let u = ((y - self.y0) / self.step).clamp(0.0, n as f64);
+        let u = clamp_soft((y - self.y0) / self.step, 0.0, n as f64);
         let j = (u.floor() as usize).min(n.saturating_sub(1));
         let (a, b) = (self.cum[j], self.cum[(j + 1).min(n)]);
         a + (b - a) * (u - j as f64)

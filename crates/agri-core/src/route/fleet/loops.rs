@@ -9,7 +9,7 @@
 //! the loop), least.
 
 use super::quad::{bounds, overlap, rect, strip, Quad, QuadGrid};
-use crate::geom::{dist, SweepFrame};
+use crate::geom::{clamp_soft, dist, SweepFrame};
 use geo::Coord;
 use std::cell::RefCell;
 use std::collections::HashMap;
@@ -621,7 +621,7 @@ fn pieces(st: &Stretches, li: usize, labels: &[usize], rows: &Rows) -> Vec<(Vec<
             }
             let len = dist(local[i], local[i + 1]);
             let keep = if len > 2.0 * CUT_VERTEX_KEEP_M { CUT_VERTEX_KEEP_M / len } else { 0.5 };
-            let p = lerp(i, t.clamp(keep, 1.0 - keep));
+            let p = lerp(i, clamp_soft(t, keep, 1.0 - keep));
             cur.push(p);
             out.push((std::mem::replace(&mut cur, vec![p]), band));
             band = b1;
@@ -686,7 +686,7 @@ pub(super) fn residual(
 /// Where [`best_cut`] may put a cut from band to band between the neighbouring cuts `(a, z)`, the
 /// labels changing at `u0`: (`u0` kept within them, lowest, highest).
 fn cut_window((a, z): (f64, f64), u0: f64, width: f64) -> (f64, f64, f64) {
-    let u0 = u0.clamp(a, z.max(a));
+    let u0 = clamp_soft(u0, a, z);
     (u0, a.max(u0 - CUT_REACH_WIDTHS * width), z.min(u0 + CUT_REACH_WIDTHS * width))
 }
 

@@ -57,8 +57,10 @@
 //! # Limits
 //!
 //! The bands are cut in the driving direction of the field's first part: on a field of several
-//! parts driven in other directions, the other parts' lines are shared out by the height of
-//! their middle, and strips of two aircraft may overlap there where a line crosses a cut.
+//! parts driven in other directions, the other parts' lines are not rows of that direction and
+//! are shared out as the headland loops are (cut where the strip crosses a band's cut, at the
+//! place that overlaps least; see `loops`), so strips of two aircraft may overlap there where a
+//! line crosses a cut at a slant.
 
 mod balance;
 mod band;

@@ -284,7 +284,11 @@ pub(super) fn runs(
         .zip(&loops.sides)
         .map(|(sweep, &side)| {
             Box::new(move |p: Coord<f64>, leg: usize| -> usize {
-                let (a, b) = (sweep[leg], sweep[(leg + 1).min(sweep.len() - 1)]);
+                // The stretch's leg, or its last point where `leg` runs past the end.
+                let (Some(&a), Some(&b)) = (sweep.get(leg).or(sweep.last()), sweep.get(leg + 1).or(sweep.last()))
+                else {
+                    return band_of(p.y, heights);
+                };
                 let l = dist(a, b);
                 let ny = if l > 0.0 { (b.x - a.x) / l } else { 0.0 };
                 band_of(p.y + side * 0.5 * width * ny, heights)

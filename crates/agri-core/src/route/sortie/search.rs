@@ -156,7 +156,7 @@ impl Work {
             }
             let mut hi = l.len;
             if spray_end > budget {
-                hi = (budget - self.sprayed[i]).clamp(o0, l.len);
+                hi = crate::geom::clamp_soft(budget - self.sprayed[i], o0, l.len);
             }
             if bound(i, hi) > e {
                 if bound(i, o0) > e {
@@ -249,7 +249,7 @@ impl Work {
             if let Some((x0, t0)) = &prev {
                 let slope = (t0 - t) / (x0 - x);
                 if x0 > &x && slope.is_finite() && slope > 0.05 {
-                    step = (deficit / slope).clamp(deficit, 20.0 * deficit);
+                    step = crate::geom::clamp_soft(deficit / slope, deficit, 20.0 * deficit);
                 }
             }
             q = self.back_by(c, step.max(MIN_BACKOFF_S), p);
