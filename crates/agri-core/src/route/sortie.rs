@@ -82,6 +82,7 @@ use geo::{Coord, MultiPolygon};
 use std::collections::BTreeMap;
 use work::Work;
 
+mod bands;
 mod fold;
 mod pieces;
 mod search;
@@ -481,16 +482,20 @@ pub fn cut(
             )));
         }
         let (mut s, mut w, mut rs) = cut_work(&work, space, limits, strategy, vehicle, speeds, t_start)?;
-        // Rows longer than a tank's spray, refilled on the edge: the folded work order too, kept
-        // when it has fewer sorties or as many and a shorter mission (the fastest cut: when it
-        // is faster).
-        let folded = match (refill, strategy) {
-            (Refill::Edge { .. }, Strategy::Optimised | Strategy::Fastest) => {
-                fold::fold_rows(&segs, space, limits, speeds, plan.width_m)
-            }
-            _ => None,
+        // Rows longer than a tank's spray, refilled on the edge: the folded and the banded work
+        // orders too, each kept when it has fewer sorties or as many and a shorter mission (the
+        // fastest cut: when it is faster).
+        let others: Vec<Vec<Segment>> = match (refill, strategy) {
+            (Refill::Edge { .. }, Strategy::Optimised | Strategy::Fastest) => [
+                fold::fold_rows(&segs, space, limits, speeds, plan.width_m),
+                bands::band_rows(&segs, space, limits, speeds, plan.width_m),
+            ]
+            .into_iter()
+            .flatten()
+            .collect(),
+            _ => Vec::new(),
         };
-        if let Some(f) = folded.as_deref().and_then(|f| Work::new(f, speeds, site, plan.width_m)) {
+        for f in others.iter().filter_map(|f| Work::new(f, speeds, site, plan.width_m)) {
             if let Ok(other) = cut_work(&f, space, limits, strategy, vehicle, speeds, t_start) {
                 let end = |w: &[Waypoint]| w.iter().map(|x| x.t_s).fold(f64::NEG_INFINITY, f64::max);
                 let better = match strategy {

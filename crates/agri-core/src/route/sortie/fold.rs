@@ -41,10 +41,10 @@ pub const FOLD_DEPTH_SHARE: f64 = 0.4;
 const FOLD_MARGIN_M: f64 = 1.0;
 
 /// Rows count as parallel when their directions' dot product is beyond this.
-const PARALLEL_DOT: f64 = 0.999_999;
+pub(super) const PARALLEL_DOT: f64 = 0.999_999;
 
 /// Relative tolerance of the spacing between neighbouring rows (the spray width).
-const SPACING_REL: f64 = 1e-3;
+pub(super) const SPACING_REL: f64 = 1e-3;
 
 /// The work order `segs` (one aircraft's path, local metres) with its rows folded where that
 /// lets a sortie end at the edge; `None` when no fold is made (no tank and battery both, no spare
@@ -66,7 +66,7 @@ pub(super) fn fold_rows(
     }
     let deep = FOLD_DEPTH_SHARE * speeds.transit * spare_s;
     let depth = |p: Coord<f64>| space.landing(p).map_or(0.0, |q| dist(p, q));
-    let mut sim = TankPhase { tank_m, used: 0.0, resumed_at: 0.0 };
+    let mut sim = TankPhase::new(tank_m);
     let mut out: Vec<Segment> = Vec::with_capacity(segs.len() + 16);
     let mut folds = 0usize;
     let mut i = 0;
@@ -99,7 +99,7 @@ pub(super) fn fold_rows(
 }
 
 /// The cut every tank's worth of spray makes, simulated along the work order.
-struct TankPhase {
+pub(super) struct TankPhase {
     /// Spray per tank, m.
     tank_m: f64,
     /// Spray since the last cut, m.
@@ -109,7 +109,19 @@ struct TankPhase {
 }
 
 impl TankPhase {
-    fn spray(&mut self, pts: &[Coord<f64>], depth: &impl Fn(Coord<f64>) -> f64) {
+    /// Before any spray: a full tank of `tank_m` metres of spray.
+    pub(super) fn new(tank_m: f64) -> TankPhase {
+        TankPhase { tank_m, used: 0.0, resumed_at: 0.0 }
+    }
+
+    /// Spray since the last cut, m.
+    pub(super) fn used(&self) -> f64 {
+        self.used
+    }
+
+    /// Sprays along `pts`, cutting wherever the tank runs out; `depth` is a point's distance
+    /// to where a sortie ending there lands.
+    pub(super) fn spray(&mut self, pts: &[Coord<f64>], depth: &impl Fn(Coord<f64>) -> f64) {
         // A tank this small against a leg would take more steps than there can be sorties (the
         // cut refuses such limits before; this keeps the walk bounded on its own).
         if !(self.tank_m > 0.0) {
@@ -247,7 +259,7 @@ impl Fold {
 }
 
 /// The unit vector from `a` to `b`; `None` when they coincide.
-fn unit(a: Coord<f64>, b: Coord<f64>) -> Option<Coord<f64>> {
+pub(super) fn unit(a: Coord<f64>, b: Coord<f64>) -> Option<Coord<f64>> {
     let l = dist(a, b);
     (l > 0.0).then(|| Coord { x: (b.x - a.x) / l, y: (b.y - a.y) / l })
 }

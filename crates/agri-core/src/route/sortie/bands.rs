@@ -1,0 +1,262 @@
+//! Rows in three bands: a work order for sorties refilled along the field's edge, where rows are
+//! longer than what a tank sprays by less than the flights out and back a sortie has time for.
+//!
+//! On such rows every order that flies a row from end to end puts the cuts (one every tank's
+//! spray) at every depth: a sortie that resumes deep and stops deep again spends more on the
+//! flights out and back than its spare flight time, and stops on the battery with spray left in
+//! the tank. Folds ([`super::fold`]) fix that where rows are shorter than twice a tank's spray and
+//! the cut's phase stays as simulated; past a fold the next row is still sprayed from end to end.
+//!
+//! Here a run of N back-and-forth rows (N odd; rows 1..N, row 1 from end A to end B, the next
+//! back, ...) is split across the rows into three bands, each row into an A stub, a middle piece
+//! of just under a tank's spray, and a B stub, and flown:
+//!
+//! 1. the A band: the A stubs, rows 1 to N, as a back-and-forth along edge A;
+//! 2. the middle pieces, rows N to 1: each is a whole sortie (its tank runs out at the piece's
+//!    end), from a stub's depth out and back to the other stub's;
+//! 3. the B band: the B stubs, rows 1 to N, along edge B, ending where the run ended before.
+//!
+//! Every piece is flown in its row's own direction and the pieces of a row abut, so the spray is
+//! the uncut plan's. Every cut in a band lies no deeper than its stubs, and a middle piece's
+//! flights out and back are the row's length less the piece's. The A stubs are sized so that the
+//! tank of the sortie entering the run (the cut every tank's worth of spray makes, simulated) runs
+//! out at the A band's end: the first middle piece then starts a sortie with a full tank.
+//! The cut is made on every work order and the best is kept ([`super::cut`]).
+
+use super::fold::{unit, TankPhase, PARALLEL_DOT, SPACING_REL};
+use super::{Limits, RefillSpace};
+use crate::geom::dist;
+use crate::path::timing::Speeds;
+use crate::path::{Segment, SegmentKind};
+use geo::Coord;
+
+/// A stub keeps at least this long, m.
+const STUB_MIN_M: f64 = 2.0;
+
+/// A middle piece is this share of a tank's spray: a hair shorter, so that the sortie flying it
+/// ends at its end, not a round-off short of it.
+const MIDDLE_SHARE: f64 = 1.0 - 1e-9;
+
+/// Rows are banded where the straight flights from the edge to a middle piece's ends (placed
+/// evenly) take at most this share of the spare flight time (flight time less a tank's spray
+/// time) at the transit speed.
+const SPARE_SHARE: f64 = 0.8;
+
+/// Fewest rows in a run worth banding.
+const MIN_ROWS: usize = 3;
+
+/// The work order `segs` (one aircraft's path, local metres) with its runs of long rows banded;
+/// `None` when no run is.
+pub(super) fn band_rows(
+    segs: &[Segment],
+    space: &RefillSpace,
+    lim: &Limits,
+    speeds: &Speeds,
+    width: f64,
+) -> Option<Vec<Segment>> {
+    if !(lim.tank_l.is_finite() && lim.flight_s.is_finite() && lim.l_per_m > 0.0 && width > 0.0) {
+        return None;
+    }
+    let tank_m = lim.tank_l / lim.l_per_m;
+    let spare_s = lim.flight_s - tank_m / speeds.spray.max(1e-3);
+    if !(tank_m.is_finite() && tank_m > 0.0 && spare_s > 0.0) {
+        return None;
+    }
+    let middle = tank_m * MIDDLE_SHARE;
+    let max_reach = SPARE_SHARE * spare_s * speeds.transit;
+    let depth = |p: Coord<f64>| space.landing(p).map_or(0.0, |q| dist(p, q));
+    let mut sim = TankPhase::new(tank_m);
+    let mut out: Vec<Segment> = Vec::with_capacity(segs.len() + 16);
+    let mut runs = 0usize;
+    let mut i = 0;
+    while i < segs.len() {
+        // A row is banded where its middle piece, placed evenly, lies within reach: the flights
+        // to its two ends and back fit the spare time's share.
+        let reachable = |a: Coord<f64>, b: Coord<f64>| {
+            let len = dist(a, b);
+            let Some(u) = unit(a, b) else { return false };
+            let e = len - middle;
+            let at = |d: f64| Coord { x: a.x + u.x * d, y: a.y + u.y * d };
+            e >= 2.0 * STUB_MIN_M && depth(at(0.5 * e)) + depth(at(0.5 * e + middle)) <= max_reach
+        };
+        // A run is banded or, where a new turn is not free, kept as it is; either way it is not
+        // looked at again from its second row on.
+        let (take, banded) = match Run::at(segs, i, width, &reachable) {
+            Some(run) => {
+                let n = 2 * run.rows.len() - 1;
+                (n, run.pieces(segs, tank_m - sim.used(), tank_m, middle, space))
+            }
+            None => (1, None),
+        };
+        runs += usize::from(banded.is_some());
+        let (vehicle, sortie) = (segs[i].vehicle, segs[i].sortie);
+        let pieces = banded.unwrap_or_else(|| segs[i..(i + take).min(segs.len())].to_vec());
+        for p in pieces {
+            if p.kind == SegmentKind::Spray {
+                sim.spray(&p.points, &depth);
+            }
+            out.push(Segment { vehicle, sortie, ..p });
+        }
+        i += take;
+    }
+    (runs > 0).then_some(out)
+}
+
+/// A run of back-and-forth rows: `segs[i]`, `segs[i + 2]`, … (straight, `width` apart, each
+/// `reachable`: longer than a middle piece by two stubs, its middle piece within reach), joined
+/// by the turns `segs[i + 1]`, `segs[i + 3]`, …; an odd number of them, at least [`MIN_ROWS`].
+struct Run {
+    /// The index of its first row in the path.
+    start: usize,
+    /// Each row: start, end.
+    rows: Vec<(Coord<f64>, Coord<f64>)>,
+}
+
+impl Run {
+    fn at(segs: &[Segment], i: usize, width: f64, reachable: &dyn Fn(Coord<f64>, Coord<f64>) -> bool) -> Option<Run> {
+        let row = |k: usize| -> Option<(Coord<f64>, Coord<f64>)> {
+            let g = segs.get(k)?;
+            if g.kind != SegmentKind::Spray || g.vehicle != segs[i].vehicle {
+                return None;
+            }
+            match g.points.as_slice() {
+                [a, b] => reachable(*a, *b).then_some((*a, *b)),
+                _ => None,
+            }
+        };
+        let first = row(i)?;
+        let u = unit(first.0, first.1)?;
+        let mut rows = vec![first];
+        loop {
+            let k = i + 2 * rows.len();
+            let (Some(t), Some(r)) = (segs.get(k - 1), row(k)) else { break };
+            let prev = rows[rows.len() - 1];
+            // A turn joining the row before to this one, antiparallel, one width further across.
+            let joined = t.kind == SegmentKind::Turn
+                && t.vehicle == segs[i].vehicle
+                && t.points.first() == Some(&prev.1)
+                && t.points.last() == Some(&r.0);
+            let v = unit(r.0, r.1)?;
+            let dot = v.x * u.x + v.y * u.y;
+            let want = if !rows.len().is_multiple_of(2) { -1.0 } else { 1.0 };
+            let across = |p: Coord<f64>| (p.x - first.0.x) * -u.y + (p.y - first.0.y) * u.x;
+            let o = across(r.0);
+            let spacing = rows.len() as f64 * width;
+            let side_ok = rows.len() == 1 || o.signum() == across(rows[1].0).signum();
+            if !(joined && dot * want > PARALLEL_DOT && (o.abs() - spacing).abs() <= SPACING_REL * spacing && side_ok) {
+                break;
+            }
+            rows.push(r);
+        }
+        if rows.len().is_multiple_of(2) {
+            rows.pop();
+        }
+        (rows.len() >= MIN_ROWS).then_some(Run { start: i, rows })
+    }
+
+    /// The banded pieces, the A stubs summing to `left` (what the tank holds on entering the
+    /// run) plus whole tanks (`tank_m` of spray each), as near the even split of each row's
+    /// excess as that allows; `None` when a stub would be shorter than [`STUB_MIN_M`] or a new
+    /// turn is not free.
+    fn pieces(
+        &self,
+        segs: &[Segment],
+        left: f64,
+        tank_m: f64,
+        middle: f64,
+        space: &RefillSpace,
+    ) -> Option<Vec<Segment>> {
+        let n = self.rows.len();
+        let excess: Vec<f64> = self.rows.iter().map(|r| dist(r.0, r.1) - middle).collect();
+        let (lo, hi) = (n as f64 * STUB_MIN_M, excess.iter().map(|e| e - STUB_MIN_M).sum::<f64>());
+        let even = 0.5 * excess.iter().sum::<f64>();
+        // The A band's spray: `left` plus k tanks, the k nearest the even split within [lo, hi].
+        let k = ((even - left) / tank_m).round();
+        let target = [k, k - 1.0, k + 1.0]
+            .into_iter()
+            .map(|k| left + k.max(0.0) * tank_m)
+            .filter(|t| (lo..=hi).contains(t))
+            .min_by(|a, b| (a - even).abs().total_cmp(&(b - even).abs()))
+            .unwrap_or(even);
+        // Each row's A stub: the even split shifted by the same share of its room (half its
+        // excess less a stub) either way.
+        let shift = target - even;
+        let room: f64 = excess.iter().map(|e| 0.5 * e - STUB_MIN_M).sum();
+        if !(room > 0.0) {
+            return None;
+        }
+        let f = crate::geom::clamp_soft(shift / room, -1.0, 1.0);
+        let a_stub: Vec<f64> = excess.iter().map(|e| 0.5 * e + f * (0.5 * e - STUB_MIN_M)).collect();
+        // Points along row r at distance d from its A end (odd rows, index 0, 2, …: the start).
+        let at = |r: usize, d: f64| -> Option<Coord<f64>> {
+            let (p, q) = self.rows[r];
+            let (from, to) = if a_to_b(r) { (p, q) } else { (q, p) };
+            let u = unit(from, to)?;
+            Some(Coord { x: from.x + u.x * d, y: from.y + u.y * d })
+        };
+        let a_end = |r: usize| if a_to_b(r) { self.rows[r].0 } else { self.rows[r].1 };
+        let b_end = |r: usize| if a_to_b(r) { self.rows[r].1 } else { self.rows[r].0 };
+        let mut a_in = Vec::with_capacity(n);
+        let mut b_in = Vec::with_capacity(n);
+        for r in 0..n {
+            a_in.push(at(r, a_stub[r])?);
+            b_in.push(at(r, a_stub[r] + middle)?);
+        }
+        let spray = |a, b| Segment { kind: SegmentKind::Spray, vehicle: 0, sortie: 0, points: vec![a, b] };
+        let turn = |a: Coord<f64>, b: Coord<f64>| -> Option<Segment> {
+            let points = if space.free(a, b) { vec![a, b] } else { space.path(a, b) };
+            points.windows(2).all(|w| space.free(w[0], w[1])).then_some(Segment {
+                kind: SegmentKind::Turn,
+                vehicle: 0,
+                sortie: 0,
+                points,
+            })
+        };
+        // The run's own turns: the one after row r joins its end to row r + 1's start.
+        let own_turn = |r: usize| segs.get(self.start + 2 * r + 1).cloned();
+        let mut out = Vec::with_capacity(6 * n);
+        // 1. The A band, rows 1..N: inward on odd rows, outward on even ones.
+        for r in 0..n {
+            if a_to_b(r) {
+                out.push(spray(a_end(r), a_in[r]));
+                if r + 1 < n {
+                    out.push(turn(a_in[r], a_in[r + 1])?);
+                }
+            } else {
+                out.push(spray(a_in[r], a_end(r)));
+                out.push(own_turn(r)?);
+            }
+        }
+        // 2. The middle pieces, rows N..1 (row N is odd: it starts where the A band ended).
+        for r in (0..n).rev() {
+            if a_to_b(r) {
+                out.push(spray(a_in[r], b_in[r]));
+                if r > 0 {
+                    out.push(turn(b_in[r], b_in[r - 1])?);
+                }
+            } else {
+                out.push(spray(b_in[r], a_in[r]));
+                out.push(turn(a_in[r], a_in[r - 1])?);
+            }
+        }
+        // 3. The B band, rows 1..N: outward on odd rows, inward on even ones.
+        for r in 0..n {
+            if a_to_b(r) {
+                out.push(spray(b_in[r], b_end(r)));
+                if r + 1 < n {
+                    out.push(own_turn(r)?);
+                }
+            } else {
+                out.push(spray(b_end(r), b_in[r]));
+                out.push(turn(b_in[r], b_in[r + 1])?);
+            }
+        }
+        Some(out)
+    }
+}
+
+/// True for the rows (by index in a run, from 0) flown from end A to end B: rows 1, 3, … of the
+/// run.
+fn a_to_b(r: usize) -> bool {
+    r.is_multiple_of(2)
+}
