@@ -369,10 +369,49 @@ fn rows_longer_than_a_tank_are_folded_so_that_sorties_end_on_the_edge() {
     check_sorties(&f, &c);
 }
 
+#[test]
+fn rows_a_little_longer_than_a_tank_are_banded_so_that_no_cut_lies_deep() {
+    // Rows 550 m long against a tank for 400 m of spray (4 L at 20 L/ha, 5 m) and a battery
+    // with some 59 s beside it (470 m of flights out and back): flown end to end, two cuts in a
+    // row fall near mid-row, up to 275 m from the edge. Banded, every middle piece is a whole
+    // sortie, its ends some 75 m from the edge.
+    let f = rect(560.0, 600.0);
+    let mut c = cfg(Some(4.0), Some(2.9));
+    c.refill_edge = true;
+    let lim = Limits::from_config(&c).unwrap();
+    let space = RefillSpace::new(&f, &c).unwrap();
+    let speeds = Speeds { spray: c.speed_mps, transit: c.transit_speed_mps, accel: c.accel_mps2 };
+    let uncut = plan_path(&f, &c).unwrap();
+    let banded = bands::band_rows(&uncut.segments, &space, &lim, &speeds, c.width_m).expect("bands made");
+    let refill = Refill::from_config(&c);
+    let cut_of = |segs: &[Segment]| {
+        let w = Work::new(segs, &speeds, refill, c.width_m).unwrap();
+        cut_work(&w, &space, &lim, Strategy::Optimised, 0, &speeds, 0.0).unwrap()
+    };
+    let (plain, band) = (cut_of(&uncut.segments).2.len(), cut_of(&banded));
+    let spray_m: f64 = spray_lines(&uncut).iter().map(|l| crate::geom::polyline_length(l)).sum();
+    let bound = (spray_m * lim.l_per_m / lim.tank_l).ceil() as usize;
+    assert!(band.2.len() < plain && band.2.len() <= bound + 1, "banded {}, plain {plain}, bound {bound}", band.2.len());
+    // The banded order sprays the same, its new turns in the free space, the path connected.
+    assert!(rebuilds(&spray_lines(&uncut), &spray_lines(&Plan { segments: banded.clone(), ..uncut.clone() })));
+    for s in banded.iter().filter(|s| s.kind != SegmentKind::Spray) {
+        assert!(s.points.windows(2).all(|w| space.free(w[0], w[1])), "{:?}", s.points);
+    }
+    assert!(banded.windows(2).all(|w| w[0].points.last() == w[1].points.first()));
+    // Every sortie but the last and one more ends with the tank empty (to 0.1 %): none stops on
+    // the battery with spray left.
+    let full = band.2.iter().rev().skip(1).filter(|r| r.volume_l >= lim.tank_l * (1.0 - 1e-3)).count();
+    assert!(full + 2 >= band.2.len(), "{:?}", band.2);
+    // And `plan` keeps the best order.
+    let p = plan(&f, &c).unwrap();
+    assert!(p.summary.sorties.as_ref().map_or(usize::MAX, |r| r.len()) <= band.2.len());
+    check_sorties(&f, &c);
+}
+
 mod folded_rows {
-    //! Property test of the folded work order over random fields whose rows are longer than a
-    //! tank's spray (rectangles, L shapes, a round hole or none): the same spray, every new turn
-    //! in the free space, the path connected, sorties within the limits.
+    //! Property test of the folded and the banded work orders over random fields whose rows are
+    //! longer than a tank's spray (rectangles, L shapes, a round hole or none): the same spray,
+    //! every new turn in the free space, the path connected, sorties within the limits.
     use super::*;
     use proptest::prelude::*;
 
@@ -406,7 +445,7 @@ mod folded_rows {
         #![proptest_config(ProptestConfig { cases: 24, ..ProptestConfig::default() })]
 
         #[test]
-        fn folds_spray_the_same_and_keep_to_the_free_space(
+        fn folds_and_bands_spray_the_same_and_keep_to_the_free_space(
             len in 150.0..600.0f64,
             h in 60.0..400.0f64,
             l_shape in any::<bool>(),
@@ -430,25 +469,35 @@ mod folded_rows {
             let lim = Limits::from_config(&c).unwrap();
             let space = RefillSpace::new(&f, &c).unwrap();
             let speeds = Speeds { spray: c.speed_mps, transit: c.transit_speed_mps, accel: c.accel_mps2 };
-            let Some(folded) = fold::fold_rows(&uncut.segments, &space, &lim, &speeds, c.width_m) else { return Ok(()) };
-            let as_plan = Plan { segments: folded.clone(), ..uncut.clone() };
-            prop_assert!(rebuilds(&spray_lines(&uncut), &spray_lines(&as_plan)));
-            // Folded: some row is flown out of turn.
-            prop_assert!(folded.len() > uncut.segments.len());
-            // Every new turn (the planner's own are kept as they are) in the free space.
-            let new = |s: &&Segment| s.kind != SegmentKind::Spray && !uncut.segments.iter().any(|u| u.points == s.points);
-            for s in folded.iter().filter(new) {
-                prop_assert!(s.points.windows(2).all(|w| space.free(w[0], w[1])), "{:?}", s.points);
-            }
-            // The path stays connected: each segment starts where the one before ended.
-            prop_assert!(folded.windows(2).all(|w| w[0].points.last() == w[1].points.first()));
-            // Cut, the folded order keeps the limits and the spray.
-            let refill = Refill::from_config(&c);
-            let w = Work::new(&folded, &speeds, refill, c.width_m).unwrap();
-            if let Ok((segs, _, rows)) = cut_work(&w, &space, &lim, super::Strategy::Optimised, 0, &speeds, 0.0) {
-                prop_assert!(within_limits(&rows, &lim), "{rows:?}");
-                let cut_plan = Plan { segments: segs, ..uncut.clone() };
-                prop_assert!(rebuilds(&spray_lines(&uncut), &spray_lines(&cut_plan)));
+            let orders = [
+                fold::fold_rows(&uncut.segments, &space, &lim, &speeds, c.width_m),
+                bands::band_rows(&uncut.segments, &space, &lim, &speeds, c.width_m),
+            ];
+            for order in orders.into_iter().flatten() {
+                let as_plan = Plan { segments: order.clone(), ..uncut.clone() };
+                prop_assert!(rebuilds(&spray_lines(&uncut), &spray_lines(&as_plan)));
+                // Rewritten: some row is flown in pieces.
+                prop_assert!(order.len() > uncut.segments.len());
+                // Every new turn (the planner's own are kept as they are) in the free space.
+                let new = |s: &&Segment| s.kind != SegmentKind::Spray && !uncut.segments.iter().any(|u| u.points == s.points);
+                for s in order.iter().filter(new) {
+                    prop_assert!(s.points.windows(2).all(|w| space.free(w[0], w[1])), "{:?}", s.points);
+                }
+                // The path stays connected: each segment starts where the one before ended.
+                prop_assert!(order.windows(2).all(|w| w[0].points.last() == w[1].points.first()));
+                // No spray piece is longer than its row: pieces of rows, not rows joined.
+                let longest = |segs: &[Segment]| {
+                    segs.iter().filter(|s| s.kind == SegmentKind::Spray).map(|s| crate::geom::polyline_length(&s.points)).fold(0.0, f64::max)
+                };
+                prop_assert!(longest(&order) <= longest(&uncut.segments) + 1e-9);
+                // Cut, the order keeps the limits and the spray.
+                let refill = Refill::from_config(&c);
+                let w = Work::new(&order, &speeds, refill, c.width_m).unwrap();
+                if let Ok((segs, _, rows)) = cut_work(&w, &space, &lim, super::Strategy::Optimised, 0, &speeds, 0.0) {
+                    prop_assert!(within_limits(&rows, &lim), "{rows:?}");
+                    let cut_plan = Plan { segments: segs, ..uncut.clone() };
+                    prop_assert!(rebuilds(&spray_lines(&uncut), &spray_lines(&cut_plan)));
+                }
             }
         }
     }
