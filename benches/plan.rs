@@ -1,8 +1,9 @@
 //! Plan-time benchmarks on real public fields (copies in `fields/`).
 //!
 //! `cargo bench --bench plan` — whole plans (with the direction search) of a small, a typical, a
-//! many-hole, a many-vertex and the largest field, with and without the checker, and the grid
-//! planner by Div. Times are the benchmark thread's CPU time (`common::CpuTime`): the machine is
+//! many-hole, a many-vertex and the largest field, with and without the checker, the grid
+//! planner by Div, and the two largest fields cut into sorties refilled along the edge (20 L
+//! tank, 20 L/ha, 12 min). Times are the benchmark thread's CPU time (`common::CpuTime`): the machine is
 //! shared.
 
 mod common;
@@ -10,6 +11,7 @@ mod common;
 use agri::fields_dir;
 use agri_core::field::{parse_field_geojson, ParseOptions};
 use agri_core::plan::{plan, plan_path, Algorithm, PlanConfig};
+use agri_core::route::sortie::cut_plan;
 use common::CpuTime;
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 use std::hint::black_box;
@@ -56,6 +58,27 @@ fn whole_plans(c: &mut Criterion<CpuTime>) {
         cfg.div = div;
         g.bench_with_input(BenchmarkId::from_parameter(div), &field, |b, f| {
             b.iter(|| plan_path(black_box(f), &cfg).unwrap())
+        });
+    }
+    g.finish();
+    // Sorties: the cut of three work orders (plain, folded, banded) over 550 to 670 sorties.
+    let mut g = c.benchmark_group("plan_path_with_sorties_on_the_edge");
+    g.sample_size(10);
+    for (label, file) in [
+        ("largest_664ha", "isoxml_net_edgecase_novosibirsk_662ha_ru.geojson"),
+        ("bg_545ha_14cells", "fiboa_bg_largest_545p4ha.geojson"),
+    ] {
+        let field = load(file);
+        let mut cfg = PlanConfig::new(5.0);
+        cfg.tank_l = Some(20.0);
+        cfg.endurance_min = Some(12.0);
+        cfg.refill_edge = true;
+        g.bench_with_input(BenchmarkId::from_parameter(label), &field, |b, f| {
+            b.iter(|| {
+                let mut p = plan_path(black_box(f), &cfg).unwrap();
+                cut_plan(&mut p, f, &cfg).unwrap();
+                p
+            })
         });
     }
     g.finish();

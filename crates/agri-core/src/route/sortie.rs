@@ -23,9 +23,11 @@
 //!
 //! The order of the work is kept: the cut only chooses where sorties end and resume. The one
 //! exception is refilled along the edge, where rows longer than a tank's spray are also cut in
-//! a folded order (row pieces out of turn, see `route/sortie/fold.rs`), and that order is kept
-//! when it has fewer sorties or as many and a shorter mission (with [`Strategy::Fastest`]: a
-//! shorter mission); [`line_pieces`] checks that the pieces still tile the uncut lines. Every
+//! two other orders: folded (three rows at a time, row pieces out of turn, see
+//! `route/sortie/fold.rs`) and banded (a run of rows split across into an edge band, middle
+//! pieces of a tank each and the other edge band, see `route/sortie/bands.rs`). The best of the
+//! three is kept: the fewest sorties, then the shortest mission (with [`Strategy::Fastest`]: the
+//! shortest mission); [`line_pieces`] checks that the pieces still tile the uncut lines. Every
 //! sortie takes off and lands at the refill point ([`Refill::Point`], or each aircraft's mission
 //! start), or, refilled along the field's edge ([`Refill::Edge`]), lands at the edge point
 //! nearest where it stops and takes off from there again, a ground crew driving along the edge
