@@ -12,8 +12,11 @@
 //! where one limit ends every greedy sortie (the tank empty, or the flight time used up), the
 //! number of sorties is within one of max(⌈total volume / tank⌉, ⌈flight time / usable
 //! endurance⌉), the flight time being the greedy cut's (the work and the flights out and back
-//! when every sortie flies until a limit); the table shows it everywhere. Fields whose farthest spray point lies beyond a straight flight there and
-//! back in the usable endurance must be refused as out of reach.
+//! when every sortie flies until a limit); the table shows it everywhere. Refilled on the edge,
+//! every field is within one of the bound itself, max(⌈total volume / tank⌉, ⌈uncut
+//! flight time / usable endurance⌉), unless the two bind about equally. Fields whose farthest
+//! spray point lies beyond a straight flight there and back in the usable endurance must be
+//! refused as out of reach.
 //! Prints the table the README shows (`cargo test --test sorties -- --nocapture`).
 //! The property tests at the end assert the same over random fields and vehicle limits.
 
@@ -224,9 +227,10 @@ fn every_public_field_in_sorties() {
 
 /// Refilled along the field's edge, a crew following: no field is out of reach (the 500 ha
 /// fields included), every sortie takes off where the one before landed, on the edge, and not
-/// before its crew can be there; the same invariants as above otherwise. The table's summary
-/// line counts the fields within one of the issue's bound with the uncut flight time,
-/// max(⌈total volume / tank⌉, ⌈uncut flight time / usable endurance⌉).
+/// before its crew can be there; the same invariants as above otherwise. Every field is within
+/// one sortie of the bound with the uncut flight time, max(⌈total volume / tank⌉,
+/// ⌈uncut flight time / usable endurance⌉), unless the two bind about equally (the smaller over
+/// 90 % of the larger; then it is reported); the table's summary line counts them.
 #[test]
 fn every_public_field_in_sorties_refilled_along_the_edge() {
     public_fields_in_sorties(Mode::Edge);
@@ -362,6 +366,16 @@ fn public_fields_in_sorties(mode: Mode) {
             within_literal += 1;
         } else {
             beyond_literal.push(format!("{name} {n}/{}", lb_v.max(lb_t)));
+            // Refilled on the edge, within one of it wherever one of the two bounds clearly
+            // binds (the other under 90 % of it): only where both bind about equally can the
+            // slow and the fast parts of the work not share sorties so evenly.
+            let both_bind = lb_v.min(lb_t) as f64 >= 0.9 * lb_v.max(lb_t) as f64;
+            if mode == Mode::Edge && !both_bind {
+                failures.push(format!(
+                    "{name}: {n} sorties, more than one beyond max(⌈V/tank⌉, ⌈T uncut/E⌉) = {}",
+                    lb_v.max(lb_t)
+                ));
+            }
         }
         let lb = lb_v.max(lb_f);
         if n <= lb + 1 {
