@@ -49,23 +49,33 @@ def plan_folder(client, folder, out_dir=None, width=5.0, **options):
     """Plans every ``*.geojson`` field of ``folder`` on the cluster of ``client``.
 
     Returns the rows in file-name order; with ``out_dir``, writes each plan there as
-    ``<name>.plan.geojson`` (through a temporary file, so a file there is always whole).
+    ``<name>.plan.geojson`` (through a temporary file, so a file there is always whole). Each plan
+    is written as soon as its task finishes and then let go, here and on the cluster: only the
+    plans not yet written are held in memory, never the whole folder's.
     """
+    from distributed import as_completed
+
     paths = sorted(p for p in pathlib.Path(folder).glob("*.geojson") if not p.name.endswith(".plan.geojson"))
     texts = [p.read_text(encoding="utf-8", errors="replace") for p in paths]
     futures = client.map(plan_text, [p.name for p in paths], texts, width=width, pure=False, **options)
-    results = client.gather(futures)
+    del texts
+    index = {f.key: i for i, f in enumerate(futures)}
+    out = None
     if out_dir is not None:
         out = pathlib.Path(out_dir)
         out.mkdir(parents=True, exist_ok=True)
-        for path, (row, doc) in zip(paths, results):
-            if doc is not None:
-                target = out / (path.name[: -len(".geojson")] + ".plan.geojson")
-                # A name of this process's own, so that two runs into one folder never collide.
-                tmp = target.with_name(f".{target.name}.{os.getpid()}.tmp")
-                tmp.write_text(doc, encoding="utf-8")
-                os.replace(tmp, target)
-    return [row for row, _ in results]
+    rows = [None] * len(paths)
+    for future, (row, doc) in as_completed(futures, with_results=True):
+        i = index[future.key]
+        rows[i] = row
+        if out is not None and doc is not None:
+            target = out / (paths[i].name[: -len(".geojson")] + ".plan.geojson")
+            # A name of this process's own, so that two runs into one folder never collide.
+            tmp = target.with_name(f".{target.name}.{os.getpid()}.tmp")
+            tmp.write_text(doc, encoding="utf-8")
+            os.replace(tmp, target)
+        future.release()
+    return rows
 
 
 def main(argv=None):
