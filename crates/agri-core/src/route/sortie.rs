@@ -227,6 +227,9 @@ impl Refill {
 pub struct RefillSpace {
     parts: Vec<FreeSpace>,
     edges: Vec<Edge>,
+    /// The aircraft's turn radius, m (0: it stops and turns), for the turns the rewritten work
+    /// orders add ([`RefillSpace::turn`]).
+    turn_radius_m: f64,
 }
 
 /// The edge of one field part: its exterior ring and the pieces of it out of the obstacles'
@@ -312,7 +315,26 @@ impl RefillSpace {
                 Err(e) => return Err(e),
             }
         }
-        Ok(RefillSpace { parts, edges })
+        Ok(RefillSpace { parts, edges, turn_radius_m: cfg.turn_radius_m })
+    }
+
+    /// A turn from `a`, flying along `u_in` (a unit vector), to `b`, flying on along `u_out`, in
+    /// the free space: with a turn radius, the shortest free Dubins path (flown without stops,
+    /// as the planner's own turns), else the straight line or, where that is not free, the
+    /// shortest path. `None` when none of them is free.
+    fn turn(&self, a: Coord<f64>, u_in: Coord<f64>, b: Coord<f64>, u_out: Coord<f64>) -> Option<Vec<Coord<f64>>> {
+        use crate::path::turns::{dubins_csc, Pose};
+        let all_free = |pts: &[Coord<f64>]| pts.windows(2).all(|w| self.free(w[0], w[1]));
+        if self.turn_radius_m > 0.0 && dist(a, b) > crate::geom::SAME_POINT_M {
+            let pose = |p: Coord<f64>, u: Coord<f64>| Pose { p, heading: u.y.atan2(u.x) };
+            if let Some((_, pts)) =
+                dubins_csc(pose(a, u_in), pose(b, u_out), self.turn_radius_m).into_iter().find(|(_, p)| all_free(p))
+            {
+                return Some(pts);
+            }
+        }
+        let pts = if self.free(a, b) { vec![a, b] } else { self.path(a, b) };
+        all_free(&pts).then_some(pts)
     }
 
     /// Where an aircraft working at `x` lands on the field's edge ([`Refill::Edge`]): the

@@ -17,7 +17,8 @@
 //! 3. the B band: the B stubs, rows 1 to N, along edge B, ending where the run ended before.
 //!
 //! Every piece is flown in its row's own direction and the pieces of a row abut, so the spray is
-//! the uncut plan's. Every cut in a band lies no deeper than its stubs, and a middle piece's
+//! the uncut plan's. The turns added in mid-field are the planner's kind (a Dubins path of the
+//! turn radius where one is free, see `RefillSpace::turn`). Every cut in a band lies no deeper than its stubs, and a middle piece's
 //! flights out and back are the row's length less the piece's. The A stubs are sized so that the
 //! tank of the sortie entering the run (the cut every tank's worth of spray makes, simulated) runs
 //! out at the A band's end: the first middle piece then starts a sortie with a full tank.
@@ -203,14 +204,12 @@ impl Run {
             b_in.push(at(r, a_stub[r] + middle)?);
         }
         let spray = |a, b| Segment { kind: SegmentKind::Spray, vehicle: 0, sortie: 0, points: vec![a, b] };
-        let turn = |a: Coord<f64>, b: Coord<f64>| -> Option<Segment> {
-            let points = if space.free(a, b) { vec![a, b] } else { space.path(a, b) };
-            points.windows(2).all(|w| space.free(w[0], w[1])).then_some(Segment {
-                kind: SegmentKind::Turn,
-                vehicle: 0,
-                sortie: 0,
-                points,
-            })
+        // A turn from row r's piece ending at `a` to row k's piece starting at `b`, each flown in
+        // its row's direction.
+        let dir: Vec<Coord<f64>> = self.rows.iter().map(|&(p, q)| unit(p, q)).collect::<Option<_>>()?;
+        let turn = |a: Coord<f64>, r: usize, b: Coord<f64>, k: usize| -> Option<Segment> {
+            let points = space.turn(a, dir[r], b, dir[k])?;
+            Some(Segment { kind: SegmentKind::Turn, vehicle: 0, sortie: 0, points })
         };
         // The run's own turns: the one after row r joins its end to row r + 1's start.
         let own_turn = |r: usize| segs.get(self.start + 2 * r + 1).cloned();
@@ -220,7 +219,7 @@ impl Run {
             if a_to_b(r) {
                 out.push(spray(a_end(r), a_in[r]));
                 if r + 1 < n {
-                    out.push(turn(a_in[r], a_in[r + 1])?);
+                    out.push(turn(a_in[r], r, a_in[r + 1], r + 1)?);
                 }
             } else {
                 out.push(spray(a_in[r], a_end(r)));
@@ -232,11 +231,11 @@ impl Run {
             if a_to_b(r) {
                 out.push(spray(a_in[r], b_in[r]));
                 if r > 0 {
-                    out.push(turn(b_in[r], b_in[r - 1])?);
+                    out.push(turn(b_in[r], r, b_in[r - 1], r - 1)?);
                 }
             } else {
                 out.push(spray(b_in[r], a_in[r]));
-                out.push(turn(a_in[r], a_in[r - 1])?);
+                out.push(turn(a_in[r], r, a_in[r - 1], r - 1)?);
             }
         }
         // 3. The B band, rows 1..N: outward on odd rows, inward on even ones.
@@ -248,7 +247,7 @@ impl Run {
                 }
             } else {
                 out.push(spray(b_end(r), b_in[r]));
-                out.push(turn(b_in[r], b_in[r + 1])?);
+                out.push(turn(b_in[r], r, b_in[r + 1], r + 1)?);
             }
         }
         Some(out)

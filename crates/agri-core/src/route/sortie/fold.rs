@@ -18,7 +18,8 @@
 //!    back to X̄; then on to row j+3, which is entered at X̄ as before.
 //!
 //! Every piece is flown in its row's own direction, and the pieces of a row abut at the fold, so
-//! the spray is the uncut plan's. A fold is made where the sortie in progress resumed deeper in
+//! the spray is the uncut plan's. The turns in mid-field are Dubins paths of the turn radius
+//! where one is free (`RefillSpace::turn`). A fold is made where the sortie in progress resumed deeper in
 //! the field than [`FOLD_DEPTH_SHARE`] of the distance the spare flight time covers (flight time
 //! less a tank's spray time, at the transit speed): its cut then lands at the edge rather than
 //! deep in the next row. The cut is made on every work order (plain, folded, banded: see
@@ -235,27 +236,24 @@ impl Fold {
         }
         let p1 = Coord { x: b1.x + u1.x * t, y: b1.y + u1.y * t };
         let spray = |a, b| Segment { kind: SegmentKind::Spray, vehicle: 0, sortie: 0, points: vec![a, b] };
-        let turn = |a: Coord<f64>, b: Coord<f64>| -> Option<Segment> {
-            let points = if space.free(a, b) { vec![a, b] } else { space.path(a, b) };
-            points.windows(2).all(|w| space.free(w[0], w[1])).then_some(Segment {
-                kind: SegmentKind::Turn,
-                vehicle: 0,
-                sortie: 0,
-                points,
-            })
+        // Every new turn is a U-turn between rows j (along u) and j+1 (against it).
+        let back = Coord { x: -u.x, y: -u.y };
+        let turn = |a: Coord<f64>, b: Coord<f64>, u_in: Coord<f64>, u_out: Coord<f64>| -> Option<Segment> {
+            let points = space.turn(a, u_in, b, u_out)?;
+            Some(Segment { kind: SegmentKind::Turn, vehicle: 0, sortie: 0, points })
         };
         let x_bar2 = *self.r2.points.last()?;
         Some(vec![
             spray(a0, p0),
-            turn(p0, p1)?,
+            turn(p0, p1, u, back)?,
             spray(p1, b1),
             self.t1.clone(),
             self.r2.clone(),
-            turn(x_bar2, a1)?,
+            turn(x_bar2, a1, u, back)?,
             spray(a1, p1),
-            turn(p1, p0)?,
+            turn(p1, p0, back, u)?,
             spray(p0, b0),
-            turn(b0, self.next)?,
+            turn(b0, self.next, u, back)?,
         ])
     }
 }

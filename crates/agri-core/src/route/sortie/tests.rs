@@ -408,6 +408,57 @@ fn rows_a_little_longer_than_a_tank_are_banded_so_that_no_cut_lies_deep() {
     check_sorties(&f, &c);
 }
 
+#[test]
+fn with_a_turn_radius_the_turns_folds_and_bands_add_are_flown_without_stopping() {
+    // The fold test's field and the band test's, with a 4 m turn radius: every turn the two
+    // orders add is a Dubins path (no bend over the time model's stop angle, leaving and joining
+    // the rows along them), in the free space.
+    use crate::path::timing::STOP_TURN_DEG;
+    let bend_deg = |a: Coord<f64>, b: Coord<f64>| {
+        let cos = (a.x * b.x + a.y * b.y) / ((a.x.hypot(a.y)) * (b.x.hypot(b.y)));
+        cos.clamp(-1.0, 1.0).acos().to_degrees()
+    };
+    let dir = |p: &[Coord<f64>], last: bool| {
+        let (a, b) = if last { (p[p.len() - 2], p[p.len() - 1]) } else { (p[0], p[1]) };
+        Coord { x: b.x - a.x, y: b.y - a.y }
+    };
+    for (f, tank, endurance) in [(rect(512.0, 450.0), 4.0, 2.7), (rect(560.0, 600.0), 4.0, 2.9)] {
+        let mut c = cfg(Some(tank), Some(endurance));
+        c.refill_edge = true;
+        c.turn_radius_m = 4.0;
+        let lim = Limits::from_config(&c).unwrap();
+        let space = RefillSpace::new(&f, &c).unwrap();
+        let speeds = Speeds { spray: c.speed_mps, transit: c.transit_speed_mps, accel: c.accel_mps2 };
+        let uncut = plan_path(&f, &c).unwrap();
+        let orders = [
+            fold::fold_rows(&uncut.segments, &space, &lim, &speeds, c.width_m),
+            bands::band_rows(&uncut.segments, &space, &lim, &speeds, c.width_m),
+        ];
+        let mut checked = 0;
+        for order in orders.iter().flatten() {
+            assert!(rebuilds(&spray_lines(&uncut), &spray_lines(&Plan { segments: order.clone(), ..uncut.clone() })));
+            for k in 1..order.len() - 1 {
+                let t = &order[k];
+                let new = t.kind == SegmentKind::Turn && !uncut.segments.iter().any(|u| u.points == t.points);
+                if !new || order[k - 1].kind != SegmentKind::Spray || order[k + 1].kind != SegmentKind::Spray {
+                    continue;
+                }
+                let p = &t.points;
+                assert!(p.len() > 2, "a straight turn {p:?}");
+                assert!(p.windows(2).all(|w| space.free(w[0], w[1])), "{p:?}");
+                assert!(
+                    p.windows(3).all(|w| bend_deg(dir(&w[..2], true), dir(&w[1..], false)) <= STOP_TURN_DEG),
+                    "{p:?}"
+                );
+                assert!(bend_deg(dir(&order[k - 1].points, true), dir(p, false)) <= STOP_TURN_DEG, "{p:?}");
+                assert!(bend_deg(dir(p, true), dir(&order[k + 1].points, false)) <= STOP_TURN_DEG, "{p:?}");
+                checked += 1;
+            }
+        }
+        assert!(checked > 10, "{checked} turns checked");
+    }
+}
+
 mod folded_rows {
     //! Property test of the folded and the banded work orders over random fields whose rows are
     //! longer than a tank's spray (rectangles, L shapes, a round hole or none): the same spray,
