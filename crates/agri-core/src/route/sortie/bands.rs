@@ -24,7 +24,7 @@
 //! out at the A band's end: the first middle piece then starts a sortie with a full tank.
 //! The cut is made on every work order and the best is kept ([`super::cut`]).
 
-use super::fold::{unit, TankPhase, PARALLEL_DOT, SPACING_REL};
+use super::fold::{tank_and_spare, unit, TankPhase, PARALLEL_DOT, SPACING_REL};
 use super::{Limits, RefillSpace};
 use crate::geom::dist;
 use crate::path::timing::Speeds;
@@ -55,14 +55,7 @@ pub(super) fn band_rows(
     speeds: &Speeds,
     width: f64,
 ) -> Option<Vec<Segment>> {
-    if !(lim.tank_l.is_finite() && lim.flight_s.is_finite() && lim.l_per_m > 0.0 && width > 0.0) {
-        return None;
-    }
-    let tank_m = lim.tank_l / lim.l_per_m;
-    let spare_s = lim.flight_s - tank_m / speeds.spray.max(1e-3);
-    if !(tank_m.is_finite() && tank_m > 0.0 && spare_s > 0.0) {
-        return None;
-    }
+    let (tank_m, spare_s) = tank_and_spare(lim, speeds, width)?;
     let middle = tank_m * MIDDLE_SHARE;
     let max_reach = SPARE_SHARE * spare_s * speeds.transit;
     let depth = |p: Coord<f64>| space.landing(p).map_or(0.0, |q| dist(p, q));

@@ -59,14 +59,7 @@ pub(super) fn fold_rows(
     speeds: &Speeds,
     width: f64,
 ) -> Option<Vec<Segment>> {
-    if !(lim.tank_l.is_finite() && lim.flight_s.is_finite() && lim.l_per_m > 0.0 && width > 0.0) {
-        return None;
-    }
-    let tank_m = lim.tank_l / lim.l_per_m;
-    let spare_s = lim.flight_s - tank_m / speeds.spray.max(1e-3);
-    if !(tank_m.is_finite() && spare_s > 0.0) {
-        return None;
-    }
+    let (tank_m, spare_s) = tank_and_spare(lim, speeds, width)?;
     let deep = FOLD_DEPTH_SHARE * speeds.transit * spare_s;
     let depth = |p: Coord<f64>| space.landing(p).map_or(0.0, |q| dist(p, q));
     let mut sim = TankPhase::new(tank_m);
@@ -99,6 +92,18 @@ pub(super) fn fold_rows(
         i += 1;
     }
     (folds > 0).then_some(out)
+}
+
+/// What a rewritten work order is planned with: the spray a tank holds, m, and the flight time
+/// a sortie has beside a tank's spraying, s; `None` without a tank and a battery both, with no
+/// spare flight time, or with a width of 0.
+pub(super) fn tank_and_spare(lim: &Limits, speeds: &Speeds, width: f64) -> Option<(f64, f64)> {
+    if !(lim.tank_l.is_finite() && lim.flight_s.is_finite() && lim.l_per_m > 0.0 && width > 0.0) {
+        return None;
+    }
+    let tank_m = lim.tank_l / lim.l_per_m;
+    let spare_s = lim.flight_s - tank_m / speeds.spray.max(1e-3);
+    (tank_m.is_finite() && tank_m > 0.0 && spare_s > 0.0).then_some((tank_m, spare_s))
 }
 
 /// The cut every tank's worth of spray makes, simulated along the work order.
