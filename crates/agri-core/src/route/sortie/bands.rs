@@ -1,5 +1,6 @@
 //! Rows in three bands: a work order for sorties refilled along the field's edge, where rows are
-//! longer than what a tank sprays by less than the flights out and back a sortie has time for.
+//! longer than what a tank sprays, but not so long that a sortie lacks the time to fly out to a
+//! piece of a tank's length in the middle of one and back.
 //!
 //! On such rows every order that flies a row from end to end puts the cuts (one every tank's
 //! spray) at every depth: a sortie that resumes deep and stops deep again spends more on the
@@ -18,11 +19,13 @@
 //!
 //! Every piece is flown in its row's own direction and the pieces of a row abut, so the spray is
 //! the uncut plan's. The turns added in mid-field are the planner's kind (a Dubins path of the
-//! turn radius where one is free, see `RefillSpace::turn`). Every cut in a band lies no deeper than its stubs, and a middle piece's
-//! flights out and back are the row's length less the piece's. The A stubs are sized so that the
-//! tank of the sortie entering the run (the cut every tank's worth of spray makes, simulated) runs
-//! out at the A band's end: the first middle piece then starts a sortie with a full tank.
-//! The cut is made on every work order and the best is kept ([`super::cut`]).
+//! turn radius where one is free, see `RefillSpace::turn`). Every cut in a band lies no deeper
+//! than its stubs, and a middle piece's flights out and back are at most the row's length less
+//! the piece's (less where a side of the field is nearer); a row is banded only where they fit
+//! [`SPARE_SHARE`] of the spare flight time. The A stubs are sized so that the tank of the sortie
+//! entering the run (the cut every tank's worth of spray makes, simulated) runs out at the A
+//! band's end: the first middle piece then starts a sortie with a full tank. The cut is made on
+//! every work order and the best is kept ([`super::cut`]).
 
 use super::fold::{tank_and_spare, unit, TankPhase, PARALLEL_DOT, SPACING_REL};
 use super::{Limits, RefillSpace};
