@@ -87,6 +87,7 @@ use work::Work;
 mod bands;
 mod fold;
 mod pieces;
+mod rows;
 mod search;
 mod work;
 
@@ -505,7 +506,7 @@ pub fn cut(
                 needed.ceil()
             )));
         }
-        let (mut s, mut w, mut rs) = cut_work(&work, space, limits, strategy, vehicle, speeds, t_start)?;
+        let mut best = cut_work(&work, space, limits, strategy, vehicle, speeds, t_start)?;
         // Rows longer than a tank's spray, refilled on the edge: the folded and the banded work
         // orders too, each kept when it has fewer sorties or as many and a shorter mission (the
         // fastest cut: when it is faster).
@@ -521,16 +522,12 @@ pub fn cut(
         };
         for f in others.iter().filter_map(|f| Work::new(f, speeds, site, plan.width_m)) {
             if let Ok(other) = cut_work(&f, space, limits, strategy, vehicle, speeds, t_start) {
-                let end = |w: &[Waypoint]| w.iter().map(|x| x.t_s).fold(f64::NEG_INFINITY, f64::max);
-                let better = match strategy {
-                    Strategy::Fastest => end(&other.1) < end(&w),
-                    _ => (other.2.len(), end(&other.1)) < (rs.len(), end(&w)),
-                };
-                if better {
-                    (s, w, rs) = other;
+                if better(strategy, &other, &best) {
+                    best = other;
                 }
             }
         }
+        let (s, w, rs) = best;
         segments.extend(s);
         wps.extend(w);
         rows.extend(rs);
@@ -552,7 +549,7 @@ fn cut_work(
     vehicle: u32,
     speeds: &Speeds,
     t_start: f64,
-) -> Result<(Vec<Segment>, Vec<Waypoint>, Vec<SortieSummary>)> {
+) -> Result<Built> {
     let mut lim = *limits;
     for _ in 0..3 {
         let (s, w, rs) = best_build(work, space, &lim, strategy, vehicle, speeds, t_start, limits)?;
@@ -584,7 +581,7 @@ fn best_build(
     speeds: &Speeds,
     t_start: f64,
     limits: &Limits,
-) -> Result<(Vec<Segment>, Vec<Waypoint>, Vec<SortieSummary>)> {
+) -> Result<Built> {
     let built = |s: Strategy, loose: bool| -> Result<_> {
         let cuts = work.plan_cuts(space, lim, s, loose)?;
         Ok(work.build(&cuts, space, vehicle, speeds, t_start, limits))
@@ -593,28 +590,38 @@ fn best_build(
     if strategy == Strategy::Greedy {
         return Ok(mine);
     }
-    let end = |b: &(Vec<Segment>, Vec<Waypoint>, Vec<SortieSummary>)| {
-        b.1.iter().map(|w| w.t_s).fold(f64::NEG_INFINITY, f64::max)
-    };
     // More sorties than the tank or the work's flight time needs: try cuts that split a strip's
     // overlap with itself too, kept only when they save a sortie (the fastest cut: when faster).
     if mine.2.len() > work.sorties_at_least(lim) {
         if let Ok(loose) = built(strategy, true) {
-            let better = match strategy {
-                Strategy::Fastest => end(&loose) < end(&mine),
+            let saves = match strategy {
+                Strategy::Fastest => end_time(&loose) < end_time(&mine),
                 _ => loose.2.len() < mine.2.len(),
             };
-            if better {
+            if saves {
                 mine = loose;
             }
         }
     }
     let Ok(greedy) = built(Strategy::Greedy, false) else { return Ok(mine) };
-    let better = match strategy {
-        Strategy::Fastest => end(&greedy) < end(&mine),
-        _ => (greedy.2.len(), end(&greedy)) < (mine.2.len(), end(&mine)),
-    };
-    Ok(if better { greedy } else { mine })
+    Ok(if better(strategy, &greedy, &mine) { greedy } else { mine })
+}
+
+/// An aircraft's sorties as built: segments, waypoints, summary rows.
+type Built = (Vec<Segment>, Vec<Waypoint>, Vec<SortieSummary>);
+
+/// When the last of `b`'s waypoints is flown, s.
+fn end_time(b: &Built) -> f64 {
+    b.1.iter().map(|w| w.t_s).fold(f64::NEG_INFINITY, f64::max)
+}
+
+/// True when `strategy` prefers `a` to `b`: fewer sorties, then an earlier end; with
+/// [`Strategy::Fastest`], an earlier end.
+fn better(strategy: Strategy, a: &Built, b: &Built) -> bool {
+    match strategy {
+        Strategy::Fastest => end_time(a) < end_time(b),
+        _ => (a.2.len(), end_time(a)) < (b.2.len(), end_time(b)),
+    }
 }
 
 /// The summary row of one sortie.

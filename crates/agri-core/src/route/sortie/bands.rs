@@ -27,7 +27,7 @@
 //! band's end: the first middle piece then starts a sortie with a full tank. The cut is made on
 //! every work order and the best is kept ([`super::cut`]).
 
-use super::fold::{tank_and_spare, unit, TankPhase, PARALLEL_DOT, SPACING_REL};
+use super::rows::{back_and_forth, tank_and_spare, unit, TankPhase};
 use super::{Limits, RefillSpace};
 use crate::geom::dist;
 use crate::path::timing::Speeds;
@@ -63,19 +63,19 @@ pub(super) fn band_rows(
     let max_reach = SPARE_SHARE * spare_s * speeds.transit;
     let depth = |p: Coord<f64>| space.landing(p).map_or(0.0, |q| dist(p, q));
     let mut sim = TankPhase::new(tank_m);
+    // A row is banded where its middle piece, placed evenly, lies within reach: the flights to
+    // its two ends and back fit the spare time's share.
+    let reachable = |a: Coord<f64>, b: Coord<f64>| {
+        let len = dist(a, b);
+        let Some(u) = unit(a, b) else { return false };
+        let e = len - middle;
+        let at = |d: f64| Coord { x: a.x + u.x * d, y: a.y + u.y * d };
+        e >= 2.0 * STUB_MIN_M && depth(at(0.5 * e)) + depth(at(0.5 * e + middle)) <= max_reach
+    };
     let mut out: Vec<Segment> = Vec::with_capacity(segs.len() + 16);
     let mut runs = 0usize;
     let mut i = 0;
     while i < segs.len() {
-        // A row is banded where its middle piece, placed evenly, lies within reach: the flights
-        // to its two ends and back fit the spare time's share.
-        let reachable = |a: Coord<f64>, b: Coord<f64>| {
-            let len = dist(a, b);
-            let Some(u) = unit(a, b) else { return false };
-            let e = len - middle;
-            let at = |d: f64| Coord { x: a.x + u.x * d, y: a.y + u.y * d };
-            e >= 2.0 * STUB_MIN_M && depth(at(0.5 * e)) + depth(at(0.5 * e + middle)) <= max_reach
-        };
         // A run is banded or, where a new turn is not free, kept as it is; either way it is not
         // looked at again from its second row on.
         let (take, banded) = match Run::at(segs, i, width, &reachable) {
@@ -89,10 +89,7 @@ pub(super) fn band_rows(
         let (vehicle, sortie) = (segs[i].vehicle, segs[i].sortie);
         let pieces = banded.unwrap_or_else(|| segs[i..(i + take).min(segs.len())].to_vec());
         for p in pieces {
-            if p.kind == SegmentKind::Spray {
-                sim.spray(&p.points, &depth);
-            }
-            out.push(Segment { vehicle, sortie, ..p });
+            sim.push(&mut out, Segment { vehicle, sortie, ..p }, &depth);
         }
         i += take;
     }
@@ -111,40 +108,7 @@ struct Run {
 
 impl Run {
     fn at(segs: &[Segment], i: usize, width: f64, reachable: &dyn Fn(Coord<f64>, Coord<f64>) -> bool) -> Option<Run> {
-        let row = |k: usize| -> Option<(Coord<f64>, Coord<f64>)> {
-            let g = segs.get(k)?;
-            if g.kind != SegmentKind::Spray || g.vehicle != segs[i].vehicle {
-                return None;
-            }
-            match g.points.as_slice() {
-                [a, b] => reachable(*a, *b).then_some((*a, *b)),
-                _ => None,
-            }
-        };
-        let first = row(i)?;
-        let u = unit(first.0, first.1)?;
-        let mut rows = vec![first];
-        loop {
-            let k = i + 2 * rows.len();
-            let (Some(t), Some(r)) = (segs.get(k - 1), row(k)) else { break };
-            let prev = rows[rows.len() - 1];
-            // A turn joining the row before to this one, antiparallel, one width further across.
-            let joined = t.kind == SegmentKind::Turn
-                && t.vehicle == segs[i].vehicle
-                && t.points.first() == Some(&prev.1)
-                && t.points.last() == Some(&r.0);
-            let v = unit(r.0, r.1)?;
-            let dot = v.x * u.x + v.y * u.y;
-            let want = if !rows.len().is_multiple_of(2) { -1.0 } else { 1.0 };
-            let across = |p: Coord<f64>| (p.x - first.0.x) * -u.y + (p.y - first.0.y) * u.x;
-            let o = across(r.0);
-            let spacing = rows.len() as f64 * width;
-            let side_ok = rows.len() == 1 || o.signum() == across(rows[1].0).signum();
-            if !(joined && dot * want > PARALLEL_DOT && (o.abs() - spacing).abs() <= SPACING_REL * spacing && side_ok) {
-                break;
-            }
-            rows.push(r);
-        }
+        let mut rows = back_and_forth(segs, i, width, usize::MAX, reachable);
         if rows.len().is_multiple_of(2) {
             rows.pop();
         }
@@ -184,25 +148,20 @@ impl Run {
         }
         let f = crate::geom::clamp_soft(shift / room, -1.0, 1.0);
         let a_stub: Vec<f64> = excess.iter().map(|e| 0.5 * e + f * (0.5 * e - STUB_MIN_M)).collect();
-        // Points along row r at distance d from its A end (odd rows, index 0, 2, …: the start).
-        let at = |r: usize, d: f64| -> Option<Coord<f64>> {
-            let (p, q) = self.rows[r];
-            let (from, to) = if a_to_b(r) { (p, q) } else { (q, p) };
-            let u = unit(from, to)?;
-            Some(Coord { x: from.x + u.x * d, y: from.y + u.y * d })
-        };
+        // Each row's direction, and its points at distance d from its A end (odd rows, index 0,
+        // 2, …: the start).
+        let dir: Vec<Coord<f64>> = self.rows.iter().map(|&(p, q)| unit(p, q)).collect::<Option<_>>()?;
         let a_end = |r: usize| if a_to_b(r) { self.rows[r].0 } else { self.rows[r].1 };
         let b_end = |r: usize| if a_to_b(r) { self.rows[r].1 } else { self.rows[r].0 };
-        let mut a_in = Vec::with_capacity(n);
-        let mut b_in = Vec::with_capacity(n);
-        for r in 0..n {
-            a_in.push(at(r, a_stub[r])?);
-            b_in.push(at(r, a_stub[r] + middle)?);
-        }
+        let at = |r: usize, d: f64| {
+            let (from, s) = (a_end(r), if a_to_b(r) { d } else { -d });
+            Coord { x: from.x + dir[r].x * s, y: from.y + dir[r].y * s }
+        };
+        let a_in: Vec<Coord<f64>> = (0..n).map(|r| at(r, a_stub[r])).collect();
+        let b_in: Vec<Coord<f64>> = (0..n).map(|r| at(r, a_stub[r] + middle)).collect();
         let spray = |a, b| Segment { kind: SegmentKind::Spray, vehicle: 0, sortie: 0, points: vec![a, b] };
         // A turn from row r's piece ending at `a` to row k's piece starting at `b`, each flown in
         // its row's direction.
-        let dir: Vec<Coord<f64>> = self.rows.iter().map(|&(p, q)| unit(p, q)).collect::<Option<_>>()?;
         let turn = |a: Coord<f64>, r: usize, b: Coord<f64>, k: usize| -> Option<Segment> {
             let points = space.turn(a, dir[r], b, dir[k])?;
             Some(Segment { kind: SegmentKind::Turn, vehicle: 0, sortie: 0, points })

@@ -28,6 +28,7 @@
 //! sorties for folding. Past a fold, row j+2 is sprayed from end to end: on rows longer than a
 //! tank's spray the next cut falls in it, deep again, which the banded order avoids.
 
+use super::rows::{back_and_forth, tank_and_spare, unit, TankPhase};
 use super::{Limits, RefillSpace};
 use crate::geom::dist;
 use crate::path::timing::Speeds;
@@ -42,12 +43,6 @@ pub const FOLD_DEPTH_SHARE: f64 = 0.4;
 
 /// A fold keeps this far from a row's ends, m, and folds shorter than this are not made.
 const FOLD_MARGIN_M: f64 = 1.0;
-
-/// Rows count as parallel when their directions' dot product is beyond this.
-pub(super) const PARALLEL_DOT: f64 = 0.999_999;
-
-/// Relative tolerance of the spacing between neighbouring rows (the spray width).
-pub(super) const SPACING_REL: f64 = 1e-3;
 
 /// The work order `segs` (one aircraft's path, local metres) with its rows folded where that
 /// lets a sortie end at the edge; `None` when no fold is made (no tank and battery both, no spare
@@ -69,92 +64,21 @@ pub(super) fn fold_rows(
     while i < segs.len() {
         let s = &segs[i];
         // The rows are only looked at where a fold is wanted (Fold::at copies two segments).
-        let left = tank_m - sim.used;
-        if sim.resumed_at > deep && left >= 2.0 * FOLD_MARGIN_M {
-            if let Some(f) = Fold::at(segs, i, width) {
-                if let Some(pieces) = f.pieces(left, space) {
-                    for p in pieces {
-                        if p.kind == SegmentKind::Spray {
-                            sim.spray(&p.points, &depth);
-                        }
-                        out.push(Segment { vehicle: s.vehicle, sortie: s.sortie, ..p });
-                    }
-                    folds += 1;
-                    i += 6;
-                    continue;
+        let left = tank_m - sim.used();
+        if sim.resumed_at() > deep && left >= 2.0 * FOLD_MARGIN_M {
+            if let Some(pieces) = Fold::at(segs, i, width).and_then(|f| f.pieces(left, space)) {
+                for p in pieces {
+                    sim.push(&mut out, Segment { vehicle: s.vehicle, sortie: s.sortie, ..p }, &depth);
                 }
+                folds += 1;
+                i += 6;
+                continue;
             }
         }
-        if s.kind == SegmentKind::Spray {
-            sim.spray(&s.points, &depth);
-        }
-        out.push(s.clone());
+        sim.push(&mut out, s.clone(), &depth);
         i += 1;
     }
     (folds > 0).then_some(out)
-}
-
-/// What a rewritten work order is planned with: the spray a tank holds, m, and the flight time
-/// a sortie has beside a tank's spraying, s; `None` without a tank and a battery both, with no
-/// spare flight time, or with a width of 0.
-pub(super) fn tank_and_spare(lim: &Limits, speeds: &Speeds, width: f64) -> Option<(f64, f64)> {
-    if !(lim.tank_l.is_finite() && lim.flight_s.is_finite() && lim.l_per_m > 0.0 && width > 0.0) {
-        return None;
-    }
-    let tank_m = lim.tank_l / lim.l_per_m;
-    let spare_s = lim.flight_s - tank_m / speeds.spray.max(1e-3);
-    (tank_m.is_finite() && tank_m > 0.0 && spare_s > 0.0).then_some((tank_m, spare_s))
-}
-
-/// The cut every tank's worth of spray makes, simulated along the work order.
-pub(super) struct TankPhase {
-    /// Spray per tank, m.
-    tank_m: f64,
-    /// Spray since the last cut, m.
-    used: f64,
-    /// Distance from the last cut to where its sortie lands on the edge, m.
-    resumed_at: f64,
-}
-
-impl TankPhase {
-    /// Before any spray: a full tank of `tank_m` metres of spray.
-    pub(super) fn new(tank_m: f64) -> TankPhase {
-        TankPhase { tank_m, used: 0.0, resumed_at: 0.0 }
-    }
-
-    /// Spray since the last cut, m.
-    pub(super) fn used(&self) -> f64 {
-        self.used
-    }
-
-    /// Sprays along `pts`, cutting wherever the tank runs out; `depth` is a point's distance
-    /// to where a sortie ending there lands.
-    pub(super) fn spray(&mut self, pts: &[Coord<f64>], depth: &impl Fn(Coord<f64>) -> f64) {
-        // A tank this small against a leg would take more steps than there can be sorties (the
-        // cut refuses such limits before; this keeps the walk bounded on its own).
-        if !(self.tank_m > 0.0) {
-            return;
-        }
-        for w in pts.windows(2) {
-            if dist(w[0], w[1]) / self.tank_m > super::MAX_SORTIES as f64 {
-                return;
-            }
-            let len = dist(w[0], w[1]);
-            let mut done = 0.0;
-            // Cuts within the leg (a tank's worth may be shorter than the leg).
-            while self.used + (len - done) >= self.tank_m * (1.0 - 1e-12) && len > 0.0 {
-                done += self.tank_m - self.used;
-                let t = (done / len).min(1.0);
-                let at = Coord { x: w[0].x + t * (w[1].x - w[0].x), y: w[0].y + t * (w[1].y - w[0].y) };
-                self.resumed_at = depth(at);
-                self.used = 0.0;
-                if done >= len {
-                    break;
-                }
-            }
-            self.used += (len - done).max(0.0);
-        }
-    }
 }
 
 /// Three rows of a back-and-forth, the turns between them and the turn to the fourth row:
@@ -174,46 +98,19 @@ struct Fold {
 
 impl Fold {
     /// The rows starting at `segs[i]` when they are a back-and-forth of straight rows `width`
-    /// apart, each turn joining the end of one row to the start of the next.
+    /// apart ([`back_and_forth`]), each longer than two fold margins, followed by a fourth.
     fn at(segs: &[Segment], i: usize, width: f64) -> Option<Fold> {
-        let s = segs.get(i..i + 7)?;
-        let kinds = [
-            SegmentKind::Spray,
-            SegmentKind::Turn,
-            SegmentKind::Spray,
-            SegmentKind::Turn,
-            SegmentKind::Spray,
-            SegmentKind::Turn,
-            SegmentKind::Spray,
-        ];
-        if s.iter().zip(kinds).any(|(g, k)| g.kind != k) || s.iter().any(|g| g.vehicle != s[0].vehicle) {
-            return None;
-        }
-        let row = |g: &Segment| match g.points.as_slice() {
-            [a, b] if dist(*a, *b) > 2.0 * FOLD_MARGIN_M => Some((*a, *b)),
-            _ => None,
-        };
-        let (r0, r1, r2) = (row(&s[0])?, row(&s[2])?, row(&s[4])?);
-        // Each turn joins the row before to the row after.
-        for k in [1, 3, 5] {
-            let (a, b) = (s[k].points.first()?, s[k].points.last()?);
-            if Some(a) != s[k - 1].points.last() || Some(b) != s[k + 1].points.first() {
-                return None;
-            }
-        }
-        let u = unit(r0.0, r0.1)?;
-        let dot = |p: (Coord<f64>, Coord<f64>)| unit(p.0, p.1).map_or(0.0, |v| v.x * u.x + v.y * u.y);
-        if dot(r1) > -PARALLEL_DOT || dot(r2) < PARALLEL_DOT {
-            return None;
-        }
-        // Signed offsets across row j: w and 2w, on the same side.
-        let across = |p: Coord<f64>| (p.x - r0.0.x) * -u.y + (p.y - r0.0.y) * u.x;
-        let (o1, o2) = (across(r1.0), across(r2.0));
-        let near = |o: f64, want: f64| (o.abs() - want).abs() <= SPACING_REL * want;
-        if !(near(o1, width) && near(o2, 2.0 * width) && o1.signum() == o2.signum()) {
-            return None;
-        }
-        Some(Fold { r0, r1, t1: s[3].clone(), r2: s[4].clone(), next: *s[6].points.first()? })
+        let long = |a: Coord<f64>, b: Coord<f64>| dist(a, b) > 2.0 * FOLD_MARGIN_M;
+        let &[r0, r1, r2] = back_and_forth(segs, i, width, 3, &long).as_slice() else { return None };
+        // And the turn from row j+2 on to a fourth spray line, of the same aircraft.
+        let (t2, next) = (segs.get(i + 5)?, segs.get(i + 6)?);
+        let joined = t2.kind == SegmentKind::Turn
+            && next.kind == SegmentKind::Spray
+            && t2.vehicle == segs[i].vehicle
+            && next.vehicle == segs[i].vehicle
+            && t2.points.first() == Some(&r2.1)
+            && t2.points.last() == next.points.first();
+        joined.then_some(Fold { r0, r1, t1: segs[i + 3].clone(), r2: segs[i + 4].clone(), next: *next.points.first()? })
     }
 
     /// The folded pieces, the fold placed so that the spray from X to it along row j and back
@@ -261,10 +158,4 @@ impl Fold {
             turn(b0, self.next, u, back)?,
         ])
     }
-}
-
-/// The unit vector from `a` to `b`; `None` when they coincide.
-pub(super) fn unit(a: Coord<f64>, b: Coord<f64>) -> Option<Coord<f64>> {
-    let l = dist(a, b);
-    (l > 0.0).then(|| Coord { x: (b.x - a.x) / l, y: (b.y - a.y) / l })
 }

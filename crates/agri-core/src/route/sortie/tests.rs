@@ -333,6 +333,55 @@ fn a_cut_in_a_loop_whose_seam_overlaps_is_made_only_when_it_saves_a_sortie() {
     assert!(rebuilds(&whole, &pieces));
 }
 
+/// A field planned for sorties refilled along the edge with `c`, and what the rewritten work
+/// orders are made and cut with.
+struct EdgeCase {
+    c: PlanConfig,
+    lim: Limits,
+    space: RefillSpace,
+    speeds: Speeds,
+    uncut: Plan,
+}
+
+impl EdgeCase {
+    /// `f` planned with `c` (its refill set to the edge); `None` when the plan is refused.
+    fn new(f: &Field, mut c: PlanConfig) -> Option<EdgeCase> {
+        c.refill_edge = true;
+        let uncut = plan_path(f, &c).ok()?;
+        let lim = Limits::from_config(&c).unwrap();
+        let space = RefillSpace::new(f, &c).unwrap();
+        let speeds = Speeds { spray: c.speed_mps, transit: c.transit_speed_mps, accel: c.accel_mps2 };
+        Some(EdgeCase { c, lim, space, speeds, uncut })
+    }
+
+    /// The folded and the banded orders of the uncut path (each `None` where none is made).
+    fn orders(&self) -> [Option<Vec<Segment>>; 2] {
+        let (segs, w) = (&self.uncut.segments, self.c.width_m);
+        [
+            fold::fold_rows(segs, &self.space, &self.lim, &self.speeds, w),
+            bands::band_rows(segs, &self.space, &self.lim, &self.speeds, w),
+        ]
+    }
+
+    /// The optimised cut of the work order `segs`.
+    fn cut(&self, segs: &[Segment]) -> Result<Built> {
+        let w = Work::new(segs, &self.speeds, Refill::from_config(&self.c), self.c.width_m).unwrap();
+        cut_work(&w, &self.space, &self.lim, Strategy::Optimised, 0, &self.speeds, 0.0)
+    }
+
+    /// ⌈volume / tank⌉ of the uncut plan.
+    fn bound(&self) -> usize {
+        let spray_m: f64 = spray_lines(&self.uncut).iter().map(|l| crate::geom::polyline_length(l)).sum();
+        (spray_m * self.lim.l_per_m / self.lim.tank_l).ceil() as usize
+    }
+
+    /// True when `order` sprays what the uncut plan does ([`rebuilds`]).
+    fn sprays_the_same(&self, order: &[Segment]) -> bool {
+        let as_plan = Plan { segments: order.to_vec(), ..self.uncut.clone() };
+        rebuilds(&spray_lines(&self.uncut), &spray_lines(&as_plan))
+    }
+}
+
 #[test]
 fn rows_longer_than_a_tank_are_folded_so_that_sorties_end_on_the_edge() {
     // A field like a large one scaled down by five: rows 512 m long, a tank for 400 m of spray
@@ -340,33 +389,21 @@ fn rows_longer_than_a_tank_are_folded_so_that_sorties_end_on_the_edge() {
     // flights out and back (edge refill). Unfolded, cuts deep in mid-row follow each other and
     // sorties stop on the battery with spray left.
     let f = rect(512.0, 450.0);
-    let mut c = cfg(Some(4.0), Some(2.7));
-    c.refill_edge = true;
-    let lim = Limits::from_config(&c).unwrap();
-    let space = RefillSpace::new(&f, &c).unwrap();
-    let speeds = Speeds { spray: c.speed_mps, transit: c.transit_speed_mps, accel: c.accel_mps2 };
-    let uncut = plan_path(&f, &c).unwrap();
-    let folded = fold::fold_rows(&uncut.segments, &space, &lim, &speeds, c.width_m).expect("folds made");
-    let refill = Refill::from_config(&c);
-    let count = |segs: &[Segment]| {
-        let w = Work::new(segs, &speeds, refill, c.width_m).unwrap();
-        cut_work(&w, &space, &lim, Strategy::Optimised, 0, &speeds, 0.0).unwrap().2.len()
-    };
-    let (plain, fold) = (count(&uncut.segments), count(&folded));
-    let spray_m: f64 = spray_lines(&uncut).iter().map(|l| crate::geom::polyline_length(l)).sum();
-    let volume = spray_m * lim.l_per_m;
-    let bound = (volume / lim.tank_l).ceil() as usize;
+    let e = EdgeCase::new(&f, cfg(Some(4.0), Some(2.7))).unwrap();
+    let folded = e.orders()[0].clone().expect("folds made");
+    let (plain, fold) = (e.cut(&e.uncut.segments).unwrap().2.len(), e.cut(&folded).unwrap().2.len());
+    let bound = e.bound();
     assert!(fold < plain && fold <= bound + 1, "folded {fold}, plain {plain}, bound {bound}");
     // The folded order sprays the same: every row tiled by its pieces, each in the row's
     // direction, and every new turn in the free space.
-    assert!(rebuilds(&spray_lines(&uncut), &spray_lines(&Plan { segments: folded.clone(), ..uncut.clone() })));
+    assert!(e.sprays_the_same(&folded));
     for s in folded.iter().filter(|s| s.kind != SegmentKind::Spray) {
-        assert!(s.points.windows(2).all(|w| space.free(w[0], w[1])), "{:?}", s.points);
+        assert!(s.points.windows(2).all(|w| e.space.free(w[0], w[1])), "{:?}", s.points);
     }
     // And `plan` keeps the better order.
-    let p = plan(&f, &c).unwrap();
+    let p = plan(&f, &e.c).unwrap();
     assert_eq!(p.summary.sorties.as_ref().map(|r| r.len()), Some(fold));
-    check_sorties(&f, &c);
+    check_sorties(&f, &e.c);
 }
 
 #[test]
@@ -376,36 +413,25 @@ fn rows_a_little_longer_than_a_tank_are_banded_so_that_no_cut_lies_deep() {
     // row fall near mid-row, up to 275 m from the edge. Banded, every middle piece is a whole
     // sortie, its ends some 75 m from the edge.
     let f = rect(560.0, 600.0);
-    let mut c = cfg(Some(4.0), Some(2.9));
-    c.refill_edge = true;
-    let lim = Limits::from_config(&c).unwrap();
-    let space = RefillSpace::new(&f, &c).unwrap();
-    let speeds = Speeds { spray: c.speed_mps, transit: c.transit_speed_mps, accel: c.accel_mps2 };
-    let uncut = plan_path(&f, &c).unwrap();
-    let banded = bands::band_rows(&uncut.segments, &space, &lim, &speeds, c.width_m).expect("bands made");
-    let refill = Refill::from_config(&c);
-    let cut_of = |segs: &[Segment]| {
-        let w = Work::new(segs, &speeds, refill, c.width_m).unwrap();
-        cut_work(&w, &space, &lim, Strategy::Optimised, 0, &speeds, 0.0).unwrap()
-    };
-    let (plain, band) = (cut_of(&uncut.segments).2.len(), cut_of(&banded));
-    let spray_m: f64 = spray_lines(&uncut).iter().map(|l| crate::geom::polyline_length(l)).sum();
-    let bound = (spray_m * lim.l_per_m / lim.tank_l).ceil() as usize;
+    let e = EdgeCase::new(&f, cfg(Some(4.0), Some(2.9))).unwrap();
+    let banded = e.orders()[1].clone().expect("bands made");
+    let (plain, band) = (e.cut(&e.uncut.segments).unwrap().2.len(), e.cut(&banded).unwrap());
+    let bound = e.bound();
     assert!(band.2.len() < plain && band.2.len() <= bound + 1, "banded {}, plain {plain}, bound {bound}", band.2.len());
     // The banded order sprays the same, its new turns in the free space, the path connected.
-    assert!(rebuilds(&spray_lines(&uncut), &spray_lines(&Plan { segments: banded.clone(), ..uncut.clone() })));
+    assert!(e.sprays_the_same(&banded));
     for s in banded.iter().filter(|s| s.kind != SegmentKind::Spray) {
-        assert!(s.points.windows(2).all(|w| space.free(w[0], w[1])), "{:?}", s.points);
+        assert!(s.points.windows(2).all(|w| e.space.free(w[0], w[1])), "{:?}", s.points);
     }
     assert!(banded.windows(2).all(|w| w[0].points.last() == w[1].points.first()));
     // Every sortie but the last and one more ends with the tank empty (to 0.1 %): none stops on
     // the battery with spray left.
-    let full = band.2.iter().rev().skip(1).filter(|r| r.volume_l >= lim.tank_l * (1.0 - 1e-3)).count();
+    let full = band.2.iter().rev().skip(1).filter(|r| r.volume_l >= e.lim.tank_l * (1.0 - 1e-3)).count();
     assert!(full + 2 >= band.2.len(), "{:?}", band.2);
     // And `plan` keeps the best order.
-    let p = plan(&f, &c).unwrap();
+    let p = plan(&f, &e.c).unwrap();
     assert!(p.summary.sorties.as_ref().map_or(usize::MAX, |r| r.len()) <= band.2.len());
-    check_sorties(&f, &c);
+    check_sorties(&f, &e.c);
 }
 
 #[test]
@@ -424,19 +450,12 @@ fn with_a_turn_radius_the_turns_folds_and_bands_add_are_flown_without_stopping()
     };
     for (f, tank, endurance) in [(rect(512.0, 450.0), 4.0, 2.7), (rect(560.0, 600.0), 4.0, 2.9)] {
         let mut c = cfg(Some(tank), Some(endurance));
-        c.refill_edge = true;
         c.turn_radius_m = 4.0;
-        let lim = Limits::from_config(&c).unwrap();
-        let space = RefillSpace::new(&f, &c).unwrap();
-        let speeds = Speeds { spray: c.speed_mps, transit: c.transit_speed_mps, accel: c.accel_mps2 };
-        let uncut = plan_path(&f, &c).unwrap();
-        let orders = [
-            fold::fold_rows(&uncut.segments, &space, &lim, &speeds, c.width_m),
-            bands::band_rows(&uncut.segments, &space, &lim, &speeds, c.width_m),
-        ];
+        let e = EdgeCase::new(&f, c).unwrap();
+        let (uncut, space) = (&e.uncut, &e.space);
         let mut checked = 0;
-        for order in orders.iter().flatten() {
-            assert!(rebuilds(&spray_lines(&uncut), &spray_lines(&Plan { segments: order.clone(), ..uncut.clone() })));
+        for order in e.orders().iter().flatten() {
+            assert!(e.sprays_the_same(order));
             for k in 1..order.len() - 1 {
                 let t = &order[k];
                 let new = t.kind == SegmentKind::Turn && !uncut.segments.iter().any(|u| u.points == t.points);
@@ -509,24 +528,16 @@ mod folded_rows {
         ) {
             let f = field_of(len, h, l_shape, hole);
             let mut c = PlanConfig::new(width).with_angle(angle).with_headland(headland);
-            c.refill_edge = true;
             // A tank for tank_share of the field's length, a battery for its spraying and
             // spare_share of that again.
             let tank_m = tank_share * len;
             c.tank_l = Some(tank_m * width * c.rate_l_ha / 1e4);
             let spray_s = tank_m / c.speed_mps;
             c.endurance_min = Some(spray_s * (1.0 + spare_share) / 60.0 / (1.0 - c.reserve));
-            let Ok(uncut) = plan_path(&f, &c) else { return Ok(()) };
-            let lim = Limits::from_config(&c).unwrap();
-            let space = RefillSpace::new(&f, &c).unwrap();
-            let speeds = Speeds { spray: c.speed_mps, transit: c.transit_speed_mps, accel: c.accel_mps2 };
-            let orders = [
-                fold::fold_rows(&uncut.segments, &space, &lim, &speeds, c.width_m),
-                bands::band_rows(&uncut.segments, &space, &lim, &speeds, c.width_m),
-            ];
-            for order in orders.into_iter().flatten() {
-                let as_plan = Plan { segments: order.clone(), ..uncut.clone() };
-                prop_assert!(rebuilds(&spray_lines(&uncut), &spray_lines(&as_plan)));
+            let Some(e) = EdgeCase::new(&f, c) else { return Ok(()) };
+            let (uncut, space, lim) = (&e.uncut, &e.space, &e.lim);
+            for order in e.orders().into_iter().flatten() {
+                prop_assert!(e.sprays_the_same(&order));
                 // Rewritten: some row is flown in pieces.
                 prop_assert!(order.len() > uncut.segments.len());
                 // Every new turn (the planner's own are kept as they are) in the free space.
@@ -542,12 +553,9 @@ mod folded_rows {
                 };
                 prop_assert!(longest(&order) <= longest(&uncut.segments) + 1e-9);
                 // Cut, the order keeps the limits and the spray.
-                let refill = Refill::from_config(&c);
-                let w = Work::new(&order, &speeds, refill, c.width_m).unwrap();
-                if let Ok((segs, _, rows)) = cut_work(&w, &space, &lim, super::Strategy::Optimised, 0, &speeds, 0.0) {
-                    prop_assert!(within_limits(&rows, &lim), "{rows:?}");
-                    let cut_plan = Plan { segments: segs, ..uncut.clone() };
-                    prop_assert!(rebuilds(&spray_lines(&uncut), &spray_lines(&cut_plan)));
+                if let Ok((segs, _, rows)) = e.cut(&order) {
+                    prop_assert!(within_limits(&rows, lim), "{rows:?}");
+                    prop_assert!(e.sprays_the_same(&segs));
                 }
             }
         }
