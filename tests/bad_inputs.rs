@@ -49,6 +49,7 @@ fn apply(cfg: &mut PlanConfig, options: &serde_json::Map<String, Value>) -> Resu
             "angle" => cfg.angle_deg = Some(num()?),
             "speed" => cfg.speed_mps = num()?,
             "transit-speed" => cfg.transit_speed_mps = num()?,
+            "accel" => cfg.accel_mps2 = num()?,
             "turn-radius" => cfg.turn_radius_m = num()?,
             "clearance" => cfg.clearance_m = num()?,
             "headland" => cfg.headland = int()? as u32,

@@ -328,8 +328,10 @@ fn batch_without_the_checker_skipped_the_obstacle_safety_net() {
 
 /// tests/fleet.rs: on the 0.2 ha paddock fiboa_at_near_0p2ha (three swath rows, the headland
 /// overlapping every row end) any cut between two aircraft left 0.127 % of the field sprayed by
-/// both, above the 0.1 % the issue allows. Now fewer aircraft fly there: one flies the single
-/// aircraft's own plan and the other stays on the ground.
+/// both, above the 0.1 % the issue allows. Then fewer aircraft flew there (one flew the single
+/// aircraft's own plan and the other stayed on the ground). Since the time model corners, the
+/// split falls where the two share next to nothing: either is right if the overlap is within
+/// the limit, the coverage is one aircraft's, and two aircraft finish no later than one.
 #[test]
 fn two_aircraft_on_a_three_row_paddock_sprayed_its_row_ends_twice() {
     let p = Path::new(env!("CARGO_MANIFEST_DIR")).join("fields/fiboa_at_near_0p2ha.geojson");
@@ -341,9 +343,15 @@ fn two_aircraft_on_a_three_row_paddock_sprayed_its_row_ends_twice() {
     assert!(rep.inter_vehicle_overlap_pct.unwrap_or(0.0) <= 0.1, "{:?}", rep.inter_vehicle_overlap_pct);
     let rows = two.summary.vehicles.as_ref().unwrap();
     assert_eq!(rows.len(), 2);
-    assert_eq!((rows[1].mission_time_s, rows[1].spray_length_m), (0.0, 0.0));
-    assert_eq!(two.segments.iter().filter(|s| s.vehicle == 0).count(), one.segments.len());
-    assert!((two.summary.coverage_pct - one.summary.coverage_pct).abs() < 1e-9);
+    let grounded = rows.iter().filter(|r| r.spray_length_m == 0.0).count();
+    if grounded == 1 {
+        assert_eq!(two.segments.iter().filter(|s| s.vehicle == 0).count(), one.segments.len());
+    } else {
+        assert_eq!(grounded, 0);
+    }
+    let makespan = rows.iter().map(|r| r.mission_time_s).fold(0.0, f64::max);
+    assert!(makespan <= one.summary.est_time_s + 1e-6, "{makespan} s against {} s", one.summary.est_time_s);
+    assert!((two.summary.coverage_pct - one.summary.coverage_pct).abs() < 1e-4);
 }
 
 /// Fuzz target plan_field, a slow input (`fuzz/slow/plan_field/fleet_loops_8_aircraft_width_50.bin`,

@@ -14,7 +14,7 @@
 //! endurance⌉), the flight time being the greedy cut's (the work and the flights out and back
 //! when every sortie flies until a limit); the table shows it everywhere. Refilled on the edge,
 //! every field is within one of the bound itself, max(⌈total volume / tank⌉, ⌈uncut
-//! flight time / usable endurance⌉), unless the two bind about equally. Fields whose farthest
+//! flight time / usable endurance⌉). Fields whose farthest
 //! spray point lies beyond a straight flight there and back in the usable endurance must be
 //! refused as out of reach.
 //! Prints the table the README shows (`cargo test --test sorties -- --nocapture`).
@@ -366,11 +366,8 @@ fn public_fields_in_sorties(mode: Mode) {
             within_literal += 1;
         } else {
             beyond_literal.push(format!("{name} {n}/{}", lb_v.max(lb_t)));
-            // Refilled on the edge, within one of it wherever one of the two bounds clearly
-            // binds (the other under 90 % of it): only where both bind about equally can the
-            // slow and the fast parts of the work not share sorties so evenly.
-            let both_bind = lb_v.min(lb_t) as f64 >= 0.9 * lb_v.max(lb_t) as f64;
-            if mode == Mode::Edge && !both_bind {
+            // Refilled on the edge, within one of it on every field (the done-when).
+            if mode == Mode::Edge {
                 failures.push(format!(
                     "{name}: {n} sorties, more than one beyond max(⌈V/tank⌉, ⌈T uncut/E⌉) = {}",
                     lb_v.max(lb_t)

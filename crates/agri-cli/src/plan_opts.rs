@@ -43,6 +43,9 @@ pub struct PlanOpts {
     /// Transit speed (nozzles off), m/s.
     #[arg(long, default_value_t = 8.0, allow_negative_numbers = true)]
     pub transit_speed: f64,
+    /// Acceleration and braking, m/s²: the time model's speeding up, slowing down and cornering.
+    #[arg(long, default_value_t = 2.0, allow_negative_numbers = true)]
+    pub accel: f64,
     /// Turn radius, m (0: stop and turn on the spot).
     #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
     pub turn_radius: f64,
@@ -120,6 +123,7 @@ impl PlanOpts {
         cfg.div = self.div;
         cfg.speed_mps = self.speed;
         cfg.transit_speed_mps = self.transit_speed;
+        cfg.accel_mps2 = self.accel;
         cfg.turn_radius_m = self.turn_radius;
         cfg.clearance_m = self.clearance;
         cfg.angle_deg = self.angle;

@@ -117,6 +117,28 @@ fn plans_a_sample_field() {
 }
 
 #[test]
+fn a_slower_accel_lengthens_the_time_not_the_path() {
+    // The same plan (a fixed direction) with the default 2 m/s² and with 0.5 m/s²: the corners,
+    // take-off and landing take longer, the path is the same.
+    let dir = tempfile::tempdir().unwrap();
+    let summary = |extra: &[&str]| -> serde_json::Value {
+        let o = Command::new(bin())
+            .arg("plan")
+            .arg(fields().join("fiboa_at_withhole_4p0ha.geojson"))
+            .args(["--angle", "30", "--json", "-o"])
+            .arg(dir.path().join("plan.geojson"))
+            .args(extra)
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        serde_json::from_slice(&o.stdout).unwrap()
+    };
+    let (base, slow) = (summary(&[]), summary(&["--accel", "0.5"]));
+    assert!(slow["est_time_s"].as_f64().unwrap() > base["est_time_s"].as_f64().unwrap() + 60.0);
+    assert_eq!(slow["path_length_m"], base["path_length_m"]);
+}
+
+#[test]
 fn same_input_same_bytes() {
     let run = || {
         let dir = tempfile::tempdir().unwrap();

@@ -34,7 +34,7 @@ const _: () =
 /// The options are the CLI's, with the CLI's defaults. The GIL is released while the field is
 /// parsed and planned.
 #[pyfunction]
-#[pyo3(signature = (text, *, width = 5.0, algo = "boustrophedon", vehicles = 1, speed = 5.0, transit_speed = 8.0,
+#[pyo3(signature = (text, *, width = 5.0, algo = "boustrophedon", vehicles = 1, speed = 5.0, transit_speed = 8.0, accel = 2.0,
     turn_radius = 0.0, clearance = 1.0, angle = None, direction_cost = "time", div = 2, headland = 1, home = None,
     origin = None, max_vertices = 200_000, max_rows = 50_000, homes = None, separation = 10.0, tank_l = None,
     rate_l_ha = 20.0, endurance_min = None, reserve = 0.2, refill_s = 120.0, refill = None, crew_speed = 3.0, max_waypoints = 1_000_000))]
@@ -47,6 +47,7 @@ fn plan_geojson(
     vehicles: i64,
     speed: f64,
     transit_speed: f64,
+    accel: f64,
     turn_radius: f64,
     clearance: f64,
     angle: Option<f64>,
@@ -73,6 +74,7 @@ fn plan_geojson(
         width,
         speed,
         transit_speed,
+        accel,
         turn_radius,
         clearance,
         angle,

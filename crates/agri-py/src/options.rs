@@ -20,6 +20,8 @@ pub struct PlanArgs {
     pub speed: f64,
     /// `transit_speed`, m/s.
     pub transit_speed: f64,
+    /// `accel`, m/s².
+    pub accel: f64,
     /// `turn_radius`, m.
     pub turn_radius: f64,
     /// `clearance`, m.
@@ -133,6 +135,7 @@ pub fn plan_config(a: &PlanArgs, frame: &LocalFrame) -> Result<PlanConfig, AgriE
     cfg.algorithm = algorithm(&a.algo)?;
     cfg.speed_mps = a.speed;
     cfg.transit_speed_mps = a.transit_speed;
+    cfg.accel_mps2 = a.accel;
     cfg.turn_radius_m = a.turn_radius;
     cfg.clearance_m = a.clearance;
     cfg.angle_deg = a.angle;

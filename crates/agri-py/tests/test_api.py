@@ -107,6 +107,9 @@ def test_options_pass_through() -> None:
     slow = agriplan.plan(SMALL_FIELD, width=5.0, speed=3.0, transit_speed=4.0)
     assert slow.est_time_s > base.est_time_s
     assert slow.path_length_m == pytest.approx(base.path_length_m)
+    sluggish = agriplan.plan(SMALL_FIELD, width=5.0, angle=30.0, accel=0.5)
+    assert sluggish.est_time_s > fixed.est_time_s
+    assert sluggish.path_length_m == pytest.approx(fixed.path_length_m)
     no_headland = agriplan.plan(SMALL_FIELD, width=5.0, headland=0)
     assert no_headland.to_geojson() != base.to_geojson()
     grid = agriplan.plan(SMALL_FIELD, width=5.0, algo="grid", div=3)

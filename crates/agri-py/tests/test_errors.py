@@ -61,6 +61,7 @@ OPTION_CASES: List[Tuple[Dict[str, Any], str]] = [
     ({"width": 500.0}, "width"),  # wider than the field allows
     ({"speed": -1.0}, "speed"),
     ({"transit_speed": 0.0}, "transit-speed"),
+    ({"accel": 0.0}, "accel"),
     ({"turn_radius": -2.0}, "turn-radius"),
     ({"clearance": float("inf")}, "clearance"),
     ({"angle": float("nan")}, "angle"),

@@ -1,17 +1,50 @@
 //! The time model: waypoints with speeds and estimated times.
 //!
 //! Each leg is flown at its kind's speed (spray legs at the spray speed, turns at the spray speed,
-//! transits at the transit speed). Where the heading changes by more than
-//! [`STOP_TURN_DEG`] the aircraft stops and turns on the spot (a hovering aircraft's turn of
-//! radius 0), which costs the braking and acceleration time beyond flying through:
-//! `v_in / (2a) + v_out / (2a)` for an acceleration `a`. Smaller heading changes (polylines that
-//! approximate arcs) are flown through.
+//! transits at the transit speed). At a vertex the aircraft flies through at the corner speed
+//! ([`corner_speed`]): the fastest at which, with its acceleration `a` sideways, it rounds the
+//! bend passing within [`CORNER_DEVIATION_M`] of the vertex. A bend of up to about 10° at 5 m/s
+//! and 2 m/s² is flown at full speed, a reversal from a standstill (a hovering aircraft's turn of
+//! radius 0). Slowing from `v_in` to the corner speed `v_c` and speeding up to `v_out` again cost
+//! `(v_in − v_c)² / (2 a v_in) + (v_out − v_c)² / (2 a v_out)` beyond flying through
+//! ([`corner_s`]); with a full stop that is `v_in / (2a) + v_out / (2a)`. Take-off accelerates
+//! from rest and landing brakes to rest.
+//!
+//! Each corner is costed as if the legs on both sides were long enough to reach full speed, so on
+//! a run of short legs with bends the estimate is on the safe (long) side.
 
 use super::{Segment, SegmentKind, Waypoint};
 use crate::geom::dist;
+use geo::Coord;
 
-/// Heading changes above this make the aircraft stop and turn, degrees.
-pub const STOP_TURN_DEG: f64 = 10.0;
+/// How far from a vertex the aircraft may pass where it flies through a bend, m. At 0.05 m the
+/// corner speed at a 10° bend is 5.1 m/s with 2 m/s² (the old model's threshold: bends of up to
+/// 10° flown through, a stop above).
+pub const CORNER_DEVIATION_M: f64 = 0.05;
+
+/// The corner speed at a bend whose legs' unit headings have the dot product `cos_turn`, with
+/// acceleration `accel` (m/s²): the speed of the circle that touches both legs and passes
+/// [`CORNER_DEVIATION_M`] from the vertex (`v² = a r`, `r = δ h / (1 − h)` with `h` the cosine
+/// of half the heading change), m/s. Infinite on a straight, 0 at a reversal.
+pub fn corner_speed(cos_turn: f64, accel: f64) -> f64 {
+    let c = if cos_turn.is_nan() { -1.0 } else { cos_turn.clamp(-1.0, 1.0) };
+    if c >= 1.0 {
+        return f64::INFINITY;
+    }
+    // h = cos(φ/2) and 1 − h = (1 − c) / (2 (1 + h)), without the cancellation at small φ.
+    let h = ((1.0 + c) / 2.0).sqrt();
+    let r = CORNER_DEVIATION_M * h * 2.0 * (1.0 + h) / (1.0 - c);
+    (accel.max(0.0) * r).sqrt()
+}
+
+/// Time the model adds at a vertex between a leg of unit heading `u1` flown at `v1` and one of
+/// unit heading `u2` flown at `v2` (m/s), beyond flying through at those speeds, s: slowing to
+/// the corner speed (no faster than either leg) and speeding up again at `accel`.
+pub fn corner_s(u1: Coord<f64>, v1: f64, u2: Coord<f64>, v2: f64, accel: f64) -> f64 {
+    let vc = corner_speed(u1.x * u2.x + u1.y * u2.y, accel).min(v1).min(v2).max(0.0);
+    let a2 = 2.0 * accel;
+    (v1 - vc).powi(2) / (a2 * v1) + (v2 - vc).powi(2) / (a2 * v2)
+}
 
 /// Speeds and acceleration of the time model.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -46,30 +79,77 @@ pub fn waypoints(segments: &[Segment], speeds: &Speeds, t0: f64) -> Vec<Waypoint
     }
     let mut out = Vec::with_capacity(legs.len() + 1);
     let mut t = t0;
-    let mut prev: Option<(f64, f64, f64)> = None; // heading (dx, dy) unit and speed of the last leg
+    let mut prev: Option<(Coord<f64>, f64)> = None; // unit heading and speed of the last leg
     for &(a, b, kind, vehicle) in &legs {
         let v = speeds.of(kind).max(1e-3);
         let l = dist(a, b);
-        let (ux, uy) = ((b.x - a.x) / l, (b.y - a.y) / l);
-        // Braking into a stop and accelerating out of it cost v/(2a) each beyond flying through.
+        let u = Coord { x: (b.x - a.x) / l, y: (b.y - a.y) / l };
+        // Take-off accelerates from rest: v/(2a) beyond flying at v.
         let extra = match prev {
             None => v / (2.0 * speeds.accel),
-            Some((px, py, pv)) => {
-                let cos = (px * ux + py * uy).clamp(-1.0, 1.0);
-                if cos.acos().to_degrees() > STOP_TURN_DEG {
-                    pv / (2.0 * speeds.accel) + v / (2.0 * speeds.accel)
-                } else {
-                    0.0
-                }
-            }
+            Some((pu, pv)) => corner_s(pu, pv, u, v, speeds.accel),
         };
         out.push(Waypoint { pos: a, spray: kind == SegmentKind::Spray, speed_mps: v, t_s: t, vehicle, sortie: 0 });
         t += l / v + extra;
-        prev = Some((ux, uy, v));
+        prev = Some((u, v));
     }
-    if let (Some(&(_, b, _, vehicle)), Some((_, _, pv))) = (legs.last(), prev) {
+    if let (Some(&(_, b, _, vehicle)), Some((_, pv))) = (legs.last(), prev) {
         t += pv / (2.0 * speeds.accel);
         out.push(Waypoint { pos: b, spray: false, speed_mps: 0.0, t_s: t, vehicle, sortie: 0 });
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn heading(deg: f64) -> Coord<f64> {
+        Coord { x: deg.to_radians().cos(), y: deg.to_radians().sin() }
+    }
+
+    #[test]
+    fn the_corner_speed_falls_from_infinite_on_a_straight_to_zero_at_a_reversal() {
+        let speeds: Vec<f64> = (0..=180).map(|d| corner_speed(heading(d as f64).x, 2.0)).collect();
+        assert!(speeds[0].is_infinite() && speeds[180] == 0.0);
+        assert!(speeds.windows(2).all(|w| w[1] < w[0]), "{speeds:?}");
+        // The circle touching both legs passes CORNER_DEVIATION_M from the vertex: its radius r
+        // is v²/a, and the vertex lies r / cos(φ/2) from its centre.
+        for d in [3.0_f64, 10.0, 30.0, 90.0, 150.0] {
+            let r = corner_speed(heading(d).x, 2.0).powi(2) / 2.0;
+            let off = r / (d / 2.0).to_radians().cos() - r;
+            assert!((off - CORNER_DEVIATION_M).abs() < 1e-9, "{d}° {off}");
+        }
+        // A 10° bend at 5 m/s and 2 m/s² is flown through at full speed; 11° is not.
+        assert!(corner_speed(heading(10.0).x, 2.0) > 5.0 && corner_speed(heading(11.0).x, 2.0) < 5.0);
+        assert_eq!(corner_speed(f64::NAN, 2.0), 0.0);
+    }
+
+    #[test]
+    fn a_corner_costs_nothing_when_flown_through_and_a_full_stop_at_a_reversal() {
+        let (east, north, west) = (heading(0.0), heading(90.0), heading(180.0));
+        assert_eq!(corner_s(east, 5.0, heading(5.0), 5.0, 2.0), 0.0);
+        assert!((corner_s(east, 5.0, west, 8.0, 2.0) - (5.0 / 4.0 + 8.0 / 4.0)).abs() < 1e-12);
+        // A right angle: nearly the full stop (corner speed 0.69 m/s).
+        let right = corner_s(east, 5.0, north, 5.0, 2.0);
+        assert!(right > 2.0 && right < 2.5, "{right}");
+        // Straight on from 5 to 8 m/s: the acceleration beyond a jump in speed.
+        let faster = corner_s(east, 5.0, east, 8.0, 2.0);
+        assert!((faster - 9.0 / 32.0).abs() < 1e-12, "{faster}");
+        // The cost grows with the bend.
+        let costs: Vec<f64> = (0..=180).step_by(5).map(|d| corner_s(east, 5.0, heading(d as f64), 5.0, 2.0)).collect();
+        assert!(costs.windows(2).all(|w| w[1] >= w[0]), "{costs:?}");
+    }
+
+    #[test]
+    fn waypoint_times_add_the_corner_costs_to_the_legs_at_their_speeds() {
+        use crate::path::{Segment, SegmentKind};
+        let speeds = Speeds { spray: 5.0, transit: 8.0, accel: 2.0 };
+        let pts = vec![Coord { x: 0.0, y: 0.0 }, Coord { x: 100.0, y: 0.0 }, Coord { x: 100.0, y: 50.0 }];
+        let seg = Segment { kind: SegmentKind::Spray, points: pts, vehicle: 0, sortie: 0 };
+        let w = waypoints(&[seg], &speeds, 10.0);
+        let expect = 10.0 + 150.0 / 5.0 + 5.0 / 4.0 + corner_s(heading(0.0), 5.0, heading(90.0), 5.0, 2.0) + 5.0 / 4.0;
+        assert_eq!(w.len(), 3);
+        assert!((w[2].t_s - expect).abs() < 1e-9, "{} {expect}", w[2].t_s);
+    }
 }

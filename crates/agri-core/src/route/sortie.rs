@@ -38,8 +38,8 @@
 //!
 //! A sortie's volume is its spray length × width × rate and must fit the tank. Its flight time
 //! with the plan's time model ([`crate::path::timing`]: every leg at its kind's speed, the
-//! flights out and back at the transit speed, a stop wherever the heading turns by more than
-//! [`crate::path::timing::STOP_TURN_DEG`], from take-off to landing) must fit
+//! flights out and back at the transit speed, the slowing at every bend of
+//! [`crate::path::timing::corner_s`], from take-off to landing) must fit
 //! endurance × (1 − reserve). The flights out and back are the shortest paths in the free space
 //! of the field part they lead to ([`FreeSpace::shortest_path`]: inside the field, the clearance
 //! kept from every obstacle; a refill point outside the field is joined to the field's nearest
@@ -539,8 +539,8 @@ pub fn cut(
 }
 
 /// Cuts `work` with `strategy` and builds its sorties within `limits`. The sum of times of the
-/// cut and the time model's agree to round-off; should a stop decision at a 10° bend still
-/// differ, the cut is made again with the excess kept free.
+/// cut and the time model's agree to round-off; should they still differ, the cut is made again
+/// with the excess kept free.
 fn cut_work(
     work: &Work,
     space: &RefillSpace,

@@ -54,6 +54,7 @@ def plan(
     local: bool = False,
     speed: float = 5.0,
     transit_speed: float = 8.0,
+    accel: float = 2.0,
     turn_radius: float = 0.0,
     clearance: float = 1.0,
     angle: Optional[float] = None,
@@ -88,7 +89,8 @@ def plan(
     `algo` "boustrophedon" or "grid", `vehicles` number of aircraft (1 to 64; they share
     the field in bands and take off staggered so that no two come closer than `separation` m,
     default 10; 0 keeps no separation), `speed` and
-    `transit_speed` (m/s), `turn_radius` (m; 0 stops and turns on the spot), `clearance` from
+    `transit_speed` (m/s), `accel` (m/s²: speeding up, slowing down and cornering in the time
+    model), `turn_radius` (m; 0 stops and turns on the spot), `clearance` from
     obstacles (m), `angle` fixed driving direction (degrees clockwise from north; None searches),
     `direction_cost` "time" or "eq21", `div` the grid planner's accuracy, `headland` passes,
     `home` take-off and landing point every aircraft shares, or `homes` one per aircraft, and
@@ -119,6 +121,7 @@ def plan(
         vehicles=vehicles,
         speed=speed,
         transit_speed=transit_speed,
+        accel=accel,
         turn_radius=turn_radius,
         clearance=clearance,
         angle=angle,

@@ -142,6 +142,7 @@ def plan_geojson(
     vehicles: int = 1,
     speed: float = 5.0,
     transit_speed: float = 8.0,
+    accel: float = 2.0,
     turn_radius: float = 0.0,
     clearance: float = 1.0,
     angle: Optional[float] = None,

@@ -188,8 +188,10 @@ mod tests {
             seg(SegmentKind::Transit, vec![c(0.0, 10.0), c(-50.0, 50.0)]),
         ];
         let p = Profile::build(&segs, frame, speeds, 0.0, 10.0, 1.0);
-        let stops = 5.0 / 4.0;
-        let total = 200.0 / 5.0 + 10.0 / 5.0 + 4.0 * stops + 2.0 * stops;
+        // Take-off and landing, and the two right-angle corners of the turn.
+        let ends = 5.0 / 4.0;
+        let corner = crate::path::timing::corner_s(c(1.0, 0.0), 5.0, c(0.0, 1.0), 5.0, 2.0);
+        let total = 200.0 / 5.0 + 10.0 / 5.0 + 2.0 * corner + 2.0 * ends;
         assert!((p.total() - total).abs() < 1e-9, "{} vs {total}", p.total());
         // Half the turn lies below y = 5.
         let half = p.at(5.0);

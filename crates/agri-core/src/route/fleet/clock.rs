@@ -1,9 +1,9 @@
 //! The time model's clock leg by leg, as [`crate::path::timing::waypoints`] runs it: each leg at
-//! its kind's speed, a stop (braking and accelerating again) where the heading turns by more
-//! than [`STOP_TURN_DEG`], accelerating at take-off and braking at landing.
+//! its kind's speed, slowing to the corner speed and speeding up again at every vertex
+//! ([`corner_s`]), accelerating at take-off and braking at landing.
 
 use crate::geom::dist;
-use crate::path::timing::{Speeds, STOP_TURN_DEG};
+use crate::path::timing::{corner_s, Speeds};
 use crate::path::SegmentKind;
 use geo::Coord;
 
@@ -11,7 +11,7 @@ use geo::Coord;
 pub(super) struct Clock {
     speeds: Speeds,
     /// Unit heading and speed of the last leg flown.
-    prev: Option<(f64, f64, f64)>,
+    prev: Option<(Coord<f64>, f64)>,
 }
 
 impl Clock {
@@ -29,25 +29,18 @@ impl Clock {
         }
         let v = self.speeds.of(kind).max(1e-3);
         let acc = self.speeds.accel;
-        let (ux, uy) = ((b.x - a.x) / l, (b.y - a.y) / l);
+        let u = Coord { x: (b.x - a.x) / l, y: (b.y - a.y) / l };
         let extra = match self.prev {
             None => v / (2.0 * acc),
-            Some((px, py, pv)) => {
-                let cos = (px * ux + py * uy).clamp(-1.0, 1.0);
-                if cos.acos().to_degrees() > STOP_TURN_DEG {
-                    pv / (2.0 * acc) + v / (2.0 * acc)
-                } else {
-                    0.0
-                }
-            }
+            Some((pu, pv)) => corner_s(pu, pv, u, v, acc),
         };
-        self.prev = Some((ux, uy, v));
+        self.prev = Some((u, v));
         extra + l / v
     }
 
     /// Braking to a stop after the last leg, s.
     pub fn land(&self) -> f64 {
-        self.prev.map_or(0.0, |(_, _, v)| v / (2.0 * self.speeds.accel))
+        self.prev.map_or(0.0, |(_, v)| v / (2.0 * self.speeds.accel))
     }
 }
 

@@ -437,12 +437,13 @@ fn rows_a_little_longer_than_a_tank_are_banded_so_that_no_cut_lies_deep() {
 #[test]
 fn with_a_turn_radius_the_turns_folds_and_bands_add_are_flown_without_stopping() {
     // The fold test's field and the band test's, with a 4 m turn radius: every turn the two
-    // orders add is a Dubins path (no bend over the time model's stop angle, leaving and joining
-    // the rows along them), in the free space.
-    use crate::path::timing::STOP_TURN_DEG;
-    let bend_deg = |a: Coord<f64>, b: Coord<f64>| {
+    // orders add is a Dubins path (every bend flown at the full spray speed by the time model,
+    // leaving and joining the rows along them), in the free space.
+    use crate::path::timing::corner_speed;
+    let d = cfg(None, None);
+    let full_speed = |a: Coord<f64>, b: Coord<f64>| {
         let cos = (a.x * b.x + a.y * b.y) / ((a.x.hypot(a.y)) * (b.x.hypot(b.y)));
-        cos.clamp(-1.0, 1.0).acos().to_degrees()
+        corner_speed(cos, d.accel_mps2) >= d.speed_mps
     };
     let dir = |p: &[Coord<f64>], last: bool| {
         let (a, b) = if last { (p[p.len() - 2], p[p.len() - 1]) } else { (p[0], p[1]) };
@@ -465,12 +466,9 @@ fn with_a_turn_radius_the_turns_folds_and_bands_add_are_flown_without_stopping()
                 let p = &t.points;
                 assert!(p.len() > 2, "a straight turn {p:?}");
                 assert!(p.windows(2).all(|w| space.free(w[0], w[1])), "{p:?}");
-                assert!(
-                    p.windows(3).all(|w| bend_deg(dir(&w[..2], true), dir(&w[1..], false)) <= STOP_TURN_DEG),
-                    "{p:?}"
-                );
-                assert!(bend_deg(dir(&order[k - 1].points, true), dir(p, false)) <= STOP_TURN_DEG, "{p:?}");
-                assert!(bend_deg(dir(p, true), dir(&order[k + 1].points, false)) <= STOP_TURN_DEG, "{p:?}");
+                assert!(p.windows(3).all(|w| full_speed(dir(&w[..2], true), dir(&w[1..], false))), "{p:?}");
+                assert!(full_speed(dir(&order[k - 1].points, true), dir(p, false)), "{p:?}");
+                assert!(full_speed(dir(p, true), dir(&order[k + 1].points, false)), "{p:?}");
                 checked += 1;
             }
         }

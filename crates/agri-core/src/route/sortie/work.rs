@@ -3,7 +3,7 @@
 
 use super::{row, Limits, Refill, RefillSpace, CUT_CLEAR_M, JOIN_ANGLE_RAD, LOCAL_WIDTHS, OVERLAP_EPS_M2};
 use crate::geom::{dist, SAME_POINT_M};
-use crate::path::timing::{waypoints, Speeds, STOP_TURN_DEG};
+use crate::path::timing::{corner_s, waypoints, Speeds};
 use crate::path::{Segment, SegmentKind, SortieSummary, Waypoint};
 use geo::Coord;
 use std::rc::Rc;
@@ -60,7 +60,7 @@ impl Route {
             if l > 0.0 {
                 let u = Coord { x: (w[1].x - w[0].x) / l, y: (w[1].y - w[0].y) / l };
                 if !empty {
-                    time += stop(last, v, u, v, accel);
+                    time += corner_s(last, v, u, v, accel);
                 }
                 empty = false;
                 time += l / v;
@@ -81,16 +81,6 @@ pub(super) struct Sortie {
     pub(super) end: Pos,
     pub(super) out: Route,
     pub(super) back: Route,
-}
-
-/// Time the model adds for a stop between two legs (beyond flying through), s.
-pub(super) fn stop(u1: Coord<f64>, v1: f64, u2: Coord<f64>, v2: f64, accel: f64) -> f64 {
-    let cos = (u1.x * u2.x + u1.y * u2.y).clamp(-1.0, 1.0);
-    if cos.acos().to_degrees() > STOP_TURN_DEG {
-        v1 / (2.0 * accel) + v2 / (2.0 * accel)
-    } else {
-        0.0
-    }
 }
 
 /// One aircraft's work, ready for cutting.
@@ -149,7 +139,7 @@ impl Work {
             along[i + 1] = along[i] + l.len;
             if i > 0 {
                 let p = &legs[i - 1];
-                stops[i] = stops[i - 1] + stop(p.u, p.v, l.u, l.v, accel);
+                stops[i] = stops[i - 1] + corner_s(p.u, p.v, l.u, l.v, accel);
             }
         }
         let spray_legs: Vec<usize> = (0..n).filter(|&i| legs[i].kind == SegmentKind::Spray).collect();
@@ -270,7 +260,7 @@ impl Work {
         if out.empty {
             lp.v / (2.0 * self.accel)
         } else {
-            self.vt / (2.0 * self.accel) + out.time + stop(out.last, self.vt, lp.u, lp.v, self.accel)
+            self.vt / (2.0 * self.accel) + out.time + corner_s(out.last, self.vt, lp.u, lp.v, self.accel)
         }
     }
 
@@ -285,7 +275,7 @@ impl Work {
         let tail = if back.empty {
             lq.v / a2
         } else {
-            stop(lq.u, lq.v, back_first, self.vt, self.accel) + back.time + self.vt / a2
+            corner_s(lq.u, lq.v, back_first, self.vt, self.accel) + back.time + self.vt / a2
         };
         self.head(p, out) + body + tail
     }
