@@ -18,7 +18,11 @@
 //! spray point lies beyond a straight flight there and back in the usable endurance must be
 //! refused as out of reach.
 //! Prints the table the README shows (`cargo test --test sorties -- --nocapture`).
-//! The property tests at the end assert the same over random fields and vehicle limits.
+//! The property tests at the end assert the same over random fields and vehicle limits, the
+//! count within one of max(⌈V/tank⌉, ⌈greedy flight time / E⌉) wherever one limit ends every
+//! greedy sortie and on every case refilled on the edge. (Not with the uncut flight time, which
+//! leaves out the flights to and from the edge: in one run of 600 cases, 8 of the 182 refilled
+//! on the edge were 2 to 4 beyond that bound.)
 
 use agri::{public_fields, stem};
 use agri_core::field::{parse_field_geojson, ParseOptions};
@@ -573,7 +577,8 @@ mod random_fields {
             let flown: f64 = rows.iter().map(|r| r.flight_time_s).sum();
             let waits = p.summary.est_time_s - flown - c.refill_s * (rows.len() - 1) as f64;
             prop_assert!(if c.edge { waits > -1e-6 } else { waits.abs() < 1e-6 }, "{waits} s unaccounted for");
-            // Counts: never more than the greedy cut; within one of the bound where one limit binds.
+            // Counts: never more than the greedy cut; within one of the bound where one limit binds,
+            // and refilled on the edge wherever the limits bind.
             let mut g = plan_path(&f, &cfg).unwrap();
             let space = RefillSpace::new(&f, &cfg).unwrap();
             let speeds = Speeds { spray: cfg.speed_mps, transit: cfg.transit_speed_mps, accel: cfg.accel_mps2 };
@@ -583,7 +588,7 @@ mod random_fields {
             let greedy_rows = g.summary.sorties.as_ref().unwrap();
             let needed: f64 = greedy_rows.iter().map(|r| r.flight_time_s).sum();
             let lb = ((uncut.summary.spray_length_m * lim.l_per_m / lim.tank_l).ceil() as usize).max((needed / lim.flight_s).ceil() as usize);
-            if one_limit_binds(greedy_rows, &lim) {
+            if c.edge || one_limit_binds(greedy_rows, &lim) {
                 prop_assert!(n <= lb + 1, "{n} sorties, bound {lb}");
             }
         }

@@ -1,11 +1,12 @@
 //! Turns of a given radius between two poses: the shortest of the four circle-straight-circle
 //! Dubins paths (LSL, RSR, LSR, RSL), sampled as polylines whose heading changes by at most
-//! [`ARC_STEP_DEG`] per vertex, so that the time model flies them without stopping.
+//! [`ARC_STEP_DEG`] per vertex, so that the time model flies them at the full spray speed (its
+//! corner speed at 8° is 6.4 m/s with 2 m/s²; the turn radius is the aircraft's at that speed).
 
 use geo::Coord;
 use std::f64::consts::TAU;
 
-/// Arc sampling step, degrees (below the time model's stop threshold).
+/// Arc sampling step, degrees (a bend the time model flies through at the spray speed).
 pub const ARC_STEP_DEG: f64 = 8.0;
 
 /// A pose: position and heading (radians, counter-clockwise from +x).

@@ -38,7 +38,7 @@ pub(super) struct Gap {
 }
 
 /// A flight between the refill point and a point: the path from the refill point (flown
-/// reversed on the way back), its legs' time at the transit speed plus the stops at its bends
+/// reversed on the way back), its legs' time at the transit speed plus the slowing at its bends
 /// (no take-off or landing), and the direction of its last leg.
 #[derive(Debug, Clone)]
 pub(super) struct Route {
