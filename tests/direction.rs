@@ -19,7 +19,7 @@ fn check_field(file: &std::path::Path, cost: DirectionCost) {
     let chosen = p.angles_deg[0];
     let regions = build(&field, cfg.width_m, cfg.clearance_m).unwrap();
     let (_, swath_region) = headland(&regions.sweepable, cfg.width_m, cfg.headland);
-    let turn_s = cfg.width_m / cfg.speed_mps + 2.0 * cfg.speed_mps / cfg.accel_mps2;
+    let turn_s = agri_core::path::timing::row_turn_s(cfg.width_m, cfg.speed_mps, cfg.accel_mps2);
     let samples: Vec<f64> = (0..360).map(|d| d as f64).collect();
     let sampled = costs(&swath_region, &samples, cost, cfg.width_m, turn_s, 0.0);
     let mine = costs(&swath_region, &[chosen], cost, cfg.width_m, turn_s, 0.0)[0];

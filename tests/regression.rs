@@ -201,18 +201,21 @@ fn legs_outside_the_free_space_crossed_obstacles() {
         Ok(p) => panic!("a plan across the wall: {:?}", invariants::plan_invariants(&field, &p)),
         Err(e) => panic!("expected a planning error, got {e}"),
     }
-    // A home point inside a pole's disc.
+    // A home point inside a pole's disc: since the planner checks its ground points, refused up
+    // front as a bad --home that names the pole (before, the safety net refused the path).
     let pole = r#"{"type":"FeatureCollection","properties":{"crs":"local"},"features":[
       {"type":"Feature","properties":{},"geometry":{"type":"Polygon","coordinates":[[[0,0],[100,0],[100,60],[0,60],[0,0]]]}},
       {"type":"Feature","properties":{"role":"obstacle","radius_m":8},"geometry":{"type":"Point","coordinates":[50,30]}}]}"#;
     let field = field_of(pole);
     let cfg = PlanConfig::new(5.0).with_home(geo::Coord { x: 50.0, y: 30.0 });
-    let e = invariants::plan_invariants(&field, &plan_path(&field, &cfg).expect("a raw path")).unwrap_err();
-    assert!(e.contains("on a leg outside the free space"), "{e}");
-    match plan(&field, &cfg) {
-        Err(AgriError::Planning(m)) => assert!(m.contains("obstacle"), "{m}"),
-        Ok(p) => panic!("a plan from inside the pole: {:?}", invariants::plan_invariants(&field, &p)),
-        Err(e) => panic!("expected a planning error, got {e}"),
+    for result in [plan_path(&field, &cfg), plan(&field, &cfg)] {
+        match result {
+            Err(AgriError::InvalidOptions { option, problem }) => {
+                assert!(option == "home" && problem.contains("inside obstacle feature 1"), "{problem}")
+            }
+            Ok(p) => panic!("a plan from inside the pole: {:?}", invariants::plan_invariants(&field, &p)),
+            Err(e) => panic!("expected a bad --home, got {e}"),
+        }
     }
 }
 
@@ -345,7 +348,8 @@ fn two_aircraft_on_a_three_row_paddock_sprayed_its_row_ends_twice() {
     assert_eq!(rows.len(), 2);
     let grounded = rows.iter().filter(|r| r.spray_length_m == 0.0).count();
     if grounded == 1 {
-        assert_eq!(two.segments.iter().filter(|s| s.vehicle == 0).count(), one.segments.len());
+        let flying = rows.iter().position(|r| r.spray_length_m > 0.0).unwrap() as u32;
+        assert_eq!(two.segments.iter().filter(|s| s.vehicle == flying).count(), one.segments.len());
     } else {
         assert_eq!(grounded, 0);
     }
@@ -422,4 +426,22 @@ fn fleet_loops_8_aircraft_width_50_were_cut_anew_for_every_set_of_cuts() {
     // No obstacle crossed; only the transits from one part to the other leave the field.
     assert_eq!(rep.obstacle_crossings, 0, "{:?}", rep.errors);
     assert!(rep.errors.iter().all(|e| e.contains("(transit,") && e.contains("outside the field")), "{:?}", rep.errors);
+}
+
+/// Fuzz target plan_field (`fuzz/regressions/plan_field/huge_spray_speed_overflowed_the_corner_time.bin`):
+/// with a spray speed of 6.6e299 m/s the cornering time model squared the speed to infinity, and
+/// the waypoint times became infinite. The time of a corner is now computed without the square.
+#[test]
+fn huge_spray_speed_overflowed_the_corner_time() {
+    let field = field_of(
+        r#"{"type":"FeatureCollection","properties":{"crs":"local"},"features":[
+      {"type":"Feature","properties":{},"geometry":{"type":"Polygon","coordinates":[[[0,0],[60,0],[60,40],[0,40],[0,0]]]}}]}"#,
+    );
+    let mut cfg = PlanConfig::new(2.5).with_angle(720.0);
+    cfg.speed_mps = 6.606122603714396e299;
+    let p = plan(&field, &cfg).expect("plans");
+    if let Err(m) = invariants::plan_invariants(&field, &p) {
+        panic!("invariant broken: {m}");
+    }
+    assert!(p.waypoints.iter().all(|w| w.t_s.is_finite()) && p.summary.est_time_s.is_finite());
 }

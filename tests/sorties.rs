@@ -540,7 +540,7 @@ mod random_fields {
                         return Ok(());
                     }
                     // Otherwise only where some spray point is so far that flying there and back
-                    // along the free space, with the four stops of the time model (take-off,
+                    // along the free space, with the four stops of the time model at most (take-off,
                     // arrival, departure, landing), takes most of the flight time: 70 %. (It was
                     // 80 % without the stops until a random case was refused at 75 % + stops:
                     // whether that refusal was needed is not known; the case is in the
@@ -551,6 +551,16 @@ mod random_fields {
                         .map(|&q| agri_core::geom::polyline_length(&space.path(from(q), q))).fold(0.0, f64::max);
                     let stops = 4.0 * cfg.transit_speed_mps / (2.0 * cfg.accel_mps2);
                     prop_assert!(2.0 * far / cfg.transit_speed_mps + stops > 0.7 * lim.flight_s, "{m}: farthest {far:.0} m");
+                    return Ok(());
+                }
+                // A refill point drawn inside an obstacle or its clearance is refused as such.
+                Err(AgriError::InvalidOptions { option, .. }) if option == "refill" => {
+                    let q = refill;
+                    let near = f.obstacles.iter().any(|o| match &o.shape {
+                        ObstacleShape::Circle { centre, radius } => dist(q, *centre) < radius + cfg.clearance_m,
+                        ObstacleShape::Polygon(_) => false,
+                    });
+                    prop_assert!(near, "refill point {q:?} refused");
                     return Ok(());
                 }
                 Err(e) => return Err(TestCaseError::fail(format!("{e}"))),

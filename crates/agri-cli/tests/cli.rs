@@ -196,6 +196,22 @@ fn hole_outside_the_field() {
 }
 
 #[test]
+fn home_or_refill_point_inside_an_obstacle() {
+    // A square (about 680 × 1110 m) with a hole at the middle: a take-off or refill point inside
+    // the hole or within the clearance (1 m) of it is refused naming the option and the obstacle;
+    // 27 m off it plans. (polygon() places unit u at 8.03 + u·1e-5 °E, 52.36 + u·1e-5 °N.)
+    let hole: &[(f64, f64)] = &[(400.0, 400.0), (600.0, 400.0), (600.0, 600.0), (400.0, 600.0), (400.0, 400.0)];
+    let field = polygon(&[SQUARE, hole]);
+    assert_refused(&field, &["--home=8.035,52.365"], &["--home", "inside obstacle", "ring 1"]);
+    // 0.5 m west of the hole's west side (1e-5 ° of longitude is 0.68 m at 52.36 °N).
+    let near = format!("--home={:.9},52.365", 8.034 - 0.5 / 0.68 * 1e-5);
+    assert_refused(&field, &[near.as_str()], &["--home", "m from", "ring 1"]);
+    assert_refused(&field, &["--refill=8.035,52.365", "--tank-l", "10"], &["--refill", "inside obstacle", "ring 1"]);
+    let (code, err, out) = plan_text(&field, &["--home=8.0336,52.365"]);
+    assert!(code == 0 && out, "{err}");
+}
+
+#[test]
 fn overlapping_holes() {
     let a: &[(f64, f64)] = &[(100.0, 100.0), (400.0, 100.0), (400.0, 400.0), (100.0, 400.0), (100.0, 100.0)];
     let b: &[(f64, f64)] = &[(300.0, 300.0), (600.0, 300.0), (600.0, 600.0), (300.0, 600.0), (300.0, 300.0)];

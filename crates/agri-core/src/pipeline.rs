@@ -142,7 +142,7 @@ fn choose_bearing(region: &MultiPolygon<f64>, cfg: &PlanConfig) -> f64 {
     if let Some(a) = cfg.angle_deg {
         return a.rem_euclid(180.0);
     }
-    let turn_s = cfg.width_m / cfg.speed_mps + 2.0 * cfg.speed_mps / cfg.accel_mps2;
+    let turn_s = crate::path::timing::row_turn_s(cfg.width_m, cfg.speed_mps, cfg.accel_mps2);
     let (bs, c) = candidates_and_costs(region, cfg.direction_cost, cfg.width_m, turn_s, 0.0);
     pick(&bs, &c).map(|b| b.0).unwrap_or(0.0)
 }

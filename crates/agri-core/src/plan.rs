@@ -181,6 +181,11 @@ impl PlanConfig {
         positive("speed", self.speed_mps)?;
         positive("transit-speed", self.transit_speed_mps)?;
         positive("accel", self.accel_mps2)?;
+        // Below a hundredth of a m/s² every corner takes minutes; above 100 m/s² (10 g) no
+        // spraying aircraft accelerates.
+        if !(0.01..=100.0).contains(&self.accel_mps2) {
+            return Err(AgriError::option("accel", format!("{} m/s² is outside 0.01 to 100 m/s²", self.accel_mps2)));
+        }
         let non_negative = |name: &str, v: f64| {
             if v.is_finite() && v >= 0.0 {
                 Ok(())
@@ -293,5 +298,53 @@ pub fn plan_path(field: &Field, cfg: &PlanConfig) -> Result<Plan> {
     if cfg.div == 0 || cfg.div > 64 {
         return Err(AgriError::option("div", format!("must be 1 to 64, got {}", cfg.div)));
     }
+    ground_points_clear(field, cfg)?;
     crate::route::fleet::plan_fleet(field, cfg)
+}
+
+/// How far into an obstacle's clearance a take-off or refill point may lie, m: the checker's
+/// tolerance for a line meeting an obstacle ([`crate::check::CheckOptions::DEFAULT`]).
+const GROUND_POINT_TOL_M: f64 = 0.05;
+
+/// Refuses a home (`--home`, one per aircraft or shared) or refill point (`--refill`) inside an
+/// obstacle or within `--clearance` of it: every flight from it would enter the obstacle, which
+/// the planner's safety net would refuse with a message about a path line instead of the point.
+fn ground_points_clear(field: &Field, cfg: &PlanConfig) -> Result<()> {
+    use crate::field::ObstacleShape;
+    use geo::{Contains, Distance, Euclidean, Point};
+    let points = cfg
+        .home
+        .iter()
+        .map(|&h| ("home", h))
+        .chain(cfg.homes.iter().map(|&h| ("home", h)))
+        .chain(cfg.refill.iter().map(|&r| ("refill", r)));
+    for (option, q) in points {
+        for o in &field.obstacles {
+            // Signed distance from the obstacle's outline, negative inside.
+            let d = match &o.shape {
+                ObstacleShape::Circle { centre, radius } => crate::geom::dist(q, *centre) - radius,
+                ObstacleShape::Polygon(poly) => {
+                    let ring = poly.exterior();
+                    let d: f64 = Euclidean.distance(&Point::from(q), ring);
+                    if geo::Polygon::new(ring.clone(), vec![]).contains(&Point::from(q)) {
+                        -d
+                    } else {
+                        d
+                    }
+                }
+            };
+            if d < cfg.clearance_m - GROUND_POINT_TOL_M {
+                let where_ = if d < 0.0 {
+                    "inside".to_string()
+                } else {
+                    format!("{d:.2} m from (the clearance is {} m)", cfg.clearance_m)
+                };
+                return Err(AgriError::option(
+                    option,
+                    format!("the point lies {where_} obstacle {}: choose one clear of every obstacle", o.source),
+                ));
+            }
+        }
+    }
+    Ok(())
 }

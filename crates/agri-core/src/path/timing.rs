@@ -42,8 +42,9 @@ pub fn corner_speed(cos_turn: f64, accel: f64) -> f64 {
 /// the corner speed (no faster than either leg) and speeding up again at `accel`.
 pub fn corner_s(u1: Coord<f64>, v1: f64, u2: Coord<f64>, v2: f64, accel: f64) -> f64 {
     let vc = corner_speed(u1.x * u2.x + u1.y * u2.y, accel).min(v1).min(v2).max(0.0);
-    let a2 = 2.0 * accel;
-    (v1 - vc).powi(2) / (a2 * v1) + (v2 - vc).powi(2) / (a2 * v2)
+    // (v − v_c)² / (2 a v) as (v − v_c) · ((v − v_c) / v) / (2a): no overflow at huge speeds.
+    let ramp = |v: f64| (v - vc) * ((v - vc) / v) / (2.0 * accel);
+    ramp(v1) + ramp(v2)
 }
 
 /// Speeds and acceleration of the time model.
@@ -65,6 +66,13 @@ impl Speeds {
             SegmentKind::Transit => self.transit,
         }
     }
+}
+
+/// Time of a stop-and-turn between two rows `width_m` apart (turn radius 0), s: the sideways leg
+/// at `speed_mps` and its two right-angle corners. The direction search's cost of a turn.
+pub fn row_turn_s(width_m: f64, speed_mps: f64, accel: f64) -> f64 {
+    let (along, across) = (Coord { x: 1.0, y: 0.0 }, Coord { x: 0.0, y: 1.0 });
+    width_m / speed_mps + 2.0 * corner_s(along, speed_mps, across, speed_mps, accel)
 }
 
 /// Waypoints of the segments (every vertex, in order) with estimated times from `t0`.
@@ -126,11 +134,19 @@ mod tests {
     }
 
     #[test]
+    fn a_corner_at_a_huge_speed_costs_a_finite_time() {
+        // Fuzz target plan_field: a spray speed of 6.6e299 m/s squared to infinity.
+        let v = 6.606122603714396e299;
+        let t = corner_s(heading(0.0), v, heading(90.0), v, 2.0);
+        assert!(t.is_finite() && t > 0.0 && (t - v / 2.0).abs() < 1e-6 * t, "{t}");
+    }
+
+    #[test]
     fn a_corner_costs_nothing_when_flown_through_and_a_full_stop_at_a_reversal() {
         let (east, north, west) = (heading(0.0), heading(90.0), heading(180.0));
         assert_eq!(corner_s(east, 5.0, heading(5.0), 5.0, 2.0), 0.0);
         assert!((corner_s(east, 5.0, west, 8.0, 2.0) - (5.0 / 4.0 + 8.0 / 4.0)).abs() < 1e-12);
-        // A right angle: nearly the full stop (corner speed 0.69 m/s).
+        // A right angle: nearly the full stop (corner speed 0.49 m/s).
         let right = corner_s(east, 5.0, north, 5.0, 2.0);
         assert!(right > 2.0 && right < 2.5, "{right}");
         // Straight on from 5 to 8 m/s: the acceleration beyond a jump in speed.

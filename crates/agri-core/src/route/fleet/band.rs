@@ -35,7 +35,7 @@ pub(super) struct Profile {
 impl Profile {
     /// The profile of `segments` (one aircraft's path, local metres) from its first spray line
     /// to its last, over [y0, y1] of `frame` in bins of about `step`: each leg's time (with the
-    /// stop before it) is spread evenly over the heights it crosses.
+    /// corner before it) is spread evenly over the heights it crosses.
     pub fn build(segments: &[Segment], frame: SweepFrame, speeds: Speeds, y0: f64, y1: f64, step: f64) -> Profile {
         let span = (y1 - y0).max(0.0);
         let n = ((span / step.max(1e-9)).ceil() as usize).clamp(1, MAX_BINS);

@@ -20,7 +20,7 @@ impl Clock {
         Clock { speeds, prev: None }
     }
 
-    /// Flies the leg a → b of `kind`: its time with the stop (or take-off) before it, s.
+    /// Flies the leg a → b of `kind`: its time with the corner (or take-off) before it, s.
     /// Zero-length legs cost nothing.
     pub fn leg(&mut self, a: Coord<f64>, b: Coord<f64>, kind: SegmentKind) -> f64 {
         let l = dist(a, b);
