@@ -54,7 +54,7 @@ pub fn run(a: CheckArgs) -> Result<ExitCode> {
         println!("{}", serde_json::to_string(&v)?);
     } else {
         println!(
-            "coverage {:.3} %, overlap {:.3} %, outside {:.3} %, path {:.1} m (spray {:.1}, turn {:.1}, transit {:.1}), obstacle crossings {}, outside field {:.2} m",
+            "coverage {:.3} %, overlap {:.3} %, outside {:.3} %, path {:.1} m (spray {:.1}, turn {:.1}, transit {:.1}), obstacle crossings {}, outside field {:.2} m{}",
             rep.coverage_pct,
             rep.overlap_pct,
             rep.outside_spray_pct,
@@ -63,7 +63,12 @@ pub fn run(a: CheckArgs) -> Result<ExitCode> {
             rep.turn_length_m,
             rep.transit_length_m,
             rep.obstacle_crossings,
-            rep.outside_field_path_m
+            rep.outside_field_path_m,
+            if rep.ground_legs_outside_m > 0.0 {
+                format!(" ({:.2} m of it to and from take-off and landing points off the field)", rep.ground_legs_outside_m)
+            } else {
+                String::new()
+            }
         );
         if let Some(d) = separation {
             let inter = rep.inter_vehicle_overlap_pct.unwrap_or(0.0);

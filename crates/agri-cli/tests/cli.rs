@@ -139,6 +139,28 @@ fn a_slower_accel_lengthens_the_time_not_the_path() {
 }
 
 #[test]
+fn a_home_beside_the_field_is_no_error_for_check() {
+    // A home about 100 m south-west of the field: the flights to and from it leave the field, and
+    // check reports them as such, with exit 0; its JSON has the same length in both figures.
+    let dir = tempfile::tempdir().unwrap();
+    let (field, out) = (fields().join("fiboa_at_withhole_4p0ha.geojson"), dir.path().join("plan.geojson"));
+    let o =
+        Command::new(bin()).arg("plan").arg(&field).arg("--home=15.0460,48.2672").arg("-o").arg(&out).output().unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let c = Command::new(bin()).arg("check").arg(&field).arg(&out).output().unwrap();
+    let text = String::from_utf8_lossy(&c.stdout);
+    assert!(c.status.success(), "{text}");
+    assert!(
+        text.contains("of it to and from take-off and landing points off the field") && !text.contains("error"),
+        "{text}"
+    );
+    let c = Command::new(bin()).arg("check").arg(&field).arg(&out).arg("--json").output().unwrap();
+    let r: serde_json::Value = serde_json::from_slice(&c.stdout).unwrap();
+    let (all, ground) = (r["outside_field_path_m"].as_f64().unwrap(), r["ground_legs_outside_m"].as_f64().unwrap());
+    assert!(all > 150.0 && (all - ground).abs() < 1e-6, "{r}");
+}
+
+#[test]
 fn same_input_same_bytes() {
     let run = || {
         let dir = tempfile::tempdir().unwrap();

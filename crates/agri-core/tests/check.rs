@@ -176,6 +176,30 @@ fn hole_left_in_the_boundary_is_an_obstacle() {
 }
 
 #[test]
+fn flights_from_and_to_a_home_off_the_field_are_measured_but_no_error() {
+    // A home 50 m west of the square's south-west corner: the transits from it to the first
+    // swath and back from the last swath's end each run 50 m outside, less the 0.01 m tolerance.
+    let mut lines = vec![transit(&[(-50.0, 0.0), (0.0, 0.0), (2.5, 0.0)])];
+    lines.extend(boustrophedon());
+    lines.push(transit(&[(97.5, 0.0), (0.0, 0.0), (-50.0, 0.0)]));
+    let r = run(&square(), &lines);
+    assert!(close(r.outside_field_path_m, 2.0 * 49.99, 1e-4), "{r:?}");
+    assert!(close(r.ground_legs_outside_m, r.outside_field_path_m, 1e-9), "{r:?}");
+    assert!(r.errors.is_empty(), "{:?}", r.errors);
+    // A transit that leaves the field between two points inside it is an error, beside the legs
+    // from the ground (9.99 + 95 + 9.99 m); so is a turn that starts outside (only transits take
+    // off and land).
+    lines.push(transit(&[(97.5, 0.0), (97.5, -10.0), (2.5, -10.0), (2.5, 0.0)]));
+    lines.push(pl(SegmentKind::Turn, 0, &[(-5.0, 50.0), (2.5, 50.0)], None));
+    let r = run(&square(), &lines);
+    assert!(close(r.ground_legs_outside_m, 2.0 * 49.99, 1e-4), "{r:?}");
+    assert!(close(r.outside_field_path_m, 2.0 * 49.99 + 114.98 + 4.99, 1e-3), "{r:?}");
+    assert_eq!(r.errors.len(), 2, "{:?}", r.errors);
+    assert!(r.errors[0].contains("(transit, vehicle 0) runs 114.98 m outside"), "{:?}", r.errors);
+    assert!(r.errors[1].contains("(turn, vehicle 0) runs 4.99 m outside"), "{:?}", r.errors);
+}
+
+#[test]
 fn turn_leaving_the_field_is_measured() {
     let mut lines = boustrophedon();
     // Replace the last turn by a loop 3 m above the top edge: 3 + 5 + 3 m, less 2 × 0.01 m tolerance.

@@ -251,7 +251,9 @@ impl PyPlan {
 
     /// Runs the independent checker (as `agri-cli check`) on the plan's lines and waypoints and
     /// returns its report as a dict: coverage_pct, overlap_pct, outside_spray_pct, lengths by
-    /// kind, min_obstacle_distance_m, obstacle_crossings, outside_field_path_m, vehicles,
+    /// kind, min_obstacle_distance_m, obstacle_crossings, outside_field_path_m (with
+    /// ground_legs_outside_m, the part of it flown to and from a home or refill point off the
+    /// field, which is no error), vehicles,
     /// min_separation_m (the closest two aircraft come while both are airborne, sampled from the
     /// waypoint times as `agri-cli check` samples them; None unless two fly at once), errors (a
     /// list of strings; empty for a good plan), ...  `clearance` is the distance the path must

@@ -144,6 +144,11 @@ pub struct CheckReport {
     pub obstacle_crossings: usize,
     /// Length of path outside the field's outer boundary (beyond the tolerance), m.
     pub outside_field_path_m: f64,
+    /// The part of `outside_field_path_m` on the flights to and from take-off and landing points
+    /// off the field, m: the first leg of a transit line that starts outside the field and the
+    /// last leg of one that ends outside (the flight from and to a home or refill point beside
+    /// the field). It is not an error; the rest of `outside_field_path_m` is.
+    pub ground_legs_outside_m: f64,
     /// Number of vehicles seen.
     pub vehicles: usize,
     /// Pairwise overlap of different vehicles' sprayed areas over sprayable, %.

@@ -30,14 +30,16 @@ const OUTSIDE_NOISE_M: f64 = 1e-6;
 /// - `obstacle_crossings`: lines (any kind) that meet the union of the obstacles inflated by
 ///   `clearance_m` and then shrunk by `tol_obstacle_m`.
 /// - `outside_field_path_m`: length of the lines outside the field's parts widened by
-///   `tol_boundary_m`.
+///   `tol_boundary_m`; `ground_legs_outside_m` the part of it on a transit line's first leg where
+///   the line starts outside the widened field, and on its last leg where it ends outside: the
+///   flights from and to a take-off or landing point off the field, which are not errors.
 /// - `min_obstacle_distance_m`: smallest distance from a line to an obstacle (a Circle's exact
 ///   disc: distance to the centre minus the radius), 0 when a line enters one.
 /// - `inter_vehicle_overlap_pct`: with spray lines of several vehicles, Σ over pairs of vehicles
 ///   of area(sprayed by one ∩ sprayed by the other) / A · 100.
 ///
 /// `errors` gets one line for each line crossing an obstacle (naming the obstacles' sources), each
-/// line leaving the field (with the length outside), each spray line without a usable width, each
+/// line leaving the field (with the length outside, beyond its legs to and from the ground), each spray line without a usable width, each
 /// line with a non-finite or out-of-range coordinate, and an empty sprayable area.
 ///
 /// Degenerate lines are measured, not rejected: repeated consecutive vertices are dropped; a line
@@ -106,8 +108,17 @@ pub fn check(field: &Field, lines: &[PathLine], opts: &CheckOptions) -> Result<C
         }
         let out = outside_length(&region, &ls, bbox, len);
         r.outside_field_path_m += out;
-        if out > OUTSIDE_NOISE_M {
-            r.errors.push(format!("{label} runs {out:.2} m outside the field"));
+        // Only lines that leave the field pay for the tests of their ends.
+        let ground = if pl.kind == SegmentKind::Transit && out > OUTSIDE_NOISE_M {
+            ground_legs_outside(&region, &ls)
+        } else {
+            0.0
+        };
+        r.ground_legs_outside_m += ground;
+        if out - ground > OUTSIDE_NOISE_M {
+            let beyond =
+                if ground > 0.0 { format!(" (beyond {ground:.2} m to or from the ground)") } else { String::new() };
+            r.errors.push(format!("{label} runs {:.2} m outside the field{beyond}", out - ground));
         }
         r.min_obstacle_distance_m = obstacle_distance(&region, &ls, bbox, r.min_obstacle_distance_m);
     }
@@ -233,6 +244,29 @@ fn outside_length(region: &Region, ls: &LineString<f64>, bbox: Rect<f64>, len: f
     let mls = MultiLineString(vec![ls.clone()]);
     let out = region.field_tol.clip(&mls, true);
     Euclidean.length(&out)
+}
+
+/// Length outside the widened field of the first leg of `ls` when `ls` starts outside it, plus
+/// that of its last leg when it ends outside (a two-point line counted once): the legs from and
+/// to a take-off or landing point off the field.
+fn ground_legs_outside(region: &Region, ls: &LineString<f64>) -> f64 {
+    let pts = &ls.0;
+    let n = pts.len();
+    if n < 2 {
+        return 0.0;
+    }
+    let off = |c: &geo::Coord<f64>| !region.field_tol.intersects(c);
+    let leg = |a: geo::Coord<f64>, b: geo::Coord<f64>| {
+        let l = LineString::new(vec![a, b]);
+        let len = Euclidean.length(&l);
+        l.bounding_rect().map_or(0.0, |bb| outside_length(region, &l, bb, len))
+    };
+    let (first, last) = (off(&pts[0]), off(&pts[n - 1]));
+    let mut s = if first { leg(pts[0], pts[1]) } else { 0.0 };
+    if last && !(first && n == 2) {
+        s += leg(pts[n - 2], pts[n - 1]);
+    }
+    s
 }
 
 /// Σ over pairs of vehicles of the area both sprayed, m².
