@@ -159,6 +159,16 @@ def test_check(small: agriplan.Plan) -> None:
     assert small.check(clearance=50.0)["obstacle_crossings"] > 0, "the checker can fail"
 
 
+def test_check_a_home_beside_the_field() -> None:
+    # A home about 100 m off the 4 ha sample field: the flights to and from it leave the field,
+    # reported apart and not as errors (as `agri-cli check` does).
+    field = SMALL_FIELD.parent / "fiboa_at_withhole_4p0ha.geojson"
+    rep = agriplan.plan(field, width=5.0, home=(15.0460, 48.2672)).check()
+    assert rep["errors"] == []
+    assert rep["outside_field_path_m"] > 150.0
+    assert rep["ground_legs_outside_m"] == pytest.approx(rep["outside_field_path_m"])
+
+
 def test_missions(small: agriplan.Plan) -> None:
     n = small.waypoints.shape[0]
     qgc = json.loads(small.mission())
