@@ -319,14 +319,14 @@ fn ground_points_clear(field: &Field, cfg: &PlanConfig) -> Result<()> {
         .chain(cfg.homes.iter().map(|&h| ("home", h)))
         .chain(cfg.refill.iter().map(|&r| ("refill", r)));
     for (option, q) in points {
+        let p = Point::from(q);
         for o in &field.obstacles {
-            // Signed distance from the obstacle's outline, negative inside.
+            // Signed distance from the obstacle's outline (its exterior ring), negative inside.
             let d = match &o.shape {
                 ObstacleShape::Circle { centre, radius } => crate::geom::dist(q, *centre) - radius,
                 ObstacleShape::Polygon(poly) => {
-                    let ring = poly.exterior();
-                    let d: f64 = Euclidean.distance(&Point::from(q), ring);
-                    if geo::Polygon::new(ring.clone(), vec![]).contains(&Point::from(q)) {
+                    let d: f64 = Euclidean.distance(&p, poly.exterior());
+                    if crate::geom::exterior_only(poly).contains(&p) {
                         -d
                     } else {
                         d

@@ -39,8 +39,9 @@ const OUTSIDE_NOISE_M: f64 = 1e-6;
 ///   of area(sprayed by one ∩ sprayed by the other) / A · 100.
 ///
 /// `errors` gets one line for each line crossing an obstacle (naming the obstacles' sources), each
-/// line leaving the field (with the length outside, beyond its legs to and from the ground), each spray line without a usable width, each
-/// line with a non-finite or out-of-range coordinate, and an empty sprayable area.
+/// line leaving the field (with the length outside, beyond its legs to and from the ground), each
+/// spray line without a usable width, each line with a non-finite or out-of-range coordinate, and
+/// an empty sprayable area.
 ///
 /// Degenerate lines are measured, not rejected: repeated consecutive vertices are dropped; a line
 /// left with fewer than two vertices is counted by kind but flies and sprays nothing; a line with

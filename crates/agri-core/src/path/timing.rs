@@ -75,6 +75,46 @@ pub fn row_turn_s(width_m: f64, speed_mps: f64, accel: f64) -> f64 {
     width_m / speed_mps + 2.0 * corner_s(along, speed_mps, across, speed_mps, accel)
 }
 
+/// The time model's clock, leg by leg: each leg at its kind's speed, the corner before it
+/// ([`corner_s`]), accelerating at take-off and braking at landing. [`waypoints`] runs it, and
+/// the fleet's time profile runs it over one aircraft's path.
+pub struct Clock {
+    speeds: Speeds,
+    /// Unit heading and speed of the last leg flown.
+    prev: Option<(Coord<f64>, f64)>,
+}
+
+impl Clock {
+    /// A clock at rest.
+    pub fn new(speeds: Speeds) -> Self {
+        Clock { speeds, prev: None }
+    }
+
+    /// Flies the leg a → b of `kind`: its time with the corner (or take-off) before it, s.
+    /// Zero-length legs cost nothing.
+    pub fn leg(&mut self, a: Coord<f64>, b: Coord<f64>, kind: SegmentKind) -> f64 {
+        let l = dist(a, b);
+        if l <= 0.0 {
+            return 0.0;
+        }
+        let v = self.speeds.of(kind).max(1e-3);
+        let acc = self.speeds.accel;
+        let u = Coord { x: (b.x - a.x) / l, y: (b.y - a.y) / l };
+        // Take-off accelerates from rest: v/(2a) beyond flying at v.
+        let extra = match self.prev {
+            None => v / (2.0 * acc),
+            Some((pu, pv)) => corner_s(pu, pv, u, v, acc),
+        };
+        self.prev = Some((u, v));
+        extra + l / v
+    }
+
+    /// Braking to a stop after the last leg, s.
+    pub fn land(&self) -> f64 {
+        self.prev.map_or(0.0, |(_, v)| v / (2.0 * self.speeds.accel))
+    }
+}
+
 /// Waypoints of the segments (every vertex, in order) with estimated times from `t0`.
 pub fn waypoints(segments: &[Segment], speeds: &Speeds, t0: f64) -> Vec<Waypoint> {
     let mut legs: Vec<(geo::Coord<f64>, geo::Coord<f64>, SegmentKind, u32)> = Vec::new();
@@ -87,22 +127,14 @@ pub fn waypoints(segments: &[Segment], speeds: &Speeds, t0: f64) -> Vec<Waypoint
     }
     let mut out = Vec::with_capacity(legs.len() + 1);
     let mut t = t0;
-    let mut prev: Option<(Coord<f64>, f64)> = None; // unit heading and speed of the last leg
+    let mut clock = Clock::new(*speeds);
     for &(a, b, kind, vehicle) in &legs {
         let v = speeds.of(kind).max(1e-3);
-        let l = dist(a, b);
-        let u = Coord { x: (b.x - a.x) / l, y: (b.y - a.y) / l };
-        // Take-off accelerates from rest: v/(2a) beyond flying at v.
-        let extra = match prev {
-            None => v / (2.0 * speeds.accel),
-            Some((pu, pv)) => corner_s(pu, pv, u, v, speeds.accel),
-        };
         out.push(Waypoint { pos: a, spray: kind == SegmentKind::Spray, speed_mps: v, t_s: t, vehicle, sortie: 0 });
-        t += l / v + extra;
-        prev = Some((u, v));
+        t += clock.leg(a, b, kind);
     }
-    if let (Some(&(_, b, _, vehicle)), Some((_, pv))) = (legs.last(), prev) {
-        t += pv / (2.0 * speeds.accel);
+    if let Some(&(_, b, _, vehicle)) = legs.last() {
+        t += clock.land();
         out.push(Waypoint { pos: b, spray: false, speed_mps: 0.0, t_s: t, vehicle, sortie: 0 });
     }
     out
@@ -167,5 +199,29 @@ mod tests {
         let expect = 10.0 + 150.0 / 5.0 + 5.0 / 4.0 + corner_s(heading(0.0), 5.0, heading(90.0), 5.0, 2.0) + 5.0 / 4.0;
         assert_eq!(w.len(), 3);
         assert!((w[2].t_s - expect).abs() < 1e-9, "{} {expect}", w[2].t_s);
+    }
+
+    #[test]
+    fn the_clock_keeps_the_time_models_time() {
+        let speeds = Speeds { spray: 5.0, transit: 8.0, accel: 2.0 };
+        let c = |x: f64, y: f64| Coord { x, y };
+        let seg = |kind, pts: Vec<Coord<f64>>| Segment { kind, vehicle: 0, sortie: 0, points: pts };
+        let segs = vec![
+            seg(SegmentKind::Transit, vec![c(-30.0, -10.0), c(0.0, 0.0)]),
+            seg(SegmentKind::Spray, vec![c(0.0, 0.0), c(100.0, 0.0), c(100.0, 0.5)]),
+            seg(SegmentKind::Turn, vec![c(100.0, 0.5), c(100.0, 5.0)]),
+            seg(SegmentKind::Spray, vec![c(100.0, 5.0), c(0.0, 5.0)]),
+        ];
+        let mut clock = Clock::new(speeds);
+        let mut t = 0.0;
+        for s in &segs {
+            for w in s.points.windows(2) {
+                t += clock.leg(w[0], w[1], s.kind);
+            }
+        }
+        t += clock.land();
+        let wps = waypoints(&segs, &speeds, 0.0);
+        let end = wps.last().map_or(f64::NAN, |w| w.t_s);
+        assert!((t - end).abs() < 1e-9, "{t} vs {end}");
     }
 }

@@ -95,8 +95,8 @@ pub use pieces::line_pieces;
 
 /// A cut inside a spray line keeps this far from the line's vertices, m: the pieces then have no
 /// leg shorter than 1 cm (whose heading, computed from nearly equal points, could be anything and
-/// cost the time model a corner), and no cut falls on a bend, where splitting the line would drop the
-/// round join of its strip. From a bend of angle θ it keeps (w/2)·tan(θ/2) more: that far the
+/// cost the time model a corner), and no cut falls on a bend, where splitting the line would drop
+/// the round join of its strip. From a bend of angle θ it keeps (w/2)·tan(θ/2) more: that far the
 /// strips of the two legs overlap on the inner side, which the checker counts once inside one
 /// line but as overlap between two.
 pub const CUT_CLEAR_M: f64 = 0.01;

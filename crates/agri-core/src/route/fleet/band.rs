@@ -7,8 +7,8 @@
 //! band's share of that time plus the band's overhead (transits from and to home, take-off
 //! delay, and what its own route costs beyond the profile's estimate) comes out equal.
 
-use super::clock::Clock;
 use crate::geom::{clamp_soft, SweepFrame};
+use crate::path::timing::Clock;
 use crate::path::timing::Speeds;
 use crate::path::{Segment, SegmentKind};
 use crate::pipeline::PartSpace;

@@ -65,7 +65,6 @@
 mod balance;
 mod band;
 mod chain;
-mod clock;
 mod loops;
 mod own;
 mod quad;
