@@ -11,9 +11,9 @@
 
 mod common;
 
-use agri::{public_fields, stem};
 use agri_core::field::{parse_field_geojson, ParseOptions};
-use agri_core::plan::{plan, plan_path, PlanConfig};
+use agri_core::{plan, plan_path, PlanConfig};
+use agri_testkit::{public_fields, stem};
 use common::{bench_mode, median, thread_cpu_time, vertex_count};
 use std::hint::black_box;
 use std::path::PathBuf;

@@ -8,10 +8,10 @@
 
 mod common;
 
-use agri::fields_dir;
 use agri_core::field::{parse_field_geojson, ParseOptions};
-use agri_core::plan::{plan, plan_path, Algorithm, PlanConfig};
-use agri_core::route::sortie::cut_plan;
+use agri_core::stages::route::sortie::cut_plan;
+use agri_core::{plan, plan_path, Algorithm, PlanConfig};
+use agri_testkit::fields_dir;
 use common::CpuTime;
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 use std::hint::black_box;
@@ -72,11 +72,12 @@ fn whole_plans(c: &mut Criterion<CpuTime>) {
         let mut cfg = PlanConfig::new(5.0);
         cfg.tank_l = Some(20.0);
         cfg.endurance_min = Some(12.0);
-        cfg.refill_edge = true;
+        cfg.refill = agri_core::Refill::EDGE;
         g.bench_with_input(BenchmarkId::from_parameter(label), &field, |b, f| {
             b.iter(|| {
                 let mut p = plan_path(black_box(f), &cfg).unwrap();
-                cut_plan(&mut p, f, &cfg).unwrap();
+                let parts = agri_core::stages::region::parts(f, cfg.width_m, cfg.clearance_m).unwrap();
+                cut_plan(&mut p, &parts, &cfg).unwrap();
                 p
             })
         });

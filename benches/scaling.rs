@@ -12,7 +12,7 @@
 mod common;
 
 use agri_core::field::Field;
-use agri_core::plan::{plan_path, PlanConfig};
+use agri_core::{plan_path, PlanConfig};
 use common::{
     bench_mode, fit_exponent, holes_field, median, stage_times, thread_cpu_time, vertex_count, wavy_field, STAGES,
 };

@@ -15,12 +15,12 @@
 
 mod common;
 
-use agri_core::decomp::decompose;
-use agri_core::headland::headland;
-use agri_core::plan::{plan_path, PlanConfig};
-use agri_core::region::build as build_regions;
-use agri_core::route::transit::FreeSpace;
-use agri_core::swath::{build_rows, chain_rows};
+use agri_core::stages::decomp::decompose;
+use agri_core::stages::headland::headland;
+use agri_core::stages::region::build as build_regions;
+use agri_core::stages::route::transit::FreeSpace;
+use agri_core::stages::swath::{build_rows, chain_rows};
+use agri_core::{plan_path, PlanConfig};
 use common::{direction, first_part, load, prepare, route, CpuTime, Prepared, STAGE_FIELDS};
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 use std::hint::black_box;

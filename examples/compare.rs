@@ -2,12 +2,12 @@
 //! direction cost (time vs eq. 21), headland passes (0, 1, 2), grid (Div 1, 2, 4) against
 //! boustrophedon. Run: `cargo run --release --example compare`.
 
-use agri::{public_fields, stem};
 use agri_core::check::{check, CheckOptions};
 use agri_core::field::{parse_field_geojson, Field, ParseOptions};
-use agri_core::plan::{plan_path, Algorithm, PlanConfig};
-use agri_core::summary::{fill, path_lines};
-use agri_core::swath::direction::DirectionCost;
+use agri_core::stages::summary::{fill, path_lines};
+use agri_core::stages::swath::direction::DirectionCost;
+use agri_core::{plan_path, Algorithm, PlanConfig};
+use agri_testkit::{public_fields, stem};
 
 struct Row {
     coverage: f64,

@@ -11,10 +11,10 @@
 mod invariants;
 
 use agri_core::field::{parse_field_geojson, ParseOptions};
-use agri_core::plan::{plan, Algorithm, PlanConfig};
 use agri_core::AgriError;
+use agri_core::{plan, Algorithm, PlanConfig};
 use serde_json::Value;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::sync::mpsc;
 use std::time::Duration;
 
@@ -23,7 +23,7 @@ use std::time::Duration;
 const TIME_BOUND: Duration = Duration::from_secs(120);
 
 fn dir() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/bad_inputs")
+    agri_testkit::repo_root().join("tests/bad_inputs")
 }
 
 /// The kind of a core error, as the manifest spells it.
@@ -54,8 +54,8 @@ fn apply(cfg: &mut PlanConfig, options: &serde_json::Map<String, Value>) -> Resu
             "clearance" => cfg.clearance_m = num()?,
             "headland" => cfg.headland = int()? as u32,
             "div" => cfg.div = int()? as u32,
-            "max-rows" => cfg.max_rows = int()? as usize,
-            "max-vertices" => cfg.max_vertices = int()? as usize,
+            "max-rows" => cfg.limits.max_rows = int()? as usize,
+            "max-vertices" => cfg.limits.max_vertices = int()? as usize,
             "algo" => cfg.algorithm = if s == "grid" { Algorithm::Grid } else { Algorithm::Boustrophedon },
             other => return Err(format!("unknown option {other}")),
         }

@@ -1,12 +1,12 @@
 //! The chosen driving direction is no worse, by its cost, than any of 360 sampled directions,
 //! for both costs (estimated time, the default, and the paper's eq. 21), on real fields.
 
-use agri::{fields_dir, public_fields, stem};
 use agri_core::field::{parse_field_geojson, ParseOptions};
-use agri_core::headland::headland;
-use agri_core::plan::{plan_path, PlanConfig};
-use agri_core::region::build;
-use agri_core::swath::direction::{costs, DirectionCost};
+use agri_core::stages::headland::headland;
+use agri_core::stages::region::build;
+use agri_core::stages::swath::direction::{costs, DirectionCost};
+use agri_core::{plan_path, PlanConfig};
+use agri_testkit::{fields_dir, public_fields, stem};
 
 fn check_field(file: &std::path::Path, cost: DirectionCost) {
     let text = std::fs::read_to_string(file).unwrap();
@@ -19,7 +19,7 @@ fn check_field(file: &std::path::Path, cost: DirectionCost) {
     let chosen = p.angles_deg[0];
     let regions = build(&field, cfg.width_m, cfg.clearance_m).unwrap();
     let (_, swath_region) = headland(&regions.sweepable, cfg.width_m, cfg.headland);
-    let turn_s = agri_core::path::timing::row_turn_s(cfg.width_m, cfg.speed_mps, cfg.accel_mps2);
+    let turn_s = agri_core::stages::path::timing::row_turn_s(cfg.width_m, cfg.speed_mps, cfg.accel_mps2);
     let samples: Vec<f64> = (0..360).map(|d| d as f64).collect();
     let sampled = costs(&swath_region, &samples, cost, cfg.width_m, turn_s, 0.0);
     let mine = costs(&swath_region, &[chosen], cost, cfg.width_m, turn_s, 0.0)[0];

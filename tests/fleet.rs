@@ -8,12 +8,12 @@
 //! median makespan within 10 % of the lower bound. A third test cuts fleet plans into sorties.
 //! Prints the tables the README shows (`cargo test --test fleet -- --nocapture --test-threads 1`).
 
-use agri::{public_fields, stem};
 use agri_core::check::{check, min_separation, CheckOptions, DEFAULT_SEPARATION_DT_S};
 use agri_core::field::{parse_field_geojson, ParseOptions};
 use agri_core::io::plan_geojson::plan_to_geojson;
 use agri_core::io::plan_in::parse_plan_geojson;
-use agri_core::plan::{plan, PlanConfig};
+use agri_core::{plan, Homes, PlanConfig};
+use agri_testkit::{public_fields, stem};
 
 /// Largest overlap between aircraft, % of the sprayable area (the bound).
 const MAX_INTER_OVERLAP_PCT: f64 = 0.1;
@@ -47,7 +47,7 @@ fn run(with_home: bool) -> Vec<String> {
         let input = parse_field_geojson(&text, &ParseOptions::default()).unwrap_or_else(|e| panic!("{name}: {e}"));
         let home = with_home.then(|| input.field.boundary.0[0].exterior().0[0]);
         let mut one_cfg = PlanConfig::new(5.0);
-        one_cfg.home = home;
+        one_cfg.homes = home.map_or(Homes::None, Homes::Shared);
         let one = plan(&input.field, &one_cfg).unwrap_or_else(|e| panic!("{name}: {e}"));
         let mut cells = Vec::new();
         let mut closest = f64::INFINITY;
@@ -55,7 +55,7 @@ fn run(with_home: bool) -> Vec<String> {
         let mut worst_cov = f64::INFINITY;
         for k in 2..=4u32 {
             let mut cfg = PlanConfig::new(5.0).with_vehicles(k);
-            cfg.home = home;
+            cfg.homes = home.map_or(Homes::None, Homes::Shared);
             let p = plan(&input.field, &cfg).unwrap_or_else(|e| panic!("{name} K={k}: {e}"));
             let label = format!("{name} K={k} ({mode})");
             let file = serde_json::to_string(&plan_to_geojson(&p, &input.frame)).unwrap();
@@ -165,15 +165,15 @@ fn sorties_per_aircraft_keep_the_separation() {
         let home = input.field.boundary.0[0].exterior().0[0];
         for k in [2u32, 3] {
             let mut cfg = PlanConfig::new(5.0).with_vehicles(k);
-            cfg.home = Some(home);
+            cfg.homes = Homes::Shared(home);
             let free = plan(&input.field, &cfg).unwrap();
             cfg.tank_l = Some(10.0);
             cfg.endurance_min = Some(6.0);
             cfg.refill_s = 60.0;
             let p = plan(&input.field, &cfg).unwrap_or_else(|e| panic!("{name} K={k}: {e}"));
             let rows = p.summary.sorties.as_ref().unwrap();
-            let limits = agri_core::route::sortie::Limits::from_config(&cfg).unwrap();
-            assert!(agri_core::route::sortie::within_limits(rows, &limits), "{name} K={k}: {rows:?}");
+            let limits = agri_core::stages::route::sortie::Limits::from_config(&cfg).unwrap();
+            assert!(agri_core::stages::route::sortie::within_limits(rows, &limits), "{name} K={k}: {rows:?}");
             for v in 0..k {
                 assert!(rows.iter().any(|r| r.vehicle == v), "{name} K={k}: vehicle {v} has no sortie");
             }

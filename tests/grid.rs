@@ -1,7 +1,7 @@
 //! The grid planner's discriminant filter against a library's polygon offset: for random convex
 //! cells at random rotations, it keeps exactly the grid points inside the cell inset by R/2.
 
-use agri_core::swath::grid::discriminant_keep;
+use agri_core::stages::swath::grid::discriminant_keep;
 use geo::{Buffer, ConvexHull, Coord, Distance, Euclidean, LineString, MultiPoint, Point, Polygon};
 use geo::{Contains, Rotate};
 use proptest::prelude::*;

@@ -7,11 +7,11 @@
 //! stays in the field; coverage above a stated bound; the same input gives the same bytes; a
 //! rotated field gives the same swath count and lengths.
 
+use agri_core::check::path_lines;
 use agri_core::check::{check, CheckOptions};
 use agri_core::field::{Field, LocalFrame, Obstacle, ObstacleShape};
 use agri_core::io::plan_geojson::plan_to_geojson;
-use agri_core::plan::{plan, Algorithm, PlanConfig};
-use agri_core::summary::path_lines;
+use agri_core::{plan, Algorithm, PlanConfig};
 use geo::{Area, BooleanOps, Coord, LineString, MultiPolygon, Polygon};
 use proptest::prelude::*;
 
@@ -25,8 +25,9 @@ const MIN_SHARE_OF_REACHABLE: f64 = 0.95;
 /// Spikes and necks narrower than `w` are not in it. The old bound, 85 % of the whole region,
 /// failed on a spiky star whose opening is only 85.5 % of it (regressions file).
 fn reachable_pct(field: &agri_core::field::Field, w: f64, clearance: f64) -> f64 {
-    let Ok(regions) = agri_core::region::build(field, w, clearance) else { return 0.0 };
-    let open = agri_core::region::offset(&agri_core::region::offset(&regions.sprayable, -w / 2.0), w / 2.0);
+    let Ok(regions) = agri_core::stages::region::build(field, w, clearance) else { return 0.0 };
+    let open =
+        agri_core::stages::region::offset(&agri_core::stages::region::offset(&regions.sprayable, -w / 2.0), w / 2.0);
     100.0 * open.unsigned_area() / regions.sprayable.unsigned_area().max(f64::MIN_POSITIVE)
 }
 
@@ -200,8 +201,8 @@ proptest! {
         let field = c.field();
         let cfg = config(&c, Algorithm::Boustrophedon);
         let Ok(p) = plan(&field, &cfg) else { return Ok(()) };
-        let regions = agri_core::region::build(&field, c.width, cfg.clearance_m).unwrap();
-        let (_, swath_region) = agri_core::headland::headland(&regions.sweepable, c.width, cfg.headland);
+        let regions = agri_core::stages::region::build(&field, c.width, cfg.clearance_m).unwrap();
+        let (_, swath_region) = agri_core::stages::headland::headland(&regions.sweepable, c.width, cfg.headland);
         let total: f64 = p.cells.iter().map(|x| x.unsigned_area()).sum();
         let area = swath_region.unsigned_area();
         prop_assert!((total - area).abs() <= 1e-6 * area.max(1.0) + 1e-3, "cells {total} vs region {area}");
@@ -234,9 +235,9 @@ proptest! {
         cfg.angle_deg = Some(b);
         cfg_r.angle_deg = Some(b - turn);
         let (Ok(p), Ok(q)) = (plan(&plain, &cfg), plan(&rot, &cfg_r)) else { return Ok(()) };
-        let spray = |x: &agri_core::path::Plan| -> Vec<f64> {
+        let spray = |x: &agri_core::Plan| -> Vec<f64> {
             let mut v: Vec<f64> = x.segments.iter()
-                .filter(|s| s.kind == agri_core::path::SegmentKind::Spray && s.points.len() == 2)
+                .filter(|s| s.kind == agri_core::SegmentKind::Spray && s.points.len() == 2)
                 .map(|s| ((s.points[1].x - s.points[0].x).hypot(s.points[1].y - s.points[0].y) * 100.0).round() / 100.0)
                 .collect();
             v.sort_by(f64::total_cmp);
@@ -261,7 +262,7 @@ fn fleet_rules(c: &Case, k: u32, home: bool) -> Result<(), TestCaseError> {
     let mut one_cfg = config(c, Algorithm::Boustrophedon);
     if home {
         // On the boundary, at the field's first vertex (as tests/fleet.rs).
-        one_cfg.home = c.outer.first().copied();
+        one_cfg.homes = c.outer.first().copied().map_or(agri_core::Homes::None, agri_core::Homes::Shared);
     }
     let one = match plan(&field, &one_cfg) {
         Ok(p) => p,

@@ -3,11 +3,11 @@
 //! outside ≤ 0.5 %, no segment crosses an obstacle, and the path stays in the field.
 //! Prints the table the README shows (`cargo test --test public_fields -- --nocapture`).
 
-use agri::{public_fields, stem};
+use agri_core::check::path_lines;
 use agri_core::check::{check, CheckOptions};
 use agri_core::field::{parse_field_geojson, ParseOptions};
-use agri_core::plan::{plan, PlanConfig};
-use agri_core::summary::path_lines;
+use agri_core::{plan, PlanConfig};
+use agri_testkit::{public_fields, stem};
 
 #[test]
 fn every_public_field_is_covered_and_safe() {
@@ -71,7 +71,7 @@ fn grid_planner_on_every_public_field() {
         let text = std::fs::read_to_string(f).unwrap();
         let input = parse_field_geojson(&text, &ParseOptions::default()).unwrap();
         let mut cfg = PlanConfig::new(5.0);
-        cfg.algorithm = agri_core::plan::Algorithm::Grid;
+        cfg.algorithm = agri_core::Algorithm::Grid;
         cfg.div = 2;
         let p = plan(&input.field, &cfg).unwrap_or_else(|e| panic!("{}: {e}", f.display()));
         let rep = check(&input.field, &path_lines(&p), &CheckOptions::DEFAULT).unwrap();

@@ -6,12 +6,11 @@
 mod invariants;
 
 use agri_core::field::{parse_field_geojson, Field, ParseOptions};
-use agri_core::plan::{plan, plan_path, PlanConfig};
 use agri_core::AgriError;
-use std::path::Path;
+use agri_core::{plan, plan_path, PlanConfig};
 
 fn regression_input(target: &str, name: &str) -> String {
-    let p = Path::new(env!("CARGO_MANIFEST_DIR")).join("fuzz/regressions").join(target).join(name);
+    let p = agri_testkit::repo_root().join("fuzz/regressions").join(target).join(name);
     std::fs::read_to_string(&p).unwrap_or_else(|e| panic!("{}: {e}", p.display()))
 }
 
@@ -52,7 +51,7 @@ fn tiny_width_on_a_huge_field_allocates_every_band_before_the_row_limit() {
     let text = r#"{"type":"Feature","properties":{"crs":"local"},"geometry":{"type":"Polygon",
       "coordinates":[[[0,0],[100000,0],[100000,60000],[0,60000],[0,0]]]}}"#;
     let field = field_of(text);
-    for algo in [agri_core::plan::Algorithm::Boustrophedon, agri_core::plan::Algorithm::Grid] {
+    for algo in [agri_core::Algorithm::Boustrophedon, agri_core::Algorithm::Grid] {
         for headland in [0, 1] {
             let mut cfg = PlanConfig::new(1e-3).with_headland(headland);
             cfg.algorithm = algo;
@@ -73,7 +72,7 @@ fn grid_points_along_long_rows_are_not_bounded_by_the_row_limit() {
       "coordinates":[[[0,0],[90000,0],[90000,40],[0,40],[0,0]]]}}"#;
     let field = field_of(text);
     let mut cfg = PlanConfig::new(0.5).with_angle(90.0);
-    cfg.algorithm = agri_core::plan::Algorithm::Grid;
+    cfg.algorithm = agri_core::Algorithm::Grid;
     cfg.div = 8;
     match plan_path(&field, &cfg) {
         Err(AgriError::Limit(m)) => assert!(m.contains("--max-waypoints"), "{m}"),
@@ -243,7 +242,7 @@ fn a_wall_across_the_gap_between_parts_is_flown_round() {
         // across is slanted.
         let rep = agri_core::check::check(
             &field,
-            &agri_core::summary::path_lines(&p),
+            &agri_core::check::path_lines(&p),
             &agri_core::check::CheckOptions::DEFAULT,
         )
         .unwrap();
@@ -271,7 +270,9 @@ fn sorties_refused_or_cut_before_a_crossing_leg_is_flown() {
     for (tank, edge) in [(5.0, false), (5.0, true), (30.0, false), (30.0, true)] {
         let mut cfg = PlanConfig::new(10.0);
         cfg.tank_l = Some(tank);
-        cfg.refill_edge = edge;
+        if edge {
+            cfg.refill = agri_core::Refill::EDGE;
+        }
         match plan(&field, &cfg) {
             Ok(p) => {
                 if let Err(m) = invariants::plan_invariants(&field, &p) {
@@ -290,8 +291,7 @@ fn sorties_refused_or_cut_before_a_crossing_leg_is_flown() {
 #[test]
 fn shapefile_record_declaring_huge_counts_exhausted_memory() {
     let bytes = std::fs::read(
-        Path::new(env!("CARGO_MANIFEST_DIR"))
-            .join("fuzz/regressions/formats/shapefile_record_declaring_huge_counts.shp"),
+        agri_testkit::repo_root().join("fuzz/regressions/formats/shapefile_record_declaring_huge_counts.shp"),
     )
     .unwrap();
     let e = agri_formats::import_field(&agri_formats::Input::new("f.shp", &bytes), &Default::default())
@@ -299,7 +299,7 @@ fn shapefile_record_declaring_huge_counts_exhausted_memory() {
         .to_string();
     assert!(e.contains("do not fit") || e.contains("run past the end"), "{e}");
     // The valid shapefiles of the corpus still read.
-    let ok = std::fs::read(Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/bad_inputs/shp_alone_ok.shp")).unwrap();
+    let ok = std::fs::read(agri_testkit::repo_root().join("tests/bad_inputs/shp_alone_ok.shp")).unwrap();
     assert!(agri_formats::import_field(&agri_formats::Input::new("f.shp", &ok), &Default::default()).is_ok());
 }
 
@@ -308,8 +308,8 @@ fn shapefile_record_declaring_huge_counts_exhausted_memory() {
 /// without the coverage figures: it passes a real plan and refuses one with a leg through a hole.
 #[test]
 fn batch_without_the_checker_skipped_the_obstacle_safety_net() {
-    use agri_core::path::{Segment, SegmentKind};
-    use agri_core::summary::ensure_no_crossing;
+    use agri_core::check::ensure_no_crossing;
+    use agri_core::{Segment, SegmentKind};
     use geo::Coord;
     let field = field_of(
         r#"{"type":"Feature","properties":{"crs":"local"},"geometry":{"type":"Polygon","coordinates":[
@@ -337,11 +337,11 @@ fn batch_without_the_checker_skipped_the_obstacle_safety_net() {
 /// the limit, the coverage is one aircraft's, and two aircraft finish no later than one.
 #[test]
 fn two_aircraft_on_a_three_row_paddock_sprayed_its_row_ends_twice() {
-    let p = Path::new(env!("CARGO_MANIFEST_DIR")).join("fields/fiboa_at_near_0p2ha.geojson");
+    let p = agri_testkit::repo_root().join("fields/fiboa_at_near_0p2ha.geojson");
     let field = field_of(&std::fs::read_to_string(p).unwrap());
     let one = plan(&field, &PlanConfig::new(5.0)).unwrap();
     let two = plan(&field, &PlanConfig::new(5.0).with_vehicles(2)).unwrap();
-    let lines = agri_core::summary::path_lines(&two);
+    let lines = agri_core::check::path_lines(&two);
     let rep = agri_core::check::check(&field, &lines, &agri_core::check::CheckOptions::DEFAULT).unwrap();
     assert!(rep.inter_vehicle_overlap_pct.unwrap_or(0.0) <= 0.1, "{:?}", rep.inter_vehicle_overlap_pct);
     let rows = two.summary.vehicles.as_ref().unwrap();

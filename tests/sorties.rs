@@ -8,7 +8,7 @@
 //! rows out of turn), so coverage is the uncut plan's and so is the overlap,
 //! but for what the checker newly counts where a line whose strip overlaps itself (a closed
 //! headland loop near its seam) had to be split; the optimised cut has no more sorties than the
-//! greedy one (each sortie flown until a limit) and is no slower, the fastest no slower than it;
+//! greedy one (each sortie flown until a limit) and is no slower;
 //! where one limit ends every greedy sortie (the tank empty, or the flight time used up), the
 //! number of sorties is within one of max(⌈total volume / tank⌉, ⌈flight time / usable
 //! endurance⌉), the flight time being the greedy cut's (the work and the flights out and back
@@ -24,13 +24,13 @@
 //! leaves out the flights to and from the edge: in one run of 600 cases, 8 of the 182 refilled
 //! on the edge were 2 to 4 beyond that bound.)
 
-use agri::{public_fields, stem};
 use agri_core::field::{parse_field_geojson, ParseOptions};
-use agri_core::geom::dist;
-use agri_core::path::timing::Speeds;
-use agri_core::path::{Plan, SegmentKind};
-use agri_core::plan::{plan, plan_path, PlanConfig};
-use agri_core::route::sortie::{cut, line_pieces, within_limits, Limits, Refill, RefillSpace, Strategy};
+use agri_core::stages::geom::dist;
+use agri_core::stages::path::timing::Speeds;
+use agri_core::stages::route::sortie::{cut, line_pieces, within_limits, Limits, Refill, RefillSpace, Strategy};
+use agri_core::{plan, plan_path, PlanConfig};
+use agri_core::{Plan, SegmentKind};
+use agri_testkit::{public_fields, stem};
 use geo::Coord;
 
 fn spray_lines(p: &Plan) -> Vec<Vec<Coord<f64>>> {
@@ -100,8 +100,8 @@ fn split_overlap_m2(uncut: &[Vec<Coord<f64>>], cut: &[Vec<Coord<f64>>], width: f
 }
 
 /// The waypoints of `p` by (vehicle, sortie), each sortie's in flight order.
-fn by_sortie(p: &Plan) -> std::collections::BTreeMap<(u32, u32), Vec<&agri_core::path::Waypoint>> {
-    let mut by: std::collections::BTreeMap<(u32, u32), Vec<&agri_core::path::Waypoint>> = Default::default();
+fn by_sortie(p: &Plan) -> std::collections::BTreeMap<(u32, u32), Vec<&agri_core::Waypoint>> {
+    let mut by: std::collections::BTreeMap<(u32, u32), Vec<&agri_core::Waypoint>> = Default::default();
     for w in &p.waypoints {
         by.entry((w.vehicle, w.sortie)).or_default().push(w);
     }
@@ -131,7 +131,7 @@ pub fn limits_problems(p: &Plan, lim: &Limits, refill: Option<Coord<f64>>) -> Ve
     let mut out = Vec::new();
     let mut spray: BTreeMap<(u32, u32), f64> = BTreeMap::new();
     for s in p.segments.iter().filter(|s| s.kind == SegmentKind::Spray) {
-        *spray.entry((s.vehicle, s.sortie)).or_default() += agri_core::geom::polyline_length(&s.points);
+        *spray.entry((s.vehicle, s.sortie)).or_default() += agri_core::stages::geom::polyline_length(&s.points);
     }
     for (&(v, k), &len) in &spray {
         if len * lim.l_per_m > lim.tank_l * (1.0 + 1e-9) {
@@ -170,7 +170,7 @@ pub fn limits_problems(p: &Plan, lim: &Limits, refill: Option<Coord<f64>>) -> Ve
 
 /// True when one limit ends every sortie of `rows` but the last: the tank is empty (to round-off)
 /// or the flight time used up (to a second, the search's resolution with stops).
-fn one_limit_binds(rows: &[agri_core::path::SortieSummary], lim: &Limits) -> bool {
+fn one_limit_binds(rows: &[agri_core::SortieSummary], lim: &Limits) -> bool {
     let body = &rows[..rows.len().saturating_sub(1)];
     body.iter().all(|r| r.volume_l >= lim.tank_l * (1.0 - 1e-6))
         || body.iter().all(|r| r.flight_time_s >= lim.flight_s - 1.0)
@@ -193,7 +193,10 @@ pub fn edge_problems(p: &Plan, field: &agri_core::field::Field, crew_mps: f64, r
     use std::collections::BTreeMap;
     let on_edge = |c: Coord<f64>| {
         field.boundary.0.iter().any(|part| {
-            part.exterior().0.windows(2).any(|w| dist(agri_core::geom::closest_on_segment(c, w[0], w[1]), c) < 1e-3)
+            part.exterior()
+                .0
+                .windows(2)
+                .any(|w| dist(agri_core::stages::geom::closest_on_segment(c, w[0], w[1]), c) < 1e-3)
         })
     };
     let mut out = Vec::new();
@@ -250,7 +253,7 @@ fn public_fields_in_sorties(mode: Mode) {
     let mut mixed = Vec::new();
     let mut within_one = 0;
     let (mut within_literal, mut beyond_literal) = (0, Vec::new());
-    println!("| field | ha | sorties | ⌈V/tank⌉ | ⌈T uncut/E⌉ | ⌈T greedy/E⌉ | max L | max flight min | out+back % | uncut min | sorties min | greedy min (n) | fastest min (n) | crew wait % | Δ coverage % | Δ overlap % |");
+    println!("| field | ha | sorties | ⌈V/tank⌉ | ⌈T uncut/E⌉ | ⌈T greedy/E⌉ | max L | max flight min | out+back % | uncut min | sorties min | greedy min (n) | crew wait % | Δ coverage % | Δ overlap % |");
     println!("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|");
     // SORTIES_FIELDS=a,b limits the run to the fields whose name contains one of them.
     let only: Vec<String> =
@@ -264,7 +267,9 @@ fn public_fields_in_sorties(mode: Mode) {
         c.tank_l = Some(20.0);
         c.rate_l_ha = 20.0;
         c.endurance_min = Some(12.0);
-        c.refill_edge = mode == Mode::Edge;
+        if mode == Mode::Edge {
+            c.refill = Refill::EDGE;
+        }
         let lim = Limits::from_config(&c).unwrap();
         let uncut = plan(&input.field, &base).unwrap();
         let ha = uncut.summary.sprayable_area_m2 / 1e4;
@@ -300,13 +305,13 @@ fn public_fields_in_sorties(mode: Mode) {
         let volume = uncut.summary.spray_length_m * lim.l_per_m;
         let lb_v = (volume / lim.tank_l).ceil() as usize;
         let lb_t = (uncut.summary.est_time_s / lim.flight_s).ceil() as usize;
-        // The greedy and the fastest cuts, for comparison.
+        // The greedy cut, for comparison.
         let path = plan_path(&input.field, &c).unwrap();
-        let space = RefillSpace::new(&input.field, &c).unwrap();
+        let parts = agri_core::stages::region::parts(&input.field, c.width_m, c.clearance_m).unwrap();
+        let space = RefillSpace::new(&parts, c.turn_radius_m).unwrap();
         let speeds = Speeds { spray: c.speed_mps, transit: c.transit_speed_mps, accel: c.accel_mps2 };
-        let (mut g, mut fast) = (path.clone(), path);
-        cut(&mut g, &space, &lim, &speeds, Refill::from_config(&c), Strategy::Greedy).unwrap();
-        cut(&mut fast, &space, &lim, &speeds, Refill::from_config(&c), Strategy::Fastest).unwrap();
+        let mut g = path;
+        cut(&mut g, &space, &lim, &speeds, c.refill, Strategy::Greedy).unwrap();
         let count = |q: &Plan| q.summary.sorties.as_ref().map_or(0, |r| r.len());
         // The flight time the work takes when each sortie flies until a limit, the flights out and
         // back included (the "total time" with what no sortie avoids; not a strict lower
@@ -319,7 +324,7 @@ fn public_fields_in_sorties(mode: Mode) {
         let d_cov = p.summary.coverage_pct - uncut.summary.coverage_pct;
         let d_ovl = p.summary.overlap_pct - uncut.summary.overlap_pct;
         println!(
-            "| {name} | {ha:.1} | {n} | {lb_v} | {lb_t} | {lb_f} | {:.2} | {:.2} | {:.0} | {:.1} | {:.1} | {:.1} ({}) | {:.1} ({}) | {wait_pct:.1} | {:.0e} | {:.0e} |",
+            "| {name} | {ha:.1} | {n} | {lb_v} | {lb_t} | {lb_f} | {:.2} | {:.2} | {:.0} | {:.1} | {:.1} | {:.1} ({}) | {wait_pct:.1} | {:.0e} | {:.0e} |",
             rows.iter().map(|r| r.volume_l).fold(0.0, f64::max),
             rows.iter().map(|r| r.flight_time_s).fold(0.0, f64::max) / 60.0,
             travel_pct(&p),
@@ -327,8 +332,6 @@ fn public_fields_in_sorties(mode: Mode) {
             end(&p) / 60.0,
             end(&g) / 60.0,
             count(&g),
-            end(&fast) / 60.0,
-            count(&fast),
             d_cov,
             d_ovl
         );
@@ -341,7 +344,7 @@ fn public_fields_in_sorties(mode: Mode) {
             failures.push(format!("{name}: {problem}"));
         }
         if mode == Mode::Edge {
-            for problem in edge_problems(&p, &input.field, c.crew_speed_mps, c.refill_s) {
+            for problem in edge_problems(&p, &input.field, crew_speed(&c), c.refill_s) {
                 failures.push(format!("{name}: {problem}"));
             }
         }
@@ -386,14 +389,12 @@ fn public_fields_in_sorties(mode: Mode) {
         } else {
             mixed.push(format!("{name} {n}/{lb}"));
         }
-        if n > count(&g) || end(&p) > end(&g) + 1e-6 || end(&fast) > end(&p) + 1e-6 {
+        if n > count(&g) || end(&p) > end(&g) + 1e-6 {
             failures.push(format!(
-                "{name}: optimised {n} sorties {:.1} s, greedy {} {:.1} s, fastest {} {:.1} s",
+                "{name}: optimised {n} sorties {:.1} s, greedy {} {:.1} s",
                 end(&p),
                 count(&g),
-                end(&g),
-                count(&fast),
-                end(&fast)
+                end(&g)
             ));
         }
     }
@@ -413,12 +414,12 @@ mod random_fields {
     //! limits: the same invariants as on the public fields.
     use super::{limits_problems, one_limit_binds, rebuilds, split_overlap_m2, spray_lines};
     use agri_core::field::{Field, Obstacle, ObstacleShape};
-    use agri_core::geom::dist;
-    use agri_core::path::timing::Speeds;
-    use agri_core::path::SegmentKind;
-    use agri_core::plan::{plan, plan_path, PlanConfig};
-    use agri_core::route::sortie::{cut, within_limits, Limits, Refill, RefillSpace, Strategy as Cut};
+    use agri_core::stages::geom::dist;
+    use agri_core::stages::path::timing::Speeds;
+    use agri_core::stages::route::sortie::{cut, within_limits, Limits, Refill, RefillSpace, Strategy as Cut};
     use agri_core::AgriError;
+    use agri_core::SegmentKind;
+    use agri_core::{plan, plan_path, PlanConfig};
     use geo::Coord;
     use geo::{LineString, MultiPolygon, Polygon};
     use proptest::prelude::*;
@@ -524,10 +525,16 @@ mod random_fields {
             let Ok(uncut) = plan(&f, &base) else { return Ok(()) }; // fields too narrow for the width
             let mut cfg = base.clone();
             (cfg.tank_l, cfg.rate_l_ha, cfg.endurance_min, cfg.reserve, cfg.refill_s) = (c.tank, c.rate, c.endurance, c.reserve, c.refill_s);
-            cfg.refill = if c.edge { None } else { c.refill.map(|(x, y)| Coord { x: x * c.size, y: y * c.size }) };
-            cfg.refill_edge = c.edge;
+            cfg.refill = match (c.edge, c.refill) {
+                (true, _) => Refill::EDGE,
+                (false, Some((x, y))) => Refill::Point(Coord { x: x * c.size, y: y * c.size }),
+                (false, None) => Refill::Start,
+            };
             let lim = Limits::from_config(&cfg).unwrap();
-            let refill = cfg.refill.unwrap_or(uncut.segments[0].points[0]);
+            let refill = match cfg.refill {
+                Refill::Point(r) => r,
+                _ => uncut.segments[0].points[0],
+            };
             let p = match plan(&f, &cfg) {
                 Ok(p) => p,
                 Err(AgriError::Planning(m)) => {
@@ -545,10 +552,10 @@ mod random_fields {
                     // 80 % without the stops until a random case was refused at 75 % + stops:
                     // whether that refusal was needed is not known; the case is in the
                     // regressions file.)
-                    let space = RefillSpace::new(&f, &cfg).unwrap();
+                    let space = RefillSpace::new(&agri_core::stages::region::parts(&f, cfg.width_m, cfg.clearance_m).unwrap(), cfg.turn_radius_m).unwrap();
                     let from = |q: Coord<f64>| if c.edge { space.landing(q).unwrap_or(q) } else { refill };
                     let far = uncut.segments.iter().filter(|s| s.kind == SegmentKind::Spray).flat_map(|s| s.points.iter())
-                        .map(|&q| agri_core::geom::polyline_length(&space.path(from(q), q))).fold(0.0, f64::max);
+                        .map(|&q| agri_core::stages::geom::polyline_length(&space.path(from(q), q))).fold(0.0, f64::max);
                     let stops = 4.0 * cfg.transit_speed_mps / (2.0 * cfg.accel_mps2);
                     prop_assert!(2.0 * far / cfg.transit_speed_mps + stops > 0.7 * lim.flight_s, "{m}: farthest {far:.0} m");
                     return Ok(());
@@ -569,7 +576,7 @@ mod random_fields {
             prop_assert!(within_limits(&rows, &lim), "{rows:?}");
             let mut problems = limits_problems(&p, &lim, (!c.edge).then_some(refill));
             if c.edge {
-                problems.extend(super::edge_problems(&p, &f, cfg.crew_speed_mps, c.refill_s));
+                problems.extend(super::edge_problems(&p, &f, super::crew_speed(&cfg), c.refill_s));
             }
             prop_assert!(problems.is_empty(), "{problems:?}");
             // The work order is kept but where rows are folded (on the edge).
@@ -590,9 +597,9 @@ mod random_fields {
             // Counts: never more than the greedy cut; within one of the bound where one limit binds,
             // and refilled on the edge wherever the limits bind.
             let mut g = plan_path(&f, &cfg).unwrap();
-            let space = RefillSpace::new(&f, &cfg).unwrap();
+            let space = RefillSpace::new(&agri_core::stages::region::parts(&f, cfg.width_m, cfg.clearance_m).unwrap(), cfg.turn_radius_m).unwrap();
             let speeds = Speeds { spray: cfg.speed_mps, transit: cfg.transit_speed_mps, accel: cfg.accel_mps2 };
-            cut(&mut g, &space, &lim, &speeds, Refill::from_config(&cfg), Cut::Greedy).unwrap();
+            cut(&mut g, &space, &lim, &speeds, cfg.refill, Cut::Greedy).unwrap();
             let n = rows.len();
             prop_assert!(n <= g.summary.sorties.as_ref().unwrap().len());
             let greedy_rows = g.summary.sorties.as_ref().unwrap();
@@ -602,5 +609,13 @@ mod random_fields {
                 prop_assert!(n <= lb + 1, "{n} sorties, bound {lb}");
             }
         }
+    }
+}
+
+/// The crew speed of an edge refill (the default where the refill is not on the edge).
+fn crew_speed(c: &PlanConfig) -> f64 {
+    match c.refill {
+        Refill::Edge { crew_speed_mps } => crew_speed_mps,
+        _ => agri_core::config::DEFAULT_CREW_SPEED_MPS,
     }
 }

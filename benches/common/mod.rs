@@ -3,19 +3,19 @@
 //! for the scaling benchmark, and the log-log fit of a growth exponent.
 #![allow(dead_code)]
 
-use agri::fields_dir;
-use agri_core::decomp::{decompose, MonotoneCell};
 use agri_core::field::{parse_field_geojson, Field, Obstacle, ObstacleShape, ParseOptions};
-use agri_core::geom::SweepFrame;
-use agri_core::headland::{headland, loop_from};
-use agri_core::path::builder::{clip_polyline, PathBuilder};
-use agri_core::path::{Segment, SegmentKind};
-use agri_core::plan::PlanConfig;
-use agri_core::region::{build as build_regions, Regions, SmallObstacle};
-use agri_core::route::order::{order_cells, order_loops, row_order};
-use agri_core::route::transit::FreeSpace;
-use agri_core::swath::direction::{candidates_and_costs, pick};
-use agri_core::swath::{build_rows, chain_rows, Row, RowCell};
+use agri_core::stages::decomp::{decompose, MonotoneCell};
+use agri_core::stages::geom::SweepFrame;
+use agri_core::stages::headland::{headland, loop_from};
+use agri_core::stages::path::builder::{clip_polyline, PathBuilder};
+use agri_core::stages::region::{build as build_regions, Regions, SmallObstacle};
+use agri_core::stages::route::order::{order_cells, order_loops, row_order};
+use agri_core::stages::route::transit::FreeSpace;
+use agri_core::stages::swath::direction::{candidates_and_costs, pick};
+use agri_core::stages::swath::{build_rows, chain_rows, Row, RowCell};
+use agri_core::PlanConfig;
+use agri_core::{Segment, SegmentKind};
+use agri_testkit::fields_dir;
 use geo::{Area, Coord, LineString, MapCoords, MultiPolygon, Polygon};
 
 /// The real fields the stage benchmarks run on: (label, file in `fields/`).
@@ -193,7 +193,7 @@ pub fn route(p: &Prepared, cfg: &PlanConfig) -> Vec<Segment> {
 
 /// Vertices of every ring of a field (boundary and obstacle outlines).
 pub fn vertex_count(field: &Field) -> usize {
-    agri_core::geom::rings(&field.boundary).map(|r| r.0.len().saturating_sub(1)).sum::<usize>()
+    agri_core::stages::geom::rings(&field.boundary).map(|r| r.0.len().saturating_sub(1)).sum::<usize>()
         + field
             .obstacles
             .iter()
@@ -388,6 +388,6 @@ pub fn stage_times(field: &Field, cfg: &PlanConfig) -> (Vec<f64>, f64) {
     std::hint::black_box(route(&p, cfg));
     out.push(ms(t));
     let t = thread_cpu_time();
-    std::hint::black_box(agri_core::plan::plan_path(field, cfg).expect("plan"));
+    std::hint::black_box(agri_core::plan_path(field, cfg).expect("plan"));
     (out, ms(t))
 }

@@ -20,7 +20,7 @@ use agri_core::field::{parse_field_geojson, Field, LocalFrame, ParseOptions};
 use agri_core::io::plan_in::parse_plan_geojson;
 use agri_core::mission::read::{plan_geo_from_geojson, PlanReadOptions};
 use agri_core::mission::{build_missions, csv, kml, qgc, wpl, GeoFence, MissionOptions};
-use agri_core::plan::{plan, plan_path, Algorithm, PlanConfig};
+use agri_core::{plan, plan_path, Algorithm, PlanConfig};
 use agri_core::AgriError;
 use arbitrary::Unstructured;
 use geo::BoundingRect;
@@ -75,7 +75,7 @@ pub fn plan_and_check(field: &Field, cfg: &PlanConfig) {
                 }
             }
             // Several aircraft keep the separation at every instant (exactly, from the times).
-            let sep = agri_core::route::fleet::min_separation_exact(&p.waypoints);
+            let sep = agri_core::stages::route::fleet::min_separation_exact(&p.waypoints);
             if cfg.separation_m > 0.0 && sep.is_some_and(|d| d < cfg.separation_m) {
                 panic!("aircraft {sep:?} m apart, separation {} m\nconfig: {cfg:?}", cfg.separation_m);
             }
@@ -89,9 +89,9 @@ pub fn plan_and_check(field: &Field, cfg: &PlanConfig) {
 pub fn scaled_config(field: &Field) -> PlanConfig {
     let span = field.boundary.bounding_rect().map(|r| r.width().max(r.height())).unwrap_or(100.0);
     let mut cfg = PlanConfig::new((span / 50.0).clamp(1e-3, 1000.0));
-    cfg.max_rows = FUZZ_MAX_ROWS;
-    cfg.max_vertices = FUZZ_MAX_VERTICES;
-    cfg.max_waypoints = FUZZ_MAX_WAYPOINTS;
+    cfg.limits.max_rows = FUZZ_MAX_ROWS;
+    cfg.limits.max_vertices = FUZZ_MAX_VERTICES;
+    cfg.limits.max_waypoints = FUZZ_MAX_WAYPOINTS;
     cfg
 }
 
@@ -263,9 +263,9 @@ pub fn plan_field(data: &[u8]) {
     };
     let width = number(&mut u, scale, &[0.05, 0.5, 1.0, 2.5, 5.0, 10.0, 30.0, 80.0, 300.0]);
     let mut cfg = PlanConfig::new(width);
-    cfg.max_rows = FUZZ_MAX_ROWS;
-    cfg.max_vertices = FUZZ_MAX_VERTICES;
-    cfg.max_waypoints = FUZZ_MAX_WAYPOINTS;
+    cfg.limits.max_rows = FUZZ_MAX_ROWS;
+    cfg.limits.max_vertices = FUZZ_MAX_VERTICES;
+    cfg.limits.max_waypoints = FUZZ_MAX_WAYPOINTS;
     cfg.algorithm = if u.ratio(1, 4).unwrap_or(false) { Algorithm::Grid } else { Algorithm::Boustrophedon };
     cfg.div = pick(&mut u, &[1, 2, 2, 3, 0, 65]);
     if u.ratio(1, 3).unwrap_or(false) {
@@ -278,7 +278,7 @@ pub fn plan_field(data: &[u8]) {
     if u.ratio(1, 4).unwrap_or(false) {
         let hx = size * f64::from(u.arbitrary::<i8>().unwrap_or(0)) / 64.0;
         let hy = size * f64::from(u.arbitrary::<i8>().unwrap_or(0)) / 64.0;
-        cfg.home = Some(geo::Coord { x: hx, y: hy });
+        cfg.homes = agri_core::Homes::Shared(geo::Coord { x: hx, y: hy });
     }
     // Several aircraft now and then (0 and 65 must be refused).
     cfg.vehicles = pick(&mut u, &[1, 1, 1, 1, 2, 3, 8, 0, 65]);
@@ -296,11 +296,10 @@ pub fn plan_field(data: &[u8]) {
             1 => {
                 let rx = size * f64::from(u.arbitrary::<i8>().unwrap_or(0)) / 64.0;
                 let ry = size * f64::from(u.arbitrary::<i8>().unwrap_or(0)) / 64.0;
-                cfg.refill = Some(geo::Coord { x: rx, y: ry });
+                cfg.refill = agri_core::Refill::Point(geo::Coord { x: rx, y: ry });
             }
             2 => {
-                cfg.refill_edge = true;
-                cfg.crew_speed_mps = number(&mut u, 1.0, &[3.0, 0.5, 30.0]);
+                cfg.refill = agri_core::Refill::Edge { crew_speed_mps: number(&mut u, 1.0, &[3.0, 0.5, 30.0]) };
             }
             _ => {}
         }

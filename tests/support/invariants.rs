@@ -8,10 +8,10 @@
 //! it, and the transits between the parts of a MultiPolygon field, which must leave it), the spray stays inside the sprayable region up to float dust, every
 //! coordinate is finite, and the waypoints' times never go back.
 
+use agri_core::check::path_lines;
 use agri_core::check::{check, CheckOptions};
 use agri_core::field::Field;
-use agri_core::path::{Plan, SegmentKind};
-use agri_core::summary::path_lines;
+use agri_core::{Plan, SegmentKind};
 
 /// Spray outside the sprayable region that counts as float dust, as a share of the sprayable
 /// area, %: the same bound as the property tests (`tests/properties.rs`).

@@ -17,8 +17,8 @@ use crate::common::{exit_and_message, read_text, write_atomic, Exit};
 use crate::plan_opts::PlanOpts;
 use agri_core::field::{parse_field_geojson, ParseOptions};
 use agri_core::io::plan_geojson::plan_to_geojson;
-use agri_core::path::Summary;
-use agri_core::plan::{plan, plan_path};
+use agri_core::Summary;
+use agri_core::{plan, plan_path};
 use anyhow::{Context, Result};
 use clap::Args;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressState, ProgressStyle};
@@ -136,7 +136,7 @@ fn plan_one(item: &Item, stem: &str, outdir: &Path, opts: &PlanOpts, check: bool
     } else {
         // Without the coverage figures, but never a plan that flies into an obstacle.
         let p = plan_path(&input.field, cfg)?;
-        agri_core::summary::ensure_no_crossing(&p, &input.field)?;
+        agri_core::check::ensure_no_crossing(&p, &input.field)?;
         p
     };
     let text = serde_json::to_string(&plan_to_geojson(&p, &input.frame))?;

@@ -41,7 +41,7 @@ pub fn run(a: CheckArgs) -> Result<ExitCode> {
     opts.clearance_m = a.clearance;
     let mut rep = check(&input.field, &doc.lines, &opts)?;
     let own = doc.properties.get("summary").and_then(|s| s.get("separation_m")).and_then(|v| v.as_f64());
-    let limit = a.separation.or(own).unwrap_or(agri_core::route::fleet::DEFAULT_SEPARATION_M);
+    let limit = a.separation.or(own).unwrap_or(agri_core::config::DEFAULT_SEPARATION_M);
     // Separation between aircraft, from the waypoint times (None: never two airborne at once).
     let sep = check_separation(&doc.waypoints, limit)?;
     let separation = sep.min_separation_m;

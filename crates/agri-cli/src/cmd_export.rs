@@ -11,7 +11,7 @@ use agri_core::mission::{
     build_missions, csv, kml, qgc, wpl, GeoFence, Mission, MissionEnd, MissionOptions, PlanGeo, SprayerControl,
     MAV_AUTOPILOT_ARDUPILOTMEGA, MAV_AUTOPILOT_PX4,
 };
-use agri_core::path::Plan;
+use agri_core::Plan;
 use anyhow::Result;
 use clap::{Args, ValueEnum};
 use std::path::{Path, PathBuf};

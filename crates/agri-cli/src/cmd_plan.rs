@@ -3,7 +3,7 @@
 use crate::common::{parse_pair, read_field, write_atomic};
 use crate::plan_opts::PlanOpts;
 use agri_core::io::plan_geojson::plan_to_geojson;
-use agri_core::plan::plan;
+use agri_core::plan;
 use anyhow::Result;
 use clap::Args;
 use std::path::PathBuf;
@@ -98,7 +98,7 @@ pub fn run(a: PlanArgs) -> Result<ExitCode> {
             eprintln!("{} aircraft: last lands after {m:.0} s ({r:.3} × the lower bound), {closest}", a.opts.vehicles);
         }
         if let Some(rows) = &s.sorties {
-            let most = |f: fn(&agri_core::path::SortieSummary) -> f64| rows.iter().map(f).fold(0.0, f64::max);
+            let most = |f: fn(&agri_core::SortieSummary) -> f64| rows.iter().map(f).fold(0.0, f64::max);
             eprintln!(
                 "{} sorties: up to {:.2} L and {:.1} min each; {:.0} s with the refills",
                 rows.len(),

@@ -81,7 +81,7 @@ mod tests {
     use super::*;
     use agri_core::field::{Field, LocalFrame};
     use agri_core::io::plan_geojson::plan_to_geojson;
-    use agri_core::plan::{plan, PlanConfig};
+    use agri_core::{plan, PlanConfig};
     use geo::{LineString, MultiPolygon, Polygon};
 
     fn input() -> FieldInput {

@@ -26,12 +26,7 @@ impl std::error::Error for Exit {}
 
 /// The exit code of a core error.
 pub fn core_exit(e: &AgriError) -> u8 {
-    match e {
-        AgriError::InvalidField { .. } | AgriError::InvalidOptions { .. } | AgriError::Limit(_) => 2,
-        AgriError::Planning(_) => 3,
-        AgriError::Internal(_) => 70,
-        _ => 70,
-    }
+    e.kind().exit_code()
 }
 
 /// Prints an error on stderr and gives its exit code.

@@ -3,9 +3,8 @@
 //! defaults and build the same `PlanConfig` from them.
 
 use crate::common::parse_pair;
+use agri_core::config::{Algorithm, DirectionCost, Homes, PlanConfig, Refill};
 use agri_core::field::LocalFrame;
-use agri_core::plan::{Algorithm, PlanConfig};
-use agri_core::swath::direction::DirectionCost;
 use agri_core::AgriError;
 use clap::{Args, ValueEnum};
 use geo::Coord;
@@ -73,7 +72,7 @@ pub struct PlanOpts {
     #[arg(long, default_value_t = 1)]
     pub vehicles: u32,
     /// Smallest distance kept between two aircraft at every instant, m (0: not kept).
-    #[arg(long, default_value_t = agri_core::route::fleet::DEFAULT_SEPARATION_M)]
+    #[arg(long, default_value_t = agri_core::config::DEFAULT_SEPARATION_M)]
     pub separation: f64,
     /// Tank capacity, litres: cut the mission into sorties that each fit the tank.
     #[arg(long)]
@@ -98,16 +97,16 @@ pub struct PlanOpts {
     pub refill: Option<RefillArg>,
     /// Speed of the ground crew along the field's edge with `--refill edge`, m/s: an aircraft
     /// that lands before its crew arrives waits on the ground.
-    #[arg(long, default_value_t = agri_core::plan::DEFAULT_CREW_SPEED_MPS)]
+    #[arg(long, default_value_t = agri_core::config::DEFAULT_CREW_SPEED_MPS)]
     pub crew_speed: f64,
     /// Most field vertices accepted.
-    #[arg(long, default_value_t = agri_core::limits::DEFAULT_MAX_VERTICES)]
+    #[arg(long, default_value_t = agri_core::config::DEFAULT_MAX_VERTICES)]
     pub max_vertices: usize,
     /// Most swath rows accepted.
-    #[arg(long, default_value_t = agri_core::limits::DEFAULT_MAX_ROWS)]
+    #[arg(long, default_value_t = agri_core::config::DEFAULT_MAX_ROWS)]
     pub max_rows: usize,
     /// Most waypoints accepted.
-    #[arg(long, default_value_t = agri_core::limits::DEFAULT_MAX_WAYPOINTS)]
+    #[arg(long, default_value_t = agri_core::config::DEFAULT_MAX_WAYPOINTS)]
     pub max_waypoints: usize,
 }
 
@@ -132,17 +131,21 @@ impl PlanOpts {
             CostArg::Eq21 => DirectionCost::Eq21,
         };
         cfg.headland = self.headland;
-        cfg.max_vertices = self.max_vertices;
-        cfg.max_rows = self.max_rows;
-        cfg.max_waypoints = self.max_waypoints;
+        cfg.limits.max_vertices = self.max_vertices;
+        cfg.limits.max_rows = self.max_rows;
+        cfg.limits.max_waypoints = self.max_waypoints;
         (cfg.tank_l, cfg.rate_l_ha, cfg.endurance_min, cfg.reserve, cfg.refill_s) =
             (self.tank_l, self.rate_l_ha, self.endurance_min, self.reserve, self.refill_s);
         if self.refill.is_some() && self.tank_l.is_none() && self.endurance_min.is_none() {
             // The library ignores a refill point without limits; on the command line it is a mistake.
             return Err(AgriError::option("refill", "is used only with sorties: give --tank-l or --endurance-min too"));
         }
-        cfg.refill_edge = self.refill == Some(RefillArg::Edge);
-        cfg.crew_speed_mps = self.crew_speed;
+        if self.refill == Some(RefillArg::Edge) {
+            cfg.refill = Refill::Edge { crew_speed_mps: self.crew_speed };
+        } else if !(self.crew_speed.is_finite() && self.crew_speed > 0.0) {
+            // Checked without the edge refill too, as before: a bad value is a mistake anyway.
+            return Err(AgriError::option("crew-speed", format!("must be a positive number, got {}", self.crew_speed)));
+        }
         cfg.vehicles = self.vehicles;
         cfg.separation_m = self.separation;
         cfg.validate()?;
@@ -154,16 +157,15 @@ impl PlanOpts {
     pub fn config(&self, frame: &LocalFrame) -> Result<PlanConfig, AgriError> {
         let mut cfg = self.base_config()?;
         let local = |p: &[f64; 2]| frame.to_local(Coord { x: p[0], y: p[1] });
-        cfg.refill = match &self.refill {
-            Some(RefillArg::Point(p)) => Some(local(p)),
-            Some(RefillArg::Edge) | None => None,
-        };
-        let homes: Vec<Coord<f64>> = self.home.iter().map(local).collect();
-        match homes.as_slice() {
-            [] => {}
-            [h] => cfg.home = Some(*h),
-            _ => cfg.homes = homes,
+        if let Some(RefillArg::Point(p)) = &self.refill {
+            cfg.refill = Refill::Point(local(p));
         }
+        let homes: Vec<Coord<f64>> = self.home.iter().map(local).collect();
+        cfg.homes = match homes.as_slice() {
+            [] => Homes::None,
+            [h] => Homes::Shared(*h),
+            _ => Homes::PerAircraft(homes),
+        };
         Ok(cfg)
     }
 }

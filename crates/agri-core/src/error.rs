@@ -54,6 +54,46 @@ impl AgriError {
     pub fn is_input_error(&self) -> bool {
         matches!(self, AgriError::InvalidField { .. } | AgriError::InvalidOptions { .. })
     }
+
+    /// Which kind of error this is: what an embedder matches on (the message is for people).
+    pub fn kind(&self) -> ErrorKind {
+        match self {
+            AgriError::InvalidField { .. } => ErrorKind::InvalidField,
+            AgriError::InvalidOptions { .. } => ErrorKind::InvalidOption,
+            AgriError::Planning(_) => ErrorKind::Planning,
+            AgriError::Limit(_) => ErrorKind::Limit,
+            AgriError::Internal(_) => ErrorKind::Internal,
+        }
+    }
+}
+
+/// The kind of an [`AgriError`], without its message: stable to match on, and the exit code
+/// every front end (CLI, C API) gives it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[non_exhaustive]
+pub enum ErrorKind {
+    /// The field is not acceptable.
+    InvalidField,
+    /// An option is out of its range.
+    InvalidOption,
+    /// A valid input that cannot be planned.
+    Planning,
+    /// A size limit was reached.
+    Limit,
+    /// A bug of ours.
+    Internal,
+}
+
+impl ErrorKind {
+    /// The process exit code of this kind: 2 bad input (a limit included: the input is too
+    /// large), 3 a valid field that cannot be planned, 70 an internal error (`EX_SOFTWARE`).
+    pub fn exit_code(self) -> u8 {
+        match self {
+            ErrorKind::InvalidField | ErrorKind::InvalidOption | ErrorKind::Limit => 2,
+            ErrorKind::Planning => 3,
+            ErrorKind::Internal => 70,
+        }
+    }
 }
 
 /// The library's result type.

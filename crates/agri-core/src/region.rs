@@ -48,6 +48,38 @@ pub struct Regions {
     pub type_b: Vec<Polygon<f64>>,
 }
 
+/// One part of the field (one exterior ring of its boundary, with every obstacle and no-spray
+/// zone) and its regions, built once and read by every stage that needs them.
+pub struct Part {
+    /// The part alone, with all the field's obstacles and no-spray zones.
+    pub field: Field,
+    /// Its regions; `None` where obstacles and no-spray zones cover it wholly.
+    pub regions: Option<Regions>,
+}
+
+/// Splits `field` into its parts and builds each part's regions ([`build`]) for spray width
+/// `width` and `clearance`.
+pub fn parts(field: &Field, width: f64, clearance: f64) -> Result<Vec<Part>> {
+    field
+        .boundary
+        .0
+        .iter()
+        .map(|poly| {
+            let sub = Field {
+                boundary: MultiPolygon::new(vec![poly.clone()]),
+                obstacles: field.obstacles.clone(),
+                no_spray: field.no_spray.clone(),
+            };
+            let regions = match build(&sub, width, clearance) {
+                Ok(r) => Some(r),
+                Err(AgriError::Planning(m)) if m == NOTHING_SPRAYABLE => None,
+                Err(e) => return Err(e),
+            };
+            Ok(Part { field: sub, regions })
+        })
+        .collect()
+}
+
 /// Round-join offset of a multipolygon by `d` (negative shrinks).
 pub fn offset(mp: &MultiPolygon<f64>, d: f64) -> MultiPolygon<f64> {
     if d == 0.0 || mp.0.is_empty() {

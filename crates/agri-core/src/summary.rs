@@ -1,10 +1,10 @@
 //! The plan's summary: lengths from the path, coverage figures from the independent checker.
 
 use crate::check::{check, CheckOptions, PathLine};
+use crate::config::PlanConfig;
 use crate::error::Result;
 use crate::field::Field;
 use crate::path::{Plan, SegmentKind, Summary};
-use crate::plan::PlanConfig;
 use geo::{Area, LineString};
 
 impl Summary {

@@ -3,8 +3,8 @@
 use agri_core::check::{check, min_separation, CheckOptions, CheckReport, PathLine};
 use agri_core::field::{Field, LocalFrame, Obstacle, ObstacleShape};
 use agri_core::io::plan_in::{parse_plan_geojson, PlanWaypoint};
-use agri_core::path::SegmentKind;
 use agri_core::AgriError;
+use agri_core::SegmentKind;
 use geo::{coord, Coord, LineString, MultiPolygon, Polygon};
 use proptest::prelude::*;
 

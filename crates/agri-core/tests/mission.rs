@@ -9,9 +9,9 @@ use agri_core::mission::qgc::to_qgc_plan;
 use agri_core::mission::read::{plan_geo_from_geojson, plan_geo_from_plan, PlanReadOptions};
 use agri_core::mission::wpl::{to_wpl, WPL_FIELDS, WPL_HEADER};
 use agri_core::mission::*;
-use agri_core::path::SegmentKind;
-use agri_core::plan::{plan_path, PlanConfig};
 use agri_core::AgriError;
+use agri_core::SegmentKind;
+use agri_core::{plan_path, PlanConfig};
 use geo::{Coord, LineString, MultiPolygon, Polygon};
 use serde_json::Value;
 

@@ -22,11 +22,11 @@ use pyo3::prelude::*;
 
 // The default `separation` above is written out (a path there would show as `...` in the
 // signature Python sees); it must be the core's.
-const _: () = assert!(agri_core::route::fleet::DEFAULT_SEPARATION_M == 10.0);
+const _: () = assert!(agri_core::config::DEFAULT_SEPARATION_M == 10.0);
 // The limits' defaults are written out in the signature below (and in the stubs) for the same
 // reason: they must stay the core's.
 const _: () =
-    assert!(agri_core::limits::DEFAULT_MAX_VERTICES == 200_000 && agri_core::limits::DEFAULT_MAX_ROWS == 50_000);
+    assert!(agri_core::config::DEFAULT_MAX_VERTICES == 200_000 && agri_core::config::DEFAULT_MAX_ROWS == 50_000);
 // So are the sortie options' defaults (rate_l_ha = 20, reserve = 0.2, refill_s = 120): checked
 // against `PlanConfig::new` by the test below.
 
@@ -102,7 +102,7 @@ fn plan_geojson(
         guard(|| {
             let input = parse_input(&text, origin)?;
             let cfg = plan_config(&args, &input.frame)?;
-            let plan = agri_core::plan::plan(&input.field, &cfg)?;
+            let plan = agri_core::plan(&input.field, &cfg)?;
             let settings = Settings {
                 field_text: text,
                 origin,
@@ -121,13 +121,14 @@ mod tests {
     /// The defaults written out in `plan_geojson`'s signature are the core's.
     #[test]
     fn sortie_defaults_are_the_cores() {
-        let c = agri_core::plan::PlanConfig::new(5.0);
+        let c = agri_core::PlanConfig::new(5.0);
         assert_eq!(
             (c.tank_l, c.rate_l_ha, c.endurance_min, c.reserve, c.refill_s, c.refill),
-            (None, 20.0, None, 0.2, 120.0, None)
+            (None, 20.0, None, 0.2, 120.0, agri_core::Refill::Start)
         );
-        assert_eq!((c.refill_edge, c.crew_speed_mps), (false, 3.0));
-        assert_eq!((c.max_vertices, c.max_rows, c.max_waypoints), (200_000, 50_000, 1_000_000));
+        assert_eq!(agri_core::config::DEFAULT_CREW_SPEED_MPS, 3.0);
+        let l = c.limits;
+        assert_eq!((l.max_vertices, l.max_rows, l.max_waypoints), (200_000, 50_000, 1_000_000));
     }
 }
 

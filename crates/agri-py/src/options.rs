@@ -5,9 +5,9 @@
 
 use agri_core::field::LocalFrame;
 use agri_core::mission::{MissionEnd, MissionOptions, SprayerControl, MAV_AUTOPILOT_ARDUPILOTMEGA, MAV_AUTOPILOT_PX4};
-use agri_core::plan::{Algorithm, PlanConfig};
-use agri_core::swath::direction::DirectionCost;
 use agri_core::AgriError;
+use agri_core::DirectionCost;
+use agri_core::{Algorithm, Homes, PlanConfig, Refill};
 
 /// The planning options as Python gave them (names as the CLI's, with underscores).
 #[derive(Debug, Clone)]
@@ -113,9 +113,9 @@ fn direction_cost(s: &str) -> Result<DirectionCost, AgriError> {
     }
 }
 
-/// The number of aircraft, 1 to [`agri_core::route::fleet::MAX_VEHICLES`].
+/// The number of aircraft, 1 to [`agri_core::config::MAX_VEHICLES`].
 fn vehicles(n: i64) -> Result<u32, AgriError> {
-    int_in("vehicles", n, 1, i64::from(agri_core::route::fleet::MAX_VEHICLES))
+    int_in("vehicles", n, 1, i64::from(agri_core::config::MAX_VEHICLES))
 }
 
 /// A home (lon, lat or x, y) in local metres, checked as the CLI checks it.
@@ -143,17 +143,21 @@ pub fn plan_config(a: &PlanArgs, frame: &LocalFrame) -> Result<PlanConfig, AgriE
     // Past the integer type's range the core checks these (1..=64, 0..=100) with its own message.
     cfg.div = int_in("div", a.div, 0, i64::from(u32::MAX))?;
     cfg.headland = int_in("headland", a.headland, 0, i64::from(u32::MAX))?;
-    cfg.max_vertices = int_in("max-vertices", a.max_vertices, 0, i64::MAX)?;
-    cfg.max_rows = int_in("max-rows", a.max_rows, 0, i64::MAX)?;
-    cfg.max_waypoints = int_in("max-waypoints", a.max_waypoints, 0, i64::MAX)?;
+    cfg.limits.max_vertices = int_in("max-vertices", a.max_vertices, 0, i64::MAX)?;
+    cfg.limits.max_rows = int_in("max-rows", a.max_rows, 0, i64::MAX)?;
+    cfg.limits.max_waypoints = int_in("max-waypoints", a.max_waypoints, 0, i64::MAX)?;
     cfg.vehicles = vehicles(a.vehicles)?;
     cfg.separation_m = a.separation;
-    if let Some(h) = a.home {
-        cfg.home = Some(home_point("home", h, frame)?);
-    }
-    if let Some(hs) = &a.homes {
-        cfg.homes = hs.iter().map(|&h| home_point("homes", h, frame)).collect::<Result<_, _>>()?;
-    }
+    cfg.homes = match (a.home, &a.homes) {
+        (Some(_), Some(hs)) if !hs.is_empty() => {
+            return Err(AgriError::option("home", "give one shared home or one per aircraft, not both"))
+        }
+        (Some(h), _) => Homes::Shared(home_point("home", h, frame)?),
+        (None, Some(hs)) if !hs.is_empty() => {
+            Homes::PerAircraft(hs.iter().map(|&h| home_point("homes", h, frame)).collect::<Result<_, _>>()?)
+        }
+        (None, _) => Homes::None,
+    };
     (cfg.tank_l, cfg.rate_l_ha, cfg.endurance_min, cfg.reserve, cfg.refill_s) =
         (a.tank_l, a.rate_l_ha, a.endurance_min, a.reserve, a.refill_s);
     refill(a.refill.clone(), a.crew_speed, frame, &mut cfg)?;
@@ -164,15 +168,18 @@ pub fn plan_config(a: &PlanArgs, frame: &LocalFrame) -> Result<PlanConfig, AgriE
 
 /// Puts `refill` into `cfg`, in the field's local metres: the one place that reads it.
 fn refill(r: Option<RefillArg>, crew_speed: f64, frame: &LocalFrame, cfg: &mut PlanConfig) -> Result<(), AgriError> {
-    match r {
-        None => cfg.refill = None,
-        Some(RefillArg::Point(p)) => cfg.refill = Some(home_point("refill", p, frame)?),
-        Some(RefillArg::Word(w)) if w == "edge" => cfg.refill_edge = true,
+    cfg.refill = match r {
+        None => Refill::Start,
+        Some(RefillArg::Point(p)) => Refill::Point(home_point("refill", p, frame)?),
+        Some(RefillArg::Word(w)) if w == "edge" => Refill::Edge { crew_speed_mps: crew_speed },
         Some(RefillArg::Word(w)) => {
             return Err(AgriError::option("refill", format!("must be a point (lon, lat) or \"edge\", got {w:?}")))
         }
+    };
+    if !(crew_speed.is_finite() && crew_speed > 0.0) {
+        // Checked without the edge refill too, as the CLI does.
+        return Err(AgriError::option("crew-speed", format!("must be a positive number, got {crew_speed}")));
     }
-    cfg.crew_speed_mps = crew_speed;
     Ok(())
 }
 

@@ -5,15 +5,15 @@ use crate::errors::{guard, to_py};
 use crate::options::{mission_options, sortie_index, vehicle_index, MissionArgs};
 use crate::state::{self, Settings};
 use agri_core::check::{check, check_separation, CheckOptions};
+use agri_core::config::DEFAULT_SEPARATION_M;
 use agri_core::field::{parse_field_geojson, FieldInput, LocalFrame, ParseOptions};
 use agri_core::io::plan_geojson::plan_to_geojson;
 use agri_core::io::plan_in::{parse_plan_geojson, PlanWaypoint};
 use agri_core::mission::fence::geofence_from_field;
 use agri_core::mission::read::plan_geo_from_plan;
 use agri_core::mission::{build_missions, csv, kml, qgc, wpl, GeoFence, Mission, MissionOptions};
-use agri_core::path::Plan as CorePlan;
-use agri_core::route::fleet::DEFAULT_SEPARATION_M;
 use agri_core::AgriError;
+use agri_core::Plan as CorePlan;
 use pyo3::prelude::*;
 use pyo3::types::{PyBytes, PyDict, PyList, PyString, PyTuple};
 use serde_json::Value;
@@ -264,7 +264,7 @@ impl PyPlan {
         let rep = py
             .detach(|| {
                 guard(|| {
-                    let lines = agri_core::summary::path_lines(&self.plan);
+                    let lines = agri_core::check::path_lines(&self.plan);
                     let mut o = CheckOptions::DEFAULT.with_width(self.plan.width_m);
                     o.clearance_m = clearance;
                     let mut r = check(&self.input.field, &lines, &o)?;

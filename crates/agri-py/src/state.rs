@@ -7,8 +7,8 @@
 //! field the core adds to it. Reading checks every length against the bytes left: a truncated or
 //! foreign state is an error, never a panic or a huge allocation.
 
-use agri_core::path::{Plan, Segment, SegmentKind, Summary, Waypoint};
 use agri_core::AgriError;
+use agri_core::{Plan, Segment, SegmentKind, Summary, Waypoint};
 use geo::{Coord, LineString, Polygon};
 use serde_json::Value;
 

@@ -7,7 +7,7 @@ use crate::scene::{ObstacleType, Outline, Scene};
 use crate::style;
 use crate::svg::{num, path_data, Svg};
 use agri_core::check::PathLine;
-use agri_core::path::SegmentKind;
+use agri_core::SegmentKind;
 use geo::{BoundingRect, Coord, InteriorPoint, MultiPolygon, Polygon};
 
 /// Most direction arrows on spray lines: enough to follow the pattern, few enough not to clutter.

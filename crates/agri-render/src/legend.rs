@@ -6,7 +6,7 @@ use crate::layout::{Layout, LEGEND_EXTRA_U, LEGEND_ROW_U};
 use crate::scene::{ObstacleType, Scene};
 use crate::style;
 use crate::svg::{num, path_data, Svg};
-use agri_core::path::SegmentKind;
+use agri_core::SegmentKind;
 use geo::Coord;
 
 /// Title font size, in units.

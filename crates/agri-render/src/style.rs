@@ -1,7 +1,7 @@
 //! Colours and line styles. Sizes are multiples of the canvas unit `u` (see [`crate::layout`]),
 //! never metres, so a 1 ha and a 577 ha field read the same.
 
-use agri_core::path::SegmentKind;
+use agri_core::SegmentKind;
 
 /// Page background.
 pub const BACKGROUND: &str = "#ffffff";

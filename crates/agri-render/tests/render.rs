@@ -219,7 +219,7 @@ fn class_children<'a>(doc: &'a roxmltree::Document<'a>, class: &str) -> Vec<roxm
 #[test]
 fn a_large_field_keeps_arrows_sparse_and_leaves_out_merged_lines() {
     use agri_core::check::PathLine;
-    use agri_core::path::SegmentKind;
+    use agri_core::SegmentKind;
     // 3 km x 2 km, 400 swaths 5 m apart: 5 m is about 2 px on a 1600 px canvas.
     let mut f = field();
     f.boundary = geo::MultiPolygon::new(vec![common::rect(0.0, 0.0, 3000.0, 2000.0)]);

@@ -39,6 +39,7 @@ mod run;
 mod separation;
 mod strips;
 
+pub use crate::summary::{ensure_no_crossing, path_lines};
 pub use run::check;
 pub use separation::{
     check_separation, min_separation, SeparationCheck, DEFAULT_SEPARATION_DT_S, MAX_SAMPLES_PER_PAIR,

@@ -26,8 +26,7 @@
 //! two other orders: folded (three rows at a time, row pieces out of turn, see
 //! `route/sortie/fold.rs`) and banded (a run of rows split across into an edge band, middle
 //! pieces of a tank each and the other edge band, see `route/sortie/bands.rs`). The best of the
-//! three is kept: the fewest sorties, then the shortest mission (with [`Strategy::Fastest`]: the
-//! shortest mission); [`line_pieces`] checks that the pieces still tile the uncut lines. Every
+//! three is kept: the fewest sorties, then the shortest mission; [`line_pieces`] checks that the pieces still tile the uncut lines. Every
 //! sortie takes off and lands at the refill point ([`Refill::Point`], or each aircraft's mission
 //! start), or, refilled along the field's edge ([`Refill::Edge`]), lands at the edge point
 //! nearest where it stops and takes off from there again, a ground crew driving along the edge
@@ -62,23 +61,21 @@
 //! When that takes more sorties than max(⌈volume / tank⌉, ⌈flight time of the work / flight
 //! time allowed⌉), the programme runs again with the furthest cut that splits a strip's overlap
 //! with itself (in a closed loop whose seam overlaps, on the inner side of a curve) as a
-//! candidate too, and that cut is kept only if it has fewer sorties ([`Strategy::Fastest`]:
-//! only if it is faster).
+//! candidate too, and that cut is kept only if it has fewer sorties.
 //! The front is a heuristic (a state further along is not always better placed: its resume
 //! point may lie far from the refill point), so the greedy cut is made too and kept when it has
 //! fewer sorties or, as many, a shorter mission: the optimised cut is never worse than greedy.
-//! [`Strategy::Fastest`] drops the first criterion (more sorties when that is faster, e.g. with
-//! a short refill); [`Strategy::Greedy`] always flies on until a limit is reached (the baseline).
+//! [`Strategy::Greedy`] always flies on until a limit is reached (the baseline).
 //!
 //! Waypoint times run on across sorties: a sortie takes off `refill_s` after the previous one
 //! landed, so the plan's estimated time includes the refills.
 
+use crate::config::PlanConfig;
 use crate::error::{AgriError, Result};
-use crate::field::Field;
 use crate::geom::dist;
 use crate::path::timing::{waypoints, Speeds};
 use crate::path::{Plan, Segment, SegmentKind, SortieSummary, Waypoint};
-use crate::plan::PlanConfig;
+use crate::region::Part;
 use crate::route::transit::FreeSpace;
 use geo::{Coord, MultiPolygon};
 use std::collections::BTreeMap;
@@ -154,9 +151,6 @@ pub enum Strategy {
     /// mission time (see the module documentation).
     #[default]
     Optimised,
-    /// The shortest mission time, whatever the number of sorties (it may take more sorties,
-    /// each with short flights out and back).
-    Fastest,
     /// Every sortie flies on until the tank or the battery allows no more.
     Greedy,
 }
@@ -189,39 +183,7 @@ impl Limits {
     }
 }
 
-/// Where an aircraft lands to refill between two sorties.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Refill {
-    /// Each aircraft's mission start (its home when the plan has one): every sortie takes off
-    /// and lands there.
-    Start,
-    /// One point, local metres: every sortie of every aircraft takes off and lands there.
-    Point(Coord<f64>),
-    /// Anywhere on the field's edge: a ground crew drives along the outer boundary of the field
-    /// behind each aircraft. A sortie lands at the point of the edge nearest where it stops
-    /// spraying ([`RefillSpace::landing`]: on the boundary of the field part, out of every
-    /// obstacle's clearance; or at that of a point within [`REPATH_NEAR_M`] whose route it
-    /// reuses) and the next one takes off from there; the first takes off from the
-    /// edge point nearest the first spray line. While an aircraft flies, its crew drives from
-    /// the take-off point to the landing point along the edge (the shorter way round;
-    /// [`RefillSpace::crew_drive_m`]) at `crew_speed_mps`; an aircraft that lands first waits
-    /// on the ground for it, and the wait is in the waypoint times.
-    Edge {
-        /// The crew's speed along the edge, m/s.
-        crew_speed_mps: f64,
-    },
-}
-
-impl Refill {
-    /// The refill of `cfg`: the edge with `cfg.refill_edge`, else `cfg.refill`, else the start.
-    pub fn from_config(cfg: &PlanConfig) -> Refill {
-        match (cfg.refill_edge, cfg.refill) {
-            (true, _) => Refill::Edge { crew_speed_mps: cfg.crew_speed_mps },
-            (false, Some(r)) => Refill::Point(r),
-            (false, None) => Refill::Start,
-        }
-    }
-}
+pub use crate::config::Refill;
 
 /// The field's free space, part by part, for the flights between the refill point and the work,
 /// and the part's edge where the aircraft may land ([`Refill::Edge`]).
@@ -297,26 +259,21 @@ const ON_EDGE_M: f64 = 1e-3;
 impl RefillSpace {
     /// The free space of every part of `field` as the planner builds it (field part minus the
     /// obstacles grown by the clearance), in local metres.
-    pub fn new(field: &Field, cfg: &PlanConfig) -> Result<RefillSpace> {
-        let mut parts = Vec::new();
+    ///
+    /// `parts`: the field's parts and their regions, as [`crate::region::parts`] builds them. The
+    /// planner's own free space is in each part's sweep frame; the sorties fly in local metres,
+    /// so this one is triangulated again from the same regions (a triangulation is not rotated
+    /// exactly).
+    pub fn new(parts: &[Part], turn_radius_m: f64) -> Result<RefillSpace> {
+        let mut spaces = Vec::new();
         let mut edges = Vec::new();
-        for part in &field.boundary.0 {
-            let sub = Field {
-                boundary: MultiPolygon::new(vec![part.clone()]),
-                obstacles: field.obstacles.clone(),
-                no_spray: field.no_spray.clone(),
-            };
-            match crate::region::build(&sub, cfg.width_m, cfg.clearance_m) {
-                Ok(r) => {
-                    parts.push(FreeSpace::new(&r.outer, &r.keep_out)?);
-                    edges.push(Edge::new(part.exterior(), &r.keep_out));
-                }
-                // A part with nothing to plan has no work to fly to either.
-                Err(AgriError::Planning(_)) => {}
-                Err(e) => return Err(e),
-            }
+        // A part with nothing to plan has no work to fly to either.
+        for (part, r) in parts.iter().filter_map(|p| p.regions.as_ref().map(|r| (p, r))) {
+            let Some(poly) = part.field.boundary.0.first() else { continue };
+            spaces.push(FreeSpace::new(&r.outer, &r.keep_out)?);
+            edges.push(Edge::new(poly.exterior(), &r.keep_out));
         }
-        Ok(RefillSpace { parts, edges, turn_radius_m: cfg.turn_radius_m })
+        Ok(RefillSpace { parts: spaces, edges, turn_radius_m })
     }
 
     /// A turn from `a`, flying along `u_in` (a unit vector), to `b`, flying on along `u_out`, in
@@ -434,16 +391,16 @@ impl RefillSpace {
 }
 
 /// Cuts `plan` into sorties with the limits of `cfg` (nothing to do without a tank or an
-/// endurance): the [`Strategy::Optimised`] cut of [`cut`], with the refill of
-/// [`Refill::from_config`]. With `cfg.refill` the plan's home becomes the refill point (every
-/// sortie takes off and lands there); with `cfg.refill_edge` the plan has no home (each sortie
-/// takes off where the one before landed).
-pub fn cut_plan(plan: &mut Plan, field: &Field, cfg: &PlanConfig) -> Result<()> {
+/// endurance): the [`Strategy::Optimised`] cut of [`cut`], with the refill of `cfg.refill`.
+/// With [`Refill::Point`] the plan's home becomes the refill point (every sortie takes off and
+/// lands there); with [`Refill::Edge`] the plan has no home (each sortie takes off where the one
+/// before landed). `parts`: the field's parts and their regions ([`crate::region::parts`]).
+pub fn cut_plan(plan: &mut Plan, parts: &[Part], cfg: &PlanConfig) -> Result<()> {
     let Some(limits) = Limits::from_config(cfg) else { return Ok(()) };
     let started = std::time::Instant::now();
-    let space = RefillSpace::new(field, cfg)?;
+    let space = RefillSpace::new(parts, cfg.turn_radius_m)?;
     let speeds = Speeds { spray: cfg.speed_mps, transit: cfg.transit_speed_mps, accel: cfg.accel_mps2 };
-    let refill = Refill::from_config(cfg);
+    let refill = cfg.refill;
     cut(plan, &space, &limits, &speeds, refill, Strategy::Optimised)?;
     match refill {
         Refill::Point(r) => plan.home = Some(r),
@@ -508,10 +465,9 @@ pub fn cut(
         }
         let mut best = cut_work(&work, space, limits, strategy, vehicle, speeds, t_start)?;
         // Rows longer than a tank's spray, refilled on the edge: the folded and the banded work
-        // orders too, each kept when it has fewer sorties or as many and a shorter mission (the
-        // fastest cut: when it is faster).
+        // orders too, each kept when it has fewer sorties or as many and a shorter mission.
         let others: Vec<Vec<Segment>> = match (refill, strategy) {
-            (Refill::Edge { .. }, Strategy::Optimised | Strategy::Fastest) => [
+            (Refill::Edge { .. }, Strategy::Optimised) => [
                 fold::fold_rows(&segs, space, limits, speeds, plan.width_m),
                 bands::band_rows(&segs, space, limits, speeds, plan.width_m),
             ]
@@ -522,7 +478,7 @@ pub fn cut(
         };
         for f in others.iter().filter_map(|f| Work::new(f, speeds, site, plan.width_m)) {
             if let Ok(other) = cut_work(&f, space, limits, strategy, vehicle, speeds, t_start) {
-                if better(strategy, &other, &best) {
+                if better(&other, &best) {
                     best = other;
                 }
             }
@@ -569,8 +525,7 @@ fn cut_work(
 /// against time) is a heuristic: a state further along the work is not always better placed for
 /// the next sorties (its resume point may lie far from the refill point), so it can end with more
 /// sorties or a longer mission than flying each sortie until a limit. [`Strategy::Optimised`]
-/// therefore also cuts greedily and keeps the better of the two (fewer sorties, then less time);
-/// [`Strategy::Fastest`] keeps the quicker of the two.
+/// therefore also cuts greedily and keeps the better of the two (fewer sorties, then less time).
 #[allow(clippy::too_many_arguments)]
 fn best_build(
     work: &Work,
@@ -594,17 +549,13 @@ fn best_build(
     // overlap with itself too, kept only when they save a sortie (the fastest cut: when faster).
     if mine.2.len() > work.sorties_at_least(lim) {
         if let Ok(loose) = built(strategy, true) {
-            let saves = match strategy {
-                Strategy::Fastest => end_time(&loose) < end_time(&mine),
-                _ => loose.2.len() < mine.2.len(),
-            };
-            if saves {
+            if loose.2.len() < mine.2.len() {
                 mine = loose;
             }
         }
     }
     let Ok(greedy) = built(Strategy::Greedy, false) else { return Ok(mine) };
-    Ok(if better(strategy, &greedy, &mine) { greedy } else { mine })
+    Ok(if better(&greedy, &mine) { greedy } else { mine })
 }
 
 /// An aircraft's sorties as built: segments, waypoints, summary rows.
@@ -615,13 +566,9 @@ fn end_time(b: &Built) -> f64 {
     b.1.iter().map(|w| w.t_s).fold(f64::NEG_INFINITY, f64::max)
 }
 
-/// True when `strategy` prefers `a` to `b`: fewer sorties, then an earlier end; with
-/// [`Strategy::Fastest`], an earlier end.
-fn better(strategy: Strategy, a: &Built, b: &Built) -> bool {
-    match strategy {
-        Strategy::Fastest => end_time(a) < end_time(b),
-        _ => (a.2.len(), end_time(a)) < (b.2.len(), end_time(b)),
-    }
+/// True when `a` is better than `b`: fewer sorties, then an earlier end.
+fn better(a: &Built, b: &Built) -> bool {
+    (a.2.len(), end_time(a)) < (b.2.len(), end_time(b))
 }
 
 /// The summary row of one sortie.

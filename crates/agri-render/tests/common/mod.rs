@@ -5,7 +5,7 @@
 use agri_core::check::PathLine;
 use agri_core::field::{Field, LocalFrame, Obstacle, ObstacleShape};
 use agri_core::io::plan_in::{PlanDoc, PlanWaypoint};
-use agri_core::path::SegmentKind;
+use agri_core::SegmentKind;
 use geo::{Coord, LineString, MultiPolygon, Polygon};
 use serde_json::json;
 

@@ -8,7 +8,7 @@ use super::{chain, schedule};
 use crate::geom::SweepFrame;
 use crate::path::timing::{waypoints, Speeds};
 use crate::path::Segment;
-use crate::pipeline::PartSpace;
+use crate::route::transit::PartSpace;
 use geo::Coord;
 
 /// Rounds of moving the cuts by the bands' overheads.

@@ -11,7 +11,7 @@ use crate::geom::{clamp_soft, SweepFrame};
 use crate::path::timing::Clock;
 use crate::path::timing::Speeds;
 use crate::path::{Segment, SegmentKind};
-use crate::pipeline::PartSpace;
+use crate::route::transit::PartSpace;
 use geo::Coord;
 
 /// Most bins of the profile: bounds its memory on a huge field with a narrow spray.

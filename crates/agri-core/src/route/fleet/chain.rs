@@ -6,7 +6,7 @@ use super::band::free_path;
 use super::own::Run;
 use crate::geom::{dist, SAME_POINT_M};
 use crate::path::{Segment, SegmentKind};
-use crate::pipeline::PartSpace;
+use crate::route::transit::PartSpace;
 use geo::Coord;
 
 /// Up to this many runs, every order and direction is tried (6! · 2⁶ = 46,080 tours, pruned);

@@ -5,7 +5,7 @@
 //!
 //! # How
 //!
-//! 1. The single aircraft's plan is made as usual ([`crate::pipeline::plan_with_spaces`]): its
+//! 1. The single aircraft's plan is made as usual ([`crate::single`]): its
 //!    driving direction, its free space, and how its flying time is spread across the driving
 //!    direction.
 //! 2. The field is cut into K bands along the driving direction, the cuts between neighbouring
@@ -75,22 +75,17 @@ pub use schedule::min_separation_exact;
 pub use sorties::{hold_sorties, MAX_HOLD_TRIES, MIN_HOLD_S};
 
 use crate::check::{check, CheckOptions};
+use crate::config::PlanConfig;
 use crate::error::{AgriError, Result};
 use crate::field::Field;
 use crate::geom::{dist, polyline_length, SweepFrame};
 use crate::path::timing::{waypoints, Speeds};
 use crate::path::{Plan, Segment, SegmentKind, VehicleSummary, Waypoint};
-use crate::pipeline::PartSpace;
-use crate::plan::PlanConfig;
+use crate::route::transit::PartSpace;
 use band::Profile;
 use geo::{Contains, Coord};
 
-/// Default smallest distance between two aircraft at every instant, m: a few rotor diameters of
-/// a spraying helicopter or multicopter plus the position error of a usual GNSS receiver.
-pub const DEFAULT_SEPARATION_M: f64 = 10.0;
-
-/// Most aircraft in one plan.
-pub const MAX_VEHICLES: u32 = 64;
+pub use crate::config::{DEFAULT_SEPARATION_M, MAX_VEHICLES};
 
 /// Planned on top of the separation, m: the plan's file rounds positions to 0.1 mm and times to
 /// 1 ms (8 mm at 8 m/s), so that a checker reading the file still finds the separation kept.
@@ -104,38 +99,15 @@ const PROFILE_BINS_PER_WIDTH: f64 = 4.0;
 /// `balance`).
 pub const RESIDUAL_SHARE: f64 = 2e-4;
 
-/// Plans `field` for `cfg.vehicles` aircraft (see the module docs); with one, the single
-/// aircraft's plan (from the first of `cfg.homes` if given).
+/// Shares `field` among `cfg.vehicles` aircraft (see the module docs), given the single
+/// aircraft's plan `single` (planned with [`PlanConfig::single`]) and the free spaces of the
+/// field's parts.
 ///
 /// # Errors
 ///
-/// As [`crate::plan::plan_path`].
-pub fn plan_fleet(field: &Field, cfg: &PlanConfig) -> Result<Plan> {
-    let mut single = cfg.clone();
-    single.vehicles = 1;
-    if single.home.is_none() {
-        single.home = cfg.homes.first().copied();
-    }
-    single.homes.clear();
-    if cfg.vehicles <= 1 {
-        return crate::pipeline::plan(field, &single);
-    }
-    let (p, spaces) = crate::pipeline::plan_with_spaces(field, &single)?;
-    share(field, &p, &spaces, cfg)
-}
-
-/// The homes of the `k` aircraft: one each, or the shared one, or none.
-fn homes(cfg: &PlanConfig, k: usize) -> Vec<Option<Coord<f64>>> {
-    if cfg.homes.len() == k {
-        cfg.homes.iter().copied().map(Some).collect()
-    } else {
-        vec![cfg.home; k]
-    }
-}
-
-/// Shares `field` among `cfg.vehicles` aircraft, given the single aircraft's plan `single` and
-/// the free spaces of the field's parts.
-fn share(field: &Field, single: &Plan, spaces: &[PartSpace], cfg: &PlanConfig) -> Result<Plan> {
+/// [`AgriError::Planning`] when the field has no vertices; [`AgriError::Internal`] when the
+/// split finds no plan.
+pub(crate) fn share(field: &Field, single: &Plan, spaces: &[PartSpace], cfg: &PlanConfig) -> Result<Plan> {
     let started = std::time::Instant::now();
     let k = cfg.vehicles as usize;
     let w = cfg.width_m;
@@ -148,9 +120,9 @@ fn share(field: &Field, single: &Plan, spaces: &[PartSpace], cfg: &PlanConfig) -
     let profile = Profile::build(&single.segments, frame, speeds, ylo, yhi, w / PROFILE_BINS_PER_WIDTH);
     let heights = own::cut_heights(&single.segments, frame, w);
     let kb_most = (heights.len() + 1).min(k).max(1);
-    let homes = homes(cfg, k);
+    let homes = cfg.homes.for_aircraft(k);
     let mut order: Vec<usize> = (0..k).collect();
-    if cfg.homes.len() == k {
+    if cfg.homes.per_aircraft() {
         let y = |v: usize| homes[v].map_or(0.0, |h| frame.to_sweep(h).y);
         order.sort_by(|a, b| y(*a).total_cmp(&y(*b)).then(a.cmp(b)));
     }
@@ -206,12 +178,7 @@ fn share(field: &Field, single: &Plan, spaces: &[PartSpace], cfg: &PlanConfig) -
         best.routes[0] = single.segments.iter().cloned().map(|s| Segment { vehicle: 0, ..s }).collect();
         best.delays = vec![0.0; k];
     }
-    let mut plan = Plan {
-        segments: Vec::new(),
-        waypoints: Vec::new(),
-        home: if cfg.homes.len() == k { None } else { cfg.home },
-        ..single.clone()
-    };
+    let mut plan = Plan { segments: Vec::new(), waypoints: Vec::new(), home: cfg.homes.shared(), ..single.clone() };
     let mut rows = Vec::with_capacity(k);
     for (v, segs) in best.routes.into_iter().enumerate() {
         let d = best.delays.get(v).copied().unwrap_or(0.0);

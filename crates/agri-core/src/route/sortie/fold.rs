@@ -23,8 +23,7 @@
 //! deeper in the field than [`FOLD_DEPTH_SHARE`] of the distance the spare flight time covers
 //! (flight time less a tank's spray time, at the transit speed): its cut then lands at the edge
 //! rather than deep in the next row. The cut is made on every work order (plain, folded, banded:
-//! see `bands`) and the best is kept ([`super::cut`]: fewer sorties, then the shorter mission;
-//! with [`super::Strategy::Fastest`] the shorter mission), so the optimised cut never takes more
+//! see `bands`) and the best is kept ([`super::cut`]: fewer sorties, then the shorter mission), so the optimised cut never takes more
 //! sorties for folding. Past a fold, row j+2 is sprayed from end to end: on rows longer than a
 //! tank's spray the next cut falls in it, deep again, which the banded order avoids.
 

@@ -381,7 +381,7 @@ impl Work {
                     }
                 }
             }
-            if cand.is_empty() || (strategy != Strategy::Fastest && best.is_some()) {
+            if cand.is_empty() || best.is_some() {
                 break;
             }
             // The flights out of the gap candidates, then the Pareto front in (work done, time

@@ -1,4 +1,5 @@
 use super::*;
+use crate::field::Field;
 use crate::field::{parse_field_geojson, ParseOptions};
 use crate::geom::dist;
 use crate::path::{SegmentKind, Waypoint};
@@ -57,7 +58,7 @@ fn no_limits_no_cut() {
     let f = rect(200.0, 100.0);
     let a = plan_path(&f, &PlanConfig::new(5.0)).unwrap();
     let mut b = a.clone();
-    cut_plan(&mut b, &f, &PlanConfig::new(5.0)).unwrap();
+    cut_plan(&mut b, &crate::region::parts(&f, 5.0, 1.0).unwrap(), &PlanConfig::new(5.0)).unwrap();
     assert_eq!(a, b);
     assert!(b.summary.sorties.is_none());
 }
@@ -114,18 +115,18 @@ fn optimised_cuts_at_row_ends_near_the_refill_point() {
     // at the end of a row near the refill point when that is shorter overall.
     let f = rect(400.0, 200.0);
     let mut c = PlanConfig::new(5.0).with_angle(90.0).with_headland(0);
-    c.refill = Some(Coord { x: -5.0, y: 100.0 });
+    c.refill = Refill::Point(Coord { x: -5.0, y: 100.0 });
     c.tank_l = Some(2.4 * 400.0 * 5.0 * 20.0 / 1e4);
     c.refill_s = 30.0;
     let (_, opt) = check_sorties(&f, &c);
     let path = plan_path(&f, &c).unwrap();
-    let space = RefillSpace::new(&f, &c).unwrap();
+    let space = space_of(&f, &c);
     let lim = Limits::from_config(&c).unwrap();
     let speeds = Speeds { spray: c.speed_mps, transit: c.transit_speed_mps, accel: c.accel_mps2 };
     let mut greedy = path.clone();
-    cut(&mut greedy, &space, &lim, &speeds, Refill::from_config(&c), Strategy::Greedy).unwrap();
+    cut(&mut greedy, &space, &lim, &speeds, c.refill, Strategy::Greedy).unwrap();
     let mut optimised = path;
-    cut(&mut optimised, &space, &lim, &speeds, Refill::from_config(&c), Strategy::Optimised).unwrap();
+    cut(&mut optimised, &space, &lim, &speeds, c.refill, Strategy::Optimised).unwrap();
     let end = |p: &Plan| p.waypoints.last().unwrap().t_s;
     assert!(end(&optimised) < end(&greedy) - 1.0, "optimised {} s, greedy {} s", end(&optimised), end(&greedy));
     assert!((end(&opt) - end(&optimised)).abs() < 1e-9);
@@ -136,7 +137,7 @@ fn optimised_cuts_at_row_ends_near_the_refill_point() {
 fn refill_point_out_of_reach_is_an_error() {
     let f = rect(200.0, 100.0);
     let mut c = cfg(None, Some(1.0));
-    c.refill = Some(Coord { x: 3000.0, y: 0.0 });
+    c.refill = Refill::Point(Coord { x: 3000.0, y: 0.0 });
     match plan(&f, &c) {
         Err(AgriError::Planning(m)) => assert!(m.contains("refill"), "{m}"),
         other => panic!("expected a planning error, got {other:?}"),
@@ -158,7 +159,7 @@ fn options_are_validated_by_name() {
     bad(|c| c.endurance_min = Some(-1.0), "endurance-min");
     bad(|c| c.reserve = 1.0, "reserve");
     bad(|c| c.refill_s = -1.0, "refill-s");
-    bad(|c| c.refill = Some(Coord { x: f64::INFINITY, y: 0.0 }), "refill");
+    bad(|c| c.refill = Refill::Point(Coord { x: f64::INFINITY, y: 0.0 }), "refill");
 }
 
 #[test]
@@ -206,7 +207,7 @@ fn landing_on_the_edge_keeps_out_of_obstacles_and_the_crew_drives_round_the_ring
     // no place to land.
     let pole = r#",{"type":"Feature","properties":{"role":"obstacle","radius_m":2},"geometry":{"type":"Point","coordinates":[200,3]}}"#;
     let f = field("[[[0,0],[400,0],[400,200],[0,200],[0,0]]]", pole);
-    let space = RefillSpace::new(&f, &PlanConfig::new(5.0)).unwrap();
+    let space = space_of(&f, &PlanConfig::new(5.0));
     let l = space.landing(Coord { x: 200.0, y: 20.0 }).unwrap();
     assert!(l.y.abs() < 1e-9, "on the south edge: {l:?}");
     assert!(dist(l, Coord { x: 200.0, y: 3.0 }) >= 3.0 - 1e-6, "{l:?} is inside the pole's clearance");
@@ -228,13 +229,13 @@ fn sorties_refilled_along_the_edge_land_near_the_work_and_wait_for_the_crew() {
     // Rows 1,000 m long, a tank for 1.5 rows: each sortie lands on the edge nearest its cut.
     let f = rect(1000.0, 300.0);
     let mut c = cfg(Some(1.5 * 1000.0 * 5.0 * 20.0 / 1e4), None);
-    c.refill_edge = true;
+    c.refill = Refill::EDGE;
     c.refill_s = 30.0;
     let (uncut, cutp) = check_sorties(&f, &c);
     let rows = cutp.summary.sorties.clone().unwrap();
     assert!(rows.len() >= 4, "{} sorties", rows.len());
     assert!(cutp.home.is_none(), "no one home for sorties that move along the edge");
-    let space = RefillSpace::new(&f, &c).unwrap();
+    let space = space_of(&f, &c);
     let on_edge = |q: Coord<f64>| {
         q.x.abs() < 1e-6 || (q.x - 1000.0).abs() < 1e-6 || q.y.abs() < 1e-6 || (q.y - 300.0).abs() < 1e-6
     };
@@ -255,7 +256,7 @@ fn sorties_refilled_along_the_edge_land_near_the_work_and_wait_for_the_crew() {
         );
         if let Some((pf, pl)) = prev {
             assert!(dist(pl.pos, first.pos) < 1e-9, "sortie {k} takes off where {} landed", k - 1);
-            let crew = pf.t_s + space.crew_drive_m(pf.pos, pl.pos) / c.crew_speed_mps;
+            let crew = pf.t_s + space.crew_drive_m(pf.pos, pl.pos) / crate::config::DEFAULT_CREW_SPEED_MPS;
             assert!((first.t_s - (pl.t_s.max(crew) + 30.0)).abs() < 1e-6, "sortie {k}: refill after the crew arrives");
         }
         prev = Some((first, last));
@@ -264,7 +265,7 @@ fn sorties_refilled_along_the_edge_land_near_the_work_and_wait_for_the_crew() {
     assert!((cutp.summary.est_time_s - expected_end).abs() < 1e-6);
     // Shorter flights out and back than from the mission start.
     let mut s = c.clone();
-    s.refill_edge = false;
+    s.refill = Refill::Start;
     let from_start = plan(&f, &s).unwrap();
     let flown = |p: &Plan| p.summary.sorties.as_ref().unwrap().iter().map(|r| r.distance_m).sum::<f64>();
     assert!(flown(&cutp) < flown(&from_start), "{} m against {} m", flown(&cutp), flown(&from_start));
@@ -296,7 +297,7 @@ fn a_cut_in_a_loop_whose_seam_overlaps_is_made_only_when_it_saves_a_sortie() {
     let f = rect(1000.0, 1000.0);
     let c = cfg(Some(3.5), None);
     let lim = Limits::from_config(&c).unwrap();
-    let space = RefillSpace::new(&f, &c).unwrap();
+    let space = space_of(&f, &c);
     let speeds = Speeds { spray: c.speed_mps, transit: c.transit_speed_mps, accel: c.accel_mps2 };
     let p = |x: f64, y: f64| Coord { x, y };
     let seg = |kind, points| Segment { kind, vehicle: 0, sortie: 0, points };
@@ -346,10 +347,10 @@ struct EdgeCase {
 impl EdgeCase {
     /// `f` planned with `c` (its refill set to the edge); `None` when the plan is refused.
     fn new(f: &Field, mut c: PlanConfig) -> Option<EdgeCase> {
-        c.refill_edge = true;
+        c.refill = Refill::EDGE;
         let uncut = plan_path(f, &c).ok()?;
         let lim = Limits::from_config(&c).unwrap();
-        let space = RefillSpace::new(f, &c).unwrap();
+        let space = space_of(f, &c);
         let speeds = Speeds { spray: c.speed_mps, transit: c.transit_speed_mps, accel: c.accel_mps2 };
         Some(EdgeCase { c, lim, space, speeds, uncut })
     }
@@ -365,7 +366,7 @@ impl EdgeCase {
 
     /// The optimised cut of the work order `segs`.
     fn cut(&self, segs: &[Segment]) -> Result<Built> {
-        let w = Work::new(segs, &self.speeds, Refill::from_config(&self.c), self.c.width_m).unwrap();
+        let w = Work::new(segs, &self.speeds, self.c.refill, self.c.width_m).unwrap();
         cut_work(&w, &self.space, &self.lim, Strategy::Optimised, 0, &self.speeds, 0.0)
     }
 
@@ -558,4 +559,9 @@ mod folded_rows {
             }
         }
     }
+}
+
+/// The refill space of `f` planned with `c`, from its parts' regions as `plan` builds them.
+fn space_of(f: &Field, c: &PlanConfig) -> RefillSpace {
+    RefillSpace::new(&crate::region::parts(f, c.width_m, c.clearance_m).unwrap(), c.turn_radius_m).unwrap()
 }

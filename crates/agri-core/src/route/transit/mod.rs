@@ -51,6 +51,15 @@ use crate::error::Result;
 use geo::{Coord, MultiPolygon};
 use mesh::{dist, orient, usable, Mesh, NONE};
 
+/// The free space of one field part in its sweep frame: what transits planned after the path
+/// (the fleet's, to and from its homes) need.
+pub struct PartSpace {
+    /// The part's free space, sweep frame.
+    pub free: FreeSpace,
+    /// The part's sweep frame.
+    pub frame: crate::geom::SweepFrame,
+}
+
 /// How far off a vertex of W the path passes where it bends around it, m: 2 cm keeps round-off
 /// of later stages (projection, mission export) from pushing the path into a keep-out polygon
 /// or out of the field, and costs at most 4 cm of length per bend.

@@ -1,8 +1,9 @@
-//! The planning pipeline, part by part: regions → headland loops → driving direction → exact
+//! The single aircraft's path, part by part: headland loops → driving direction → exact
 //! decomposition → rows (the modified boustrophedon's covering rows, paper section 4, or the
 //! grid point-based planner's rows of grid points, section 3) → cells → order → path with turns
-//! and transits → waypoints.
+//! and transits → waypoints. It reads the parts' regions built by [`crate::plan`].
 
+use crate::config::{Algorithm, PlanConfig};
 use crate::decomp::decompose;
 use crate::error::{AgriError, Result};
 use crate::field::Field;
@@ -11,12 +12,11 @@ use crate::headland::{headland, loop_from};
 use crate::path::builder::{clip_polyline, PathBuilder};
 use crate::path::timing::{waypoints, Speeds};
 use crate::path::{Plan, Segment, SegmentKind};
-use crate::plan::Algorithm;
-use crate::plan::PlanConfig;
-use crate::region::{build as build_regions, SmallObstacle};
+use crate::region::Part;
+use crate::region::SmallObstacle;
 use crate::route::between;
 use crate::route::order::{order_cells, order_loops, row_order};
-use crate::route::transit::FreeSpace;
+use crate::route::transit::{FreeSpace, PartSpace};
 use crate::swath::cell_poly::cell_polygons;
 use crate::swath::direction::{candidates_and_costs, pick};
 use crate::swath::grid::grid_rows;
@@ -33,46 +33,25 @@ struct PartPlan {
     frame: SweepFrame,
 }
 
-/// The free space of one field part in its sweep frame: what transits planned after the path
-/// (the fleet's, to and from its homes) need.
-pub struct PartSpace {
-    /// The part's free space, sweep frame.
-    pub free: FreeSpace,
-    /// The part's sweep frame.
-    pub frame: SweepFrame,
-}
-
-/// Plans every part of `field` and joins them.
-pub fn plan(field: &Field, cfg: &PlanConfig) -> Result<Plan> {
-    plan_with_spaces(field, cfg).map(|(p, _)| p)
-}
-
-/// [`plan`], also giving each planned part's free space.
-pub fn plan_with_spaces(field: &Field, cfg: &PlanConfig) -> Result<(Plan, Vec<PartSpace>)> {
+/// Plans every part of `field` (`parts`: its parts and their regions) for one aircraft and
+/// joins them, also giving each planned part's free space in its sweep frame.
+pub(crate) fn plan(field: &Field, parts: &[Part], cfg: &PlanConfig) -> Result<(Plan, Vec<PartSpace>)> {
     let started = std::time::Instant::now();
     let mut segments: Vec<Segment> = Vec::new();
     let mut cells = Vec::new();
     let mut angles = Vec::new();
     let mut n_rows = 0;
-    let mut pos = cfg.home;
+    let home = cfg.homes.first();
+    let mut pos = home;
     let mut spaces: Vec<PartSpace> = Vec::new();
     // Why a part had nothing sprayable, if one had (said instead of blaming the width).
     let mut covered: Option<AgriError> = None;
-    for part in &field.boundary.0 {
-        let sub = Field {
-            boundary: MultiPolygon::new(vec![part.clone()]),
-            obstacles: field.obstacles.clone(),
-            no_spray: field.no_spray.clone(),
+    for part in parts {
+        let Some(regions) = &part.regions else {
+            covered = Some(AgriError::Planning(crate::region::NOTHING_SPRAYABLE.into()));
+            continue;
         };
-        let mut pp = match plan_part(&sub, cfg, pos) {
-            Ok(Some(pp)) => pp,
-            Ok(None) => continue,
-            Err(AgriError::Planning(m)) if m == crate::region::NOTHING_SPRAYABLE => {
-                covered = Some(AgriError::Planning(m));
-                continue;
-            }
-            Err(e) => return Err(e),
-        };
+        let Some(mut pp) = plan_part(&part.field, regions, cfg, pos)? else { continue };
         // The way in from home or from the part before goes straight to the part's nearest free
         // point: round the obstacles instead where that enters one.
         if let Some(s) = pp.segments.first_mut().filter(|s| pos.is_some() && s.kind == SegmentKind::Transit) {
@@ -105,7 +84,7 @@ pub fn plan_with_spaces(field: &Field, cfg: &PlanConfig) -> Result<(Plan, Vec<Pa
             format!("a spray width of {} m is wider than the field allows: no strip fits inside it", cfg.width_m),
         ));
     }
-    if let (Some(home), Some(PartSpace { free, frame })) = (cfg.home, spaces.last()) {
+    if let (Some(home), Some(PartSpace { free, frame })) = (home, spaces.last()) {
         if let Some(&end) = segments.last().and_then(|s| s.points.last()) {
             if dist(end, home) > 0.0 {
                 // Back home through the last part's free space (around its obstacles).
@@ -121,7 +100,7 @@ pub fn plan_with_spaces(field: &Field, cfg: &PlanConfig) -> Result<(Plan, Vec<Pa
     }
     let speeds = Speeds { spray: cfg.speed_mps, transit: cfg.transit_speed_mps, accel: cfg.accel_mps2 };
     let wps = waypoints(&segments, &speeds, 0.0);
-    crate::limits::check_waypoints(wps.len(), cfg.max_waypoints)?;
+    crate::limits::check_waypoints(wps.len(), cfg.limits.max_waypoints)?;
     let mut plan = Plan {
         algorithm: cfg.algorithm.as_str().to_string(),
         width_m: cfg.width_m,
@@ -129,7 +108,7 @@ pub fn plan_with_spaces(field: &Field, cfg: &PlanConfig) -> Result<(Plan, Vec<Pa
         segments,
         waypoints: wps,
         cells,
-        home: cfg.home,
+        home,
         summary: Default::default(),
     };
     plan.summary.n_rows_hint(n_rows);
@@ -147,9 +126,14 @@ fn choose_bearing(region: &MultiPolygon<f64>, cfg: &PlanConfig) -> f64 {
     pick(&bs, &c).map(|b| b.0).unwrap_or(0.0)
 }
 
-fn plan_part(field: &Field, cfg: &PlanConfig, start: Option<Coord<f64>>) -> Result<Option<PartPlan>> {
+/// Plans one field part (`field`, with its `regions`) from `start`.
+fn plan_part(
+    field: &Field,
+    regions: &crate::region::Regions,
+    cfg: &PlanConfig,
+    start: Option<Coord<f64>>,
+) -> Result<Option<PartPlan>> {
     let w = cfg.width_m;
-    let regions = build_regions(field, w, cfg.clearance_m)?;
     let (loops, swath_region) = headland(&regions.sweepable, w, cfg.headland);
     let search_region =
         if cfg.headland > 0 && swath_region.unsigned_area() > 0.0 { &swath_region } else { &regions.sweepable };
@@ -180,14 +164,14 @@ fn plan_part(field: &Field, cfg: &PlanConfig, start: Option<Coord<f64>>) -> Resu
             // Configuration space of the spray line: the strip stays inside (paper eq. 10).
             let config = crate::region::offset(&regions.sweepable, -(w / 2.0 + CONFIG_MARGIN_M));
             let config_s = to_s(&config);
-            crate::limits::check_rows_estimate(&config_s, w, cfg.max_rows)?;
-            crate::limits::check_grid_estimate(&config_s, w, cfg.div, cfg.max_waypoints)?;
+            crate::limits::check_rows_estimate(&config_s, w, cfg.limits.max_rows)?;
+            crate::limits::check_grid_estimate(&config_s, w, cfg.div, cfg.limits.max_waypoints)?;
             let centre = frame.to_sweep(vertex_mean(field));
             let rows = grid_rows(&decompose(&config_s), w, cfg.div, centre, &small_s, cfg.clearance_m);
             (rows, config_s, None)
         }
         Algorithm::Boustrophedon if cfg.headland == 0 => {
-            crate::limits::check_rows_estimate(&cell_region_s, w, cfg.max_rows)?;
+            crate::limits::check_rows_estimate(&cell_region_s, w, cfg.limits.max_rows)?;
             (
                 crate::swath::inside::rows_inside(&cell_region_s, &keep_out_s, w, &small_s, cfg.clearance_m),
                 cell_region_s,
@@ -195,16 +179,16 @@ fn plan_part(field: &Field, cfg: &PlanConfig, start: Option<Coord<f64>>) -> Resu
             )
         }
         Algorithm::Boustrophedon => {
-            crate::limits::check_rows_estimate(&swath_s, w, cfg.max_rows)?;
+            crate::limits::check_rows_estimate(&swath_s, w, cfg.limits.max_rows)?;
             let mono = decompose(&swath_s);
             (build_rows(&mono, w, &small_s, cfg.clearance_m), cell_region_s, Some(mono))
         }
     };
-    if rows.len() > cfg.max_rows {
+    if rows.len() > cfg.limits.max_rows {
         return Err(AgriError::Limit(format!(
             "{} swath rows are more than the limit of {} (raise it with --max-rows, or widen the spray)",
             rows.len(),
-            cfg.max_rows
+            cfg.limits.max_rows
         )));
     }
     let n_rows = rows.iter().filter(|r| !r.pieces.is_empty()).count();

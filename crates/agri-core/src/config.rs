@@ -1,0 +1,478 @@
+//! [`PlanConfig`]: every option of a plan, with its default and its range check. A leaf module:
+//! the stages read it, and it depends on none of them, so no stage imports the one that runs it.
+
+use crate::error::{AgriError, Result};
+pub use crate::limits::{DEFAULT_MAX_ROWS, DEFAULT_MAX_VERTICES, DEFAULT_MAX_WAYPOINTS};
+pub use crate::swath::direction::DirectionCost;
+use geo::Coord;
+use std::str::FromStr;
+
+/// Which planner.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Algorithm {
+    /// The paper's modified boustrophedon planner over an exact cell decomposition.
+    #[default]
+    Boustrophedon,
+    /// The paper's grid point-based planner with discriminant filtering.
+    Grid,
+}
+
+impl Algorithm {
+    /// Its name, as the CLI spells it.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Algorithm::Boustrophedon => "boustrophedon",
+            Algorithm::Grid => "grid",
+        }
+    }
+}
+
+impl FromStr for Algorithm {
+    type Err = AgriError;
+    /// `boustrophedon` or `grid`.
+    fn from_str(s: &str) -> Result<Self> {
+        match s {
+            "boustrophedon" => Ok(Algorithm::Boustrophedon),
+            "grid" => Ok(Algorithm::Grid),
+            _ => Err(AgriError::option("algo", format!("must be boustrophedon or grid, got {s:?}"))),
+        }
+    }
+}
+
+impl DirectionCost {
+    /// Its name, as the CLI spells it.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            DirectionCost::Time => "time",
+            DirectionCost::Eq21 => "eq21",
+        }
+    }
+}
+
+impl FromStr for DirectionCost {
+    type Err = AgriError;
+    /// `time` or `eq21`.
+    fn from_str(s: &str) -> Result<Self> {
+        match s {
+            "time" => Ok(DirectionCost::Time),
+            "eq21" => Ok(DirectionCost::Eq21),
+            _ => Err(AgriError::option("direction-cost", format!("must be time or eq21, got {s:?}"))),
+        }
+    }
+}
+
+/// Where the aircraft take off and land. The choices exclude each other.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub enum Homes {
+    /// No home: each aircraft takes off where its route starts and lands where it ends.
+    #[default]
+    None,
+    /// One point, local metres, shared by every aircraft.
+    Shared(Coord<f64>),
+    /// One point per aircraft, local metres: exactly `vehicles` of them.
+    PerAircraft(Vec<Coord<f64>>),
+}
+
+impl Homes {
+    /// The home the single aircraft's path is planned from: the shared one, else the first
+    /// aircraft's.
+    pub fn first(&self) -> Option<Coord<f64>> {
+        match self {
+            Homes::None => None,
+            Homes::Shared(h) => Some(*h),
+            Homes::PerAircraft(v) => v.first().copied(),
+        }
+    }
+
+    /// The shared home, if the aircraft share one.
+    pub fn shared(&self) -> Option<Coord<f64>> {
+        match self {
+            Homes::Shared(h) => Some(*h),
+            _ => None,
+        }
+    }
+
+    /// The homes of `k` aircraft: one each, the shared one for all, or none.
+    pub fn for_aircraft(&self, k: usize) -> Vec<Option<Coord<f64>>> {
+        match self {
+            Homes::PerAircraft(v) if v.len() == k => v.iter().copied().map(Some).collect(),
+            _ => vec![self.shared(); k],
+        }
+    }
+
+    /// Whether each aircraft has a home of its own.
+    pub fn per_aircraft(&self) -> bool {
+        matches!(self, Homes::PerAircraft(_))
+    }
+
+    /// Every point given, in order.
+    pub fn points(&self) -> Vec<Coord<f64>> {
+        match self {
+            Homes::None => Vec::new(),
+            Homes::Shared(h) => vec![*h],
+            Homes::PerAircraft(v) => v.clone(),
+        }
+    }
+}
+
+/// Where an aircraft lands to refill between two sorties. The choices exclude each other.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Refill {
+    /// Each aircraft's mission start (its home when the plan has one): every sortie takes off
+    /// and lands there.
+    Start,
+    /// One point, local metres: every sortie of every aircraft takes off and lands there.
+    Point(Coord<f64>),
+    /// Anywhere on the field's edge: a ground crew drives along the outer boundary of the field
+    /// behind each aircraft. A sortie lands at the point of the edge nearest where it stops
+    /// spraying (on the boundary of the field part, out of every obstacle's clearance) and the
+    /// next one takes off from there; the first takes off from the edge point nearest the first
+    /// spray line. While an aircraft flies, its crew drives from the take-off point to the
+    /// landing point along the edge (the shorter way round) at `crew_speed_mps`; an aircraft that
+    /// lands first waits on the ground for it, and the wait is in the waypoint times.
+    Edge {
+        /// The crew's speed along the edge, m/s (default [`DEFAULT_CREW_SPEED_MPS`], about
+        /// 11 km/h on a field track).
+        crew_speed_mps: f64,
+    },
+}
+
+impl Default for Refill {
+    fn default() -> Self {
+        Refill::Start
+    }
+}
+
+impl Refill {
+    /// The edge refill with the default crew speed.
+    pub const EDGE: Refill = Refill::Edge { crew_speed_mps: DEFAULT_CREW_SPEED_MPS };
+}
+
+/// Limits on the size of the input and output, so that a runaway input is refused with a clear
+/// error instead of exhausting memory (see [`crate::limits`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct SizeLimits {
+    /// Most field vertices accepted (all rings). Default 200,000.
+    pub max_vertices: usize,
+    /// Most swath rows accepted. Default 50,000.
+    pub max_rows: usize,
+    /// Most waypoints accepted. Default 1,000,000.
+    pub max_waypoints: usize,
+}
+
+impl Default for SizeLimits {
+    fn default() -> Self {
+        SizeLimits {
+            max_vertices: crate::limits::DEFAULT_MAX_VERTICES,
+            max_rows: crate::limits::DEFAULT_MAX_ROWS,
+            max_waypoints: crate::limits::DEFAULT_MAX_WAYPOINTS,
+        }
+    }
+}
+
+/// Options of a plan. Every field documents its default; build with [`PlanConfig::new`] (or
+/// `Default`, width 5 m) and the `with_*` methods. The fields fall in four groups: the
+/// planner, the vehicle, the fleet, and the sorties (tank, battery and refill).
+#[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
+pub struct PlanConfig {
+    /// The planner. Default: boustrophedon.
+    pub algorithm: Algorithm,
+    /// Spray width R, m. Default 5 (`PlanConfig::new` takes it).
+    pub width_m: f64,
+    /// Spray speed, m/s. Default 5.
+    pub speed_mps: f64,
+    /// Transit speed (nozzles off), m/s. Default 8.
+    pub transit_speed_mps: f64,
+    /// Acceleration and braking, m/s², for the time model. Default 2.
+    pub accel_mps2: f64,
+    /// Turn radius, m: 0 means stop and turn on the spot, as a hovering aircraft can. Default 0.
+    pub turn_radius_m: f64,
+    /// Distance kept from obstacles, m. Default 1.
+    pub clearance_m: f64,
+    /// Fixed driving direction, degrees clockwise from north; `None` searches. Default None.
+    pub angle_deg: Option<f64>,
+    /// Cost that chooses the driving direction. Default: estimated time.
+    pub direction_cost: DirectionCost,
+    /// Headland passes flown first around the rim. Default 1.
+    pub headland: u32,
+    /// The grid planner's accuracy Div: grid points are R/Div apart. Default 2.
+    pub div: u32,
+    /// Take-off and landing points. Default [`Homes::None`].
+    pub homes: Homes,
+    /// Number of aircraft sharing the field (see [`crate::route::fleet`]). Default 1.
+    pub vehicles: u32,
+    /// Smallest distance kept between two aircraft at every instant, m (0: not kept). Default
+    /// [`DEFAULT_SEPARATION_M`] (10 m).
+    pub separation_m: f64,
+    /// Tank capacity, litres; `None`: no tank limit. With it or `endurance_min` the mission is
+    /// cut into sorties ([`crate::route::sortie`]). Default None.
+    pub tank_l: Option<f64>,
+    /// Application rate, litres per hectare: a sortie sprays spray length × width × rate. Default 20.
+    pub rate_l_ha: f64,
+    /// Flight time per battery, minutes; `None`: no battery limit. Default None.
+    pub endurance_min: Option<f64>,
+    /// Share of the endurance kept in the battery at landing, 0 to 1: a sortie flies at most
+    /// endurance × (1 − reserve). Default 0.2.
+    pub reserve: f64,
+    /// Time on the ground between two sorties (refill and battery swap), s. Default 120.
+    pub refill_s: f64,
+    /// Where sorties land to refill. Default [`Refill::Start`].
+    pub refill: Refill,
+    /// Size limits on input and output. Default [`SizeLimits::default`].
+    pub limits: SizeLimits,
+}
+
+/// Default smallest distance between two aircraft at every instant, m: a few rotor diameters of
+/// a spraying helicopter or multicopter plus the position error of a usual GNSS receiver.
+pub const DEFAULT_SEPARATION_M: f64 = 10.0;
+
+/// Most aircraft in one plan.
+pub const MAX_VEHICLES: u32 = 64;
+
+/// Default speed of the ground crew that follows an aircraft along the field's edge, m/s.
+pub const DEFAULT_CREW_SPEED_MPS: f64 = 3.0;
+
+/// Longest time on the ground between two sorties, s: a day. Beyond it the mission time's sums
+/// lose their meaning (and at 1e308 they overflow to infinity).
+pub const MAX_REFILL_S: f64 = 86_400.0;
+
+/// Largest accuracy Div of the grid planner: beyond it the grid points are closer than any
+/// autopilot resolves a waypoint at usual widths.
+pub const MAX_DIV: u32 = 64;
+
+/// Most headland passes.
+pub const MAX_HEADLAND: u32 = 100;
+
+impl Default for PlanConfig {
+    fn default() -> Self {
+        PlanConfig::new(5.0)
+    }
+}
+
+impl PlanConfig {
+    /// The defaults, for spray width `width_m`.
+    pub fn new(width_m: f64) -> Self {
+        PlanConfig {
+            algorithm: Algorithm::Boustrophedon,
+            width_m,
+            speed_mps: 5.0,
+            transit_speed_mps: 8.0,
+            accel_mps2: 2.0,
+            turn_radius_m: 0.0,
+            clearance_m: 1.0,
+            angle_deg: None,
+            direction_cost: DirectionCost::Time,
+            headland: 1,
+            div: 2,
+            homes: Homes::None,
+            vehicles: 1,
+            separation_m: DEFAULT_SEPARATION_M,
+            tank_l: None,
+            rate_l_ha: 20.0,
+            endurance_min: None,
+            reserve: 0.2,
+            refill_s: 120.0,
+            refill: Refill::Start,
+            limits: SizeLimits::default(),
+        }
+    }
+
+    /// With a fixed driving direction (degrees clockwise from north).
+    pub fn with_angle(mut self, deg: f64) -> Self {
+        self.angle_deg = Some(deg);
+        self
+    }
+
+    /// With `n` headland passes.
+    pub fn with_headland(mut self, n: u32) -> Self {
+        self.headland = n;
+        self
+    }
+
+    /// With a clearance from obstacles, m.
+    pub fn with_clearance(mut self, c: f64) -> Self {
+        self.clearance_m = c;
+        self
+    }
+
+    /// With a direction cost.
+    pub fn with_direction_cost(mut self, c: DirectionCost) -> Self {
+        self.direction_cost = c;
+        self
+    }
+
+    /// With one home point shared by every aircraft (local metres).
+    pub fn with_home(mut self, h: Coord<f64>) -> Self {
+        self.homes = Homes::Shared(h);
+        self
+    }
+
+    /// With `k` aircraft.
+    pub fn with_vehicles(mut self, k: u32) -> Self {
+        self.vehicles = k;
+        self
+    }
+
+    /// The single aircraft's options that the fleet's shared path is planned with: one
+    /// aircraft, from the shared home or the first aircraft's.
+    pub(crate) fn single(&self) -> PlanConfig {
+        let mut single = self.clone();
+        single.vehicles = 1;
+        single.homes = self.homes.first().map_or(Homes::None, Homes::Shared);
+        single
+    }
+
+    /// Whether the mission is cut into sorties: a tank or an endurance is set.
+    pub fn has_sorties(&self) -> bool {
+        self.tank_l.is_some() || self.endurance_min.is_some()
+    }
+
+    /// Checks every option's range; the error names the option.
+    pub fn validate(&self) -> Result<()> {
+        let positive = |name: &str, v: f64| {
+            if v.is_finite() && v > 0.0 {
+                Ok(())
+            } else {
+                Err(AgriError::option(name, format!("must be a positive number, got {v}")))
+            }
+        };
+        positive("width", self.width_m)?;
+        // Widths beyond a kilometre are no sprayer's; below a millimetre, no nozzle's.
+        if self.width_m > 1000.0 || self.width_m < 1e-3 {
+            return Err(AgriError::option("width", format!("{} m is outside 0.001 to 1000 m", self.width_m)));
+        }
+        positive("speed", self.speed_mps)?;
+        positive("transit-speed", self.transit_speed_mps)?;
+        positive("accel", self.accel_mps2)?;
+        // Below a hundredth of a m/s² every corner takes minutes; above 100 m/s² (10 g) no
+        // spraying aircraft accelerates.
+        if !(0.01..=100.0).contains(&self.accel_mps2) {
+            return Err(AgriError::option("accel", format!("{} m/s² is outside 0.01 to 100 m/s²", self.accel_mps2)));
+        }
+        let non_negative = |name: &str, v: f64| {
+            if v.is_finite() && v >= 0.0 {
+                Ok(())
+            } else {
+                Err(AgriError::option(name, format!("must be zero or a positive number, got {v}")))
+            }
+        };
+        non_negative("turn-radius", self.turn_radius_m)?;
+        non_negative("clearance", self.clearance_m)?;
+        // Beyond the largest coordinate a distance is no field's, and offsetting by it leaves the
+        // polygon overlay's range (which panics inside geo's buffer).
+        let max = crate::field::geojson_in::MAX_LOCAL_COORD_M;
+        for (name, v) in [("turn-radius", self.turn_radius_m), ("clearance", self.clearance_m)] {
+            if v > max {
+                return Err(AgriError::option(name, format!("{v} m is more than {max:e} m")));
+            }
+        }
+        if let Some(a) = self.angle_deg {
+            if !a.is_finite() {
+                return Err(AgriError::option("angle", format!("must be a finite number, got {a}")));
+            }
+        }
+        if self.headland > MAX_HEADLAND {
+            return Err(AgriError::option("headland", format!("{} passes is more than {MAX_HEADLAND}", self.headland)));
+        }
+        if self.div == 0 || self.div > MAX_DIV {
+            return Err(AgriError::option("div", format!("must be 1 to {MAX_DIV}, got {}", self.div)));
+        }
+        if self.vehicles == 0 || self.vehicles > MAX_VEHICLES {
+            return Err(AgriError::option("vehicles", format!("must be 1 to {MAX_VEHICLES}, got {}", self.vehicles)));
+        }
+        if let Homes::PerAircraft(v) = &self.homes {
+            if v.len() != self.vehicles as usize {
+                return Err(AgriError::option(
+                    "home",
+                    format!(
+                        "{} homes for {} aircraft: give one shared home or one per aircraft",
+                        v.len(),
+                        self.vehicles
+                    ),
+                ));
+            }
+        }
+        if self.homes.points().iter().any(|h| !(h.x.is_finite() && h.y.is_finite())) {
+            return Err(AgriError::option("home", "must be finite coordinates"));
+        }
+        non_negative("separation", self.separation_m)?;
+        self.tank_l.map_or(Ok(()), |v| positive("tank-l", v))?;
+        positive("rate-l-ha", self.rate_l_ha)?;
+        self.endurance_min.map_or(Ok(()), |v| positive("endurance-min", v))?;
+        if !(self.reserve.is_finite() && (0.0..1.0).contains(&self.reserve)) {
+            return Err(AgriError::option(
+                "reserve",
+                format!("must be a fraction from 0 to below 1, got {}", self.reserve),
+            ));
+        }
+        non_negative("refill-s", self.refill_s)?;
+        if self.refill_s > MAX_REFILL_S {
+            return Err(AgriError::option(
+                "refill-s",
+                format!("must be at most {MAX_REFILL_S} s (a day), got {}", self.refill_s),
+            ));
+        }
+        match self.refill {
+            Refill::Point(r) if !(r.x.is_finite() && r.y.is_finite()) => {
+                return Err(AgriError::option("refill", "must be finite coordinates"));
+            }
+            Refill::Edge { crew_speed_mps } => positive("crew-speed", crew_speed_mps)?,
+            _ => {}
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn default_is_new_at_five_metres_and_valid() {
+        assert_eq!(PlanConfig::default(), PlanConfig::new(5.0));
+        assert!(PlanConfig::default().validate().is_ok());
+    }
+
+    #[test]
+    fn enums_parse_what_they_print() {
+        for a in [Algorithm::Boustrophedon, Algorithm::Grid] {
+            assert_eq!(a.as_str().parse::<Algorithm>().unwrap(), a);
+        }
+        for c in [DirectionCost::Time, DirectionCost::Eq21] {
+            assert_eq!(c.as_str().parse::<DirectionCost>().unwrap(), c);
+        }
+        assert!("Grid".parse::<Algorithm>().is_err());
+        assert!("".parse::<DirectionCost>().is_err());
+    }
+
+    #[test]
+    fn validate_names_the_option() {
+        let name = |c: PlanConfig| c.validate().unwrap_err().to_string();
+        let mut c = PlanConfig::default();
+        c.div = 0;
+        assert!(name(c).contains("div"));
+        let mut c = PlanConfig::default();
+        c.homes = Homes::PerAircraft(vec![Coord { x: 0.0, y: 0.0 }]);
+        c.vehicles = 2;
+        assert!(name(c).contains("home"));
+        let mut c = PlanConfig::default();
+        c.refill = Refill::Edge { crew_speed_mps: 0.0 };
+        assert!(name(c).contains("crew-speed"));
+        let mut c = PlanConfig::default();
+        c.refill = Refill::Point(Coord { x: f64::NAN, y: 0.0 });
+        assert!(name(c).contains("refill"));
+    }
+
+    #[test]
+    fn homes_per_aircraft_and_shared() {
+        let a = Coord { x: 1.0, y: 2.0 };
+        let b = Coord { x: 3.0, y: 4.0 };
+        assert_eq!(Homes::Shared(a).for_aircraft(2), vec![Some(a), Some(a)]);
+        assert_eq!(Homes::PerAircraft(vec![a, b]).for_aircraft(2), vec![Some(a), Some(b)]);
+        assert_eq!(Homes::None.for_aircraft(1), vec![None]);
+        let mut c = PlanConfig::default().with_vehicles(2);
+        c.homes = Homes::PerAircraft(vec![b, a]);
+        assert_eq!(c.single().homes, Homes::Shared(b));
+    }
+}
