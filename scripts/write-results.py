@@ -49,14 +49,33 @@ class Section(NamedTuple):
     bench: bool = False  # run only with --bench
 
 
+def package_of(kind: str, target: str, holding: str = "") -> List[str]:
+    """`-p NAME` for the package whose `tests/`, `examples/` or `benches/` holds the target (and
+    in it the text `holding`, a test's name: two crates have a `tests/fleet.rs`), so the commands
+    keep working when the tests move into a member crate of a virtual workspace; nothing when the
+    root package holds it."""
+    for manifest in [REPO / "Cargo.toml"] + sorted(REPO.glob("crates/*/Cargo.toml")):
+        src = next((f for f in [manifest.parent / kind / f"{target}.rs", manifest.parent / kind / target / "main.rs"]
+                    if f.is_file()), None)
+        if src and holding in src.read_text():
+            m = re.search(r'^\[package\][^\[]*?^name\s*=\s*"([^"]+)"', manifest.read_text(), re.M | re.S)
+            if manifest.parent == REPO and m:
+                return []
+            return ["-p", m.group(1)] if m else []
+    return []
+
+
 def test(target: str, *filters_and_args: str) -> List[str]:
-    return ["cargo", "test", "--release", "--test", target, "--", "--nocapture", *filters_and_args]
+    """A release test run printing its output; the last argument is the test's name."""
+    pkg = package_of("tests", target, f"fn {filters_and_args[-1]}(")
+    return ["cargo", "test", "--release", *pkg, "--test", target, "--", "--nocapture", *filters_and_args]
 
 
 SECTIONS = [
     Section("public_fields", "docs/results.md",
             test("public_fields", "--exact", "every_public_field_is_covered_and_safe")),
-    Section("compare", "docs/results.md", ["cargo", "run", "--release", "--example", "compare"]),
+    Section("compare", "docs/results.md",
+            ["cargo", "run", "--release", *package_of("examples", "compare"), "--example", "compare"]),
     Section("sorties_refill_point", "docs/results.md",
             test("sorties", "--exact", "every_public_field_in_sorties")),
     Section("sorties_edge", "docs/results.md",
@@ -65,13 +84,15 @@ SECTIONS = [
             test("fleet", "--test-threads", "1", "--exact", "every_public_field_shared_by_two_to_four_aircraft")),
     Section("fleet_home", "docs/results.md",
             test("fleet", "--test-threads", "1", "--exact", "every_public_field_shared_from_one_home")),
-    Section("bench_fields", "docs/benchmarks.md", ["cargo", "bench", "--bench", "fields"], bench=True),
+    Section("bench_fields", "docs/benchmarks.md",
+            ["cargo", "bench", *package_of("benches", "fields"), "--bench", "fields"], bench=True),
 ]
 
 # What libtest and cargo print around a test's own output.
 LIBTEST_PREFIX = re.compile(r"test \S+ \.\.\. ")
 LIBTEST_LINE = re.compile(
-    r"^(running \d+ tests?|test result: .*|successes:|failures:|ok|FAILED|ignored|"
+    r"^(running \d+ tests?|test result: .*|test \S+ has been running for over \d+ seconds|successes:|failures:|"
+    r"ok|FAILED|ignored|"
     r"Running .*|Finished .*|Compiling .*|Benchmarking .*|Gnuplot not found.*)$"
 )
 
