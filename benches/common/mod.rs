@@ -1,22 +1,20 @@
-//! What the benchmarks share: loading a sample field, the pipeline's stages laid out one by one
-//! (the same calls `agri_core::pipeline` makes, so that each can be timed alone), generated fields
+//! What the benchmarks share: loading a sample field, the pipeline's stages called one by one
+//! (the planner's own stage functions, `agri_core::stages`, so that each can be timed alone), generated fields
 //! for the scaling benchmark, and the log-log fit of a growth exponent.
 #![allow(dead_code)]
 
 use agri_core::field::{parse_field_geojson, Field, Obstacle, ObstacleShape, ParseOptions};
 use agri_core::stages::decomp::{decompose, MonotoneCell};
 use agri_core::stages::geom::SweepFrame;
-use agri_core::stages::headland::{headland, loop_from};
-use agri_core::stages::path::builder::{clip_polyline, PathBuilder};
+use agri_core::stages::headland::headland;
 use agri_core::stages::region::{build as build_regions, Regions, SmallObstacle};
-use agri_core::stages::route::order::{order_cells, order_loops, row_order};
 use agri_core::stages::route::transit::FreeSpace;
-use agri_core::stages::swath::direction::{candidates_and_costs, pick};
+use agri_core::stages::single::{choose_bearing, route_part, small_in_frame};
 use agri_core::stages::swath::{build_rows, chain_rows, Row, RowCell};
 use agri_core::PlanConfig;
-use agri_core::{Segment, SegmentKind};
+use agri_core::Segment;
 use agri_testkit::fields_dir;
-use geo::{Area, Coord, LineString, MapCoords, MultiPolygon, Polygon};
+use geo::{Area, Coord, LineString, MultiPolygon, Polygon};
 
 /// The real fields the stage benchmarks run on: (label, file in `fields/`).
 pub const STAGE_FIELDS: &[(&str, &str)] = &[
@@ -43,7 +41,7 @@ pub fn first_part(field: &Field) -> Field {
     }
 }
 
-/// Every stage's input, computed once, as `pipeline::plan_part` computes it (boustrophedon with
+/// Every stage's input, computed once, as the planner's `plan_part` computes it (boustrophedon with
 /// headland passes, the default).
 pub struct Prepared {
     /// Regions (sprayable, sweepable, keep-out).
@@ -74,11 +72,9 @@ pub struct Prepared {
     pub free: FreeSpace,
 }
 
-/// The direction search (`pipeline::choose_bearing`).
+/// The direction search (the planner's own `choose_bearing`).
 pub fn direction(region: &MultiPolygon<f64>, cfg: &PlanConfig) -> f64 {
-    let turn_s = cfg.width_m / cfg.speed_mps + 2.0 * cfg.speed_mps / cfg.accel_mps2;
-    let (bs, c) = candidates_and_costs(region, cfg.direction_cost, cfg.width_m, turn_s, 0.0);
-    pick(&bs, &c).map(|b| b.0).unwrap_or(0.0)
+    choose_bearing(region, cfg)
 }
 
 /// Runs every stage once and keeps each one's output.
@@ -136,59 +132,15 @@ fn prepare_timing(field: &Field, cfg: &PlanConfig, mut times: Option<&mut Vec<f6
 
 /// Type A obstacles in the sweep frame.
 pub fn sweep_small(regions: &Regions, frame: &SweepFrame) -> Vec<SmallObstacle> {
-    regions
-        .type_a
-        .iter()
-        .map(|a| SmallObstacle {
-            polygon: a.polygon.map_coords(|c| frame.to_sweep(c)),
-            centre: frame.to_sweep(a.centre),
-            radius: a.radius,
-        })
-        .collect()
+    small_in_frame(regions, frame)
 }
 
 /// The route and path: headland loops, then the cells in greedy order, rows back and forth with
-/// turns, transits by shortest paths in the free space (the second half of `plan_part`).
+/// turns, transits by shortest paths in the free space (the planner's own `route_part`).
 pub fn route(p: &Prepared, cfg: &PlanConfig) -> Vec<Segment> {
-    let w = cfg.width_m;
-    let mut b = PathBuilder::new(&p.free, 0);
     let loops_s: Vec<Vec<Coord<f64>>> =
         p.loops.iter().map(|l| l.0.iter().map(|&c| p.frame.to_sweep(c)).collect()).collect();
-    let keep = (w / 2.0).max(cfg.clearance_m);
-    for i in order_loops(&loops_s, None) {
-        let Some(first) = loops_s[i].first().copied() else { continue };
-        let here = b.position().unwrap_or(first);
-        let pts = loop_from(&LineString::from(loops_s[i].clone()), here);
-        for piece in clip_polyline(&pts, &p.small_s, keep) {
-            b.spray(piece, SegmentKind::Transit);
-        }
-    }
-    for e in order_cells(&p.row_cells, b.position()) {
-        let cell = &p.row_cells[e.cell];
-        let mut k = 0usize;
-        for (ri, _) in row_order(cell, e) {
-            let row = &cell.rows[ri];
-            if row.pieces.is_empty() {
-                continue;
-            }
-            let leftward = e.first_leftward ^ (k % 2 == 1);
-            let mut pieces = row.pieces.clone();
-            if leftward {
-                pieces.reverse();
-            }
-            let heading = if leftward { std::f64::consts::PI } else { 0.0 };
-            for (pi, &(x0, x1)) in pieces.iter().enumerate() {
-                let (a, z) = if leftward { (x1, x0) } else { (x0, x1) };
-                let start = Coord { x: a, y: row.y };
-                if pi == 0 && k > 0 {
-                    b.turn(start, heading + std::f64::consts::PI, heading, cfg.turn_radius_m);
-                }
-                b.spray(vec![start, Coord { x: z, y: row.y }], SegmentKind::Transit);
-            }
-            k += 1;
-        }
-    }
-    b.finish().0
+    route_part(&p.free, &loops_s, &p.small_s, &p.row_cells, cfg, None).expect("route")
 }
 
 /// Vertices of every ring of a field (boundary and obstacle outlines).

@@ -98,6 +98,10 @@ pub mod stages {
     pub mod route {
         pub use crate::route::*;
     }
+    /// The single aircraft's path of a field part, stage by stage.
+    pub mod single {
+        pub use crate::single::*;
+    }
     /// The plan's summary from the checker.
     pub mod summary {
         pub use crate::summary::*;

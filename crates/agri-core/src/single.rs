@@ -116,8 +116,22 @@ pub(crate) fn plan(field: &Field, parts: &[Part], cfg: &PlanConfig) -> Result<(P
     Ok((plan, spaces))
 }
 
-/// The driving direction for `region` (local metres).
-fn choose_bearing(region: &MultiPolygon<f64>, cfg: &PlanConfig) -> f64 {
+/// The type A obstacles of `regions` in the sweep frame `frame`.
+pub fn small_in_frame(regions: &crate::region::Regions, frame: &SweepFrame) -> Vec<SmallObstacle> {
+    regions
+        .type_a
+        .iter()
+        .map(|a| SmallObstacle {
+            polygon: a.polygon.map_coords(|c| frame.to_sweep(c)),
+            centre: frame.to_sweep(a.centre),
+            radius: a.radius,
+        })
+        .collect()
+}
+
+/// The driving direction for `region` (local metres): `cfg.angle_deg`, else the direction
+/// search's best with `cfg.direction_cost`.
+pub fn choose_bearing(region: &MultiPolygon<f64>, cfg: &PlanConfig) -> f64 {
     if let Some(a) = cfg.angle_deg {
         return a.rem_euclid(180.0);
     }
@@ -143,15 +157,7 @@ fn plan_part(
     let outer_s = to_s(&regions.outer);
     let keep_out_s = to_s(&regions.keep_out);
     let swath_s = to_s(&swath_region);
-    let small_s: Vec<SmallObstacle> = regions
-        .type_a
-        .iter()
-        .map(|a| SmallObstacle {
-            polygon: a.polygon.map_coords(|c| frame.to_sweep(c)),
-            centre: frame.to_sweep(a.centre),
-            radius: a.radius,
-        })
-        .collect();
+    let small_s = small_in_frame(regions, &frame);
     let free = FreeSpace::new(&outer_s, &keep_out_s)?;
 
     // Without headland passes the rows reach into the rim as far as the strip stays inside; the
@@ -194,12 +200,39 @@ fn plan_part(
     let n_rows = rows.iter().filter(|r| !r.pieces.is_empty()).count();
     let row_cells = chain_rows(rows);
 
-    let mut b = PathBuilder::new(&free, 0);
     let start_s = start.map(|p| frame.to_sweep(p));
+    let loops_s: Vec<Vec<Coord<f64>>> =
+        loops.iter().map(|l| l.0.iter().map(|&c| frame.to_sweep(c)).collect()).collect();
+    let segs = route_part(&free, &loops_s, &small_s, &row_cells, cfg, start_s)?;
+    let segments = segs
+        .into_iter()
+        .map(|s| Segment { points: s.points.iter().map(|&c| frame.from_sweep(c)).collect(), ..s })
+        .collect();
+    let cells = cell_polygons(&row_cells, &cell_region_s, w, mono.as_deref())
+        .iter()
+        .map(|p| frame.poly_from_sweep(p))
+        .collect();
+    Ok(Some(PartPlan { segments, cells, bearing, n_rows, free, frame }))
+}
+
+/// The route and path of one part, sweep frame: the headland loops (`loops_s`) outermost first,
+/// then the cells (`row_cells`) nearest first, rows back and forth with turns, transits by
+/// shortest paths in `free`; from `start_s` when given. Type A obstacles (`small_s`) cut the
+/// loops. Refused when the obstacles split the field into pieces no path inside it joins.
+pub fn route_part(
+    free: &FreeSpace,
+    loops_s: &[Vec<Coord<f64>>],
+    small_s: &[SmallObstacle],
+    row_cells: &[crate::swath::RowCell],
+    cfg: &PlanConfig,
+    start_s: Option<Coord<f64>>,
+) -> Result<Vec<Segment>> {
+    let w = cfg.width_m;
+    let mut b = PathBuilder::new(free, 0);
     // Obstacles that touch the boundary can cut the free space in pieces that no path inside the
     // field joins: the aircraft works the piece it starts in (home's, else the largest) and leaves
     // the others unsprayed rather than cross an obstacle or leave the field.
-    let main = reachable_component(&free, start_s);
+    let main = reachable_component(free, start_s);
     let unreachable_m = std::cell::Cell::new(0.0f64);
     let total_m = std::cell::Cell::new(0.0f64);
     let reachable = |p: Coord<f64>, len: f64| {
@@ -214,13 +247,11 @@ fn plan_part(
         b.start_at(s);
     }
     // Headland loops first, outermost first, each started near where the aircraft is.
-    let loops_s: Vec<Vec<Coord<f64>>> =
-        loops.iter().map(|l| l.0.iter().map(|&c| frame.to_sweep(c)).collect()).collect();
     let keep = (w / 2.0).max(cfg.clearance_m);
-    for i in order_loops(&loops_s, start_s) {
+    for i in order_loops(loops_s, start_s) {
         let here = b.position().or(start_s).unwrap_or(loops_s[i][0]);
         let pts = loop_from(&LineString::from(loops_s[i].clone()), here);
-        for piece in clip_polyline(&pts, &small_s, keep) {
+        for piece in clip_polyline(&pts, small_s, keep) {
             let len = crate::geom::polyline_length(&piece);
             if piece.first().is_some_and(|&p| reachable(p, len)) {
                 b.spray(piece, SegmentKind::Transit);
@@ -228,7 +259,7 @@ fn plan_part(
         }
     }
     // Then the cells.
-    for e in order_cells(&row_cells, b.position().or(start_s)) {
+    for e in order_cells(row_cells, b.position().or(start_s)) {
         let cell = &row_cells[e.cell];
         // Rows left with nothing to spray (a type A obstacle covers them) are skipped, and the
         // back-and-forth alternates over the rows flown.
@@ -270,15 +301,7 @@ fn plan_part(
             unreachable_m.get()
         )));
     }
-    let segments = segs
-        .into_iter()
-        .map(|s| Segment { points: s.points.iter().map(|&c| frame.from_sweep(c)).collect(), ..s })
-        .collect();
-    let cells = cell_polygons(&row_cells, &cell_region_s, w, mono.as_deref())
-        .iter()
-        .map(|p| frame.poly_from_sweep(p))
-        .collect();
-    Ok(Some(PartPlan { segments, cells, bearing, n_rows, free, frame }))
+    Ok(segs)
 }
 
 /// Share of the spray length that may lie in pieces of the field the aircraft cannot reach
