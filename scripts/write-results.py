@@ -54,6 +54,14 @@ def package_of(kind: str, target: str, holding: str = "") -> List[str]:
     in it the text `holding`, a test's name: two crates have a `tests/fleet.rs`), so the commands
     keep working when the tests move into a member crate of a virtual workspace; nothing when the
     root package holds it."""
+    # The workspace-level tests, benches and examples (tests/, benches/, examples/ at the root)
+    # are targets of the package in tests/Cargo.toml.
+    top = REPO / kind / f"{target}.rs"
+    suite = REPO / "tests" / "Cargo.toml"
+    if top.is_file() and holding in top.read_text() and suite.is_file():
+        m = re.search(r'^\[package\][^\[]*?^name\s*=\s*"([^"]+)"', suite.read_text(), re.M | re.S)
+        if m:
+            return ["-p", m.group(1)]
     for manifest in [REPO / "Cargo.toml"] + sorted(REPO.glob("crates/*/Cargo.toml")):
         src = next((f for f in [manifest.parent / kind / f"{target}.rs", manifest.parent / kind / target / "main.rs"]
                     if f.is_file()), None)
