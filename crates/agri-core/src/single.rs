@@ -14,8 +14,8 @@ use crate::path::timing::{waypoints, Speeds};
 use crate::path::{Plan, Segment, SegmentKind};
 use crate::region::Part;
 use crate::region::SmallObstacle;
-use crate::route::between;
 use crate::route::order::{order_cells, order_loops, row_order};
+use crate::route::outside_transit;
 use crate::route::transit::{FreeSpace, PartSpace};
 use crate::swath::cell_poly::cell_polygons;
 use crate::swath::direction::{candidates_and_costs, pick};
@@ -55,8 +55,12 @@ pub(crate) fn plan(field: &Field, parts: &[Part], cfg: &PlanConfig) -> Result<(P
         // The way in from home or from the part before goes straight to the part's nearest free
         // point: round the obstacles instead where that enters one.
         if let Some(s) = pp.segments.first_mut().filter(|s| pos.is_some() && s.kind == SegmentKind::Transit) {
-            s.points =
-                between::keep_out_of_obstacles(field, cfg.width_m, cfg.clearance_m, std::mem::take(&mut s.points));
+            s.points = outside_transit::keep_out_of_obstacles(
+                field,
+                cfg.width_m,
+                cfg.clearance_m,
+                std::mem::take(&mut s.points),
+            );
         }
         if let (Some(last), Some(first)) =
             (segments.last().and_then(|s| s.points.last()), pp.segments.first().and_then(|s| s.points.first()))
@@ -64,7 +68,7 @@ pub(crate) fn plan(field: &Field, parts: &[Part], cfg: &PlanConfig) -> Result<(P
             // Between field parts the transit necessarily leaves the field: straight, or round
             // the obstacles where the straight line would enter one.
             if dist(*last, *first) > 0.0 {
-                let points = between::between_parts(field, cfg.width_m, cfg.clearance_m, *last, *first);
+                let points = outside_transit::between_parts(field, cfg.width_m, cfg.clearance_m, *last, *first);
                 segments.push(Segment { kind: SegmentKind::Transit, vehicle: 0, sortie: 0, points });
             }
         }

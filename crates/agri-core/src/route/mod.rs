@@ -1,7 +1,7 @@
 //! Routing: shortest obstacle-free transits, cell order.
 
-pub mod between;
 pub mod fleet;
 pub mod order;
+pub mod outside_transit;
 pub mod sortie;
 pub mod transit;

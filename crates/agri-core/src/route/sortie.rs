@@ -483,10 +483,9 @@ pub fn cut(
                 }
             }
         }
-        let (s, w, rs) = best;
-        segments.extend(s);
-        wps.extend(w);
-        rows.extend(rs);
+        segments.extend(best.segments);
+        wps.extend(best.waypoints);
+        rows.extend(best.sorties);
     }
     plan.segments = segments;
     plan.waypoints = wps;
@@ -508,13 +507,14 @@ fn cut_work(
 ) -> Result<Built> {
     let mut lim = *limits;
     for _ in 0..3 {
-        let (s, w, rs) = best_build(work, space, &lim, strategy, vehicle, speeds, t_start, limits)?;
+        let built = best_build(work, space, &lim, strategy, vehicle, speeds, t_start, limits)?;
+        let rs = &built.sorties;
         if rs.iter().any(|x| x.volume_l > limits.tank_l * (1.0 + VOLUME_REL_EPS)) {
             return Err(AgriError::Internal(format!("vehicle {vehicle}: a sortie's volume overruns the tank")));
         }
         let excess = rs.iter().map(|x| x.flight_time_s - limits.flight_s).fold(f64::NEG_INFINITY, f64::max);
         if excess <= 0.0 {
-            return Ok((s, w, rs));
+            return Ok(built);
         }
         lim.flight_s -= excess + 1e-3;
     }
@@ -546,10 +546,10 @@ fn best_build(
         return Ok(mine);
     }
     // More sorties than the tank or the work's flight time needs: try cuts that split a strip's
-    // overlap with itself too, kept only when they save a sortie (the fastest cut: when faster).
-    if mine.2.len() > work.sorties_at_least(lim) {
+    // overlap with itself too, kept only when they save a sortie.
+    if mine.sorties.len() > work.sorties_at_least(lim) {
         if let Ok(loose) = built(strategy, true) {
-            if loose.2.len() < mine.2.len() {
+            if loose.sorties.len() < mine.sorties.len() {
                 mine = loose;
             }
         }
@@ -558,17 +558,24 @@ fn best_build(
     Ok(if better(&greedy, &mine) { greedy } else { mine })
 }
 
-/// An aircraft's sorties as built: segments, waypoints, summary rows.
-type Built = (Vec<Segment>, Vec<Waypoint>, Vec<SortieSummary>);
+/// An aircraft's sorties as built.
+struct Built {
+    /// The path, sortie by sortie.
+    segments: Vec<Segment>,
+    /// Its waypoints.
+    waypoints: Vec<Waypoint>,
+    /// One summary row per sortie.
+    sorties: Vec<SortieSummary>,
+}
 
 /// When the last of `b`'s waypoints is flown, s.
 fn end_time(b: &Built) -> f64 {
-    b.1.iter().map(|w| w.t_s).fold(f64::NEG_INFINITY, f64::max)
+    b.waypoints.iter().map(|w| w.t_s).fold(f64::NEG_INFINITY, f64::max)
 }
 
 /// True when `a` is better than `b`: fewer sorties, then an earlier end.
 fn better(a: &Built, b: &Built) -> bool {
-    (a.2.len(), end_time(a)) < (b.2.len(), end_time(b))
+    (a.sorties.len(), end_time(a)) < (b.sorties.len(), end_time(b))
 }
 
 /// The summary row of one sortie.

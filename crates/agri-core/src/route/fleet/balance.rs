@@ -2,8 +2,8 @@
 //! time profile's estimate, then a local search that moves one cut by one row at a time while
 //! the makespan (routes, take-off delays and all) comes down.
 
+use super::assign::{self, Run};
 use super::band::{cuts, Profile};
-use super::own::{self, Run};
 use super::{chain, schedule};
 use crate::geom::SweepFrame;
 use crate::path::timing::{waypoints, Speeds};
@@ -67,7 +67,7 @@ pub(super) struct Context<'a> {
     /// The aircraft flying the bands, bottom band first.
     pub fliers: &'a [usize],
     /// The loops of `segments`, prepared for every set of cuts.
-    pub loops: &'a own::Loops,
+    pub loops: &'a assign::Loops,
     /// Separation to keep (with its margin), m; 0: none.
     pub need: f64,
     /// Fastest speed of the time model, m/s.
@@ -79,14 +79,14 @@ pub(super) struct Context<'a> {
 impl Context<'_> {
     /// The runs and per-cut residual areas of the cuts `idx`.
     fn runs(&self, idx: &[(usize, f64)]) -> (Vec<Run>, Vec<f64>) {
-        let cuts: Vec<own::Cut> = idx
+        let cuts: Vec<assign::Cut> = idx
             .iter()
             .filter_map(|&(i, f)| {
                 let y = *self.heights.get(i)?;
-                Some(own::Cut { y, x: own::share_x(self.segments, self.frame, self.width, y, f) })
+                Some(assign::Cut { y, x: assign::share_x(self.segments, self.frame, self.width, y, f) })
             })
             .collect();
-        own::runs(self.segments, self.frame, self.width, &cuts, self.loops)
+        assign::runs(self.segments, self.frame, self.width, &cuts, self.loops)
     }
 
     /// Height of a cut (its line; the shared row above it counts by its share).

@@ -2,8 +2,8 @@
 //! straight-line transits between them (from home and back home included) shortest, joined by
 //! the shortest transits in the field's free space.
 
+use super::assign::Run;
 use super::band::free_path;
-use super::own::Run;
 use crate::geom::{dist, SAME_POINT_M};
 use crate::path::{Segment, SegmentKind};
 use crate::route::transit::PartSpace;

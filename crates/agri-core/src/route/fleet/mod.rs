@@ -11,7 +11,7 @@
 //! 2. The field is cut into K bands along the driving direction, the cuts between neighbouring
 //!    swath rows. Each row goes to the band it lies in; each headland loop is cut where its
 //!    strip's inner edge crosses a cut, so that the row ends poking into the headland stay with
-//!    the band that owns them (see `own`). Every strip of the single plan is sprayed by exactly
+//!    the band that owns them (see `assign`). Every strip of the single plan is sprayed by exactly
 //!    one aircraft, whole: the fleet covers the field exactly as the single aircraft does, and
 //!    the aircraft's sprayed areas do not overlap (paper rule 7).
 //! 3. Each aircraft flies its band's runs (consecutive pieces of the single path, with their
@@ -62,11 +62,11 @@
 //! place that overlaps least; see `loops`), so strips of two aircraft may overlap there where a
 //! line crosses a cut at a slant.
 
+mod assign;
 mod balance;
 mod band;
 mod chain;
 mod loops;
-mod own;
 mod quad;
 mod schedule;
 mod sorties;
@@ -118,7 +118,7 @@ pub(crate) fn share(field: &Field, single: &Plan, spaces: &[PartSpace], cfg: &Pl
         return Err(AgriError::Planning("the field has no vertices".into()));
     };
     let profile = Profile::build(&single.segments, frame, speeds, ylo, yhi, w / PROFILE_BINS_PER_WIDTH);
-    let heights = own::cut_heights(&single.segments, frame, w);
+    let heights = assign::cut_heights(&single.segments, frame, w);
     let kb_most = (heights.len() + 1).min(k).max(1);
     let homes = cfg.homes.for_aircraft(k);
     let mut order: Vec<usize> = (0..k).collect();
@@ -133,7 +133,7 @@ pub(crate) fn share(field: &Field, single: &Plan, spaces: &[PartSpace], cfg: &Pl
     };
     // The loops are cut anew for every set of cuts tried; what does not depend on the cuts is
     // made here once.
-    let loops = own::Loops::new(&single.segments, frame, w, probe, &outside);
+    let loops = assign::Loops::new(&single.segments, frame, w, probe, &outside);
     let need = if cfg.separation_m > 0.0 { cfg.separation_m + SEPARATION_MARGIN_M } else { 0.0 };
     // Area the bands may spray both, per cut: a small share of what the plan sprays.
     let sprayed: f64 =

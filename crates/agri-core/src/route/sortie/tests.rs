@@ -392,7 +392,7 @@ fn rows_longer_than_a_tank_are_folded_so_that_sorties_end_on_the_edge() {
     let f = rect(512.0, 450.0);
     let e = EdgeCase::new(&f, cfg(Some(4.0), Some(2.7))).unwrap();
     let folded = e.orders()[0].clone().expect("folds made");
-    let (plain, fold) = (e.cut(&e.uncut.segments).unwrap().2.len(), e.cut(&folded).unwrap().2.len());
+    let (plain, fold) = (e.cut(&e.uncut.segments).unwrap().sorties.len(), e.cut(&folded).unwrap().sorties.len());
     let bound = e.bound();
     assert!(fold < plain && fold <= bound + 1, "folded {fold}, plain {plain}, bound {bound}");
     // The folded order sprays the same: every row tiled by its pieces, each in the row's
@@ -416,9 +416,13 @@ fn rows_a_little_longer_than_a_tank_are_banded_so_that_no_cut_lies_deep() {
     let f = rect(560.0, 600.0);
     let e = EdgeCase::new(&f, cfg(Some(4.0), Some(2.9))).unwrap();
     let banded = e.orders()[1].clone().expect("bands made");
-    let (plain, band) = (e.cut(&e.uncut.segments).unwrap().2.len(), e.cut(&banded).unwrap());
+    let (plain, band) = (e.cut(&e.uncut.segments).unwrap().sorties.len(), e.cut(&banded).unwrap());
     let bound = e.bound();
-    assert!(band.2.len() < plain && band.2.len() <= bound + 1, "banded {}, plain {plain}, bound {bound}", band.2.len());
+    assert!(
+        band.sorties.len() < plain && band.sorties.len() <= bound + 1,
+        "banded {}, plain {plain}, bound {bound}",
+        band.sorties.len()
+    );
     // The banded order sprays the same, its new turns in the free space, the path connected.
     assert!(e.sprays_the_same(&banded));
     for s in banded.iter().filter(|s| s.kind != SegmentKind::Spray) {
@@ -427,11 +431,11 @@ fn rows_a_little_longer_than_a_tank_are_banded_so_that_no_cut_lies_deep() {
     assert!(banded.windows(2).all(|w| w[0].points.last() == w[1].points.first()));
     // Every sortie but the last and one more ends with the tank empty (to 0.1 %): none stops on
     // the battery with spray left.
-    let full = band.2.iter().rev().skip(1).filter(|r| r.volume_l >= e.lim.tank_l * (1.0 - 1e-3)).count();
-    assert!(full + 2 >= band.2.len(), "{:?}", band.2);
+    let full = band.sorties.iter().rev().skip(1).filter(|r| r.volume_l >= e.lim.tank_l * (1.0 - 1e-3)).count();
+    assert!(full + 2 >= band.sorties.len(), "{:?}", band.sorties);
     // And `plan` keeps the best order.
     let p = plan(&f, &e.c).unwrap();
-    assert!(p.summary.sorties.as_ref().map_or(usize::MAX, |r| r.len()) <= band.2.len());
+    assert!(p.summary.sorties.as_ref().map_or(usize::MAX, |r| r.len()) <= band.sorties.len());
     check_sorties(&f, &e.c);
 }
 
@@ -552,7 +556,7 @@ mod folded_rows {
                 };
                 prop_assert!(longest(&order) <= longest(&uncut.segments) + 1e-9);
                 // Cut, the order keeps the limits and the spray.
-                if let Ok((segs, _, rows)) = e.cut(&order) {
+                if let Ok(Built { segments: segs, sorties: rows, .. }) = e.cut(&order) {
                     prop_assert!(within_limits(&rows, lim), "{rows:?}");
                     prop_assert!(e.sprays_the_same(&segs));
                 }

@@ -1,10 +1,10 @@
 //! The work of one aircraft as the cut sees it: its legs, positions along it, the time model's
 //! terms summed leg by leg, where a cut may fall, and the sorties' segments and waypoints.
 
-use super::{row, Limits, Refill, RefillSpace, CUT_CLEAR_M, JOIN_ANGLE_RAD, LOCAL_WIDTHS, OVERLAP_EPS_M2};
+use super::{row, Built, Limits, Refill, RefillSpace, CUT_CLEAR_M, JOIN_ANGLE_RAD, LOCAL_WIDTHS, OVERLAP_EPS_M2};
 use crate::geom::{dist, SAME_POINT_M};
 use crate::path::timing::{corner_s, waypoints, Speeds};
-use crate::path::{Segment, SegmentKind, SortieSummary, Waypoint};
+use crate::path::{Segment, SegmentKind};
 use geo::Coord;
 use std::rc::Rc;
 
@@ -422,7 +422,7 @@ impl Work {
         speeds: &Speeds,
         t_start: f64,
         limits: &Limits,
-    ) -> (Vec<Segment>, Vec<Waypoint>, Vec<SortieSummary>) {
+    ) -> Built {
         let (mut segs, mut wps, mut rows) = (Vec::new(), Vec::new(), Vec::new());
         let mut t = t_start;
         for (k, c) in cuts.iter().enumerate() {
@@ -448,6 +448,6 @@ impl Work {
             segs.extend(s);
             wps.extend(w);
         }
-        (segs, wps, rows)
+        Built { segments: segs, waypoints: wps, sorties: rows }
     }
 }
