@@ -1,17 +1,8 @@
-//! Work limits: what keeps planning bounded in time and memory on any input, so that a
-//! pathological field or option is refused in milliseconds with a message naming the option
-//! that raises the limit, instead of running for minutes or exhausting memory.
-//!
-//! | limit | default | option | why |
-//! |---|---|---|---|
-//! | field vertices, all rings | [`DEFAULT_MAX_VERTICES`] | `--max-vertices` | the largest real field has 1,304; the decomposition and the transit mesh grow as n log n, the direction search as n² with `--direction-cost eq21` |
-//! | swath rows | [`DEFAULT_MAX_ROWS`] | `--max-rows` | rows are the field's extent across the driving direction over the width: a 3 km field at 5 m has 600; the limit allows a 25 km field at 0.5 m or a 3 km one at 6 cm. Work and memory grow with the rows, mostly in the checker and the output: 100,000 rows took 16 s and 2 GB (unoptimised build), so 50,000 keeps a refusal-free plan under about a gigabyte, and a width so small that the bands alone would take gigabytes is refused at once |
-//! | waypoints | [`DEFAULT_MAX_WAYPOINTS`] | `--max-waypoints` | the mission export's own limit ([`crate::mission::MAX_WAYPOINTS`]): a plan with more cannot be flown; the grid planner makes one per grid point, R/Div apart along every row |
-//!
-//! The rows and the grid planner's waypoints are estimated from the swath region before any row
-//! is made (the number of bands of height R across its extent, and its area over the grid
-//! spacing), so the refusal costs no more than the region itself; the final counts are checked
-//! again once made.
+//! Work limits: what keeps planning bounded in time and memory on any input, so that a pathological
+//! field or option is refused in milliseconds with a message naming the option that raises the
+//! limit ([`DEFAULT_MAX_VERTICES`], [`DEFAULT_MAX_ROWS`], [`DEFAULT_MAX_WAYPOINTS`]), instead of
+//! running for minutes or exhausting memory. The counts are estimated before the work and checked
+//! again once made; each limit's reason: docs/robustness.md (bounded work).
 
 use crate::error::{AgriError, Result};
 use geo::{Area, BoundingRect, MultiPolygon};

@@ -1,37 +1,9 @@
-//! Field input: GeoJSON (RFC 7946) text to a validated [`Field`] in local metres.
-//!
-//! # What a file holds
-//!
-//! A `Feature`, a `FeatureCollection`, or a bare `Polygon` / `MultiPolygon` (the field).
-//! Each feature's `properties.role` says what it is:
-//!
-//! | role | geometry | becomes |
-//! |---|---|---|
-//! | absent or `"field"` | Polygon, MultiPolygon | a part of [`Field::boundary`] per polygon; its interior rings become obstacles (`source` e.g. `feature 0 (field) ring 2`) |
-//! | `"obstacle"` | Polygon, MultiPolygon | an [`ObstacleShape::Polygon`] per polygon (its exterior) |
-//! | `"obstacle"` | Point with `properties.radius_m` | an [`ObstacleShape::Circle`] (a pole, a tree) |
-//! | `"no_spray"` | Polygon, MultiPolygon | a [`Field::no_spray`] polygon per polygon (its exterior) |
-//!
-//! Coordinates are WGS84 `[lon, lat]` unless `properties.crs` is `"local"` (on the collection or
-//! on a field feature): then they are metres, x east, y north, used as they are. The local
-//! frame's origin is [`ParseOptions::origin`], else `properties.origin` `[lon, lat]` (on the
-//! collection, else on the first field feature that has one), else the centre of the bounding
-//! box of the field's exterior vertices. `properties.name` (collection, else first field
-//! feature) becomes [`FieldInput::name`].
-//!
-//! # What is refused
-//!
-//! Every refusal is an [`AgriError::InvalidField`] whose `location` names the feature and its
-//! role, the polygon of a MultiPolygon, the ring (`exterior ring`, or `interior ring k` for
-//! `coordinates[k]`) and the vertex (its index in the input ring), e.g.
-//! `feature 2 (obstacle), polygon 1, interior ring 1, vertex 7`. Checks on the text and the
-//! input numbers (JSON, GeoJSON structure, roles, finite numbers, lon/lat ranges, closed rings,
-//! three distinct vertices) come first; the geometric checks (see [`crate::field::validate`]) run
-//! on local metres. Consecutive repeated vertices are removed silently.
-//!
-//! # Output
-//!
-//! Rings are counter-clockwise (x east, y north), closed as geo's rings are.
+//! Field input: GeoJSON (RFC 7946) text to a validated [`Field`] in local metres, so that every
+//! stage after it plans on a checked field in metres. Features are read by `properties.role` (the
+//! field, an [`ObstacleShape`], a [`Field::no_spray`] zone). The checks on the text and its numbers
+//! come first, then the geometric checks of [`crate::field::validate`] on local metres; every
+//! refusal is an [`AgriError::InvalidField`] whose `location` names the feature, polygon, ring and
+//! vertex. The roles, the frame's origin and what is refused: docs/formats.md (field input).
 
 use geo::{Coord, MultiPolygon, Orientation};
 use geojson::{GeometryValue, JsonObject, Position};

@@ -1,17 +1,8 @@
-//! Self-intersection of one ring: a Shamos–Hoey sweep, O(n log n), exact orientation predicates.
-//!
-//! The ring is given open (no closing vertex), without consecutive duplicates and without two
-//! vertices at the same point (the caller reports those first: a ring touching itself at a
-//! vertex). Edge `i` joins vertex `i` to vertex `i + 1` (mod n). Two edges that follow each
-//! other may share their common vertex and nothing else; every other contact is a
-//! self-intersection (a crossing, a vertex on another edge, or a collinear overlap).
-//!
-//! The sweep processes edge endpoints in lexicographic order (x, then y), removals before
-//! insertions at the same point, and keeps the edges cut by the sweep line in a `BTreeSet`
-//! ordered by a comparator built only on `orient2d`. Two non-touching edges keep the same order
-//! over their common span, so the comparator evaluated at the later left endpoint is that order;
-//! the sweep stops at the first contact, before any inconsistency could arise (the leftmost
-//! contact point is always found between neighbours, at an event no later than that point).
+//! Self-intersection of one ring: a Shamos–Hoey sweep, O(n log n), every decision an exact
+//! orientation predicate, so field validation stays fast on large rings and never misjudges a
+//! near-touch. The ring is given open, without repeated points (the caller reports those first);
+//! two consecutive edges may share their common vertex and nothing else. Why the sweep's order
+//! stays consistent: docs/formats.md (field input).
 
 use std::cmp::Ordering;
 use std::collections::BTreeSet;

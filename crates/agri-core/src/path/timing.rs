@@ -1,17 +1,8 @@
-//! The time model: waypoints with speeds and estimated times.
-//!
-//! Each leg is flown at its kind's speed (spray legs at the spray speed, turns at the spray speed,
-//! transits at the transit speed). At a vertex the aircraft flies through at the corner speed
-//! ([`corner_speed`]): the fastest at which, with its acceleration `a` sideways, it rounds the
-//! bend passing within [`CORNER_DEVIATION_M`] of the vertex. A bend of up to about 10° at 5 m/s
-//! and 2 m/s² is flown at full speed, a reversal from a standstill (a hovering aircraft's turn of
-//! radius 0). Slowing from `v_in` to the corner speed `v_c` and speeding up to `v_out` again cost
-//! `(v_in − v_c)² / (2 a v_in) + (v_out − v_c)² / (2 a v_out)` beyond flying through
-//! ([`corner_s`]); with a full stop that is `v_in / (2a) + v_out / (2a)`. Take-off accelerates
-//! from rest and landing brakes to rest.
-//!
-//! Each corner is costed as if the legs on both sides were long enough to reach full speed, so on
-//! a run of short legs with bends the estimate is on the safe (long) side.
+//! The time model: waypoints with speeds and estimated times. Each leg is flown at its kind's
+//! speed, and at every vertex the aircraft slows to the corner speed ([`corner_speed`]: rounding
+//! the bend within [`CORNER_DEVIATION_M`] of it) at a cost of [`corner_s`]; the estimate errs long.
+//! The same model times the waypoints, the sortie cut and the fleet's separation; the formulas:
+//! docs/algorithm.md (time model).
 
 use super::{Segment, SegmentKind, Waypoint};
 use crate::geom::dist;

@@ -1,74 +1,10 @@
-//! Sorties: each aircraft's mission cut where the tank or the battery runs out, with a flight
-//! back to the refill point, the refill on the ground, and a flight out to where spraying resumes.
-//!
-//! # What is cut
-//!
-//! Each aircraft's path is taken in flight order from the start of its first spray line to the
-//! end of its last one: the *work* (the flights from home and back home are dropped). A sortie
-//! flies from the refill point to a resume point on the work, follows the work to a cut point,
-//! and flies back. A cut falls
-//!
-//! * **in a spray line**: the sortie ends there with the nozzles on, and the next one resumes at
-//!   the same point, in the same direction, nozzles on. The two pieces of the line abut (flat
-//!   strip ends on the same point), so nothing is missed and nothing is sprayed twice: the union
-//!   of the sorties' spray lines is the uncut plan's, some lines split in two. Such cuts keep
-//!   [`CUT_CLEAR_M`] off the line's vertices, more near bends, and stay out of stretches of a
-//!   polyline (headland loops) whose strips would overlap across the cut, and out of closed
-//!   loops whose seam overlaps itself; such a line is cut anyway where nothing else fits (a
-//!   loop longer than a sortie), and where that saves a sortie (see below). The spray is the
-//!   same, but the checker then counts the strip's overlap with itself there, which it counted
-//!   once inside the one line, as overlap between two lines;
-//! * or **between two spray lines**: the sortie ends where one spray line ends and the next one
-//!   starts where the next spray line starts; the turn or transit between them is not flown.
-//!
-//! The order of the work is kept: the cut only chooses where sorties end and resume. The one
-//! exception is refilled along the edge, where rows longer than a tank's spray are also cut in
-//! two other orders: folded (three rows at a time, row pieces out of turn, see
-//! `route/sortie/fold.rs`) and banded (a run of rows split across into an edge band, middle
-//! pieces of a tank each and the other edge band, see `route/sortie/bands.rs`). The best of the
-//! three is kept: the fewest sorties, then the shortest mission; [`line_pieces`] checks that the pieces still tile the uncut lines. Every
-//! sortie takes off and lands at the refill point ([`Refill::Point`], or each aircraft's mission
-//! start), or, refilled along the field's edge ([`Refill::Edge`]), lands at the edge point
-//! nearest where it stops and takes off from there again, a ground crew driving along the edge
-//! behind it. Aircraft are cut one by one (a fleet plan's segments carry their `vehicle`; each
-//! aircraft keeps its take-off time).
-//!
-//! # Limits
-//!
-//! A sortie's volume is its spray length × width × rate and must fit the tank. Its flight time
-//! with the plan's time model ([`crate::path::timing`]: every leg at its kind's speed, the
-//! flights out and back at the transit speed, the slowing at every bend of
-//! [`crate::path::timing::corner_s`], from take-off to landing) must fit
-//! endurance × (1 − reserve). The flights out and back are the shortest paths in the free space
-//! of the field part they lead to ([`FreeSpace::shortest_path`]: inside the field, the clearance
-//! kept from every obstacle; a refill point outside the field is joined to the field's nearest
-//! point by a straight line), or the route of a point within [`REPATH_NEAR_M`] moved there (at
-//! most 40 m longer).
-//!
-//! # What is optimised
-//!
-//! Each aircraft's mission time: the sum of its sorties' flight times plus the refill time on
-//! the ground between two sorties. With the work fixed, that is the time of the flights out and
-//! back, the stops at the cuts, the turns and transits skipped at cuts between spray lines, and
-//! `refill_s` × (sorties − 1), and on the edge the waits for the crew. The candidate cuts are every gap between two spray lines and, from
-//! every sortie start, the furthest point the limits allow (where the tank or the battery runs
-//! out, found exactly: the cut may fall anywhere in a line). A dynamic programme over the number
-//! of sorties chooses among them; after each sortie it keeps the states that are Pareto-best in
-//! (work done, time so far + the flight out to the resume point), at most [`BEAM`] of them. It
-//! takes the fewest sorties it finds and, among cuts with that many, the shortest mission. So a
-//! cut at the end of a row near the refill point, with the tank nearly empty, wins over flying
-//! on until the tank is dry and back from the far end, whenever that costs no extra sortie.
-//! When that takes more sorties than max(⌈volume / tank⌉, ⌈flight time of the work / flight
-//! time allowed⌉), the programme runs again with the furthest cut that splits a strip's overlap
-//! with itself (in a closed loop whose seam overlaps, on the inner side of a curve) as a
-//! candidate too, and that cut is kept only if it has fewer sorties.
-//! The front is a heuristic (a state further along is not always better placed: its resume
-//! point may lie far from the refill point), so the greedy cut is made too and kept when it has
-//! fewer sorties or, as many, a shorter mission: the optimised cut is never worse than greedy.
-//! [`Strategy::Greedy`] always flies on until a limit is reached (the baseline).
-//!
-//! Waypoint times run on across sorties: a sortie takes off `refill_s` after the previous one
-//! landed, so the plan's estimated time includes the refills.
+//! Sorties: each aircraft's finished path cut where the tank or the battery runs out, with a flight
+//! back to the refill point ([`Refill::Point`]) or to the field's edge ([`Refill::Edge`]), the
+//! refill on the ground, and a flight out to where spraying resumes. The cut keeps the work's order
+//! and its spray (a cut in a spray line resumes at the same point, nozzles on; [`line_pieces`]
+//! checks the pieces still tile the uncut lines), times every sortie with the plan's own model
+//! ([`crate::path::timing`]), and takes the fewest sorties, then the shortest mission, never worse
+//! than [`Strategy::Greedy`]. Where cuts may fall, the limits and the search: docs/sorties.md.
 
 use crate::config::PlanConfig;
 use crate::error::{AgriError, Result};

@@ -1,19 +1,9 @@
-//! Choice of the driving direction.
-//!
-//! Two costs are offered:
-//! - [`DirectionCost::Time`] (the default): estimated mission time. With the spray length fixed
-//!   by the area (A / R), what a direction changes is the number of swaths, hence of turns. The
-//!   number of swaths in direction θ is ∫ (crossings / 2) dy / R, and the integral of boundary
-//!   crossings of the sweep line is Σₑ |e × u_θ|: the boundary's length projected across the
-//!   driving direction. So the time cost is `A / (R v) + t_turn · Σₑ |e × u_θ| / (2R)`, computed for
-//!   every candidate in one sorted sweep. Between two edge directions the sum is a single
-//!   sinusoid arc above zero, which is concave, so the minimum over all directions is at an edge
-//!   direction: the search over every edge direction is exact.
-//! - [`DirectionCost::Eq21`]: the paper's eq. (21), Σ over the cells of the exact decomposition
-//!   of (length along the driving direction + length across it), evaluated by decomposing at each
-//!   candidate.
-//!
-//! Candidates: every boundary edge direction and a sweep every degree.
+//! Choice of the driving direction: with the spray length fixed by the area, the direction sets the
+//! number of rows and so of turns. The default cost, [`DirectionCost::Time`], is the estimated
+//! mission time from the boundary's length projected across the direction, searched exactly over
+//! every edge direction (and every degree); [`DirectionCost::Eq21`] is the paper's eq. (21) over
+//! the exact decomposition at each candidate. Why the search is exact: docs/algorithm.md (driving
+//! direction).
 
 use crate::decomp::decompose;
 use crate::geom::SweepFrame;

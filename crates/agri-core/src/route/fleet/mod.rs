@@ -1,66 +1,10 @@
-//! Several aircraft on one field (the paper's "Multi-agent crop dusting"): the single
-//! aircraft's plan shared out among bands of the field, one per aircraft, so that the last one
-//! lands as early as possible (the paper's eq. 22, min J = ∫₀^t_f dt: the makespan), with
-//! take-offs staggered so that no two aircraft ever come closer than the separation.
-//!
-//! # How
-//!
-//! 1. The single aircraft's plan is made as usual ([`crate::single`]): its
-//!    driving direction, its free space, and how its flying time is spread across the driving
-//!    direction.
-//! 2. The field is cut into K bands along the driving direction, the cuts between neighbouring
-//!    swath rows. Each row goes to the band it lies in; each headland loop is cut where its
-//!    strip's inner edge crosses a cut, so that the row ends poking into the headland stay with
-//!    the band that owns them (see `assign`). Every strip of the single plan is sprayed by exactly
-//!    one aircraft, whole: the fleet covers the field exactly as the single aircraft does, and
-//!    the aircraft's sprayed areas do not overlap (paper rule 7).
-//! 3. Each aircraft flies its band's runs (consecutive pieces of the single path, with their
-//!    turns) from its home, always on to the nearest end of a run not yet flown, joined by
-//!    shortest transits in the field's free space, and back home.
-//! 4. The cuts are placed so that every aircraft's mission (take-off delay, transit from home,
-//!    runs, transit back) takes the same time: first from the single aircraft's time profile,
-//!    then a few rounds that correct each band by what its route cost beyond that estimate; the
-//!    best round is kept. With one home per aircraft, the aircraft take the bands in the order of
-//!    their homes across the driving direction.
-//! 5. Separation: the distance between every pair of aircraft is computed exactly over time
-//!    (linear motion between timed waypoints, compared while both are airborne, as the checker
-//!    does). Aircraft take off in band order, each choosing to fly its route forwards or
-//!    backwards and the earliest take-off that keeps it at least the separation plus
-//!    [`SEPARATION_MARGIN_M`] from those before it (at worst once they have all landed).
-//!
-//! # Homes
-//!
-//! `PlanConfig::homes` gives one home per aircraft; else `PlanConfig::home` is the home all
-//! share; with neither, each aircraft takes off where its route starts and lands where it ends
-//! (as the single aircraft does without a home). With K = 1 the plan is exactly the single
-//! aircraft's. A field with fewer swath rows than aircraft gets fewer bands, and so does a field
-//! where no set of K − 1 cuts keeps the area two bands both spray within [`RESIDUAL_SHARE`] of
-//! the plan's (with one band the single aircraft's own plan is flown): the other aircraft stay on
-//! the ground (their summary rows are zero).
-//!
-//! # Sorties
-//!
-//! With a tank or an endurance, each aircraft's mission is cut into its own sorties
-//! ([`crate::route::sortie`]), and [`after_sorties`] then holds sorties on the ground until the
-//! separation holds again, refill stops at a shared refill point included (see [`hold_sorties`]
-//! for what is and is not guaranteed). Waypoint times `t_s` count from the first
-//! take-off: an aircraft's first waypoint time is its take-off delay.
-//!
-//! # Lower bound of the makespan
-//!
-//! `makespan_lower_bound_s` is the single aircraft's work W (its flying time from the first spray
-//! line to the last, take-off and landing included, home transits excluded) divided by K, plus
-//! the shortest unavoidable transit: twice the straight distance from the nearest home to the
-//! nearest spray line, at the transit speed (0 without a home). Sharing the work can beat W / K
-//! only by the turns and transits between runs that it drops, which are few.
-//!
-//! # Limits
-//!
-//! The bands are cut in the driving direction of the field's first part: on a field of several
-//! parts driven in other directions, the other parts' lines are not rows of that direction and
-//! are shared out as the headland loops are (cut where the strip crosses a band's cut, at the
-//! place that overlaps least; see `loops`), so strips of two aircraft may overlap there where a
-//! line crosses a cut at a slant.
+//! Several aircraft on one field (the paper's "Multi-agent crop dusting"): the finished single
+//! aircraft's plan (`single`) shared out among bands of the field, one per aircraft, each
+//! strip sprayed whole by one aircraft, so that the last one lands as early as possible (the
+//! paper's eq. 22, the makespan), with take-offs staggered so that no two aircraft come closer than
+//! the separation plus [`SEPARATION_MARGIN_M`]. With sorties, [`after_sorties`] holds sorties on
+//! the ground to keep that separation. How the field is shared, the homes, the lower bound and the
+//! limits: docs/fleet.md.
 
 mod assign;
 mod balance;

@@ -1,28 +1,9 @@
-//! Sorties of several aircraft kept apart: after each aircraft's mission has been cut into
-//! sorties ([`crate::route::sortie`]), later sorties are held on the ground until they keep the
-//! separation from the aircraft before them.
-//!
-//! # What is guaranteed
-//!
-//! With the checker's model ([`crate::check::min_separation`]: positions interpolated linearly
-//! between timed waypoints, an aircraft counted from its first waypoint to its last), every two
-//! aircraft stay at least the separation apart at every instant, the time on the ground between
-//! two sorties included: an aircraft refilling counts as standing at the refill point, so an
-//! aircraft that comes to a shared refill point while another stands there (or flies within the
-//! separation of it) is held back. Before its first take-off and after its last landing an
-//! aircraft is not counted (as with one sortie each: a shared home is a row of aircraft on the
-//! ground, not one point in the air).
-//!
-//! # How
-//!
-//! Aircraft are fixed one by one in order (the fleet's take-off order). Each sortie of the next
-//! aircraft, in turn, is checked together with the ground wait before it against the fixed
-//! aircraft. A conflict in the sortie's flight holds that sortie and all after it back; a
-//! conflict during the ground wait (another aircraft landing at the refill point) holds the
-//! previous sortie back instead, so that this one lands after the other has left, and the check
-//! resumes there. Holds only grow, by at least [`MIN_HOLD_S`]; after [`MAX_HOLD_TRIES`] the
-//! aircraft waits until every fixed aircraft has landed, which always keeps the separation. The
-//! holds add to the refill time: each aircraft's mission time and the makespan grow by them.
+//! Sorties of several aircraft kept apart: after each aircraft's mission has been cut into sorties
+//! ([`crate::route::sortie`]), later sorties are held on the ground until they keep the separation
+//! from the aircraft before them, in the checker's model ([`crate::check::min_separation`]), an
+//! aircraft refilling counted as standing at its refill point. Holds grow by at least
+//! [`MIN_HOLD_S`]; after [`MAX_HOLD_TRIES`] the aircraft waits until the others have landed. What
+//! is and is not guaranteed: docs/fleet.md (sorties with several aircraft).
 
 use super::schedule::{pair_min, Track};
 use crate::path::{Plan, Waypoint};

@@ -1,31 +1,9 @@
 //! Rows in three bands: a work order for sorties refilled along the field's edge, where rows are
-//! longer than what a tank sprays, but not so long that a sortie lacks the time to fly out to a
-//! piece of a tank's length in the middle of one and back.
-//!
-//! On such rows every order that flies a row from end to end puts the cuts (one every tank's
-//! spray) at every depth: a sortie that resumes deep and stops deep again spends more on the
-//! flights out and back than its spare flight time, and stops on the battery with spray left in
-//! the tank. Folds ([`super::fold`]) fix that where rows are shorter than twice a tank's spray and
-//! the cut's phase stays as simulated; past a fold the next row is still sprayed from end to end.
-//!
-//! Here a run of N back-and-forth rows (N odd; rows 1..N, row 1 from end A to end B, the next
-//! back, ...) is split across the rows into three bands, each row into an A stub, a middle piece
-//! of just under a tank's spray, and a B stub, and flown:
-//!
-//! 1. the A band: the A stubs, rows 1 to N, as a back-and-forth along edge A;
-//! 2. the middle pieces, rows N to 1: each is a whole sortie (its tank runs out at the piece's
-//!    end), from a stub's depth out and back to the other stub's;
-//! 3. the B band: the B stubs, rows 1 to N, along edge B, ending where the run ended before.
-//!
-//! Every piece is flown in its row's own direction and the pieces of a row abut, so the spray is
-//! the uncut plan's. The turns added in mid-field are the planner's kind (a Dubins path of the
-//! turn radius where one is free, see `RefillSpace::turn`). Every cut in a band lies no deeper
-//! than its stubs, and a middle piece's flights out and back are at most the row's length less
-//! the piece's (less where a side of the field is nearer); a row is banded only where they fit
-//! [`SPARE_SHARE`] of the spare flight time. The A stubs are sized so that the tank of the sortie
-//! entering the run (the cut every tank's worth of spray makes, simulated) runs out at the A
-//! band's end: the first middle piece then starts a sortie with a full tank. The cut is made on
-//! every work order and the best is kept ([`super::cut`]).
+//! longer than a tank's spray but short enough for a sortie to fly out to a piece in the middle of
+//! one and back. A run of rows is split across into an edge band, middle pieces of just under a
+//! tank's spray (a sortie each) and the other edge band, so that no cut lies deeper than a band,
+//! which folds ([`super::fold`]) cannot ensure past their fold. The cut is made on every work order
+//! and the best kept ([`super::cut`]); the bands' rules: docs/sorties.md (work orders).
 
 use super::rows::{back_and_forth, tank_and_spare, unit, TankPhase};
 use super::{Limits, RefillSpace};

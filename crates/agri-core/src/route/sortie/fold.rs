@@ -1,31 +1,9 @@
 //! Folded rows: a work order for sorties refilled along the field's edge, where rows are longer
-//! than what a tank sprays.
-//!
-//! On such rows a sortie that flies until its tank is empty stops in mid-row, up to half a row
-//! from the edge, and the next one resumes there. When two such cuts follow each other deep in
-//! the field, the flights out and back no longer fit beside a tank's worth of spraying, and the
-//! sortie stops on the battery with spray left in the tank. Over a field of 500 ha with rows of
-//! 2.5 km that wastes some 7 tanks.
-//!
-//! A fold rewrites three consecutive rows j, j+1, j+2 of a back-and-forth, entered at the end X
-//! of row j with R metres of spray left in the tank (the cut every tank's worth of spray makes,
-//! simulated), and m = R / 2:
-//!
-//! 1. row j from X for m, a turn in mid-field onto row j+1, and row j+1 back to X: the tank runs
-//!    out at the edge;
-//! 2. row j+2 whole, from X to the far end X̄;
-//! 3. at X̄, the rest of row j+1 to the fold, the turn back onto row j, and the rest of row j
-//!    back to X̄; then on to row j+3, which is entered at X̄ as before.
-//!
-//! Every piece is flown in its row's own direction, and the pieces of a row abut at the fold, so
-//! the spray is the uncut plan's. The turns in mid-field are Dubins paths of the turn radius
-//! where one is free (`RefillSpace::turn`). A fold is made where the sortie in progress resumed
-//! deeper in the field than [`FOLD_DEPTH_SHARE`] of the distance the spare flight time covers
-//! (flight time less a tank's spray time, at the transit speed): its cut then lands at the edge
-//! rather than deep in the next row. The cut is made on every work order (plain, folded, banded:
-//! see `bands`) and the best is kept ([`super::cut`]: fewer sorties, then the shorter mission), so the optimised cut never takes more
-//! sorties for folding. Past a fold, row j+2 is sprayed from end to end: on rows longer than a
-//! tank's spray the next cut falls in it, deep again, which the banded order avoids.
+//! than what a tank sprays. Three rows at a time are flown folded, row pieces out of turn, so that
+//! a sortie that resumed deep in the field (deeper than [`FOLD_DEPTH_SHARE`] of the distance its
+//! spare flight time covers) runs out of spray at the edge instead of deep in the next row, where
+//! the flights out and back would leave spray in the tank. The cut is made on every work order and
+//! the best kept ([`super::cut`]); the fold's steps: docs/sorties.md (work orders).
 
 use super::rows::{back_and_forth, tank_and_spare, unit, TankPhase};
 use super::{Limits, RefillSpace};

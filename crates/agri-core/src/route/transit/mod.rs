@@ -1,46 +1,10 @@
-//! Shortest transits inside the field that keep clear of obstacles.
-//!
-//! [`FreeSpace`] holds the free space W = outer − keep_out (local metres) and answers two
-//! questions a coverage planner asks all the time: is this straight segment free
-//! ([`FreeSpace::segment_is_free`]), and what is the shortest free path between two points
-//! ([`FreeSpace::shortest_path`]).
-//!
-//! # How
-//!
-//! * W is computed once with geo's `BooleanOps` (i_overlay) under the nonzero fill rule, so
-//!   overlapping keep-out polygons stay keep-out. Its rings are triangulated with spade's
-//!   constrained Delaunay triangulation (every ring edge a constraint); triangles are classified
-//!   inside/outside W by flood fill between constraints, with the oriented ring edges voting.
-//! * `segment_is_free` queries an R-tree of W's boundary edges (the triangulation edges between a
-//!   triangle of W and one outside it) for the edges near the segment's bounding box: any proper
-//!   crossing means "not free"; otherwise the segment is cut at its contacts with the boundary and
-//!   the middle of each piece is located in the triangulation (O(log n) with spade's hierarchy).
-//!   Robust orientation predicates (`geo::kernels::RobustKernel`) make every decision.
-//! * `shortest_path` runs Polyanya (Cui, Harabor & Grastien 2017) on the triangles of W: an A*
-//!   whose nodes are "a root sees this interval of a triangle edge", which expands lazily, sees
-//!   through any number of triangles in straight lines and bends only at vertices of W. It
-//!   returns the true Euclidean shortest path (up to round-off), not an approximation, with no
-//!   visibility graph to build: construction is O(n log n) and a query only touches the
-//!   triangles its search front crosses. We preferred it to A* over triangles plus the funnel
-//!   algorithm, whose channel (and so path) is not always the shortest one, and to a visibility
-//!   graph, whose edges cost O(V²) to build or an O(V) visibility scan per expanded vertex when
-//!   built lazily (keep-out polygons from `buffer` have many arc vertices).
-//!
-//! # Paths
-//!
-//! A path is `[a, .., b]`: a straight segment when that is free, else the bends of the shortest
-//! path moved [`BEND_MARGIN_M`] off the corner they bend around, along the outer bisector of the
-//! bend (if a moved path would no longer be free, e.g. in a passage narrower than twice the
-//! margin, smaller margins are tried, down to the exact shortest path). Paths never pass through a
-//! point where W pinches to zero width (two keep-out polygons touching at a corner): the
-//! components of W are those of its triangles through shared edges.
-//!
-//! Endpoints: a point in W (or on its boundary) is used as it is. A point outside W is joined to
-//! the nearest point of W's boundary (moved [`SNAP_INSET_M`] into W for the search): within
-//! [`ENDPOINT_SNAP_M`] (round-off of the caller) the path starts at the given point and goes on as
-//! from that nearest point; farther (a home point outside the field, a point inside an obstacle)
-//! the path goes straight from the given point to the nearest point of W, which is then its second
-//! point, and on from there. That first leg is outside W by construction.
+//! Shortest transits inside the field that keep clear of obstacles. [`FreeSpace`] holds the free
+//! space (field − keep-out, local metres) as a constrained Delaunay triangulation and answers the
+//! two questions a coverage planner asks all the time: is this straight segment free
+//! ([`FreeSpace::segment_is_free`]), and what is the true shortest free path between two points
+//! ([`FreeSpace::shortest_path`], Polyanya: exact, with no visibility graph to build). Bends are
+//! kept [`BEND_MARGIN_M`] off the corners they pass. How, and the rules for paths and endpoints:
+//! docs/algorithm.md (transits).
 
 mod mesh;
 mod search;
