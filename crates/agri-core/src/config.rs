@@ -149,7 +149,7 @@ impl Refill {
 }
 
 /// Limits on the size of the input and output, so that a runaway input is refused with a clear
-/// error instead of exhausting memory (see [`crate::limits`]).
+/// error instead of exhausting memory (see [`crate::stages::limits`]).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct SizeLimits {
     /// Most field vertices accepted (all rings). Default 200,000.

@@ -17,7 +17,7 @@ use crate::path::Plan;
 ///
 /// # Errors
 ///
-/// [`AgriError::InvalidOption`] for an option out of range, [`AgriError::InvalidField`] for a
+/// [`AgriError::InvalidOptions`] for an option out of range, [`AgriError::InvalidField`] for a
 /// field that is not valid (the same checks as a parsed field's), [`AgriError::Limit`] beyond
 /// a size limit, [`AgriError::Planning`] for a valid field that cannot be planned.
 pub fn plan(field: &Field, cfg: &PlanConfig) -> Result<Plan> {

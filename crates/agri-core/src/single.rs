@@ -1,7 +1,7 @@
 //! The single aircraft's path, part by part: headland loops → driving direction → exact
 //! decomposition → rows (the modified boustrophedon's covering rows, paper section 4, or the
 //! grid point-based planner's rows of grid points, section 3) → cells → order → path with turns
-//! and transits → waypoints. It reads the parts' regions built by [`crate::plan`].
+//! and transits → waypoints. It reads the parts' regions built by [`crate::plan()`].
 
 use crate::config::{Algorithm, PlanConfig};
 use crate::decomp::decompose;
