@@ -1,8 +1,13 @@
-//! `agri-cli check`: the independent checker on any plan that follows the output contract.
+//! `agri-cli check`: the independent checker on any plan that follows the output contract, or on
+//! mission files (`--mission`: QGroundControl `.plan`, MAVLink WPL) with their budgets and fences.
 
-use crate::common::{read_field, read_text};
+use crate::common::{parse_pair, read_field, read_text, Exit};
+use agri_core::check::mission_in::read_mission;
+use agri_core::check::missions::{check_missions, MissionCheckOptions};
 use agri_core::check::{check, check_separation, CheckOptions};
+use agri_core::field::LocalFrame;
 use agri_core::io::plan_in::parse_plan_geojson;
+use agri_core::mission::fence::{FenceLimits, DEFAULT_FENCE_MARGIN_M};
 use anyhow::Result;
 use clap::Args;
 use std::path::PathBuf;
@@ -13,8 +18,30 @@ use std::process::ExitCode;
 pub struct CheckArgs {
     /// Field file (GeoJSON).
     pub field: PathBuf,
-    /// Plan file (GeoJSON).
-    pub plan: PathBuf,
+    /// Plan file (GeoJSON); not with --mission.
+    #[arg(required_unless_present = "mission", conflicts_with = "mission")]
+    pub plan: Option<PathBuf>,
+    /// Mission files to check instead of a plan (QGroundControl .plan or MAVLink .waypoints),
+    /// all together (one per vehicle or sortie): coverage, outside, obstacle crossings from the
+    /// NAV and sprayer items, and each file's items and fence. Needs --width.
+    #[arg(long, num_args = 1..)]
+    pub mission: Vec<PathBuf>,
+    /// With --mission: distance every waypoint and home must keep inside the inclusion fence, m.
+    #[arg(long, default_value_t = DEFAULT_FENCE_MARGIN_M, allow_negative_numbers = true)]
+    pub fence_margin: f64,
+    /// With --mission: vertices allowed per fence polygon (ArduPilot stores the count in a byte).
+    #[arg(long, default_value_t = FenceLimits::ARDUPILOT.per_polygon)]
+    pub fence_max_vertices: usize,
+    /// With --mission: fence points allowed in all (a polygon costs its vertices + 1, a circle 2;
+    /// 69 fit ArduCopter's 560 bytes of fence storage without SD).
+    #[arg(long, default_value_t = FenceLimits::ARDUPILOT.total)]
+    pub fence_points: usize,
+    /// With --mission: mission items allowed per file (default: counted, not limited).
+    #[arg(long)]
+    pub max_items: Option<usize>,
+    /// With --mission on a field in local metres: lon,lat of its (0, 0).
+    #[arg(long, value_parser = parse_pair, allow_negative_numbers = true)]
+    pub origin: Option<[f64; 2]>,
     /// Spray width to assume for spray lines that carry none, m.
     #[arg(long)]
     pub width: Option<f64>,
@@ -31,10 +58,86 @@ pub struct CheckArgs {
     pub json: bool,
 }
 
+/// The vehicle a mission file is for, from `_v<N>` in its name (as `export` names them), else 0.
+fn vehicle_of(p: &std::path::Path) -> u32 {
+    let stem = p.file_stem().map(|s| s.to_string_lossy().to_string()).unwrap_or_default();
+    stem.rsplit("_v")
+        .next()
+        .filter(|_| stem.contains("_v"))
+        .map(|t| t.chars().take_while(char::is_ascii_digit).collect::<String>())
+        .and_then(|d| d.parse().ok())
+        .unwrap_or(0)
+}
+
+/// Runs `check --mission`; exit 1 on a budget or safety breach.
+fn run_missions(a: &CheckArgs) -> Result<ExitCode> {
+    let input = read_field(&a.field, a.origin)?;
+    let frame = match (input.frame, a.origin) {
+        (LocalFrame::Local, Some(o)) => LocalFrame::Geodetic { origin: o },
+        (LocalFrame::Local, None) => {
+            return Err(Exit {
+                code: 2,
+                message: "the field is in local metres; mission files are lon/lat: give --origin lon,lat".into(),
+            }
+            .into())
+        }
+        (f, _) => f,
+    };
+    let Some(width_m) = a.width else {
+        return Err(Exit { code: 2, message: "mission files carry no spray width: give --width".into() }.into());
+    };
+    let mut files = Vec::new();
+    for p in &a.mission {
+        let name = p.display().to_string();
+        let m = read_mission(&read_text(p)?, &name)?;
+        files.push((name, m, vehicle_of(p)));
+    }
+    let opts = MissionCheckOptions {
+        width_m,
+        clearance_m: a.clearance,
+        margin_m: a.fence_margin,
+        limits: FenceLimits { per_polygon: a.fence_max_vertices, total: a.fence_points },
+        max_items: a.max_items,
+    };
+    let rep = check_missions(&input.field, &frame, &files, &opts)?;
+    for w in &rep.warnings {
+        eprintln!("agri-cli: warning: {w}");
+    }
+    if a.json {
+        println!("{}", serde_json::to_string(&rep)?);
+    } else {
+        let c = &rep.check;
+        println!(
+            "coverage {:.3} %, overlap {:.3} %, outside {:.3} %, path {:.1} m (spray {:.1}), obstacle crossings {}, outside field {:.2} m",
+            c.coverage_pct, c.overlap_pct, c.outside_spray_pct, c.path_length_m, c.spray_length_m, c.obstacle_crossings, c.outside_field_path_m
+        );
+        for f in &rep.files {
+            let margin = f.min_fence_margin_m.map(|d| format!(", closest to the fence {d:.2} m")).unwrap_or_default();
+            println!(
+                "{}: {} items, fence {} polygons ({:?} vertices, {} in all), {} circles, {} fence points{margin}",
+                f.name,
+                f.items,
+                f.fence_polygon_vertices.len(),
+                f.fence_polygon_vertices,
+                f.fence_vertices,
+                f.exclusion_circles,
+                f.fence_points
+            );
+        }
+        for e in &c.errors {
+            println!("error: {e}");
+        }
+    }
+    Ok(if rep.check.errors.is_empty() { ExitCode::SUCCESS } else { ExitCode::from(1) })
+}
+
 /// Runs `check`; exit 1 when the plan has errors.
 pub fn run(a: CheckArgs) -> Result<ExitCode> {
+    let Some(plan) = a.plan.as_ref().filter(|_| a.mission.is_empty()) else {
+        return run_missions(&a);
+    };
     let input = read_field(&a.field, None)?;
-    let text = read_text(&a.plan)?;
+    let text = read_text(plan)?;
     let doc = parse_plan_geojson(&text, &input.frame)?;
     let mut opts = CheckOptions::DEFAULT;
     opts.width_m = a.width.or(doc.width_m);

@@ -5,7 +5,7 @@
 
 use crate::common::{parse_pair, read_field, read_text, write_atomic, Exit};
 use agri_core::field::FieldInput;
-use agri_core::mission::fence::geofence_from_field;
+use agri_core::mission::fence::{fence_points, geofence_for_plan, FenceOptions, PlanFence, DEFAULT_FENCE_MARGIN_M};
 use agri_core::mission::read::{plan_geo_from_geojson, plan_geo_from_plan, PlanReadOptions};
 use agri_core::mission::{
     build_missions, csv, kml, qgc, wpl, GeoFence, Mission, MissionEnd, MissionOptions, PlanGeo, SprayerControl,
@@ -118,6 +118,10 @@ pub struct MissionArgs {
     /// Mission format; default from the output file's extension.
     #[arg(long, value_enum)]
     pub format: Option<MissionFormat>,
+    /// Distance kept between the inclusion geofence and the field, the path, home and every
+    /// refill or landing point, m (ArduPilot's FENCE_MARGIN of 2 m plus GPS error).
+    #[arg(long, default_value_t = DEFAULT_FENCE_MARGIN_M, allow_negative_numbers = true)]
+    pub fence_margin: f64,
 }
 
 impl MissionArgs {
@@ -191,6 +195,10 @@ pub struct ExportArgs {
     /// Transit speed where the plan gives none, m/s.
     #[arg(long, default_value_t = 8.0)]
     pub transit_speed: f64,
+    /// Clearance the plan keeps from obstacles, m (the plan's `--clearance`): exclusion fences
+    /// lie within half of it from their obstacle.
+    #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
+    pub clearance: f64,
     /// Mission options.
     #[command(flatten)]
     pub mission: MissionArgs,
@@ -250,16 +258,6 @@ pub fn write_plan_geo(
         }
     };
     let missions = build_missions(pg, opts)?;
-    if !fence.inclusion.is_empty() {
-        for m in &missions {
-            if !inside_any(m.home, &fence.inclusion) {
-                eprintln!(
-                    "agri-cli: warning: vehicle {}: home {},{} is outside the field, which the geofence takes as its inclusion area: take off inside the field or disable the fence",
-                    m.vehicle, m.home[0], m.home[1]
-                );
-            }
-        }
-    }
     let several = missions.iter().any(|m| Some(m.vehicle) != missions.first().map(|f| f.vehicle));
     let mut written = Vec::new();
     for m in &missions {
@@ -279,20 +277,39 @@ pub fn write_plan_geo(
     Ok(written)
 }
 
-/// True when `p` (`[lon, lat]`) lies in one of the rings.
-fn inside_any(p: [f64; 2], rings: &[Vec<[f64; 2]>]) -> bool {
-    use geo::Contains;
-    rings.iter().any(|r| {
-        let ring: Vec<geo::Coord<f64>> = r.iter().map(|q| geo::Coord { x: q[0], y: q[1] }).collect();
-        geo::Polygon::new(geo::LineString::from(ring), vec![]).contains(&geo::Point::new(p[0], p[1]))
-    })
+/// The plan's geofence ([`geofence_for_plan`]) with `args.fence_margin` and `clearance_m`; prints
+/// a line of its size and a warning for each obstacle left out to stderr.
+pub fn plan_fence(
+    input: &FieldInput,
+    origin: Option<[f64; 2]>,
+    pg: &PlanGeo,
+    args: &MissionArgs,
+    width_m: f64,
+    clearance_m: f64,
+) -> Result<GeoFence> {
+    let opts = FenceOptions { margin_m: args.fence_margin, clearance_m, width_m, ..FenceOptions::default() };
+    let PlanFence { fence, field_vertices, warnings } =
+        geofence_for_plan(&input.field, &input.frame, origin, pg, &opts)?;
+    for w in &warnings {
+        eprintln!("agri-cli: warning: {w}");
+    }
+    eprintln!(
+        "geofence: inclusion {} vertices (field boundary {field_vertices}), {} exclusion polygons, {} exclusion circles, {} of {} fence points",
+        fence.inclusion.iter().map(Vec::len).sum::<usize>(),
+        fence.exclusion.len(),
+        fence.exclusion_circles.len(),
+        fence_points(&fence),
+        opts.limits.total
+    );
+    Ok(fence)
 }
 
 /// For `agri-cli plan ... --mission FILE`: writes the missions of a plan in memory.
 ///
 /// `input` is the field as `read_field` gave it (its boundary and type B obstacles make the
-/// geofence; type A / B by the plan's width; its frame maps the plan to lon/lat), `origin` the
-/// `--origin` given (needed only for a field in local metres). The format comes from `args.format` or FILE's
+/// geofence, see [`plan_fence`]; type A / B by the plan's width; its frame maps the plan to
+/// lon/lat), `origin` the `--origin` given (needed only for a field in local metres),
+/// `clearance_m` the plan's clearance from obstacles. The format comes from `args.format` or FILE's
 /// extension; several vehicles give one file each (`NAME_v0.EXT`, ...), and so do sorties
 /// (`NAME_s0.EXT`, `NAME_v0_s0.EXT` with several vehicles). Returns the files written.
 pub fn write_missions(
@@ -303,10 +320,11 @@ pub fn write_missions(
     args: &MissionArgs,
     spray_speed_mps: f64,
     transit_speed_mps: f64,
+    clearance_m: f64,
 ) -> Result<Vec<PathBuf>> {
     let opts = args.to_options(spray_speed_mps, transit_speed_mps)?;
     let pg = plan_geo_from_plan(plan, &input.frame, origin)?;
-    let fence = geofence_from_field(&input.field, &input.frame, origin, plan.width_m)?;
+    let fence = plan_fence(input, origin, &pg, args, plan.width_m, clearance_m)?;
     write_plan_geo(out, args.format, &pg, &fence, &opts)
 }
 
@@ -320,7 +338,7 @@ pub fn run(a: ExportArgs) -> Result<ExitCode> {
         Some(f) => {
             let input = read_field(f, a.origin)?;
             // Without a width in the plan every obstacle is fenced (the safe side).
-            geofence_from_field(&input.field, &input.frame, a.origin, pg.width_m.unwrap_or(0.0))?
+            plan_fence(&input, a.origin, &pg, &a.mission, pg.width_m.unwrap_or(0.0), a.clearance)?
         }
         None => GeoFence::default(),
     };

@@ -62,6 +62,7 @@ pub fn run(a: PlanArgs) -> Result<ExitCode> {
             &a.mission_opts,
             a.opts.speed,
             a.opts.transit_speed,
+            a.opts.clearance,
         )?;
     }
     if let Some(r) = &a.render {

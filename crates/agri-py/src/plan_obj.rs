@@ -8,7 +8,7 @@ use agri_core::check::{check, check_separation, CheckOptions};
 use agri_core::field::{parse_field_geojson, FieldInput, LocalFrame, ParseOptions};
 use agri_core::io::plan_geojson::plan_to_geojson;
 use agri_core::io::plan_in::{parse_plan_geojson, PlanWaypoint};
-use agri_core::mission::fence::geofence_from_field;
+use agri_core::mission::fence::{geofence_for_plan, FenceOptions};
 use agri_core::mission::read::plan_geo_from_plan;
 use agri_core::mission::{build_missions, csv, kml, qgc, wpl, GeoFence, Mission, MissionOptions};
 use agri_core::path::Plan as CorePlan;
@@ -104,7 +104,18 @@ impl PyPlan {
         let mo = mission_options(opts, self.settings.speed_mps, self.settings.transit_speed_mps)?;
         let origin = self.settings.origin;
         let pg = plan_geo_from_plan(&self.plan, &self.input.frame, origin)?;
-        let fence = geofence_from_field(&self.input.field, &self.input.frame, origin, self.plan.width_m)?;
+        // The fence fits ArduPilot's budget and keeps the default margin; obstacles left out of
+        // it are named on stderr, as the CLI does.
+        let fo = FenceOptions {
+            clearance_m: self.settings.clearance_m,
+            width_m: self.plan.width_m,
+            ..FenceOptions::default()
+        };
+        let built = geofence_for_plan(&self.input.field, &self.input.frame, origin, &pg, &fo)?;
+        for w in &built.warnings {
+            eprintln!("agriplan: warning: {w}");
+        }
+        let fence = built.fence;
         if format == "kml" {
             let name = self.input.name.clone().unwrap_or_else(|| "plan".to_string());
             let text = kml::to_kml(&name, &pg, (!fence.inclusion.is_empty()).then_some(&fence), mo.altitude_m);

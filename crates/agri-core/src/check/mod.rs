@@ -5,7 +5,8 @@
 //!
 //! [`check`] measures the geometry of the path lines (see its docs for every figure);
 //! [`min_separation`] measures the distance between vehicles over time from timed waypoints, and
-//! [`check_separation`] compares it with the separation required.
+//! [`check_separation`] compares it with the separation required; [`missions::check_missions`]
+//! measures mission files (read by [`mission_in`]) the same way, with their budgets and fences.
 //! The semantics are those of the reference checker `plancheck.py` (shapely): the sprayable area
 //! is the union of the field parts minus the obstacles (a Circle as a 64-gon on the circle, as
 //! shapely's default buffer makes it) minus the no-spray zones; each spray line sprays a strip
@@ -34,6 +35,8 @@
 //! # Ok::<(), agri_core::AgriError>(())
 //! ```
 
+pub mod mission_in;
+pub mod missions;
 mod region;
 mod run;
 mod separation;
