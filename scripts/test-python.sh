@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Builds the agriplan wheel with maturin, installs it into a fresh virtual environment with
-# pytest, hypothesis, shapely, numpy, mypy and dask[distributed] from PyPI, and runs the Python tests and mypy's
+# pytest, hypothesis, shapely, numpy, mypy, dask[distributed], pymavlink and mavsdk (the mission
+# loaders of test_missions.py; the mavsdk wheel ships its native library) from PyPI, and runs the
+# Python tests and mypy's
 # stubtest (the shipped .pyi stubs against the module).
 #
 # Usage: scripts/test-python.sh [pytest arguments...]
@@ -46,7 +48,7 @@ echo "wheel built in $(( $(date +%s) - t0 )) s: $(ls "$WHEELS")"
 echo "== python: fresh virtual environment $VENV"
 "$PY" -m venv --clear "$VENV"
 "$VENV/bin/python" -m pip install --quiet --upgrade pip
-"$VENV/bin/python" -m pip install --quiet "$WHEELS"/agriplan-*.whl pytest hypothesis shapely numpy mypy "dask[distributed]"
+"$VENV/bin/python" -m pip install --quiet "$WHEELS"/agriplan-*.whl pytest hypothesis shapely numpy mypy "dask[distributed]" pymavlink mavsdk
 # The tests must import the installed wheel, not the sources.
 (cd "$WORK" && "$VENV/bin/python" -c 'import agriplan, sys; print("agriplan", agriplan.__version__, "from", agriplan.__file__); sys.exit("site-packages" not in agriplan.__file__)')
 
