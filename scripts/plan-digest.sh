@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Plans every public field in four modes (single aircraft; three aircraft; sorties from the
 # mission start; sorties refilled along the edge) and prints one line per plan: mode, field and
-# the SHA-256 of the plan GeoJSON and of its mission files. Two runs print the same lines when
+# the SHA-256 of the plan GeoJSON and that of its mission files. Two runs print the same lines when
 # the plans are byte-identical, so a refactor is checked with
 #   scripts/plan-digest.sh > before.txt; (change); scripts/plan-digest.sh > after.txt; diff before.txt after.txt
 # Usage: scripts/plan-digest.sh [AGRI_CLI]   (default: target/debug/agri-cli, built first)
@@ -26,7 +26,7 @@ for f in fields/*.geojson; do
         esac
         rm -rf "${out:?}"/*
         if "$cli" plan --width 5 "${opts[@]}" "$f" -o "$out/p.geojson" --mission "$out/m.plan" >/dev/null 2>"$out/err"; then
-            sum="$(cd "$out" && cat p.geojson m*.plan | sha256sum | cut -c1-16)"
+            sum="plan $(sha256sum < "$out/p.geojson" | cut -c1-16) missions $(cd "$out" && cat m*.plan | sha256sum | cut -c1-16)"
         else
             sum="exit$? $(head -c 120 "$out/err" | tr '\n' ' ')"
         fi
