@@ -13,7 +13,7 @@ use crate::path::timing::{waypoints, Speeds};
 use crate::path::{Plan, Segment, SegmentKind};
 use crate::plan::Algorithm;
 use crate::plan::PlanConfig;
-use crate::region::{build as build_regions, SmallObstacle};
+use crate::region::{build_for as build_regions, SmallObstacle};
 use crate::route::between;
 use crate::route::order::{order_cells, order_loops, row_order};
 use crate::route::transit::FreeSpace;
@@ -149,7 +149,7 @@ fn choose_bearing(region: &MultiPolygon<f64>, cfg: &PlanConfig) -> f64 {
 
 fn plan_part(field: &Field, cfg: &PlanConfig, start: Option<Coord<f64>>) -> Result<Option<PartPlan>> {
     let w = cfg.width_m;
-    let regions = build_regions(field, w, cfg.clearance_m)?;
+    let regions = build_regions(field, w, cfg.clearance_m, cfg.headland > 0)?;
     let (loops, swath_region) = headland(&regions.sweepable, w, cfg.headland);
     let search_region =
         if cfg.headland > 0 && swath_region.unsigned_area() > 0.0 { &swath_region } else { &regions.sweepable };

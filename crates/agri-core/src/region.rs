@@ -1,10 +1,24 @@
 //! The regions a plan is built on, in local metres: what may be sprayed, what is swept by
 //! swaths, and what the aircraft must keep out of.
 //!
-//! Obstacles are classified as in the paper: an obstacle whose smallest enclosing circle has a
-//! radius of at most the spray width R is **type A** (too small to shape the decomposition: swaths
-//! that meet it are split and the aircraft flies around it with nozzles off); any other obstacle
-//! is **type B** (its boundary is part of the cell decomposition).
+//! Each obstacle is treated by what it costs. Flown round as **type A** (the swaths that meet it
+//! are split and the aircraft passes it with nozzles off) it leaves unsprayed, in every band of
+//! rows it meets, the part of the band beside it: for a disc of radius r, averaged over where the
+//! bands fall, 2rR more than its own area (a round pond of radius 4.5 m at R = 5 m: 45 m², up to
+//! 56 m²); every obstacle is estimated by its smallest enclosing circle.
+//! As **type B** its boundary is part of the cell decomposition and the headland passes ring it,
+//! which sprays everything round it that a strip can reach, at the price of cells split round it
+//! (more row ends and a transit). The rule ([`is_type_a`]): with headland passes, type A while
+//! that loss is at most one square of the spray width, 2rR ≤ R², i.e. r ≤ R/2; without them no
+//! ring recovers anything and the paper's rule stays, r ≤ R. Points with a radius (poles, trees)
+//! follow the same rule.
+//!
+//! The limit this approaches: a plan's spray lines keep the clearance c from every obstacle and
+//! its strips (width R, flat ends, round joins) stay inside the sprayable region S, so a sprayed
+//! point lies in a disc of radius R/2 inside S' = S minus the obstacles grown by max(0, c − R/2),
+//! except within R/2 of a line's flat end. The checker's coverage is therefore bounded by the
+//! share of S that S' opened by a disc of radius R/2 (shrunk by R/2, grown by R/2) covers, plus
+//! the corners flat ends reach (at most (1 − π/4)R²/4 each).
 
 use crate::error::{AgriError, Result};
 use crate::field::{Field, ObstacleShape};
@@ -117,8 +131,36 @@ fn circumcircle(a: Coord<f64>, b: Coord<f64>, c: Coord<f64>) -> Option<(Coord<f6
     Some((centre, (a.x - ux).hypot(a.y - uy)))
 }
 
-/// Builds the regions of `field` for spray width `width` and clearance `clearance`.
+/// Whether an obstacle whose smallest enclosing circle has radius `radius` is type A at spray
+/// width `width`: with headland passes (`rings`), when the area flying round it leaves unsprayed,
+/// at most [`type_a_loss_m2`], is no more than `width`²; without them, when `radius` ≤ `width`
+/// (the paper's rule).
+pub fn is_type_a(radius: f64, width: f64, rings: bool) -> bool {
+    if rings {
+        type_a_loss_m2(radius, width) <= width * width
+    } else {
+        radius <= width
+    }
+}
+
+/// The area a type A obstacle of enclosing radius `radius` leaves unsprayed beyond itself at
+/// spray width `width`, m², averaged over where the bands of rows fall: for a disc, 2 · `radius`
+/// · `width` exactly (each band is blocked over the disc's longest chord in it, and over a
+/// random band phase the sum of those chords times `width` exceeds the disc's area by `width`
+/// times the chord's rise, 2 · `radius`, on either side of the centre taken together).
+pub fn type_a_loss_m2(radius: f64, width: f64) -> f64 {
+    2.0 * radius * width
+}
+
+/// Builds the regions of `field` for spray width `width` and clearance `clearance`, for a plan
+/// with headland passes (obstacles classified by [`is_type_a`] with rings).
 pub fn build(field: &Field, width: f64, clearance: f64) -> Result<Regions> {
+    build_for(field, width, clearance, true)
+}
+
+/// [`build`], for a plan with headland passes (`rings`) or without: without, no ring sprays round
+/// a type B obstacle and the obstacles are classified by the paper's rule.
+pub fn build_for(field: &Field, width: f64, clearance: f64, rings: bool) -> Result<Regions> {
     let outer = MultiPolygon::new(field.boundary.0.iter().map(crate::geom::exterior_only).collect());
     let mut type_a = Vec::new();
     let mut type_b = Vec::new();
@@ -126,7 +168,7 @@ pub fn build(field: &Field, width: f64, clearance: f64) -> Result<Regions> {
         match &o.shape {
             ObstacleShape::Circle { centre, radius } => {
                 let poly = circle_polygon(*centre, *radius);
-                if *radius <= width {
+                if is_type_a(*radius, width, rings) {
                     type_a.push(SmallObstacle { polygon: poly, centre: *centre, radius: *radius });
                 } else {
                     type_b.push(poly);
@@ -137,7 +179,9 @@ pub fn build(field: &Field, width: f64, clearance: f64) -> Result<Regions> {
                 let hull = p.convex_hull();
                 let pts: Vec<Coord<f64>> = hull.exterior().0.clone();
                 match enclosing_circle(&pts) {
-                    Some((c, r)) if r <= width => type_a.push(SmallObstacle { polygon: p, centre: c, radius: r }),
+                    Some((c, r)) if is_type_a(r, width, rings) => {
+                        type_a.push(SmallObstacle { polygon: p, centre: c, radius: r })
+                    }
                     _ => type_b.push(p),
                 }
             }
@@ -182,6 +226,36 @@ mod tests {
         let tri = [Coord { x: 0.0, y: 0.0 }, Coord { x: 10.0, y: 0.0 }, Coord { x: 5.0, y: 1.0 }];
         let (c, r) = enclosing_circle(&tri).unwrap();
         assert!((c.x - 5.0).abs() < 1e-9 && c.y.abs() < 1e-9 && (r - 5.0).abs() < 1e-9);
+    }
+
+    /// The loss [`type_a_loss_m2`] states, against a direct sum: bands of height R at 4,000 phases,
+    /// each blocked over the disc's longest chord in it, less the disc.
+    #[test]
+    fn type_a_loss_of_a_disc_is_its_diameter_times_the_width() {
+        let w = 5.0;
+        for r in [0.3, 1.0, 2.5, 4.5, 5.0] {
+            let phases = 4000;
+            let mut sum = 0.0;
+            for i in 0..phases {
+                let y0 = -r - w * i as f64 / phases as f64;
+                let mut k = 0.0;
+                while y0 + k * w < r {
+                    let (lo, hi) = ((y0 + k * w).max(-r), (y0 + (k + 1.0) * w).min(r));
+                    let y = if lo <= 0.0 && hi >= 0.0 { 0.0 } else { lo.abs().min(hi.abs()) };
+                    sum += w * 2.0 * (r * r - y * y).max(0.0).sqrt();
+                    k += 1.0;
+                }
+            }
+            let mean = sum / phases as f64 - std::f64::consts::PI * r * r;
+            let stated = type_a_loss_m2(r, w);
+            assert!((mean - stated).abs() < 0.01 * stated, "r {r}: mean {mean}, stated {stated}");
+        }
+    }
+
+    #[test]
+    fn type_a_up_to_half_the_width_with_rings_else_up_to_the_width() {
+        assert!(is_type_a(2.5, 5.0, true) && !is_type_a(2.51, 5.0, true));
+        assert!(is_type_a(5.0, 5.0, false) && !is_type_a(5.01, 5.0, false));
     }
 
     #[test]
