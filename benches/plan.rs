@@ -76,7 +76,8 @@ fn whole_plans(c: &mut Criterion<CpuTime>) {
         g.bench_with_input(BenchmarkId::from_parameter(label), &field, |b, f| {
             b.iter(|| {
                 let mut p = plan_path(black_box(f), &cfg).unwrap();
-                let parts = agri_core::stages::region::parts(f, cfg.width_m, cfg.clearance_m).unwrap();
+                let parts =
+                    agri_core::stages::region::parts(f, cfg.width_m, cfg.clearance_m, cfg.headland > 0).unwrap();
                 cut_plan(&mut p, &parts, &cfg).unwrap();
                 p
             })

@@ -307,7 +307,7 @@ fn public_fields_in_sorties(mode: Mode) {
         let lb_t = (uncut.summary.est_time_s / lim.flight_s).ceil() as usize;
         // The greedy cut, for comparison.
         let path = plan_path(&input.field, &c).unwrap();
-        let parts = agri_core::stages::region::parts(&input.field, c.width_m, c.clearance_m).unwrap();
+        let parts = agri_core::stages::region::parts(&input.field, c.width_m, c.clearance_m, c.headland > 0).unwrap();
         let space = RefillSpace::new(&parts, c.turn_radius_m).unwrap();
         let speeds = Speeds { spray: c.speed_mps, transit: c.transit_speed_mps, accel: c.accel_mps2 };
         let mut g = path;
@@ -552,7 +552,7 @@ mod random_fields {
                     // 80 % without the stops until a random case was refused at 75 % + stops:
                     // whether that refusal was needed is not known; the case is in the
                     // regressions file.)
-                    let space = RefillSpace::new(&agri_core::stages::region::parts(&f, cfg.width_m, cfg.clearance_m).unwrap(), cfg.turn_radius_m).unwrap();
+                    let space = RefillSpace::new(&agri_core::stages::region::parts(&f, cfg.width_m, cfg.clearance_m, cfg.headland > 0).unwrap(), cfg.turn_radius_m).unwrap();
                     let from = |q: Coord<f64>| if c.edge { space.landing(q).unwrap_or(q) } else { refill };
                     let far = uncut.segments.iter().filter(|s| s.kind == SegmentKind::Spray).flat_map(|s| s.points.iter())
                         .map(|&q| agri_core::stages::geom::polyline_length(&space.path(from(q), q))).fold(0.0, f64::max);
@@ -597,7 +597,7 @@ mod random_fields {
             // Counts: never more than the greedy cut; within one of the bound where one limit binds,
             // and refilled on the edge wherever the limits bind.
             let mut g = plan_path(&f, &cfg).unwrap();
-            let space = RefillSpace::new(&agri_core::stages::region::parts(&f, cfg.width_m, cfg.clearance_m).unwrap(), cfg.turn_radius_m).unwrap();
+            let space = RefillSpace::new(&agri_core::stages::region::parts(&f, cfg.width_m, cfg.clearance_m, cfg.headland > 0).unwrap(), cfg.turn_radius_m).unwrap();
             let speeds = Speeds { spray: cfg.speed_mps, transit: cfg.transit_speed_mps, accel: cfg.accel_mps2 };
             cut(&mut g, &space, &lim, &speeds, cfg.refill, Cut::Greedy).unwrap();
             let n = rows.len();

@@ -45,7 +45,7 @@ fn path_and_parts(field: &Field, cfg: &PlanConfig) -> Result<(Plan, Vec<crate::r
     check_size(field, cfg)?;
     crate::field::validate_field(field)?;
     ground_points_clear(field, cfg)?;
-    let parts = crate::region::parts(field, cfg.width_m, cfg.clearance_m)?;
+    let parts = crate::region::parts(field, cfg.width_m, cfg.clearance_m, cfg.headland > 0)?;
     let (single, spaces) = crate::single::plan(field, &parts, &cfg.single())?;
     let p = if cfg.vehicles <= 1 { single } else { crate::route::fleet::share(field, &single, &spaces, cfg)? };
     Ok((p, parts))

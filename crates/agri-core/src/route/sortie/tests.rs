@@ -58,7 +58,7 @@ fn no_limits_no_cut() {
     let f = rect(200.0, 100.0);
     let a = plan_path(&f, &PlanConfig::new(5.0)).unwrap();
     let mut b = a.clone();
-    cut_plan(&mut b, &crate::region::parts(&f, 5.0, 1.0).unwrap(), &PlanConfig::new(5.0)).unwrap();
+    cut_plan(&mut b, &crate::region::parts(&f, 5.0, 1.0, true).unwrap(), &PlanConfig::new(5.0)).unwrap();
     assert_eq!(a, b);
     assert!(b.summary.sorties.is_none());
 }
@@ -567,5 +567,6 @@ mod folded_rows {
 
 /// The refill space of `f` planned with `c`, from its parts' regions as `plan` builds them.
 fn space_of(f: &Field, c: &PlanConfig) -> RefillSpace {
-    RefillSpace::new(&crate::region::parts(f, c.width_m, c.clearance_m).unwrap(), c.turn_radius_m).unwrap()
+    RefillSpace::new(&crate::region::parts(f, c.width_m, c.clearance_m, c.headland > 0).unwrap(), c.turn_radius_m)
+        .unwrap()
 }
