@@ -4,11 +4,11 @@
 //! (`region::is_type_a`), and the plan comes within 0.3 points of the physical limit: the share
 //! of the sprayable region that its opening by a disc of radius R/2 covers.
 
+use agri_core::check::path_lines;
 use agri_core::check::{check, CheckOptions, CheckReport};
 use agri_core::field::{Field, Obstacle, ObstacleShape};
-use agri_core::plan::{plan, PlanConfig};
-use agri_core::region::{build, build_for, offset};
-use agri_core::summary::path_lines;
+use agri_core::stages::region::{build, build_for, offset};
+use agri_core::{plan, PlanConfig};
 use geo::{Area, Coord, LineString, MultiPolygon, Polygon};
 use proptest::prelude::*;
 

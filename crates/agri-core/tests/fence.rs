@@ -12,8 +12,8 @@ use agri_core::mission::fence::{
 use agri_core::mission::qgc::to_qgc_plan;
 use agri_core::mission::read::plan_geo_from_plan;
 use agri_core::mission::{build_missions, MissionOptions, PlanGeo, MAV_AUTOPILOT_ARDUPILOTMEGA};
-use agri_core::plan::{plan, plan_path, PlanConfig};
-use agri_core::region::offset;
+use agri_core::stages::region::offset;
+use agri_core::{plan, plan_path, PlanConfig};
 use geo::{Contains, Coord, Distance, Euclidean, Intersects, Line, LineString, MultiPolygon, Point, Polygon};
 
 const ORIGIN: [f64; 2] = [8.5451, 47.3985];
@@ -232,7 +232,7 @@ fn a_full_budget_keeps_the_largest_exclusions_and_names_the_others() {
     }
 }
 
-fn qgc_files(f: &Field, pg: &PlanGeo, fence: &agri_core::mission::GeoFence) -> Vec<(String, String)> {
+fn qgc_files(_f: &Field, pg: &PlanGeo, fence: &agri_core::mission::GeoFence) -> Vec<(String, String)> {
     let ms = build_missions(pg, &MissionOptions::default()).unwrap();
     ms.iter()
         .enumerate()

@@ -17,7 +17,7 @@
 //! ```
 //! use agri_core::check::{check, CheckOptions, PathLine};
 //! use agri_core::field::Field;
-//! use agri_core::path::SegmentKind;
+//! use agri_core::SegmentKind;
 //! use geo::{polygon, LineString, MultiPolygon};
 //!
 //! let square = polygon![(x: 0.0, y: 0.0), (x: 10.0, y: 0.0), (x: 10.0, y: 10.0), (x: 0.0, y: 10.0)];
