@@ -321,3 +321,41 @@ proptest! {
         fleet_rules(&c, k, home)?;
     }
 }
+
+/// Coverage of a plan of `field` at the fixed driving direction `angle` (degrees), or None when
+/// the field is refused (too narrow, or split by obstacles: the first property covers those).
+fn coverage_at(field: &Field, c: &Case, algo: Algorithm, div: u32, angle: f64) -> Result<Option<f64>, TestCaseError> {
+    let mut cfg = config(c, algo);
+    cfg.div = div;
+    cfg.angle_deg = Some(angle);
+    match plan(field, &cfg) {
+        Ok(p) => Ok(Some(p.summary.coverage_pct)),
+        Err(agri_core::AgriError::InvalidOptions { option, .. }) if option == "width" => Ok(None),
+        Err(agri_core::AgriError::Planning(m)) if m.contains("split the field") => Ok(None),
+        Err(e) => Err(TestCaseError::fail(format!("{algo:?} div {div} at {angle}°: {e}"))),
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 12, ..ProptestConfig::default() })]
+
+    /// Issue 19: turning the driving direction by a millionth of a degree must not change the
+    /// coverage (the grid planner lost whole rows where a chain end point came out an ulp off
+    /// the cell's corner). Both planners, the grid at Div 2 and 4.
+    #[test]
+    fn coverage_does_not_jump_when_the_angle_turns_by_1e_6_degrees(c in case(), a in 0.0f64..180.0) {
+        let field = c.field();
+        for (algo, div) in [(Algorithm::Boustrophedon, 2), (Algorithm::Grid, 2), (Algorithm::Grid, 4)] {
+            let Some(base) = coverage_at(&field, &c, algo, div, a)? else { continue };
+            for turned in [a - 1e-6, a + 1e-6] {
+                let Some(cov) = coverage_at(&field, &c, algo, div, turned)? else {
+                    return Err(TestCaseError::fail(format!("{algo:?} div {div}: planned at {a}° but not at {turned}°")));
+                };
+                prop_assert!(
+                    (cov - base).abs() < 0.1,
+                    "{:?} div {}: coverage {} % at {}° but {} % at {}°", algo, div, base, a, cov, turned
+                );
+            }
+        }
+    }
+}

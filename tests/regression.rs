@@ -445,3 +445,27 @@ fn huge_spray_speed_overflowed_the_corner_time() {
     }
     assert!(p.waypoints.iter().all(|w| w.t_s.is_finite()) && p.summary.est_time_s.is_finite());
 }
+
+/// Issue 19: the grid planner dropped whole rows at the top corner of a cell. A chain point was
+/// `lo.x + t * (hi.x - lo.x)`, one ulp off `hi.x` at t = 1, which left an edge about 1e-14 m long
+/// where a trapezoid's left and right chains meet; its angle came out as 0 or π by rounding, and
+/// the discriminant then refused every point of the trapezoid. This triangle at 99° and Div 4
+/// covered 11.2 % (74.4 % a millionth of a degree further on); now both are 74.4 %.
+#[test]
+fn grid_rows_lost_at_the_top_corner_of_a_cell() {
+    let text = r#"{"type":"Feature","properties":{"crs":"local"},"geometry":{"type":"Polygon",
+      "coordinates":[[[114.2,44.7],[16.3,53.3],[178.2,112.9],[114.2,44.7]]]}}"#;
+    let field = field_of(text);
+    let coverage = |angle: f64| {
+        let mut cfg = PlanConfig::new(5.0).with_headland(0).with_angle(angle);
+        cfg.algorithm = agri_core::plan::Algorithm::Grid;
+        cfg.div = 4;
+        plan(&field, &cfg).expect("plans").summary.coverage_pct
+    };
+    let at = coverage(99.0);
+    assert!(at > 70.0, "coverage {at} % at 99°");
+    for turned in [99.0 - 1e-6, 99.0 + 1e-6] {
+        let c = coverage(turned);
+        assert!((c - at).abs() < 0.1, "coverage {at} % at 99° but {c} % at {turned}°");
+    }
+}

@@ -88,13 +88,24 @@ fn chain_extreme(chain: &[Coord<f64>], yl: f64, yh: f64, pick: fn(f64, f64) -> f
     acc
 }
 
+/// x of the segment a-b at height y, with the end points exact: at t = 0 it is `a.x` and at
+/// t = 1 `b.x`. `a.x + t * (b.x - a.x)` at t = 1 can come out one ulp off `b.x`; where a cell's
+/// left and right chains meet at its top corner, that left an edge about 1e-14 m long whose
+/// direction is rounding noise, and the grid planner's discriminant then dropped every row of
+/// the trapezoid (issue 19).
 fn x_at(a: Coord<f64>, b: Coord<f64>, y: f64) -> f64 {
     let dy = b.y - a.y;
     if dy == 0.0 {
         return a.x.min(b.x);
     }
     let t = ((y - a.y) / dy).clamp(0.0, 1.0);
-    a.x + t * (b.x - a.x)
+    if t == 0.0 {
+        a.x
+    } else if t == 1.0 {
+        b.x
+    } else {
+        a.x + t * (b.x - a.x)
+    }
 }
 
 fn dedup_ring(pts: &mut Vec<Coord<f64>>) {

@@ -26,6 +26,11 @@ use crate::decomp::MonotoneCell;
 use crate::region::SmallObstacle;
 use geo::{ConvexHull, Coord};
 
+/// Edges shorter than this are left out of a [`Discriminant`], m: [`crate::geom::SAME_POINT_M`]
+/// (1 µm), far above the round-off of field coordinates (~1e-12 m) that makes such edges and
+/// far below anything a sprayer resolves.
+pub const DEGENERATE_EDGE_M: f64 = crate::geom::SAME_POINT_M;
+
 /// The paper's discriminant for one convex, counter-clockwise polygon (eqs. 8 and 9): for each
 /// edge i the angle θᵢ, kept as its sine and cosine so that testing a point is a few products.
 #[derive(Debug, Clone)]
@@ -42,7 +47,11 @@ impl Discriminant {
         for i in 0..n {
             let a = cell[i];
             let b = cell[(i + 1) % n];
-            if a == b {
+            // An edge shorter than this has a direction that is rounding noise (a corner where
+            // two chains meet can be split by an ulp): its angle could come out as 0 or π and
+            // turn the whole polygon's test around. Skipping it is safe: the neighbouring edges
+            // meet within this length of it, so the polygon they bound differs by less.
+            if (b.x - a.x).hypot(b.y - a.y) < DEGENERATE_EDGE_M {
                 continue;
             }
             // Eq. (8): the edge's angle to the x axis.
