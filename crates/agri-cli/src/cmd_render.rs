@@ -91,7 +91,7 @@ mod tests {
             obstacles: vec![],
             no_spray: vec![],
         };
-        FieldInput { field, frame: LocalFrame::Local, name: None }
+        FieldInput { field, frame: LocalFrame::Local, name: None, warnings: vec![] }
     }
 
     #[test]

@@ -4,7 +4,8 @@
 //! Each partfield `PFD` (A = id, C = designator, D = area in m²) is a field. Its polygons `PLN`
 //! by type (A):
 //! - 1 partfield boundary: `LSG` A=1 rings are the field's parts, A=2 rings its holes (also when
-//!   they stand in a `PLN` of their own, as several exporters write them);
+//!   they stand in a `PLN` of their own, as several exporters write them; a hole that crosses the
+//!   boundary is kept, and the field parser warns of it);
 //! - 4 building, 6 obstacle, 12 windbreak: obstacles (tall, never entered);
 //! - 3 water surface, 5 road, 11 buffer zone: no-spray zones (flown over, never sprayed);
 //! - 2 treatment zone, 7 flag, 8 other, 9 mainfield, 10 headland: not needed to spray the field,
@@ -145,10 +146,18 @@ fn read_pfd(pfd: Node, opts: &ImportOptions) -> Result<Candidate, ImportError> {
             }
         }
     }
-    let orphans = attach_holes(&mut c.parts, holes);
-    if !orphans.is_empty() {
-        c.notes
-            .push(format!("partfield {label}: {} interior ring(s) lie in no exterior ring: left out", orphans.len()));
+    let attached = attach_holes(&mut c.parts, holes);
+    if !attached.crossing.is_empty() {
+        c.notes.push(format!(
+            "partfield {label}: {} interior ring(s) cross the boundary: kept as holes, their part inside the field is excluded",
+            attached.crossing.len()
+        ));
+    }
+    if !attached.orphans.is_empty() {
+        c.notes.push(format!(
+            "partfield {label}: {} interior ring(s) lie wholly outside the field: left out (they exclude nothing)",
+            attached.orphans.len()
+        ));
     }
     for (j, lsg) in pfd.children().filter(|n| n.is_element() && n.tag_name().name() == "LSG").enumerate() {
         let lt = attr_u32(lsg, "A").unwrap_or(0);

@@ -2,7 +2,7 @@
 //! zones in WGS84 lon/lat (or local metres), before they are written as the field GeoJSON.
 
 use crate::error::ImportError;
-use geo::{Contains, Coord, GeodesicArea, Intersects, LineString, Point, Polygon};
+use geo::{Contains, Coord, GeodesicArea, Intersects, LineString, Point, Polygon, Relate};
 use serde_json::{json, Map, Value};
 
 /// A ring of `[x, y]` vertices (lon/lat, or metres for a local field), open or closed.
@@ -182,21 +182,40 @@ pub fn extra_meets(e: &Extra, parts: &[Poly]) -> bool {
     })
 }
 
-/// Assigns holes to the exteriors that contain them; returns the holes no exterior contains.
-pub fn attach_holes(parts: &mut [Poly], holes: Vec<Ring>) -> Vec<Ring> {
-    let mut orphans = Vec::new();
-    for h in holes {
-        let Some(&first) = h.first() else { continue };
-        let inside = parts.iter_mut().find(|p| {
-            let poly = geo_polygon(&p.exterior);
-            poly.contains(&Point::new(first[0], first[1])) && poly.contains(&geo_polygon(&h))
-        });
-        match inside {
-            Some(p) => p.holes.push(h),
-            None => orphans.push(h),
+/// Where [`attach_holes`] put the holes.
+#[derive(Debug, Default)]
+pub struct AttachedHoles {
+    /// Indices (in the input order) of the holes that cross their exterior ring: kept as holes
+    /// all the same (the field parser warns of them and the planner excludes their part inside
+    /// the field), never dropped, as the file excludes that area.
+    pub crossing: Vec<usize>,
+    /// The holes that meet no exterior: wholly outside the field, they exclude nothing.
+    pub orphans: Vec<Ring>,
+}
+
+/// Assigns holes to the exterior that contains them, else to the first one they meet (a hole
+/// that crosses its exterior ring keeps excluding its part inside the field: the safe side).
+pub fn attach_holes(parts: &mut [Poly], holes: Vec<Ring>) -> AttachedHoles {
+    let mut out = AttachedHoles::default();
+    for (k, h) in holes.into_iter().enumerate() {
+        if h.is_empty() {
+            continue;
+        }
+        let hp = geo_polygon(&h);
+        if let Some(p) = parts.iter_mut().find(|p| geo_polygon(&p.exterior).contains(&hp)) {
+            p.holes.push(h);
+        } else if let Some(p) = parts.iter_mut().find(|p| {
+            // Interiors that meet: it crosses (only touching from outside, it excludes nothing).
+            let m = geo_polygon(&p.exterior).relate(&hp);
+            m.is_intersects() && !m.is_touches()
+        }) {
+            p.holes.push(h);
+            out.crossing.push(k);
+        } else {
+            out.orphans.push(h);
         }
     }
-    orphans
+    out
 }
 
 /// The field GeoJSON of the chosen candidate: a FeatureCollection with the field feature first,

@@ -175,12 +175,33 @@ fn isoxml_js_zipped_taskdata_with_external_partfields() {
         let i = import_raw(name, &pick(id)).unwrap();
         same_vertices(&check_contract(&i.geojson)[0], &reference_exterior(reference));
     }
-    // PFD9: an interior ring in a PLN of its own, outside the exterior: left out with a note.
-    let odd = import_raw(name, &pick("PFD9")).unwrap();
-    check_contract(&odd.geojson);
     let e = import_raw(name, &pick("PFD-2")).unwrap_err();
     assert!(e.to_string().contains("no boundary"));
-    let _ = odd;
+}
+
+/// Issue 19: PFD9 has an interior ring (in a PLN of its own) that crosses the boundary. It was
+/// dropped with a note, so the area the farm file excludes would have been sprayed; it is kept
+/// as a hole, and the field parser warns of it, naming the ring and where it crosses.
+#[test]
+fn isoxml_js_pfd9_hole_crossing_the_boundary_is_kept_and_warned_of() {
+    use agri_core::field::{parse_field_geojson, ParseOptions};
+    use geo::Area;
+    let odd = import_raw("isoxml-js__2021-04-09T15_33_26_taskdata.zip", &pick("PFD9")).unwrap();
+    check_contract(&odd.geojson);
+    assert_eq!(n_holes(&odd.geojson), 1, "the crossing ring is kept as a hole");
+    assert!(odd.notes.iter().any(|n| n.contains("cross the boundary") && n.contains("kept")), "{:?}", odd.notes);
+    let input = parse_field_geojson(&odd.geojson.to_string(), &ParseOptions::default()).unwrap();
+    assert_eq!(input.warnings.len(), 1, "{:?}", input.warnings);
+    let w = &input.warnings[0];
+    assert!(
+        w.contains("interior ring") && w.contains("crosses") && w.contains("exterior ring") && w.contains("lon "),
+        "{w}"
+    );
+    // The hole's part inside the field is excluded: about 201 m² (issue 19).
+    let hole = input.field.obstacles.iter().find(|o| o.source.contains("ring 1")).expect("the hole as an obstacle");
+    let agri_core::field::ObstacleShape::Polygon(h) = &hole.shape else { panic!("a polygon") };
+    let inside = geo::BooleanOps::intersection(h, &input.field.boundary.0[0]).unsigned_area();
+    assert!((150.0..260.0).contains(&inside), "{inside} m² of the hole inside the field");
 }
 
 #[test]

@@ -72,6 +72,10 @@ pub struct FieldInput {
     pub frame: LocalFrame,
     /// `properties.name` of the collection, else of the first field feature that has one.
     pub name: Option<String>,
+    /// What the parser accepted but the user should know, one line each: a hole that crosses
+    /// its exterior ring (its part inside the field is excluded). The CLI prints them and puts
+    /// them in the plan summary's `warnings`.
+    pub warnings: Vec<String>,
 }
 
 /// What a feature is.
@@ -212,8 +216,8 @@ pub fn parse_field_geojson(text: &str, opts: &ParseOptions) -> Result<FieldInput
             }
         }
     }
-    validate_rings(&fr)?;
-    Ok(FieldInput { field, frame, name })
+    let warnings = validate_rings(&fr)?.iter().map(|c| c.message(|p| frame.to_input(p), frame.is_geodetic())).collect();
+    Ok(FieldInput { field, frame, name, warnings })
 }
 
 // ---------------------------------------------------------------------------------------------

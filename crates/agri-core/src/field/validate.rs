@@ -5,7 +5,9 @@
 //! not lie wholly outside its field part, holes must not overlap each other, field parts must not
 //! overlap each other (nor lie in another part's hole: holes are obstacles of the whole field),
 //! and an obstacle or no-spray zone must not lie wholly outside the field.
-//! Partly outside, or touching the boundary, is allowed (the planner clips).
+//! Partly outside, or touching the boundary, is allowed (the planner clips). A hole that crosses
+//! its exterior ring is invalid geometry but never dropped: its part inside the field is
+//! excluded like any hole, and a [`HoleCrossing`] warning names it and where it crosses.
 //!
 //! Topology of single rings is decided exactly (`orient2d`); relations between rings are decided
 //! with the tolerances [`OVERLAP_AREA_M2`] and [`TOUCH_DISTANCE_M`], so that the projection's
@@ -196,7 +198,8 @@ pub fn validate_field(field: &Field) -> Result<()> {
     for (k, p) in field.no_spray.iter().enumerate() {
         rings.zones.push(Zone::Polygon(ZoneKind::NoSpray, ring_of(&p.exterior().0, format!("no-spray zone {k}"))));
     }
-    validate_rings(&rings)
+    // A Field built in code has no holes (they are obstacles there): no crossing to warn of.
+    validate_rings(&rings).map(|_| ())
 }
 
 /// Refuses a radius that is not finite and positive, or beyond the largest coordinate
@@ -225,8 +228,9 @@ fn ring_of(closed: &[Coord<f64>], label: String) -> Ring {
     Ring { pts, label, input_index: index }
 }
 
-/// Validates every ring, then the relations between rings.
-pub(crate) fn validate_rings(f: &FieldRings) -> Result<()> {
+/// Validates every ring, then the relations between rings; returns the holes that cross their
+/// exterior ring (planned, with a warning).
+pub(crate) fn validate_rings(f: &FieldRings) -> Result<Vec<HoleCrossing>> {
     if f.parts.is_empty() {
         return Err(AgriError::field("no field part", "field"));
     }
@@ -365,15 +369,28 @@ fn overlapping_pairs(boxes: &[BBox]) -> Vec<(usize, usize)> {
     pairs
 }
 
-fn check_relations(f: &FieldRings) -> Result<()> {
+fn check_relations(f: &FieldRings) -> Result<Vec<HoleCrossing>> {
     let exteriors: Vec<Polygon<f64>> = f.parts.iter().map(|p| p.exterior.polygon_ccw()).collect();
     let ext_boxes: Vec<BBox> = f.parts.iter().map(|p| p.exterior.bbox()).collect();
 
-    // Holes not wholly outside their own part.
+    // Holes not wholly outside their own part; those partly outside are warned of.
+    let mut crossings = Vec::new();
     for (p, part) in f.parts.iter().enumerate() {
         for h in &part.holes {
-            if separate(&h.polygon_ccw(), &h.bbox(), &exteriors[p], &ext_boxes[p]) {
+            let hp = h.polygon_ccw();
+            if separate(&hp, &h.bbox(), &exteriors[p], &ext_boxes[p]) {
                 return Err(AgriError::field("hole wholly outside the field's exterior ring", h.label.clone()));
+            }
+            // Outside by more than the overlay's slivers: the hole crosses the exterior ring
+            // (touching it from inside leaves nothing outside).
+            let outside = hp.unsigned_area() - overlap_area(&hp, &exteriors[p]);
+            if outside > OVERLAP_AREA_M2 {
+                crossings.push(HoleCrossing {
+                    hole: h.label.clone(),
+                    exterior: part.exterior.label.clone(),
+                    at: first_crossing(h, &part.exterior),
+                    outside_m2: outside,
+                });
             }
         }
     }
@@ -429,7 +446,76 @@ fn check_relations(f: &FieldRings) -> Result<()> {
             }
         }
     }
-    Ok(())
+    Ok(crossings)
+}
+
+/// A hole that crosses its part's exterior ring: valid enough to plan (the planner excludes the
+/// hole's part inside the field), but the file's geometry is invalid, so the user is told.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct HoleCrossing {
+    /// The hole, e.g. `feature 0 (field), interior ring 1`.
+    pub hole: String,
+    /// The exterior ring it crosses.
+    pub exterior: String,
+    /// Where: the hole's edge (input vertices i to j), the exterior's edge, and the point
+    /// (local metres); None when the rings meet only at vertices.
+    pub at: Option<((usize, usize), (usize, usize), Coord<f64>)>,
+    /// Area of the hole outside the exterior ring, m².
+    pub outside_m2: f64,
+}
+
+impl HoleCrossing {
+    /// The warning, with the crossing point in the input's coordinates (`to_input`).
+    pub(crate) fn message(&self, to_input: impl Fn(Coord<f64>) -> Coord<f64>, lonlat: bool) -> String {
+        let place = match self.at {
+            Some(((i, j), (k, l), p)) => {
+                let q = to_input(p);
+                let xy = if lonlat {
+                    format!("lon {:.7}, lat {:.7}", q.x, q.y)
+                } else {
+                    format!("x {:.3}, y {:.3}", q.x, q.y)
+                };
+                format!(" (its edge from vertex {i} to {j} crosses the exterior's edge from vertex {k} to {l} at {xy})")
+            }
+            None => String::new(),
+        };
+        format!(
+            "{} crosses {}{place}: {:.1} m² of the hole lie outside the field (a hole must lie within its exterior ring); its part inside the field is excluded",
+            self.hole, self.exterior, self.outside_m2
+        )
+    }
+}
+
+/// The first proper crossing of an edge of `a` with an edge of `b` (decided with `orient`), as
+/// (a's edge by input vertices, b's edge, the point); None when the rings only touch.
+fn first_crossing(a: &Ring, b: &Ring) -> Option<((usize, usize), (usize, usize), Coord<f64>)> {
+    let (na, nb) = (a.pts.len(), b.pts.len());
+    for i in 0..na {
+        let (p0, p1) = (a.pts[i], a.pts[(i + 1) % na]);
+        let eb = BBox::of(&[p0, p1]);
+        for k in 0..nb {
+            let (q0, q1) = (b.pts[k], b.pts[(k + 1) % nb]);
+            if !eb.overlaps(&BBox::of(&[q0, q1])) {
+                continue;
+            }
+            let (o1, o2) = (orient(p0, p1, q0), orient(p0, p1, q1));
+            let (o3, o4) = (orient(q0, q1, p0), orient(q0, q1, p1));
+            let proper = [o1, o2, o3, o4].iter().all(|o| *o != Orientation::Collinear) && o1 != o2 && o3 != o4;
+            if !proper {
+                continue;
+            }
+            let (d, e) = (p1 - p0, q1 - q0);
+            let den = d.x * e.y - d.y * e.x;
+            let t = ((q0.x - p0.x) * e.y - (q0.y - p0.y) * e.x) / den;
+            let at = Coord { x: p0.x + t * d.x, y: p0.y + t * d.y };
+            return Some((
+                (a.input_vertex(i), a.input_vertex((i + 1) % na)),
+                (b.input_vertex(k), b.input_vertex((k + 1) % nb)),
+                at,
+            ));
+        }
+    }
+    None
 }
 
 #[cfg(test)]
@@ -501,7 +587,19 @@ mod tests {
         let (p, l) = problem(validate_rings(&mk(vec![square(200., 10., 5., "h")], vec![])).unwrap_err());
         assert!(p.contains("wholly outside"), "{p}");
         assert_eq!(l, "h");
-        assert!(validate_rings(&mk(vec![square(95., 10., 10., "h")], vec![])).is_ok(), "partly outside");
+        // Partly outside: planned, with a warning that names the hole and where it crosses.
+        let crossing = validate_rings(&mk(vec![square(95., 10., 10., "h")], vec![])).unwrap();
+        assert_eq!(crossing.len(), 1);
+        assert_eq!((crossing[0].hole.as_str(), crossing[0].exterior.as_str()), ("h", "ext"));
+        assert!((crossing[0].outside_m2 - 50.0).abs() < 1e-6, "{:?}", crossing[0]);
+        let ((i, j), (k, l), at) = crossing[0].at.unwrap();
+        assert_eq!(((i, j), (k, l)), ((0, 1), (1, 2)), "the hole's bottom edge crosses the exterior's right edge");
+        assert!((at.x - 100.0).abs() < 1e-9 && (at.y - 10.0).abs() < 1e-9, "{at:?}");
+        let m = crossing[0].message(|c| c, false);
+        assert!(m.contains("h crosses ext (its edge from vertex 0 to 1") && m.contains("x 100.000, y 10.000"), "{m}");
+        // Inside, or touching the exterior from inside: no warning.
+        assert!(validate_rings(&mk(vec![square(10., 10., 5., "h")], vec![])).unwrap().is_empty());
+        assert!(validate_rings(&mk(vec![square(95., 10., 5., "h")], vec![])).unwrap().is_empty());
         let z = Zone::Polygon(ZoneKind::NoSpray, square(100., 0., 5., "z"));
         assert!(validate_rings(&mk(vec![], vec![z])).is_ok(), "touching from outside");
         let z = Zone::Polygon(ZoneKind::NoSpray, square(100.001, 0., 5., "z"));

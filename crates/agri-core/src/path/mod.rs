@@ -115,6 +115,12 @@ pub struct Summary {
     /// One row per sortie, when the mission is cut into sorties.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub sorties: Option<Vec<SortieSummary>>,
+    /// What the field's reader accepted but the user should know, one line each (a hole that
+    /// crosses its exterior ring: its part inside the field is excluded). The planner leaves it
+    /// empty; the CLI and the Python binding fill it from [`crate::field::FieldInput::warnings`].
+    /// Left out of the JSON when empty.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub warnings: Vec<String>,
 }
 
 /// Figures of one aircraft of a fleet plan.
