@@ -1,7 +1,8 @@
 //! `agri-cli batch`: plan many fields in parallel across the cores.
 //!
 //! The input is a folder of field files (`*.geojson`, sorted by name; `*.plan.geojson` files are
-//! plans, not fields, and are skipped), a GeoJSON Lines file (one field document a line:
+//! plans, not fields, and are skipped; and any file `import` takes: `*.kml`, `*.kmz`, `*.zip`,
+//! `*.shp`, `*.wkt`, `*TASKDATA.XML`, each read as `plan` reads it), a GeoJSON Lines file (one field document a line:
 //! `.geojsonl`, `.jsonl`, `.ndjson`; blank lines are skipped) or a single field file. Each field is
 //! read, planned and written to `OUTDIR/<name>.plan.geojson` (atomically) on a rayon worker; a
 //! field that fails (unreadable, invalid, unplannable, or a bug of ours that panics) gets an error
@@ -13,7 +14,7 @@
 //! is a terminal. The exit code is 0 when every field was planned, else the largest exit code of
 //! the failed fields (2 bad input, 3 cannot be planned, 70 internal).
 
-use crate::common::{exit_and_message, read_text, write_atomic, Exit};
+use crate::common::{exit_and_message, read_field_from, read_text, write_atomic, Exit};
 use crate::plan_opts::PlanOpts;
 use agri_core::field::{parse_field_geojson, ParseOptions};
 use agri_core::io::plan_geojson::plan_to_geojson;
@@ -84,6 +85,17 @@ fn file_stem(p: &Path) -> String {
     p.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "field".into())
 }
 
+/// True for the (lower-case) name of a field file in a folder: GeoJSON (not a plan), or a file
+/// `import` takes: KML, KMZ, a zip (TASKDATA or shapefile), a shapefile, WKT, and an ISOXML
+/// task file named TASKDATA.XML (not the external files beside it, which it reads itself).
+fn is_field_file(n: &str) -> bool {
+    if n.ends_with(".plan.geojson") {
+        return false;
+    }
+    let ext = n.rsplit_once('.').map_or("", |(_, e)| e);
+    matches!(ext, "geojson" | "kml" | "kmz" | "zip" | "shp" | "wkt") || n.ends_with("taskdata.xml")
+}
+
 /// The fields of the input, in order.
 fn items(input: &Path) -> Result<Vec<Item>> {
     let bad = |m: String| anyhow::Error::new(Exit { code: 2, message: m });
@@ -94,12 +106,15 @@ fn items(input: &Path) -> Result<Vec<Item>> {
             .filter(|p| p.is_file())
             .filter(|p| {
                 let n = file_name(p).to_ascii_lowercase();
-                n.ends_with(".geojson") && !n.ends_with(".plan.geojson")
+                is_field_file(&n)
             })
             .collect();
         files.sort();
         if files.is_empty() {
-            return Err(bad(format!("{}: no field files (*.geojson) in the folder", input.display())));
+            return Err(bad(format!(
+                "{}: no field files (*.geojson, *.kml, *.kmz, *.zip, *.shp, *.wkt, TASKDATA.XML) in the folder",
+                input.display()
+            )));
         }
         return Ok(files.into_iter().map(Item::File).collect());
     }
@@ -126,12 +141,12 @@ fn items(input: &Path) -> Result<Vec<Item>> {
 fn plan_one(item: &Item, stem: &str, outdir: &Path, opts: &PlanOpts, check: bool) -> Result<Summary> {
     // The result line names the file already: its errors are not prefixed with the path again.
     let input = match item {
-        Item::File(p) => parse_field_geojson(&read_text(p)?, &ParseOptions::default())?,
+        Item::File(p) => read_field_from(p, None, None)?.0,
         Item::Line(n, text) => parse_field_geojson(text, &ParseOptions::default())
             .map_err(|e| anyhow::Error::new(e).context(format!("line {n}")))?,
     };
     let cfg = &opts.config(&input.frame)?;
-    let p = if check {
+    let mut p = if check {
         plan(&input.field, cfg)?
     } else {
         // Without the coverage figures, but never a plan that flies into an obstacle.
@@ -139,6 +154,7 @@ fn plan_one(item: &Item, stem: &str, outdir: &Path, opts: &PlanOpts, check: bool
         agri_core::summary::ensure_no_crossing(&p, &input.field)?;
         p
     };
+    p.summary.warnings = input.warnings;
     let text = serde_json::to_string(&plan_to_geojson(&p, &input.frame))?;
     write_atomic(&outdir.join(format!("{stem}.plan.geojson")), text.as_bytes())?;
     Ok(p.summary)

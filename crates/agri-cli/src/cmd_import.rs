@@ -5,7 +5,7 @@
 //! (exit 2) with the list, never imported at random. The result is checked with the project's
 //! own field parser before it is written.
 
-use crate::common::{write_atomic, Exit};
+use crate::common::{main_file, siblings_of, write_atomic, Exit};
 use agri_core::field::{parse_field_geojson, ParseOptions};
 use agri_core::AgriError;
 use agri_formats::{import_field, list_fields, ImportError, ImportOptions, Input, DEFAULT_POINT_RADIUS_M};
@@ -44,35 +44,6 @@ pub struct ImportArgs {
     /// Output field GeoJSON (written atomically); standard output without it.
     #[arg(short, long)]
     pub output: Option<PathBuf>,
-}
-
-/// A sibling lookup over a folder: the file named `name`, matched without regard to case.
-fn siblings_of(dir: PathBuf) -> impl Fn(&str) -> Option<Vec<u8>> {
-    move |name: &str| {
-        let rd = std::fs::read_dir(&dir).ok()?;
-        let mut hits: Vec<PathBuf> = rd
-            .flatten()
-            .filter(|e| e.file_name().to_string_lossy().eq_ignore_ascii_case(name))
-            .map(|e| e.path())
-            .collect();
-        hits.sort();
-        hits.first().and_then(|p| std::fs::read(p).ok())
-    }
-}
-
-/// The file to read: the path itself, or TASKDATA.XML inside a folder.
-fn main_file(p: &Path) -> Result<PathBuf> {
-    if !p.is_dir() {
-        return Ok(p.to_path_buf());
-    }
-    let rd = std::fs::read_dir(p).with_context(|| format!("cannot read the folder {}", p.display()))?;
-    for e in rd.flatten() {
-        if e.file_name().to_string_lossy().eq_ignore_ascii_case("TASKDATA.XML") {
-            return Ok(e.path());
-        }
-    }
-    Err(Exit { code: 2, message: format!("{} is a folder without TASKDATA.XML: give the field file", p.display()) }
-        .into())
 }
 
 fn import_error(path: &Path, e: ImportError) -> anyhow::Error {

@@ -1,6 +1,6 @@
 //! `agri-cli plan`: plan a field and write the plan GeoJSON.
 
-use crate::common::{parse_pair, read_field, write_atomic};
+use crate::common::{parse_pair, read_field_from, write_atomic};
 use crate::plan_opts::PlanOpts;
 use agri_core::io::plan_geojson::plan_to_geojson;
 use agri_core::plan::plan;
@@ -12,8 +12,13 @@ use std::process::ExitCode;
 /// Options of `plan`.
 #[derive(Args, Debug)]
 pub struct PlanArgs {
-    /// Field file (GeoJSON).
+    /// Field file: GeoJSON, or any file `import` takes (ISOXML TASKDATA.XML, its folder or zip,
+    /// KML/KMZ, Shapefile, WKT), the format read from the content.
     pub field: PathBuf,
+    /// The field to plan where the file holds several (ISOXML partfield, KML placemark,
+    /// shapefile record), by id or name; without it such a file is refused with the list.
+    #[arg(long)]
+    pub partfield: Option<String>,
     /// Planner, vehicle, fleet, sortie and limit options.
     #[command(flatten)]
     pub opts: PlanOpts,
@@ -45,9 +50,22 @@ pub fn run(a: PlanArgs) -> Result<ExitCode> {
         // Fail early, before planning, on a picture name we cannot write.
         agri_render::Format::from_path(r)?;
     }
-    let input = read_field(&a.field, a.origin)?;
+    // Every option is checked before the field is read: a bad option is refused at once.
+    a.opts.base_config()?;
+    if a.mission.is_some() {
+        a.mission_opts.to_options(a.opts.speed, a.opts.transit_speed)?;
+    }
+    let (input, notes) = read_field_from(&a.field, a.origin, a.partfield.as_deref())
+        .map_err(|e| e.context(format!("{}", a.field.display())))?;
+    for n in &notes {
+        eprintln!("note: {n}");
+    }
     let cfg = a.opts.config(&input.frame)?;
-    let p = plan(&input.field, &cfg)?;
+    let mut p = plan(&input.field, &cfg)?;
+    for w in &input.warnings {
+        eprintln!("agri-cli: warning: {}: {w}", a.field.display());
+    }
+    p.summary.warnings = input.warnings.clone();
     let doc = plan_to_geojson(&p, &input.frame);
     let text = serde_json::to_string(&doc)?;
     if let Some(out) = &a.output {

@@ -2,6 +2,7 @@
 
 use agri_core::field::{parse_field_geojson, FieldInput, ParseOptions};
 use agri_core::AgriError;
+use agri_formats::{detect_format, import_field, Format, ImportError, ImportOptions, Input};
 use anyhow::{Context, Result};
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -71,11 +72,92 @@ pub fn read_text(path: &Path) -> Result<String> {
     })
 }
 
-/// Reads and parses a field file.
+/// Reads and parses a field file of any format `import` takes (see [`field_text`]); errors
+/// name the file.
 pub fn read_field(path: &Path, origin: Option<[f64; 2]>) -> Result<FieldInput> {
-    let text = read_text(path)?;
+    read_field_from(path, origin, None).map(|(input, _)| input).map_err(|e| e.context(format!("{}", path.display())))
+}
+
+/// Reads and parses a field file of any format `import` takes, the field chosen by `partfield`
+/// where the file holds several; errors do not name the file (the caller does). Returns the
+/// field and the import's notes (what it left out or assumed).
+pub fn read_field_from(
+    path: &Path,
+    origin: Option<[f64; 2]>,
+    partfield: Option<&str>,
+) -> Result<(FieldInput, Vec<String>)> {
+    let (text, notes) = field_text(path, partfield)?;
     let opts = ParseOptions { origin, ..Default::default() };
-    parse_field_geojson(&text, &opts).map_err(|e| anyhow::Error::new(e).context(format!("{}", path.display())))
+    Ok((parse_field_geojson(&text, &opts)?, notes))
+}
+
+/// A sibling lookup over a folder: the file named `name`, matched without regard to case.
+pub fn siblings_of(dir: PathBuf) -> impl Fn(&str) -> Option<Vec<u8>> {
+    move |name: &str| {
+        let rd = std::fs::read_dir(&dir).ok()?;
+        let mut hits: Vec<PathBuf> = rd
+            .flatten()
+            .filter(|e| e.file_name().to_string_lossy().eq_ignore_ascii_case(name))
+            .map(|e| e.path())
+            .collect();
+        hits.sort();
+        hits.first().and_then(|p| std::fs::read(p).ok())
+    }
+}
+
+/// The file to read: the path itself, or TASKDATA.XML inside a folder.
+pub fn main_file(p: &Path) -> Result<PathBuf> {
+    if !p.is_dir() {
+        return Ok(p.to_path_buf());
+    }
+    let rd = std::fs::read_dir(p).with_context(|| format!("cannot read the folder {}", p.display()))?;
+    for e in rd.flatten() {
+        if e.file_name().to_string_lossy().eq_ignore_ascii_case("TASKDATA.XML") {
+            return Ok(e.path());
+        }
+    }
+    Err(Exit { code: 2, message: format!("{} is a folder without TASKDATA.XML: give the field file", p.display()) }
+        .into())
+}
+
+/// A field file as field GeoJSON text, whatever format `import` takes: the format is detected
+/// from the content (agri-formats); GeoJSON, and text that is none of the formats (so that its
+/// JSON errors are reported as before), are read as they are; any other format is imported, the
+/// field chosen by `partfield` where the file holds several (refused with the list, exit 2, as
+/// `import` refuses it). Errors do not name the file: the caller does. Returns the text and the
+/// import's notes.
+pub fn field_text(path: &Path, partfield: Option<&str>) -> Result<(String, Vec<String>)> {
+    let file = main_file(path)?;
+    let bytes = std::fs::read(&file).with_context(|| format!("cannot read {}", file.display()))?;
+    let name = file.file_name().map(|n| n.to_string_lossy().to_string()).unwrap_or_default();
+    let dir = match file.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
+        _ => PathBuf::from("."),
+    };
+    let sib = siblings_of(dir);
+    let input = Input::with_siblings(&name, &bytes, &sib);
+    let bad = |m: String| anyhow::Error::new(Exit { code: 2, message: m });
+    match detect_format(&input) {
+        Ok(Format::GeoJson) | Err(ImportError::UnknownFormat(_)) => {
+            if let Some(p) = partfield {
+                return Err(bad(format!(
+                    "--partfield {p}: a GeoJSON field file holds one field (--partfield chooses in ISOXML, KML or shapefiles)"
+                )));
+            }
+            let text = String::from_utf8(bytes).map_err(|_| {
+                anyhow::Error::new(AgriError::field(
+                    "the file is not UTF-8 text (not GeoJSON)",
+                    path.display().to_string(),
+                ))
+            })?;
+            Ok((text, vec![]))
+        }
+        Ok(_) | Err(_) => {
+            let opts = ImportOptions { partfield: partfield.map(str::to_string), ..Default::default() };
+            let imported = import_field(&input, &opts).map_err(|e| bad(e.to_string()))?;
+            Ok((serde_json::to_string(&imported.geojson)?, imported.notes))
+        }
+    }
 }
 
 /// Parses "a,b" into two finite numbers.
