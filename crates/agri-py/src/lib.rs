@@ -5,11 +5,15 @@
 //! GeoJSON text and calls [`plan_geojson`], which parses it with the core's parser, plans it
 //! with the GIL released, and returns a [`plan_obj::PyPlan`].
 //!
+//! A path to a farm file (ISOXML, KML/KMZ, Shapefile, WKT) is first turned into GeoJSON text by
+//! [`field_file::_field_file_text`], as `agri-cli plan` reads it.
+//!
 //! Stages: [`options`] (keyword arguments to the core's configs) → [`plan_geojson`] (parse and
 //! plan) → [`plan_obj`] (the `Plan` class and its outputs); [`state`] pickles a plan;
 //! [`errors`] holds the exception classes.
 
 pub mod errors;
+pub mod field_file;
 pub mod options;
 pub mod plan_obj;
 pub mod state;
@@ -102,7 +106,9 @@ fn plan_geojson(
         guard(|| {
             let input = parse_input(&text, origin)?;
             let cfg = plan_config(&args, &input.frame)?;
-            let plan = agri_core::plan::plan(&input.field, &cfg)?;
+            let mut plan = agri_core::plan::plan(&input.field, &cfg)?;
+            // The reader's warnings (a hole crossing its exterior ring) travel in the summary.
+            plan.summary.warnings = input.warnings.clone();
             let settings = Settings {
                 field_text: text,
                 origin,
@@ -138,6 +144,7 @@ fn _agriplan(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyPlan>()?;
     m.add_function(wrap_pyfunction!(plan_geojson, m)?)?;
     m.add_function(wrap_pyfunction!(plan_obj::_plan_from_state, m)?)?;
+    m.add_function(wrap_pyfunction!(field_file::_field_file_text, m)?)?;
     errors::register(m)?;
     Ok(())
 }

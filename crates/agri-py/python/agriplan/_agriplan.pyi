@@ -1,5 +1,6 @@
 """Type stubs of the native module agriplan._agriplan (checked by mypy.stubtest)."""
 
+import os
 from typing import Any, Literal, Optional, Tuple, Union, final, overload
 
 import numpy as np
@@ -10,6 +11,7 @@ __all__ = [
     "Plan",
     "plan_geojson",
     "_plan_from_state",
+    "_field_file_text",
     "AgriError",
     "InvalidFieldError",
     "InvalidOptionError",
@@ -165,3 +167,4 @@ def plan_geojson(
     max_waypoints: int = 1000000,
 ) -> Plan: ...
 def _plan_from_state(state: bytes) -> Plan: ...
+def _field_file_text(path: Union[str, "os.PathLike[str]"], partfield: Optional[str] = None) -> Optional[str]: ...

@@ -14,7 +14,7 @@ import collections.abc
 import typing
 from typing import Dict, List, Optional, Tuple, Union
 
-from ._agriplan import InvalidFieldError, InvalidOptionError
+from ._agriplan import InvalidFieldError, InvalidOptionError, _field_file_text
 
 #: GeoJSON geometry types.
 _GEOMETRY_TYPES = frozenset(
@@ -41,6 +41,11 @@ def _dumps(doc: typing.Any) -> str:
 
 def _read_text(path: "os.PathLike[str] | str") -> str:
     data = open(path, "rb").read()  # OSError (FileNotFoundError, ...) as Python raises it
+    # Any file `agri-cli import` takes (ISOXML, KML/KMZ, Shapefile, WKT), detected from the
+    # content as `agri-cli plan` detects it; GeoJSON (None) is read here as it is.
+    imported = _field_file_text(path)
+    if imported is not None:
+        return imported
     try:
         return data.decode("utf-8")
     except UnicodeDecodeError:
