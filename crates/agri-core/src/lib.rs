@@ -24,13 +24,14 @@
 //! let text = r#"{"type":"Feature","properties":{"crs":"local"},"geometry":{"type":"Polygon",
 //!   "coordinates":[[[0,0],[100,0],[100,60],[0,60],[0,0]]]}}"#;
 //! let input = parse_field_geojson(text, &ParseOptions::default()).unwrap();
-//! let cfg = PlanConfig { vehicles: 2, ..PlanConfig::new(5.0) };
+//! let cfg = PlanConfig::new(5.0).with_vehicles(2);
 //! let p = plan(&input.field, &cfg).unwrap();
 //! assert!(p.summary.coverage_pct > 99.0);
 //! assert!(p.summary.outside_spray_pct < 0.01);
 //! assert!(p.segments.iter().any(|s| s.kind == SegmentKind::Spray && s.vehicle == 1));
 //! // A bad option is an error naming it, never a panic.
-//! let bad = PlanConfig { width_m: f64::NAN, ..PlanConfig::default() };
+//! let mut bad = PlanConfig::default();
+//! bad.width_m = f64::NAN;
 //! let e = plan(&input.field, &bad).unwrap_err();
 //! assert_eq!(e.kind(), agri_core::ErrorKind::InvalidOption);
 //! assert!(e.to_string().contains("--width"));
