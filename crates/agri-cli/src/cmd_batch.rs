@@ -14,7 +14,7 @@
 //! the failed fields (2 bad input, 3 cannot be planned, 70 internal).
 
 use crate::common::{exit_and_message, read_text, write_atomic, Exit};
-use crate::plan_opts::PlanOpts;
+use crate::plan_opts::{BudgetArgs, PlanOpts};
 use agri_core::field::{parse_field_geojson, ParseOptions};
 use agri_core::io::plan_geojson::plan_to_geojson;
 use agri_core::path::Summary;
@@ -50,6 +50,10 @@ pub struct BatchArgs {
     /// --refill, given as lon,lat, apply to every field).
     #[command(flatten)]
     pub opts: PlanOpts,
+    /// Autopilot profile and mission budgets: with --autopilot or --max-items every plan is cut
+    /// so that each of its missions fits the item budget.
+    #[command(flatten)]
+    pub budget: BudgetArgs,
 }
 
 /// One field to plan.
@@ -123,7 +127,14 @@ fn items(input: &Path) -> Result<Vec<Item>> {
 }
 
 /// Reads, plans and writes one field.
-fn plan_one(item: &Item, stem: &str, outdir: &Path, opts: &PlanOpts, check: bool) -> Result<Summary> {
+fn plan_one(
+    item: &Item,
+    stem: &str,
+    outdir: &Path,
+    opts: &PlanOpts,
+    budget: &BudgetArgs,
+    check: bool,
+) -> Result<Summary> {
     // The result line names the file already: its errors are not prefixed with the path again.
     let input = match item {
         Item::File(p) => parse_field_geojson(&read_text(p)?, &ParseOptions::default())?,
@@ -131,7 +142,21 @@ fn plan_one(item: &Item, stem: &str, outdir: &Path, opts: &PlanOpts, check: bool
             .map_err(|e| anyhow::Error::new(e).context(format!("line {n}")))?,
     };
     let cfg = &opts.config(&input.frame)?;
-    let p = if check {
+    let p = if budget.explicit() {
+        let mopts = agri_core::mission::MissionOptions {
+            spray_speed_mps: opts.speed,
+            transit_speed_mps: opts.transit_speed,
+            autopilot: budget.autopilot(),
+            max_items: budget.max_items(),
+            path_tolerance_m: budget.path_tolerance,
+            refill_s: opts.refill_s,
+            ..Default::default()
+        };
+        // The count needs lon/lat only for MAVLink's 1e-7° grid: a local field is placed at (0, 0).
+        let to_geo =
+            |p: &agri_core::path::Plan| agri_core::mission::read::plan_geo_from_plan(p, &input.frame, Some([0.0, 0.0]));
+        agri_core::mission::budget::plan_within_items(&input.field, cfg, &mopts, &to_geo)?
+    } else if check {
         plan(&input.field, cfg)?
     } else {
         // Without the coverage figures, but never a plan that flies into an obstacle.
@@ -151,14 +176,15 @@ thread_local! {
 }
 
 /// Runs one field, turning errors and panics into an outcome.
-fn run_one(item: &Item, source: &Path, outdir: &Path, cfg: &PlanOpts, check: bool) -> Outcome {
+fn run_one(item: &Item, source: &Path, outdir: &Path, cfg: &PlanOpts, budget: &BudgetArgs, check: bool) -> Outcome {
     let (label, stem) = match item {
         Item::File(p) => (file_name(p), file_stem(p)),
         Item::Line(n, _) => (format!("{}:{n}", file_name(source)), format!("{}-{n:04}", file_stem(source))),
     };
     let output = format!("{stem}.plan.geojson");
     IN_FIELD.with(|f| f.set(true));
-    let r = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| plan_one(item, &stem, outdir, cfg, check)));
+    let r =
+        std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| plan_one(item, &stem, outdir, cfg, budget, check)));
     IN_FIELD.with(|f| f.set(false));
     let result = match r {
         Ok(Ok(s)) => Ok(s),
@@ -236,14 +262,15 @@ pub fn run(a: BatchArgs) -> Result<ExitCode> {
     let mut outcomes: Vec<Outcome> = Vec::with_capacity(items.len());
     let mut print_error: Option<std::io::Error> = None;
     std::thread::scope(|s| {
-        let (items, stop, cfg, source, outdir) = (&items, &stop, cfg, a.input.as_path(), a.output.as_path());
+        let (items, stop, cfg, source, outdir, budget) =
+            (&items, &stop, cfg, a.input.as_path(), a.output.as_path(), &a.budget);
         s.spawn(move || {
             pool.install(|| {
                 items.par_iter().enumerate().for_each_with(tx, |tx, (i, item)| {
                     if stop.load(Ordering::Relaxed) {
                         return;
                     }
-                    let _ = tx.send((i, run_one(item, source, outdir, cfg, check)));
+                    let _ = tx.send((i, run_one(item, source, outdir, cfg, budget, check)));
                 })
             })
         });

@@ -8,8 +8,8 @@ use agri_core::field::FieldInput;
 use agri_core::mission::fence::geofence_from_field;
 use agri_core::mission::read::{plan_geo_from_geojson, plan_geo_from_plan, PlanReadOptions};
 use agri_core::mission::{
-    build_missions, csv, kml, qgc, wpl, GeoFence, Mission, MissionEnd, MissionOptions, PlanGeo, SprayerControl,
-    MAV_AUTOPILOT_ARDUPILOTMEGA, MAV_AUTOPILOT_PX4,
+    build_missions, csv, kml, parse_start_at, qgc, wpl, Airframe, AltitudeFrame, GeoFence, Mission, MissionEnd,
+    MissionOptions, PlanGeo, SprayerControl,
 };
 use agri_core::path::Plan;
 use anyhow::Result;
@@ -63,15 +63,6 @@ pub enum EndArg {
     Rtl,
 }
 
-/// Autopilot firmware, on the command line.
-#[derive(Debug, Clone, Copy, ValueEnum)]
-pub enum FirmwareArg {
-    /// ArduPilot (implements DO_SPRAYER).
-    Ardupilot,
-    /// PX4 (use --sprayer servo or relay).
-    Px4,
-}
-
 /// Airframe (MAV_TYPE), on the command line.
 #[derive(Debug, Clone, Copy, ValueEnum)]
 pub enum VehicleArg {
@@ -83,6 +74,15 @@ pub enum VehicleArg {
     Hexa,
     /// Octorotor (14).
     Octo,
+}
+
+/// The altitude frame, on the command line.
+#[derive(Debug, Clone, Copy, ValueEnum)]
+pub enum AltitudeFrameArg {
+    /// Above home: MAV_FRAME_GLOBAL_RELATIVE_ALT (3).
+    Relative,
+    /// Above the terrain: MAV_FRAME_GLOBAL_TERRAIN_ALT (10).
+    Terrain,
 }
 
 /// Mission options shared by `export` and `plan --mission` (no name clashes with `plan`'s).
@@ -109,42 +109,39 @@ pub struct MissionArgs {
     /// How the mission ends.
     #[arg(long, value_enum, default_value = "land")]
     pub end: EndArg,
-    /// Autopilot firmware (the .plan's firmwareType).
-    #[arg(long, value_enum, default_value = "ardupilot")]
-    pub firmware: FirmwareArg,
     /// Airframe (the .plan's vehicleType).
     #[arg(long, value_enum, default_value = "quad")]
     pub vehicle_type: VehicleArg,
+    /// Altitude frame: relative to home (MAVLink frame 3) or above the terrain (frame 10, for
+    /// aircraft with terrain data or a rangefinder: the height above the crop on a slope).
+    #[arg(long, value_enum, default_value = "relative")]
+    pub altitude_frame: AltitudeFrameArg,
+    /// UTC time HH:MM:SS at which the plan's clock starts, shared by every aircraft: each
+    /// mission's NAV_DELAY waits until then plus its take-off time (default: relative seconds).
+    #[arg(long, value_name = "HH:MM:SS")]
+    pub start_at: Option<String>,
+    /// Autopilot profile and mission budgets.
+    #[command(flatten)]
+    pub budget: crate::plan_opts::BudgetArgs,
     /// Mission format; default from the output file's extension.
     #[arg(long, value_enum)]
     pub format: Option<MissionFormat>,
 }
 
 impl MissionArgs {
-    /// The mission options, with the speeds used where the plan gives none.
-    pub fn to_options(&self, spray_speed_mps: f64, transit_speed_mps: f64) -> Result<MissionOptions> {
+    /// The mission options, with the speeds used where the plan gives none and the refill time
+    /// between sorties (for the holds of later sorties).
+    pub fn to_options(&self, spray_speed_mps: f64, transit_speed_mps: f64, refill_s: f64) -> Result<MissionOptions> {
         let sprayer = match self.sprayer {
             SprayerArg::Sprayer => SprayerControl::Sprayer,
-            SprayerArg::Servo => {
-                if self.pwm_on == self.pwm_off {
-                    return Err(Exit { code: 2, message: "--pwm-on and --pwm-off must differ".into() }.into());
-                }
-                SprayerControl::Servo { channel: self.servo_channel, pwm_on: self.pwm_on, pwm_off: self.pwm_off }
-            }
+            SprayerArg::Servo => SprayerControl::servo(self.servo_channel, self.pwm_on, self.pwm_off)?,
             SprayerArg::Relay => SprayerControl::Relay { instance: self.relay },
         };
-        let firmware_type = match self.firmware {
-            FirmwareArg::Ardupilot => MAV_AUTOPILOT_ARDUPILOTMEGA,
-            FirmwareArg::Px4 => {
-                if matches!(sprayer, SprayerControl::Sprayer) {
-                    return Err(Exit {
-                        code: 2,
-                        message: "PX4 does not implement MAV_CMD_DO_SPRAYER: use --sprayer servo or relay".into(),
-                    }
-                    .into());
-                }
-                MAV_AUTOPILOT_PX4
-            }
+        let airframe = match self.vehicle_type {
+            VehicleArg::Quad => Airframe::Quad,
+            VehicleArg::Heli => Airframe::Heli,
+            VehicleArg::Hexa => Airframe::Hexa,
+            VehicleArg::Octo => Airframe::Octo,
         };
         let o = MissionOptions {
             altitude_m: self.altitude,
@@ -155,14 +152,17 @@ impl MissionArgs {
                 EndArg::Land => MissionEnd::Land,
                 EndArg::Rtl => MissionEnd::ReturnToLaunch,
             },
-            firmware_type,
-            vehicle_type: match self.vehicle_type {
-                VehicleArg::Quad => 2,
-                VehicleArg::Heli => 4,
-                VehicleArg::Hexa => 13,
-                VehicleArg::Octo => 14,
+            autopilot: self.budget.autopilot(),
+            vehicle_type: airframe.mav_type(),
+            max_items: self.budget.max_items(),
+            path_tolerance_m: self.budget.path_tolerance,
+            altitude_frame: match self.altitude_frame {
+                AltitudeFrameArg::Relative => AltitudeFrame::Relative,
+                AltitudeFrameArg::Terrain => AltitudeFrame::Terrain,
             },
-            accept_radius_m: 0.0,
+            start_at_s: self.start_at.as_deref().map(parse_start_at).transpose()?,
+            refill_s,
+            ..MissionOptions::default()
         };
         o.validate()?;
         Ok(o)
@@ -191,6 +191,10 @@ pub struct ExportArgs {
     /// Transit speed where the plan gives none, m/s.
     #[arg(long, default_value_t = 8.0)]
     pub transit_speed: f64,
+    /// Time on the ground between two sorties, s, as the plan was made with: a later sortie's
+    /// NAV_DELAY is its hold beyond it.
+    #[arg(long, default_value_t = 120.0)]
+    pub refill_s: f64,
     /// Mission options.
     #[command(flatten)]
     pub mission: MissionArgs,
@@ -238,7 +242,7 @@ pub fn write_plan_geo(
     };
     type Render = fn(&Mission, &GeoFence, &MissionOptions) -> String;
     let render: Render = match format {
-        MissionFormat::Qgc => |m, f, o| qgc::to_qgc_plan(m, f, o.firmware_type, o.vehicle_type),
+        MissionFormat::Qgc => |m, f, o| qgc::to_qgc_plan(m, f, o.autopilot.mav_autopilot(), o.vehicle_type),
         MissionFormat::Wpl => |m, _, _| wpl::to_wpl(m),
         MissionFormat::Csv => |m, _, _| csv::to_csv(m),
         MissionFormat::Kml => {
@@ -303,8 +307,9 @@ pub fn write_missions(
     args: &MissionArgs,
     spray_speed_mps: f64,
     transit_speed_mps: f64,
+    refill_s: f64,
 ) -> Result<Vec<PathBuf>> {
-    let opts = args.to_options(spray_speed_mps, transit_speed_mps)?;
+    let opts = args.to_options(spray_speed_mps, transit_speed_mps, refill_s)?;
     let pg = plan_geo_from_plan(plan, &input.frame, origin)?;
     let fence = geofence_from_field(&input.field, &input.frame, origin, plan.width_m)?;
     write_plan_geo(out, args.format, &pg, &fence, &opts)
@@ -315,7 +320,7 @@ pub fn run(a: ExportArgs) -> Result<ExitCode> {
     let text = read_text(&a.plan)?;
     let pg = plan_geo_from_geojson(&text, &PlanReadOptions { origin: a.origin })
         .map_err(|e| anyhow::Error::new(e).context(format!("{}", a.plan.display())))?;
-    let opts = a.mission.to_options(a.speed, a.transit_speed)?;
+    let opts = a.mission.to_options(a.speed, a.transit_speed, a.refill_s)?;
     let fence = match &a.field {
         Some(f) => {
             let input = read_field(f, a.origin)?;

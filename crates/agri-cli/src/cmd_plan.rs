@@ -3,6 +3,8 @@
 use crate::common::{parse_pair, read_field, write_atomic};
 use crate::plan_opts::PlanOpts;
 use agri_core::io::plan_geojson::plan_to_geojson;
+use agri_core::mission::budget::plan_within_items;
+use agri_core::mission::read::plan_geo_from_plan;
 use agri_core::plan::plan;
 use anyhow::Result;
 use clap::Args;
@@ -47,7 +49,14 @@ pub fn run(a: PlanArgs) -> Result<ExitCode> {
     }
     let input = read_field(&a.field, a.origin)?;
     let cfg = a.opts.config(&input.frame)?;
-    let p = plan(&input.field, &cfg)?;
+    let mopts = a.mission_opts.to_options(a.opts.speed, a.opts.transit_speed, a.opts.refill_s)?;
+    let p = if a.mission.is_some() || a.mission_opts.budget.explicit() {
+        // Missions within the autopilot's item budget: cut into more sorties where needed.
+        let to_geo = |p: &agri_core::path::Plan| plan_geo_from_plan(p, &input.frame, a.origin.or(Some([0.0, 0.0])));
+        plan_within_items(&input.field, &cfg, &mopts, &to_geo)?
+    } else {
+        plan(&input.field, &cfg)?
+    };
     let doc = plan_to_geojson(&p, &input.frame);
     let text = serde_json::to_string(&doc)?;
     if let Some(out) = &a.output {
@@ -62,6 +71,7 @@ pub fn run(a: PlanArgs) -> Result<ExitCode> {
             &a.mission_opts,
             a.opts.speed,
             a.opts.transit_speed,
+            a.opts.refill_s,
         )?;
     }
     if let Some(r) = &a.render {

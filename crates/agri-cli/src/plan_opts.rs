@@ -4,6 +4,7 @@
 
 use crate::common::parse_pair;
 use agri_core::field::LocalFrame;
+use agri_core::mission::{Autopilot, FenceBudget};
 use agri_core::plan::{Algorithm, PlanConfig};
 use agri_core::swath::direction::DirectionCost;
 use agri_core::AgriError;
@@ -183,4 +184,69 @@ pub fn parse_refill(s: &str) -> std::result::Result<RefillArg, String> {
         return Ok(RefillArg::Edge);
     }
     parse_pair(s).map(RefillArg::Point).map_err(|e| format!("{e}, or edge"))
+}
+
+/// The autopilot profile, on the command line.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum AutopilotArg {
+    /// ArduPilot Copter: 717 mission items (no SD mission storage), fences of 255 vertices per
+    /// polygon and 66 in all; implements DO_SPRAYER.
+    Ardupilot,
+    /// PX4: 500 mission items (dataman in RAM), 63 fence vertices; use --sprayer servo or relay.
+    Px4,
+    /// Any MAVLink autopilot: the protocol's 65,535 items.
+    Generic,
+}
+
+/// The autopilot profile and the budgets it sets, each overridable (`plan`, `batch`, `export`).
+#[derive(Args, Debug, Clone)]
+pub struct BudgetArgs {
+    /// Autopilot the missions are for (the .plan's firmwareType; its item and fence budgets).
+    /// Default ardupilot.
+    #[arg(long, value_enum, alias = "firmware")]
+    pub autopilot: Option<AutopilotArg>,
+    /// Most mission items per file (default: the autopilot's). A mission over it is cut into
+    /// consecutive missions (sorties) when planning; `export` refuses it (exit 2).
+    #[arg(long)]
+    pub max_items: Option<usize>,
+    /// Most fence vertices, per polygon and in all (default: the autopilot's).
+    #[arg(long)]
+    pub fence_max_vertices: Option<usize>,
+    /// Waypoints are dropped where the flown path stays within this of the planned one, m
+    /// (spray on/off points, speed changes and legs with the nozzles off are kept exactly).
+    #[arg(long, default_value_t = agri_core::mission::simplify::DEFAULT_PATH_TOLERANCE_M)]
+    pub path_tolerance: f64,
+}
+
+impl BudgetArgs {
+    /// The autopilot (ArduPilot when not given).
+    pub fn autopilot(&self) -> Autopilot {
+        match self.autopilot {
+            None | Some(AutopilotArg::Ardupilot) => Autopilot::ArduPilot,
+            Some(AutopilotArg::Px4) => Autopilot::Px4,
+            Some(AutopilotArg::Generic) => Autopilot::Generic,
+        }
+    }
+
+    /// Mission items per file: `--max-items`, else the autopilot's.
+    pub fn max_items(&self) -> usize {
+        self.max_items.unwrap_or_else(|| self.autopilot().max_items())
+    }
+
+    /// Fence vertices per polygon and in all: `--fence-max-vertices` for both, else the
+    /// autopilot's. (The geofence writer, issue 18's fence half, takes it.)
+    #[allow(dead_code)]
+    pub fn fence_budget(&self) -> FenceBudget {
+        let own = self.autopilot().fence_budget();
+        match self.fence_max_vertices {
+            Some(n) => FenceBudget { per_polygon: n, total: n },
+            None => own,
+        }
+    }
+
+    /// True when the budget was asked for on the command line (`--autopilot` or `--max-items`):
+    /// `plan` and `batch` then cut their plans to it even without `--mission`.
+    pub fn explicit(&self) -> bool {
+        self.autopilot.is_some() || self.max_items.is_some()
+    }
 }

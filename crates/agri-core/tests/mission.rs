@@ -265,7 +265,9 @@ fn check_waypoints(items: &[Item], text: &str) {
         assert_eq!(n.frame, MAV_FRAME_GLOBAL_RELATIVE_ALT, "relative altitude frame");
         assert_eq!(n.p[6], 3.0, "altitude above home");
     }
-    assert_eq!(items.first().map(|i| i.command), Some(MAV_CMD_NAV_TAKEOFF), "take-off first");
+    // The wait for the take-off time (NAV_DELAY 93) first, when the plan has times.
+    let first = items.iter().find(|i| i.command != 93);
+    assert_eq!(first.map(|i| i.command), Some(MAV_CMD_NAV_TAKEOFF), "take-off first");
     assert_eq!(items.last().map(|i| i.command), Some(MAV_CMD_NAV_LAND), "landing last");
 }
 
@@ -273,7 +275,7 @@ fn check_waypoints(items: &[Item], text: &str) {
 fn wpl_round_trip_matches_the_plan() {
     let (text, _) = plan_text();
     let pg = plan_geo_from_geojson(&text, &PlanReadOptions::default()).unwrap();
-    let ms = build_missions(&pg, &MissionOptions::default()).unwrap();
+    let ms = build_missions(&pg, &exact()).unwrap();
     assert_eq!(ms.len(), 1);
     let wpl = to_wpl(&ms[0]);
     let (items, home) = parse_wpl(&wpl);
@@ -291,7 +293,7 @@ fn wpl_round_trip_matches_the_plan() {
 fn qgc_plan_has_every_key_and_matches_the_plan() {
     let (text, f) = plan_text();
     let pg = plan_geo_from_geojson(&text, &PlanReadOptions::default()).unwrap();
-    let ms = build_missions(&pg, &MissionOptions::default()).unwrap();
+    let ms = build_missions(&pg, &exact()).unwrap();
     let fence = geofence_from_field(&f, &LocalFrame::Geodetic { origin: ORIGIN }, None, 5.0).unwrap();
     let plan = to_qgc_plan(&ms[0], &fence, MAV_AUTOPILOT_ARDUPILOTMEGA, 2);
     let (items, home, v) = parse_qgc(&plan);
@@ -334,7 +336,7 @@ fn servo_and_relay_options() {
     for ctl in
         [SprayerControl::Servo { channel: 9, pwm_on: 1900, pwm_off: 1100 }, SprayerControl::Relay { instance: 2 }]
     {
-        let opts = MissionOptions { sprayer: ctl, ..MissionOptions::default() };
+        let opts = MissionOptions { sprayer: ctl, ..exact() };
         let m = &build_missions(&pg, &opts).unwrap()[0];
         let (items, _) = parse_wpl(&to_wpl(m));
         assert!(!items.iter().any(|i| i.command == MAV_CMD_DO_SPRAYER), "no DO_SPRAYER with {ctl:?}");
@@ -350,7 +352,7 @@ fn servo_and_relay_options() {
 #[test]
 fn return_to_launch_option_ends_with_rtl() {
     let pg = plan_geo();
-    let opts = MissionOptions { end: MissionEnd::ReturnToLaunch, ..MissionOptions::default() };
+    let opts = MissionOptions { end: MissionEnd::ReturnToLaunch, ..exact() };
     let m = &build_missions(&pg, &opts).unwrap()[0];
     let (items, _) = parse_wpl(&to_wpl(m));
     assert_eq!(items.last().unwrap().command, MAV_CMD_NAV_RETURN_TO_LAUNCH);
@@ -400,7 +402,7 @@ fn two_vehicle_plan() -> String {
 #[test]
 fn one_mission_per_vehicle() {
     let pg = plan_geo_from_geojson(&two_vehicle_plan(), &PlanReadOptions::default()).unwrap();
-    let ms = build_missions(&pg, &MissionOptions::default()).unwrap();
+    let ms = build_missions(&pg, &exact()).unwrap();
     assert_eq!(ms.iter().map(|m| m.vehicle).collect::<Vec<_>>(), vec![0, 1]);
     for (m, lat) in ms.iter().zip([50.0, 50.001]) {
         let (items, home) = parse_wpl(&to_wpl(m));
@@ -444,14 +446,14 @@ fn metres_without_crs_are_refused() {
     assert!(plan_geo_from_geojson("not json", &PlanReadOptions::default()).is_err());
     let empty = r#"{"type":"FeatureCollection","features":[]}"#;
     let pg = plan_geo_from_geojson(empty, &PlanReadOptions::default()).unwrap();
-    assert!(matches!(build_missions(&pg, &MissionOptions::default()), Err(AgriError::Planning(_))));
+    assert!(matches!(build_missions(&pg, &exact()), Err(AgriError::Planning(_))));
 }
 
 #[test]
 fn csv_rows_match_waypoints() {
     let (text, _) = plan_text();
     let pg = plan_geo_from_geojson(&text, &PlanReadOptions::default()).unwrap();
-    let m = &build_missions(&pg, &MissionOptions::default()).unwrap()[0];
+    let m = &build_missions(&pg, &exact()).unwrap()[0];
     let csv = to_csv(m);
     let mut lines = csv.lines();
     assert_eq!(lines.next(), Some(CSV_HEADER));
@@ -515,9 +517,9 @@ fn kml_styles_spray_and_transit_apart() {
 fn bad_options_are_refused() {
     let pg = plan_geo();
     for opts in [
-        MissionOptions { altitude_m: 0.0, ..MissionOptions::default() },
-        MissionOptions { altitude_m: f64::NAN, ..MissionOptions::default() },
-        MissionOptions { spray_speed_mps: -1.0, ..MissionOptions::default() },
+        MissionOptions { altitude_m: 0.0, ..exact() },
+        MissionOptions { altitude_m: f64::NAN, ..exact() },
+        MissionOptions { spray_speed_mps: -1.0, ..exact() },
     ] {
         assert!(matches!(build_missions(&pg, &opts), Err(AgriError::InvalidOptions { .. })));
     }
@@ -542,4 +544,10 @@ fn kml_of_waypoints_only_draws_every_sortie() {
         .filter_map(|p| p.children().find(|c| c.has_tag_name("name")).and_then(|n| n.text()))
         .collect();
     assert_eq!(names, ["sortie 0 route", "sortie 1 route"]);
+}
+
+/// Mission options that keep every waypoint (the simplification has its own tests): these
+/// tests compare the files with the plan point by point.
+fn exact() -> MissionOptions {
+    MissionOptions { path_tolerance_m: 0.0, ..MissionOptions::default() }
 }

@@ -37,7 +37,8 @@ const _: () =
 #[pyo3(signature = (text, *, width = 5.0, algo = "boustrophedon", vehicles = 1, speed = 5.0, transit_speed = 8.0, accel = 2.0,
     turn_radius = 0.0, clearance = 1.0, angle = None, direction_cost = "time", div = 2, headland = 1, home = None,
     origin = None, max_vertices = 200_000, max_rows = 50_000, homes = None, separation = 10.0, tank_l = None,
-    rate_l_ha = 20.0, endurance_min = None, reserve = 0.2, refill_s = 120.0, refill = None, crew_speed = 3.0, max_waypoints = 1_000_000))]
+    rate_l_ha = 20.0, endurance_min = None, reserve = 0.2, refill_s = 120.0, refill = None, crew_speed = 3.0, max_waypoints = 1_000_000,
+    autopilot = None, max_items = None, fence_max_vertices = None, path_tolerance = 0.05))]
 #[allow(clippy::too_many_arguments)]
 fn plan_geojson(
     py: Python<'_>,
@@ -68,6 +69,10 @@ fn plan_geojson(
     refill: Option<RefillArg>,
     crew_speed: f64,
     max_waypoints: i64,
+    autopilot: Option<String>,
+    max_items: Option<i64>,
+    fence_max_vertices: Option<i64>,
+    path_tolerance: f64,
 ) -> PyResult<PyPlan> {
     let args = PlanArgs {
         algo: algo.to_string(),
@@ -102,7 +107,18 @@ fn plan_geojson(
         guard(|| {
             let input = parse_input(&text, origin)?;
             let cfg = plan_config(&args, &input.frame)?;
-            let plan = agri_core::plan::plan(&input.field, &cfg)?;
+            let budget = crate::options::ItemBudget { autopilot, max_items, fence_max_vertices, path_tolerance };
+            let plan = match budget.mission_options(cfg.speed_mps, cfg.transit_speed_mps, cfg.refill_s)? {
+                // Cut so that every mission fits the item budget, as `agri-cli plan --mission`.
+                Some(mo) => {
+                    let frame = input.frame;
+                    let to_geo = |p: &agri_core::path::Plan| {
+                        agri_core::mission::read::plan_geo_from_plan(p, &frame, origin.or(Some([0.0, 0.0])))
+                    };
+                    agri_core::mission::budget::plan_within_items(&input.field, &cfg, &mo, &to_geo)?
+                }
+                None => agri_core::plan::plan(&input.field, &cfg)?,
+            };
             let settings = Settings {
                 field_text: text,
                 origin,

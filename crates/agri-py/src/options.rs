@@ -4,7 +4,9 @@
 //! `InvalidOptionError` naming the option rather than an `OverflowError` from the conversion.
 
 use agri_core::field::LocalFrame;
-use agri_core::mission::{MissionEnd, MissionOptions, SprayerControl, MAV_AUTOPILOT_ARDUPILOTMEGA, MAV_AUTOPILOT_PX4};
+use agri_core::mission::{
+    parse_start_at, Airframe, AltitudeFrame, Autopilot, MissionEnd, MissionOptions, SprayerControl,
+};
 use agri_core::plan::{Algorithm, PlanConfig};
 use agri_core::swath::direction::DirectionCost;
 use agri_core::AgriError;
@@ -193,8 +195,16 @@ pub struct MissionArgs {
     pub relay: i64,
     /// `end`: "land" or "rtl".
     pub end: String,
-    /// `firmware`: "ardupilot" or "px4".
-    pub firmware: String,
+    /// `autopilot`: "ardupilot", "px4" or "generic" (`firmware`, its old name, is accepted).
+    pub autopilot: String,
+    /// `max_items`: mission items per file (None: the autopilot's).
+    pub max_items: Option<i64>,
+    /// `path_tolerance`, m: waypoints dropped where the flown path stays within it.
+    pub path_tolerance: f64,
+    /// `altitude_frame`: "relative" or "terrain".
+    pub altitude_frame: String,
+    /// `start_at`: a UTC time "HH:MM:SS" shared by every aircraft (None: relative delays).
+    pub start_at: Option<String>,
     /// `vehicle_type`: "quad", "heli", "hexa" or "octo".
     pub vehicle_type: String,
 }
@@ -210,45 +220,22 @@ pub fn mission_options(
         "sprayer" => SprayerControl::Sprayer,
         "servo" => {
             let (pwm_on, pwm_off) = (u16_opt("pwm-on", a.pwm_on)?, u16_opt("pwm-off", a.pwm_off)?);
-            if pwm_on == pwm_off {
-                return Err(AgriError::option("pwm-on", "--pwm-on and --pwm-off must differ"));
-            }
-            SprayerControl::Servo { channel: u16_opt("servo-channel", a.servo_channel)?, pwm_on, pwm_off }
+            SprayerControl::servo(u16_opt("servo-channel", a.servo_channel)?, pwm_on, pwm_off)?
         }
         "relay" => SprayerControl::Relay { instance: u16_opt("relay", a.relay)? },
         s => {
             return Err(AgriError::option("sprayer", format!("must be \"sprayer\", \"servo\" or \"relay\", got {s:?}")))
         }
     };
-    let firmware_type = match a.firmware.as_str() {
-        "ardupilot" => MAV_AUTOPILOT_ARDUPILOTMEGA,
-        "px4" => {
-            if matches!(sprayer, SprayerControl::Sprayer) {
-                return Err(AgriError::option(
-                    "firmware",
-                    "PX4 does not implement MAV_CMD_DO_SPRAYER: use sprayer=\"servo\" or \"relay\"",
-                ));
-            }
-            MAV_AUTOPILOT_PX4
-        }
-        s => return Err(AgriError::option("firmware", format!("must be \"ardupilot\" or \"px4\", got {s:?}"))),
-    };
+    let autopilot: Autopilot = a.autopilot.parse()?;
     let end = match a.end.as_str() {
         "land" => MissionEnd::Land,
         "rtl" => MissionEnd::ReturnToLaunch,
         s => return Err(AgriError::option("end", format!("must be \"land\" or \"rtl\", got {s:?}"))),
     };
-    let vehicle_type = match a.vehicle_type.as_str() {
-        "quad" => 2,
-        "heli" => 4,
-        "hexa" => 13,
-        "octo" => 14,
-        s => {
-            return Err(AgriError::option(
-                "vehicle-type",
-                format!("must be \"quad\", \"heli\", \"hexa\" or \"octo\", got {s:?}"),
-            ))
-        }
+    let max_items = match a.max_items {
+        Some(n) => int_in("max-items", n, 0, i64::from(u16::MAX))?,
+        None => autopilot.max_items(),
     };
     let o = MissionOptions {
         altitude_m: a.altitude,
@@ -256,9 +243,13 @@ pub fn mission_options(
         transit_speed_mps,
         sprayer,
         end,
-        firmware_type,
-        vehicle_type,
-        accept_radius_m: 0.0,
+        autopilot,
+        vehicle_type: a.vehicle_type.parse::<Airframe>()?.mav_type(),
+        max_items,
+        path_tolerance_m: a.path_tolerance,
+        altitude_frame: a.altitude_frame.parse::<AltitudeFrame>()?,
+        start_at_s: a.start_at.as_deref().map(parse_start_at).transpose()?,
+        ..MissionOptions::default()
     };
     o.validate()?;
     Ok(o)
@@ -272,4 +263,58 @@ pub fn vehicle_index(v: i64) -> Result<u32, AgriError> {
 /// A sortie index from Python.
 pub fn sortie_index(k: i64) -> Result<u32, AgriError> {
     int_in("sortie", k, 0, i64::from(u32::MAX))
+}
+
+/// The autopilot profile and budgets given to `plan()`: with `autopilot` or `max_items` the plan
+/// is cut so that every mission fits (as `agri-cli plan --autopilot/--max-items`).
+#[derive(Debug, Clone)]
+pub struct ItemBudget {
+    /// `autopilot`: "ardupilot", "px4" or "generic".
+    pub autopilot: Option<String>,
+    /// `max_items`: mission items per file (None: the autopilot's).
+    pub max_items: Option<i64>,
+    /// `fence_max_vertices`: fence vertices per polygon and in all (None: the autopilot's).
+    pub fence_max_vertices: Option<i64>,
+    /// `path_tolerance`, m.
+    pub path_tolerance: f64,
+}
+
+impl ItemBudget {
+    /// The mission options the item count is made with; `None` when no budget was asked for.
+    pub fn mission_options(
+        &self,
+        spray: f64,
+        transit: f64,
+        refill_s: f64,
+    ) -> Result<Option<MissionOptions>, AgriError> {
+        if let Some(n) = self.fence_max_vertices {
+            int_in::<u16>("fence-max-vertices", n, 0, i64::from(u16::MAX))?;
+        }
+        if self.autopilot.is_none() && self.max_items.is_none() {
+            return Ok(None);
+        }
+        let autopilot: Autopilot = self.autopilot.as_deref().unwrap_or("ardupilot").parse()?;
+        let max_items = match self.max_items {
+            Some(n) => int_in("max-items", n, 0, i64::from(u16::MAX))?,
+            None => autopilot.max_items(),
+        };
+        // The sprayer does not change the count; a servo keeps PX4's check quiet.
+        let sprayer = if autopilot == Autopilot::Px4 {
+            SprayerControl::Servo { channel: 9, pwm_on: 1900, pwm_off: 1100 }
+        } else {
+            SprayerControl::Sprayer
+        };
+        let o = MissionOptions {
+            spray_speed_mps: spray,
+            transit_speed_mps: transit,
+            sprayer,
+            autopilot,
+            max_items,
+            path_tolerance_m: self.path_tolerance,
+            refill_s,
+            ..MissionOptions::default()
+        };
+        o.validate()?;
+        Ok(Some(o))
+    }
 }

@@ -117,7 +117,7 @@ impl PyPlan {
     /// One mission as text in `format` ("qgc", "wpl" or "csv").
     fn mission_text(format: &str, m: &Mission, b: &Built) -> Result<String, AgriError> {
         match format {
-            "qgc" => Ok(qgc::to_qgc_plan(m, &b.fence, b.options.firmware_type, b.options.vehicle_type)),
+            "qgc" => Ok(qgc::to_qgc_plan(m, &b.fence, b.options.autopilot.mav_autopilot(), b.options.vehicle_type)),
             "wpl" => Ok(wpl::to_wpl(m)),
             "csv" => Ok(csv::to_csv(m)),
             _ => Err(AgriError::option("format", format!("must be \"qgc\", \"wpl\" or \"csv\", got {format:?}"))),
@@ -302,7 +302,8 @@ impl PyPlan {
     /// The other options are those of `agri-cli export`. A field in local metres needs `origin`
     /// given to `plan()`.
     #[pyo3(signature = (format = "qgc", *, vehicle = 0, sortie = None, altitude = 3.0, sprayer = "sprayer", servo_channel = 9,
-        pwm_on = 1900, pwm_off = 1100, relay = 0, end = "land", firmware = "ardupilot", vehicle_type = "quad"))]
+        pwm_on = 1900, pwm_off = 1100, relay = 0, end = "land", autopilot = "ardupilot", firmware = None, vehicle_type = "quad",
+        max_items = None, path_tolerance = 0.05, altitude_frame = "relative", start_at = None))]
     #[allow(clippy::too_many_arguments)]
     fn mission(
         &self,
@@ -317,8 +318,13 @@ impl PyPlan {
         pwm_off: i64,
         relay: i64,
         end: &str,
-        firmware: &str,
+        autopilot: &str,
+        firmware: Option<&str>,
         vehicle_type: &str,
+        max_items: Option<i64>,
+        path_tolerance: f64,
+        altitude_frame: &str,
+        start_at: Option<String>,
     ) -> PyResult<String> {
         let args = MissionArgs {
             altitude,
@@ -328,8 +334,12 @@ impl PyPlan {
             pwm_off,
             relay,
             end: end.to_string(),
-            firmware: firmware.to_string(),
+            autopilot: firmware.unwrap_or(autopilot).to_string(),
             vehicle_type: vehicle_type.to_string(),
+            max_items,
+            path_tolerance,
+            altitude_frame: altitude_frame.to_string(),
+            start_at,
         };
         let format = format.to_string();
         py.detach(|| {
@@ -347,7 +357,8 @@ impl PyPlan {
     /// vehicle 0's sortie 1). `format` is "qgc", "wpl" or "csv" (a KML map holds every mission:
     /// `mission("kml")`); the options are `mission()`'s.
     #[pyo3(signature = (format = "qgc", *, altitude = 3.0, sprayer = "sprayer", servo_channel = 9,
-        pwm_on = 1900, pwm_off = 1100, relay = 0, end = "land", firmware = "ardupilot", vehicle_type = "quad"))]
+        pwm_on = 1900, pwm_off = 1100, relay = 0, end = "land", autopilot = "ardupilot", firmware = None, vehicle_type = "quad",
+        max_items = None, path_tolerance = 0.05, altitude_frame = "relative", start_at = None))]
     #[allow(clippy::too_many_arguments)]
     fn missions(
         &self,
@@ -360,8 +371,13 @@ impl PyPlan {
         pwm_off: i64,
         relay: i64,
         end: &str,
-        firmware: &str,
+        autopilot: &str,
+        firmware: Option<&str>,
         vehicle_type: &str,
+        max_items: Option<i64>,
+        path_tolerance: f64,
+        altitude_frame: &str,
+        start_at: Option<String>,
     ) -> PyResult<Vec<(u32, Option<u32>, String)>> {
         let args = MissionArgs {
             altitude,
@@ -371,8 +387,12 @@ impl PyPlan {
             pwm_off,
             relay,
             end: end.to_string(),
-            firmware: firmware.to_string(),
+            autopilot: firmware.unwrap_or(autopilot).to_string(),
             vehicle_type: vehicle_type.to_string(),
+            max_items,
+            path_tolerance,
+            altitude_frame: altitude_frame.to_string(),
+            start_at,
         };
         let format = format.to_string();
         py.detach(|| {

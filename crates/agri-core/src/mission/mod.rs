@@ -14,12 +14,17 @@
 //!
 //! All functions are pure: no file I/O; the CLI writes the strings.
 
+pub mod autopilot;
+pub mod budget;
 pub mod csv;
 pub mod fence;
 pub mod kml;
 pub mod qgc;
 pub mod read;
+pub mod simplify;
 pub mod wpl;
+
+pub use autopilot::{Airframe, Autopilot, FenceBudget, MAV_AUTOPILOT_ARDUPILOTMEGA, MAV_AUTOPILOT_PX4};
 
 use crate::error::{AgriError, Result};
 use crate::path::SegmentKind;
@@ -32,6 +37,15 @@ pub const MAV_CMD_NAV_RETURN_TO_LAUNCH: u16 = 20;
 pub const MAV_CMD_NAV_LAND: u16 = 21;
 /// MAVLink command `MAV_CMD_NAV_TAKEOFF`.
 pub const MAV_CMD_NAV_TAKEOFF: u16 = 22;
+/// MAVLink command `MAV_CMD_NAV_DELAY`: wait param 1 seconds (or, param 1 = −1, until the UTC
+/// time of day params 2 to 4) before the next navigation command.
+///
+/// ArduPilot Copter runs it in AUTO (`ModeAuto::nav_delay`): placed before the take-off, an
+/// aircraft armed in AUTO waits on the ground, and with a time of day it waits until that UTC
+/// time (from GPS). PX4's navigator accepts it as a hold of param 1 seconds
+/// (`NAV_CMD_DELAY`, its `time_inside`); its mission import reads no time of day, so
+/// `--start-at` is refused for PX4.
+pub const MAV_CMD_NAV_DELAY: u16 = 93;
 /// MAVLink command `MAV_CMD_DO_CHANGE_SPEED`.
 pub const MAV_CMD_DO_CHANGE_SPEED: u16 = 178;
 /// MAVLink command `MAV_CMD_DO_SET_RELAY`.
@@ -48,16 +62,15 @@ pub const MAV_FRAME_MISSION: u8 = 2;
 /// `MAV_FRAME_GLOBAL_RELATIVE_ALT`: lat/lon, altitude above the home position.
 pub const MAV_FRAME_GLOBAL_RELATIVE_ALT: u8 = 3;
 
-/// `MAV_AUTOPILOT_ARDUPILOTMEGA`: the firmware that implements `MAV_CMD_DO_SPRAYER`.
-pub const MAV_AUTOPILOT_ARDUPILOTMEGA: u8 = 3;
-/// `MAV_AUTOPILOT_PX4`.
-pub const MAV_AUTOPILOT_PX4: u8 = 12;
+/// `MAV_FRAME_GLOBAL_TERRAIN_ALT`: lat/lon, altitude above the terrain (the autopilot's terrain
+/// data or rangefinder).
+pub const MAV_FRAME_GLOBAL_TERRAIN_ALT: u8 = 10;
 
 /// Speed type of `MAV_CMD_DO_CHANGE_SPEED` param 1: ground speed.
 const SPEED_TYPE_GROUND: f64 = 1.0;
 /// Two leg speeds closer than this are the same commanded speed, m/s (plan files round speeds to
 /// 1 mm/s).
-const SAME_SPEED_MPS: f64 = 1e-3;
+pub(crate) const SAME_SPEED_MPS: f64 = 1e-3;
 /// Largest number of waypoints accepted per vehicle: far beyond any autopilot's mission storage,
 /// it only stops runaway inputs.
 pub const MAX_WAYPOINTS: usize = 1_000_000;
@@ -94,10 +107,75 @@ pub enum MissionEnd {
     ReturnToLaunch,
 }
 
+/// The altitude frame of the mission's positions.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum AltitudeFrame {
+    /// Above the home position: `MAV_FRAME_GLOBAL_RELATIVE_ALT` (3), QGroundControl's
+    /// `AltitudeModeRelative` (1).
+    #[default]
+    Relative,
+    /// Above the terrain, from the autopilot's terrain data or rangefinder:
+    /// `MAV_FRAME_GLOBAL_TERRAIN_ALT` (10), QGroundControl's `AltitudeModeTerrainFrame` (4). On
+    /// a sloping field this keeps the height above the crop.
+    Terrain,
+}
+
+impl AltitudeFrame {
+    /// The option value: `relative` or `terrain`.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            AltitudeFrame::Relative => "relative",
+            AltitudeFrame::Terrain => "terrain",
+        }
+    }
+
+    /// `MAV_FRAME` of the items with a position.
+    pub fn mav_frame(self) -> u8 {
+        match self {
+            AltitudeFrame::Relative => MAV_FRAME_GLOBAL_RELATIVE_ALT,
+            AltitudeFrame::Terrain => MAV_FRAME_GLOBAL_TERRAIN_ALT,
+        }
+    }
+
+    /// QGroundControl's `AltitudeMode` of an item and `globalPlanAltitudeMode` of the mission
+    /// (its `QGroundControlQmlGlobal::AltMode`: 0 mixed, 1 relative, 2 absolute, 3 calculated
+    /// above terrain, 4 terrain frame).
+    pub fn qgc_mode(self) -> u8 {
+        match self {
+            AltitudeFrame::Relative => 1,
+            AltitudeFrame::Terrain => 4,
+        }
+    }
+}
+
+impl std::str::FromStr for AltitudeFrame {
+    type Err = AgriError;
+
+    fn from_str(s: &str) -> Result<Self> {
+        match s {
+            "relative" => Ok(AltitudeFrame::Relative),
+            "terrain" => Ok(AltitudeFrame::Terrain),
+            _ => Err(AgriError::option("altitude-frame", format!("must be \"relative\" or \"terrain\", got {s:?}"))),
+        }
+    }
+}
+
+/// Seconds of the UTC day of `HH:MM:SS` (`--start-at`).
+pub fn parse_start_at(s: &str) -> Result<u32> {
+    let bad = || AgriError::option("start-at", format!("must be a UTC time HH:MM:SS, got {s:?}"));
+    let parts: Vec<&str> = s.trim().split(':').collect();
+    let [h, m, sec] = parts.as_slice() else { return Err(bad()) };
+    let num = |t: &str, hi: u32| t.parse::<u32>().ok().filter(|v| *v < hi && t.len() <= 2);
+    match (num(h, 24), num(m, 60), num(sec, 60)) {
+        (Some(h), Some(m), Some(sec)) => Ok(h * 3600 + m * 60 + sec),
+        _ => Err(bad()),
+    }
+}
+
 /// Options of mission building and serialisation.
 #[derive(Debug, Clone, PartialEq)]
 pub struct MissionOptions {
-    /// Flight altitude above the home position, m (relative frame 3). Default 3 m, a usual spray
+    /// Flight altitude above the home position (or the terrain), m. Default 3 m, a usual spray
     /// height for multirotor sprayers.
     pub altitude_m: f64,
     /// Spray speed used where the plan gives none, m/s. Default 5.
@@ -108,14 +186,28 @@ pub struct MissionOptions {
     pub sprayer: SprayerControl,
     /// How the mission ends. Default [`MissionEnd::Land`].
     pub end: MissionEnd,
-    /// `MAV_AUTOPILOT` of the `.plan` file. Default ArduPilot (3).
-    pub firmware_type: u8,
-    /// `MAV_TYPE` of the `.plan` file. Default 2 (quadrotor); 4 helicopter, 13 hexarotor,
-    /// 14 octorotor.
+    /// The firmware: the `.plan` file's `firmwareType`, what it implements. Default ArduPilot.
+    pub autopilot: Autopilot,
+    /// `MAV_TYPE` of the `.plan` file ([`Airframe::mav_type`]). Default 2 (quadrotor).
     pub vehicle_type: u8,
     /// Acceptance radius of waypoints, m (param 2 of `NAV_WAYPOINT`; 0 lets the autopilot use
     /// its default). Default 0.
     pub accept_radius_m: f64,
+    /// Most mission items per file. Default [`Autopilot::max_items`] of ArduPilot (717).
+    pub max_items: usize,
+    /// The flown path keeps within this of the planned one where waypoints are dropped, m
+    /// ([`simplify`]). Default [`simplify::DEFAULT_PATH_TOLERANCE_M`] (0.05); 0 keeps every
+    /// waypoint (coincident ones still merge).
+    pub path_tolerance_m: f64,
+    /// Altitude frame. Default [`AltitudeFrame::Relative`].
+    pub altitude_frame: AltitudeFrame,
+    /// UTC start of the plan's clock, seconds of the day (`--start-at`): every mission's
+    /// `NAV_DELAY` waits until start + its first waypoint's time. Default `None`: relative
+    /// delays.
+    pub start_at_s: Option<u32>,
+    /// Time on the ground between two sorties, s: a later sortie's relative `NAV_DELAY` is its
+    /// hold beyond it. Default 120 (the planner's).
+    pub refill_s: f64,
 }
 
 impl Default for MissionOptions {
@@ -126,15 +218,26 @@ impl Default for MissionOptions {
             transit_speed_mps: 8.0,
             sprayer: SprayerControl::Sprayer,
             end: MissionEnd::Land,
-            firmware_type: MAV_AUTOPILOT_ARDUPILOTMEGA,
-            vehicle_type: 2,
+            autopilot: Autopilot::ArduPilot,
+            vehicle_type: Airframe::Quad.mav_type(),
             accept_radius_m: 0.0,
+            max_items: Autopilot::ArduPilot.max_items(),
+            path_tolerance_m: simplify::DEFAULT_PATH_TOLERANCE_M,
+            altitude_frame: AltitudeFrame::Relative,
+            start_at_s: None,
+            refill_s: 120.0,
         }
     }
 }
 
+/// Fewest `max_items` accepted: take-off, delay, a speed, a waypoint, spray on and off, a
+/// waypoint and the landing.
+pub const MIN_ITEMS: usize = 8;
+
 impl MissionOptions {
-    /// Checks the ranges: finite positive altitude and speeds, non-negative radius.
+    /// Checks the ranges: finite positive altitude and speeds, non-negative radius, a
+    /// tolerance within [`simplify::MAX_PATH_TOLERANCE_M`], an item budget from [`MIN_ITEMS`]
+    /// to the protocol's limit, a sprayer and a start time the autopilot implements.
     pub fn validate(&self) -> Result<()> {
         if !(self.altitude_m.is_finite() && self.altitude_m > 0.0) {
             return Err(AgriError::option(
@@ -151,6 +254,31 @@ impl MissionOptions {
             return Err(AgriError::option(
                 "accept-radius",
                 format!("must be 0 or more metres, got {}", self.accept_radius_m),
+            ));
+        }
+        if !(self.path_tolerance_m.is_finite()
+            && (0.0..=simplify::MAX_PATH_TOLERANCE_M).contains(&self.path_tolerance_m))
+        {
+            return Err(AgriError::option(
+                "path-tolerance",
+                format!("must be 0 to {} m, got {}", simplify::MAX_PATH_TOLERANCE_M, self.path_tolerance_m),
+            ));
+        }
+        if !(MIN_ITEMS..=autopilot::MAVLINK_MAX_ITEMS).contains(&self.max_items) {
+            return Err(AgriError::Limit(format!(
+                "--max-items {} cannot be met: a mission needs at least {MIN_ITEMS} items (take-off, delay, speed, waypoints, spray on and off, landing), and MAVLink carries at most {}",
+                self.max_items,
+                autopilot::MAVLINK_MAX_ITEMS
+            )));
+        }
+        if !(self.refill_s.is_finite() && self.refill_s >= 0.0) {
+            return Err(AgriError::option("refill-s", format!("must be 0 or more seconds, got {}", self.refill_s)));
+        }
+        self.autopilot.check_sprayer(self.sprayer)?;
+        if self.start_at_s.is_some() && !self.autopilot.delay_until_time() {
+            return Err(AgriError::option(
+                "start-at",
+                "PX4 reads only the seconds of NAV_DELAY, not a time of day: leave --start-at out (relative delays)",
             ));
         }
         Ok(())
@@ -256,13 +384,22 @@ pub struct MissionItem {
 }
 
 impl MissionItem {
-    fn nav(command: u16, lat: f64, lon: f64, alt: f64, p1: f64, p2: f64) -> Self {
-        MissionItem {
-            command,
-            frame: MAV_FRAME_GLOBAL_RELATIVE_ALT,
-            params: [p1, p2, 0.0, f64::NAN, lat, lon, alt],
-            autocontinue: true,
-        }
+    fn nav(command: u16, frame: u8, lat: f64, lon: f64, alt: f64, p1: f64, p2: f64) -> Self {
+        MissionItem { command, frame, params: [p1, p2, 0.0, f64::NAN, lat, lon, alt], autocontinue: true }
+    }
+
+    /// `NAV_DELAY`: `seconds` (−1 with a time of day), or until `until` seconds of the UTC day
+    /// (params 2 to 4: hour, minute, second).
+    fn nav_delay(seconds: f64, until: Option<f64>) -> Self {
+        let (h, m, s) = match until {
+            Some(t) => {
+                let t = t.round() as u32 % 86_400;
+                (f64::from(t / 3600), f64::from(t / 60 % 60), f64::from(t % 60))
+            }
+            // −1: "not used" for the time-of-day fields.
+            None => (-1.0, -1.0, -1.0),
+        };
+        MissionItem::action(MAV_CMD_NAV_DELAY, seconds, h, m, s)
     }
 
     fn action(command: u16, p1: f64, p2: f64, p3: f64, p4: f64) -> Self {
@@ -312,10 +449,12 @@ pub struct Mission {
     pub home: [f64; 2],
     /// Items in order (the home position is not an item; WPL writes it as line 0).
     pub items: Vec<MissionItem>,
-    /// The route it was built from (for CSV and checks).
+    /// The route it flies: the plan's, simplified ([`simplify`]; for CSV and checks).
     pub route: GeoRoute,
-    /// Flight altitude above home, m.
+    /// Flight altitude above home (or the terrain), m.
     pub altitude_m: f64,
+    /// The altitude frame of the positions.
+    pub altitude_frame: AltitudeFrame,
     /// Spray speed of the `.plan` header (`hoverSpeed`), m/s.
     pub spray_speed_mps: f64,
     /// Transit speed of the `.plan` header (`cruiseSpeed`), m/s.
@@ -352,29 +491,51 @@ fn check_lonlat(lon: f64, lat: f64, what: &str) -> Result<()> {
     Ok(())
 }
 
-/// Builds one vehicle's mission from its route.
+/// Builds one vehicle's mission from its route, waiting `delay` before the take-off.
 ///
-/// Items: `NAV_TAKEOFF` at home to the altitude; `DO_CHANGE_SPEED` to the first leg's speed;
-/// then for every waypoint a `NAV_WAYPOINT`, followed (the autopilot runs DO items when it leaves
-/// the waypoint) by the sprayer off where a spray leg ends, a speed change where the next leg's
-/// speed differs, and the sprayer on where a spray leg starts; finally `NAV_LAND` at the last
-/// waypoint or `NAV_RETURN_TO_LAUNCH`.
-pub fn build_mission(route: &GeoRoute, home: Option<[f64; 2]>, opts: &MissionOptions) -> Result<Mission> {
+/// The route is first [`simplify::simplify_route`]d with `opts.path_tolerance_m`. Items:
+/// `NAV_DELAY` (when `delay` is given: [`Delay::Seconds`] in param 1, or [`Delay::Until`] a UTC
+/// time of day); `NAV_TAKEOFF` at home to the altitude; `DO_CHANGE_SPEED` to the first leg's
+/// speed; then for every waypoint a `NAV_WAYPOINT`, followed (the autopilot runs DO items when
+/// it leaves the waypoint) by the sprayer off where a spray leg ends, a speed change where the
+/// next leg's speed differs, and the sprayer on where a spray leg starts; finally `NAV_LAND` at
+/// the last waypoint or `NAV_RETURN_TO_LAUNCH`. The item budget is not checked here
+/// ([`build_missions`] checks it).
+pub fn build_mission_with_delay(
+    route: &GeoRoute,
+    home: Option<[f64; 2]>,
+    opts: &MissionOptions,
+    delay: Option<Delay>,
+) -> Result<Mission> {
     opts.validate()?;
-    let wps = &route.waypoints;
-    let Some(first) = wps.first() else {
+    let Some(first) = route.waypoints.first() else {
         return Err(AgriError::Planning(format!("vehicle {} has no waypoints to fly", route.vehicle)));
     };
-    if wps.len() > MAX_WAYPOINTS {
+    if route.waypoints.len() > MAX_WAYPOINTS {
         return Err(AgriError::Limit(format!(
             "vehicle {} has {} waypoints, more than {MAX_WAYPOINTS}",
             route.vehicle,
-            wps.len()
+            route.waypoints.len()
         )));
+    }
+    for (i, w) in route.waypoints.iter().enumerate() {
+        check_lonlat(w.lon, w.lat, &format!("vehicle {} waypoint {i}", route.vehicle))?;
     }
     let home = home.unwrap_or([first.lon, first.lat]);
     check_lonlat(home[0], home[1], "home")?;
+    let flown = GeoRoute {
+        waypoints: simplify::simplify_route(
+            &route.waypoints,
+            opts.path_tolerance_m,
+            opts.spray_speed_mps,
+            opts.transit_speed_mps,
+        ),
+        ..route.clone()
+    };
+    let wps = &flown.waypoints;
+    let first = wps[0];
     let alt = opts.altitude_m;
+    let frame = opts.altitude_frame.mav_frame();
     let leg_speed = |w: &GeoWaypoint| -> Result<f64> {
         let v = w.leg_speed(opts.spray_speed_mps, opts.transit_speed_mps);
         if !v.is_finite() {
@@ -386,15 +547,19 @@ pub fn build_mission(route: &GeoRoute, home: Option<[f64; 2]>, opts: &MissionOpt
         Ok(v)
     };
     let mut items = Vec::with_capacity(wps.len() + 8);
-    items.push(MissionItem::nav(MAV_CMD_NAV_TAKEOFF, home[1], home[0], alt, 0.0, 0.0));
-    let mut speed = leg_speed(first)?;
+    match delay {
+        Some(Delay::Seconds(s)) => items.push(MissionItem::nav_delay(s.max(0.0), None)),
+        Some(Delay::Until(t)) => items.push(MissionItem::nav_delay(-1.0, Some(t))),
+        None => {}
+    }
+    items.push(MissionItem::nav(MAV_CMD_NAV_TAKEOFF, frame, home[1], home[0], alt, 0.0, 0.0));
+    let mut speed = leg_speed(&first)?;
     items.push(speed_item(speed));
     let mut spraying = false;
     let mut n_on = 0;
     let n = wps.len();
     for (i, w) in wps.iter().enumerate() {
-        check_lonlat(w.lon, w.lat, &format!("vehicle {} waypoint {i}", route.vehicle))?;
-        items.push(MissionItem::nav(MAV_CMD_NAV_WAYPOINT, w.lat, w.lon, alt, 0.0, opts.accept_radius_m));
+        items.push(MissionItem::nav(MAV_CMD_NAV_WAYPOINT, frame, w.lat, w.lon, alt, 0.0, opts.accept_radius_m));
         let last = i + 1 == n;
         let leg_spray = w.spray && !last;
         if spraying && !leg_spray {
@@ -414,30 +579,100 @@ pub fn build_mission(route: &GeoRoute, home: Option<[f64; 2]>, opts: &MissionOpt
             n_on += 1;
         }
     }
-    let end = wps.last().unwrap_or(first);
+    let end = wps.last().copied().unwrap_or(first);
     match opts.end {
-        MissionEnd::Land => items.push(MissionItem::nav(MAV_CMD_NAV_LAND, end.lat, end.lon, 0.0, 0.0, 0.0)),
+        MissionEnd::Land => items.push(MissionItem::nav(MAV_CMD_NAV_LAND, frame, end.lat, end.lon, 0.0, 0.0, 0.0)),
         MissionEnd::ReturnToLaunch => items.push(MissionItem::action(MAV_CMD_NAV_RETURN_TO_LAUNCH, 0.0, 0.0, 0.0, 0.0)),
     }
     Ok(Mission {
         vehicle: route.vehicle,
         home,
         items,
-        route: route.clone(),
+        route: flown,
         altitude_m: alt,
+        altitude_frame: opts.altitude_frame,
         spray_speed_mps: opts.spray_speed_mps,
         transit_speed_mps: opts.transit_speed_mps,
         n_spray_on: n_on,
     })
 }
 
+/// The wait of a mission before its take-off (`MAV_CMD_NAV_DELAY`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Delay {
+    /// Seconds after the mission starts (the aircraft is armed in AUTO).
+    Seconds(f64),
+    /// Until this UTC time of day, seconds since midnight (wrapped to one day).
+    Until(f64),
+}
+
+/// Builds one vehicle's mission from its route: [`build_mission_with_delay`] with the delay of
+/// its first waypoint's time (none when the route carries no times), relative or from
+/// `opts.start_at_s`.
+pub fn build_mission(route: &GeoRoute, home: Option<[f64; 2]>, opts: &MissionOptions) -> Result<Mission> {
+    let t0 = route.waypoints.first().and_then(|w| w.t_s).filter(|t| t.is_finite());
+    build_mission_with_delay(route, home, opts, t0.map(|t| delay_at(t, t, opts)))
+}
+
+/// The delay of a mission whose take-off is `t_s` on the plan's clock and whose relative wait
+/// is `relative_s`.
+fn delay_at(t_s: f64, relative_s: f64, opts: &MissionOptions) -> Delay {
+    match opts.start_at_s {
+        Some(start) => Delay::Until((f64::from(start) + t_s).rem_euclid(86_400.0)),
+        None => Delay::Seconds(relative_s.max(0.0)),
+    }
+}
+
+/// The number of mission items of `route` as [`build_mission`] writes them (after the
+/// simplification): the one count of the item budget.
+pub fn count_items(route: &GeoRoute, home: Option<[f64; 2]>, opts: &MissionOptions) -> Result<usize> {
+    Ok(build_mission(route, home, opts)?.items.len())
+}
+
 /// Builds one mission per route of `plan` (per vehicle, and per sortie when the plan is cut into
 /// sorties), in vehicle and sortie order.
+///
+/// Each mission waits before its take-off (`NAV_DELAY`, when the plan carries times): the first
+/// sortie of an aircraft its first waypoint's time (the fleet's staggered take-off), a later
+/// sortie its hold beyond `opts.refill_s` after the previous sortie landed; with
+/// `opts.start_at_s` every one until start + its first waypoint's time (UTC).
+///
+/// Errors: [`AgriError::Limit`] when a mission has more than `opts.max_items` items (plan with
+/// the budget, `plan --mission`, to cut it into missions that fit).
 pub fn build_missions(plan: &PlanGeo, opts: &MissionOptions) -> Result<Vec<Mission>> {
     if plan.routes.is_empty() {
         return Err(AgriError::Planning("the plan has no waypoints and no path lines: nothing to fly".into()));
     }
-    plan.routes.iter().map(|r| build_mission(r, plan.home, opts)).collect()
+    let mut out: Vec<Mission> = Vec::with_capacity(plan.routes.len());
+    for (i, r) in plan.routes.iter().enumerate() {
+        let t0 = r.waypoints.first().and_then(|w| w.t_s).filter(|t| t.is_finite());
+        let prev_end = i
+            .checked_sub(1)
+            .and_then(|j| plan.routes.get(j))
+            .filter(|p| p.vehicle == r.vehicle && r.sortie.is_some())
+            .and_then(|p| p.waypoints.last().and_then(|w| w.t_s))
+            .filter(|t| t.is_finite());
+        let delay = t0.map(|t| {
+            let relative = match prev_end {
+                Some(e) => t - e - opts.refill_s,
+                None => t,
+            };
+            delay_at(t, relative, opts)
+        });
+        let m = build_mission_with_delay(r, plan.home, opts, delay)?;
+        if m.items.len() > opts.max_items {
+            let sortie = r.sortie.map(|k| format!(" sortie {k}")).unwrap_or_default();
+            return Err(AgriError::Limit(format!(
+                "vehicle {}{sortie}: {} mission items, more than the budget of {} ({}; --max-items): plan with the budget (agri-cli plan --mission FILE) to cut it into missions that fit",
+                r.vehicle,
+                m.items.len(),
+                opts.max_items,
+                opts.autopilot
+            )));
+        }
+        out.push(m);
+    }
+    Ok(out)
 }
 
 /// Rounds `v` to `decimals` places (for stable text output).
@@ -456,3 +691,72 @@ pub(crate) fn round_to(v: f64, decimals: i32) -> f64 {
 pub(crate) const LONLAT_DECIMALS: i32 = 9;
 /// Decimal places kept for metres, m/s and other parameters.
 pub(crate) const PARAM_DECIMALS: i32 = 6;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn route() -> GeoRoute {
+        let w = |lon: f64, spray: bool, t: f64| GeoWaypoint {
+            lon,
+            lat: 48.0,
+            spray,
+            speed_mps: None,
+            t_s: Some(t),
+            leg: None,
+        };
+        GeoRoute { vehicle: 0, sortie: None, waypoints: vec![w(16.0, true, 4.0), w(16.001, false, 20.0)] }
+    }
+
+    #[test]
+    fn terrain_frame_on_every_position_item_and_in_the_qgc_modes() {
+        let opts = MissionOptions { altitude_frame: AltitudeFrame::Terrain, ..MissionOptions::default() };
+        let m = build_mission(&route(), None, &opts).unwrap();
+        let nav: Vec<&MissionItem> = m.items.iter().filter(|i| i.frame != MAV_FRAME_MISSION).collect();
+        assert!(nav.len() >= 4 && nav.iter().all(|i| i.frame == MAV_FRAME_GLOBAL_TERRAIN_ALT));
+        let v = qgc::to_qgc_value(&m, &GeoFence::default(), opts.autopilot.mav_autopilot(), 2);
+        assert_eq!(v["mission"]["globalPlanAltitudeMode"], 4);
+        let items = v["mission"]["items"].as_array().unwrap();
+        assert!(items.iter().filter(|i| i["frame"] == 10).all(|i| i["AltitudeMode"] == 4));
+        assert_eq!(items[1]["Altitude"], 3.0, "the take-off's altitude");
+        let rel = build_mission(&route(), None, &MissionOptions::default()).unwrap();
+        assert!(rel.items.iter().filter(|i| i.frame != MAV_FRAME_MISSION).all(|i| i.frame == 3));
+    }
+
+    #[test]
+    fn nav_delay_before_the_take_off_and_start_at_parsing() {
+        let m = build_mission(&route(), None, &MissionOptions::default()).unwrap();
+        assert_eq!((m.items[0].command, m.items[0].params[0]), (MAV_CMD_NAV_DELAY, 4.0));
+        assert_eq!(m.items[1].command, MAV_CMD_NAV_TAKEOFF);
+        assert_eq!(parse_start_at("06:05:04").unwrap(), 6 * 3600 + 5 * 60 + 4);
+        for bad in ["24:00:00", "6:60:00", "noon", "06:05", "06:05:04:03", "-1:00:00"] {
+            assert!(parse_start_at(bad).is_err(), "{bad}");
+        }
+        let px4 = MissionOptions {
+            autopilot: Autopilot::Px4,
+            sprayer: SprayerControl::Relay { instance: 0 },
+            start_at_s: Some(0),
+            ..MissionOptions::default()
+        };
+        assert!(px4.validate().is_err(), "PX4 reads no time of day");
+        let over = MissionOptions { max_items: 5, ..MissionOptions::default() };
+        assert!(matches!(over.validate(), Err(AgriError::Limit(_))));
+    }
+
+    #[test]
+    fn a_mission_over_the_budget_is_refused_by_name() {
+        let opts = MissionOptions { max_items: MIN_ITEMS, ..MissionOptions::default() };
+        let mut r = route();
+        let extra: Vec<GeoWaypoint> = (0..10)
+            .map(|i| GeoWaypoint {
+                lon: 16.002 + 1e-4 * f64::from(i),
+                lat: 48.0 + 1e-4 * f64::from(i % 2),
+                ..r.waypoints[1]
+            })
+            .collect();
+        r.waypoints.extend(extra);
+        let pg = PlanGeo { routes: vec![r], ..PlanGeo::default() };
+        let e = build_missions(&pg, &opts).unwrap_err().to_string();
+        assert!(e.contains("more than the budget of 8"), "{e}");
+    }
+}

@@ -4,11 +4,14 @@
 //! - top level: `fileType: "Plan"`, `version: 1`, `groundStation`, and the objects `mission`,
 //!   `geoFence` and `rallyPoints` (all three are required by its loader);
 //! - `mission`: `version: 2`, `firmwareType` (MAV_AUTOPILOT), `vehicleType` (MAV_TYPE),
-//!   `cruiseSpeed`, `hoverSpeed`, `globalPlanAltitudeMode` (1: relative to home),
+//!   `cruiseSpeed`, `hoverSpeed`, `globalPlanAltitudeMode` (QGroundControl's `AltMode`: 1
+//!   relative to home, 4 terrain frame),
 //!   `plannedHomePosition` `[lat, lon, alt]`, `items`;
 //! - each item a `SimpleItem`: `type`, `command`, `frame`, `params` (7 values: param1..4, lat,
 //!   lon, alt; NaN written as null, as QGroundControl does), `autoContinue`, `doJumpId`
-//!   (numbered from 1);
+//!   (numbered from 1); items with a position also `AltitudeMode` (as the mission's),
+//!   `Altitude` (param 7) and `AMSLAltAboveTerrain` (null: not computed), as QGroundControl's
+//!   `SimpleMissionItem::save` writes them;
 //! - `geoFence`: `version: 2`, `polygons` (each `{inclusion, polygon: [[lat, lon], ...],
 //!   version: 1}`, clockwise), `circles` (each `{circle: {center: [lat, lon], radius}, inclusion,
 //!   version: 1}`);
@@ -16,12 +19,8 @@
 //!
 //! Note the order of coordinates: QGroundControl writes latitude first everywhere.
 
-use super::{round_to, GeoFence, Mission, LONLAT_DECIMALS, PARAM_DECIMALS};
+use super::{round_to, GeoFence, Mission, LONLAT_DECIMALS, MAV_FRAME_MISSION, PARAM_DECIMALS};
 use serde_json::{json, Value};
-
-/// `globalPlanAltitudeMode` 1: altitudes relative to the home position (QGroundControl's
-/// `AltitudeModeRelative`), matching frame 3 of every item.
-const ALTITUDE_MODE_RELATIVE: u8 = 1;
 
 fn num(v: f64, decimals: i32) -> Value {
     if v.is_finite() {
@@ -67,14 +66,22 @@ pub fn to_qgc_value(m: &Mission, fence: &GeoFence, firmware_type: u8, vehicle_ty
                 .enumerate()
                 .map(|(k, &p)| num(p, if k == 4 || k == 5 { LONLAT_DECIMALS } else { PARAM_DECIMALS }))
                 .collect();
-            json!({
+            let mut v = json!({
                 "autoContinue": it.autocontinue,
                 "command": it.command,
                 "doJumpId": i + 1,
                 "frame": it.frame,
                 "params": params,
                 "type": "SimpleItem",
-            })
+            });
+            if it.frame != MAV_FRAME_MISSION {
+                if let Some(o) = v.as_object_mut() {
+                    o.insert("AMSLAltAboveTerrain".into(), Value::Null);
+                    o.insert("Altitude".into(), num(it.params[6], PARAM_DECIMALS));
+                    o.insert("AltitudeMode".into(), json!(m.altitude_frame.qgc_mode()));
+                }
+            }
+            v
         })
         .collect();
     json!({
@@ -84,7 +91,7 @@ pub fn to_qgc_value(m: &Mission, fence: &GeoFence, firmware_type: u8, vehicle_ty
         "mission": {
             "cruiseSpeed": round_to(m.transit_speed_mps, PARAM_DECIMALS),
             "firmwareType": firmware_type,
-            "globalPlanAltitudeMode": ALTITUDE_MODE_RELATIVE,
+            "globalPlanAltitudeMode": m.altitude_frame.qgc_mode(),
             "hoverSpeed": round_to(m.spray_speed_mps, PARAM_DECIMALS),
             "items": items,
             "plannedHomePosition": [round_to(m.home[1], LONLAT_DECIMALS), round_to(m.home[0], LONLAT_DECIMALS), 0],

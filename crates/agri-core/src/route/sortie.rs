@@ -175,6 +175,17 @@ pub struct Limits {
 }
 
 impl Limits {
+    /// The limits of `cfg` with neither a tank nor a battery limit (infinite): only the
+    /// litres per metre and the refill time.
+    pub fn unlimited(cfg: &PlanConfig) -> Limits {
+        Limits {
+            tank_l: f64::INFINITY,
+            l_per_m: cfg.width_m * cfg.rate_l_ha / 1e4,
+            flight_s: f64::INFINITY,
+            refill_s: cfg.refill_s,
+        }
+    }
+
     /// The limits of `cfg`; `None` when it sets neither a tank nor an endurance (no cut).
     pub fn from_config(cfg: &PlanConfig) -> Option<Limits> {
         if cfg.tank_l.is_none() && cfg.endurance_min.is_none() {
@@ -440,6 +451,14 @@ impl RefillSpace {
 /// takes off where the one before landed).
 pub fn cut_plan(plan: &mut Plan, field: &Field, cfg: &PlanConfig) -> Result<()> {
     let Some(limits) = Limits::from_config(cfg) else { return Ok(()) };
+    cut_plan_with(plan, field, cfg, &limits)
+}
+
+/// [`cut_plan`] with `limits` instead of those of `cfg` (the refill, speeds and turn radius
+/// still from `cfg`): the mission item budget ([`crate::mission::budget`]) cuts with a
+/// shorter flight time than the battery's.
+pub fn cut_plan_with(plan: &mut Plan, field: &Field, cfg: &PlanConfig, limits: &Limits) -> Result<()> {
+    let limits = *limits;
     let started = std::time::Instant::now();
     let space = RefillSpace::new(field, cfg)?;
     let speeds = Speeds { spray: cfg.speed_mps, transit: cfg.transit_speed_mps, accel: cfg.accel_mps2 };

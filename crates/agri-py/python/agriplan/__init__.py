@@ -75,6 +75,10 @@ def plan(
     refill: Union[typing.Sequence[float], Literal["edge"], None] = None,
     crew_speed: float = 3.0,
     max_waypoints: int = 1_000_000,
+    autopilot: Optional[Literal["ardupilot", "px4", "generic"]] = None,
+    max_items: Optional[int] = None,
+    fence_max_vertices: Optional[int] = None,
+    path_tolerance: float = 0.05,
 ) -> Plan:
     """Plans a spray mission over `field` and returns the `Plan`.
 
@@ -107,6 +111,13 @@ def plan(
     nearest where it stops and the next one takes off there. A `refill` without `tank_l` or `endurance_min` is an `InvalidOptionError`,
     as on the command line. The plan's `sorties` lists every sortie, and
     ``mission(vehicle=, sortie=)`` or ``missions()`` give each one's mission.
+
+    Mission budgets: with `autopilot` ("ardupilot", "px4" or "generic") or `max_items` the plan
+    is cut into consecutive sorties wherever a mission would have more items than the autopilot
+    stores (ArduPilot 717, PX4 500, or `max_items`), counted after dropping the waypoints within
+    `path_tolerance` m (default 0.05) of the flown line, as ``agri-cli plan --mission`` does; a
+    budget that cannot be met raises `PlanningError`. `fence_max_vertices` is the fence budget
+    (per polygon and in all).
 
     Raises `InvalidFieldError` (the field), `InvalidOptionError` (an option's value),
     `PlanningError` (nothing can be planned, or a limit is reached), `AgriError` (anything else
@@ -142,4 +153,8 @@ def plan(
         refill=refill if isinstance(refill, str) else pair(refill, "refill"),
         crew_speed=crew_speed,
         max_waypoints=max_waypoints,
+        autopilot=autopilot,
+        max_items=max_items,
+        fence_max_vertices=fence_max_vertices,
+        path_tolerance=path_tolerance,
     )

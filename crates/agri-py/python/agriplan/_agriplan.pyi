@@ -55,8 +55,13 @@ class Plan:
         pwm_off: int = 1100,
         relay: int = 0,
         end: Literal["land", "rtl"] = "land",
-        firmware: Literal["ardupilot", "px4"] = "ardupilot",
+        autopilot: Literal["ardupilot", "px4", "generic"] = "ardupilot",
+        firmware: Optional[Literal["ardupilot", "px4", "generic"]] = None,
         vehicle_type: Literal["quad", "heli", "hexa", "octo"] = "quad",
+        max_items: Optional[int] = None,
+        path_tolerance: float = 0.05,
+        altitude_frame: Literal["relative", "terrain"] = "relative",
+        start_at: Optional[str] = None,
     ) -> str: ...
     def missions(
         self,
@@ -69,8 +74,13 @@ class Plan:
         pwm_off: int = 1100,
         relay: int = 0,
         end: Literal["land", "rtl"] = "land",
-        firmware: Literal["ardupilot", "px4"] = "ardupilot",
+        autopilot: Literal["ardupilot", "px4", "generic"] = "ardupilot",
+        firmware: Optional[Literal["ardupilot", "px4", "generic"]] = None,
         vehicle_type: Literal["quad", "heli", "hexa", "octo"] = "quad",
+        max_items: Optional[int] = None,
+        path_tolerance: float = 0.05,
+        altitude_frame: Literal["relative", "terrain"] = "relative",
+        start_at: Optional[str] = None,
     ) -> list[Tuple[int, Optional[int], str]]: ...
     @overload
     def render(
@@ -163,5 +173,9 @@ def plan_geojson(
     refill: Union[Tuple[float, float], str, None] = None,
     crew_speed: float = 3.0,
     max_waypoints: int = 1000000,
+    autopilot: Optional[Literal["ardupilot", "px4", "generic"]] = None,
+    max_items: Optional[int] = None,
+    fence_max_vertices: Optional[int] = None,
+    path_tolerance: float = 0.05,
 ) -> Plan: ...
 def _plan_from_state(state: bytes) -> Plan: ...
