@@ -354,9 +354,9 @@ fn sorties_refilled_along_the_edge_take_off_where_the_last_landed() {
         let text = std::fs::read_to_string(dir.path().join(format!("m_s{k}.plan"))).unwrap();
         let mission: serde_json::Value = serde_json::from_str(&text).unwrap();
         let items = mission["mission"]["items"].as_array().unwrap();
-        // The sortie's hold (NAV_DELAY 93) first, then the take-off.
-        assert_eq!(items[0]["command"].as_u64(), Some(93), "m_s{k}.plan");
-        let (first, last) = (&items[1], &items[items.len() - 1]);
+        // The sortie's hold (NAV_DELAY 93, when it waits) first, then the take-off.
+        let j = usize::from(items[0]["command"].as_u64() == Some(93));
+        let (first, last) = (&items[j], &items[items.len() - 1]);
         assert_eq!(first["command"].as_u64(), Some(NAV_TAKEOFF), "m_s{k}.plan");
         assert_eq!(last["command"].as_u64(), Some(NAV_LAND), "m_s{k}.plan");
         if let Some(l) = landed {

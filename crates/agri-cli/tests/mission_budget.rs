@@ -78,7 +78,10 @@ fn max_items_cuts_into_missions_that_each_fit() {
     for (name, m) in &ms {
         let it = items(m);
         assert!(it.len() <= 200, "{name}: {} items", it.len());
-        assert_eq!((it[0]["command"].as_u64(), it[1]["command"].as_u64()), (Some(NAV_DELAY), Some(NAV_TAKEOFF)));
+        // A hold (NAV_DELAY, more than 0 s) or none, then the take-off.
+        let j = usize::from(it[0]["command"].as_u64() == Some(NAV_DELAY));
+        assert!(j == 0 || it[0]["params"][0].as_f64().unwrap() > 0.0, "{name}");
+        assert_eq!(it[j]["command"].as_u64(), Some(NAV_TAKEOFF), "{name}");
     }
     // The plan itself is cut into those sorties.
     let p: Value = serde_json::from_str(&std::fs::read_to_string(d.path().join("plan.geojson")).unwrap()).unwrap();
@@ -156,8 +159,14 @@ fn fleet_delays_are_each_aircrafts_first_waypoint_time() {
     let mut delays = Vec::new();
     for (v, (name, m)) in ms.iter().enumerate() {
         let d0 = &items(m)[0];
-        assert_eq!(d0["command"].as_u64(), Some(NAV_DELAY), "{name}");
         let want = first_t(v as u64);
+        if want <= 0.0 {
+            // No wait: no NAV_DELAY (ArduPilot reads 0 s as a time of day).
+            assert_eq!(d0["command"].as_u64(), Some(NAV_TAKEOFF), "{name}");
+            delays.push(want);
+            continue;
+        }
+        assert_eq!(d0["command"].as_u64(), Some(NAV_DELAY), "{name}");
         assert!((d0["params"][0].as_f64().unwrap() - want).abs() < 1e-3, "{name}: {} against {want}", d0["params"][0]);
         delays.push(want);
     }

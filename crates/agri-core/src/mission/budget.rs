@@ -217,8 +217,14 @@ mod tests {
             let mut delays = Vec::new();
             for (m, r) in ms.iter().zip(&pg.routes) {
                 let d = m.items[0];
-                assert_eq!(d.command, MAV_CMD_NAV_DELAY);
                 let t = r.waypoints[0].t_s.unwrap();
+                if start.is_none() && t <= 0.0 {
+                    // No wait: no NAV_DELAY (ArduPilot would read 0 s as a time of day).
+                    assert_eq!(d.command, crate::mission::MAV_CMD_NAV_TAKEOFF);
+                    delays.push(t);
+                    continue;
+                }
+                assert_eq!(d.command, MAV_CMD_NAV_DELAY);
                 match start {
                     None => assert!((d.params[0] - t).abs() < 1e-9 && d.params[1] == -1.0),
                     Some(s) => {

@@ -494,8 +494,8 @@ fn check_lonlat(lon: f64, lat: f64, what: &str) -> Result<()> {
 /// Builds one vehicle's mission from its route, waiting `delay` before the take-off.
 ///
 /// The route is first [`simplify::simplify_route`]d with `opts.path_tolerance_m`. Items:
-/// `NAV_DELAY` (when `delay` is given: [`Delay::Seconds`] in param 1, or [`Delay::Until`] a UTC
-/// time of day); `NAV_TAKEOFF` at home to the altitude; `DO_CHANGE_SPEED` to the first leg's
+/// `NAV_DELAY` (when `delay` is given: [`Delay::Seconds`] in param 1 when more than 0, or
+/// [`Delay::Until`] a UTC time of day); `NAV_TAKEOFF` at home to the altitude; `DO_CHANGE_SPEED` to the first leg's
 /// speed; then for every waypoint a `NAV_WAYPOINT`, followed (the autopilot runs DO items when
 /// it leaves the waypoint) by the sprayer off where a spray leg ends, a speed change where the
 /// next leg's speed differs, and the sprayer on where a spray leg starts; finally `NAV_LAND` at
@@ -548,7 +548,10 @@ pub fn build_mission_with_delay(
     };
     let mut items = Vec::with_capacity(wps.len() + 8);
     match delay {
-        Some(Delay::Seconds(s)) => items.push(MissionItem::nav_delay(s.max(0.0), None)),
+        // ArduPilot reads a NAV_DELAY of 0 s (or less) as a time of day (`do_nav_delay`:
+        // `seconds > 0` is relative), here "−1:−1:−1": no wait is written as no item.
+        Some(Delay::Seconds(s)) if s > 0.0 => items.push(MissionItem::nav_delay(s, None)),
+        Some(Delay::Seconds(_)) => {}
         Some(Delay::Until(t)) => items.push(MissionItem::nav_delay(-1.0, Some(t))),
         None => {}
     }

@@ -187,9 +187,9 @@ fn geojson_and_missions_per_sortie() {
         let missions = build_missions(pg, &MissionOptions::default()).unwrap();
         assert_eq!(missions.len(), n);
         for m in &missions {
-            // The hold (NAV_DELAY) first, then the take-off.
-            assert_eq!(m.items[0].command, crate::mission::MAV_CMD_NAV_DELAY);
-            let (first, last) = (&m.items[1], m.items.last().unwrap());
+            // The hold (NAV_DELAY, when there is one) first, then the take-off.
+            let k = usize::from(m.items[0].command == crate::mission::MAV_CMD_NAV_DELAY);
+            let (first, last) = (&m.items[k], m.items.last().unwrap());
             assert_eq!((first.command, last.command), (MAV_CMD_NAV_TAKEOFF, MAV_CMD_NAV_LAND));
             // Take-off and landing at the refill point (the mission start here).
             assert!((first.params[4] - last.params[4]).abs() < 1e-9 && (first.params[5] - last.params[5]).abs() < 1e-9);
