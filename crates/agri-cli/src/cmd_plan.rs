@@ -3,6 +3,8 @@
 use crate::common::{parse_pair, read_field_from, write_atomic};
 use crate::plan_opts::PlanOpts;
 use agri_core::io::plan_geojson::plan_to_geojson;
+use agri_core::mission::budget::plan_within_items;
+use agri_core::mission::read::plan_geo_from_plan;
 use agri_core::plan;
 use anyhow::Result;
 use clap::Args;
@@ -53,7 +55,7 @@ pub fn run(a: PlanArgs) -> Result<ExitCode> {
     // Every option is checked before the field is read: a bad option is refused at once.
     a.opts.base_config()?;
     if a.mission.is_some() {
-        a.mission_opts.to_options(a.opts.speed, a.opts.transit_speed)?;
+        a.mission_opts.to_options(a.opts.speed, a.opts.transit_speed, a.opts.refill_s)?;
     }
     let (input, notes) = read_field_from(&a.field, a.origin, a.partfield.as_deref())
         .map_err(|e| e.context(format!("{}", a.field.display())))?;
@@ -61,7 +63,14 @@ pub fn run(a: PlanArgs) -> Result<ExitCode> {
         eprintln!("note: {n}");
     }
     let cfg = a.opts.config(&input.frame)?;
-    let mut p = plan(&input.field, &cfg)?;
+    let mopts = a.mission_opts.to_options(a.opts.speed, a.opts.transit_speed, a.opts.refill_s)?;
+    let mut p = if a.mission.is_some() || a.mission_opts.budget.explicit() {
+        // Missions within the autopilot's item budget: cut into more sorties where needed.
+        let to_geo = |p: &agri_core::Plan| plan_geo_from_plan(p, &input.frame, a.origin.or(Some([0.0, 0.0])));
+        plan_within_items(&input.field, &cfg, &mopts, &to_geo)?
+    } else {
+        plan(&input.field, &cfg)?
+    };
     for w in &input.warnings {
         eprintln!("agri-cli: warning: {}: {w}", a.field.display());
     }
@@ -81,6 +90,7 @@ pub fn run(a: PlanArgs) -> Result<ExitCode> {
             a.opts.speed,
             a.opts.transit_speed,
             a.opts.clearance,
+            a.opts.refill_s,
         )?;
     }
     if let Some(r) = &a.render {

@@ -23,10 +23,17 @@ use crate::path::Plan;
 pub fn plan(field: &Field, cfg: &PlanConfig) -> Result<Plan> {
     let (mut p, parts) = path_and_parts(field, cfg)?;
     crate::route::sortie::cut_plan(&mut p, &parts, cfg)?;
-    crate::route::fleet::after_sorties(&mut p, cfg);
-    crate::summary::fill(&mut p, field, cfg)?;
-    crate::route::fleet::fill_areas(&mut p)?;
+    finish(&mut p, field, cfg)?;
     Ok(p)
+}
+
+/// The stages after the sortie cut: the fleet's holds, the summary from the checker, each
+/// aircraft's sprayed area. The mission item budget ([`crate::mission::budget`]) cuts again and
+/// finishes with the same stages.
+pub(crate) fn finish(p: &mut Plan, field: &Field, cfg: &PlanConfig) -> Result<()> {
+    crate::route::fleet::after_sorties(p, cfg);
+    crate::summary::fill(p, field, cfg)?;
+    crate::route::fleet::fill_areas(p)
 }
 
 /// Plans `field` without the sortie cut and without running the checker (the summary's
@@ -40,7 +47,7 @@ pub fn plan_path(field: &Field, cfg: &PlanConfig) -> Result<Plan> {
 }
 
 /// The checks, the parts, the single aircraft's path and the fleet's share of it.
-fn path_and_parts(field: &Field, cfg: &PlanConfig) -> Result<(Plan, Vec<crate::region::Part>)> {
+pub(crate) fn path_and_parts(field: &Field, cfg: &PlanConfig) -> Result<(Plan, Vec<crate::region::Part>)> {
     cfg.validate()?;
     check_size(field, cfg)?;
     crate::field::validate_field(field)?;
