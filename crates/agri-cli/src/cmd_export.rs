@@ -291,7 +291,7 @@ pub fn plan_fence(
     width_m: f64,
     clearance_m: f64,
 ) -> Result<GeoFence> {
-    let opts = FenceOptions { margin_m: args.fence_margin, clearance_m, width_m, ..FenceOptions::default() };
+    let opts = FenceOptions { margin_m: args.fence_margin, clearance_m, width_m, limits: args.budget.fence_budget() };
     let PlanFence { fence, field_vertices, warnings } =
         geofence_for_plan(&input.field, &input.frame, origin, pg, &opts)?;
     for w in &warnings {

@@ -5,7 +5,8 @@
 use crate::common::parse_pair;
 use agri_core::config::{Algorithm, DirectionCost, Homes, PlanConfig, Refill};
 use agri_core::field::LocalFrame;
-use agri_core::mission::{Autopilot, FenceBudget};
+use agri_core::mission::fence::FenceLimits;
+use agri_core::mission::Autopilot;
 use agri_core::AgriError;
 use clap::{Args, ValueEnum};
 use geo::Coord;
@@ -235,14 +236,12 @@ impl BudgetArgs {
         self.max_items.unwrap_or_else(|| self.autopilot().max_items())
     }
 
-    /// Fence vertices per polygon and in all: `--fence-max-vertices` for both, else the
-    /// autopilot's. (The geofence writer, issue 18's fence half, takes it.)
-    #[allow(dead_code)]
-    pub fn fence_budget(&self) -> FenceBudget {
-        let own = self.autopilot().fence_budget();
+    /// Fence vertices per polygon and fence points in all: `--fence-max-vertices` for both,
+    /// else the autopilot's.
+    pub fn fence_budget(&self) -> FenceLimits {
         match self.fence_max_vertices {
-            Some(n) => FenceBudget { per_polygon: n, total: n },
-            None => own,
+            Some(n) => FenceLimits { per_polygon: n, total: n },
+            None => self.autopilot().fence_budget(),
         }
     }
 

@@ -23,6 +23,7 @@
 //!   (`mavlink_mission.h`: "fence & safe points use the first item for the stats").
 //! * **Generic**: only the protocol's limit, `MISSION_COUNT.count` being a `uint16_t`.
 
+use super::fence::FenceLimits;
 use super::SprayerControl;
 use crate::error::{AgriError, Result};
 use std::fmt;
@@ -46,16 +47,6 @@ pub const PX4_SD_MAX_ITEMS: usize = 2000;
 /// The MAVLink mission protocol's limit: `MISSION_COUNT.count` is a `uint16_t`.
 pub const MAVLINK_MAX_ITEMS: usize = u16::MAX as usize;
 
-/// ArduPilot's bytes of fence storage on a 16 kB Copter board: the fence areas 48 + 256 + 256.
-pub const ARDUPILOT_FENCE_BYTES: usize = 560;
-/// ArduPilot's fence vertices in all: (560 − 4 magic − 1 end marker − 2 × 13 polygon headers)
-/// / 8 bytes = 66, which leaves room for the headers of 13 polygons.
-pub const ARDUPILOT_FENCE_TOTAL: usize = 66;
-/// ArduPilot's vertices per polygon: the count is stored in one byte.
-pub const ARDUPILOT_FENCE_PER_POLYGON: usize = u8::MAX as usize;
-/// PX4's fence vertices: 64 dataman items, the first holding the statistics.
-pub const PX4_FENCE_TOTAL: usize = 63;
-
 /// The firmware a mission is written for.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
 pub enum Autopilot {
@@ -66,15 +57,6 @@ pub enum Autopilot {
     Px4,
     /// Any other MAVLink autopilot: the protocol's limits only.
     Generic,
-}
-
-/// How many fence vertices the autopilot stores.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct FenceBudget {
-    /// Most vertices of one polygon.
-    pub per_polygon: usize,
-    /// Most vertices of all polygons together.
-    pub total: usize,
 }
 
 impl Autopilot {
@@ -108,14 +90,13 @@ impl Autopilot {
         }
     }
 
-    /// Fence vertices per polygon and in all.
-    pub fn fence_budget(self) -> FenceBudget {
+    /// Fence vertices per polygon and fence points in all ([`FenceLimits`]: the fence storage
+    /// rules are in `mission::fence`, beside the writer that keeps to them).
+    pub fn fence_budget(self) -> FenceLimits {
         match self {
-            Autopilot::ArduPilot => {
-                FenceBudget { per_polygon: ARDUPILOT_FENCE_PER_POLYGON, total: ARDUPILOT_FENCE_TOTAL }
-            }
-            Autopilot::Px4 => FenceBudget { per_polygon: PX4_FENCE_TOTAL, total: PX4_FENCE_TOTAL },
-            Autopilot::Generic => FenceBudget { per_polygon: MAVLINK_MAX_ITEMS, total: MAVLINK_MAX_ITEMS },
+            Autopilot::ArduPilot => FenceLimits::ARDUPILOT,
+            Autopilot::Px4 => FenceLimits::PX4,
+            Autopilot::Generic => FenceLimits { per_polygon: MAVLINK_MAX_ITEMS, total: MAVLINK_MAX_ITEMS },
         }
     }
 
@@ -236,11 +217,10 @@ mod tests {
         assert_eq!(Autopilot::Generic.max_items(), 65_535);
         let f = Autopilot::ArduPilot.fence_budget();
         assert_eq!(f.per_polygon, 255);
-        // The vertices and 13 polygon headers fit the 560 bytes with the magic and end marker.
-        assert!(4 + 13 * 2 + 8 * f.total + 1 <= ARDUPILOT_FENCE_BYTES);
-        assert!(4 + 13 * 2 + 8 * (f.total + 1) + 1 > ARDUPILOT_FENCE_BYTES);
+        // 5 bytes of header and end, 8 a fence point, within the Copter's 560 bytes.
+        assert!(5 + 8 * f.total <= 560 && 5 + 8 * (f.total + 1) > 560);
         let p = Autopilot::Px4.fence_budget();
-        assert!(p.per_polygon <= p.total && p.total < 64);
+        assert!(p.per_polygon <= p.total && p.total <= 64);
     }
 
     #[test]

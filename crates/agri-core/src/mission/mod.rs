@@ -24,7 +24,7 @@ pub mod read;
 pub mod simplify;
 pub mod wpl;
 
-pub use autopilot::{Airframe, Autopilot, FenceBudget, MAV_AUTOPILOT_ARDUPILOTMEGA, MAV_AUTOPILOT_PX4};
+pub use autopilot::{Airframe, Autopilot, MAV_AUTOPILOT_ARDUPILOTMEGA, MAV_AUTOPILOT_PX4};
 
 use crate::error::{AgriError, Result};
 use crate::path::SegmentKind;
