@@ -7,6 +7,9 @@ pub use crate::swath::direction::DirectionCost;
 use geo::Coord;
 use std::str::FromStr;
 
+mod options;
+pub use options::*;
+
 /// Which planner.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum Algorithm {
@@ -246,7 +249,7 @@ pub const MAX_HEADLAND: u32 = 100;
 
 impl Default for PlanConfig {
     fn default() -> Self {
-        PlanConfig::new(5.0)
+        PlanConfig::new(DEFAULT_WIDTH_M)
     }
 }
 
@@ -256,23 +259,23 @@ impl PlanConfig {
         PlanConfig {
             algorithm: Algorithm::Boustrophedon,
             width_m,
-            speed_mps: 5.0,
-            transit_speed_mps: 8.0,
-            accel_mps2: 2.0,
-            turn_radius_m: 0.0,
-            clearance_m: 1.0,
+            speed_mps: DEFAULT_SPEED_MPS,
+            transit_speed_mps: DEFAULT_TRANSIT_SPEED_MPS,
+            accel_mps2: DEFAULT_ACCEL_MPS2,
+            turn_radius_m: DEFAULT_TURN_RADIUS_M,
+            clearance_m: DEFAULT_CLEARANCE_M,
             angle_deg: None,
             direction_cost: DirectionCost::Time,
-            headland: 1,
-            div: 2,
+            headland: DEFAULT_HEADLAND,
+            div: DEFAULT_DIV,
             homes: Homes::None,
-            vehicles: 1,
+            vehicles: DEFAULT_VEHICLES,
             separation_m: DEFAULT_SEPARATION_M,
             tank_l: None,
-            rate_l_ha: 20.0,
+            rate_l_ha: DEFAULT_RATE_L_HA,
             endurance_min: None,
-            reserve: 0.2,
-            refill_s: 120.0,
+            reserve: DEFAULT_RESERVE,
+            refill_s: DEFAULT_REFILL_S,
             refill: Refill::Start,
             limits: SizeLimits::default(),
         }
