@@ -3,122 +3,121 @@
 //! defaults and build the same `PlanConfig` from them.
 
 use crate::common::parse_pair;
-use agri_core::config::{Algorithm, DirectionCost, Homes, PlanConfig, Refill};
+use agri_core::config::{self as spec, Algorithm, DirectionCost, Homes, PlanConfig, Refill};
 use agri_core::field::LocalFrame;
 use agri_core::AgriError;
-use clap::{Args, ValueEnum};
+use clap::builder::{PossibleValuesParser, TypedValueParser};
+use clap::Args;
 use geo::Coord;
 
-/// Planner choice on the command line.
-#[derive(Debug, Clone, Copy, ValueEnum)]
-pub enum AlgoArg {
-    /// Modified boustrophedon over an exact cell decomposition.
-    Boustrophedon,
-    /// The paper's grid point-based planner with discriminant filtering.
-    Grid,
-}
-
-/// Direction cost on the command line.
-#[derive(Debug, Clone, Copy, ValueEnum)]
-pub enum CostArg {
-    /// Estimated mission time (spray and turns).
-    Time,
-    /// The paper's eq. (21): Σ over cells of the extents along and across the direction.
-    Eq21,
-}
+// Every flag's name, default and help come from the core's table (`agri_core::config::
+// PLAN_OPTIONS`); the test below walks the clap arguments and checks them against it.
 
 /// Planner, vehicle, fleet, sortie and limit options.
 #[derive(Args, Debug, Clone)]
 pub struct PlanOpts {
     /// Planner.
-    #[arg(long, value_enum, default_value = "boustrophedon")]
-    pub algo: AlgoArg,
+    #[arg(long = spec::ALGO.name, help = spec::ALGO.help, default_value = Algorithm::default().as_str(),
+        value_parser = PossibleValuesParser::new(spec::ALGO.choices).try_map(|s| s.parse::<Algorithm>()))]
+    pub algo: Algorithm,
     /// Spray width R, metres.
-    #[arg(long, default_value_t = 5.0, allow_negative_numbers = true)]
+    #[arg(long = spec::WIDTH.name, help = spec::WIDTH.help, default_value_t = spec::DEFAULT_WIDTH_M,
+        allow_negative_numbers = true)]
     pub width: f64,
     /// Spray speed, m/s.
-    #[arg(long, default_value_t = 5.0, allow_negative_numbers = true)]
+    #[arg(long = spec::SPEED.name, help = spec::SPEED.help, default_value_t = spec::DEFAULT_SPEED_MPS,
+        allow_negative_numbers = true)]
     pub speed: f64,
     /// Transit speed (nozzles off), m/s.
-    #[arg(long, default_value_t = 8.0, allow_negative_numbers = true)]
+    #[arg(long = spec::TRANSIT_SPEED.name, help = spec::TRANSIT_SPEED.help,
+        default_value_t = spec::DEFAULT_TRANSIT_SPEED_MPS, allow_negative_numbers = true)]
     pub transit_speed: f64,
-    /// Acceleration and braking, m/s²: the time model's speeding up, slowing down and cornering.
-    #[arg(long, default_value_t = 2.0, allow_negative_numbers = true)]
+    /// Acceleration and braking, m/s².
+    #[arg(long = spec::ACCEL.name, help = spec::ACCEL.help, default_value_t = spec::DEFAULT_ACCEL_MPS2,
+        allow_negative_numbers = true)]
     pub accel: f64,
-    /// Turn radius, m (0: stop and turn on the spot).
-    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+    /// Turn radius, m.
+    #[arg(long = spec::TURN_RADIUS.name, help = spec::TURN_RADIUS.help, default_value_t = spec::DEFAULT_TURN_RADIUS_M,
+        allow_negative_numbers = true)]
     pub turn_radius: f64,
     /// Distance kept from obstacles, m.
-    #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
+    #[arg(long = spec::CLEARANCE.name, help = spec::CLEARANCE.help, default_value_t = spec::DEFAULT_CLEARANCE_M,
+        allow_negative_numbers = true)]
     pub clearance: f64,
-    /// Fixed driving direction, degrees clockwise from north (default: searched).
-    #[arg(long, allow_negative_numbers = true)]
+    /// Fixed driving direction, degrees clockwise from north.
+    #[arg(long = spec::ANGLE.name, help = spec::ANGLE.help, allow_negative_numbers = true)]
     pub angle: Option<f64>,
     /// Cost that chooses the driving direction.
-    #[arg(long, value_enum, default_value = "time")]
-    pub direction_cost: CostArg,
-    /// Grid planner accuracy: grid points are R/Div apart (a larger Div is finer and slower).
-    #[arg(long, default_value_t = 2)]
+    #[arg(long = spec::DIRECTION_COST.name, help = spec::DIRECTION_COST.help,
+        default_value = DirectionCost::default().as_str(),
+        value_parser = PossibleValuesParser::new(spec::DIRECTION_COST.choices).try_map(|s| s.parse::<DirectionCost>()))]
+    pub direction_cost: DirectionCost,
+    /// Grid planner accuracy Div.
+    #[arg(long = spec::DIV.name, help = spec::DIV.help, default_value_t = spec::DEFAULT_DIV)]
     pub div: u32,
-    /// Headland passes flown first around the rim.
-    #[arg(long, default_value_t = 1)]
+    /// Headland passes.
+    #[arg(long = spec::HEADLAND.name, help = spec::HEADLAND.help, default_value_t = spec::DEFAULT_HEADLAND)]
     pub headland: u32,
-    /// Take-off and landing point, lon,lat (x,y for a local field): once for a home every aircraft
-    /// shares, or once per aircraft (as many times as --vehicles).
-    #[arg(long, value_parser = parse_pair, allow_hyphen_values = true)]
+    /// Take-off and landing points: once for a home every aircraft shares, or once per aircraft.
+    #[arg(long = spec::HOME.name, help = spec::HOME.help, long_help = HOME_LONG_HELP, value_parser = parse_pair,
+        allow_hyphen_values = true)]
     pub home: Vec<[f64; 2]>,
-    /// Number of aircraft sharing the field (each flies its own band; take-offs are staggered so
-    /// that they keep --separation).
-    #[arg(long, default_value_t = 1)]
+    /// Number of aircraft.
+    #[arg(long = spec::VEHICLES.name, help = spec::VEHICLES.help, default_value_t = spec::DEFAULT_VEHICLES)]
     pub vehicles: u32,
-    /// Smallest distance kept between two aircraft at every instant, m (0: not kept).
-    #[arg(long, default_value_t = agri_core::config::DEFAULT_SEPARATION_M)]
+    /// Smallest distance kept between two aircraft, m.
+    #[arg(long = spec::SEPARATION.name, help = spec::SEPARATION.help, default_value_t = spec::DEFAULT_SEPARATION_M)]
     pub separation: f64,
-    /// Tank capacity, litres: cut the mission into sorties that each fit the tank.
-    #[arg(long)]
+    /// Tank capacity, litres.
+    #[arg(long = spec::TANK_L.name, help = spec::TANK_L.help)]
     pub tank_l: Option<f64>,
-    /// Application rate, litres per hectare (with --tank-l).
-    #[arg(long, default_value_t = 20.0)]
+    /// Application rate, litres per hectare.
+    #[arg(long = spec::RATE_L_HA.name, help = spec::RATE_L_HA.help, default_value_t = spec::DEFAULT_RATE_L_HA)]
     pub rate_l_ha: f64,
-    /// Flight time per battery, minutes: cut the mission into sorties that each fit it.
-    #[arg(long)]
+    /// Flight time per battery, minutes.
+    #[arg(long = spec::ENDURANCE_MIN.name, help = spec::ENDURANCE_MIN.help)]
     pub endurance_min: Option<f64>,
-    /// Share of the endurance kept in the battery at landing, 0 to 1.
-    #[arg(long, default_value_t = 0.2)]
+    /// Share of the endurance kept in the battery at landing.
+    #[arg(long = spec::RESERVE.name, help = spec::RESERVE.help, default_value_t = spec::DEFAULT_RESERVE)]
     pub reserve: f64,
-    /// Time on the ground between two sorties (refill and battery swap), s.
-    #[arg(long, default_value_t = 120.0)]
+    /// Time on the ground between two sorties, s.
+    #[arg(long = spec::REFILL_S.name, help = spec::REFILL_S.help, default_value_t = spec::DEFAULT_REFILL_S)]
     pub refill_s: f64,
-    /// Where sorties refill: a point lon,lat (x,y for a local field) where every sortie takes
-    /// off and lands, or `edge`: anywhere on the field's edge, a ground crew driving along it
-    /// behind the aircraft (each sortie lands at the edge point nearest where it stops and takes
-    /// off again from there). Default: --home, else the mission start.
-    #[arg(long, value_parser = parse_refill, allow_hyphen_values = true)]
+    /// Where sorties refill: a point, or `edge`.
+    #[arg(long = spec::REFILL.name, help = spec::REFILL.help, long_help = REFILL_LONG_HELP, value_parser = parse_refill,
+        allow_hyphen_values = true)]
     pub refill: Option<RefillArg>,
-    /// Speed of the ground crew along the field's edge with `--refill edge`, m/s: an aircraft
-    /// that lands before its crew arrives waits on the ground.
-    #[arg(long, default_value_t = agri_core::config::DEFAULT_CREW_SPEED_MPS)]
+    /// Speed of the ground crew along the field's edge, m/s.
+    #[arg(long = spec::CREW_SPEED.name, help = spec::CREW_SPEED.help, default_value_t = spec::DEFAULT_CREW_SPEED_MPS)]
     pub crew_speed: f64,
     /// Most field vertices accepted.
-    #[arg(long, default_value_t = agri_core::config::DEFAULT_MAX_VERTICES)]
+    #[arg(long = spec::MAX_VERTICES.name, help = spec::MAX_VERTICES.help, default_value_t = spec::DEFAULT_MAX_VERTICES)]
     pub max_vertices: usize,
     /// Most swath rows accepted.
-    #[arg(long, default_value_t = agri_core::config::DEFAULT_MAX_ROWS)]
+    #[arg(long = spec::MAX_ROWS.name, help = spec::MAX_ROWS.help, default_value_t = spec::DEFAULT_MAX_ROWS)]
     pub max_rows: usize,
     /// Most waypoints accepted.
-    #[arg(long, default_value_t = agri_core::config::DEFAULT_MAX_WAYPOINTS)]
+    #[arg(long = spec::MAX_WAYPOINTS.name, help = spec::MAX_WAYPOINTS.help,
+        default_value_t = spec::DEFAULT_MAX_WAYPOINTS)]
     pub max_waypoints: usize,
 }
+
+/// `--help` of `--home`: the table's line, and how the CLI takes several homes.
+const HOME_LONG_HELP: &str = "Take-off and landing point, lon,lat (x,y for a local field): once for a home every \
+    aircraft shares, or once per aircraft (as many times as --vehicles).";
+
+/// `--help` of `--refill`: the table's line in full.
+const REFILL_LONG_HELP: &str = "Where sorties refill: a point lon,lat (x,y for a local field) where every sortie \
+    takes off and lands, or `edge`: anywhere on the field's edge, a ground crew driving along it behind the aircraft \
+    (each sortie lands at the edge point nearest where it stops and takes off again from there). Default: --home, \
+    else the mission start.";
 
 impl PlanOpts {
     /// The configuration without the points (homes, refill point), which need a field's frame:
     /// checked, so that a bad option is refused before any field is read.
     pub fn base_config(&self) -> Result<PlanConfig, AgriError> {
         let mut cfg = PlanConfig::new(self.width);
-        cfg.algorithm = match self.algo {
-            AlgoArg::Boustrophedon => Algorithm::Boustrophedon,
-            AlgoArg::Grid => Algorithm::Grid,
-        };
+        cfg.algorithm = self.algo;
         cfg.div = self.div;
         cfg.speed_mps = self.speed;
         cfg.transit_speed_mps = self.transit_speed;
@@ -126,10 +125,7 @@ impl PlanOpts {
         cfg.turn_radius_m = self.turn_radius;
         cfg.clearance_m = self.clearance;
         cfg.angle_deg = self.angle;
-        cfg.direction_cost = match self.direction_cost {
-            CostArg::Time => DirectionCost::Time,
-            CostArg::Eq21 => DirectionCost::Eq21,
-        };
+        cfg.direction_cost = self.direction_cost;
         cfg.headland = self.headland;
         cfg.limits.max_vertices = self.max_vertices;
         cfg.limits.max_rows = self.max_rows;
@@ -185,4 +181,74 @@ pub fn parse_refill(s: &str) -> std::result::Result<RefillArg, String> {
         return Ok(RefillArg::Edge);
     }
     parse_pair(s).map(RefillArg::Point).map_err(|e| format!("{e}, or edge"))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use agri_core::config::{OptionValue, PLAN_OPTIONS};
+    use clap::{Args, Command, FromArgMatches};
+
+    fn command() -> Command {
+        PlanOpts::augment_args(Command::new("plan"))
+    }
+
+    /// Every clap argument of `PlanOpts` is an option of the core's table, with its name, default,
+    /// choices and help; every option the table gives the CLI is an argument.
+    #[test]
+    fn plan_opts_match_the_cores_table() {
+        let cmd = command();
+        for arg in cmd.get_arguments() {
+            let long =
+                arg.get_long().unwrap_or_else(|| panic!("plan_opts.rs: argument {} has no --long", arg.get_id()));
+            let spec = agri_core::config::option_spec(long)
+                .unwrap_or_else(|| panic!("plan_opts.rs: --{long} has no entry in agri_core::config::PLAN_OPTIONS"));
+            assert!(spec.cli, "plan_opts.rs: --{long} is in the CLI, PLAN_OPTIONS says the CLI has no such flag");
+            let defaults: Vec<String> =
+                arg.get_default_values().iter().map(|v| v.to_string_lossy().into_owned()).collect();
+            let ok = match (spec.default, defaults.as_slice()) {
+                (OptionValue::Unset, []) => true,
+                (OptionValue::Float(f), [d]) => d.parse::<f64>() == Ok(f),
+                (OptionValue::Int(i), [d]) => d.parse::<u64>() == Ok(i),
+                (OptionValue::Word(w), [d]) => d == w,
+                _ => false,
+            };
+            assert!(ok, "plan_opts.rs: --{long} defaults to {defaults:?}, PLAN_OPTIONS says {:?}", spec.default);
+            let help = arg.get_help().map(|h| h.to_string());
+            assert_eq!(help.as_deref(), Some(spec.help), "plan_opts.rs: --{long}'s help is not PLAN_OPTIONS'");
+            let choices: Vec<String> = arg.get_possible_values().iter().map(|p| p.get_name().to_string()).collect();
+            assert_eq!(choices, spec.choices, "plan_opts.rs: --{long}'s choices are not PLAN_OPTIONS'");
+        }
+        for spec in PLAN_OPTIONS.iter().filter(|o| o.cli) {
+            assert!(
+                cmd.get_arguments().any(|a| a.get_long() == Some(spec.name)),
+                "plan_opts.rs: PLAN_OPTIONS has --{}, PlanOpts has no such flag",
+                spec.name
+            );
+        }
+    }
+
+    fn parse(args: &[&str]) -> Result<PlanOpts, clap::Error> {
+        let m = command().try_get_matches_from(std::iter::once("plan").chain(args.iter().copied()))?;
+        PlanOpts::from_arg_matches(&m)
+    }
+
+    /// No flag gives the core's default configuration.
+    #[test]
+    fn no_flags_give_the_default_config() {
+        assert_eq!(parse(&[]).unwrap().base_config().unwrap(), PlanConfig::default());
+    }
+
+    /// The enums parse with the core's `FromStr`; a word it does not know is clap's usage error
+    /// (exit 2) listing the choices.
+    #[test]
+    fn enums_parse_with_the_cores_names() {
+        let o = parse(&["--algo", "grid", "--direction-cost", "eq21"]).unwrap();
+        assert_eq!((o.algo, o.direction_cost), (Algorithm::Grid, DirectionCost::Eq21));
+        let e = parse(&["--algo", "spiral"]).unwrap_err();
+        assert_eq!(e.exit_code(), 2);
+        let text = e.to_string();
+        assert!(text.contains("boustrophedon") && text.contains("grid"), "{text}");
+        assert!(parse(&["--direction-cost", "Time"]).is_err());
+    }
 }
