@@ -19,16 +19,11 @@ use crate::options::{plan_config, precheck, PlanArgs, RefillArg};
 use crate::plan_obj::{parse_input, PyPlan};
 use crate::state::Settings;
 use pyo3::prelude::*;
+use pyo3::types::PyDict;
 
-// The default `separation` above is written out (a path there would show as `...` in the
-// signature Python sees); it must be the core's.
-const _: () = assert!(agri_core::config::DEFAULT_SEPARATION_M == 10.0);
-// The limits' defaults are written out in the signature below (and in the stubs) for the same
-// reason: they must stay the core's.
-const _: () =
-    assert!(agri_core::config::DEFAULT_MAX_VERTICES == 200_000 && agri_core::config::DEFAULT_MAX_ROWS == 50_000);
-// So are the sortie options' defaults (rate_l_ha = 20, reserve = 0.2, refill_s = 120): checked
-// against `PlanConfig::new` by the test below.
+// The defaults in the signature below are written out (a path there would show as `...` in the
+// signature Python sees); tests/test_options.py checks them, `agriplan.plan`'s and the stubs'
+// against the core's table, which `_plan_options` exposes.
 
 /// Plans the field in GeoJSON `text` (as `agri-cli plan` reads a file) and returns the `Plan`.
 /// The options are the CLI's, with the CLI's defaults. The GIL is released while the field is
@@ -116,20 +111,32 @@ fn plan_geojson(
     .map_err(to_py)
 }
 
-#[cfg(test)]
-mod tests {
-    /// The defaults written out in `plan_geojson`'s signature are the core's.
-    #[test]
-    fn sortie_defaults_are_the_cores() {
-        let c = agri_core::PlanConfig::new(5.0);
-        assert_eq!(
-            (c.tank_l, c.rate_l_ha, c.endurance_min, c.reserve, c.refill_s, c.refill),
-            (None, 20.0, None, 0.2, 120.0, agri_core::Refill::Start)
-        );
-        assert_eq!(agri_core::config::DEFAULT_CREW_SPEED_MPS, 3.0);
-        let l = c.limits;
-        assert_eq!((l.max_vertices, l.max_rows, l.max_waypoints), (200_000, 50_000, 1_000_000));
-    }
+/// The core's table of plan options (`agri_core::config::PLAN_OPTIONS`), one dict per option:
+/// `name` (the CLI's spelling), `cli` (whether the CLI has the flag), `python` (the keyword, or
+/// None), `default` (None, an int, a float or a str), `range`, `choices` and `help`. The
+/// signatures of `plan_geojson` and `agriplan.plan` and the stubs are tested against it.
+#[pyfunction]
+fn _plan_options(py: Python<'_>) -> PyResult<Vec<Bound<'_, PyDict>>> {
+    use agri_core::config::{OptionValue, PLAN_OPTIONS};
+    PLAN_OPTIONS
+        .iter()
+        .map(|o| {
+            let d = PyDict::new(py);
+            d.set_item("name", o.name)?;
+            d.set_item("cli", o.cli)?;
+            d.set_item("python", o.python)?;
+            match o.default {
+                OptionValue::Unset | OptionValue::Other => d.set_item("default", py.None())?,
+                OptionValue::Int(i) => d.set_item("default", i)?,
+                OptionValue::Float(f) => d.set_item("default", f)?,
+                OptionValue::Word(w) => d.set_item("default", w)?,
+            }
+            d.set_item("range", o.range)?;
+            d.set_item("choices", o.choices.to_vec())?;
+            d.set_item("help", o.help)?;
+            Ok(d)
+        })
+        .collect()
 }
 
 /// The module.
@@ -139,6 +146,7 @@ fn _agriplan(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyPlan>()?;
     m.add_function(wrap_pyfunction!(plan_geojson, m)?)?;
     m.add_function(wrap_pyfunction!(plan_obj::_plan_from_state, m)?)?;
+    m.add_function(wrap_pyfunction!(_plan_options, m)?)?;
     errors::register(m)?;
     Ok(())
 }

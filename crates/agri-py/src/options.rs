@@ -84,13 +84,9 @@ fn int_in<T: TryFrom<i64>>(name: &str, v: i64, lo: i64, hi: i64) -> Result<T, Ag
     T::try_from(v).map_err(|_| AgriError::option(name, format!("{v} is out of range")))
 }
 
-/// Parses `algo`.
+/// Parses `algo` with the core's names.
 pub fn algorithm(s: &str) -> Result<Algorithm, AgriError> {
-    match s {
-        "boustrophedon" => Ok(Algorithm::Boustrophedon),
-        "grid" => Ok(Algorithm::Grid),
-        _ => Err(AgriError::option("algo", format!("must be \"boustrophedon\" or \"grid\", got {s:?}"))),
-    }
+    s.parse()
 }
 
 /// Checks what can be checked before the field is read (so no planning starts on a bad option).
@@ -105,12 +101,9 @@ pub fn precheck(a: &PlanArgs) -> Result<(), AgriError> {
     Ok(())
 }
 
+/// Parses `direction_cost` with the core's names.
 fn direction_cost(s: &str) -> Result<DirectionCost, AgriError> {
-    match s {
-        "time" => Ok(DirectionCost::Time),
-        "eq21" => Ok(DirectionCost::Eq21),
-        _ => Err(AgriError::option("direction-cost", format!("must be \"time\" or \"eq21\", got {s:?}"))),
-    }
+    s.parse()
 }
 
 /// The number of aircraft, 1 to [`agri_core::config::MAX_VEHICLES`].

@@ -10,6 +10,7 @@ __all__ = [
     "Plan",
     "plan_geojson",
     "_plan_from_state",
+    "_plan_options",
     "AgriError",
     "InvalidFieldError",
     "InvalidOptionError",
@@ -165,3 +166,4 @@ def plan_geojson(
     max_waypoints: int = 1000000,
 ) -> Plan: ...
 def _plan_from_state(state: bytes) -> Plan: ...
+def _plan_options() -> list[dict[str, Any]]: ...
