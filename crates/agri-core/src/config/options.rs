@@ -5,9 +5,11 @@
 //! and its tests check the signatures and stubs against it. The core's test below checks the
 //! table against [`PlanConfig::default`] and fails when a field of [`PlanConfig`] has no entry.
 
+#[cfg(test)]
+use super::{Algorithm, DirectionCost};
 use super::{
-    Algorithm, DirectionCost, Homes, PlanConfig, Refill, SizeLimits, DEFAULT_CREW_SPEED_MPS, DEFAULT_MAX_ROWS,
-    DEFAULT_MAX_VERTICES, DEFAULT_MAX_WAYPOINTS, DEFAULT_SEPARATION_M,
+    Homes, PlanConfig, Refill, SizeLimits, DEFAULT_CREW_SPEED_MPS, DEFAULT_MAX_ROWS, DEFAULT_MAX_VERTICES,
+    DEFAULT_MAX_WAYPOINTS, DEFAULT_SEPARATION_M,
 };
 
 /// Default spray width R, m.
@@ -72,9 +74,9 @@ pub struct OptionSpec {
     pub help: &'static str,
 }
 
-/// The names of [`Algorithm`]'s values, as `FromStr` reads them.
+/// The names of [`Algorithm`](super::Algorithm)'s values, as `FromStr` reads them.
 pub const ALGORITHM_NAMES: &[&str] = &["boustrophedon", "grid"];
-/// The names of [`DirectionCost`]'s values, as `FromStr` reads them.
+/// The names of [`DirectionCost`](super::DirectionCost)'s values, as `FromStr` reads them.
 pub const DIRECTION_COST_NAMES: &[&str] = &["time", "eq21"];
 
 /// The algorithm option.
@@ -531,6 +533,21 @@ mod tests {
                 assert!(o.choices.contains(&w), "option --{}: default {w:?} is not a choice", o.name);
             }
         }
+    }
+
+    #[test]
+    fn ranges_in_words_are_validates_limits() {
+        // The ranges in words are those of the limits validate() checks.
+        use crate::config::{MAX_DIV, MAX_HEADLAND, MAX_REFILL_S, MAX_VEHICLES};
+        assert_eq!(DIV.range, format!("1 to {MAX_DIV}"));
+        assert_eq!(HEADLAND.range, format!("0 to {MAX_HEADLAND}"));
+        assert_eq!(VEHICLES.range, format!("1 to {MAX_VEHICLES}"));
+        assert_eq!(REFILL_S.range, format!("0 to {MAX_REFILL_S} s"));
+        let mut c = PlanConfig::default();
+        c.div = MAX_DIV + 1;
+        assert!(c.validate().is_err());
+        c.div = MAX_DIV;
+        assert!(c.validate().is_ok());
     }
 
     #[test]
