@@ -100,10 +100,12 @@ def test_stub_signature_matches_table() -> None:
 
 def test_word_options_are_literals_of_their_choices() -> None:
     # agriplan.plan types each word option as a Literal of exactly the table's choices.
-    hints = typing.get_type_hints(agriplan.plan)
+    # (The annotations are strings: only these are evaluated, FieldLike's need other imports.)
+    params = inspect.signature(agriplan.plan).parameters
     for name, spec in PYTHON_OPTIONS.items():
         if spec["choices"]:
-            assert list(typing.get_args(hints[name])) == spec["choices"], f"__init__.py: {name}'s Literal"
+            hint = eval(str(params[name].annotation), {"Literal": typing.Literal})
+            assert list(typing.get_args(hint)) == spec["choices"], f"__init__.py: {name}'s Literal"
 
 
 def test_a_drifted_default_is_named() -> None:
