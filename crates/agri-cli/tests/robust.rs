@@ -184,7 +184,13 @@ fn the_same_input_gives_byte_identical_plan_export_and_render() {
         );
         for ext in ["plan", "waypoints", "kml", "csv"] {
             let out = format!("m.{ext}");
-            files.extend(outputs(d, &["export", "p.geojson", "-o", &out, "--field", field], &[&out]));
+            // The generic autopilot's budget holds this mission whole (ArduPilot's would refuse
+            // its 3,000 items: the Dubins turns are kept point by point).
+            files.extend(outputs(
+                d,
+                &["export", "p.geojson", "-o", &out, "--field", field, "--autopilot", "generic"],
+                &[&out],
+            ));
         }
         for ext in ["svg", "png"] {
             let out = format!("r.{ext}");
@@ -204,6 +210,8 @@ fn the_same_input_gives_byte_identical_plan_export_and_render() {
                 "3",
                 "--mission",
                 "q.plan",
+                "--autopilot",
+                "generic",
                 "--render",
                 "q.svg",
             ],
