@@ -5,6 +5,8 @@
 # the plans are byte-identical, so a refactor is checked with
 #   scripts/plan-digest.sh > before.txt; (change); scripts/plan-digest.sh > after.txt; diff before.txt after.txt
 # Usage: scripts/plan-digest.sh [AGRI_CLI]   (default: target/debug/agri-cli, built first)
+# Environment: DIGEST_OPTS, more options for every plan (e.g. "--autopilot generic", whose item
+# budget cuts no mission, to compare plans with those of a build without the budget).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 cli="${1:-}"
@@ -25,7 +27,8 @@ for f in fields/*.geojson; do
             edge) opts=("${sorties[@]}" --refill edge) ;;
         esac
         rm -rf "${out:?}"/*
-        if "$cli" plan --width 5 "${opts[@]}" "$f" -o "$out/p.geojson" --mission "$out/m.plan" >/dev/null 2>"$out/err"; then
+        # shellcheck disable=SC2086
+        if "$cli" plan --width 5 "${opts[@]}" ${DIGEST_OPTS:-} "$f" -o "$out/p.geojson" --mission "$out/m.plan" >/dev/null 2>"$out/err"; then
             sum="plan $(sha256sum < "$out/p.geojson" | cut -c1-16) missions $(cd "$out" && cat m*.plan | sha256sum | cut -c1-16)"
         else
             sum="exit$? $(head -c 120 "$out/err" | tr '\n' ' ')"
