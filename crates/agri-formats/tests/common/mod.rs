@@ -2,7 +2,7 @@
 #![allow(dead_code)]
 
 use agri_formats::{import_field, list_fields, FieldEntry, Format, ImportError, ImportOptions, Imported, Input};
-use geo::{Contains, Coord, LineString, Polygon};
+use geo::{Contains, Coord, Intersects, LineString, Polygon, Within};
 use serde_json::Value;
 use std::path::{Path, PathBuf};
 
@@ -96,7 +96,13 @@ pub fn check_contract(v: &Value) -> Vec<Vec<[f64; 2]>> {
                 assert!(area2(r) > 0.0, "exterior counter-clockwise");
             } else {
                 assert!(area2(r) < 0.0, "hole clockwise");
-                assert!(poly(&rings[0]).contains(&poly(r)), "hole inside its exterior");
+                // A hole lies inside its exterior, or crosses it: such a ring is kept (its part
+                // inside the field excluded) and warned of, never dropped.
+                let (outer, hole) = (poly(&rings[0]), poly(r));
+                assert!(
+                    outer.contains(&hole) || (outer.intersects(&hole) && !outer.is_within(&hole)),
+                    "hole inside its exterior, or crossing it"
+                );
             }
         }
         exteriors.push(rings[0].clone());
