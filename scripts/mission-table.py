@@ -78,13 +78,13 @@ def main():
     rows = []
     with tempfile.TemporaryDirectory() as tmp:
         tmp = pathlib.Path(tmp)
-        for mode, opts in MODES.items():
+        for m, (mode, opts) in enumerate(MODES.items()):
             items_b, items_a, poly_b, all_b, poly_a, all_a, cov_m, dcov = [], [], [], [], [], [], [], []
             refused = []
             for f in fields:
                 rings = ring_vertices(f)
-                before = plan(a.cli, f, opts + BEFORE, tmp / "b" / f.stem)
-                after = plan(a.cli, f, opts, tmp / "a" / f.stem)
+                before = plan(a.cli, f, opts + BEFORE, tmp / str(m) / "b" / f.stem)
+                after = plan(a.cli, f, opts, tmp / str(m) / "a" / f.stem)
                 if before is None or after is None:
                     refused.append(f.stem)
                     continue

@@ -171,24 +171,31 @@ def test_check_a_home_beside_the_field() -> None:
 
 def test_missions(small: agriplan.Plan) -> None:
     n = small.waypoints.shape[0]
-    qgc = json.loads(small.mission())
+    # The plan was made without an item budget: the generic autopilot's holds its mission whole.
+    exact = json.loads(small.mission(autopilot="generic", path_tolerance=0.0))["mission"]["items"]
+    n_exact = sum(1 for i in exact if i["command"] == 16)
+    # Every waypoint, but those that fall on the one before at MAVLink's 1e-7 degrees.
+    assert n - 5 <= n_exact <= n
+    qgc = json.loads(small.mission(autopilot="generic"))
     assert qgc["fileType"] == "Plan"
     items = qgc["mission"]["items"]
-    assert sum(1 for i in items if i["command"] == 16) == n
+    nav = sum(1 for i in items if i["command"] == 16)
+    # Within --path-tolerance (5 cm) of the planned path with fewer waypoints.
+    assert 0 < nav < n_exact
     assert any(i["command"] == 216 for i in items), "DO_SPRAYER"
     assert qgc["geoFence"]["polygons"], "the field is the geofence"
-    wpl = small.mission("wpl", altitude=5.0)
+    wpl = small.mission("wpl", altitude=5.0, autopilot="generic")
     lines = wpl.splitlines()
     assert lines[0] == "QGC WPL 110"
-    assert sum(1 for ln in lines[1:] if ln.split("\t")[3] == "16") == n + 1  # home line + waypoints
-    servo = small.mission("wpl", sprayer="servo", servo_channel=7, pwm_on=2000, pwm_off=1000)
+    assert sum(1 for ln in lines[1:] if ln.split("\t")[3] == "16") == nav + 1  # home line + waypoints
+    servo = small.mission("wpl", sprayer="servo", servo_channel=7, pwm_on=2000, pwm_off=1000, autopilot="generic")
     assert any(ln.split("\t")[3] == "183" for ln in servo.splitlines()[1:])
-    px4 = json.loads(small.mission("qgc", sprayer="relay", firmware="px4", vehicle_type="hexa", end="rtl"))
+    px4 = json.loads(small.mission("qgc", sprayer="relay", autopilot="px4", max_items=2000, vehicle_type="hexa", end="rtl"))
     assert px4["mission"]["firmwareType"] == 12 and px4["mission"]["vehicleType"] == 13
     assert px4["mission"]["items"][-1]["command"] == 20
-    rows = list(csv.reader(io.StringIO(small.mission("csv"))))
-    assert len(rows) == n + 1
-    kml = ET.fromstring(small.mission("kml"))
+    rows = list(csv.reader(io.StringIO(small.mission("csv", autopilot="generic"))))
+    assert len(rows) == nav + 1
+    kml = ET.fromstring(small.mission("kml", autopilot="generic"))
     assert kml.tag.endswith("kml")
 
 

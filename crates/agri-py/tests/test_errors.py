@@ -130,7 +130,7 @@ def test_output_option_errors() -> None:
         (lambda: p.mission(altitude=0.0), "altitude"),
         (lambda: p.mission(sprayer="servo", pwm_on=1500, pwm_off=1500), "pwm-on"),
         (lambda: p.mission(sprayer="servo", pwm_on=70000), "pwm-on"),
-        (lambda: p.mission(firmware="px4"), "firmware"),
+        (lambda: p.mission(firmware="px4"), "autopilot"),
         (lambda: p.mission(end="crash"), "end"),  # type: ignore[arg-type]
         (lambda: p.mission(vehicle_type="plane"), "vehicle-type"),  # type: ignore[arg-type]
         (lambda: p.render("jpg"), "format"),  # type: ignore[call-overload]

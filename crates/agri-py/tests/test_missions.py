@@ -15,8 +15,8 @@ aircraft), exported again as MAVLink WPL, and every file is loaded:
 Then `agri-cli check FIELD --mission FILES --json` rebuilds coverage from the files alone: within
 0.05 points of the plan's, no obstacle crossed, fences within ArduPilot's budget (255 vertices a
 polygon, 69 fence points), every waypoint and home inside the inclusion fence by its margin, no
-leg in an exclusion. Item counts are asserted against the plan's item budget where the plan
-summary carries one (`max_items`, from the autopilot profile); without it they are only counted.
+leg in an exclusion, and every file within ArduPilot's 717 mission items (the budget `plan
+--mission` cuts to by default).
 The sortie and fleet modes of the fields over 60 ha run only with AGRI_MISSIONS_FULL=1 (run time).
 """
 
@@ -47,6 +47,8 @@ MODES: Dict[str, List[str]] = {
     "fleet3": ["--vehicles", "3"],
 }
 # ArduPilot's fence budget as agri-cli's fence builder and checker count it.
+# ArduPilot Copter's mission items (agri_core::mission::autopilot), the default budget.
+ARDUPILOT_ITEMS = 717
 PER_POLYGON = 255
 FENCE_POINTS = 69
 COVERAGE_TOL = 0.05
@@ -182,8 +184,7 @@ def test_missions_load_fit_and_cover(cli: Path, mission_raw: Any, tmp_path: Path
         assert sum(pl["inclusion"] for pl in polys) == 1, f"{p.name}: one inclusion polygon"
         assert all(len(pl["polygon"]) <= PER_POLYGON for pl in polys)
     args = ["check", str(field), "--mission", *map(str, plans), "--width", str(WIDTH), "--json"]
-    if summary.get("max_items"):
-        args += ["--max-items", str(summary["max_items"])]
+    args += ["--max-items", str(ARDUPILOT_ITEMS)]
     r = run_cli(cli, args)
     rep = json.loads(r.stdout)
     assert r.returncode == 0 and not rep["errors"], rep["errors"]
@@ -196,7 +197,8 @@ def test_missions_load_fit_and_cover(cli: Path, mission_raw: Any, tmp_path: Path
     r = run_cli(cli, ["check", str(field), "--mission", *map(str, wpls), "--width", str(WIDTH), "--json"])
     wrep = json.loads(r.stdout)
     assert r.returncode == 0, wrep["errors"]
-    assert abs(wrep["coverage_pct"] - rep["coverage_pct"]) < 1e-6
+    # WPL writes lat/lon to 1e-8 degrees (about a millimetre), the .plan full doubles.
+    assert abs(wrep["coverage_pct"] - rep["coverage_pct"]) < 1e-4
     if os.environ.get("AGRI_MISSION_REPORT"):
         with open(os.environ["AGRI_MISSION_REPORT"], "a") as fh:
             fh.write(json.dumps({"field": field.stem, "mode": mode, "plan_coverage": summary["coverage_pct"],

@@ -22,7 +22,8 @@ def same(a: agriplan.Plan, b: agriplan.Plan) -> None:
         assert getattr(a, k) == getattr(b, k), k
     assert np.array_equal(a.waypoints, b.waypoints)
     assert a.check() == b.check()
-    assert a.mission("qgc") == b.mission("qgc")
+    # The generic autopilot's budget holds this mission whole (a plan made without a budget).
+    assert a.mission("qgc", autopilot="generic") == b.mission("qgc", autopilot="generic")
 
 
 @pytest.mark.parametrize("protocol", range(2, pickle.HIGHEST_PROTOCOL + 1))
