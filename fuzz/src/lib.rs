@@ -123,7 +123,7 @@ pub fn plan_geojson(data: &[u8]) {
             match build_missions(&pg, &opts) {
                 Ok(ms) => {
                     for m in &ms {
-                        let q = qgc::to_qgc_plan(m, &fence, opts.firmware_type, opts.vehicle_type);
+                        let q = qgc::to_qgc_plan(m, &fence, opts.autopilot.mav_autopilot(), opts.vehicle_type);
                         assert!(serde_json::from_str::<Value>(&q).is_ok(), "the .plan written is not JSON");
                         let _ = wpl::to_wpl(m);
                         let _ = csv::to_csv(m);
