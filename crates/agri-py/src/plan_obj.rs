@@ -104,11 +104,12 @@ impl PyPlan {
         let mo = mission_options(opts, self.settings.speed_mps, self.settings.transit_speed_mps)?;
         let origin = self.settings.origin;
         let pg = plan_geo_from_plan(&self.plan, &self.input.frame, origin)?;
-        // The fence fits ArduPilot's budget and keeps the default margin; obstacles left out of
-        // it are named on stderr, as the CLI does.
+        // The fence fits the autopilot's budget and keeps the default margin; obstacles left out
+        // of it are named on stderr, as the CLI does.
         let fo = FenceOptions {
             clearance_m: self.settings.clearance_m,
             width_m: self.plan.width_m,
+            limits: mo.autopilot.fence_budget(),
             ..FenceOptions::default()
         };
         let built = geofence_for_plan(&self.input.field, &self.input.frame, origin, &pg, &fo)?;
