@@ -117,3 +117,30 @@ fn ground_points_clear(field: &Field, cfg: &PlanConfig) -> Result<()> {
     }
     Ok(())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::error::ErrorKind;
+    use geo::{LineString, MultiPolygon, Polygon};
+
+    /// A `Field` built in code gets the checks a parsed one gets: a bow-tie boundary (its
+    /// exterior ring crosses itself) is an invalid field naming the ring, not a plan or a
+    /// planning error (issue 19, item 4: `plan()` did not validate a hand-built field).
+    #[test]
+    fn a_hand_built_field_is_validated_like_a_parsed_one() {
+        let bow_tie = LineString::from(vec![(0.0, 0.0), (100.0, 100.0), (100.0, 0.0), (0.0, 100.0), (0.0, 0.0)]);
+        let field = Field {
+            boundary: MultiPolygon::new(vec![Polygon::new(bow_tie, vec![])]),
+            obstacles: vec![],
+            no_spray: vec![],
+        };
+        for result in
+            [plan(&field, &PlanConfig::default()).map(|_| ()), plan_path(&field, &PlanConfig::default()).map(|_| ())]
+        {
+            let e = result.unwrap_err();
+            assert_eq!(e.kind(), ErrorKind::InvalidField, "{e}");
+            assert!(e.to_string().contains("boundary part 0"), "{e}");
+        }
+    }
+}
