@@ -13,7 +13,7 @@ mod common;
 
 use agri_core::field::{parse_field_geojson, ParseOptions};
 use agri_core::{plan, plan_path, PlanConfig};
-use agri_testkit::{public_fields, stem};
+use agri_testkit::{geojson_files, public_fields, stem};
 use common::{bench_mode, median, thread_cpu_time, vertex_count};
 use std::hint::black_box;
 use std::path::PathBuf;
@@ -28,17 +28,7 @@ const F2C_S: (f64, f64, f64) = (1.6, 0.12, 22.0);
 
 fn files() -> Vec<PathBuf> {
     match std::env::var_os("AGRI_BENCH_FIELDS") {
-        Some(dir) => {
-            let mut v: Vec<PathBuf> = std::fs::read_dir(&dir)
-                .map(|rd| {
-                    rd.filter_map(|e| e.ok().map(|e| e.path()))
-                        .filter(|p| p.extension().is_some_and(|x| x == "geojson"))
-                        .collect()
-                })
-                .unwrap_or_default();
-            v.sort();
-            v
-        }
+        Some(dir) => geojson_files(std::path::Path::new(&dir)),
         None => public_fields(),
     }
 }

@@ -16,7 +16,12 @@ pub fn fields_dir() -> PathBuf {
 
 /// Every sample field file (`fields/*.geojson`), sorted by name.
 pub fn public_fields() -> Vec<PathBuf> {
-    let mut v: Vec<PathBuf> = std::fs::read_dir(fields_dir())
+    geojson_files(&fields_dir())
+}
+
+/// Every `*.geojson` file in `dir`, sorted by name (none when `dir` cannot be read).
+pub fn geojson_files(dir: &Path) -> Vec<PathBuf> {
+    let mut v: Vec<PathBuf> = std::fs::read_dir(dir)
         .map(|rd| {
             rd.filter_map(|e| e.ok().map(|e| e.path()))
                 .filter(|p| p.extension().is_some_and(|x| x == "geojson"))
