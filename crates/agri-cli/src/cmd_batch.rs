@@ -167,10 +167,7 @@ fn plan_one(
             refill_s: opts.refill_s,
             ..Default::default()
         };
-        // The count needs lon/lat only for MAVLink's 1e-7° grid: a local field is placed at (0, 0).
-        let to_geo =
-            |p: &agri_core::Plan| agri_core::mission::read::plan_geo_from_plan(p, &input.frame, Some([0.0, 0.0]));
-        agri_core::mission::budget::plan_within_items(&input.field, cfg, &mopts, &to_geo)?
+        agri_core::mission::budget::plan_within_items(&input.field, cfg, &mopts, &input.frame, None)?
     } else if check {
         plan(&input.field, cfg)?
     } else {

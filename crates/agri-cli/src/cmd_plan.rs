@@ -4,7 +4,6 @@ use crate::common::{parse_pair, read_field_from, write_atomic};
 use crate::plan_opts::PlanOpts;
 use agri_core::io::plan_geojson::plan_to_geojson;
 use agri_core::mission::budget::plan_within_items;
-use agri_core::mission::read::plan_geo_from_plan;
 use agri_core::plan;
 use anyhow::Result;
 use clap::Args;
@@ -66,8 +65,7 @@ pub fn run(a: PlanArgs) -> Result<ExitCode> {
     let mopts = a.mission_opts.to_options(a.opts.speed, a.opts.transit_speed, a.opts.refill_s)?;
     let mut p = if a.mission.is_some() || a.mission_opts.budget.explicit() {
         // Missions within the autopilot's item budget: cut into more sorties where needed.
-        let to_geo = |p: &agri_core::Plan| plan_geo_from_plan(p, &input.frame, a.origin.or(Some([0.0, 0.0])));
-        plan_within_items(&input.field, &cfg, &mopts, &to_geo)?
+        plan_within_items(&input.field, &cfg, &mopts, &input.frame, a.origin)?
     } else {
         plan(&input.field, &cfg)?
     };

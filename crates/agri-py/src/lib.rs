@@ -110,11 +110,7 @@ fn plan_geojson(
             let mut plan = match budget.mission_options(cfg.speed_mps, cfg.transit_speed_mps, cfg.refill_s)? {
                 // Cut so that every mission fits the item budget, as `agri-cli plan --mission`.
                 Some(mo) => {
-                    let frame = input.frame;
-                    let to_geo = |p: &agri_core::Plan| {
-                        agri_core::mission::read::plan_geo_from_plan(p, &frame, origin.or(Some([0.0, 0.0])))
-                    };
-                    agri_core::mission::budget::plan_within_items(&input.field, &cfg, &mo, &to_geo)?
+                    agri_core::mission::budget::plan_within_items(&input.field, &cfg, &mo, &input.frame, origin)?
                 }
                 None => agri_core::plan(&input.field, &cfg)?,
             };

@@ -13,10 +13,11 @@
 //! work flown, so a shorter sortie has no more items, but not exactly in proportion: the cut is
 //! within the budget, not always the one with the fewest sorties.
 
+use super::read::plan_geo_from_plan;
 use super::{count_items, MissionOptions, PlanGeo};
 use crate::config::PlanConfig;
 use crate::error::{AgriError, Result};
-use crate::field::Field;
+use crate::field::{Field, LocalFrame};
 use crate::path::Plan;
 use crate::route::sortie::{cut_plan_with, Limits};
 
@@ -37,8 +38,10 @@ fn worst(pg: &PlanGeo, opts: &MissionOptions) -> Result<(usize, u32, Option<u32>
 }
 
 /// Plans `field` with `cfg` ([`crate::plan::plan`]) so that every mission fits
-/// `opts.max_items` (see the module documentation). `to_geo` maps a plan to lon/lat as the
-/// missions will be written ([`super::read::plan_geo_from_plan`] with the field's frame).
+/// `opts.max_items` (see the module documentation). Plans are mapped to lon/lat with the field's
+/// `frame` as the missions will be written ([`super::read::plan_geo_from_plan`]); a field in
+/// local metres without an `origin` is placed at (0, 0): the count needs lon/lat only for
+/// MAVLink's 1e-7° grid.
 ///
 /// Errors: those of planning; [`AgriError::Limit`] when no cut fits the budget (a budget below
 /// the fixed items of a mission with the flights out and back, or one that a stretch of the work
@@ -47,9 +50,11 @@ pub fn plan_within_items(
     field: &Field,
     cfg: &PlanConfig,
     opts: &MissionOptions,
-    to_geo: &dyn Fn(&Plan) -> Result<PlanGeo>,
+    frame: &LocalFrame,
+    origin: Option<[f64; 2]>,
 ) -> Result<Plan> {
     opts.validate()?;
+    let to_geo = |p: &Plan| plan_geo_from_plan(p, frame, origin.or(Some([0.0, 0.0])));
     let p = crate::plan::plan(field, cfg)?;
     let (n, v, k) = worst(&to_geo(&p)?, opts)?;
     if n <= opts.max_items {
@@ -142,16 +147,12 @@ mod tests {
         out
     }
 
-    fn geo(input: &FieldInput) -> impl Fn(&Plan) -> Result<PlanGeo> + '_ {
-        move |p: &Plan| plan_geo_from_plan(p, &input.frame, None)
-    }
-
     #[test]
     fn sample_field_missions_have_fewer_items_and_spray_as_the_plan() {
         let input = field();
         let cfg = PlanConfig::new(5.0);
         let p = crate::plan::plan(&input.field, &cfg).unwrap();
-        let pg = geo(&input)(&p).unwrap();
+        let pg = plan_geo_from_plan(&p, &input.frame, None).unwrap();
         let exact = MissionOptions { path_tolerance_m: 0.0, ..MissionOptions::default() };
         let all = build_missions(&pg, &exact).unwrap();
         let fewer = build_missions(&pg, &MissionOptions::default()).unwrap();
@@ -173,8 +174,8 @@ mod tests {
         let input = field();
         let cfg = PlanConfig::new(5.0);
         let opts = MissionOptions { max_items: 200, ..MissionOptions::default() };
-        let p = plan_within_items(&input.field, &cfg, &opts, &geo(&input)).unwrap();
-        let ms = build_missions(&geo(&input)(&p).unwrap(), &opts).unwrap();
+        let p = plan_within_items(&input.field, &cfg, &opts, &input.frame, None).unwrap();
+        let ms = build_missions(&plan_geo_from_plan(&p, &input.frame, None).unwrap(), &opts).unwrap();
         assert!(ms.len() >= 3, "{} missions", ms.len());
         assert!(ms.iter().all(|m| m.items.len() <= 200));
         let whole = crate::plan::plan(&input.field, &cfg).unwrap();
@@ -194,7 +195,7 @@ mod tests {
     fn a_budget_below_a_sorties_fixed_items_is_a_limit_error() {
         let input = field();
         let opts = MissionOptions { max_items: 9, ..MissionOptions::default() };
-        let e = plan_within_items(&input.field, &PlanConfig::new(5.0), &opts, &geo(&input)).unwrap_err();
+        let e = plan_within_items(&input.field, &PlanConfig::new(5.0), &opts, &input.frame, None).unwrap_err();
         assert!(matches!(e, AgriError::Limit(_)), "{e}");
         assert!(e.to_string().contains("cannot be met"), "{e}");
     }
@@ -211,7 +212,7 @@ mod tests {
             .map_or(crate::config::Homes::None, |w| crate::config::Homes::Shared(w.pos));
         cfg.vehicles = 3;
         let p = crate::plan::plan(&input.field, &cfg).unwrap();
-        let pg = geo(&input)(&p).unwrap();
+        let pg = plan_geo_from_plan(&p, &input.frame, None).unwrap();
         for start in [None, Some(3600 * 9 + 59 * 60 + 30)] {
             let opts = MissionOptions { start_at_s: start, ..MissionOptions::default() };
             let ms = build_missions(&pg, &opts).unwrap();
