@@ -4,8 +4,10 @@
 //! Also [`write_missions`], which `agri-cli plan --mission FILE` calls with the plan in memory.
 
 use crate::common::{parse_pair, read_field, read_text, write_atomic, Exit};
+use agri_core::config as spec;
 use agri_core::field::FieldInput;
 use agri_core::mission::fence::{fence_points, geofence_for_plan, FenceOptions, PlanFence, DEFAULT_FENCE_MARGIN_M};
+use agri_core::mission::options as ms;
 use agri_core::mission::read::{plan_geo_from_geojson, plan_geo_from_plan, PlanReadOptions};
 use agri_core::mission::{
     build_missions, csv, kml, parse_start_at, qgc, wpl, Airframe, AltitudeFrame, GeoFence, Mission, MissionEnd,
@@ -88,37 +90,37 @@ pub enum AltitudeFrameArg {
 /// Mission options shared by `export` and `plan --mission` (no name clashes with `plan`'s).
 #[derive(Args, Debug, Clone)]
 pub struct MissionArgs {
-    /// Flight altitude above home (take-off point), metres; MAVLink relative frame 3.
-    #[arg(long, default_value_t = 3.0)]
+    /// Flight altitude above home (take-off point), metres.
+    #[arg(long = ms::ALTITUDE.name, help = ms::ALTITUDE.help, default_value_t = ms::DEFAULT_ALTITUDE_M,
+        allow_negative_numbers = true)]
     pub altitude: f64,
     /// How the mission switches the spray.
-    #[arg(long, value_enum, default_value = "sprayer")]
+    #[arg(long = ms::SPRAYER.name, help = ms::SPRAYER.help, value_enum, default_value = ms::SPRAYER_NAMES[0])]
     pub sprayer: SprayerArg,
     /// Servo output for --sprayer servo.
-    #[arg(long, default_value_t = 9)]
+    #[arg(long = ms::SERVO_CHANNEL.name, help = ms::SERVO_CHANNEL.help, default_value_t = ms::DEFAULT_SERVO_CHANNEL)]
     pub servo_channel: u16,
     /// PWM with the nozzles open, µs (--sprayer servo).
-    #[arg(long, default_value_t = 1900)]
+    #[arg(long = ms::PWM_ON.name, help = ms::PWM_ON.help, default_value_t = ms::DEFAULT_PWM_ON)]
     pub pwm_on: u16,
     /// PWM with the nozzles closed, µs (--sprayer servo).
-    #[arg(long, default_value_t = 1100)]
+    #[arg(long = ms::PWM_OFF.name, help = ms::PWM_OFF.help, default_value_t = ms::DEFAULT_PWM_OFF)]
     pub pwm_off: u16,
     /// Relay number for --sprayer relay.
-    #[arg(long, default_value_t = 0)]
+    #[arg(long = ms::RELAY.name, help = ms::RELAY.help, default_value_t = ms::DEFAULT_RELAY)]
     pub relay: u16,
     /// How the mission ends.
-    #[arg(long, value_enum, default_value = "land")]
+    #[arg(long = ms::END.name, help = ms::END.help, value_enum, default_value = ms::END_NAMES[0])]
     pub end: EndArg,
     /// Airframe (the .plan's vehicleType).
-    #[arg(long, value_enum, default_value = "quad")]
+    #[arg(long = ms::VEHICLE_TYPE.name, help = ms::VEHICLE_TYPE.help, value_enum, default_value = ms::AIRFRAME_NAMES[0])]
     pub vehicle_type: VehicleArg,
-    /// Altitude frame: relative to home (MAVLink frame 3) or above the terrain (frame 10, for
-    /// aircraft with terrain data or a rangefinder: the height above the crop on a slope).
-    #[arg(long, value_enum, default_value = "relative")]
+    /// Altitude frame: relative to home or above the terrain.
+    #[arg(long = ms::ALTITUDE_FRAME.name, help = ms::ALTITUDE_FRAME.help, value_enum,
+        default_value = ms::ALTITUDE_FRAME_NAMES[0])]
     pub altitude_frame: AltitudeFrameArg,
-    /// UTC time HH:MM:SS at which the plan's clock starts, shared by every aircraft: each
-    /// mission's NAV_DELAY waits until then plus its take-off time (default: relative seconds).
-    #[arg(long, value_name = "HH:MM:SS")]
+    /// UTC time HH:MM:SS at which the plan's clock starts.
+    #[arg(long = ms::START_AT.name, help = ms::START_AT.help, value_name = "HH:MM:SS")]
     pub start_at: Option<String>,
     /// Autopilot profile and mission budgets.
     #[command(flatten)]
@@ -127,8 +129,9 @@ pub struct MissionArgs {
     #[arg(long, value_enum)]
     pub format: Option<MissionFormat>,
     /// Distance kept between the inclusion geofence and the field, the path, home and every
-    /// refill or landing point, m (ArduPilot's FENCE_MARGIN of 2 m plus GPS error).
-    #[arg(long, default_value_t = DEFAULT_FENCE_MARGIN_M, allow_negative_numbers = true)]
+    /// refill or landing point, m.
+    #[arg(long = ms::FENCE_MARGIN.name, help = ms::FENCE_MARGIN.help, default_value_t = DEFAULT_FENCE_MARGIN_M,
+        allow_negative_numbers = true)]
     pub fence_margin: f64,
 }
 
@@ -190,18 +193,18 @@ pub struct ExportArgs {
     #[arg(long, value_parser = parse_pair, allow_negative_numbers = true)]
     pub origin: Option<[f64; 2]>,
     /// Spray speed where the plan gives none, m/s.
-    #[arg(long, default_value_t = 5.0)]
+    #[arg(long, default_value_t = spec::DEFAULT_SPEED_MPS)]
     pub speed: f64,
     /// Transit speed where the plan gives none, m/s.
-    #[arg(long, default_value_t = 8.0)]
+    #[arg(long, default_value_t = spec::DEFAULT_TRANSIT_SPEED_MPS)]
     pub transit_speed: f64,
     /// Clearance the plan keeps from obstacles, m (the plan's `--clearance`): exclusion fences
     /// lie within half of it from their obstacle.
-    #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = spec::DEFAULT_CLEARANCE_M, allow_negative_numbers = true)]
     pub clearance: f64,
     /// Time on the ground between two sorties, s, as the plan was made with: a later sortie's
     /// NAV_DELAY is its hold beyond it.
-    #[arg(long, default_value_t = 120.0)]
+    #[arg(long, default_value_t = spec::DEFAULT_REFILL_S)]
     pub refill_s: f64,
     /// Mission options.
     #[command(flatten)]
@@ -349,4 +352,25 @@ pub fn run(a: ExportArgs) -> Result<ExitCode> {
     };
     write_plan_geo(&a.output, a.mission.format, &pg, &fence, &opts)?;
     Ok(ExitCode::SUCCESS)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use clap::{Args, Command};
+
+    /// Every mission flag of `export` and `plan --mission` is an option of the core's mission
+    /// table, with its name, default, choices and help (`--format` is export's own).
+    #[test]
+    fn mission_args_match_the_cores_table() {
+        let cmd = MissionArgs::augment_args(Command::new("export"));
+        let table = agri_core::mission::options::MISSION_OPTIONS;
+        crate::plan_opts::tests::assert_args_match_table(
+            &cmd,
+            "cmd_export.rs MissionArgs",
+            "agri_core::mission::options::MISSION_OPTIONS",
+            table,
+            &["format"],
+        );
+    }
 }

@@ -6,6 +6,7 @@ use crate::common::parse_pair;
 use agri_core::config::{self as spec, Algorithm, DirectionCost, Homes, PlanConfig, Refill};
 use agri_core::field::LocalFrame;
 use agri_core::mission::fence::FenceLimits;
+use agri_core::mission::options as ms;
 use agri_core::mission::Autopilot;
 use agri_core::AgriError;
 use clap::builder::{PossibleValuesParser, TypedValueParser};
@@ -200,20 +201,18 @@ pub enum AutopilotArg {
 /// The autopilot profile and the budgets it sets, each overridable (`plan`, `batch`, `export`).
 #[derive(Args, Debug, Clone)]
 pub struct BudgetArgs {
-    /// Autopilot the missions are for (the .plan's firmwareType; its item and fence budgets).
-    /// Default ardupilot.
-    #[arg(long, value_enum, alias = "firmware")]
+    /// Autopilot the missions are for. Default ardupilot.
+    #[arg(long = ms::AUTOPILOT.name, help = ms::AUTOPILOT.help, value_enum, alias = "firmware")]
     pub autopilot: Option<AutopilotArg>,
-    /// Most mission items per file (default: the autopilot's). A mission over it is cut into
-    /// consecutive missions (sorties) when planning; `export` refuses it (exit 2).
-    #[arg(long)]
+    /// Most mission items per file (default: the autopilot's).
+    #[arg(long = ms::MAX_ITEMS.name, help = ms::MAX_ITEMS.help)]
     pub max_items: Option<usize>,
     /// Most fence vertices, per polygon and in all (default: the autopilot's).
-    #[arg(long)]
+    #[arg(long = ms::FENCE_MAX_VERTICES.name, help = ms::FENCE_MAX_VERTICES.help)]
     pub fence_max_vertices: Option<usize>,
-    /// Waypoints are dropped where the flown path stays within this of the planned one, m
-    /// (spray on/off points, speed changes and legs with the nozzles off are kept exactly).
-    #[arg(long, default_value_t = agri_core::mission::simplify::DEFAULT_PATH_TOLERANCE_M)]
+    /// Waypoints are dropped where the flown path stays within this of the planned one, m.
+    #[arg(long = ms::PATH_TOLERANCE.name, help = ms::PATH_TOLERANCE.help,
+        default_value_t = agri_core::mission::simplify::DEFAULT_PATH_TOLERANCE_M, allow_negative_numbers = true)]
     pub path_tolerance: f64,
 }
 
@@ -249,26 +248,33 @@ impl BudgetArgs {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
-    use agri_core::config::{OptionValue, PLAN_OPTIONS};
+    use agri_core::config::{OptionSpec, OptionValue, PLAN_OPTIONS};
     use clap::{Args, Command, FromArgMatches};
 
     fn command() -> Command {
         PlanOpts::augment_args(Command::new("plan"))
     }
 
-    /// Every clap argument of `PlanOpts` is an option of the core's table, with its name, default,
-    /// choices and help; every option the table gives the CLI is an argument.
-    #[test]
-    fn plan_opts_match_the_cores_table() {
-        let cmd = command();
+    /// Every clap argument of `cmd` but those in `skip` is an option of `table` (named
+    /// `table_name` in the messages, the arguments' place `place`), with its name, default,
+    /// choices and help; every option of the table the CLI has is an argument.
+    pub(crate) fn assert_args_match_table(
+        cmd: &Command,
+        place: &str,
+        table_name: &str,
+        table: &[OptionSpec],
+        skip: &[&str],
+    ) {
         for arg in cmd.get_arguments() {
-            let long =
-                arg.get_long().unwrap_or_else(|| panic!("plan_opts.rs: argument {} has no --long", arg.get_id()));
-            let spec = agri_core::config::option_spec(long)
-                .unwrap_or_else(|| panic!("plan_opts.rs: --{long} has no entry in agri_core::config::PLAN_OPTIONS"));
-            assert!(spec.cli, "plan_opts.rs: --{long} is in the CLI, PLAN_OPTIONS says the CLI has no such flag");
+            let long = arg.get_long().unwrap_or_else(|| panic!("{place}: argument {} has no --long", arg.get_id()));
+            if skip.contains(&long) {
+                continue;
+            }
+            let spec = (table.iter().find(|o| o.name == long))
+                .unwrap_or_else(|| panic!("{place}: --{long} has no entry in {table_name}"));
+            assert!(spec.cli, "{place}: --{long} is in the CLI, {table_name} says the CLI has no such flag");
             let defaults: Vec<String> =
                 arg.get_default_values().iter().map(|v| v.to_string_lossy().into_owned()).collect();
             let ok = match (spec.default, defaults.as_slice()) {
@@ -278,19 +284,50 @@ mod tests {
                 (OptionValue::Word(w), [d]) => d == w,
                 _ => false,
             };
-            assert!(ok, "plan_opts.rs: --{long} defaults to {defaults:?}, PLAN_OPTIONS says {:?}", spec.default);
+            assert!(ok, "{place}: --{long} defaults to {defaults:?}, {table_name} says {:?}", spec.default);
             let help = arg.get_help().map(|h| h.to_string());
-            assert_eq!(help.as_deref(), Some(spec.help), "plan_opts.rs: --{long}'s help is not PLAN_OPTIONS'");
+            assert_eq!(help.as_deref(), Some(spec.help), "{place}: --{long}'s help is not {table_name}'");
             let choices: Vec<String> = arg.get_possible_values().iter().map(|p| p.get_name().to_string()).collect();
-            assert_eq!(choices, spec.choices, "plan_opts.rs: --{long}'s choices are not PLAN_OPTIONS'");
+            assert_eq!(choices, spec.choices, "{place}: --{long}'s choices are not {table_name}'");
         }
-        for spec in PLAN_OPTIONS.iter().filter(|o| o.cli) {
+        for spec in table.iter().filter(|o| o.cli) {
             assert!(
                 cmd.get_arguments().any(|a| a.get_long() == Some(spec.name)),
-                "plan_opts.rs: PLAN_OPTIONS has --{}, PlanOpts has no such flag",
+                "{place}: {table_name} has --{}, the command has no such flag",
                 spec.name
             );
         }
+    }
+
+    /// Every clap argument of `PlanOpts` is an option of the core's table, with its name, default,
+    /// choices and help; every option the table gives the CLI is an argument.
+    #[test]
+    fn plan_opts_match_the_cores_table() {
+        assert_args_match_table(&command(), "plan_opts.rs", "agri_core::config::PLAN_OPTIONS", PLAN_OPTIONS, &[]);
+    }
+
+    /// The budget flags of `plan` and `batch` are the core's budget options.
+    #[test]
+    fn budget_args_match_the_cores_table() {
+        let cmd = BudgetArgs::augment_args(Command::new("plan"));
+        let table = agri_core::mission::options::BUDGET_OPTIONS;
+        assert_args_match_table(
+            &cmd,
+            "plan_opts.rs BudgetArgs",
+            "agri_core::mission::options::BUDGET_OPTIONS",
+            table,
+            &[],
+        );
+    }
+
+    /// The check fails, naming the flag, when an argument drifts from the table.
+    #[test]
+    #[should_panic(expected = "--width defaults to")]
+    fn a_drifted_default_is_named() {
+        let mut table = PLAN_OPTIONS.to_vec();
+        table[1].default = OptionValue::Float(6.0);
+        assert_eq!(table[1].name, "width");
+        assert_args_match_table(&command(), "plan_opts.rs", "PLAN_OPTIONS", &table, &[]);
     }
 
     fn parse(args: &[&str]) -> Result<PlanOpts, clap::Error> {

@@ -135,8 +135,21 @@ fn plan_geojson(
 /// signatures of `plan_geojson` and `agriplan.plan` and the stubs are tested against it.
 #[pyfunction]
 fn _plan_options(py: Python<'_>) -> PyResult<Vec<Bound<'_, PyDict>>> {
-    use agri_core::config::{OptionValue, PLAN_OPTIONS};
-    PLAN_OPTIONS
+    option_dicts(py, agri_core::config::PLAN_OPTIONS)
+}
+
+/// The core's table of mission options (`agri_core::mission::options::MISSION_OPTIONS`), in the
+/// form of `_plan_options()`: the keywords of `Plan.mission()` and `Plan.missions()`, and the
+/// budget keywords of `plan()`, are tested against it.
+#[pyfunction]
+fn _mission_options(py: Python<'_>) -> PyResult<Vec<Bound<'_, PyDict>>> {
+    option_dicts(py, agri_core::mission::options::MISSION_OPTIONS)
+}
+
+/// One dict per option of `table`.
+fn option_dicts<'py>(py: Python<'py>, table: &[agri_core::config::OptionSpec]) -> PyResult<Vec<Bound<'py, PyDict>>> {
+    use agri_core::config::OptionValue;
+    table
         .iter()
         .map(|o| {
             let d = PyDict::new(py);
@@ -166,6 +179,7 @@ fn _agriplan(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(plan_obj::_plan_from_state, m)?)?;
     m.add_function(wrap_pyfunction!(field_file::_field_file_text, m)?)?;
     m.add_function(wrap_pyfunction!(_plan_options, m)?)?;
+    m.add_function(wrap_pyfunction!(_mission_options, m)?)?;
     errors::register(m)?;
     Ok(())
 }

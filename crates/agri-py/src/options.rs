@@ -4,6 +4,7 @@
 //! `InvalidOptionError` naming the option rather than an `OverflowError` from the conversion.
 
 use agri_core::field::LocalFrame;
+use agri_core::mission::fence::{FenceLimits, FenceOptions};
 use agri_core::mission::{
     parse_start_at, Airframe, AltitudeFrame, Autopilot, MissionEnd, MissionOptions, SprayerControl,
 };
@@ -195,10 +196,15 @@ pub struct MissionArgs {
     pub relay: i64,
     /// `end`: "land" or "rtl".
     pub end: String,
-    /// `autopilot`: "ardupilot", "px4" or "generic" (`firmware`, its old name, is accepted).
-    pub autopilot: String,
+    /// `autopilot`: "ardupilot", "px4" or "generic" (`firmware`, its old name, is accepted);
+    /// None: ArduPilot.
+    pub autopilot: Option<String>,
     /// `max_items`: mission items per file (None: the autopilot's).
     pub max_items: Option<i64>,
+    /// `fence_max_vertices`: fence vertices per polygon and in all (None: the autopilot's).
+    pub fence_max_vertices: Option<i64>,
+    /// `fence_margin`, m: kept between the inclusion fence and the field, path and points.
+    pub fence_margin: f64,
     /// `path_tolerance`, m: waypoints dropped where the flown path stays within it.
     pub path_tolerance: f64,
     /// `altitude_frame`: "relative" or "terrain".
@@ -227,7 +233,7 @@ pub fn mission_options(
             return Err(AgriError::option("sprayer", format!("must be \"sprayer\", \"servo\" or \"relay\", got {s:?}")))
         }
     };
-    let autopilot: Autopilot = a.autopilot.parse()?;
+    let autopilot: Autopilot = a.autopilot.as_deref().unwrap_or(Autopilot::default().as_str()).parse()?;
     let end = match a.end.as_str() {
         "land" => MissionEnd::Land,
         "rtl" => MissionEnd::ReturnToLaunch,
@@ -253,6 +259,26 @@ pub fn mission_options(
     };
     o.validate()?;
     Ok(o)
+}
+
+/// The fence options of `mission()`: `fence_margin`, and `fence_max_vertices` per polygon and in
+/// all (else `autopilot`'s budget), with the plan's clearance and width; validated.
+pub fn fence_options(
+    a: &MissionArgs,
+    autopilot: Autopilot,
+    clearance_m: f64,
+    width_m: f64,
+) -> Result<FenceOptions, AgriError> {
+    let limits = match a.fence_max_vertices {
+        Some(n) => {
+            let n = int_in::<u16>("fence-max-vertices", n, 0, i64::from(u16::MAX))? as usize;
+            FenceLimits { per_polygon: n, total: n }
+        }
+        None => autopilot.fence_budget(),
+    };
+    let fo = FenceOptions { margin_m: a.fence_margin, clearance_m, width_m, limits };
+    fo.validate()?;
+    Ok(fo)
 }
 
 /// A vehicle index from Python.

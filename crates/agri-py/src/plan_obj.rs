@@ -2,14 +2,14 @@
 //! (GeoJSON, waypoints, checker report, mission files, pictures).
 
 use crate::errors::{guard, to_py};
-use crate::options::{mission_options, sortie_index, vehicle_index, MissionArgs};
+use crate::options::{fence_options, mission_options, sortie_index, vehicle_index, MissionArgs};
 use crate::state::{self, Settings};
 use agri_core::check::{check, check_separation, CheckOptions};
 use agri_core::config::DEFAULT_SEPARATION_M;
 use agri_core::field::{parse_field_geojson, FieldInput, LocalFrame, ParseOptions};
 use agri_core::io::plan_geojson::plan_to_geojson;
 use agri_core::io::plan_in::{parse_plan_geojson, PlanWaypoint};
-use agri_core::mission::fence::{geofence_for_plan, FenceOptions};
+use agri_core::mission::fence::geofence_for_plan;
 use agri_core::mission::read::plan_geo_from_plan;
 use agri_core::mission::{build_missions, csv, kml, qgc, wpl, GeoFence, Mission, MissionOptions};
 use agri_core::AgriError;
@@ -104,14 +104,9 @@ impl PyPlan {
         let mo = mission_options(opts, self.settings.speed_mps, self.settings.transit_speed_mps)?;
         let origin = self.settings.origin;
         let pg = plan_geo_from_plan(&self.plan, &self.input.frame, origin)?;
-        // The fence fits the autopilot's budget and keeps the default margin; obstacles left out
-        // of it are named on stderr, as the CLI does.
-        let fo = FenceOptions {
-            clearance_m: self.settings.clearance_m,
-            width_m: self.plan.width_m,
-            limits: mo.autopilot.fence_budget(),
-            ..FenceOptions::default()
-        };
+        // The fence fits `fence_max_vertices` (else the autopilot's budget) and keeps
+        // `fence_margin`; obstacles left out of it are named on stderr, as the CLI does.
+        let fo = fence_options(opts, mo.autopilot, self.settings.clearance_m, self.plan.width_m)?;
         let built = geofence_for_plan(&self.input.field, &self.input.frame, origin, &pg, &fo)?;
         for w in &built.warnings {
             eprintln!("agriplan: warning: {w}");
@@ -314,8 +309,9 @@ impl PyPlan {
     /// The other options are those of `agri-cli export`. A field in local metres needs `origin`
     /// given to `plan()`.
     #[pyo3(signature = (format = "qgc", *, vehicle = 0, sortie = None, altitude = 3.0, sprayer = "sprayer", servo_channel = 9,
-        pwm_on = 1900, pwm_off = 1100, relay = 0, end = "land", autopilot = "ardupilot", firmware = None, vehicle_type = "quad",
-        max_items = None, path_tolerance = 0.05, altitude_frame = "relative", start_at = None))]
+        pwm_on = 1900, pwm_off = 1100, relay = 0, end = "land", autopilot = None, firmware = None, vehicle_type = "quad",
+        max_items = None, fence_max_vertices = None, path_tolerance = 0.05, altitude_frame = "relative", start_at = None,
+        fence_margin = 5.0))]
     #[allow(clippy::too_many_arguments)]
     fn mission(
         &self,
@@ -330,13 +326,15 @@ impl PyPlan {
         pwm_off: i64,
         relay: i64,
         end: &str,
-        autopilot: &str,
+        autopilot: Option<&str>,
         firmware: Option<&str>,
         vehicle_type: &str,
         max_items: Option<i64>,
+        fence_max_vertices: Option<i64>,
         path_tolerance: f64,
         altitude_frame: &str,
         start_at: Option<String>,
+        fence_margin: f64,
     ) -> PyResult<String> {
         let args = MissionArgs {
             altitude,
@@ -346,12 +344,14 @@ impl PyPlan {
             pwm_off,
             relay,
             end: end.to_string(),
-            autopilot: firmware.unwrap_or(autopilot).to_string(),
+            autopilot: autopilot.or(firmware).map(str::to_string),
             vehicle_type: vehicle_type.to_string(),
             max_items,
+            fence_max_vertices,
             path_tolerance,
             altitude_frame: altitude_frame.to_string(),
             start_at,
+            fence_margin,
         };
         let format = format.to_string();
         py.detach(|| {
@@ -369,8 +369,9 @@ impl PyPlan {
     /// vehicle 0's sortie 1). `format` is "qgc", "wpl" or "csv" (a KML map holds every mission:
     /// `mission("kml")`); the options are `mission()`'s.
     #[pyo3(signature = (format = "qgc", *, altitude = 3.0, sprayer = "sprayer", servo_channel = 9,
-        pwm_on = 1900, pwm_off = 1100, relay = 0, end = "land", autopilot = "ardupilot", firmware = None, vehicle_type = "quad",
-        max_items = None, path_tolerance = 0.05, altitude_frame = "relative", start_at = None))]
+        pwm_on = 1900, pwm_off = 1100, relay = 0, end = "land", autopilot = None, firmware = None, vehicle_type = "quad",
+        max_items = None, fence_max_vertices = None, path_tolerance = 0.05, altitude_frame = "relative", start_at = None,
+        fence_margin = 5.0))]
     #[allow(clippy::too_many_arguments)]
     fn missions(
         &self,
@@ -383,13 +384,15 @@ impl PyPlan {
         pwm_off: i64,
         relay: i64,
         end: &str,
-        autopilot: &str,
+        autopilot: Option<&str>,
         firmware: Option<&str>,
         vehicle_type: &str,
         max_items: Option<i64>,
+        fence_max_vertices: Option<i64>,
         path_tolerance: f64,
         altitude_frame: &str,
         start_at: Option<String>,
+        fence_margin: f64,
     ) -> PyResult<Vec<(u32, Option<u32>, String)>> {
         let args = MissionArgs {
             altitude,
@@ -399,12 +402,14 @@ impl PyPlan {
             pwm_off,
             relay,
             end: end.to_string(),
-            autopilot: firmware.unwrap_or(autopilot).to_string(),
+            autopilot: autopilot.or(firmware).map(str::to_string),
             vehicle_type: vehicle_type.to_string(),
             max_items,
+            fence_max_vertices,
             path_tolerance,
             altitude_frame: altitude_frame.to_string(),
             start_at,
+            fence_margin,
         };
         let format = format.to_string();
         py.detach(|| {

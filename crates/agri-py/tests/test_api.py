@@ -5,6 +5,7 @@ from __future__ import annotations
 import csv
 import io
 import json
+import typing
 import xml.etree.ElementTree as ET
 from pathlib import Path
 from typing import Any, Dict
@@ -197,6 +198,30 @@ def test_missions(small: agriplan.Plan) -> None:
     assert len(rows) == nav + 1
     kml = ET.fromstring(small.mission("kml", autopilot="generic"))
     assert kml.tag.endswith("kml")
+
+
+def test_mission_fence_options(small: agriplan.Plan) -> None:
+    # fence_margin moves the inclusion fence out; fence_max_vertices bounds every polygon and the
+    # points in all (a polygon of n vertices costs n + 1, as ArduPilot stores it).
+    def fence(**kw: typing.Any) -> typing.Any:
+        return json.loads(small.mission(autopilot="generic", **kw))["geoFence"]
+
+    def inclusion_area(gf: typing.Any) -> float:
+        ring = next(p["polygon"] for p in gf["polygons"] if p["inclusion"])
+        xs = [v[1] * 74_000.0 for v in ring]  # lon to metres at 48° N (enough to compare two fences)
+        ys = [v[0] * 111_200.0 for v in ring]
+        return abs(sum(xs[i] * ys[i - 1] - xs[i - 1] * ys[i] for i in range(len(xs)))) / 2.0
+
+    near, far = inclusion_area(fence(fence_margin=5.0)), inclusion_area(fence(fence_margin=20.0))
+    assert far > near * 1.05, (near, far)
+    small_fence = fence(fence_max_vertices=24)
+    sizes = [len(p["polygon"]) for p in small_fence["polygons"]]
+    assert max(sizes) <= 24
+    assert sum(n + 1 for n in sizes) + 2 * len(small_fence["circles"]) <= 24
+    with pytest.raises(agriplan.InvalidOptionError, match="fence-margin"):
+        small.mission(fence_margin=0.0)
+    with pytest.raises(agriplan.InvalidOptionError, match="fence-max-vertices"):
+        small.mission(fence_max_vertices=3)
 
 
 def test_render(small: agriplan.Plan) -> None:

@@ -1,8 +1,10 @@
-"""The Python front end's options against the core's table (agri_core::config::PLAN_OPTIONS).
+"""The Python front end's options against the core's tables (agri_core::config::PLAN_OPTIONS and
+agri_core::mission::options::MISSION_OPTIONS).
 
-The native signature (crates/agri-py/src/lib.rs), `agriplan.plan` (python/agriplan/__init__.py)
-and the stub (python/agriplan/_agriplan.pyi) each write the defaults out; these tests fail, naming
-the option and the place, when one of them drifts from the table or lacks an option.
+The native signatures (crates/agri-py/src/lib.rs, plan_obj.rs), `agriplan.plan`
+(python/agriplan/__init__.py) and the stub (python/agriplan/_agriplan.pyi) each write the
+defaults out; these tests fail, naming the option and the place, when one of them drifts from a
+table or lacks an option.
 """
 
 from __future__ import annotations
@@ -16,17 +18,23 @@ import typing
 import agriplan
 from agriplan import _agriplan
 
-# Keywords that are not plan options: the field's text and where its local frame is.
-# The mission budget (autopilot profile, items, fence, path tolerance) is the CLI's BudgetArgs,
-# not a PlanConfig option: it has no entry in PLAN_OPTIONS (the mission options' own table is
-# left to do).
+OPTIONS: list[dict[str, typing.Any]] = _agriplan._plan_options()
+PYTHON_OPTIONS = {o["python"]: o for o in OPTIONS if o["python"] is not None}
+MISSION_OPTIONS: list[dict[str, typing.Any]] = _agriplan._mission_options()
+MISSION_PYTHON = {o["python"]: o for o in MISSION_OPTIONS if o["python"] is not None}
+# The mission budget (autopilot profile, items, fence, path tolerance): mission options that
+# plan() takes too, to cut the plan so that every mission fits.
 BUDGET = {"autopilot", "max_items", "fence_max_vertices", "path_tolerance"}
+BUDGET_OPTIONS = {k: v for k, v in MISSION_PYTHON.items() if k in BUDGET}
+
+# Keywords that are not plan options: the field's text and where its local frame is.
 NATIVE_EXTRA = {"text", "origin"} | BUDGET
 # agriplan.plan's field and the zones and frame it turns into the GeoJSON text.
 PLAN_EXTRA = {"field", "obstacles", "no_spray", "local", "origin"} | BUDGET
-
-OPTIONS: list[dict[str, typing.Any]] = _agriplan._plan_options()
-PYTHON_OPTIONS = {o["python"]: o for o in OPTIONS if o["python"] is not None}
+# Plan.mission()'s keywords that are not mission options: the format, which mission, and
+# `firmware`, the old name of `autopilot`.
+MISSION_EXTRA = {"self", "format", "vehicle", "sortie", "firmware"}
+MISSIONS_EXTRA = {"self", "format", "firmware"}
 
 
 def same(a: object, b: object) -> bool:
@@ -38,21 +46,36 @@ def same(a: object, b: object) -> bool:
     return a == b
 
 
-def check(place: str, defaults: dict[str, object], extra: set[str]) -> None:
-    """`defaults` (keyword → default) against the table, every failure named."""
+def check(
+    place: str,
+    defaults: dict[str, object],
+    extra: set[str],
+    table: typing.Optional[dict[str, dict[str, typing.Any]]] = None,
+    table_name: str = "PLAN_OPTIONS",
+) -> None:
+    """`defaults` (keyword → default) against `table` (default the plan options), every failure named."""
+    options = PYTHON_OPTIONS if table is None else table
     problems: list[str] = []
     for name, default in defaults.items():
         if name in extra:
             continue
-        spec = PYTHON_OPTIONS.get(name)
+        spec = options.get(name)
         if spec is None:
-            problems.append(f"{place}: keyword {name!r} is not in agri_core::config::PLAN_OPTIONS")
+            problems.append(f"{place}: keyword {name!r} is not in {table_name}")
         elif not same(default, spec["default"]):
-            problems.append(f"{place}: {name}={default!r}, PLAN_OPTIONS says {spec['default']!r}")
-    for name in PYTHON_OPTIONS:
+            problems.append(f"{place}: {name}={default!r}, {table_name} says {spec['default']!r}")
+    for name in options:
         if name not in defaults:
-            problems.append(f"{place}: has no keyword {name!r} (PLAN_OPTIONS has --{PYTHON_OPTIONS[name]['name']})")
+            problems.append(f"{place}: has no keyword {name!r} ({table_name} has --{options[name]['name']})")
     assert not problems, "\n".join(problems)
+
+
+def check_mission(place: str, defaults: dict[str, object], extra: set[str]) -> None:
+    check(place, defaults, extra, MISSION_PYTHON, "MISSION_OPTIONS")
+
+
+def check_budget(place: str, defaults: dict[str, object]) -> None:
+    check(place, {k: v for k, v in defaults.items() if k in BUDGET}, set(), BUDGET_OPTIONS, "MISSION_OPTIONS")
 
 
 def signature_defaults(f: typing.Callable[..., object]) -> dict[str, object]:
@@ -76,10 +99,17 @@ def test_table_is_whole() -> None:
 
 def test_native_signature_matches_table() -> None:
     check("lib.rs plan_geojson signature", signature_defaults(_agriplan.plan_geojson), NATIVE_EXTRA)
+    check_budget("lib.rs plan_geojson signature", signature_defaults(_agriplan.plan_geojson))
 
 
 def test_plan_signature_matches_table() -> None:
     check("__init__.py agriplan.plan", signature_defaults(agriplan.plan), PLAN_EXTRA)
+    check_budget("__init__.py agriplan.plan", signature_defaults(agriplan.plan))
+
+
+def test_mission_signatures_match_the_mission_table() -> None:
+    check_mission("plan_obj.rs Plan.mission", signature_defaults(_agriplan.Plan.mission), MISSION_EXTRA)
+    check_mission("plan_obj.rs Plan.missions", signature_defaults(_agriplan.Plan.missions), MISSIONS_EXTRA)
 
 
 def stub_function(name: str) -> ast.FunctionDef:
@@ -100,6 +130,28 @@ def ast_defaults(args: ast.arguments) -> dict[str, object]:
 
 def test_stub_signature_matches_table() -> None:
     check("_agriplan.pyi plan_geojson", ast_defaults(stub_function("plan_geojson").args), NATIVE_EXTRA)
+    check_budget("_agriplan.pyi plan_geojson", ast_defaults(stub_function("plan_geojson").args))
+    for method, extra in [("mission", MISSION_EXTRA), ("missions", MISSIONS_EXTRA)]:
+        check_mission(f"_agriplan.pyi Plan.{method}", ast_defaults(stub_method("Plan", method).args), extra)
+
+
+def stub_method(cls: str, name: str) -> ast.FunctionDef:
+    stub = pathlib.Path(_agriplan.__file__).with_name("_agriplan.pyi")
+    tree = ast.parse(stub.read_text(encoding="utf-8"))
+    for node in tree.body:
+        if isinstance(node, ast.ClassDef) and node.name == cls:
+            for item in node.body:
+                if isinstance(item, ast.FunctionDef) and item.name == name:
+                    return item
+    raise AssertionError(f"_agriplan.pyi has no method {cls}.{name}")
+
+
+def test_mission_table_is_whole() -> None:
+    names = [o["name"] for o in MISSION_OPTIONS]
+    assert len(names) == len(set(names)) and not set(names) & {o["name"] for o in OPTIONS}
+    assert MISSION_PYTHON["altitude"]["default"] == 3.0
+    assert MISSION_PYTHON["autopilot"]["choices"] == ["ardupilot", "px4", "generic"]
+    assert set(BUDGET_OPTIONS) == BUDGET
 
 
 def test_word_options_are_literals_of_their_choices() -> None:

@@ -19,6 +19,7 @@ pub mod budget;
 pub mod csv;
 pub mod fence;
 pub mod kml;
+pub mod options;
 pub mod qgc;
 pub mod read;
 pub mod simplify;
@@ -213,9 +214,9 @@ pub struct MissionOptions {
 impl Default for MissionOptions {
     fn default() -> Self {
         MissionOptions {
-            altitude_m: 3.0,
-            spray_speed_mps: 5.0,
-            transit_speed_mps: 8.0,
+            altitude_m: options::DEFAULT_ALTITUDE_M,
+            spray_speed_mps: crate::config::DEFAULT_SPEED_MPS,
+            transit_speed_mps: crate::config::DEFAULT_TRANSIT_SPEED_MPS,
             sprayer: SprayerControl::Sprayer,
             end: MissionEnd::Land,
             autopilot: Autopilot::ArduPilot,
@@ -225,7 +226,7 @@ impl Default for MissionOptions {
             path_tolerance_m: simplify::DEFAULT_PATH_TOLERANCE_M,
             altitude_frame: AltitudeFrame::Relative,
             start_at_s: None,
-            refill_s: 120.0,
+            refill_s: crate::config::DEFAULT_REFILL_S,
         }
     }
 }

@@ -13,6 +13,7 @@ __all__ = [
     "_plan_from_state",
     "_field_file_text",
     "_plan_options",
+    "_mission_options",
     "AgriError",
     "InvalidFieldError",
     "InvalidOptionError",
@@ -58,13 +59,15 @@ class Plan:
         pwm_off: int = 1100,
         relay: int = 0,
         end: Literal["land", "rtl"] = "land",
-        autopilot: Literal["ardupilot", "px4", "generic"] = "ardupilot",
+        autopilot: Optional[Literal["ardupilot", "px4", "generic"]] = None,
         firmware: Optional[Literal["ardupilot", "px4", "generic"]] = None,
         vehicle_type: Literal["quad", "heli", "hexa", "octo"] = "quad",
         max_items: Optional[int] = None,
+        fence_max_vertices: Optional[int] = None,
         path_tolerance: float = 0.05,
         altitude_frame: Literal["relative", "terrain"] = "relative",
         start_at: Optional[str] = None,
+        fence_margin: float = 5.0,
     ) -> str: ...
     def missions(
         self,
@@ -77,13 +80,15 @@ class Plan:
         pwm_off: int = 1100,
         relay: int = 0,
         end: Literal["land", "rtl"] = "land",
-        autopilot: Literal["ardupilot", "px4", "generic"] = "ardupilot",
+        autopilot: Optional[Literal["ardupilot", "px4", "generic"]] = None,
         firmware: Optional[Literal["ardupilot", "px4", "generic"]] = None,
         vehicle_type: Literal["quad", "heli", "hexa", "octo"] = "quad",
         max_items: Optional[int] = None,
+        fence_max_vertices: Optional[int] = None,
         path_tolerance: float = 0.05,
         altitude_frame: Literal["relative", "terrain"] = "relative",
         start_at: Optional[str] = None,
+        fence_margin: float = 5.0,
     ) -> list[Tuple[int, Optional[int], str]]: ...
     @overload
     def render(
@@ -184,3 +189,4 @@ def plan_geojson(
 def _plan_from_state(state: bytes) -> Plan: ...
 def _field_file_text(path: Union[str, "os.PathLike[str]"], partfield: Optional[str] = None) -> Optional[str]: ...
 def _plan_options() -> list[dict[str, Any]]: ...
+def _mission_options() -> list[dict[str, Any]]: ...
