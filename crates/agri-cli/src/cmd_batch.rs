@@ -122,7 +122,8 @@ fn items(input: &Path) -> Result<Vec<Item>> {
         }
         return Ok(files.into_iter().map(Item::File).collect());
     }
-    if is_lines_file(input) {
+    // `-`: GeoJSON Lines from standard input.
+    if is_lines_file(input) || crate::common::is_std(input) {
         let text = read_text(input)?;
         let lines: Vec<Item> = text
             .lines()
@@ -249,7 +250,7 @@ pub fn run(a: BatchArgs) -> Result<ExitCode> {
     let check = !a.no_check;
 
     let bar = ProgressBar::new(items.len() as u64);
-    if std::io::stderr().is_terminal() {
+    if std::io::stderr().is_terminal() && crate::common::verbosity() > 0 {
         bar.set_draw_target(ProgressDrawTarget::stderr());
         if let Ok(style) = ProgressStyle::with_template("{bar:40} {pos}/{len} fields, {rate}, {eta} left") {
             bar.set_style(style.with_key("rate", |s: &ProgressState, w: &mut dyn std::fmt::Write| {

@@ -101,7 +101,7 @@ fn run_missions(a: &CheckArgs) -> Result<ExitCode> {
     };
     let rep = check_missions(&input.field, &frame, &files, &opts)?;
     for w in &rep.warnings {
-        eprintln!("agri-cli: warning: {w}");
+        crate::info!("agri-cli: warning: {w}");
     }
     if a.json {
         println!("{}", serde_json::to_string(&rep)?);
@@ -136,6 +136,7 @@ pub fn run(a: CheckArgs) -> Result<ExitCode> {
     let Some(plan) = a.plan.as_ref().filter(|_| a.mission.is_empty()) else {
         return run_missions(&a);
     };
+    crate::common::one_stdin(&[&a.field, plan])?;
     let input = read_field(&a.field, None)?;
     let text = read_text(plan)?;
     let doc = parse_plan_geojson(&text, &input.frame)?;

@@ -214,7 +214,7 @@ pub struct ExportArgs {
 /// The path of the file of vehicle `v`'s sortie `sortie`: `NAME_v{v}.EXT` when there are several
 /// vehicles, `NAME_s{k}.EXT` per sortie, `NAME_v{v}_s{k}.EXT` for both.
 fn vehicle_path(out: &Path, v: u32, sortie: Option<u32>, several: bool) -> PathBuf {
-    if !several && sortie.is_none() {
+    if (!several && sortie.is_none()) || crate::common::is_std(out) {
         return out.to_path_buf();
     }
     let stem = out.file_stem().map(|s| s.to_string_lossy().to_string()).unwrap_or_else(|| "mission".into());
@@ -265,13 +265,23 @@ pub fn write_plan_geo(
         }
     };
     let missions = build_missions(pg, opts)?;
+    if crate::common::is_std(out) && missions.len() > 1 {
+        return Err(Exit {
+            code: 2,
+            message: format!(
+                "-: the plan has {} missions (aircraft or sorties), one file each: give a file name, not standard output",
+                missions.len()
+            ),
+        }
+        .into());
+    }
     let several = missions.iter().any(|m| Some(m.vehicle) != missions.first().map(|f| f.vehicle));
     let mut written = Vec::new();
     for m in &missions {
         let p = vehicle_path(out, m.vehicle, m.route.sortie, several);
         write_atomic(&p, render(m, fence, opts).as_bytes())?;
         let sortie = m.route.sortie.map(|k| format!(" sortie {k}")).unwrap_or_default();
-        eprintln!(
+        crate::info!(
             "{}: vehicle {}{sortie}: {} mission items, {} waypoints, {} spray runs",
             p.display(),
             m.vehicle,
@@ -298,9 +308,9 @@ pub fn plan_fence(
     let PlanFence { fence, field_vertices, warnings } =
         geofence_for_plan(&input.field, &input.frame, origin, pg, &opts)?;
     for w in &warnings {
-        eprintln!("agri-cli: warning: {w}");
+        crate::info!("agri-cli: warning: {w}");
     }
-    eprintln!(
+    crate::info!(
         "geofence: inclusion {} vertices (field boundary {field_vertices}), {} exclusion polygons, {} exclusion circles, {} of {} fence points",
         fence.inclusion.iter().map(Vec::len).sum::<usize>(),
         fence.exclusion.len(),
@@ -338,6 +348,9 @@ pub fn write_missions(
 
 /// Runs `export`.
 pub fn run(a: ExportArgs) -> Result<ExitCode> {
+    if let Some(f) = &a.field {
+        crate::common::one_stdin(&[&a.plan, f])?;
+    }
     let text = read_text(&a.plan)?;
     let pg = plan_geo_from_geojson(&text, &PlanReadOptions { origin: a.origin })
         .map_err(|e| anyhow::Error::new(e).context(format!("{}", a.plan.display())))?;

@@ -5,11 +5,11 @@
 //! (exit 2) with the list, never imported at random. The result is checked with the project's
 //! own field parser before it is written.
 
-use crate::common::{main_file, siblings_of, write_atomic, Exit};
+use crate::common::{is_std, main_file, read_bytes, siblings_of, write_atomic, Exit};
 use agri_core::field::{parse_field_geojson, ParseOptions};
 use agri_core::AgriError;
 use agri_formats::{import_field, list_fields, ImportError, ImportOptions, Input, DEFAULT_POINT_RADIUS_M};
-use anyhow::{Context, Result};
+use anyhow::Result;
 use clap::Args;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -52,15 +52,21 @@ fn import_error(path: &Path, e: ImportError) -> anyhow::Error {
 
 /// Runs `import`.
 pub fn run(a: ImportArgs) -> Result<ExitCode> {
-    let path = main_file(&a.file)?;
-    let bytes = std::fs::read(&path).with_context(|| format!("cannot read {}", path.display()))?;
+    // `-`: the bytes from standard input, the format read from them, no sibling files.
+    let path = if is_std(&a.file) { a.file.clone() } else { main_file(&a.file)? };
+    let bytes = read_bytes(&path)?;
     let dir = match path.parent() {
         Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
         _ => PathBuf::from("."),
     };
     let sib = siblings_of(dir);
+    let no_siblings = |_: &str| None;
     let name = path.file_name().map(|n| n.to_string_lossy().to_string()).unwrap_or_default();
-    let input = Input::with_siblings(&name, &bytes, &sib);
+    let input = if is_std(&path) {
+        Input::with_siblings(&name, &bytes, &no_siblings)
+    } else {
+        Input::with_siblings(&name, &bytes, &sib)
+    };
     let opts = ImportOptions {
         partfield: a.partfield.clone(),
         obstacles: a.obstacles.clone(),
@@ -86,7 +92,7 @@ pub fn run(a: ImportArgs) -> Result<ExitCode> {
     // written.
     match parse_field_geojson(&text, &ParseOptions::default()) {
         Ok(_) => {}
-        Err(AgriError::Internal(m)) => eprintln!("agri-cli: warning: the imported field could not be checked ({m})"),
+        Err(AgriError::Internal(m)) => crate::info!("agri-cli: warning: the imported field could not be checked ({m})"),
         Err(e) => {
             return Err(Exit {
                 code: 2,
@@ -96,12 +102,12 @@ pub fn run(a: ImportArgs) -> Result<ExitCode> {
         }
     }
     for n in &imported.notes {
-        eprintln!("note: {n}");
+        crate::info!("note: {n}");
     }
     match &a.output {
         Some(out) => {
             write_atomic(out, text.as_bytes())?;
-            eprintln!(
+            crate::info!(
                 "{}: field {} ({}) written to {}",
                 path.display(),
                 imported.field,

@@ -1,6 +1,6 @@
 //! `agri-cli plan`: plan a field and write the plan GeoJSON.
 
-use crate::common::{parse_pair, read_field_from, write_atomic};
+use crate::common::{is_std, parse_pair, read_field_from, write_atomic, Exit};
 use crate::plan_opts::PlanOpts;
 use agri_core::io::plan_geojson::plan_to_geojson;
 use agri_core::mission::budget::plan_within_items;
@@ -9,6 +9,7 @@ use anyhow::Result;
 use clap::Args;
 use std::path::PathBuf;
 use std::process::ExitCode;
+use std::time::Instant;
 
 /// Options of `plan`.
 #[derive(Args, Debug)]
@@ -45,6 +46,39 @@ pub struct PlanArgs {
     pub render: Option<PathBuf>,
 }
 
+/// Milliseconds since `t`.
+fn ms(t: Instant) -> f64 {
+    t.elapsed().as_secs_f64() * 1e3
+}
+
+/// Refuses two outputs to standard output (`-o -`, the plan printed without `-o`, `--json`,
+/// `--mission -`, `--render -`): they would be interleaved in one stream.
+fn check_one_stdout(a: &PlanArgs) -> Result<()> {
+    let mut to_stdout = Vec::new();
+    match &a.output {
+        Some(o) if is_std(o) => to_stdout.push("-o -"),
+        None if !a.json => to_stdout.push("the plan (no -o)"),
+        _ => {}
+    }
+    if a.json {
+        to_stdout.push("--json");
+    }
+    if a.mission.as_deref().is_some_and(is_std) {
+        to_stdout.push("--mission -");
+    }
+    if a.render.as_deref().is_some_and(is_std) {
+        to_stdout.push("--render -");
+    }
+    if to_stdout.len() > 1 {
+        return Err(Exit {
+            code: 2,
+            message: format!("{} would all go to standard output: give a file to all but one", to_stdout.join(" and ")),
+        }
+        .into());
+    }
+    Ok(())
+}
+
 /// Runs `plan`.
 pub fn run(a: PlanArgs) -> Result<ExitCode> {
     if let Some(r) = &a.render {
@@ -56,10 +90,13 @@ pub fn run(a: PlanArgs) -> Result<ExitCode> {
     if a.mission.is_some() {
         a.mission_opts.to_options(a.opts.speed, a.opts.transit_speed, a.opts.refill_s)?;
     }
+    check_one_stdout(&a)?;
+    let started = Instant::now();
     let (input, notes) = read_field_from(&a.field, a.origin, a.partfield.as_deref())
         .map_err(|e| e.context(format!("{}", a.field.display())))?;
+    crate::detail!("read the field {}: {:.1} ms", a.field.display(), ms(started));
     for n in &notes {
-        eprintln!("note: {n}");
+        crate::info!("note: {n}");
     }
     let cfg = a.opts.config(&input.frame)?;
     let mopts = a.mission_opts.to_options(a.opts.speed, a.opts.transit_speed, a.opts.refill_s)?;
@@ -69,14 +106,22 @@ pub fn run(a: PlanArgs) -> Result<ExitCode> {
     } else {
         plan(&input.field, &cfg)?
     };
+    crate::detail!(
+        "planned: {:.1} ms ({} cells, {} swaths{})",
+        ms(started),
+        p.summary.n_cells,
+        p.summary.n_swaths,
+        p.summary.sorties.as_ref().map_or(String::new(), |s| format!(", {} sorties", s.len()))
+    );
     for w in &input.warnings {
-        eprintln!("agri-cli: warning: {}: {w}", a.field.display());
+        crate::info!("agri-cli: warning: {}: {w}", a.field.display());
     }
     p.summary.warnings = input.warnings.clone();
     let doc = plan_to_geojson(&p, &input.frame);
     let text = serde_json::to_string(&doc)?;
     if let Some(out) = &a.output {
         write_atomic(out, text.as_bytes())?;
+        crate::detail!("wrote the plan {}: {:.1} ms", out.display(), ms(started));
     }
     if let Some(m) = &a.mission {
         crate::cmd_export::write_missions(
@@ -106,7 +151,7 @@ pub fn run(a: PlanArgs) -> Result<ExitCode> {
         if a.output.is_none() {
             println!("{text}");
         }
-        eprintln!(
+        crate::info!(
             "{}: {:.2} ha sprayable, {} cells, {} swaths, coverage {:.2} %, overlap {:.2} %, outside {:.3} %, path {:.0} m, {:.0} s, planned in {:.2} ms",
             a.field.display(),
             s.sprayable_area_m2 / 1e4,
@@ -122,11 +167,14 @@ pub fn run(a: PlanArgs) -> Result<ExitCode> {
         if let (Some(m), Some(r)) = (s.makespan_s, s.makespan_ratio) {
             let closest =
                 s.min_separation_m.map_or("never airborne together".to_string(), |d| format!("closest {d:.1} m apart"));
-            eprintln!("{} aircraft: last lands after {m:.0} s ({r:.3} × the lower bound), {closest}", a.opts.vehicles);
+            crate::info!(
+                "{} aircraft: last lands after {m:.0} s ({r:.3} × the lower bound), {closest}",
+                a.opts.vehicles
+            );
         }
         if let Some(rows) = &s.sorties {
             let most = |f: fn(&agri_core::SortieSummary) -> f64| rows.iter().map(f).fold(0.0, f64::max);
-            eprintln!(
+            crate::info!(
                 "{} sorties: up to {:.2} L and {:.1} min each; {:.0} s with the refills",
                 rows.len(),
                 most(|r| r.volume_l),

@@ -16,7 +16,7 @@ pub struct RenderArgs {
     pub field: PathBuf,
     /// Plan file (GeoJSON), ours or any that follows the output contract.
     pub plan: PathBuf,
-    /// Output picture: `.svg` or `.png` (written atomically).
+    /// Output picture: `.svg` or `.png` (written atomically); `-` writes SVG to standard output.
     #[arg(short, long)]
     pub output: PathBuf,
     /// Canvas width, pixels.
@@ -50,7 +50,7 @@ pub fn render_to_file(input: &FieldInput, plan_text: &str, out: &Path, opts: &Re
     let doc = parse_plan_geojson(plan_text, &input.frame).context("the plan")?;
     let bytes = render_bytes(&input.field, &doc, &input.frame, format, opts)?;
     if format == Format::Png && !agri_render::png::fonts_available() {
-        eprintln!("agri-cli: warning: no system fonts found, the PNG has no text (install fonts-dejavu-core)");
+        crate::info!("agri-cli: warning: no system fonts found, the PNG has no text (install fonts-dejavu-core)");
     }
     write_atomic(out, &bytes)
 }

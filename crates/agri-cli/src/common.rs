@@ -4,9 +4,10 @@ use agri_core::field::{parse_field_geojson, FieldInput, ParseOptions};
 use agri_core::AgriError;
 use agri_formats::{detect_format, import_field, Format, ImportError, ImportOptions, Input};
 use anyhow::{Context, Result};
-use std::io::Write;
+use std::io::{Read, Write};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
+use std::sync::atomic::{AtomicU8, Ordering};
 
 /// An error the CLI reports with a given exit code.
 #[derive(Debug)]
@@ -24,6 +25,40 @@ impl std::fmt::Display for Exit {
 }
 
 impl std::error::Error for Exit {}
+
+/// How much goes to stderr besides errors: 0 (`--quiet`) nothing, 1 notes, warnings and the
+/// summary lines (the default), 2 (`--verbose`) also each stage and its time.
+static VERBOSITY: AtomicU8 = AtomicU8::new(1);
+
+/// Sets the verbosity (see [`verbosity`]); `main` sets it once from `--quiet` / `--verbose`.
+pub fn set_verbosity(v: u8) {
+    VERBOSITY.store(v, Ordering::Relaxed);
+}
+
+/// 0 quiet, 1 normal, 2 verbose.
+pub fn verbosity() -> u8 {
+    VERBOSITY.load(Ordering::Relaxed)
+}
+
+/// A note, warning or summary line on stderr, left out with `--quiet`.
+#[macro_export]
+macro_rules! info {
+    ($($t:tt)*) => {
+        if $crate::common::verbosity() >= 1 {
+            eprintln!($($t)*);
+        }
+    };
+}
+
+/// A stage and its time on stderr, with `--verbose` only.
+#[macro_export]
+macro_rules! detail {
+    ($($t:tt)*) => {
+        if $crate::common::verbosity() >= 2 {
+            eprintln!("agri-cli: {}", format_args!($($t)*));
+        }
+    };
+}
 
 /// The exit code of a core error.
 pub fn core_exit(e: &AgriError) -> u8 {
@@ -59,9 +94,35 @@ pub fn exit_and_message(e: &anyhow::Error) -> (u8, String) {
     (code, msg.replace('\n', " "))
 }
 
-/// Reads a text file, naming it in the error.
+/// True for the file name `-`: standard input where a file is read, standard output where one is
+/// written.
+pub fn is_std(path: &Path) -> bool {
+    path.as_os_str() == "-"
+}
+
+/// Refuses standard input (`-`) for more than one of `inputs`: it can be read once.
+pub fn one_stdin(inputs: &[&Path]) -> Result<()> {
+    if inputs.iter().filter(|p| is_std(p)).count() > 1 {
+        return Err(
+            Exit { code: 2, message: "standard input (-) given for two inputs: it can be read once".into() }.into()
+        );
+    }
+    Ok(())
+}
+
+/// The bytes of `path`, or of standard input for `-`, naming the file in the error.
+pub fn read_bytes(path: &Path) -> Result<Vec<u8>> {
+    if is_std(path) {
+        let mut bytes = Vec::new();
+        std::io::stdin().lock().read_to_end(&mut bytes).context("cannot read standard input")?;
+        return Ok(bytes);
+    }
+    std::fs::read(path).with_context(|| format!("cannot read {}", path.display()))
+}
+
+/// Reads a text file (standard input for `-`), naming it in the error.
 pub fn read_text(path: &Path) -> Result<String> {
-    let bytes = std::fs::read(path).with_context(|| format!("cannot read {}", path.display()))?;
+    let bytes = read_bytes(path)?;
     String::from_utf8(bytes).map_err(|_| {
         anyhow::Error::new(AgriError::field("the file is not UTF-8 text (not GeoJSON)", path.display().to_string()))
     })
@@ -122,15 +183,22 @@ pub fn main_file(p: &Path) -> Result<PathBuf> {
 /// `import` refuses it). Errors do not name the file: the caller does. Returns the text and the
 /// import's notes.
 pub fn field_text(path: &Path, partfield: Option<&str>) -> Result<(String, Vec<String>)> {
-    let file = main_file(path)?;
-    let bytes = std::fs::read(&file).with_context(|| format!("cannot read {}", file.display()))?;
+    // `-`: the field's bytes from standard input, the format read from them (no sibling files:
+    // a shapefile needs its .dbf and .shx beside it, so it is read from a folder or a zip).
+    let file = if is_std(path) { path.to_path_buf() } else { main_file(path)? };
+    let bytes = read_bytes(&file)?;
     let name = file.file_name().map(|n| n.to_string_lossy().to_string()).unwrap_or_default();
     let dir = match file.parent() {
         Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
         _ => PathBuf::from("."),
     };
     let sib = siblings_of(dir);
-    let input = Input::with_siblings(&name, &bytes, &sib);
+    let no_siblings = |_: &str| None;
+    let input = if is_std(path) {
+        Input::with_siblings(&name, &bytes, &no_siblings)
+    } else {
+        Input::with_siblings(&name, &bytes, &sib)
+    };
     let bad = |m: String| anyhow::Error::new(Exit { code: 2, message: m });
     match detect_format(&input) {
         Ok(Format::GeoJson) | Err(ImportError::UnknownFormat(_)) => {
@@ -176,6 +244,11 @@ pub fn parse_pair(s: &str) -> std::result::Result<[f64; 2], String> {
 /// interrupted run never leaves a half-written file (and, with [`crate::interrupt`], no
 /// temporary file either).
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
+    if is_std(path) {
+        let mut out = std::io::stdout().lock();
+        out.write_all(bytes).and_then(|()| out.flush()).context("cannot write standard output")?;
+        return Ok(());
+    }
     let dir = match path.parent() {
         Some(d) if !d.as_os_str().is_empty() => d,
         _ => Path::new("."),

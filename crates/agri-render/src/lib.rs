@@ -49,6 +49,10 @@ pub enum Format {
 impl Format {
     /// The format named by a file's extension (`.svg` or `.png`, any case).
     pub fn from_path(path: &Path) -> Result<Format> {
+        if path.as_os_str() == "-" {
+            // Standard output: SVG, which is text.
+            return Ok(Format::Svg);
+        }
         let ext = path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
         match ext.as_deref() {
             Some("svg") => Ok(Format::Svg),
