@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Builds the agriplan wheel with maturin, installs it into a fresh virtual environment with
-# pytest, hypothesis, shapely, numpy, mypy, dask[distributed], pymavlink and mavsdk (the mission
+# pytest, hypothesis, shapely, numpy, mypy, dask[distributed], geopandas (with pandas and pyproj: the
+# CRS and plan_many tests), pymavlink and mavsdk (the mission
 # loaders of test_missions.py; the mavsdk wheel ships its native library) from PyPI, and runs the
 # Python tests and mypy's
 # stubtest (the shipped .pyi stubs against the module).
@@ -48,7 +49,7 @@ echo "wheel built in $(( $(date +%s) - t0 )) s: $(ls "$WHEELS")"
 echo "== python: fresh virtual environment $VENV"
 "$PY" -m venv --clear "$VENV"
 "$VENV/bin/python" -m pip install --quiet --upgrade pip
-"$VENV/bin/python" -m pip install --quiet "$WHEELS"/agriplan-*.whl pytest hypothesis shapely numpy mypy "dask[distributed]" pymavlink mavsdk
+"$VENV/bin/python" -m pip install --quiet "$WHEELS"/agriplan-*.whl pytest hypothesis shapely numpy mypy "dask[distributed]" pymavlink mavsdk geopandas
 # The tests must import the installed wheel, not the sources.
 (cd "$WORK" && "$VENV/bin/python" -c 'import agriplan, sys; print("agriplan", agriplan.__version__, "from", agriplan.__file__); sys.exit("site-packages" not in agriplan.__file__)')
 

@@ -1,24 +1,26 @@
 //! The Python exceptions, and the core's errors mapped onto them.
 //!
 //! ```text
-//! Exception
+//! ValueError
 //! └── agriplan.AgriError            every error of the library (and our own bugs)
 //!     ├── InvalidFieldError         the field (or a plan text) is not acceptable
 //!     ├── InvalidOptionError        an option is out of its range
 //!     └── PlanningError             valid input that cannot be planned, or a work limit reached
 //! ```
 //!
-//! The message is the core's (`AgriError`'s `Display`), e.g. `invalid field: self-intersecting
+//! `AgriError` derives from `ValueError`, so that generic `except ValueError` code (as GIS code
+//! writes around shapely or pyproj) catches a bad field or option too; a wrong type is a
+//! `TypeError`. The message is the core's (`AgriError`'s `Display`), e.g. `invalid field: self-intersecting
 //! ring at feature 0 (field), exterior ring, vertex 3`.
 
 use agri_core::AgriError as CoreError;
-use pyo3::exceptions::PyException;
+use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 
 pyo3::create_exception!(
     agriplan,
     AgriError,
-    PyException,
+    PyValueError,
     "Base class of every error agriplan raises (an internal error of the library is an AgriError too)."
 );
 pyo3::create_exception!(

@@ -61,6 +61,9 @@ pub fn json_to_py<'py>(py: Python<'py>, v: &Value) -> PyResult<Bound<'py, PyAny>
     })
 }
 
+/// Columns of `Plan.waypoints`: lon, lat, t_s, spray, vehicle, sortie.
+const WAYPOINT_COLUMNS: usize = 6;
+
 impl PyPlan {
     /// A `Plan` of `plan`, made for `input` (parsed from `settings.field_text`).
     pub fn new(plan: CorePlan, input: FieldInput, settings: Settings) -> Self {
@@ -167,6 +170,19 @@ impl PyPlan {
         Self::mission_text(format, m, &b)
     }
 
+    /// The pickled state: the plan and its settings.
+    fn state_bytes(&self) -> Result<Vec<u8>, AgriError> {
+        state::encode(&self.plan, &self.settings)
+    }
+
+    /// What `==` and `hash` compare: the pickled state with the planning time left out, so that
+    /// the same field planned twice with the same options gives equal plans.
+    fn content_bytes(&self) -> Result<Vec<u8>, AgriError> {
+        let mut plan = self.plan.clone();
+        plan.summary.plan_ms = 0.0;
+        state::encode(&plan, &self.settings)
+    }
+
     fn render_bytes(
         &self,
         fmt: agri_render::Format,
@@ -234,17 +250,20 @@ impl PyPlan {
         json_to_py(py, &self.summary_value())
     }
 
-    /// The mission waypoints in flight order: a float64 array of shape (n, 4) with columns lon,
-    /// lat (x, y for a field in local metres), t_s (seconds since take-off) and spray (1.0 where
-    /// the nozzles are on for the leg that starts there, else 0.0).
+    /// The mission waypoints in flight order, aircraft after aircraft: a float64 array of shape
+    /// (n, 6) with columns lon, lat (x, y for a field in local metres), t_s (seconds since
+    /// take-off, rising within each aircraft), spray (1.0 where the nozzles are on for the leg
+    /// that starts there, else 0.0), vehicle (0-based) and sortie (0-based; 0 for a plan not cut
+    /// into sorties).
     #[getter]
     fn waypoints<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         let frame = self.input.frame;
         let flat: Vec<u8> = py.detach(|| {
-            let mut b = Vec::with_capacity(self.plan.waypoints.len() * 32);
+            let mut b = Vec::with_capacity(self.plan.waypoints.len() * 8 * WAYPOINT_COLUMNS);
             for w in &self.plan.waypoints {
                 let p = frame.to_input(w.pos);
-                for v in [p.x, p.y, w.t_s, if w.spray { 1.0 } else { 0.0 }] {
+                let spray = if w.spray { 1.0 } else { 0.0 };
+                for v in [p.x, p.y, w.t_s, spray, f64::from(w.vehicle), f64::from(w.sortie)] {
                     b.extend_from_slice(&v.to_ne_bytes());
                 }
             }
@@ -252,7 +271,7 @@ impl PyPlan {
         });
         let np = py.import("numpy")?;
         let a = np.call_method1("frombuffer", (PyBytes::new(py, &flat), "float64"))?;
-        let shape = PyTuple::new(py, [self.plan.waypoints.len(), 4])?;
+        let shape = PyTuple::new(py, [self.plan.waypoints.len(), WAYPOINT_COLUMNS])?;
         a.call_method1("reshape", (shape,))?.call_method0("copy")
     }
 
@@ -456,15 +475,19 @@ impl PyPlan {
     }
 
     fn __reduce__<'py>(&self, py: Python<'py>) -> PyResult<(Bound<'py, PyAny>, (Bound<'py, PyBytes>,))> {
-        let b = py.detach(|| state::encode(&self.plan, &self.settings)).map_err(to_py)?;
+        let b = py.detach(|| self.state_bytes()).map_err(to_py)?;
         let f = py.import("agriplan._agriplan")?.getattr("_plan_from_state")?;
         Ok((f, (PyBytes::new(py, &b),)))
     }
 
     fn __repr__(&self) -> String {
         let s = &self.plan.summary;
+        let name = self.input.name.as_deref().map(|n| format!("{n:?} ")).unwrap_or_default();
+        let vehicles = self.plan.waypoints.iter().map(|w| w.vehicle).max().map_or(1, |v| v + 1);
+        let sorties = s.sorties.as_ref().map(|r| format!(", {} sorties", r.len())).unwrap_or_default();
         format!(
-            "<agriplan.Plan {} width {} m: {} cells, {} swaths, coverage {:.2} %, path {:.0} m, {:.0} s>",
+            "<agriplan.Plan {name}{:.2} ha, {} width {} m, {vehicles} aircraft{sorties}: {} cells, {} swaths, coverage {:.2} %, path {:.0} m, {:.0} s>",
+            s.sprayable_area_m2 / 1e4,
             self.plan.algorithm,
             self.plan.width_m,
             s.n_cells,
@@ -473,6 +496,33 @@ impl PyPlan {
             s.path_length_m,
             s.est_time_s
         )
+    }
+
+    /// Equal when the two plans are the same plan of the same field with the same settings: the
+    /// pickled state byte for byte, but for the time planning took (`plan_ms`).
+    fn __eq__(&self, py: Python<'_>, other: &Bound<'_, PyAny>) -> PyResult<bool> {
+        let Ok(other) = other.cast::<PyPlan>() else { return Ok(false) };
+        let other = other.borrow();
+        let other: &PyPlan = &other;
+        let (a, b) = py.detach(|| (self.content_bytes(), other.content_bytes()));
+        Ok(a.map_err(to_py)? == b.map_err(to_py)?)
+    }
+
+    /// A hash of the content `==` compares.
+    fn __hash__(&self, py: Python<'_>) -> PyResult<u64> {
+        use std::hash::{Hash, Hasher};
+        let b = py.detach(|| self.content_bytes()).map_err(to_py)?;
+        let mut h = std::collections::hash_map::DefaultHasher::new();
+        b.hash(&mut h);
+        Ok(h.finish())
+    }
+
+    /// The picture a notebook shows: the plan over its field as SVG.
+    fn _repr_svg_(&self, py: Python<'_>) -> PyResult<String> {
+        let bytes = py
+            .detach(|| guard(|| self.render_bytes(agri_render::Format::Svg, agri_render::DEFAULT_WIDTH_PX, None, None)))
+            .map_err(to_py)?;
+        Ok(String::from_utf8_lossy(&bytes).into_owned())
     }
 
     /// The field the plan was made for, as GeoJSON text (obstacles and no-spray zones included).

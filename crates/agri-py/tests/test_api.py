@@ -85,7 +85,7 @@ def test_geojson_and_geo_interface(small: agriplan.Plan) -> None:
 def test_waypoints_array(small: agriplan.Plan) -> None:
     wp = small.waypoints
     assert isinstance(wp, np.ndarray) and wp.dtype == np.float64
-    assert wp.ndim == 2 and wp.shape[1] == 4 and wp.shape[0] > 10
+    assert wp.ndim == 2 and wp.shape[1] == 6 and wp.shape[0] > 10
     assert wp.flags.writeable
     feats = [f for f in small.__geo_interface__["features"] if f["properties"]["kind"] == "waypoint"]
     assert len(feats) == wp.shape[0]

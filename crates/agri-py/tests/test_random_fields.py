@@ -108,7 +108,7 @@ def invariants(p: agriplan.Plan) -> None:
     assert -1e-9 <= p.coverage_pct <= 100.0 + 1e-6
     assert p.outside_spray_pct >= 0.0 and p.path_length_m > 0.0
     wp = p.waypoints
-    assert wp.shape == (sum(1 for f in p.__geo_interface__["features"] if f["properties"]["kind"] == "waypoint"), 4)
+    assert wp.shape == (sum(1 for f in p.__geo_interface__["features"] if f["properties"]["kind"] == "waypoint"), 6)
     assert np.isfinite(wp).all()
     # The core's guarantees, seen through the binding: the checker finds nothing wrong.
     assert p.outside_spray_pct <= 0.5

@@ -6,7 +6,7 @@
 
 `plan()` plans a field (GeoJSON text or dict, a path, a shapely Polygon/MultiPolygon, or any
 object with ``__geo_interface__``) and returns a `Plan`: the summary as attributes,
-``to_geojson()``, ``__geo_interface__``, ``waypoints`` (a numpy array of lon, lat, t_s, spray),
+``to_geojson()``, ``__geo_interface__``, ``waypoints`` (a numpy array of lon, lat, t_s, spray, vehicle, sortie),
 ``check()``, ``mission()``, ``missions()`` and ``render()``. Errors are `AgriError` and its subclasses
 `InvalidFieldError`, `InvalidOptionError` and `PlanningError`, with the core's message. The GIL is
 released while planning, so a thread pool plans many fields at once.
@@ -29,6 +29,7 @@ from ._agriplan import (
     plan_geojson,
 )
 from ._field import FieldLike, field_geojson, pair
+from ._many import plan_many
 
 __all__ = [
     "AgriError",
@@ -40,7 +41,15 @@ __all__ = [
     "__version__",
     "field_geojson",
     "plan",
+    "plan_many",
 ]
+
+#: The keywords of `plan()` that take a number: a bool there is a mistake (True is not 1 m).
+_NUMBERS = (
+    "width", "vehicles", "speed", "transit_speed", "accel", "turn_radius", "clearance", "angle", "div",
+    "headland", "max_vertices", "max_rows", "separation", "tank_l", "rate_l_ha", "endurance_min", "reserve",
+    "refill_s", "crew_speed", "max_waypoints", "max_items", "fence_max_vertices", "path_tolerance",
+)
 
 
 def plan(
@@ -124,37 +133,50 @@ def plan(
     of ours), `TypeError` (an argument of the wrong type) and `OSError` (a path that cannot be
     read).
     """
+    given = locals()
+    for name in _NUMBERS:
+        if isinstance(given[name], bool):
+            raise TypeError(f"{name}= must be a number, not bool ({given[name]!r})")
     text = field_geojson(field, obstacles=obstacles, no_spray=no_spray, local=local)
-    return plan_geojson(
-        text,
-        width=width,
-        algo=algo,
-        vehicles=vehicles,
-        speed=speed,
-        transit_speed=transit_speed,
-        accel=accel,
-        turn_radius=turn_radius,
-        clearance=clearance,
-        angle=angle,
-        direction_cost=direction_cost,
-        div=div,
-        headland=headland,
-        home=pair(home, "home"),
-        origin=pair(origin, "origin"),
-        max_vertices=max_vertices,
-        max_rows=max_rows,
-        homes=None if homes is None else [p for h in homes if (p := pair(h, "homes")) is not None],
-        separation=separation,
-        tank_l=tank_l,
-        rate_l_ha=rate_l_ha,
-        endurance_min=endurance_min,
-        reserve=reserve,
-        refill_s=refill_s,
-        refill=refill if isinstance(refill, str) else pair(refill, "refill"),
-        crew_speed=crew_speed,
-        max_waypoints=max_waypoints,
-        autopilot=autopilot,
-        max_items=max_items,
-        fence_max_vertices=fence_max_vertices,
-        path_tolerance=path_tolerance,
-    )
+    try:
+        return plan_geojson(
+            text,
+            width=width,
+            algo=algo,
+            vehicles=vehicles,
+            speed=speed,
+            transit_speed=transit_speed,
+            accel=accel,
+            turn_radius=turn_radius,
+            clearance=clearance,
+            angle=angle,
+            direction_cost=direction_cost,
+            div=div,
+            headland=headland,
+            home=pair(home, "home"),
+            origin=pair(origin, "origin"),
+            max_vertices=max_vertices,
+            max_rows=max_rows,
+            homes=None if homes is None else [p for h in homes if (p := pair(h, "homes")) is not None],
+            separation=separation,
+            tank_l=tank_l,
+            rate_l_ha=rate_l_ha,
+            endurance_min=endurance_min,
+            reserve=reserve,
+            refill_s=refill_s,
+            refill=refill if isinstance(refill, str) else pair(refill, "refill"),
+            crew_speed=crew_speed,
+            max_waypoints=max_waypoints,
+            autopilot=autopilot,
+            max_items=max_items,
+            fence_max_vertices=fence_max_vertices,
+            path_tolerance=path_tolerance,
+        )
+    except InvalidFieldError as e:
+        rows = len(typing.cast(typing.Sized, field)) if hasattr(field, "geometry") and hasattr(field, "__len__") else 0
+        if rows > 1:
+            raise InvalidFieldError(
+                f"{e} (the {rows} rows of the GeoDataFrame were planned as one field: agriplan.plan_many plans "
+                "one field per row)"
+            ) from None
+        raise

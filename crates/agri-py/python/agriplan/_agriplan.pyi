@@ -22,8 +22,8 @@ __all__ = [
 
 __version__: str
 
-class AgriError(Exception):
-    """Base class of every error agriplan raises."""
+class AgriError(ValueError):
+    """Base class of every error agriplan raises (a ValueError)."""
 
 class InvalidFieldError(AgriError):
     """The field is not acceptable (the message names the feature, ring and vertex)."""
@@ -99,6 +99,9 @@ class Plan:
         self, format: Literal["png"], *, width: int = 1600, height: Optional[int] = None, title: Optional[str] = None
     ) -> bytes: ...
     def __reduce__(self) -> Tuple[Any, Tuple[bytes]]: ...
+    def __eq__(self, value: object, /) -> bool: ...
+    def __hash__(self) -> int: ...
+    def _repr_svg_(self) -> str: ...
     @property
     def field_geojson(self) -> str: ...
     @property

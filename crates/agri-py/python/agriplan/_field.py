@@ -135,6 +135,39 @@ def _zone_features(items: typing.Any, role: str) -> List[Dict[str, typing.Any]]:
     return out
 
 
+def _crs_name(crs: typing.Any) -> str:
+    try:
+        return str(crs.to_string())
+    except Exception:  # noqa: BLE001 - any CRS-like object: its plain text then
+        return str(crs)
+
+
+def to_wgs84(obj: typing.Any, what: str, local: bool) -> typing.Any:
+    """`obj` in WGS84 lon/lat: a GeoDataFrame or GeoSeries (an object with `.crs`) in another CRS is
+    reprojected with its own ``to_crs(4326)`` (pyproj, which GeoPandas brings); one that cannot be
+    is refused naming the CRS and the fix. Objects without a CRS, in EPSG:4326, or with
+    `local=True` (metres) are returned as they are."""
+    crs = getattr(obj, "crs", None)
+    if crs is None or local or isinstance(obj, (str, bytes, collections.abc.Mapping)):
+        return obj
+    try:
+        epsg = crs.to_epsg()
+    except Exception:  # noqa: BLE001 - a CRS-like object without to_epsg: not known to be WGS84
+        epsg = None
+    if epsg == 4326:
+        return obj
+    to_crs = getattr(obj, "to_crs", None)
+    fix = "reproject it with .to_crs(4326), or pass local=True if its coordinates are metres of a local frame"
+    if not callable(to_crs):
+        raise InvalidFieldError(f"invalid field: {what} is in {_crs_name(crs)}, not WGS84 lon/lat: {fix}")
+    try:
+        return to_crs(4326)
+    except Exception as e:  # noqa: BLE001 - pyproj missing or the CRS unknown: said, with the fix
+        raise InvalidFieldError(
+            f"invalid field: {what} is in {_crs_name(crs)}, not WGS84 lon/lat, and could not be reprojected ({e}): {fix}"
+        ) from None
+
+
 def field_geojson(
     field: FieldLike,
     *,
@@ -147,10 +180,14 @@ def field_geojson(
     `no_spray` zones added as features of role "obstacle" and "no_spray" (one geometry or a
     sequence; a Point obstacle is given as `(point, radius_m)` or as a Feature with
     `properties.radius_m`). `local=True` says the coordinates are metres (x east, y north), as
-    `properties.crs = "local"` does.
+    `properties.crs = "local"` does. A GeoDataFrame or GeoSeries in a CRS other than WGS84 is
+    reprojected to it first (see `to_wgs84`).
 
     Text given without extras is passed on unchanged, byte for byte.
     """
+    field = to_wgs84(field, "the field", local)
+    obstacles = to_wgs84(obstacles, "obstacles", local)
+    no_spray = to_wgs84(no_spray, "no_spray", local)
     extras = _zone_features(obstacles, "obstacle") + _zone_features(no_spray, "no_spray")
     base = _text_or_mapping(field, "field")
     if not extras and not local:
