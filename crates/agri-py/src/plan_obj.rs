@@ -517,6 +517,20 @@ impl PyPlan {
         Ok(h.finish())
     }
 
+    /// The plan as a GeoPandas GeoDataFrame, one row per feature of `__geo_interface__` (the
+    /// cells, lines and waypoints) with their properties as columns (kind, vehicle, sortie, seq,
+    /// spray, speed_mps, t_s, ...), in EPSG:4326 (no CRS for a field in local metres). Needs
+    /// geopandas (an ImportError without it).
+    fn to_geodataframe<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let gdf = py.import("geopandas")?.getattr("GeoDataFrame")?;
+        let features = self.__geo_interface__(py)?.get_item("features")?;
+        let kwargs = PyDict::new(py);
+        if !matches!(self.input.frame, LocalFrame::Local) {
+            kwargs.set_item("crs", "EPSG:4326")?;
+        }
+        gdf.call_method("from_features", (features,), Some(&kwargs))
+    }
+
     /// The picture a notebook shows: the plan over its field as SVG.
     fn _repr_svg_(&self, py: Python<'_>) -> PyResult<String> {
         let bytes = py

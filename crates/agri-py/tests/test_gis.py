@@ -130,3 +130,17 @@ def test_plans_compare_by_content_and_show_themselves() -> None:
     assert "2 aircraft" in repr(agriplan.plan(SMALL_FIELD, vehicles=2))
     svg = a._repr_svg_()
     assert svg.startswith("<svg") and svg.rstrip().endswith("</svg>")
+
+
+def test_to_geodataframe_has_a_row_per_feature_and_the_crs() -> None:
+    p = agriplan.plan(SAMPLE, width=5.0, vehicles=2)
+    gdf = p.to_geodataframe()
+    assert len(gdf) == len(p.__geo_interface__["features"])
+    assert gdf.crs is not None and gdf.crs.to_epsg() == 4326
+    for col in ("kind", "vehicle", "seq", "spray", "t_s"):
+        assert col in gdf.columns, col
+    wps = gdf[gdf["kind"] == "waypoint"]
+    assert len(wps) == p.waypoints.shape[0]
+    assert set(wps["vehicle"].astype(int)) == {0, 1}
+    local = agriplan.plan(shapely.geometry.box(0, 0, 60, 40), local=True).to_geodataframe()
+    assert local.crs is None and (local["kind"] == "spray").any()
