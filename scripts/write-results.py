@@ -92,6 +92,8 @@ SECTIONS = [
             test("fleet", "--test-threads", "1", "--exact", "every_public_field_shared_by_two_to_four_aircraft")),
     Section("fleet_home", "docs/results.md",
             test("fleet", "--test-threads", "1", "--exact", "every_public_field_shared_from_one_home")),
+    Section("fleet_sorties", "docs/results.md",
+            test("fleet_sorties", "--exact", "fleets_in_sorties_finish_in_about_a_kth_of_one_aircrafts_time")),
     Section("bench_fields", "docs/benchmarks.md",
             ["cargo", "bench", *package_of("benches", "fields"), "--bench", "fields"], bench=True),
 ]

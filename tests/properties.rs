@@ -360,3 +360,44 @@ proptest! {
         }
     }
 }
+
+/// Small fields (issue #26): on a rotated rectangle of a few rows, whose headland loop overlaps
+/// every row end, K = 2 or 3 aircraft keep the overlap between aircraft within 0.1 % of the field
+/// and the single aircraft's coverage, and the summary says why (`idle_reason`) exactly when
+/// some aircraft stay on the ground.
+fn small_field_rules(len: f64, rows: usize, turn: f64, k: u32) -> Result<(), TestCaseError> {
+    let w = 5.0 * rows as f64 + 2.0;
+    let (c, s) = (turn.cos(), turn.sin());
+    let pts: Vec<Coord<f64>> = [(0.0, 0.0), (len, 0.0), (len, w), (0.0, w)]
+        .iter()
+        .map(|&(x, y)| Coord { x: x * c - y * s, y: x * s + y * c })
+        .collect();
+    let field = Field {
+        boundary: MultiPolygon::new(vec![Polygon::new(ring(&pts), vec![])]),
+        obstacles: vec![],
+        no_spray: vec![],
+    };
+    let one = plan(&field, &PlanConfig::new(5.0)).map_err(|e| TestCaseError::fail(format!("K=1: {e}")))?;
+    let p =
+        plan(&field, &PlanConfig::new(5.0).with_vehicles(k)).map_err(|e| TestCaseError::fail(format!("K={k}: {e}")))?;
+    let rep = check(&field, &path_lines(&p), &CheckOptions::DEFAULT).unwrap();
+    let inter = rep.inter_vehicle_overlap_pct.unwrap_or(0.0);
+    prop_assert!(inter <= 0.1, "overlap between aircraft {inter} %");
+    prop_assert!((rep.coverage_pct - one.summary.coverage_pct).abs() < 0.01, "coverage {}", rep.coverage_pct);
+    let rows_v = p.summary.vehicles.clone().unwrap_or_default();
+    let idle = rows_v.iter().filter(|r| r.spray_length_m <= 0.0).count();
+    prop_assert_eq!(idle > 0, p.summary.idle_reason.is_some(), "{:?} {:?}", rows_v, p.summary.idle_reason);
+    prop_assert!(p.summary.min_separation_m.is_none_or(|d| d >= 10.0), "{:?}", p.summary.min_separation_m);
+    Ok(())
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 12, ..ProptestConfig::default() })]
+
+    #[test]
+    fn small_fields_say_why_an_aircraft_stays_on_the_ground(
+        len in 40.0f64..120.0, rows in 3usize..9, turn in 0.0f64..std::f64::consts::PI, k in 2u32..=3,
+    ) {
+        small_field_rules(len, rows, turn, k)?;
+    }
+}

@@ -37,9 +37,85 @@ pub fn stem(p: &Path) -> String {
     p.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default()
 }
 
+/// A generated typical parcel, local metres: its outer ring (closed, counter-clockwise) and,
+/// on some, one round obstacle inside (a tree or a pole: centre and radius).
+#[derive(Debug, Clone, PartialEq)]
+pub struct TypicalParcel {
+    /// Outer ring, closed (first point repeated last), counter-clockwise.
+    pub ring: Vec<[f64; 2]>,
+    /// One round obstacle inside, on about one parcel in four: (centre, radius m).
+    pub tree: Option<([f64; 2], f64)>,
+    /// Its area, m² (of the ring).
+    pub area_m2: f64,
+}
+
+/// A step of the SplitMix64 generator: the parcels are the same on every machine and run.
+fn splitmix(state: &mut u64) -> f64 {
+    *state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
+    let mut z = *state;
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
+}
+
+/// Typical parcel number `seed` (the fleet's sortie table in docs/results.md uses seeds 0 to
+/// 39): a quadrilateral to hexagon of about 0.5 to 20 ha (log-uniform before its corners move), 1 to 4 times as long as wide,
+/// turned anywhere, its corners pulled off the rectangle's by up to a tenth of its width, and on
+/// about one in four a tree of 1 to 4 m radius inside.
+pub fn typical_parcel(seed: u64) -> TypicalParcel {
+    let mut st = seed.wrapping_mul(0x2545_F491_4F6C_DD1D) ^ 0x5DEE_CE66;
+    let mut r = || splitmix(&mut st);
+    let area = 5_000.0 * (200_000.0f64 / 5_000.0).powf(r());
+    let aspect = 1.0 + 3.0 * r();
+    let (w, l) = ((area / aspect).sqrt(), (area * aspect).sqrt());
+    let turn = std::f64::consts::PI * r();
+    let n = 4 + (r() * 3.0) as usize;
+    // Corners of the rectangle, and more points on its long sides for 5 and 6 corners.
+    let mut pts: Vec<[f64; 2]> = vec![[0.0, 0.0], [l, 0.0]];
+    if n >= 5 {
+        pts.push([l, w * (0.3 + 0.4 * r())]);
+    }
+    pts.push([l, w]);
+    if n >= 6 {
+        pts.push([l * (0.3 + 0.4 * r()), w]);
+    }
+    pts.push([0.0, w]);
+    let jitter = 0.1 * w;
+    let (c, s) = (turn.cos(), turn.sin());
+    let mut ring: Vec<[f64; 2]> = pts
+        .iter()
+        .map(|p| {
+            let (x, y) = (p[0] + jitter * (2.0 * r() - 1.0), p[1] + jitter * (2.0 * r() - 1.0));
+            [x * c - y * s, x * s + y * c]
+        })
+        .collect();
+    ring.push(ring[0]);
+    let a2: f64 = ring.windows(2).map(|e| e[0][0] * e[1][1] - e[1][0] * e[0][1]).sum();
+    let tree = (r() < 0.25).then(|| {
+        let (x, y) = (l * (0.3 + 0.4 * r()), w * (0.3 + 0.4 * r()));
+        ([x * c - y * s, x * s + y * c], 1.0 + 3.0 * r())
+    });
+    TypicalParcel { ring, tree, area_m2: 0.5 * a2.abs() }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn typical_parcels_are_repeatable_and_in_range() {
+        assert_eq!(typical_parcel(7), typical_parcel(7));
+        assert_ne!(typical_parcel(7), typical_parcel(8));
+        let mut trees = 0;
+        for seed in 0..200 {
+            let p = typical_parcel(seed);
+            // Corners pulled by up to a tenth of the width change the area by a few tenths.
+            assert!(p.area_m2 > 0.35 * 5_000.0 && p.area_m2 < 1.4 * 200_000.0, "{seed}: {}", p.area_m2);
+            assert!(p.ring.len() >= 5 && p.ring.first() == p.ring.last(), "{seed}");
+            trees += usize::from(p.tree.is_some());
+        }
+        assert!((20..=80).contains(&trees), "{trees} trees");
+    }
 
     #[test]
     fn the_sample_fields_are_found() {

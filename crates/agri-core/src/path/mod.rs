@@ -102,9 +102,17 @@ pub struct Summary {
     /// Lower bound of the makespan: total work / K plus the shortest unavoidable transit, s.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub makespan_lower_bound_s: Option<f64>,
-    /// makespan_s / makespan_lower_bound_s.
+    /// Lower bound of the makespan with sorties: the work split evenly, plus the fewest sorties'
+    /// refills and flights to and from the pads, s (several aircraft with a tank or a battery;
+    /// docs/fleet.md).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub makespan_lower_bound_refills_s: Option<f64>,
+    /// makespan_s / makespan_lower_bound_refills_s with sorties, else / makespan_lower_bound_s.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub makespan_ratio: Option<f64>,
+    /// Why some aircraft stay on the ground (several aircraft, when not all of them fly).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub idle_reason: Option<String>,
     /// Smallest distance between two aircraft at any instant, m (several aircraft).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub min_separation_m: Option<f64>,

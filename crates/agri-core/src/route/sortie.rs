@@ -19,6 +19,7 @@ use work::Work;
 
 mod bands;
 mod fold;
+mod pads;
 mod pieces;
 mod rows;
 mod search;
@@ -79,6 +80,11 @@ const BISECTION_STEPS: usize = 60;
 /// neighbouring row ends), and a shortest-path query in a field with a hundred holes costs
 /// milliseconds.
 pub const REPATH_NEAR_M: f64 = 20.0;
+
+/// Distance between two refill pads of a fleet, in separations (with the margin): two aircraft
+/// leaving neighbouring pads at slightly converging headings, or one flying past a pad where
+/// another stands, then keep the separation ([`pads`]).
+pub const PAD_SPACING_SEPARATIONS: f64 = 2.0;
 
 /// How the cut points are chosen.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -356,15 +362,63 @@ pub fn cut_plan_with(plan: &mut Plan, parts: &[Part], cfg: &PlanConfig, limits: 
     let space = RefillSpace::new(parts, cfg.turn_radius_m)?;
     let speeds = Speeds { spray: cfg.speed_mps, transit: cfg.transit_speed_mps, accel: cfg.accel_mps2 };
     let refill = cfg.refill;
-    cut(plan, &space, &limits, &speeds, refill, Strategy::Optimised)?;
+    // Pads and the bound with refills where the options ask for sorties, not for a cut only to
+    // keep a mission within the autopilot's item budget.
+    let sorties_on = cfg.tank_l.is_some() || cfg.endurance_min.is_some();
+    let pads = if sorties_on { fleet_pads(plan, parts, cfg) } else { BTreeMap::new() };
+    let bound = (cfg.vehicles > 1 && sorties_on).then(|| {
+        let sites = sites(plan, refill, &pads);
+        crate::route::fleet::bound_with_refills(plan, &sites, cfg.vehicles as usize, &limits, speeds.transit)
+    });
+    cut_at(plan, &space, &limits, &speeds, refill, &pads, Strategy::Optimised)?;
     match refill {
+        // Several pads: each aircraft's missions take off at its own.
+        Refill::Point(_) | Refill::Start if !pads.is_empty() => plan.home = None,
         Refill::Point(r) => plan.home = Some(r),
         // Every sortie takes off where the one before landed: no one home for the missions.
         Refill::Edge { .. } => plan.home = None,
         Refill::Start => {}
     }
+    if let Some(b) = bound {
+        plan.summary.makespan_lower_bound_refills_s = Some(b);
+    }
     plan.summary.plan_ms += started.elapsed().as_secs_f64() * 1e3;
     Ok(())
+}
+
+/// The refill pads of a fleet sharing one refill point ([`pads`]): around `--refill`'s point,
+/// or around the shared home when the sorties refill at the mission start. None for one
+/// aircraft, without a shared point (each aircraft's own home or start) and along the edge.
+fn fleet_pads(plan: &Plan, parts: &[Part], cfg: &PlanConfig) -> BTreeMap<u32, Coord<f64>> {
+    if cfg.vehicles <= 1 {
+        return BTreeMap::new();
+    }
+    let centre = match cfg.refill {
+        Refill::Point(r) => r,
+        Refill::Start => match cfg.homes.shared() {
+            Some(h) => h,
+            None => return BTreeMap::new(),
+        },
+        Refill::Edge { .. } => return BTreeMap::new(),
+    };
+    let need = if cfg.separation_m > 0.0 { cfg.separation_m + crate::route::fleet::SEPARATION_MARGIN_M } else { 0.0 };
+    let spacing = PAD_SPACING_SEPARATIONS * need;
+    pads::for_fleet(plan, parts, pads::PadLayout::Around(centre), spacing)
+}
+
+/// Where each aircraft of `plan` refills, for the lower bound: its pad, the refill point, its
+/// mission start, or `None` along the edge.
+fn sites(plan: &Plan, refill: Refill, pads: &BTreeMap<u32, Coord<f64>>) -> BTreeMap<u32, Option<Coord<f64>>> {
+    let mut out = BTreeMap::new();
+    for s in &plan.segments {
+        out.entry(s.vehicle).or_insert_with(|| match (pads.get(&s.vehicle), refill) {
+            (Some(p), _) => Some(*p),
+            (None, Refill::Point(r)) => Some(r),
+            (None, Refill::Start) => s.points.first().copied(),
+            (None, Refill::Edge { .. }) => None,
+        });
+    }
+    out
 }
 
 /// Cuts every aircraft's path of `plan` into sorties (see the module documentation): replaces
@@ -382,6 +436,22 @@ pub fn cut(
     refill: Refill,
     strategy: Strategy,
 ) -> Result<()> {
+    cut_at(plan, space, limits, speeds, refill, &BTreeMap::new(), strategy)
+}
+
+/// [`cut`], with the aircraft of `pads` refilling at their own pad instead of `refill`'s point
+/// ([`pads`]). Each aircraft keeps its take-off delay from the fleet's schedule, which staggers
+/// flights that would meet (on a small field, all of them); the fleet's holds
+/// ([`crate::route::fleet::after_sorties`]) then keep the sorties apart.
+pub fn cut_at(
+    plan: &mut Plan,
+    space: &RefillSpace,
+    limits: &Limits,
+    speeds: &Speeds,
+    refill: Refill,
+    pads: &BTreeMap<u32, Coord<f64>>,
+    strategy: Strategy,
+) -> Result<()> {
     let mut by: BTreeMap<u32, Vec<Segment>> = BTreeMap::new();
     for s in &plan.segments {
         by.entry(s.vehicle).or_default().push(s.clone());
@@ -396,9 +466,11 @@ pub fn cut(
     let mut rows = Vec::new();
     for (vehicle, segs) in by {
         let Some(start) = segs.first().and_then(|s| s.points.first()).copied() else { continue };
-        let site = match refill {
-            Refill::Start => Refill::Point(start),
-            other => other,
+        let pad = pads.get(&vehicle).copied();
+        let site = match (pad, refill) {
+            (Some(p), _) => Refill::Point(p),
+            (None, Refill::Start) => Refill::Point(start),
+            (None, other) => other,
         };
         let t_start = t0.get(&vehicle).copied().unwrap_or(0.0);
         let Some(work) = Work::new(&segs, speeds, site, plan.width_m) else {

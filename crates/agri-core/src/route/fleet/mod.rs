@@ -9,12 +9,14 @@
 mod assign;
 mod balance;
 mod band;
+mod bound;
 mod chain;
 mod loops;
 mod quad;
 mod schedule;
 mod sorties;
 
+pub use bound::{bound as refill_bound, with_refills as bound_with_refills};
 pub use schedule::min_separation_exact;
 pub use sorties::{hold_sorties, MAX_HOLD_TRIES, MIN_HOLD_S};
 
@@ -145,7 +147,19 @@ pub(crate) fn share(field: &Field, single: &Plan, spaces: &[PartSpace], cfg: &Pl
     }
     let makespan = plan.waypoints.iter().map(|w| w.t_s).fold(0.0, f64::max);
     let bound = lower_bound(&profile, single, &homes, speeds);
+    let flying = rows.iter().filter(|r| r.spray_length_m > 0.0).count();
+    let idle = (flying < k).then(|| {
+        if heights.len() + 1 < k {
+            format!("{flying} of {k} aircraft fly: the field has {} swath rows to share", heights.len() + 1)
+        } else {
+            format!(
+                "{flying} of {k} aircraft fly: every split among more would leave more than {} % of the sprayed area to two aircraft",
+                RESIDUAL_SHARE * 100.0
+            )
+        }
+    });
     let s = &mut plan.summary;
+    s.idle_reason = idle;
     s.vehicles = Some(rows);
     s.makespan_s = Some(makespan);
     s.makespan_lower_bound_s = Some(bound);
@@ -219,7 +233,9 @@ pub fn after_sorties(plan: &mut Plan, cfg: &PlanConfig) {
     }
     let s = &mut plan.summary;
     s.makespan_s = Some(makespan);
-    s.makespan_ratio = s.makespan_lower_bound_s.filter(|b| *b > 0.0).map(|b| makespan / b);
+    // With sorties the bound that counts the refills, where there is one.
+    s.makespan_ratio =
+        s.makespan_lower_bound_refills_s.or(s.makespan_lower_bound_s).filter(|b| *b > 0.0).map(|b| makespan / b);
     s.min_separation_m = min_separation_exact(&plan.waypoints);
     s.est_time_s = makespan;
 }
