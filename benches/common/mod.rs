@@ -72,9 +72,10 @@ pub struct Prepared {
     pub free: FreeSpace,
 }
 
-/// The direction search (the planner's own `choose_bearing`).
+/// The direction search (the planner's own `choose_bearing`; outside a controlled plan it
+/// cannot stop, so it has no error).
 pub fn direction(region: &MultiPolygon<f64>, cfg: &PlanConfig) -> f64 {
-    choose_bearing(region, cfg)
+    choose_bearing(region, cfg).unwrap_or(0.0)
 }
 
 /// Runs every stage once and keeps each one's output.

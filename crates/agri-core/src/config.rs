@@ -224,6 +224,10 @@ pub struct PlanConfig {
     pub refill: Refill,
     /// Size limits on input and output. Default [`SizeLimits::default`].
     pub limits: SizeLimits,
+    /// Wall-clock time the plan may take, s, counted from the start of [`crate::plan()`]; past
+    /// it planning stops with [`AgriError::Stopped`] (exit 3, "time budget of … s exceeded at
+    /// stage …", see [`crate::control`]). `None`: no budget. Default None.
+    pub time_budget_s: Option<f64>,
 }
 
 /// Default smallest distance between two aircraft at every instant, m: a few rotor diameters of
@@ -278,6 +282,23 @@ impl PlanConfig {
             refill_s: DEFAULT_REFILL_S,
             refill: Refill::Start,
             limits: SizeLimits::default(),
+            time_budget_s: None,
+        }
+    }
+
+    /// With a time budget, s ([`PlanConfig::time_budget_s`]).
+    pub fn with_time_budget(mut self, seconds: f64) -> Self {
+        self.time_budget_s = Some(seconds);
+        self
+    }
+
+    /// Checks [`PlanConfig::time_budget_s`]: positive and finite when set.
+    pub fn validate_time_budget(&self) -> Result<()> {
+        match self.time_budget_s {
+            Some(t) if !(t.is_finite() && t > 0.0) => {
+                Err(AgriError::option("time-budget-s", format!("must be a positive number of seconds, got {t}")))
+            }
+            _ => Ok(()),
         }
     }
 
@@ -423,7 +444,7 @@ impl PlanConfig {
             Refill::Edge { crew_speed_mps } => positive("crew-speed", crew_speed_mps)?,
             _ => {}
         }
-        Ok(())
+        self.validate_time_budget()
     }
 }
 
@@ -465,6 +486,11 @@ mod tests {
         let mut c = PlanConfig::default();
         c.refill = Refill::Point(Coord { x: f64::NAN, y: 0.0 });
         assert!(name(c).contains("refill"));
+        for bad in [0.0, -1.0, f64::NAN, f64::INFINITY] {
+            let e = name(PlanConfig::default().with_time_budget(bad));
+            assert!(e.starts_with("invalid option --time-budget-s: must be a positive number of seconds"), "{e}");
+        }
+        assert!(PlanConfig::default().with_time_budget(0.5).validate().is_ok());
     }
 
     #[test]

@@ -34,6 +34,10 @@ pub enum AgriError {
     /// the option that raises it.
     #[error("limit exceeded: {0}")]
     Limit(String),
+    /// The plan was stopped before it was done: the caller cancelled it, or its time budget
+    /// ([`PlanConfig::time_budget_s`](crate::PlanConfig)) was spent ([`crate::control`]).
+    #[error("{0}")]
+    Stopped(crate::control::Stop),
     /// A bug of ours: please consider filing an issue with the input that caused it.
     #[error("internal error (please consider filing an issue): {0}")]
     Internal(String),
@@ -62,6 +66,7 @@ impl AgriError {
             AgriError::InvalidOptions { .. } => ErrorKind::InvalidOption,
             AgriError::Planning(_) => ErrorKind::Planning,
             AgriError::Limit(_) => ErrorKind::Limit,
+            AgriError::Stopped(_) => ErrorKind::Stopped,
             AgriError::Internal(_) => ErrorKind::Internal,
         }
     }
@@ -80,17 +85,20 @@ pub enum ErrorKind {
     Planning,
     /// A size limit was reached.
     Limit,
+    /// Cancelled, or the time budget was spent.
+    Stopped,
     /// A bug of ours.
     Internal,
 }
 
 impl ErrorKind {
     /// The process exit code of this kind: 2 bad input (a limit included: the input is too
-    /// large), 3 a valid field that cannot be planned, 70 an internal error (`EX_SOFTWARE`).
+    /// large), 3 a valid field that cannot be planned (or not within the time budget, or
+    /// cancelled), 70 an internal error (`EX_SOFTWARE`).
     pub fn exit_code(self) -> u8 {
         match self {
             ErrorKind::InvalidField | ErrorKind::InvalidOption | ErrorKind::Limit => 2,
-            ErrorKind::Planning => 3,
+            ErrorKind::Planning | ErrorKind::Stopped => 3,
             ErrorKind::Internal => 70,
         }
     }

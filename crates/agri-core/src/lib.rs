@@ -15,6 +15,8 @@
 //! - Errors: every function returns [`Result`]; [`AgriError::kind`] says what to do about one
 //!   ([`ErrorKind`]: bad field, bad option, a size limit, a field that cannot be planned, a bug).
 //! - No file I/O and no panic on any input: the library is meant to be embedded.
+//! - Stopping early: [`PlanConfig::time_budget_s`], and [`plan_with()`] with a [`Control`] (a
+//!   [`Cancel`] flag set from another thread, a progress callback) ([`control`]).
 //! - [`stages`]: the pipeline's stages one by one, for benchmarks and research (not a stable
 //!   interface).
 //!
@@ -42,6 +44,7 @@
 
 pub mod check;
 pub mod config;
+pub mod control;
 pub mod error;
 pub mod field;
 pub mod io;
@@ -61,10 +64,11 @@ mod swath;
 
 pub use check::{check, CheckOptions, CheckReport};
 pub use config::{Algorithm, DirectionCost, Homes, PlanConfig, Refill, SizeLimits};
+pub use control::{Cancel, Control};
 pub use error::{AgriError, ErrorKind, Result};
 pub use field::{Field, Obstacle, ObstacleShape};
 pub use path::{Plan, Segment, SegmentKind, SortieSummary, Summary, VehicleSummary, Waypoint};
-pub use plan::{plan, plan_path};
+pub use plan::{plan, plan_path, plan_with};
 
 /// The pipeline's stages one by one: regions, headland loops, decomposition, swaths and the
 /// direction search, routing, the path builder and time model, the fleet and sortie cuts, and

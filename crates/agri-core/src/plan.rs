@@ -8,6 +8,7 @@
 //! the independent checker ([`crate::summary::fill`]).
 
 use crate::config::PlanConfig;
+use crate::control::{progress, Control};
 use crate::error::{AgriError, Result};
 use crate::field::Field;
 use crate::path::Plan;
@@ -19,12 +20,44 @@ use crate::path::Plan;
 ///
 /// [`AgriError::InvalidOptions`] for an option out of range, [`AgriError::InvalidField`] for a
 /// field that is not valid (the same checks as a parsed field's), [`AgriError::Limit`] beyond
-/// a size limit, [`AgriError::Planning`] for a valid field that cannot be planned.
+/// a size limit, [`AgriError::Planning`] for a valid field that cannot be planned,
+/// [`AgriError::Stopped`] when `cfg.time_budget_s` is spent.
 pub fn plan(field: &Field, cfg: &PlanConfig) -> Result<Plan> {
-    let (mut p, parts) = path_and_parts(field, cfg)?;
-    crate::route::sortie::cut_plan(&mut p, &parts, cfg)?;
-    finish(&mut p, field, cfg)?;
-    Ok(p)
+    plan_with(field, cfg, &Control::default())
+}
+
+/// [`plan()`] under `control`: it stops with [`AgriError::Stopped`] at the next checkpoint once
+/// the control's cancel flag is set (or `cfg.time_budget_s` is spent), and tells the control's
+/// progress callback each stage's name and fraction done ([`crate::control`]). With
+/// [`Control::default`] and no time budget it is [`plan()`], byte for byte.
+///
+/// ```
+/// use agri_core::field::{parse_field_geojson, ParseOptions};
+/// use agri_core::{plan_with, Cancel, Control, ErrorKind, PlanConfig};
+/// let text = r#"{"type":"Feature","properties":{"crs":"local"},"geometry":{"type":"Polygon",
+///   "coordinates":[[[0,0],[100,0],[100,60],[0,60],[0,0]]]}}"#;
+/// let field = parse_field_geojson(text, &ParseOptions::default()).unwrap().field;
+/// let cancel = Cancel::new();
+/// cancel.cancel(); // as another thread would, while the plan runs
+/// let e = plan_with(&field, &PlanConfig::default(), &Control::new().with_cancel(cancel)).unwrap_err();
+/// assert_eq!(e.kind(), ErrorKind::Stopped);
+/// assert!(e.to_string().starts_with("cancelled at stage "));
+/// ```
+///
+/// # Errors
+///
+/// As [`plan()`].
+pub fn plan_with(field: &Field, cfg: &PlanConfig, control: &Control) -> Result<Plan> {
+    // A bad budget is refused before it is used (validate() checks it again, with the others).
+    cfg.validate_time_budget()?;
+    crate::control::run(control, cfg.time_budget_s, || {
+        let (mut p, parts) = path_and_parts(field, cfg)?;
+        progress(SORTIES, 0.0)?;
+        crate::route::sortie::cut_plan(&mut p, &parts, cfg)?;
+        progress(SORTIES, 1.0)?;
+        finish(&mut p, field, cfg)?;
+        Ok(p)
+    })
 }
 
 /// The stages after the sortie cut: the fleet's holds, the summary from the checker, each
@@ -32,7 +65,9 @@ pub fn plan(field: &Field, cfg: &PlanConfig) -> Result<Plan> {
 /// finishes with the same stages.
 pub(crate) fn finish(p: &mut Plan, field: &Field, cfg: &PlanConfig) -> Result<()> {
     crate::route::fleet::after_sorties(p, cfg);
+    progress(CHECK, 0.0)?;
     crate::summary::fill(p, field, cfg)?;
+    progress(CHECK, 1.0)?;
     crate::route::fleet::fill_areas(p)
 }
 
@@ -43,20 +78,43 @@ pub(crate) fn finish(p: &mut Plan, field: &Field, cfg: &PlanConfig) -> Result<()
 ///
 /// As [`plan()`].
 pub fn plan_path(field: &Field, cfg: &PlanConfig) -> Result<Plan> {
-    path_and_parts(field, cfg).map(|(p, _)| p)
+    cfg.validate_time_budget()?;
+    crate::control::run(&Control::default(), cfg.time_budget_s, || path_and_parts(field, cfg).map(|(p, _)| p))
 }
 
 /// The checks, the parts, the single aircraft's path and the fleet's share of it.
 pub(crate) fn path_and_parts(field: &Field, cfg: &PlanConfig) -> Result<(Plan, Vec<crate::region::Part>)> {
+    progress(VALIDATE, 0.0)?;
     cfg.validate()?;
     check_size(field, cfg)?;
     crate::field::validate_field(field)?;
     ground_points_clear(field, cfg)?;
+    progress(REGIONS, 0.0)?;
     let parts = crate::region::parts(field, cfg.width_m, cfg.clearance_m, cfg.headland > 0)?;
+    progress(REGIONS, 1.0)?;
     let (single, spaces) = crate::single::plan(field, &parts, &cfg.single())?;
-    let p = if cfg.vehicles <= 1 { single } else { crate::route::fleet::share(field, &single, &spaces, cfg)? };
+    let p = if cfg.vehicles <= 1 {
+        single
+    } else {
+        progress(FLEET, 0.0)?;
+        let p = crate::route::fleet::share(field, &single, &spaces, cfg)?;
+        progress(FLEET, 1.0)?;
+        p
+    };
     Ok((p, parts))
 }
+
+/// The stages' names as [`crate::control`] reports them (progress, and where a plan stopped):
+/// the checks of the options and the field.
+pub(crate) const VALIDATE: &str = "validate";
+/// The regions and free space of each field part.
+pub(crate) const REGIONS: &str = "regions";
+/// The fleet's share of the single aircraft's path.
+pub(crate) const FLEET: &str = "fleet";
+/// The sortie cut (and the mission item budget's cuts).
+pub(crate) const SORTIES: &str = "sorties";
+/// The independent checker's figures for the summary.
+pub(crate) const CHECK: &str = "check";
 
 /// Refuses a field of more vertices than `cfg` allows, before anything is built from it.
 fn check_size(field: &Field, cfg: &PlanConfig) -> Result<()> {

@@ -4,6 +4,7 @@
 //! and transits → waypoints. It reads the parts' regions built by [`crate::plan()`].
 
 use crate::config::{Algorithm, PlanConfig};
+use crate::control::{checkpoint, progress};
 use crate::decomp::decompose;
 use crate::error::{AgriError, Result};
 use crate::field::Field;
@@ -22,6 +23,22 @@ use crate::swath::direction::{candidates_and_costs, pick};
 use crate::swath::grid::grid_rows;
 use crate::swath::{build_rows, chain_rows};
 use geo::{Area, Coord, LineString, MapCoords, MultiPolygon, Polygon};
+
+/// The stages' names as [`crate::control`] reports them: the field parts one by one (progress is
+/// the share of parts planned).
+const PARTS: &str = "parts";
+/// The headland loops of a part.
+const HEADLAND: &str = "headland";
+/// The direction search.
+const DIRECTION: &str = "direction";
+/// The free space's triangulation, for the transits.
+const FREE_SPACE: &str = "free space";
+/// The decomposition and the rows.
+const ROWS: &str = "rows";
+/// The route over the cells, rows, turns and transits (progress is the share of cells flown).
+const ROUTE: &str = "route";
+/// The cells' polygons.
+const CELLS: &str = "cells";
 
 /// What planning one field part gives.
 struct PartPlan {
@@ -46,7 +63,8 @@ pub(crate) fn plan(field: &Field, parts: &[Part], cfg: &PlanConfig) -> Result<(P
     let mut spaces: Vec<PartSpace> = Vec::new();
     // Why a part had nothing sprayable, if one had (said instead of blaming the width).
     let mut covered: Option<AgriError> = None;
-    for part in parts {
+    for (i, part) in parts.iter().enumerate() {
+        progress(PARTS, i as f64 / parts.len() as f64)?;
         let Some(regions) = &part.regions else {
             covered = Some(AgriError::Planning(crate::region::NOTHING_SPRAYABLE.into()));
             continue;
@@ -102,6 +120,7 @@ pub(crate) fn plan(field: &Field, parts: &[Part], cfg: &PlanConfig) -> Result<(P
             }
         }
     }
+    progress(PARTS, 1.0)?;
     let speeds = Speeds { spray: cfg.speed_mps, transit: cfg.transit_speed_mps, accel: cfg.accel_mps2 };
     let wps = waypoints(&segments, &speeds, 0.0);
     crate::limits::check_waypoints(wps.len(), cfg.limits.max_waypoints)?;
@@ -135,13 +154,17 @@ pub fn small_in_frame(regions: &crate::region::Regions, frame: &SweepFrame) -> V
 
 /// The driving direction for `region` (local metres): `cfg.angle_deg`, else the direction
 /// search's best with `cfg.direction_cost`.
-pub fn choose_bearing(region: &MultiPolygon<f64>, cfg: &PlanConfig) -> f64 {
+///
+/// # Errors
+///
+/// [`AgriError::Stopped`] when the plan is cancelled or out of time during the search.
+pub fn choose_bearing(region: &MultiPolygon<f64>, cfg: &PlanConfig) -> Result<f64> {
     if let Some(a) = cfg.angle_deg {
-        return a.rem_euclid(180.0);
+        return Ok(a.rem_euclid(180.0));
     }
     let turn_s = crate::path::timing::row_turn_s(cfg.width_m, cfg.speed_mps, cfg.accel_mps2);
-    let (bs, c) = candidates_and_costs(region, cfg.direction_cost, cfg.width_m, turn_s, 0.0);
-    pick(&bs, &c).map(|b| b.0).unwrap_or(0.0)
+    let (bs, c) = candidates_and_costs(region, cfg.direction_cost, cfg.width_m, turn_s, 0.0)?;
+    Ok(pick(&bs, &c).map(|b| b.0).unwrap_or(0.0))
 }
 
 /// Plans one field part (`field`, with its `regions`) from `start`.
@@ -152,17 +175,21 @@ fn plan_part(
     start: Option<Coord<f64>>,
 ) -> Result<Option<PartPlan>> {
     let w = cfg.width_m;
+    checkpoint(HEADLAND)?;
     let (loops, swath_region) = headland(&regions.sweepable, w, cfg.headland);
+    checkpoint(DIRECTION)?;
     let search_region =
         if cfg.headland > 0 && swath_region.unsigned_area() > 0.0 { &swath_region } else { &regions.sweepable };
-    let bearing = choose_bearing(search_region, cfg);
+    let bearing = choose_bearing(search_region, cfg)?;
     let frame = SweepFrame::from_bearing(bearing);
     let to_s = |mp: &MultiPolygon<f64>| frame.mp_to_sweep(mp);
     let outer_s = to_s(&regions.outer);
     let keep_out_s = to_s(&regions.keep_out);
     let swath_s = to_s(&swath_region);
     let small_s = small_in_frame(regions, &frame);
+    checkpoint(FREE_SPACE)?;
     let free = FreeSpace::new(&outer_s, &keep_out_s)?;
+    checkpoint(ROWS)?;
 
     // Without headland passes the rows reach into the rim as far as the strip stays inside; the
     // cells are then cut from the whole sweepable region.
@@ -203,6 +230,7 @@ fn plan_part(
     }
     let n_rows = rows.iter().filter(|r| !r.pieces.is_empty()).count();
     let row_cells = chain_rows(rows);
+    checkpoint(ROUTE)?;
 
     let start_s = start.map(|p| frame.to_sweep(p));
     let loops_s: Vec<Vec<Coord<f64>>> =
@@ -212,7 +240,8 @@ fn plan_part(
         .into_iter()
         .map(|s| Segment { points: s.points.iter().map(|&c| frame.from_sweep(c)).collect(), ..s })
         .collect();
-    let cells = cell_polygons(&row_cells, &cell_region_s, w, mono.as_deref())
+    checkpoint(CELLS)?;
+    let cells = cell_polygons(&row_cells, &cell_region_s, w, mono.as_deref())?
         .iter()
         .map(|p| frame.poly_from_sweep(p))
         .collect();
@@ -263,12 +292,15 @@ pub fn route_part(
         }
     }
     // Then the cells.
-    for e in order_cells(row_cells, b.position().or(start_s)) {
+    let order = order_cells(row_cells, b.position().or(start_s));
+    for (n, e) in order.iter().enumerate() {
+        progress(ROUTE, n as f64 / order.len() as f64)?;
         let cell = &row_cells[e.cell];
         // Rows left with nothing to spray (a type A obstacle covers them) are skipped, and the
         // back-and-forth alternates over the rows flown.
         let mut k = 0usize;
-        for (ri, _) in row_order(cell, e) {
+        for (ri, _) in row_order(cell, *e) {
+            checkpoint(ROUTE)?;
             let row = &cell.rows[ri];
             let mut pieces: Vec<(f64, f64)> =
                 row.pieces.iter().copied().filter(|p| reachable(Coord { x: p.0, y: row.y }, p.1 - p.0)).collect();

@@ -55,7 +55,10 @@ pub fn ensure_no_crossing(plan: &Plan, field: &Field) -> Result<()> {
 pub fn fill(plan: &mut Plan, field: &Field, cfg: &PlanConfig) -> Result<()> {
     let lines = path_lines(plan);
     let opts = CheckOptions { width_m: Some(plan.width_m), clearance_m: 0.0, ..CheckOptions::DEFAULT };
-    let rep = check(field, &lines, &opts)?;
+    // The checker's overlay of every strip has no checkpoint inside: in a controlled plan it runs
+    // where a stop does not wait for it ([`crate::control::interruptible`]).
+    let owned = field.clone();
+    let rep = crate::control::interruptible("check", move || check(&owned, &lines, &opts))??;
     refuse_crossings(&rep)?;
     let s = &mut plan.summary;
     s.field_area_m2 = field.boundary.0.iter().map(|p| crate::geom::exterior_only(p).unsigned_area()).sum();

@@ -5,7 +5,8 @@
 //! └── agriplan.AgriError            every error of the library (and our own bugs)
 //!     ├── InvalidFieldError         the field (or a plan text) is not acceptable
 //!     ├── InvalidOptionError        an option is out of its range
-//!     └── PlanningError             valid input that cannot be planned, or a work limit reached
+//!     └── PlanningError             valid input that cannot be planned, a work limit reached, or
+//!                                   the time budget spent
 //! ```
 //!
 //! The message is the core's (`AgriError`'s `Display`), e.g. `invalid field: self-intersecting
@@ -46,7 +47,7 @@ pub fn to_py(e: CoreError) -> PyErr {
     match e {
         CoreError::InvalidField { .. } => InvalidFieldError::new_err(msg),
         CoreError::InvalidOptions { .. } => InvalidOptionError::new_err(msg),
-        CoreError::Planning(_) | CoreError::Limit(_) => PlanningError::new_err(msg),
+        CoreError::Planning(_) | CoreError::Limit(_) | CoreError::Stopped(_) => PlanningError::new_err(msg),
         _ => AgriError::new_err(msg),
     }
 }

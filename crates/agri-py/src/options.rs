@@ -66,6 +66,8 @@ pub struct PlanArgs {
     pub refill: Option<RefillArg>,
     /// `crew_speed`, m/s: the ground crew's speed along the edge with `refill="edge"`.
     pub crew_speed: f64,
+    /// `time_budget_s`, s: wall-clock time the plan may take (None: no budget).
+    pub time_budget_s: Option<f64>,
 }
 
 /// The `refill` argument as Python gives it. A new kind of refill is a new variant here and an
@@ -143,6 +145,7 @@ pub fn plan_config(a: &PlanArgs, frame: &LocalFrame) -> Result<PlanConfig, AgriE
     cfg.limits.max_waypoints = int_in("max-waypoints", a.max_waypoints, 0, i64::MAX)?;
     cfg.vehicles = vehicles(a.vehicles)?;
     cfg.separation_m = a.separation;
+    cfg.time_budget_s = a.time_budget_s;
     cfg.homes = match (a.home, &a.homes) {
         (Some(_), Some(hs)) if !hs.is_empty() => {
             return Err(AgriError::option("home", "give one shared home or one per aircraft, not both"))

@@ -121,6 +121,19 @@ def test_planning_error_on_a_limit(tmp_path: Path, cli: Path) -> None:
         agriplan.plan(SMALL_FIELD, max_waypoints=-1)
 
 
+def test_time_budget_stops_the_plan_as_the_cli_does(tmp_path: Path, cli: Path) -> None:
+    big = Path(__file__).resolve().parents[3] / "fields" / "isoxml_net_edgecase_novosibirsk_662ha_ru.geojson"
+    with pytest.raises(agriplan.PlanningError, match=r"^time budget of 0.001 s exceeded at stage "):
+        agriplan.plan(big, time_budget_s=0.001)
+    r = run_cli(cli, ["plan", str(big), "--time-budget-s", "0.001", "-o", str(tmp_path / "p.geojson")])
+    assert r.returncode == 3 and "time budget of 0.001 s exceeded at stage " in r.stderr, r.stderr
+    with pytest.raises(agriplan.InvalidOptionError, match="time-budget-s"):
+        agriplan.plan(SMALL_FIELD, time_budget_s=0.0)
+    # A budget the plan fits in changes no byte.
+    roomy = agriplan.plan(SMALL_FIELD, time_budget_s=600.0).to_geojson()
+    assert roomy == agriplan.plan(SMALL_FIELD).to_geojson()
+
+
 def test_output_option_errors() -> None:
     p = agriplan.plan(local_field(SQ), origin=(5.0, 50.0))
     cases = [

@@ -19,6 +19,9 @@ use std::collections::{BTreeMap, BTreeSet};
 /// excursion.
 const OUTSIDE_NOISE_M: f64 = 1e-6;
 
+/// The checker's stage name, where a plan is stopped in it ([`crate::control`]).
+const STAGE: &str = "check";
+
 /// Checks `lines` against `field`, in local metres.
 ///
 /// Figures (all percentages are of the sprayable area A = field parts − obstacles − no-spray):
@@ -52,7 +55,8 @@ const OUTSIDE_NOISE_M: f64 = 1e-6;
 ///
 /// [`AgriError::InvalidOptions`] for a width that is not a positive finite number or a negative or
 /// non-finite clearance or tolerance; [`AgriError::InvalidField`] for a field with a non-finite
-/// coordinate or a circle without a positive radius.
+/// coordinate or a circle without a positive radius; [`AgriError::Stopped`] inside a plan that
+/// is cancelled or out of time ([`crate::control`]).
 pub fn check(field: &Field, lines: &[PathLine], opts: &CheckOptions) -> Result<CheckReport> {
     validate_options(opts)?;
     let region = Region::build(field, opts.clearance_m, opts.tol_obstacle_m, opts.tol_boundary_m)?;
@@ -65,6 +69,7 @@ pub fn check(field: &Field, lines: &[PathLine], opts: &CheckOptions) -> Result<C
     let mut first_width = None;
 
     for (i, pl) in lines.iter().enumerate() {
+        crate::control::checkpoint(STAGE)?;
         vehicles.insert(pl.vehicle);
         match pl.kind {
             SegmentKind::Spray => r.n_spray_lines += 1,
@@ -126,7 +131,9 @@ pub fn check(field: &Field, lines: &[PathLine], opts: &CheckOptions) -> Result<C
     r.path_length_m = r.spray_length_m + r.turn_length_m + r.transit_length_m;
     r.vehicles = vehicles.len();
 
+    crate::control::checkpoint(STAGE)?;
     let sprayed = unary_union(&strips);
+    crate::control::checkpoint(STAGE)?;
     let sprayed_area = sprayed.unsigned_area();
     let inside = if sprayed.0.is_empty() || region.allowed.0.is_empty() {
         0.0

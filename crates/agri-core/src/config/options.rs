@@ -336,6 +336,18 @@ pub const MAX_WAYPOINTS: OptionSpec = OptionSpec {
     help: "Most waypoints accepted.",
 };
 
+/// The time budget.
+pub const TIME_BUDGET_S: OptionSpec = OptionSpec {
+    name: "time-budget-s",
+    cli: true,
+    python: Some("time_budget_s"),
+    default: OptionValue::Unset,
+    range: "positive, s",
+    choices: &[],
+    help: "Wall-clock time the plan may take, s: past it planning stops with exit 3 naming the stage (default: no \
+           budget).",
+};
+
 /// Every plan option, in the order the CLI's `--help` lists them. A new option of
 /// [`PlanConfig`] gets an entry here and an arm in [`config_values`] (which does not compile
 /// until it has one); the front ends' tests then fail until each of them has it too.
@@ -365,6 +377,7 @@ pub const PLAN_OPTIONS: &[OptionSpec] = &[
     MAX_VERTICES,
     MAX_ROWS,
     MAX_WAYPOINTS,
+    TIME_BUDGET_S,
 ];
 
 /// The option named `name` (as the CLI spells it), if there is one.
@@ -398,6 +411,7 @@ pub fn config_values(cfg: &PlanConfig) -> Vec<(&'static str, OptionValue)> {
         refill_s,
         refill,
         limits: SizeLimits { max_vertices, max_rows, max_waypoints },
+        time_budget_s,
     } = cfg;
     let float = |v: &Option<f64>| v.map_or(OptionValue::Unset, OptionValue::Float);
     let (home, per_aircraft) = match homes {
@@ -436,6 +450,7 @@ pub fn config_values(cfg: &PlanConfig) -> Vec<(&'static str, OptionValue)> {
         (MAX_VERTICES.name, OptionValue::Int(*max_vertices as u64)),
         (MAX_ROWS.name, OptionValue::Int(*max_rows as u64)),
         (MAX_WAYPOINTS.name, OptionValue::Int(*max_waypoints as u64)),
+        (TIME_BUDGET_S.name, float(time_budget_s)),
     ]
 }
 

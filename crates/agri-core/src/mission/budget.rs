@@ -16,6 +16,7 @@
 use super::read::plan_geo_from_plan;
 use super::{count_items, MissionOptions, PlanGeo};
 use crate::config::PlanConfig;
+use crate::control::Control;
 use crate::error::{AgriError, Result};
 use crate::field::{Field, LocalFrame};
 use crate::path::Plan;
@@ -53,6 +54,36 @@ pub fn plan_within_items(
     frame: &LocalFrame,
     origin: Option<[f64; 2]>,
 ) -> Result<Plan> {
+    plan_within_items_with(field, cfg, opts, frame, origin, &Control::default())
+}
+
+/// [`plan_within_items`] under `control` (a cancel flag, a progress callback), as
+/// [`crate::plan_with()`]: the time budget `cfg.time_budget_s` and the flag hold for the whole
+/// search, every plan and cut it makes.
+///
+/// # Errors
+///
+/// As [`plan_within_items`], and [`AgriError::Stopped`] when cancelled or out of time.
+pub fn plan_within_items_with(
+    field: &Field,
+    cfg: &PlanConfig,
+    opts: &MissionOptions,
+    frame: &LocalFrame,
+    origin: Option<[f64; 2]>,
+    control: &Control,
+) -> Result<Plan> {
+    cfg.validate_time_budget()?;
+    crate::control::run(control, cfg.time_budget_s, || within_items(field, cfg, opts, frame, origin))
+}
+
+/// [`plan_within_items`] under the control already set.
+fn within_items(
+    field: &Field,
+    cfg: &PlanConfig,
+    opts: &MissionOptions,
+    frame: &LocalFrame,
+    origin: Option<[f64; 2]>,
+) -> Result<Plan> {
     opts.validate()?;
     let to_geo = |p: &Plan| plan_geo_from_plan(p, frame, origin.or(Some([0.0, 0.0])));
     let p = crate::plan::plan(field, cfg)?;
@@ -72,7 +103,8 @@ pub fn plan_within_items(
     };
     let (mut lo, mut hi) = (0.0, base.flight_s.min(span));
     let mut best: Option<Plan> = None;
-    for _ in 0..STEPS {
+    for step in 0..STEPS {
+        crate::control::progress(crate::plan::SORTIES, step as f64 / STEPS as f64)?;
         let mid = 0.5 * (lo + hi);
         let mut q = uncut.clone();
         let limits = Limits { flight_s: mid, ..base };

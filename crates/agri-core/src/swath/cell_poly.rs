@@ -27,15 +27,20 @@ const SLIVER_M: f64 = 1e-9;
 
 /// Each row cell's share of `region` (sweep frame) for spray width `w`, in the order of `cells`;
 /// `monotone` is the decomposition of `region` the rows were built on, when they were.
+///
+/// # Errors
+///
+/// [`crate::AgriError::Stopped`] when the plan is cancelled or out of time between two cells.
 pub fn cell_polygons(
     cells: &[RowCell],
     region: &MultiPolygon<f64>,
     w: f64,
     monotone: Option<&[MonotoneCell]>,
-) -> Vec<Polygon<f64>> {
+) -> crate::Result<Vec<Polygon<f64>>> {
     let direct = monotone.map(|m| direct_polygons(m, cells, w)).unwrap_or_default();
     let mut out = Vec::new();
     for (i, c) in cells.iter().enumerate() {
+        crate::control::checkpoint("cells")?;
         if c.rows.is_empty() {
             continue;
         }
@@ -44,7 +49,7 @@ pub fn cell_polygons(
             _ => out.extend(by_boolean(c, region, w)),
         }
     }
-    out
+    Ok(out)
 }
 
 /// The region cut by the cell's staircase of row rectangles, with one boolean operation.
@@ -359,8 +364,8 @@ mod tests {
     fn same_as_boolean(region: &MultiPolygon<f64>, w: f64) {
         let mono = decompose(region);
         let cells = chain_rows(build_rows(&mono, w, &[], 0.0));
-        let direct = cell_polygons(&cells, region, w, Some(&mono));
-        let boolean = cell_polygons(&cells, region, w, None);
+        let direct = cell_polygons(&cells, region, w, Some(&mono)).unwrap();
+        let boolean = cell_polygons(&cells, region, w, None).unwrap();
         assert_eq!(direct.len(), boolean.len());
         for (a, b) in direct.iter().zip(&boolean) {
             let (aa, ab) = (a.unsigned_area(), b.unsigned_area());

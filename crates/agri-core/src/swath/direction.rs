@@ -65,20 +65,32 @@ pub fn candidates(region: &MultiPolygon<f64>) -> Vec<f64> {
 
 /// The candidates of [`candidates`] and their costs under `cost` (see [`costs`]), with the
 /// region's edges sorted by direction once for both.
+///
+/// # Errors
+///
+/// [`crate::AgriError::Stopped`] when the plan is cancelled or out of time between two
+/// candidates ([`crate::control`]).
 pub fn candidates_and_costs(
     region: &MultiPolygon<f64>,
     cost: DirectionCost,
     width: f64,
     turn_s: f64,
     spray_s: f64,
-) -> (Vec<f64>, Vec<f64>) {
+) -> crate::Result<(Vec<f64>, Vec<f64>)> {
     let edges = folded_edges(region);
     let bearings = candidates_of(&edges);
     let c = match cost {
         DirectionCost::Time => time_costs(projected_lengths_of(&edges, &bearings), width, turn_s, spray_s),
-        DirectionCost::Eq21 => bearings.iter().map(|&b| eq21_cost(region, b)).collect(),
+        DirectionCost::Eq21 => bearings
+            .iter()
+            .enumerate()
+            .map(|(i, &b)| {
+                crate::control::progress("direction", i as f64 / bearings.len() as f64)?;
+                Ok(eq21_cost(region, b))
+            })
+            .collect::<crate::Result<_>>()?,
     };
-    (bearings, c)
+    Ok((bearings, c))
 }
 
 fn candidates_of(edges: &[(f64, f64, f64)]) -> Vec<f64> {
@@ -203,7 +215,7 @@ mod tests {
         for cost in [DirectionCost::Time, DirectionCost::Eq21] {
             let b = candidates(&r);
             let c = costs(&r, &b, cost, 5.0, 10.0, 3.0);
-            assert_eq!(candidates_and_costs(&r, cost, 5.0, 10.0, 3.0), (b, c));
+            assert_eq!(candidates_and_costs(&r, cost, 5.0, 10.0, 3.0).unwrap(), (b, c));
         }
     }
 

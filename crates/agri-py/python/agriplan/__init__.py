@@ -79,6 +79,7 @@ def plan(
     max_items: Optional[int] = None,
     fence_max_vertices: Optional[int] = None,
     path_tolerance: float = 0.05,
+    time_budget_s: Optional[float] = None,
 ) -> Plan:
     """Plans a spray mission over `field` and returns the `Plan`.
 
@@ -119,6 +120,9 @@ def plan(
     budget that cannot be met raises `PlanningError`. `fence_max_vertices` is the fence budget
     (per polygon and in all).
 
+    `time_budget_s`: the wall-clock time planning may take, s (default: no budget); past it
+    planning stops with a `PlanningError` "time budget of … s exceeded at stage …".
+
     Raises `InvalidFieldError` (the field), `InvalidOptionError` (an option's value),
     `PlanningError` (nothing can be planned, or a limit is reached), `AgriError` (anything else
     of ours), `TypeError` (an argument of the wrong type) and `OSError` (a path that cannot be
@@ -157,4 +161,5 @@ def plan(
         max_items=max_items,
         fence_max_vertices=fence_max_vertices,
         path_tolerance=path_tolerance,
+        time_budget_s=time_budget_s,
     )
