@@ -54,6 +54,9 @@ impl Cancel {
     }
 }
 
+/// A cancel test: given the stage's name, whether to stop.
+pub type CancelIfFn = dyn Fn(&str) -> bool + Send + Sync;
+
 /// A progress callback: the stage's name and the fraction of that stage done, 0 to 1.
 pub type ProgressFn = dyn Fn(&str, f64) + Send + Sync;
 
@@ -63,7 +66,7 @@ pub type ProgressFn = dyn Fn(&str, f64) + Send + Sync;
 #[derive(Clone, Default)]
 pub struct Control {
     cancel: Option<Cancel>,
-    cancel_if: Option<Arc<dyn Fn(&str) -> bool + Send + Sync>>,
+    cancel_if: Option<Arc<CancelIfFn>>,
     progress: Option<Arc<ProgressFn>>,
 }
 
@@ -246,7 +249,7 @@ const POLL_S: f64 = 0.001;
 
 /// Whether this thread is making a controlled plan.
 fn active() -> bool {
-    ACTIVE.with(|a| a.try_borrow().map_or(false, |a| a.is_some()))
+    ACTIVE.with(|a| a.try_borrow().is_ok_and(|a| a.is_some()))
 }
 
 /// Runs `f`, one step that has no checkpoint inside (a polygon overlay of the whole plan, which
