@@ -48,7 +48,7 @@ __all__ = [
 _NUMBERS = (
     "width", "vehicles", "speed", "transit_speed", "accel", "turn_radius", "clearance", "angle", "div",
     "headland", "max_vertices", "max_rows", "separation", "tank_l", "rate_l_ha", "endurance_min", "reserve",
-    "refill_s", "crew_speed", "max_waypoints", "max_items", "fence_max_vertices", "path_tolerance",
+    "refill_s", "crew_speed", "max_waypoints", "max_items", "fence_max_vertices", "path_tolerance", "time_budget_s",
 )
 
 
@@ -88,6 +88,7 @@ def plan(
     max_items: Optional[int] = None,
     fence_max_vertices: Optional[int] = None,
     path_tolerance: float = 0.05,
+    time_budget_s: Optional[float] = None,
 ) -> Plan:
     """Plans a spray mission over `field` and returns the `Plan`.
 
@@ -127,6 +128,9 @@ def plan(
     `path_tolerance` m (default 0.05) of the flown line, as ``agri-cli plan --mission`` does; a
     budget that cannot be met raises `PlanningError`. `fence_max_vertices` is the fence budget
     (per polygon and in all).
+
+    `time_budget_s`: the wall-clock time planning may take, s (default: no budget); past it
+    planning stops with a `PlanningError` "time budget of … s exceeded at stage …".
 
     Raises `InvalidFieldError` (the field), `InvalidOptionError` (an option's value),
     `PlanningError` (nothing can be planned, or a limit is reached), `AgriError` (anything else
@@ -171,6 +175,7 @@ def plan(
             max_items=max_items,
             fence_max_vertices=fence_max_vertices,
             path_tolerance=path_tolerance,
+            time_budget_s=time_budget_s,
         )
     except InvalidFieldError as e:
         rows = len(typing.cast(typing.Sized, field)) if hasattr(field, "geometry") and hasattr(field, "__len__") else 0
