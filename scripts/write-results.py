@@ -92,6 +92,8 @@ SECTIONS = [
             test("fleet", "--test-threads", "1", "--exact", "every_public_field_shared_by_two_to_four_aircraft")),
     Section("fleet_home", "docs/results.md",
             test("fleet", "--test-threads", "1", "--exact", "every_public_field_shared_from_one_home")),
+    Section("route_order", "docs/results.md",
+            test("route_order", "--exact", "every_public_field_at_each_route_effort")),
     Section("bench_fields", "docs/benchmarks.md",
             ["cargo", "bench", *package_of("benches", "fields"), "--bench", "fields"], bench=True),
 ]

@@ -3,7 +3,7 @@
 //! defaults and build the same `PlanConfig` from them.
 
 use crate::common::parse_pair;
-use agri_core::config::{self as spec, Algorithm, DirectionCost, Homes, PlanConfig, Refill};
+use agri_core::config::{self as spec, Algorithm, DirectionCost, Homes, PlanConfig, Refill, RouteEffort};
 use agri_core::field::LocalFrame;
 use agri_core::mission::fence::FenceLimits;
 use agri_core::mission::Autopilot;
@@ -60,6 +60,11 @@ pub struct PlanOpts {
     /// Headland passes.
     #[arg(long = spec::HEADLAND.name, help = spec::HEADLAND.help, default_value_t = spec::DEFAULT_HEADLAND)]
     pub headland: u32,
+    /// How hard the order of the cells is optimised.
+    #[arg(long = spec::ROUTE_EFFORT.name, help = spec::ROUTE_EFFORT.help,
+        default_value = RouteEffort::default().as_str(),
+        value_parser = PossibleValuesParser::new(spec::ROUTE_EFFORT.choices).try_map(|s| s.parse::<RouteEffort>()))]
+    pub route_effort: RouteEffort,
     /// Take-off and landing points: once for a home every aircraft shares, or once per aircraft.
     #[arg(long = spec::HOME.name, help = spec::HOME.help, long_help = HOME_LONG_HELP, value_parser = parse_pair,
         allow_hyphen_values = true)]
@@ -129,6 +134,7 @@ impl PlanOpts {
         cfg.angle_deg = self.angle;
         cfg.direction_cost = self.direction_cost;
         cfg.headland = self.headland;
+        cfg.route_effort = self.route_effort;
         cfg.limits.max_vertices = self.max_vertices;
         cfg.limits.max_rows = self.max_rows;
         cfg.limits.max_waypoints = self.max_waypoints;
@@ -315,5 +321,7 @@ mod tests {
         let text = e.to_string();
         assert!(text.contains("boustrophedon") && text.contains("grid"), "{text}");
         assert!(parse(&["--direction-cost", "Time"]).is_err());
+        assert_eq!(parse(&["--route-effort", "thorough"]).unwrap().route_effort, RouteEffort::Thorough);
+        assert_eq!(parse(&["--route-effort", "none"]).unwrap_err().exit_code(), 2);
     }
 }

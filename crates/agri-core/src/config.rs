@@ -64,6 +64,45 @@ impl FromStr for DirectionCost {
     }
 }
 
+/// How hard the route over the cells is optimised (`--route-effort`, see
+/// [`crate::route::cell_tour`]): more effort, shorter transits, longer planning.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum RouteEffort {
+    /// Nearest cell first, each entered at the nearest of its four corners (the order before
+    /// issue #28); the headland seam nearest the aircraft.
+    Fast,
+    /// Exact order up to 8 cells, a bounded local search beyond; the last headland loop's seam
+    /// chosen to meet the first cell.
+    #[default]
+    Default,
+    /// Exact order up to 12 cells, a longer local search with more restarts beyond.
+    Thorough,
+}
+
+impl RouteEffort {
+    /// Its name, as the CLI spells it.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            RouteEffort::Fast => "fast",
+            RouteEffort::Default => "default",
+            RouteEffort::Thorough => "thorough",
+        }
+    }
+}
+
+impl FromStr for RouteEffort {
+    type Err = AgriError;
+    /// `fast`, `default` or `thorough`.
+    fn from_str(s: &str) -> Result<Self> {
+        match s {
+            "fast" => Ok(RouteEffort::Fast),
+            "default" => Ok(RouteEffort::Default),
+            "thorough" => Ok(RouteEffort::Thorough),
+            _ => Err(AgriError::option("route-effort", format!("must be fast, default or thorough, got {s:?}"))),
+        }
+    }
+}
+
 /// Where the aircraft take off and land. The choices exclude each other.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub enum Homes {
@@ -201,6 +240,8 @@ pub struct PlanConfig {
     pub headland: u32,
     /// The grid planner's accuracy Div: grid points are R/Div apart. Default 2.
     pub div: u32,
+    /// How hard the order of the cells is optimised. Default [`RouteEffort::Default`].
+    pub route_effort: RouteEffort,
     /// Take-off and landing points. Default [`Homes::None`].
     pub homes: Homes,
     /// Number of aircraft sharing the field (see [`crate::route::fleet`]). Default 1.
@@ -268,6 +309,7 @@ impl PlanConfig {
             direction_cost: DirectionCost::Time,
             headland: DEFAULT_HEADLAND,
             div: DEFAULT_DIV,
+            route_effort: RouteEffort::Default,
             homes: Homes::None,
             vehicles: DEFAULT_VEHICLES,
             separation_m: DEFAULT_SEPARATION_M,
@@ -290,6 +332,12 @@ impl PlanConfig {
     /// With `n` headland passes.
     pub fn with_headland(mut self, n: u32) -> Self {
         self.headland = n;
+        self
+    }
+
+    /// With a route effort.
+    pub fn with_route_effort(mut self, e: RouteEffort) -> Self {
+        self.route_effort = e;
         self
     }
 
@@ -445,6 +493,10 @@ mod tests {
         for c in [DirectionCost::Time, DirectionCost::Eq21] {
             assert_eq!(c.as_str().parse::<DirectionCost>().unwrap(), c);
         }
+        for e in [RouteEffort::Fast, RouteEffort::Default, RouteEffort::Thorough] {
+            assert_eq!(e.as_str().parse::<RouteEffort>().unwrap(), e);
+        }
+        assert!("Fast".parse::<RouteEffort>().unwrap_err().to_string().contains("route-effort"));
         assert!("Grid".parse::<Algorithm>().is_err());
         assert!("".parse::<DirectionCost>().is_err());
     }

@@ -60,7 +60,7 @@ mod summary;
 mod swath;
 
 pub use check::{check, CheckOptions, CheckReport};
-pub use config::{Algorithm, DirectionCost, Homes, PlanConfig, Refill, SizeLimits};
+pub use config::{Algorithm, DirectionCost, Homes, PlanConfig, Refill, RouteEffort, SizeLimits};
 pub use error::{AgriError, ErrorKind, Result};
 pub use field::{Field, Obstacle, ObstacleShape};
 pub use path::{Plan, Segment, SegmentKind, SortieSummary, Summary, VehicleSummary, Waypoint};

@@ -220,7 +220,8 @@ fn plan_part(
 }
 
 /// The route and path of one part, sweep frame: the headland loops (`loops_s`) outermost first,
-/// then the cells (`row_cells`) nearest first, rows back and forth with turns, transits by
+/// then the cells (`row_cells`) in the order `cfg.route_effort` asks for (nearest first, or
+/// optimised by [`crate::route::cell_tour`]), rows back and forth with turns, transits by
 /// shortest paths in `free`; from `start_s` when given. Type A obstacles (`small_s`) cut the
 /// loops. Refused when the obstacles split the field into pieces no path inside it joins.
 pub fn route_part(
@@ -250,10 +251,21 @@ pub fn route_part(
     if let Some(s) = start_s {
         b.start_at(s);
     }
-    // Headland loops first, outermost first, each started near where the aircraft is.
+    // Headland loops first, outermost first, each started near where the aircraft is; with the
+    // optimised route the last one is started where it best meets the first cell.
     let keep = (w / 2.0).max(cfg.clearance_m);
-    for i in order_loops(loops_s, start_s) {
+    let loop_order = order_loops(loops_s, start_s);
+    let (cell_order, last_seam) = match crate::route::cell_tour::tour_options(cfg.route_effort) {
+        None => (None, None),
+        Some(opts) => {
+            let (order, seam) =
+                crate::route::cell_tour::plan_cells_after_loops(free, loops_s, &loop_order, row_cells, start_s, &opts);
+            (Some(order), seam)
+        }
+    };
+    for (k, &i) in loop_order.iter().enumerate() {
         let here = b.position().or(start_s).unwrap_or(loops_s[i][0]);
+        let here = if k + 1 == loop_order.len() { last_seam.unwrap_or(here) } else { here };
         let pts = loop_from(&LineString::from(loops_s[i].clone()), here);
         for piece in clip_polyline(&pts, small_s, keep) {
             let len = crate::geom::polyline_length(&piece);
@@ -263,7 +275,8 @@ pub fn route_part(
         }
     }
     // Then the cells.
-    for e in order_cells(row_cells, b.position().or(start_s)) {
+    let cell_order = cell_order.unwrap_or_else(|| order_cells(row_cells, b.position().or(start_s)));
+    for e in cell_order {
         let cell = &row_cells[e.cell];
         // Rows left with nothing to spray (a type A obstacle covers them) are skipped, and the
         // back-and-forth alternates over the rows flown.

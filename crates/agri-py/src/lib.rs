@@ -34,7 +34,7 @@ use pyo3::types::PyDict;
 /// parsed and planned.
 #[pyfunction]
 #[pyo3(signature = (text, *, width = 5.0, algo = "boustrophedon", vehicles = 1, speed = 5.0, transit_speed = 8.0, accel = 2.0,
-    turn_radius = 0.0, clearance = 1.0, angle = None, direction_cost = "time", div = 2, headland = 1, home = None,
+    turn_radius = 0.0, clearance = 1.0, angle = None, direction_cost = "time", div = 2, headland = 1, route_effort = "default", home = None,
     origin = None, max_vertices = 200_000, max_rows = 50_000, homes = None, separation = 10.0, tank_l = None,
     rate_l_ha = 20.0, endurance_min = None, reserve = 0.2, refill_s = 120.0, refill = None, crew_speed = 3.0, max_waypoints = 1_000_000,
     autopilot = None, max_items = None, fence_max_vertices = None, path_tolerance = 0.05))]
@@ -54,6 +54,7 @@ fn plan_geojson(
     direction_cost: &str,
     div: i64,
     headland: i64,
+    route_effort: &str,
     home: Option<(f64, f64)>,
     origin: Option<(f64, f64)>,
     max_vertices: i64,
@@ -85,6 +86,7 @@ fn plan_geojson(
         direction_cost: direction_cost.to_string(),
         div,
         headland,
+        route_effort: route_effort.to_string(),
         home,
         max_vertices,
         max_rows,

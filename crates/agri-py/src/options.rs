@@ -9,7 +9,7 @@ use agri_core::mission::{
 };
 use agri_core::AgriError;
 use agri_core::DirectionCost;
-use agri_core::{Algorithm, Homes, PlanConfig, Refill};
+use agri_core::{Algorithm, Homes, PlanConfig, Refill, RouteEffort};
 
 /// The planning options as Python gave them (names as the CLI's, with underscores).
 #[derive(Debug, Clone)]
@@ -36,6 +36,8 @@ pub struct PlanArgs {
     pub div: i64,
     /// `headland` passes.
     pub headland: i64,
+    /// `route_effort`: "fast", "default" or "thorough".
+    pub route_effort: String,
     /// `home` (lon, lat), or (x, y) for a local field.
     pub home: Option<(f64, f64)>,
     /// `max_vertices`.
@@ -95,6 +97,7 @@ pub fn algorithm(s: &str) -> Result<Algorithm, AgriError> {
 pub fn precheck(a: &PlanArgs) -> Result<(), AgriError> {
     algorithm(&a.algo)?;
     direction_cost(&a.direction_cost)?;
+    route_effort(&a.route_effort)?;
     vehicles(a.vehicles)?;
     if a.refill.is_some() && a.tank_l.is_none() && a.endurance_min.is_none() {
         // The core ignores a refill point without limits; as for `agri-cli plan`, it is a mistake.
@@ -105,6 +108,11 @@ pub fn precheck(a: &PlanArgs) -> Result<(), AgriError> {
 
 /// Parses `direction_cost` with the core's names.
 fn direction_cost(s: &str) -> Result<DirectionCost, AgriError> {
+    s.parse()
+}
+
+/// Parses `route_effort` with the core's names.
+fn route_effort(s: &str) -> Result<RouteEffort, AgriError> {
     s.parse()
 }
 
@@ -138,6 +146,7 @@ pub fn plan_config(a: &PlanArgs, frame: &LocalFrame) -> Result<PlanConfig, AgriE
     // Past the integer type's range the core checks these (1..=64, 0..=100) with its own message.
     cfg.div = int_in("div", a.div, 0, i64::from(u32::MAX))?;
     cfg.headland = int_in("headland", a.headland, 0, i64::from(u32::MAX))?;
+    cfg.route_effort = route_effort(&a.route_effort)?;
     cfg.limits.max_vertices = int_in("max-vertices", a.max_vertices, 0, i64::MAX)?;
     cfg.limits.max_rows = int_in("max-rows", a.max_rows, 0, i64::MAX)?;
     cfg.limits.max_waypoints = int_in("max-waypoints", a.max_waypoints, 0, i64::MAX)?;

@@ -6,7 +6,7 @@
 //! table against [`PlanConfig::default`] and fails when a field of [`PlanConfig`] has no entry.
 
 #[cfg(test)]
-use super::{Algorithm, DirectionCost};
+use super::{Algorithm, DirectionCost, RouteEffort};
 use super::{
     Homes, PlanConfig, Refill, SizeLimits, DEFAULT_CREW_SPEED_MPS, DEFAULT_MAX_ROWS, DEFAULT_MAX_VERTICES,
     DEFAULT_MAX_WAYPOINTS, DEFAULT_SEPARATION_M,
@@ -78,6 +78,8 @@ pub struct OptionSpec {
 pub const ALGORITHM_NAMES: &[&str] = &["boustrophedon", "grid"];
 /// The names of [`DirectionCost`](super::DirectionCost)'s values, as `FromStr` reads them.
 pub const DIRECTION_COST_NAMES: &[&str] = &["time", "eq21"];
+/// The names of [`RouteEffort`](super::RouteEffort)'s values, as `FromStr` reads them.
+pub const ROUTE_EFFORT_NAMES: &[&str] = &["fast", "default", "thorough"];
 
 /// The algorithm option.
 pub const ALGO: OptionSpec = OptionSpec {
@@ -190,6 +192,17 @@ pub const HEADLAND: OptionSpec = OptionSpec {
     range: "0 to 100",
     choices: &[],
     help: "Headland passes flown first around the rim.",
+};
+/// How hard the order of the cells is optimised.
+pub const ROUTE_EFFORT: OptionSpec = OptionSpec {
+    name: "route-effort",
+    cli: true,
+    python: Some("route_effort"),
+    default: OptionValue::Word("default"),
+    range: "fast, default or thorough",
+    choices: ROUTE_EFFORT_NAMES,
+    help: "How hard the order of the cells is optimised: fast (nearest cell first), default (exact up to 8 \
+           cells, a bounded local search beyond) or thorough (exact up to 12 cells, a longer search).",
 };
 /// The shared home.
 pub const HOME: OptionSpec = OptionSpec {
@@ -351,6 +364,7 @@ pub const PLAN_OPTIONS: &[OptionSpec] = &[
     DIRECTION_COST,
     DIV,
     HEADLAND,
+    ROUTE_EFFORT,
     HOME,
     HOMES,
     VEHICLES,
@@ -388,6 +402,7 @@ pub fn config_values(cfg: &PlanConfig) -> Vec<(&'static str, OptionValue)> {
         direction_cost,
         headland,
         div,
+        route_effort,
         homes,
         vehicles,
         separation_m,
@@ -422,6 +437,7 @@ pub fn config_values(cfg: &PlanConfig) -> Vec<(&'static str, OptionValue)> {
         (DIRECTION_COST.name, OptionValue::Word(direction_cost.as_str())),
         (DIV.name, OptionValue::Int(u64::from(*div))),
         (HEADLAND.name, OptionValue::Int(u64::from(*headland))),
+        (ROUTE_EFFORT.name, OptionValue::Word(route_effort.as_str())),
         (HOME.name, home),
         (HOMES.name, per_aircraft),
         (VEHICLES.name, OptionValue::Int(u64::from(*vehicles))),
@@ -447,6 +463,18 @@ fn all_algorithms() -> Vec<Algorithm> {
     for a in &all {
         match a {
             Algorithm::Boustrophedon | Algorithm::Grid => {}
+        }
+    }
+    all
+}
+
+/// Every value of `RouteEffort`, as [`all_algorithms`].
+#[cfg(test)]
+fn all_route_efforts() -> Vec<RouteEffort> {
+    let all = vec![RouteEffort::Fast, RouteEffort::Default, RouteEffort::Thorough];
+    for e in &all {
+        match e {
+            RouteEffort::Fast | RouteEffort::Default | RouteEffort::Thorough => {}
         }
     }
     all
@@ -526,6 +554,11 @@ mod tests {
         assert_eq!(DIRECTION_COST.choices, costs.as_slice());
         for name in DIRECTION_COST.choices {
             assert_eq!(name.parse::<DirectionCost>().unwrap().as_str(), *name);
+        }
+        let efforts: Vec<&str> = all_route_efforts().into_iter().map(RouteEffort::as_str).collect();
+        assert_eq!(ROUTE_EFFORT.choices, efforts.as_slice());
+        for name in ROUTE_EFFORT.choices {
+            assert_eq!(name.parse::<RouteEffort>().unwrap().as_str(), *name);
         }
         // A word default is one of its choices.
         for o in PLAN_OPTIONS {

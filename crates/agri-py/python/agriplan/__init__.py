@@ -61,6 +61,7 @@ def plan(
     direction_cost: Literal["time", "eq21"] = "time",
     div: int = 2,
     headland: int = 1,
+    route_effort: Literal["fast", "default", "thorough"] = "default",
     home: Optional[typing.Sequence[float]] = None,
     origin: Optional[typing.Sequence[float]] = None,
     max_vertices: int = 200_000,
@@ -97,6 +98,8 @@ def plan(
     model), `turn_radius` (m; 0 stops and turns on the spot), `clearance` from
     obstacles (m), `angle` fixed driving direction (degrees clockwise from north; None searches),
     `direction_cost` "time" or "eq21", `div` the grid planner's accuracy, `headland` passes,
+    `route_effort` "fast" (nearest cell first), "default" or "thorough" (how hard the order of
+    the cells is optimised),
     `home` take-off and landing point every aircraft shares, or `homes` one per aircraft, and
     `origin` of the local frame (lon, lat), `max_vertices`,
     `max_rows` and `max_waypoints` work limits.
@@ -139,6 +142,7 @@ def plan(
         direction_cost=direction_cost,
         div=div,
         headland=headland,
+        route_effort=route_effort,
         home=pair(home, "home"),
         origin=pair(origin, "origin"),
         max_vertices=max_vertices,

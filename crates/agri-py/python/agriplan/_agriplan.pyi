@@ -162,6 +162,7 @@ def plan_geojson(
     direction_cost: Literal["time", "eq21"] = "time",
     div: int = 2,
     headland: int = 1,
+    route_effort: Literal["fast", "default", "thorough"] = "default",
     home: Optional[Tuple[float, float]] = None,
     origin: Optional[Tuple[float, float]] = None,
     max_vertices: int = 200000,
