@@ -366,9 +366,14 @@ impl PlanConfig {
     }
 
     /// The single aircraft's options that the fleet's shared path is planned with: one
-    /// aircraft, from the shared home or the first aircraft's.
+    /// aircraft, from the shared home or the first aircraft's. With several aircraft the cells
+    /// are taken nearest first ([`RouteEffort::Fast`]): the fleet orders each aircraft's runs
+    /// itself (`route::fleet`), and the shared path's order would only cost planning time.
     pub(crate) fn single(&self) -> PlanConfig {
         let mut single = self.clone();
+        if self.vehicles > 1 {
+            single.route_effort = RouteEffort::Fast;
+        }
         single.vehicles = 1;
         single.homes = self.homes.first().map_or(Homes::None, Homes::Shared);
         single
@@ -529,5 +534,7 @@ mod tests {
         let mut c = PlanConfig::default().with_vehicles(2);
         c.homes = Homes::PerAircraft(vec![b, a]);
         assert_eq!(c.single().homes, Homes::Shared(b));
+        assert_eq!(c.single().route_effort, RouteEffort::Fast);
+        assert_eq!(PlanConfig::default().single().route_effort, RouteEffort::Default);
     }
 }
