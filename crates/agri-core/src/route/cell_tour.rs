@@ -50,14 +50,14 @@ pub fn tour_options(effort: RouteEffort) -> Option<TourOptions> {
             exact_max_cells: 8,
             restarts: 12,
             neighbours: 8,
-            max_evaluations: 1_500_000,
+            max_evaluations: 600_000,
             time_cap: Duration::from_millis(250),
         }),
         RouteEffort::Thorough => Some(TourOptions {
             exact_max_cells: 12,
             restarts: 200,
             neighbours: 12,
-            max_evaluations: 20_000_000,
+            max_evaluations: 8_000_000,
             time_cap: Duration::from_secs(5),
         }),
     }
