@@ -74,8 +74,13 @@ const SEED: u64 = 0x2802_2026_0000_0028;
 /// joins): large, so that such a leg is taken only when no order avoids it, yet finite.
 const BLOCKED_M: f64 = 1e9;
 
-/// Cells with more corners than this get no cost matrix (a corner pair each): nearest-first.
-const MAX_MATRIX_CELLS: usize = 1024;
+/// More cells than this get no cost matrix (8 MB at 256 cells, a corner pair each): they are
+/// taken nearest first.
+const MAX_MATRIX_CELLS: usize = 256;
+
+/// Most cells the exact solver takes, whatever [`TourOptions::exact_max_cells`] asks: its table
+/// holds 2ⁿ·4n costs (16 MB at 16 cells).
+const MAX_EXACT_CELLS: usize = 16;
 
 /// The costs of the transits between cell corners, computed when first asked and kept.
 struct Costs<'a> {
@@ -291,7 +296,7 @@ pub fn optimise_cells(
     let ids: Vec<usize> = greedy.iter().map(|e| e.cell).collect();
     let first: Vec<(usize, usize)> = greedy.iter().map(|e| (e.cell, variant_of(*e))).collect();
     let first_len = tour.length(&first);
-    let best = if ids.len() <= opts.exact_max_cells {
+    let best = if ids.len() <= opts.exact_max_cells.min(MAX_EXACT_CELLS) {
         exact(&mut tour, &ids)
     } else {
         search(&mut tour, first.clone(), opts, started)
@@ -409,14 +414,15 @@ fn entries_on_bounds(t: &mut Tour, tour: &mut [(usize, usize)]) {
     }
     let mut cost = vec![[0.0f64; 4]; n];
     let mut from = vec![[0usize; 4]; n];
-    for v in 0..4 {
-        cost[0][v] = t.first(tour[0].0, v);
+    for (v, c) in cost[0].iter_mut().enumerate() {
+        *c = t.first(tour[0].0, v);
     }
     for i in 1..n {
+        let before = cost[i - 1];
         for v in 0..4 {
             let mut b = (f64::INFINITY, 0);
-            for u in 0..4 {
-                let c = cost[i - 1][u] + t.leg_lb(tour[i - 1].0, u, tour[i].0, v);
+            for (u, &cu) in before.iter().enumerate() {
+                let c = cu + t.leg_lb(tour[i - 1].0, u, tour[i].0, v);
                 if c < b.0 {
                     b = (c, u);
                 }
@@ -583,8 +589,8 @@ fn two_opt(t: &mut Tour, tour: &mut [(usize, usize)], near: &[Vec<usize>]) -> bo
             let new = into(t, tour, i, rj, false) + out_of(t, tour, j, ri, false);
             if new < old - 1e-9 {
                 tour[i..=j].reverse();
-                for k in i..=j {
-                    tour[k] = rev(tour[k], &t.rows);
+                for x in &mut tour[i..=j] {
+                    *x = rev(*x, &t.rows);
                 }
                 return true;
             }

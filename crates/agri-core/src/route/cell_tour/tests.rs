@@ -180,7 +180,8 @@ fn the_last_loops_seam_meets_the_first_cell() {
     let cells = vec![cell(80.0, 95.0, 90.0, 1)];
     let opts = tour_options(RouteEffort::Default).unwrap();
     // From a start at the bottom left, the seam goes where the way round to the cell is shortest.
-    let (order, seam) = plan_cells_after_loops(&free, &[ring.clone()], &[0], &cells, Some(c(0.0, 0.0)), &opts);
+    let (order, seam) =
+        plan_cells_after_loops(&free, std::slice::from_ref(&ring), &[0], &cells, Some(c(0.0, 0.0)), &opts);
     assert_eq!(order.len(), 1);
     let seam = seam.unwrap();
     let entry = entry_exit(&cells[0], order[0]).unwrap().0;
