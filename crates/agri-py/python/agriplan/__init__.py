@@ -70,6 +70,7 @@ def plan(
     direction_cost: Literal["time", "eq21"] = "time",
     div: int = 2,
     headland: int = 1,
+    route_effort: Literal["fast", "default", "thorough"] = "default",
     home: Optional[typing.Sequence[float]] = None,
     origin: Optional[typing.Sequence[float]] = None,
     max_vertices: int = 200_000,
@@ -107,6 +108,8 @@ def plan(
     model), `turn_radius` (m; 0 stops and turns on the spot), `clearance` from
     obstacles (m), `angle` fixed driving direction (degrees clockwise from north; None searches),
     `direction_cost` "time" or "eq21", `div` the grid planner's accuracy, `headland` passes,
+    `route_effort` "fast" (nearest cell first), "default" or "thorough" (how hard the order of
+    the cells is optimised),
     `home` take-off and landing point every aircraft shares, or `homes` one per aircraft, and
     `origin` of the local frame (lon, lat), `max_vertices`,
     `max_rows` and `max_waypoints` work limits.
@@ -176,6 +179,7 @@ def plan(
             fence_max_vertices=fence_max_vertices,
             path_tolerance=path_tolerance,
             time_budget_s=time_budget_s,
+            route_effort=route_effort,
         )
     except InvalidFieldError as e:
         rows = len(typing.cast(typing.Sized, field)) if hasattr(field, "geometry") and hasattr(field, "__len__") else 0
