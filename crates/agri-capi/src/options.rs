@@ -9,7 +9,7 @@ use agri_core::field::LocalFrame;
 use agri_core::mission::{
     parse_start_at, Airframe, AltitudeFrame, Autopilot, MissionEnd, MissionOptions, SprayerControl,
 };
-use agri_core::{AgriError, Algorithm, DirectionCost, Homes, PlanConfig, Refill};
+use agri_core::{AgriError, Algorithm, DirectionCost, Homes, PlanConfig, Refill, RouteEffort};
 use geo::Coord;
 use serde_json::{Map, Value};
 
@@ -154,6 +154,7 @@ pub fn plan_config(table: &[(&'static OptionSpec, Value)], frame: &LocalFrame) -
         match n {
             "algo" => cfg.algorithm = word(n, v)?.parse::<Algorithm>()?,
             "direction-cost" => cfg.direction_cost = word(n, v)?.parse::<DirectionCost>()?,
+            "route-effort" => cfg.route_effort = word(n, v)?.parse::<RouteEffort>()?,
             "width" => cfg.width_m = number(n, v)?,
             "speed" => cfg.speed_mps = number(n, v)?,
             "transit-speed" => cfg.transit_speed_mps = number(n, v)?,
