@@ -389,7 +389,10 @@ fn public_fields_in_sorties(mode: Mode) {
         } else {
             mixed.push(format!("{name} {n}/{lb}"));
         }
-        if n > count(&g) || end(&p) > end(&g) + 1e-6 {
+        // The optimiser's rule (`sortie::better`): fewest sorties, then the earliest end. Fewer
+        // sorties may end a little later (isoxml_net_plugfest_nafta_117ha_834v_us on the edge:
+        // 118 sorties ending at 72,887 s against the greedy cut's 119 at 72,846 s).
+        if n > count(&g) || (n == count(&g) && end(&p) > end(&g) + 1e-6) {
             failures.push(format!(
                 "{name}: optimised {n} sorties {:.1} s, greedy {} {:.1} s",
                 end(&p),

@@ -162,12 +162,14 @@ def test_sorties_match_the_cli(opts: Dict[str, Any], tmp_path: Path, cli: Path) 
 
 
 def assert_same_report(theirs: Dict[str, Any], mine: Dict[str, Any]) -> None:
-    """Two checker reports equal but for the file's rounding (1e-9 degrees, about 0.1 mm)."""
+    """Two checker reports equal but for the file's rounding (1e-9 degrees, about 0.1 mm; times
+    to 1 ms, which moves the closest approach of two aircraft by up to a speed × 1 ms, so 1 cm)."""
     assert theirs.keys() == mine.keys()
     assert len(theirs["errors"]) == len(mine["errors"]), (theirs["errors"], mine["errors"])
     for k, v in theirs.items():
         if isinstance(v, float):
-            assert mine[k] == pytest.approx(v, rel=1e-5, abs=1e-3), k
+            tol = 1e-2 if k == "min_separation_m" else 1e-3
+            assert mine[k] == pytest.approx(v, rel=1e-5, abs=tol), k
         elif k != "errors":
             assert mine[k] == v, k
 

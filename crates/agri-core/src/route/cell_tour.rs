@@ -462,8 +462,12 @@ impl SplitMix {
 /// Iterated local search from `first`.
 fn search(t: &mut Tour, first: Vec<(usize, usize)>, opts: &TourOptions, started: Instant) -> Vec<(usize, usize)> {
     let near = neighbours(t, &first, opts.neighbours);
+    // A cancel or a spent time budget (crate::control) ends the search too; the route stage then
+    // stops at its next checkpoint. Without a control the checkpoint is always Ok.
     let out_of_time = |t: &Tour| {
-        t.evaluations + SEARCH_WORK * t.costs.searches >= opts.max_evaluations || started.elapsed() >= opts.time_cap
+        t.evaluations + SEARCH_WORK * t.costs.searches >= opts.max_evaluations
+            || started.elapsed() >= opts.time_cap
+            || stopped()
     };
     let mut best = first;
     improve(t, &mut best, &near, &out_of_time);
@@ -520,6 +524,13 @@ fn double_bridge(t: &[(usize, usize)], rng: &mut SplitMix) -> Vec<(usize, usize)
     out
 }
 
+/// True when a cancel or a spent time budget ([`crate::control`]) asks the plan to stop: the
+/// moves then end their pass at once (the route stage stops at its next checkpoint). Always false
+/// without a control, so plans do not depend on it.
+fn stopped() -> bool {
+    crate::control::checkpoint("route").is_err()
+}
+
 /// Local search to a local optimum: 2-opt and Or-opt moves until none improves, then the entries
 /// re-chosen for the order, and again while that helps.
 fn improve(t: &mut Tour, tour: &mut Vec<(usize, usize)>, near: &[Vec<usize>], stop: &dyn Fn(&Tour) -> bool) {
@@ -573,6 +584,9 @@ fn two_opt(t: &mut Tour, tour: &mut [(usize, usize)], near: &[Vec<usize>]) -> bo
         pos[c] = k;
     }
     for i in 0..n {
+        if stopped() {
+            return false;
+        }
         let candidates: Vec<usize> =
             if i == 0 { (0..n).collect() } else { near[tour[i - 1].0].iter().map(|&c| pos[c]).collect() };
         for j in candidates {
@@ -610,6 +624,9 @@ fn or_opt(t: &mut Tour, tour: &mut Vec<(usize, usize)>, near: &[Vec<usize>]) -> 
     }
     for len in 1..=3usize.min(n.saturating_sub(1)) {
         for i in 0..=n - len {
+            if stopped() {
+                return false;
+            }
             let j = i + len - 1;
             // The run's two joins, which the move removes (legs of the tour: known).
             let joins = into(t, tour, i, tour[i], false) + out_of(t, tour, j, tour[j], false);
