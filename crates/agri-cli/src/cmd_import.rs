@@ -55,18 +55,9 @@ pub fn run(a: ImportArgs) -> Result<ExitCode> {
     // `-`: the bytes from standard input, the format read from them, no sibling files.
     let path = if is_std(&a.file) { a.file.clone() } else { main_file(&a.file)? };
     let bytes = read_bytes(&path)?;
-    let dir = match path.parent() {
-        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
-        _ => PathBuf::from("."),
-    };
-    let sib = siblings_of(dir);
-    let no_siblings = |_: &str| None;
+    let sib = siblings_of(&path);
     let name = path.file_name().map(|n| n.to_string_lossy().to_string()).unwrap_or_default();
-    let input = if is_std(&path) {
-        Input::with_siblings(&name, &bytes, &no_siblings)
-    } else {
-        Input::with_siblings(&name, &bytes, &sib)
-    };
+    let input = Input::with_siblings(&name, &bytes, &*sib);
     let opts = ImportOptions {
         partfield: a.partfield.clone(),
         obstacles: a.obstacles.clone(),

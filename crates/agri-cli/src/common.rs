@@ -147,17 +147,17 @@ pub fn read_field_from(
     Ok((parse_field_geojson(&text, &opts)?, notes))
 }
 
-/// A sibling lookup over a folder: the file named `name`, matched without regard to case.
-pub fn siblings_of(dir: PathBuf) -> impl Fn(&str) -> Option<Vec<u8>> {
-    move |name: &str| {
-        let rd = std::fs::read_dir(&dir).ok()?;
-        let mut hits: Vec<PathBuf> = rd
-            .flatten()
-            .filter(|e| e.file_name().to_string_lossy().eq_ignore_ascii_case(name))
-            .map(|e| e.path())
-            .collect();
-        hits.sort();
-        hits.first().and_then(|p| std::fs::read(p).ok())
+/// A lookup of the files beside an input by name (see [`siblings_of`]).
+pub type SiblingLookup = Box<dyn Fn(&str) -> Option<Vec<u8>>>;
+
+/// The sibling lookup of `path` ([`agri_formats::sibling_files`]), none for standard input
+/// (`-`: there is no folder; a shapefile needs its .dbf and .shx beside it, so it is read from a
+/// folder or a zip).
+pub fn siblings_of(path: &Path) -> SiblingLookup {
+    if is_std(path) {
+        Box::new(|_: &str| None)
+    } else {
+        Box::new(agri_formats::sibling_files(path))
     }
 }
 
@@ -183,22 +183,12 @@ pub fn main_file(p: &Path) -> Result<PathBuf> {
 /// `import` refuses it). Errors do not name the file: the caller does. Returns the text and the
 /// import's notes.
 pub fn field_text(path: &Path, partfield: Option<&str>) -> Result<(String, Vec<String>)> {
-    // `-`: the field's bytes from standard input, the format read from them (no sibling files:
-    // a shapefile needs its .dbf and .shx beside it, so it is read from a folder or a zip).
+    // `-`: the field's bytes from standard input, the format read from them.
     let file = if is_std(path) { path.to_path_buf() } else { main_file(path)? };
     let bytes = read_bytes(&file)?;
     let name = file.file_name().map(|n| n.to_string_lossy().to_string()).unwrap_or_default();
-    let dir = match file.parent() {
-        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
-        _ => PathBuf::from("."),
-    };
-    let sib = siblings_of(dir);
-    let no_siblings = |_: &str| None;
-    let input = if is_std(path) {
-        Input::with_siblings(&name, &bytes, &no_siblings)
-    } else {
-        Input::with_siblings(&name, &bytes, &sib)
-    };
+    let sib = siblings_of(&file);
+    let input = Input::with_siblings(&name, &bytes, &*sib);
     let bad = |m: String| anyhow::Error::new(Exit { code: 2, message: m });
     match detect_format(&input) {
         Ok(Format::GeoJson) | Err(ImportError::UnknownFormat(_)) => {

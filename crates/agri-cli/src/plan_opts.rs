@@ -244,10 +244,7 @@ impl BudgetArgs {
     /// Fence vertices per polygon and fence points in all: `--fence-max-vertices` for both,
     /// else the autopilot's.
     pub fn fence_budget(&self) -> FenceLimits {
-        match self.fence_max_vertices {
-            Some(n) => FenceLimits { per_polygon: n, total: n },
-            None => self.autopilot().fence_budget(),
-        }
+        FenceLimits::given_or(self.fence_max_vertices, self.autopilot())
     }
 
     /// True when the budget was asked for on the command line (`--autopilot` or `--max-items`):

@@ -71,6 +71,27 @@ impl<'a> Input<'a> {
     }
 }
 
+/// The sibling lookup of a file: the file named `name` in the folder that holds `file` (the
+/// current folder for a bare name), matched without regard to case, as farm software writes
+/// `TASKDATA.XML`'s binary files and a shapefile's `.dbf` and `.shx` in any case. The one place
+/// the front ends (agri-cli, agriplan) read sibling files.
+pub fn sibling_files(file: &std::path::Path) -> impl Fn(&str) -> Option<Vec<u8>> {
+    let dir = match file.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
+        _ => std::path::PathBuf::from("."),
+    };
+    move |name: &str| {
+        let mut hits: Vec<std::path::PathBuf> = std::fs::read_dir(&dir)
+            .ok()?
+            .flatten()
+            .filter(|e| e.file_name().to_string_lossy().eq_ignore_ascii_case(name))
+            .map(|e| e.path())
+            .collect();
+        hits.sort();
+        hits.first().and_then(|p| std::fs::read(p).ok())
+    }
+}
+
 /// The formats read.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Format {

@@ -30,17 +30,7 @@ pub fn field_file_text(path: &Path, partfield: Option<&str>) -> Result<Option<St
     let at = path.display().to_string();
     let bytes = std::fs::read(&file).map_err(|e| AgriError::field(format!("cannot read the file: {e}"), at.clone()))?;
     let name = file.file_name().map(|n| n.to_string_lossy().to_string()).unwrap_or_default();
-    let dir = file.parent().filter(|d| !d.as_os_str().is_empty()).map_or_else(|| PathBuf::from("."), Path::to_path_buf);
-    let sibling = move |n: &str| -> Option<Vec<u8>> {
-        let mut hits: Vec<PathBuf> = std::fs::read_dir(&dir)
-            .ok()?
-            .flatten()
-            .filter(|e| e.file_name().to_string_lossy().eq_ignore_ascii_case(n))
-            .map(|e| e.path())
-            .collect();
-        hits.sort();
-        hits.first().and_then(|p| std::fs::read(p).ok())
-    };
+    let sibling = agri_formats::sibling_files(&file);
     let input = Input::with_siblings(&name, &bytes, &sibling);
     match detect_format(&input) {
         Ok(Format::GeoJson) | Err(ImportError::UnknownFormat(_)) => {

@@ -281,13 +281,8 @@ pub fn fence_options(
     clearance_m: f64,
     width_m: f64,
 ) -> Result<FenceOptions, AgriError> {
-    let limits = match a.fence_max_vertices {
-        Some(n) => {
-            let n = int_in::<u16>("fence-max-vertices", n, 0, i64::from(u16::MAX))? as usize;
-            FenceLimits { per_polygon: n, total: n }
-        }
-        None => autopilot.fence_budget(),
-    };
+    let n = a.fence_max_vertices.map(|n| int_in::<u16>("fence-max-vertices", n, 0, i64::from(u16::MAX))).transpose()?;
+    let limits = FenceLimits::given_or(n.map(usize::from), autopilot);
     let fo = FenceOptions { margin_m: a.fence_margin, clearance_m, width_m, limits };
     fo.validate()?;
     Ok(fo)

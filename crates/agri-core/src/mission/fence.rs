@@ -94,6 +94,15 @@ impl FenceLimits {
         FenceLimits { per_polygon: ARDUPILOT_MAX_POLYGON_VERTICES, total: ARDUPILOT_FENCE_POINTS };
     /// PX4: 64 items in all, any polygon.
     pub const PX4: FenceLimits = FenceLimits { per_polygon: PX4_FENCE_ITEMS, total: PX4_FENCE_ITEMS };
+
+    /// The budget of `--fence-max-vertices N` (N per polygon and in all) when given, else
+    /// `autopilot`'s ([`Autopilot::fence_budget`](super::Autopilot::fence_budget)).
+    pub fn given_or(max_vertices: Option<usize>, autopilot: super::Autopilot) -> FenceLimits {
+        match max_vertices {
+            Some(n) => FenceLimits { per_polygon: n, total: n },
+            None => autopilot.fence_budget(),
+        }
+    }
 }
 
 impl Default for FenceLimits {
