@@ -22,6 +22,9 @@ echo "== cargo test (workspace: unit, integration, property and doc tests)"
 cargo test --workspace --all-targets
 cargo test --workspace --doc
 
+echo "== onboard: the C library cross-built for aarch64 and its example run under qemu (docs/onboard.md)"
+scripts/build-aarch64.sh
+
 echo "== Python wheel: build with maturin, install in a fresh venv, pytest, stubtest"
 scripts/test-python.sh
 

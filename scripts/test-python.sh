@@ -39,6 +39,9 @@ fi
 echo "== python: agri-cli for the parity tests (cargo build -p agri-cli)"
 cargo build --quiet -p agri-cli
 export AGRI_CLI=$TARGET/debug/agri-cli
+echo "== python: libagri_capi for the front-end test (cargo build -p agri-capi)"
+cargo build --quiet -p agri-capi
+export AGRI_CAPI_LIB=$TARGET/debug/libagri_capi.so
 
 echo "== python: build the wheel (profile $PROFILE)"
 rm -rf "$WHEELS"

@@ -36,7 +36,7 @@ impl From<AgriError> for Failure {
 /// A [`Failure`] with the CLI's code: 2 for a bad field or option (an unknown key named), 3 for a
 /// field that cannot be planned, cancelled or out of its time budget.
 pub fn plan(field: &str, options: Option<&str>, control: &Control) -> Result<String, Failure> {
-    let opts = options::plan_options(options::object(options)?)?;
+    let opts = options::plan_options(options::with_aircraft(options::object(options)?, &options::is_plan_key)?)?;
     let input = parse_field_geojson(field, &ParseOptions { origin: opts.origin })?;
     let cfg = options::plan_config(&opts.table, &input.frame)?;
     let mut p = match options::budget(&opts.budget, &cfg)? {
@@ -64,7 +64,8 @@ pub fn export(plan: &str, format: &str, options: Option<&str>) -> Result<Vec<Str
         )
         .into());
     }
-    let (mo, origin) = options::export_options(&options::object(options)?)?;
+    let (mo, origin) =
+        options::export_options(&options::with_aircraft(options::object(options)?, &options::is_export_key)?)?;
     let pg = plan_geo_from_geojson(plan, &PlanReadOptions { origin })?;
     let fence = GeoFence::default();
     if format == "kml" {

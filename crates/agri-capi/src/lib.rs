@@ -177,7 +177,8 @@ pub unsafe extern "C" fn agri_plan(
 /// Plans the field in `field_geojson` (GeoJSON text, as `agri-cli plan` reads a file) with the
 /// options in `options_json` (a JSON object whose keys are the keywords of Python's
 /// `agriplan.plan`, e.g. `{"width": 5, "vehicles": 2, "time_budget_s": 0.5}`; NULL or "" for the
-/// defaults; an unknown key is refused, exit 2, naming it). On success `*plan_geojson` is the plan
+/// defaults; an unknown key is refused, exit 2, naming it; `"aircraft": "NAME"` or a FILE.toml
+/// fills in the keys not given from an aircraft profile, as `agri-cli --aircraft` does). On success `*plan_geojson` is the plan
 /// GeoJSON (the bytes `agri-cli plan -o` writes) and 0 is returned; otherwise the CLI's exit code
 /// (2 bad input, 3 cannot be planned, cancelled or out of time, 70 internal) with the message in
 /// `*error`. `cancel`, if not NULL, is read at every checkpoint of the planner: set it to non-zero
@@ -228,8 +229,9 @@ pub unsafe extern "C" fn agri_plan_ex(
 /// export options `options_json` (the keywords of Python's `Plan.mission()`: altitude, sprayer,
 /// servo_channel, pwm_on, pwm_off, relay, end, autopilot, vehicle_type, max_items,
 /// path_tolerance, altitude_frame, start_at; and speed, transit_speed, refill_s, origin as
-/// `agri-cli export` takes them). On success `*files` is an array of `*n_files` strings (free it
-/// with [`agri_free_files`]) and 0 is returned; otherwise the exit code and `*error`.
+/// `agri-cli export` takes them; `"aircraft"` as for [`agri_plan`]). On success `*files` is an
+/// array of `*n_files` strings (free it with [`agri_free_files`]) and 0 is returned; otherwise the
+/// exit code and `*error`.
 ///
 /// # Safety
 ///

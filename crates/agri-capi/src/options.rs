@@ -54,6 +54,51 @@ pub fn object(text: Option<&str>) -> Result<Map<String, Value>, AgriError> {
     }
 }
 
+/// `obj` with its `"aircraft"` profile applied (a built-in name, a name in the user's folder
+/// `$XDG_CONFIG_HOME/agri/aircraft` or a FILE.toml, as `agri-cli --aircraft` and
+/// `agriplan.plan(aircraft=)` take it): each of the profile's options whose keyword `takes`
+/// accepts and `obj` does not give is added, so the keys given win. Without `"aircraft"` (or
+/// with null), `obj` as it is.
+pub fn with_aircraft(
+    mut obj: Map<String, Value>,
+    takes: &dyn Fn(&str) -> bool,
+) -> Result<Map<String, Value>, AgriError> {
+    use agri_core::aircraft::{self, ProfileValue};
+    let name = match obj.remove("aircraft") {
+        None | Some(Value::Null) => return Ok(obj),
+        Some(Value::String(s)) => s,
+        Some(v) => return Err(AgriError::option("aircraft", format!("must be a profile name or a file, got {v}"))),
+    };
+    let read = |p: &std::path::Path| match std::fs::read_to_string(p) {
+        Ok(t) => Ok(Some(t)),
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(None),
+        Err(e) => Err(e),
+    };
+    let dir = aircraft::user_dir(std::env::var_os("XDG_CONFIG_HOME").as_deref(), std::env::var_os("HOME").as_deref());
+    for o in aircraft::parse(&aircraft::find(&name, dir.as_deref(), &read)?)? {
+        let key = o.keyword();
+        if takes(&key) && !obj.contains_key(&key) {
+            let v = match o.value {
+                ProfileValue::Number(x) => serde_json::Number::from_f64(x).map_or(Value::Null, Value::Number),
+                ProfileValue::Integer(n) => Value::from(n),
+                ProfileValue::Word(w) => Value::String(w),
+            };
+            obj.insert(key, v);
+        }
+    }
+    Ok(obj)
+}
+
+/// Whether `key` is a keyword of the plan options (`agriplan.plan`'s).
+pub fn is_plan_key(key: &str) -> bool {
+    plan_spec(key).is_some() || PLAN_EXTRA_KEYS.contains(&key)
+}
+
+/// Whether `key` is a keyword of the export options.
+pub fn is_export_key(key: &str) -> bool {
+    EXPORT_KEYS.contains(&key)
+}
+
 /// The plan option whose Python keyword is `key`.
 fn plan_spec(key: &str) -> Option<&'static OptionSpec> {
     PLAN_OPTIONS.iter().find(|o| o.python == Some(key))

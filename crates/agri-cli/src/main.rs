@@ -134,7 +134,7 @@ fn main() -> ExitCode {
 fn aircraft(action: AircraftAction) -> anyhow::Result<ExitCode> {
     match action {
         AircraftAction::List => {
-            for (name, text) in profile::BUILT_IN {
+            for (name, text) in agri_core::aircraft::BUILT_IN {
                 let about = text.lines().next().unwrap_or("").trim_start_matches('#').trim();
                 println!("{name:<18} built-in   {about}");
             }

@@ -42,6 +42,7 @@
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
 
+pub mod aircraft;
 pub mod check;
 pub mod config;
 pub mod control;

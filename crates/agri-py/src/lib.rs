@@ -150,6 +150,34 @@ fn _mission_options(py: Python<'_>) -> PyResult<Vec<Bound<'_, PyDict>>> {
     option_dicts(py, agri_core::mission::options::MISSION_OPTIONS)
 }
 
+/// The options of the aircraft profile `name` (a built-in name, a name in the user's folder
+/// `$XDG_CONFIG_HOME/agri/aircraft`, or a FILE.toml) as (keyword, value) pairs: a float, an int
+/// or a str, of the option's kind. A profile that cannot be found or read, or one with a bad key
+/// or value, is an `InvalidOptionError` naming the profile and the key.
+#[pyfunction]
+fn _aircraft(py: Python<'_>, name: &str) -> PyResult<Vec<(String, Py<PyAny>)>> {
+    use agri_core::aircraft::{self, ProfileValue};
+    let read = |p: &std::path::Path| match std::fs::read_to_string(p) {
+        Ok(t) => Ok(Some(t)),
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(None),
+        Err(e) => Err(e),
+    };
+    let dir = aircraft::user_dir(std::env::var_os("XDG_CONFIG_HOME").as_deref(), std::env::var_os("HOME").as_deref());
+    let profile = aircraft::find(name, dir.as_deref(), &read).map_err(to_py)?;
+    let options = aircraft::parse(&profile).map_err(to_py)?;
+    options
+        .into_iter()
+        .map(|o| {
+            let v = match &o.value {
+                ProfileValue::Number(x) => x.into_pyobject(py)?.into_any().unbind(),
+                ProfileValue::Integer(n) => n.into_pyobject(py)?.into_any().unbind(),
+                ProfileValue::Word(w) => w.into_pyobject(py)?.into_any().unbind(),
+            };
+            Ok((o.keyword(), v))
+        })
+        .collect()
+}
+
 /// One dict per option of `table`.
 fn option_dicts<'py>(py: Python<'py>, table: &[agri_core::config::OptionSpec]) -> PyResult<Vec<Bound<'py, PyDict>>> {
     use agri_core::config::OptionValue;
@@ -184,6 +212,7 @@ fn _agriplan(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(field_file::_field_file_text, m)?)?;
     m.add_function(wrap_pyfunction!(_plan_options, m)?)?;
     m.add_function(wrap_pyfunction!(_mission_options, m)?)?;
+    m.add_function(wrap_pyfunction!(_aircraft, m)?)?;
     errors::register(m)?;
     Ok(())
 }

@@ -30,7 +30,7 @@ BUDGET_OPTIONS = {k: v for k, v in MISSION_PYTHON.items() if k in BUDGET}
 # Keywords that are not plan options: the field's text and where its local frame is.
 NATIVE_EXTRA = {"text", "origin"} | BUDGET
 # agriplan.plan's field and the zones and frame it turns into the GeoJSON text.
-PLAN_EXTRA = {"field", "obstacles", "no_spray", "local", "origin"} | BUDGET
+PLAN_EXTRA = {"field", "obstacles", "no_spray", "local", "origin", "aircraft"} | BUDGET
 # Plan.mission()'s keywords that are not mission options: the format, which mission, and
 # `firmware`, the old name of `autopilot`.
 MISSION_EXTRA = {"self", "format", "vehicle", "sortie", "firmware"}

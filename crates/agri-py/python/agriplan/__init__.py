@@ -16,10 +16,14 @@ from __future__ import annotations
 
 # Any and Sequence are spelt with their module: stubtest on Python 3.9 checks names imported
 # into a module as if they were the module's own.
+import functools
+import inspect
+import os
 import typing
 from typing import Literal, Optional, Union
 
 from ._agriplan import (
+    _aircraft,
     AgriError,
     InvalidFieldError,
     InvalidOptionError,
@@ -39,6 +43,7 @@ __all__ = [
     "Plan",
     "PlanningError",
     "__version__",
+    "aircraft_options",
     "field_geojson",
     "plan",
     "plan_many",
@@ -52,6 +57,52 @@ _NUMBERS = (
 )
 
 
+def aircraft_options(
+    name: Union[str, "os.PathLike[str]"], of: Optional[typing.Callable[..., typing.Any]] = None
+) -> dict[str, typing.Any]:
+    """The options of the aircraft profile `name` as keywords (``{"width": 11.0, ...}``).
+
+    `name` is a built-in profile ("small-multirotor", "large-multirotor", "helicopter"), a
+    profile in the user's folder (``$XDG_CONFIG_HOME/agri/aircraft/NAME.toml``, else
+    ``~/.config/agri/aircraft/``) or a path to a TOML file, as ``agri-cli --aircraft`` takes it.
+    The values are floats, ints or strs of each option's kind.
+    With `of` (a function such as ``Plan.mission``) only the keywords it takes are returned, so
+    ``p.mission(**{**aircraft_options("helicopter", of=Plan.mission), "altitude": 4.0})`` gives
+    the profile's mission options with one of them overridden. ``plan(aircraft=...)`` applies a
+    profile itself. A profile that cannot be found or read, or with a bad key or value, raises
+    `InvalidOptionError` naming the profile and the key.
+    """
+    options = dict(_aircraft(os.fspath(name)))
+    if of is None:
+        return options
+    takes = inspect.signature(of).parameters
+    return {k: v for k, v in options.items() if k in takes}
+
+
+_Function = typing.TypeVar("_Function", bound=typing.Callable[..., typing.Any])
+
+
+def _with_aircraft(function: _Function) -> _Function:
+    """`function` with its `aircraft=` keyword applied: each option of the profile that the
+    function takes and the call does not give is added to the call, so the options given win."""
+    signature = inspect.signature(function)
+
+    @functools.wraps(function)
+    def call(*args: typing.Any, **kwargs: typing.Any) -> typing.Any:
+        name = kwargs.get("aircraft")
+        if name is not None:
+            if not isinstance(name, (str, os.PathLike)):
+                raise TypeError(f"aircraft= must be a profile name or a path, not {type(name).__name__}")
+            given = signature.bind_partial(*args, **kwargs).arguments
+            for key, value in aircraft_options(name, of=function).items():
+                if key not in given:
+                    kwargs[key] = value
+        return function(*args, **kwargs)
+
+    return typing.cast(_Function, call)
+
+
+@_with_aircraft
 def plan(
     field: FieldLike,
     width: float = 5.0,
@@ -90,6 +141,7 @@ def plan(
     fence_max_vertices: Optional[int] = None,
     path_tolerance: float = 0.05,
     time_budget_s: Optional[float] = None,
+    aircraft: Union[str, "os.PathLike[str]", None] = None,
 ) -> Plan:
     """Plans a spray mission over `field` and returns the `Plan`.
 
@@ -131,6 +183,10 @@ def plan(
     `path_tolerance` m (default 0.05) of the flown line, as ``agri-cli plan --mission`` does; a
     budget that cannot be met raises `PlanningError`. `fence_max_vertices` is the fence budget
     (per polygon and in all).
+
+    `aircraft`: an aircraft profile (a built-in name, a name in the user's folder or a TOML
+    file, as ``agri-cli --aircraft``; see `aircraft_options`): each of its options that `plan`
+    takes and the call does not give is taken from it, so the keywords given win.
 
     `time_budget_s`: the wall-clock time planning may take, s (default: no budget); past it
     planning stops with a `PlanningError` "time budget of … s exceeded at stage …".
