@@ -358,6 +358,24 @@ mod tests {
     use agri_core::config::{config_values, OptionValue};
     use serde_json::json;
 
+    #[test]
+    fn an_aircraft_fills_in_the_keys_not_given_for_each_function() {
+        let given = |v: Value| v.as_object().unwrap().clone();
+        let m = with_aircraft(given(json!({"aircraft": "large-multirotor", "altitude": 4.0})), &is_export_key).unwrap();
+        assert_eq!(m["altitude"], json!(4.0), "the key given wins");
+        assert_eq!(m["vehicle_type"], json!("octo"));
+        assert!(!m.contains_key("width") && !m.contains_key("aircraft"), "{m:?}");
+        let p = with_aircraft(given(json!({"aircraft": "large-multirotor", "width": 9})), &is_plan_key).unwrap();
+        assert_eq!(p["width"], json!(9));
+        assert_eq!(p["tank_l"], json!(40.0));
+        assert!(!p.contains_key("altitude"), "a mission key is not a plan key");
+        assert!(plan_options(p).is_ok());
+        let e = with_aircraft(given(json!({"aircraft": 3})), &is_plan_key).unwrap_err().to_string();
+        assert!(e.contains("aircraft"), "{e}");
+        let e = with_aircraft(given(json!({"aircraft": "zeppelin"})), &is_plan_key).unwrap_err().to_string();
+        assert!(e.contains("no such profile"), "{e}");
+    }
+
     /// A value of `spec`'s kind that is not its default, as JSON.
     fn other_value(spec: &OptionSpec) -> Value {
         match (spec.name, spec.default) {
