@@ -12,9 +12,10 @@
 //! reverse) and Or-opt (a run of one to three cells moved, either way round) restricted to each
 //! cell's nearest neighbours, then every cell's corner re-chosen exactly for the order (a
 //! dynamic programme along it); restarts perturb the best tour with a double bridge drawn from a
-//! fixed-seed generator. Everything is deterministic: the work is counted in move evaluations,
-//! and the wall-clock cap [`TourOptions::time_cap`] is only a safety net for huge inputs. The
-//! result is never worse than nearest-first in this cost (the first tour is kept unless beaten).
+//! fixed-seed generator. Everything is deterministic: the work is counted in move evaluations
+//! ([`TourOptions::max_evaluations`]), never timed, so a loaded machine or a debug build plans
+//! the same bytes (a clock cap here once made plans change with the machine's load; a caller's
+//! time budget stops the plan with an error instead, [`crate::control`]). The result is never worse than nearest-first in this cost (the first tour is kept unless beaten).
 
 use crate::config::RouteEffort;
 use crate::geom::dist;
@@ -23,7 +24,6 @@ use crate::route::order::{entry_exit, order_cells, Entry};
 use crate::route::transit::FreeSpace;
 use crate::swath::RowCell;
 use geo::Coord;
-use std::time::{Duration, Instant};
 
 /// How hard the optimiser works (what `--route-effort` chooses, see
 /// [`crate::config::RouteEffort::tour_options`]).
@@ -38,28 +38,18 @@ pub struct TourOptions {
     /// Work after which the search stops, in move evaluations, a transit computed counting
     /// [`SEARCH_WORK`] (keeps the result deterministic, unlike a clock).
     pub max_evaluations: u64,
-    /// Wall-clock time after which the search stops, whatever it has done: a safety net.
-    pub time_cap: Duration,
 }
 
 /// What each effort does: `None` for [`RouteEffort::Fast`] (nearest first, no optimiser).
 pub fn tour_options(effort: RouteEffort) -> Option<TourOptions> {
     match effort {
         RouteEffort::Fast => None,
-        RouteEffort::Default => Some(TourOptions {
-            exact_max_cells: 8,
-            restarts: 12,
-            neighbours: 8,
-            max_evaluations: 600_000,
-            time_cap: Duration::from_millis(250),
-        }),
-        RouteEffort::Thorough => Some(TourOptions {
-            exact_max_cells: 12,
-            restarts: 200,
-            neighbours: 12,
-            max_evaluations: 8_000_000,
-            time_cap: Duration::from_secs(5),
-        }),
+        RouteEffort::Default => {
+            Some(TourOptions { exact_max_cells: 8, restarts: 12, neighbours: 8, max_evaluations: 600_000 })
+        }
+        RouteEffort::Thorough => {
+            Some(TourOptions { exact_max_cells: 12, restarts: 200, neighbours: 12, max_evaluations: 8_000_000 })
+        }
     }
 }
 
@@ -283,7 +273,6 @@ pub fn optimise_cells(
     if greedy.len() <= 1 || cells.len() > MAX_MATRIX_CELLS {
         return greedy;
     }
-    let started = Instant::now();
     let mut tour = Tour {
         costs: Costs::new(free, cells),
         rows: cells.iter().map(|c| c.rows.len()).collect(),
@@ -299,7 +288,7 @@ pub fn optimise_cells(
     let best = if ids.len() <= opts.exact_max_cells.min(MAX_EXACT_CELLS) {
         exact(&mut tour, &ids)
     } else {
-        search(&mut tour, first.clone(), opts, started)
+        search(&mut tour, first.clone(), opts)
     };
     let best_len = tour.length(&best);
     // Kept only when strictly shorter (by more than round-off): otherwise nearest-first stays.
@@ -460,15 +449,11 @@ impl SplitMix {
 }
 
 /// Iterated local search from `first`.
-fn search(t: &mut Tour, first: Vec<(usize, usize)>, opts: &TourOptions, started: Instant) -> Vec<(usize, usize)> {
+fn search(t: &mut Tour, first: Vec<(usize, usize)>, opts: &TourOptions) -> Vec<(usize, usize)> {
     let near = neighbours(t, &first, opts.neighbours);
     // A cancel or a spent time budget (crate::control) ends the search too; the route stage then
     // stops at its next checkpoint. Without a control the checkpoint is always Ok.
-    let out_of_time = |t: &Tour| {
-        t.evaluations + SEARCH_WORK * t.costs.searches >= opts.max_evaluations
-            || started.elapsed() >= opts.time_cap
-            || stopped()
-    };
+    let out_of_time = |t: &Tour| t.evaluations + SEARCH_WORK * t.costs.searches >= opts.max_evaluations || stopped();
     let mut best = first;
     improve(t, &mut best, &near, &out_of_time);
     let mut best_len = t.length(&best);
