@@ -37,7 +37,10 @@ impl From<AgriError> for Failure {
 /// field that cannot be planned, cancelled or out of its time budget.
 pub fn plan(field: &str, options: Option<&str>, control: &Control) -> Result<String, Failure> {
     let opts = options::plan_options(options::object(options)?)?;
-    let input = parse_field_geojson(field, &ParseOptions { origin: opts.origin })?;
+    let parse = ParseOptions::default()
+        .with_origin(opts.origin)
+        .with_max_origin_distance(options::max_ground_distance(&opts.table)?);
+    let input = parse_field_geojson(field, &parse)?;
     let cfg = options::plan_config(&opts.table, &input.frame)?;
     let mut p = match options::budget(&opts.budget, &cfg)? {
         // Cut so that every mission fits the item budget, as `agri-cli plan --mission`.
@@ -92,6 +95,11 @@ pub fn check(field: &str, plan: &str) -> Result<(String, bool), Failure> {
     let doc = parse_plan_geojson(plan, &input.frame)?;
     let mut opts = CheckOptions::DEFAULT;
     opts.width_m = doc.width_m;
+    // The plan's own limit on its ground points, when it was made with another than the default.
+    let summary = doc.properties.get("summary");
+    if let Some(g) = summary.and_then(|s| s.get("max_ground_distance_m")).and_then(|v| v.as_f64()) {
+        opts.max_ground_distance_m = g;
+    }
     let mut rep = run_check(&input.field, &doc.lines, &opts)?;
     let own = doc.properties.get("summary").and_then(|s| s.get("separation_m")).and_then(|v| v.as_f64());
     let sep = check_separation(&doc.waypoints, own.unwrap_or(agri_core::config::DEFAULT_SEPARATION_M))?;

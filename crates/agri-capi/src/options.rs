@@ -170,6 +170,7 @@ pub fn plan_config(table: &[(&'static OptionSpec, Value)], frame: &LocalFrame) -
             "tank-l" => cfg.tank_l = opt_number(n, v)?,
             "endurance-min" => cfg.endurance_min = opt_number(n, v)?,
             "time-budget-s" => cfg.time_budget_s = opt_number(n, v)?,
+            "max-ground-distance-m" => cfg.max_ground_distance_m = number(n, v)?,
             "div" => cfg.div = integer(n, v)?,
             "headland" => cfg.headland = integer(n, v)?,
             "vehicles" => cfg.vehicles = integer(n, v)?,
@@ -207,6 +208,16 @@ pub fn plan_config(table: &[(&'static OptionSpec, Value)], frame: &LocalFrame) -
         return Err(AgriError::option("crew-speed", format!("must be a positive number, got {crew_speed}")));
     }
     Ok(cfg)
+}
+
+/// `max_ground_distance_m` of the options (the default when not given): the field's reader needs
+/// it for the origin before the configuration is made in the field's frame.
+pub fn max_ground_distance(table: &[(&'static OptionSpec, Value)]) -> Result<f64, AgriError> {
+    let n = agri_core::config::MAX_GROUND_DISTANCE_M.name;
+    match table.iter().find(|(spec, _)| spec.name == n) {
+        Some((_, v)) => number(n, v),
+        None => Ok(agri_core::config::DEFAULT_MAX_GROUND_DISTANCE_M),
+    }
 }
 
 /// The item budget's mission options (as `agriplan.plan`'s): `None` without `autopilot` and

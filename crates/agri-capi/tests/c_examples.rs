@@ -140,6 +140,39 @@ fn plan_c_returns_the_right_code_and_message_on_bad_input() {
     }
 }
 
+/// Issue 25: a home, refill point or origin far from the field is code 2 naming it, as on the
+/// CLI; `max_ground_distance_m` raises the limit, and `agri_check` holds the plan to its own.
+#[test]
+fn a_home_far_from_the_field_is_code_2_in_the_c_api() {
+    let text = std::fs::read_to_string(repo().join(FIELD)).unwrap();
+    let ctl = agri_core::Control::default();
+    for opts in [r#"{"home": [0, 0]}"#, r#"{"origin": [0.5, 0.5]}"#] {
+        let e = agri_capi::api::plan(&text, Some(opts), &ctl).unwrap_err();
+        assert_eq!(e.code, 2, "{opts}: {e:?}");
+        assert!(e.message.contains("km from the field") && e.message.contains("max-ground-distance-m"), "{e:?}");
+    }
+    let e = agri_capi::api::plan(&text, Some(r#"{"max_ground_distance_m": -1}"#), &ctl).unwrap_err();
+    assert!(e.code == 2 && e.message.contains("--max-ground-distance-m"), "{e:?}");
+    // The first vertex of the field, moved 7 km south: only with the limit raised.
+    let v: serde_json::Value = serde_json::from_str(&text).unwrap();
+    let first = |g: &serde_json::Value| -> Option<[f64; 2]> {
+        let c = &g["coordinates"];
+        let mut p = c;
+        while p.get(0).is_some_and(|x| x.is_array()) {
+            p = &p[0];
+        }
+        Some([p[0].as_f64()?, p[1].as_f64()?])
+    };
+    let geom = if v["type"] == "FeatureCollection" { &v["features"][0]["geometry"] } else { &v["geometry"] };
+    let [lon, lat] = first(geom).unwrap();
+    let home = format!(r#"{{"home": [{lon}, {}]}}"#, lat - 0.063 - 0.01);
+    assert_eq!(agri_capi::api::plan(&text, Some(&home), &ctl).unwrap_err().code, 2);
+    let raised = format!(r#"{{"home": [{lon}, {}], "max_ground_distance_m": 20000}}"#, lat - 0.063 - 0.01);
+    let plan = agri_capi::api::plan(&text, Some(&raised), &ctl).unwrap();
+    let (_, ok) = agri_capi::api::check(&text, &plan).unwrap();
+    assert!(ok, "the plan is checked against its own limit");
+}
+
 #[test]
 fn plan_c_cancelled_from_another_thread_returns_3_naming_the_stage() {
     let b = built();

@@ -153,7 +153,7 @@ fn plan_one(
 ) -> Result<Summary> {
     // The result line names the file already: its errors are not prefixed with the path again.
     let input = match item {
-        Item::File(p) => read_field_from(p, None, None)?.0,
+        Item::File(p) => read_field_from(p, &ParseOptions::default(), None)?.0,
         Item::Line(n, text) => parse_field_geojson(text, &ParseOptions::default())
             .map_err(|e| anyhow::Error::new(e).context(format!("line {n}")))?,
     };

@@ -53,6 +53,11 @@ pub struct CheckArgs {
     /// `plan --vehicles`), else 10.
     #[arg(long)]
     pub separation: Option<f64>,
+    /// Farthest a transit line may start or end off the field (a take-off, landing or refill
+    /// point), m. Default: the plan's own (`summary.max_ground_distance_m`, written by `plan
+    /// --max-ground-distance-m`), else 5000.
+    #[arg(long)]
+    pub max_ground_distance_m: Option<f64>,
     /// Print the report as one JSON object.
     #[arg(long)]
     pub json: bool,
@@ -143,6 +148,11 @@ pub fn run(a: CheckArgs) -> Result<ExitCode> {
     let mut opts = CheckOptions::DEFAULT;
     opts.width_m = a.width.or(doc.width_m);
     opts.clearance_m = a.clearance;
+    let own_ground =
+        doc.properties.get("summary").and_then(|s| s.get("max_ground_distance_m")).and_then(|v| v.as_f64());
+    if let Some(g) = a.max_ground_distance_m.or(own_ground) {
+        opts.max_ground_distance_m = g;
+    }
     let mut rep = check(&input.field, &doc.lines, &opts)?;
     let own = doc.properties.get("summary").and_then(|s| s.get("separation_m")).and_then(|v| v.as_f64());
     let limit = a.separation.or(own).unwrap_or(agri_core::config::DEFAULT_SEPARATION_M);

@@ -92,8 +92,14 @@ pub fn run(a: PlanArgs) -> Result<ExitCode> {
     }
     check_one_stdout(&a)?;
     let started = Instant::now();
-    let (input, notes) = read_field_from(&a.field, a.origin, a.partfield.as_deref())
-        .map_err(|e| e.context(format!("{}", a.field.display())))?;
+    let (input, notes) = read_field_from(
+        &a.field,
+        &agri_core::field::ParseOptions::default()
+            .with_origin(a.origin)
+            .with_max_origin_distance(a.opts.max_ground_distance_m),
+        a.partfield.as_deref(),
+    )
+    .map_err(|e| e.context(format!("{}", a.field.display())))?;
     crate::detail!("read the field {}: {:.1} ms", a.field.display(), ms(started));
     for n in &notes {
         crate::info!("note: {n}");

@@ -131,20 +131,18 @@ pub fn read_text(path: &Path) -> Result<String> {
 /// Reads and parses a field file of any format `import` takes (see [`field_text`]); errors
 /// name the file.
 pub fn read_field(path: &Path, origin: Option<[f64; 2]>) -> Result<FieldInput> {
-    read_field_from(path, origin, None).map(|(input, _)| input).map_err(|e| e.context(format!("{}", path.display())))
+    read_field_from(path, &ParseOptions::default().with_origin(origin), None)
+        .map(|(input, _)| input)
+        .map_err(|e| e.context(format!("{}", path.display())))
 }
 
 /// Reads and parses a field file of any format `import` takes, the field chosen by `partfield`
 /// where the file holds several; errors do not name the file (the caller does). Returns the
-/// field and the import's notes (what it left out or assumed).
-pub fn read_field_from(
-    path: &Path,
-    origin: Option<[f64; 2]>,
-    partfield: Option<&str>,
-) -> Result<(FieldInput, Vec<String>)> {
+/// field and the import's notes (what it left out or assumed). `opts`: the origin and how far
+/// from the field it may lie.
+pub fn read_field_from(path: &Path, opts: &ParseOptions, partfield: Option<&str>) -> Result<(FieldInput, Vec<String>)> {
     let (text, notes) = field_text(path, partfield)?;
-    let opts = ParseOptions { origin, ..Default::default() };
-    Ok((parse_field_geojson(&text, &opts)?, notes))
+    Ok((parse_field_geojson(&text, opts)?, notes))
 }
 
 /// A lookup of the files beside an input by name (see [`siblings_of`]).

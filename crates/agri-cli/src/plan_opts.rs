@@ -108,6 +108,10 @@ pub struct PlanOpts {
     #[arg(long = spec::MAX_WAYPOINTS.name, help = spec::MAX_WAYPOINTS.help,
         default_value_t = spec::DEFAULT_MAX_WAYPOINTS)]
     pub max_waypoints: usize,
+    /// Farthest a home, refill point or given origin may lie from the field, m.
+    #[arg(long = spec::MAX_GROUND_DISTANCE_M.name, help = spec::MAX_GROUND_DISTANCE_M.help,
+        default_value_t = spec::DEFAULT_MAX_GROUND_DISTANCE_M, allow_negative_numbers = true)]
+    pub max_ground_distance_m: f64,
     /// Wall-clock time the plan may take, s.
     #[arg(long = spec::TIME_BUDGET_S.name, help = spec::TIME_BUDGET_S.help)]
     pub time_budget_s: Option<f64>,
@@ -143,6 +147,7 @@ impl PlanOpts {
         cfg.limits.max_rows = self.max_rows;
         cfg.limits.max_waypoints = self.max_waypoints;
         cfg.time_budget_s = self.time_budget_s;
+        cfg.max_ground_distance_m = self.max_ground_distance_m;
         (cfg.tank_l, cfg.rate_l_ha, cfg.endurance_min, cfg.reserve, cfg.refill_s) =
             (self.tank_l, self.rate_l_ha, self.endurance_min, self.reserve, self.refill_s);
         if self.refill.is_some() && self.tank_l.is_none() && self.endurance_min.is_none() {

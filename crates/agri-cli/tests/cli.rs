@@ -160,6 +160,48 @@ fn a_home_beside_the_field_is_no_error_for_check() {
     assert!(all > 150.0 && (all - ground).abs() < 1e-6, "{r}");
 }
 
+/// Issue 25: a home at (0, 0), or one with lon and lat swapped, was planned as a transit of
+/// thousands of kilometres and `check` said nothing. The core refuses a home, refill point or
+/// given origin farther than 5 km (`--max-ground-distance-m`) from the field, and `check` flags a
+/// plan whose ground legs start or end that far off.
+#[test]
+fn a_home_far_from_the_field_is_refused_and_check_flags_far_ground_legs() {
+    let field = polygon(&[SQUARE]);
+    assert_refused(
+        &field,
+        &["--home=0,0"],
+        &["--home", "km from the field", "5.0 km allowed", "--max-ground-distance-m"],
+    );
+    assert_refused(&field, &["--home=52.36,8.03"], &["--home", "km from the field"]);
+    assert_refused(&field, &["--refill=8.2,52.36", "--tank-l", "10"], &["--refill", "km from the field"]);
+    assert_refused(&field, &["--origin=8.03,52.5"], &["--origin", "km from the field"]);
+    assert_refused(&field, &["--max-ground-distance-m", "0"], &["--max-ground-distance-m", "positive"]);
+    // 2 km south of the field plans; 7 km plans only with the limit raised, and then `check`
+    // holds the plan to its own limit, and to 5 km when told.
+    let dir = tempfile::tempdir().unwrap();
+    let f = dir.path().join("field.geojson");
+    std::fs::write(&f, &field).unwrap();
+    let (code, err, _) = plan_text(&field, &["--home=8.035,52.342"]);
+    assert_eq!(code, 0, "{err}");
+    assert_refused(&field, &["--home=8.035,52.297"], &["--home", "7.0 km from the field"]);
+    let out = dir.path().join("plan.geojson");
+    let o = Command::new(bin())
+        .arg("plan")
+        .arg(&f)
+        .args(["--home=8.035,52.297", "--max-ground-distance-m", "8000", "-o"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let c = Command::new(bin()).arg("check").arg(&f).arg(&out).output().unwrap();
+    assert!(c.status.success(), "{}", String::from_utf8_lossy(&c.stdout));
+    let c =
+        Command::new(bin()).arg("check").arg(&f).arg(&out).args(["--max-ground-distance-m", "5000"]).output().unwrap();
+    let text = String::from_utf8_lossy(&c.stdout);
+    assert_eq!(c.status.code(), Some(1), "{text}");
+    assert!(text.contains("off the field, farther than the 5.0 km") && text.contains("7.0 km"), "{text}");
+}
+
 #[test]
 fn same_input_same_bytes() {
     let run = || {

@@ -2,6 +2,7 @@
 //! the stages read it, and it depends on none of them, so no stage imports the one that runs it.
 
 use crate::error::{AgriError, Result};
+pub use crate::field::reach::{DEFAULT_MAX_GROUND_DISTANCE_M, MAX_GROUND_DISTANCE_LIMIT_M};
 pub use crate::limits::{DEFAULT_MAX_ROWS, DEFAULT_MAX_VERTICES, DEFAULT_MAX_WAYPOINTS};
 pub use crate::swath::direction::DirectionCost;
 use geo::Coord;
@@ -265,6 +266,10 @@ pub struct PlanConfig {
     pub refill: Refill,
     /// Size limits on input and output. Default [`SizeLimits::default`].
     pub limits: SizeLimits,
+    /// Farthest a home or refill point may lie from the field's outer boundary, m (see
+    /// [`crate::field::reach`]): one farther is refused as a mistake. Default
+    /// [`DEFAULT_MAX_GROUND_DISTANCE_M`] (5 km).
+    pub max_ground_distance_m: f64,
     /// Wall-clock time the plan may take, s, counted from the start of [`crate::plan()`]; past
     /// it planning stops with [`AgriError::Stopped`] (exit 3, "time budget of … s exceeded at
     /// stage …", see [`crate::control`]). `None`: no budget. Default None.
@@ -324,6 +329,7 @@ impl PlanConfig {
             refill_s: DEFAULT_REFILL_S,
             refill: Refill::Start,
             limits: SizeLimits::default(),
+            max_ground_distance_m: DEFAULT_MAX_GROUND_DISTANCE_M,
             time_budget_s: None,
         }
     }
@@ -496,6 +502,13 @@ impl PlanConfig {
             }
             Refill::Edge { crew_speed_mps } => positive("crew-speed", crew_speed_mps)?,
             _ => {}
+        }
+        let g = self.max_ground_distance_m;
+        if !(g.is_finite() && g > 0.0 && g <= MAX_GROUND_DISTANCE_LIMIT_M) {
+            return Err(AgriError::option(
+                "max-ground-distance-m",
+                format!("must be a positive number of metres up to {MAX_GROUND_DISTANCE_LIMIT_M:e}, got {g}"),
+            ));
         }
         self.validate_time_budget()
     }

@@ -89,6 +89,7 @@ pub(crate) fn path_and_parts(field: &Field, cfg: &PlanConfig) -> Result<(Plan, V
     check_size(field, cfg)?;
     crate::field::validate_field(field)?;
     ground_points_clear(field, cfg)?;
+    ground_points_near(field, cfg)?;
     progress(REGIONS, 0.0)?;
     let parts = crate::region::parts(field, cfg.width_m, cfg.clearance_m, cfg.headland > 0)?;
     progress(REGIONS, 1.0)?;
@@ -172,6 +173,21 @@ fn ground_points_clear(field: &Field, cfg: &PlanConfig) -> Result<()> {
                 ));
             }
         }
+    }
+    Ok(())
+}
+
+/// Refuses a home or refill point farther than `--max-ground-distance-m` from the field
+/// ([`crate::field::reach`]): a flight of thousands of kilometres is a mistake in the point.
+fn ground_points_near(field: &Field, cfg: &PlanConfig) -> Result<()> {
+    use crate::config::Refill;
+    let refill = match cfg.refill {
+        Refill::Point(r) => Some(r),
+        _ => None,
+    };
+    let homes = cfg.homes.points().into_iter().map(|h| ("home", h));
+    for (option, q) in homes.chain(refill.map(|r| ("refill", r))) {
+        crate::field::reach::check_ground_point(field, option, q, cfg.max_ground_distance_m)?;
     }
     Ok(())
 }

@@ -54,7 +54,12 @@ pub fn ensure_no_crossing(plan: &Plan, field: &Field) -> Result<()> {
 /// Fills the summary of `plan`: lengths, time, cells, and the checker's coverage figures.
 pub fn fill(plan: &mut Plan, field: &Field, cfg: &PlanConfig) -> Result<()> {
     let lines = path_lines(plan);
-    let opts = CheckOptions { width_m: Some(plan.width_m), clearance_m: 0.0, ..CheckOptions::DEFAULT };
+    let opts = CheckOptions {
+        width_m: Some(plan.width_m),
+        clearance_m: 0.0,
+        max_ground_distance_m: cfg.max_ground_distance_m,
+        ..CheckOptions::DEFAULT
+    };
     // The checker's overlay of every strip has no checkpoint inside: in a controlled plan it runs
     // where a stop does not wait for it ([`crate::control::interruptible`]).
     let owned = field.clone();
@@ -75,6 +80,9 @@ pub fn fill(plan: &mut Plan, field: &Field, cfg: &PlanConfig) -> Result<()> {
     s.coverage_pct = rep.coverage_pct;
     s.overlap_pct = rep.overlap_pct;
     s.outside_spray_pct = rep.outside_spray_pct;
-    let _ = cfg;
+    // The limit is written only when the plan was made with another than the default, so that
+    // `check` holds the plan to its own limit and default plans keep their bytes.
+    s.max_ground_distance_m = (cfg.max_ground_distance_m != crate::config::DEFAULT_MAX_GROUND_DISTANCE_M)
+        .then_some(cfg.max_ground_distance_m);
     Ok(())
 }

@@ -357,17 +357,27 @@ fn origin_choice() {
     assert_eq!(fi.name.as_deref(), Some("Nordfeld"));
     let first = fi.field.boundary.0[0].exterior().0.iter().copied().fold(f64::INFINITY, |m, c| m.min(c.x.hypot(c.y)));
     assert!(first < 1e-6, "the origin is a vertex: {first}");
-    let opts = ParseOptions { origin: Some([LON + 0.01, LAT]) };
+    let opts = ParseOptions::default().with_origin(Some([LON + 0.01, LAT]));
     assert_eq!(parse_field_geojson(&text, &opts).unwrap().frame, LocalFrame::Geodetic { origin: [LON + 0.01, LAT] });
     // Bad origins.
-    match parse_field_geojson(&text, &ParseOptions { origin: Some([f64::NAN, 0.0]) }) {
+    match parse_field_geojson(&text, &ParseOptions::default().with_origin(Some([f64::NAN, 0.0]))) {
         Err(AgriError::InvalidOptions { option, .. }) => assert_eq!(option, "origin"),
         other => panic!("{other:?}"),
     }
     c["properties"] = json!({"origin": [LAT, 120.0]});
     assert_refused(&c.to_string(), "apparently swapped", "collection, properties.origin");
-    // An origin 300 km away: the field would not be in a flat frame any more.
-    let opts = ParseOptions { origin: Some([LON + 4.0, LAT]) };
+    // An origin 300 km away: the field would not be in a flat frame any more, and the origin is
+    // the mistake (issue 25: it is refused as the option, naming the distance).
+    let opts = ParseOptions::default().with_origin(Some([LON + 4.0, LAT]));
+    match parse_field_geojson(&with_field(vec![]), &opts) {
+        Err(AgriError::InvalidOptions { option, problem }) => {
+            assert_eq!(option, "origin");
+            assert!(problem.contains("km from the field") && problem.contains("5.0 km allowed"), "{problem}");
+        }
+        other => panic!("{other:?}"),
+    }
+    // Raised past the frame's radius, the vertices are refused as before.
+    let opts = opts.with_max_origin_distance(1e6);
     match parse_field_geojson(&with_field(vec![]), &opts) {
         Err(AgriError::InvalidField { problem, location }) => {
             assert!(problem.contains("km from the local frame's origin"), "{problem}");
@@ -375,6 +385,16 @@ fn origin_choice() {
         }
         other => panic!("{other:?}"),
     }
+    // 10 km off: refused at the default, accepted with the limit raised.
+    let ten_km = ParseOptions::default().with_origin(Some([LON, LAT + 0.1]));
+    match parse_field_geojson(&with_field(vec![]), &ten_km) {
+        Err(AgriError::InvalidOptions { option, problem }) => {
+            assert_eq!(option, "origin");
+            assert!(problem.contains(" km from the field"), "{problem}");
+        }
+        other => panic!("{other:?}"),
+    }
+    assert!(parse_field_geojson(&with_field(vec![]), &ten_km.with_max_origin_distance(20_000.0)).is_ok());
 }
 
 #[test]
@@ -389,7 +409,7 @@ fn local_crs_is_used_as_is() {
     assert_eq!(got, ext, "counter-clockwise input keeps its order and values");
     // Also on the collection; ParseOptions.origin is then ignored.
     let c = json!({"type": "FeatureCollection", "properties": {"crs": "local"}, "features": [feature(None, polygon(&[ext.clone(), hole.clone()]))]});
-    let fi = parse_field_geojson(&c.to_string(), &ParseOptions { origin: Some([LON, LAT]) }).unwrap();
+    let fi = parse_field_geojson(&c.to_string(), &ParseOptions::default().with_origin(Some([LON, LAT]))).unwrap();
     assert_eq!(fi.frame, LocalFrame::Local);
     // The clockwise hole comes out counter-clockwise, same vertices.
     let ObstacleShape::Polygon(h) = &fi.field.obstacles[0].shape else { panic!() };

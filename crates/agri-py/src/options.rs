@@ -71,6 +71,8 @@ pub struct PlanArgs {
     pub crew_speed: f64,
     /// `time_budget_s`, s: wall-clock time the plan may take (None: no budget).
     pub time_budget_s: Option<f64>,
+    /// `max_ground_distance_m`, m: how far from the field a home, refill point or origin may lie.
+    pub max_ground_distance_m: f64,
 }
 
 /// The `refill` argument as Python gives it. A new kind of refill is a new variant here and an
@@ -156,6 +158,7 @@ pub fn plan_config(a: &PlanArgs, frame: &LocalFrame) -> Result<PlanConfig, AgriE
     cfg.vehicles = vehicles(a.vehicles)?;
     cfg.separation_m = a.separation;
     cfg.time_budget_s = a.time_budget_s;
+    cfg.max_ground_distance_m = a.max_ground_distance_m;
     cfg.homes = match (a.home, &a.homes) {
         (Some(_), Some(hs)) if !hs.is_empty() => {
             return Err(AgriError::option("home", "give one shared home or one per aircraft, not both"))

@@ -211,8 +211,9 @@ struct Built {
 }
 
 /// Reads the field text of a state back (the same parse as the plan was made from).
-pub fn parse_input(text: &str, origin: Option<[f64; 2]>) -> Result<FieldInput, AgriError> {
-    parse_field_geojson(text, &ParseOptions { origin })
+/// `max_origin_m`: how far from the field the origin may lie (`max_ground_distance_m`).
+pub fn parse_input(text: &str, origin: Option<[f64; 2]>, max_origin_m: f64) -> Result<FieldInput, AgriError> {
+    parse_field_geojson(text, &ParseOptions::default().with_origin(origin).with_max_origin_distance(max_origin_m))
 }
 
 /// Rebuilds a `Plan` from its pickle state (what `Plan.__reduce__` gives).
@@ -222,7 +223,9 @@ pub fn _plan_from_state(py: Python<'_>, state: &[u8]) -> PyResult<PyPlan> {
     py.detach(move || {
         guard(|| {
             let (plan, settings) = state::decode(&state)?;
-            let input = parse_input(&settings.field_text, settings.origin)?;
+            // The plan's own limit on its origin's distance (written when not the default).
+            let max = plan.summary.max_ground_distance_m.unwrap_or(agri_core::config::DEFAULT_MAX_GROUND_DISTANCE_M);
+            let input = parse_input(&settings.field_text, settings.origin, max)?;
             Ok(PyPlan::new(plan, input, settings))
         })
     })
@@ -292,6 +295,10 @@ impl PyPlan {
                 guard(|| {
                     let lines = agri_core::check::path_lines(&self.plan);
                     let mut o = CheckOptions::DEFAULT.with_width(self.plan.width_m);
+                    // The plan is held to its own limit on its ground points.
+                    if let Some(g) = self.plan.summary.max_ground_distance_m {
+                        o.max_ground_distance_m = g;
+                    }
                     o.clearance_m = clearance;
                     let mut r = check(&self.input.field, &lines, &o)?;
                     // The waypoints as the checker reads them from the plan GeoJSON (in flight

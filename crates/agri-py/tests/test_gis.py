@@ -144,3 +144,28 @@ def test_to_geodataframe_has_a_row_per_feature_and_the_crs() -> None:
     assert set(wps["vehicle"].astype(int)) == {0, 1}
     local = agriplan.plan(shapely.geometry.box(0, 0, 60, 40), local=True).to_geodataframe()
     assert local.crs is None and (local["kind"] == "spray").any()
+
+
+def test_a_home_far_from_the_field_is_refused_naming_it_and_the_distance() -> None:
+    # Issue 25: home=(0, 0) planned a 12,272 km transit and check() said nothing.
+    with pytest.raises(agriplan.InvalidOptionError, match=r"home.*the point lies [0-9.]+ km from the field") as ei:
+        agriplan.plan(SAMPLE, home=(0, 0))
+    assert isinstance(ei.value, ValueError) and "max-ground-distance-m" in str(ei.value)
+    lon, lat = agriplan.plan(SAMPLE).waypoints[0, :2]
+    with pytest.raises(agriplan.InvalidOptionError, match="home"):
+        agriplan.plan(SAMPLE, home=(float(lat), float(lon)))  # lon and lat swapped
+    with pytest.raises(agriplan.InvalidOptionError, match="origin"):
+        agriplan.plan(SAMPLE, origin=(float(lon), float(lat) + 0.1))  # 11 km north
+    with pytest.raises(agriplan.InvalidOptionError, match="refill"):
+        agriplan.plan(SAMPLE, tank_l=10.0, refill=(float(lon) + 0.2, float(lat)))
+    # 7 km south plans with the limit raised; the plan's check() holds it to its own limit, and
+    # it pickles with it.
+    far = (float(lon), float(lat) - 0.063)
+    with pytest.raises(agriplan.InvalidOptionError, match="home"):
+        agriplan.plan(SAMPLE, home=far)
+    p = agriplan.plan(SAMPLE, home=far, max_ground_distance_m=8000.0)
+    assert p.summary["max_ground_distance_m"] == 8000.0
+    assert p.check()["errors"] == []
+    assert pickle.loads(pickle.dumps(p)) == p
+    # Without the option the summary says nothing of it (default plans keep their bytes).
+    assert "max_ground_distance_m" not in agriplan.plan(SAMPLE).summary

@@ -78,12 +78,21 @@ pub struct CheckOptions {
     pub tol_obstacle_m: f64,
     /// A path counts as leaving the field only beyond this, m. Default 0.01.
     pub tol_boundary_m: f64,
+    /// Farthest a transit line may start or end off the field (a take-off, landing or refill
+    /// point), m: one farther is an error (see [`crate::field::reach`]). Default
+    /// [`crate::field::reach::DEFAULT_MAX_GROUND_DISTANCE_M`] (5 km).
+    pub max_ground_distance_m: f64,
 }
 
 impl CheckOptions {
     /// The defaults.
-    pub const DEFAULT: CheckOptions =
-        CheckOptions { width_m: None, clearance_m: 0.0, tol_obstacle_m: 0.05, tol_boundary_m: 0.01 };
+    pub const DEFAULT: CheckOptions = CheckOptions {
+        width_m: None,
+        clearance_m: 0.0,
+        tol_obstacle_m: 0.05,
+        tol_boundary_m: 0.01,
+        max_ground_distance_m: crate::field::reach::DEFAULT_MAX_GROUND_DISTANCE_M,
+    };
 }
 
 impl CheckOptions {
@@ -102,6 +111,12 @@ impl CheckOptions {
     /// With the depth a path may enter an obstacle before it counts as crossing it, m.
     pub fn with_tol_obstacle(mut self, tol_m: f64) -> Self {
         self.tol_obstacle_m = tol_m;
+        self
+    }
+
+    /// With the farthest a transit line may start or end off the field, m.
+    pub fn with_max_ground_distance(mut self, m: f64) -> Self {
+        self.max_ground_distance_m = m;
         self
     }
 

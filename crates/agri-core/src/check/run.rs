@@ -121,6 +121,16 @@ pub fn check(field: &Field, lines: &[PathLine], opts: &CheckOptions) -> Result<C
             0.0
         };
         r.ground_legs_outside_m += ground;
+        if ground > 0.0 {
+            if let Some(d) = far_ground_end(&region, &ls, opts.max_ground_distance_m) {
+                r.errors.push(format!(
+                    "{label} starts or ends {} off the field, farther than the {} a take-off, landing or refill \
+                     point may lie from it (--max-ground-distance-m)",
+                    crate::field::reach::distance_words(d),
+                    crate::field::reach::distance_words(opts.max_ground_distance_m)
+                ));
+            }
+        }
         if out - ground > OUTSIDE_NOISE_M {
             let beyond =
                 if ground > 0.0 { format!(" (beyond {ground:.2} m to or from the ground)") } else { String::new() };
@@ -164,6 +174,10 @@ fn validate_options(opts: &CheckOptions) -> Result<()> {
         if !w.is_finite() || w <= 0.0 || w > MAX_COORD_M {
             return Err(AgriError::option("width", format!("{w} is not a positive spray width")));
         }
+    }
+    let g = opts.max_ground_distance_m;
+    if !(g.is_finite() && g > 0.0) {
+        return Err(AgriError::option("max-ground-distance-m", format!("{g} is not a positive distance")));
     }
     for (name, v) in
         [("clearance", opts.clearance_m), ("tol-obstacle", opts.tol_obstacle_m), ("tol-boundary", opts.tol_boundary_m)]
@@ -275,6 +289,20 @@ fn ground_legs_outside(region: &Region, ls: &LineString<f64>) -> f64 {
         s += leg(pts[n - 2], pts[n - 1]);
     }
     s
+}
+
+/// The distance from the field of the end of `ls` (start or end, whichever is farther) that lies
+/// off it, when it is more than `max_m`.
+fn far_ground_end(region: &Region, ls: &LineString<f64>, max_m: f64) -> Option<f64> {
+    let ends = [ls.0.first(), ls.0.last()];
+    let d = ends
+        .into_iter()
+        .flatten()
+        .filter(|c| !region.field_tol.intersects(*c))
+        .map(|c| Euclidean.distance(&Point(*c), &region.field_tol))
+        .fold(0.0, f64::max);
+    // `!(<=)` also catches NaN.
+    (!(d <= max_m)).then_some(d)
 }
 
 /// Σ over pairs of vehicles of the area both sprayed, m².

@@ -349,6 +349,18 @@ pub const MAX_WAYPOINTS: OptionSpec = OptionSpec {
     help: "Most waypoints accepted.",
 };
 
+/// The farthest distance of a ground point from the field.
+pub const MAX_GROUND_DISTANCE_M: OptionSpec = OptionSpec {
+    name: "max-ground-distance-m",
+    cli: true,
+    python: Some("max_ground_distance_m"),
+    default: OptionValue::Float(super::DEFAULT_MAX_GROUND_DISTANCE_M),
+    range: "positive, up to 2e7 m",
+    choices: &[],
+    help: "Farthest a home, refill point or given origin may lie from the field's boundary, m: one farther is \
+           refused as a mistake (lon and lat swapped, a point of another place).",
+};
+
 /// The time budget.
 pub const TIME_BUDGET_S: OptionSpec = OptionSpec {
     name: "time-budget-s",
@@ -391,6 +403,7 @@ pub const PLAN_OPTIONS: &[OptionSpec] = &[
     MAX_VERTICES,
     MAX_ROWS,
     MAX_WAYPOINTS,
+    MAX_GROUND_DISTANCE_M,
     TIME_BUDGET_S,
 ];
 
@@ -426,6 +439,7 @@ pub fn config_values(cfg: &PlanConfig) -> Vec<(&'static str, OptionValue)> {
         refill_s,
         refill,
         limits: SizeLimits { max_vertices, max_rows, max_waypoints },
+        max_ground_distance_m,
         time_budget_s,
     } = cfg;
     let float = |v: &Option<f64>| v.map_or(OptionValue::Unset, OptionValue::Float);
@@ -466,6 +480,7 @@ pub fn config_values(cfg: &PlanConfig) -> Vec<(&'static str, OptionValue)> {
         (MAX_VERTICES.name, OptionValue::Int(*max_vertices as u64)),
         (MAX_ROWS.name, OptionValue::Int(*max_rows as u64)),
         (MAX_WAYPOINTS.name, OptionValue::Int(*max_waypoints as u64)),
+        (MAX_GROUND_DISTANCE_M.name, OptionValue::Float(*max_ground_distance_m)),
         (TIME_BUDGET_S.name, float(time_budget_s)),
     ]
 }

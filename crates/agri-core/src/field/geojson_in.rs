@@ -28,11 +28,36 @@ pub const MAX_FRAME_RADIUS_M: f64 = 100_000.0;
 pub const MAX_LOCAL_COORD_M: f64 = 1e7;
 
 /// Options for reading a field.
-#[derive(Debug, Clone, Default, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct ParseOptions {
     /// Origin `[lon, lat]` of the local frame; overrides `properties.origin`. Ignored when the
     /// file is in local metres.
     pub origin: Option<[f64; 2]>,
+    /// Farthest `origin` may lie from the field's outer boundary, m: one farther is refused as
+    /// an invalid option `--origin` (a mistake, see [`crate::field::reach`]). Default
+    /// [`crate::field::reach::DEFAULT_MAX_GROUND_DISTANCE_M`] (5 km); the plan's
+    /// `--max-ground-distance-m` sets it.
+    pub max_origin_distance_m: f64,
+}
+
+impl Default for ParseOptions {
+    fn default() -> Self {
+        ParseOptions { origin: None, max_origin_distance_m: crate::field::reach::DEFAULT_MAX_GROUND_DISTANCE_M }
+    }
+}
+
+impl ParseOptions {
+    /// With `origin` ([`ParseOptions::origin`]).
+    pub fn with_origin(mut self, origin: Option<[f64; 2]>) -> Self {
+        self.origin = origin;
+        self
+    }
+
+    /// With the farthest distance of the origin from the field, m.
+    pub fn with_max_origin_distance(mut self, m: f64) -> Self {
+        self.max_origin_distance_m = m;
+        self
+    }
 }
 
 /// A field read from a file: the model in local metres and the frame to go back.
@@ -139,6 +164,9 @@ pub fn parse_field_geojson(text: &str, opts: &ParseOptions) -> Result<FieldInput
         Crs::Local => LocalFrame::Local,
         Crs::LonLat => LocalFrame::Geodetic { origin: choose_origin(opts, coll_props.as_ref(), &items, &rings)? },
     };
+    if frame.is_geodetic() && opts.origin.is_some() {
+        origin_near_vertices(&frame, &items, &rings, opts.max_origin_distance_m)?;
+    }
 
     let mut fr = FieldRings::default();
     let mut field = Field { boundary: MultiPolygon(vec![]), obstacles: vec![], no_spray: vec![] };
@@ -187,6 +215,15 @@ pub fn parse_field_geojson(text: &str, opts: &ParseOptions) -> Result<FieldInput
                 }
             }
         }
+    }
+    if frame.is_geodetic() && opts.origin.is_some() {
+        // The origin is the frame's (0, 0).
+        crate::field::reach::check_ground_point(
+            &field,
+            "origin",
+            Coord { x: 0.0, y: 0.0 },
+            opts.max_origin_distance_m,
+        )?;
     }
     let warnings = validate_rings(&fr)?.iter().map(|c| c.message(|p| frame.to_input(p), frame.is_geodetic())).collect();
     Ok(FieldInput { field, frame, name, warnings })
@@ -533,6 +570,29 @@ fn choose_origin(
         }
     }
     Ok([lon, (lat_min + lat_max) / 2.0])
+}
+
+/// Refuses a given origin whose nearest field vertex is farther than `max_m` and than the
+/// frame's radius: the field would not project (each vertex would be refused as far from the
+/// origin), and the mistake is the origin's. The azimuthal equidistant frame keeps distances
+/// from its origin, so a vertex's distance is its local coordinates' length.
+fn origin_near_vertices(frame: &LocalFrame, items: &[Item], rings: &[Vec<Vec<InRing>>], max_m: f64) -> Result<()> {
+    let mut nearest = f64::INFINITY;
+    for (it, polys) in items.iter().zip(rings) {
+        if it.role == Role::Field {
+            for ext in polys.iter().filter_map(|p| p.first()) {
+                for c in &ext.pts {
+                    let l = frame.to_local(*c);
+                    nearest = nearest.min(l.x.hypot(l.y));
+                }
+            }
+        }
+    }
+    if nearest > MAX_FRAME_RADIUS_M && nearest > max_m {
+        let words = crate::field::reach::distance_words(nearest);
+        return Err(crate::field::reach::far_error("origin", &words, max_m));
+    }
+    Ok(())
 }
 
 // ---------------------------------------------------------------------------------------------

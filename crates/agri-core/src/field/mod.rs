@@ -4,6 +4,7 @@ pub mod frame;
 pub mod geojson_in;
 mod json_scan;
 pub mod model;
+pub mod reach;
 mod sweep;
 pub mod validate;
 

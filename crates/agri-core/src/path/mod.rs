@@ -120,6 +120,11 @@ pub struct Summary {
     /// it by default.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub separation_m: Option<f64>,
+    /// The farthest a take-off, landing or refill point may lie from the field, m, when the plan
+    /// was made with another limit than the default 5 km (`--max-ground-distance-m`):
+    /// `agri-cli check` checks the plan's ground legs against it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_ground_distance_m: Option<f64>,
     /// One row per sortie, when the mission is cut into sorties.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub sorties: Option<Vec<SortieSummary>>,

@@ -49,6 +49,7 @@ _NUMBERS = (
     "width", "vehicles", "speed", "transit_speed", "accel", "turn_radius", "clearance", "angle", "div",
     "headland", "max_vertices", "max_rows", "separation", "tank_l", "rate_l_ha", "endurance_min", "reserve",
     "refill_s", "crew_speed", "max_waypoints", "max_items", "fence_max_vertices", "path_tolerance", "time_budget_s",
+    "max_ground_distance_m",
 )
 
 
@@ -90,6 +91,7 @@ def plan(
     fence_max_vertices: Optional[int] = None,
     path_tolerance: float = 0.05,
     time_budget_s: Optional[float] = None,
+    max_ground_distance_m: float = 5000.0,
 ) -> Plan:
     """Plans a spray mission over `field` and returns the `Plan`.
 
@@ -131,6 +133,10 @@ def plan(
     `path_tolerance` m (default 0.05) of the flown line, as ``agri-cli plan --mission`` does; a
     budget that cannot be met raises `PlanningError`. `fence_max_vertices` is the fence budget
     (per polygon and in all).
+
+    `max_ground_distance_m`: the farthest a `home`, `homes`, `refill` point or `origin` may lie
+    from the field's boundary, m (default 5000): one farther is an `InvalidOptionError` (a
+    mistake, such as lon and lat swapped, or ``home=(0, 0)``).
 
     `time_budget_s`: the wall-clock time planning may take, s (default: no budget); past it
     planning stops with a `PlanningError` "time budget of … s exceeded at stage …".
@@ -179,6 +185,7 @@ def plan(
             fence_max_vertices=fence_max_vertices,
             path_tolerance=path_tolerance,
             time_budget_s=time_budget_s,
+            max_ground_distance_m=max_ground_distance_m,
             route_effort=route_effort,
         )
     except InvalidFieldError as e:
