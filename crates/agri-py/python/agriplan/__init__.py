@@ -54,6 +54,7 @@ _NUMBERS = (
     "width", "vehicles", "speed", "transit_speed", "accel", "turn_radius", "clearance", "angle", "div",
     "headland", "max_vertices", "max_rows", "separation", "tank_l", "rate_l_ha", "endurance_min", "reserve",
     "refill_s", "crew_speed", "max_waypoints", "max_items", "fence_max_vertices", "path_tolerance", "time_budget_s",
+    "max_ground_distance_m",
 )
 
 
@@ -141,6 +142,7 @@ def plan(
     fence_max_vertices: Optional[int] = None,
     path_tolerance: float = 0.05,
     time_budget_s: Optional[float] = None,
+    max_ground_distance_m: float = 5000.0,
     aircraft: Union[str, "os.PathLike[str]", None] = None,
 ) -> Plan:
     """Plans a spray mission over `field` and returns the `Plan`.
@@ -183,6 +185,10 @@ def plan(
     `path_tolerance` m (default 0.05) of the flown line, as ``agri-cli plan --mission`` does; a
     budget that cannot be met raises `PlanningError`. `fence_max_vertices` is the fence budget
     (per polygon and in all).
+
+    `max_ground_distance_m`: the farthest a `home`, `homes`, `refill` point or `origin` may lie
+    from the field's boundary, m (default 5000): one farther is an `InvalidOptionError` (a
+    mistake, such as lon and lat swapped, or ``home=(0, 0)``).
 
     `aircraft`: an aircraft profile (a built-in name, a name in the user's folder or a TOML
     file, as ``agri-cli --aircraft``; see `aircraft_options`): each of its options that `plan`
@@ -235,6 +241,7 @@ def plan(
             fence_max_vertices=fence_max_vertices,
             path_tolerance=path_tolerance,
             time_budget_s=time_budget_s,
+            max_ground_distance_m=max_ground_distance_m,
             route_effort=route_effort,
         )
     except InvalidFieldError as e:
