@@ -44,7 +44,7 @@ pub fn plan(field: &str, options: Option<&str>, control: &Control) -> Result<Str
         Some(mo) => plan_within_items_with(&input.field, &cfg, &mo, &input.frame, opts.origin, control)?,
         None => plan_with(&input.field, &cfg, control)?,
     };
-    p.summary.warnings = input.warnings.clone();
+    p.summary.warnings.splice(0..0, input.warnings.iter().cloned());
     Ok(plan_to_geojson(&p, &input.frame).to_string())
 }
 

@@ -177,7 +177,7 @@ fn plan_one(
         agri_core::check::ensure_no_crossing(&p, &input.field)?;
         p
     };
-    p.summary.warnings = input.warnings;
+    p.summary.warnings.splice(0..0, input.warnings);
     let text = serde_json::to_string(&plan_to_geojson(&p, &input.frame))?;
     write_atomic(&outdir.join(format!("{stem}.plan.geojson")), text.as_bytes())?;
     Ok(p.summary)

@@ -113,10 +113,10 @@ pub fn run(a: PlanArgs) -> Result<ExitCode> {
         p.summary.n_swaths,
         p.summary.sorties.as_ref().map_or(String::new(), |s| format!(", {} sorties", s.len()))
     );
-    for w in &input.warnings {
+    for w in input.warnings.iter().chain(&p.summary.warnings) {
         crate::info!("agri-cli: warning: {}: {w}", a.field.display());
     }
-    p.summary.warnings = input.warnings.clone();
+    p.summary.warnings.splice(0..0, input.warnings.iter().cloned());
     let doc = plan_to_geojson(&p, &input.frame);
     let text = serde_json::to_string(&doc)?;
     if let Some(out) = &a.output {

@@ -111,6 +111,20 @@ pub struct PlanOpts {
     /// Wall-clock time the plan may take, s.
     #[arg(long = spec::TIME_BUDGET_S.name, help = spec::TIME_BUDGET_S.help)]
     pub time_budget_s: Option<f64>,
+    /// Where the wind blows from, degrees clockwise from north.
+    #[arg(long = spec::WIND_FROM.name, help = spec::WIND_FROM.help, allow_negative_numbers = true)]
+    pub wind_from: Option<f64>,
+    /// Wind speed, m/s.
+    #[arg(long = spec::WIND_MPS.name, help = spec::WIND_MPS.help, allow_negative_numbers = true)]
+    pub wind_mps: Option<f64>,
+    /// Wind speed above which planning is refused, m/s.
+    #[arg(long = spec::MAX_WIND_MPS.name, help = spec::MAX_WIND_MPS.help,
+        default_value_t = agri_core::wind::DEFAULT_MAX_WIND_MPS, allow_negative_numbers = true)]
+    pub max_wind_mps: f64,
+    /// Half-width of the crosswind window, degrees.
+    #[arg(long = spec::CROSSWIND_TOLERANCE.name, help = spec::CROSSWIND_TOLERANCE.help,
+        default_value_t = agri_core::wind::DEFAULT_CROSSWIND_TOLERANCE_DEG, allow_negative_numbers = true)]
+    pub crosswind_tolerance: f64,
 }
 
 /// `--help` of `--home`: the table's line, and how the CLI takes several homes.
@@ -143,6 +157,8 @@ impl PlanOpts {
         cfg.limits.max_rows = self.max_rows;
         cfg.limits.max_waypoints = self.max_waypoints;
         cfg.time_budget_s = self.time_budget_s;
+        (cfg.wind_from_deg, cfg.wind_mps, cfg.max_wind_mps, cfg.crosswind_tolerance_deg) =
+            (self.wind_from, self.wind_mps, self.max_wind_mps, self.crosswind_tolerance);
         (cfg.tank_l, cfg.rate_l_ha, cfg.endurance_min, cfg.reserve, cfg.refill_s) =
             (self.tank_l, self.rate_l_ha, self.endurance_min, self.reserve, self.refill_s);
         if self.refill.is_some() && self.tank_l.is_none() && self.endurance_min.is_none() {

@@ -269,6 +269,18 @@ pub struct PlanConfig {
     /// it planning stops with [`AgriError::Stopped`] (exit 3, "time budget of … s exceeded at
     /// stage …", see [`crate::control`]). `None`: no budget. Default None.
     pub time_budget_s: Option<f64>,
+    /// Where the wind blows from, degrees clockwise from north (meteorological); with
+    /// `wind_mps` it restricts the driving direction to crosswind ([`crate::wind`]). `None`: no
+    /// wind given, and the plan is the windless one. Default None.
+    pub wind_from_deg: Option<f64>,
+    /// The wind's speed, m/s (with `wind_from_deg`). Default None.
+    pub wind_mps: Option<f64>,
+    /// The wind above which planning is refused, m/s. Default
+    /// [`crate::wind::DEFAULT_MAX_WIND_MPS`] (4.5, about 10 mph).
+    pub max_wind_mps: f64,
+    /// With a wind, the driving direction is searched within this of perpendicular to it,
+    /// degrees (0 to 90). Default [`crate::wind::DEFAULT_CROSSWIND_TOLERANCE_DEG`] (30).
+    pub crosswind_tolerance_deg: f64,
 }
 
 /// Default smallest distance between two aircraft at every instant, m: a few rotor diameters of
@@ -325,6 +337,10 @@ impl PlanConfig {
             refill: Refill::Start,
             limits: SizeLimits::default(),
             time_budget_s: None,
+            wind_from_deg: None,
+            wind_mps: None,
+            max_wind_mps: crate::wind::DEFAULT_MAX_WIND_MPS,
+            crosswind_tolerance_deg: crate::wind::DEFAULT_CROSSWIND_TOLERANCE_DEG,
         }
     }
 
@@ -353,6 +369,13 @@ impl PlanConfig {
     /// With `n` headland passes.
     pub fn with_headland(mut self, n: u32) -> Self {
         self.headland = n;
+        self
+    }
+
+    /// With a wind blowing from `from_deg` (degrees clockwise from north) at `mps` m/s.
+    pub fn with_wind(mut self, from_deg: f64, mps: f64) -> Self {
+        self.wind_from_deg = Some(from_deg);
+        self.wind_mps = Some(mps);
         self
     }
 
@@ -497,6 +520,7 @@ impl PlanConfig {
             Refill::Edge { crew_speed_mps } => positive("crew-speed", crew_speed_mps)?,
             _ => {}
         }
+        crate::wind::validate(self)?;
         self.validate_time_budget()
     }
 }

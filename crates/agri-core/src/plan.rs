@@ -61,14 +61,16 @@ pub fn plan_with(field: &Field, cfg: &PlanConfig, control: &Control) -> Result<P
 }
 
 /// The stages after the sortie cut: the fleet's holds, the summary from the checker, each
-/// aircraft's sprayed area. The mission item budget ([`crate::mission::budget`]) cuts again and
+/// aircraft's sprayed area, the wind's warnings. The mission item budget ([`crate::mission::budget`]) cuts again and
 /// finishes with the same stages.
 pub(crate) fn finish(p: &mut Plan, field: &Field, cfg: &PlanConfig) -> Result<()> {
     crate::route::fleet::after_sorties(p, cfg);
     progress(CHECK, 0.0)?;
     crate::summary::fill(p, field, cfg)?;
     progress(CHECK, 1.0)?;
-    crate::route::fleet::fill_areas(p)
+    crate::route::fleet::fill_areas(p)?;
+    p.summary.warnings.extend(crate::wind::warnings(cfg));
+    Ok(())
 }
 
 /// Plans `field` without the sortie cut and without running the checker (the summary's

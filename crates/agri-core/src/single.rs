@@ -19,7 +19,7 @@ use crate::route::order::{order_cells, order_loops, row_order};
 use crate::route::outside_transit;
 use crate::route::transit::{FreeSpace, PartSpace};
 use crate::swath::cell_poly::cell_polygons;
-use crate::swath::direction::{candidates_and_costs, pick};
+use crate::swath::direction::{candidates_and_costs, candidates_and_costs_within, pick};
 use crate::swath::grid::grid_rows;
 use crate::swath::{build_rows, chain_rows};
 use geo::{Area, Coord, LineString, MapCoords, MultiPolygon, Polygon};
@@ -153,7 +153,7 @@ pub fn small_in_frame(regions: &crate::region::Regions, frame: &SweepFrame) -> V
 }
 
 /// The driving direction for `region` (local metres): `cfg.angle_deg`, else the direction
-/// search's best with `cfg.direction_cost`.
+/// search's best with `cfg.direction_cost` (with a wind, within the crosswind window).
 ///
 /// # Errors
 ///
@@ -163,7 +163,18 @@ pub fn choose_bearing(region: &MultiPolygon<f64>, cfg: &PlanConfig) -> Result<f6
         return Ok(a.rem_euclid(180.0));
     }
     let turn_s = crate::path::timing::row_turn_s(cfg.width_m, cfg.speed_mps, cfg.accel_mps2);
-    let (bs, c) = candidates_and_costs(region, cfg.direction_cost, cfg.width_m, turn_s, 0.0)?;
+    let (bs, c) = match crate::wind::Wind::of(cfg) {
+        None => candidates_and_costs(region, cfg.direction_cost, cfg.width_m, turn_s, 0.0)?,
+        // With a wind: only the crosswind window, with the same cost inside it.
+        Some(w) => candidates_and_costs_within(
+            region,
+            cfg.direction_cost,
+            cfg.width_m,
+            turn_s,
+            0.0,
+            (w.crosswind_bearing(), cfg.crosswind_tolerance_deg),
+        )?,
+    };
     Ok(pick(&bs, &c).map(|b| b.0).unwrap_or(0.0))
 }
 

@@ -37,7 +37,8 @@ use pyo3::types::PyDict;
     turn_radius = 0.0, clearance = 1.0, angle = None, direction_cost = "time", div = 2, headland = 1, route_effort = "default", home = None,
     origin = None, max_vertices = 200_000, max_rows = 50_000, homes = None, separation = 10.0, tank_l = None,
     rate_l_ha = 20.0, endurance_min = None, reserve = 0.2, refill_s = 120.0, refill = None, crew_speed = 3.0, max_waypoints = 1_000_000,
-    autopilot = None, max_items = None, fence_max_vertices = None, path_tolerance = 0.05, time_budget_s = None))]
+    autopilot = None, max_items = None, fence_max_vertices = None, path_tolerance = 0.05, time_budget_s = None,
+    wind_from = None, wind_mps = None, max_wind_mps = 4.5, crosswind_tolerance = 30.0))]
 #[allow(clippy::too_many_arguments)]
 fn plan_geojson(
     py: Python<'_>,
@@ -74,6 +75,10 @@ fn plan_geojson(
     fence_max_vertices: Option<i64>,
     path_tolerance: f64,
     time_budget_s: Option<f64>,
+    wind_from: Option<f64>,
+    wind_mps: Option<f64>,
+    max_wind_mps: f64,
+    crosswind_tolerance: f64,
 ) -> PyResult<PyPlan> {
     let args = PlanArgs {
         algo: algo.to_string(),
@@ -103,6 +108,10 @@ fn plan_geojson(
         crew_speed,
         max_waypoints,
         time_budget_s,
+        wind_from,
+        wind_mps,
+        max_wind_mps,
+        crosswind_tolerance,
     };
     precheck(&args).map_err(to_py)?;
     let origin = origin.map(|(x, y)| [x, y]);
@@ -119,7 +128,7 @@ fn plan_geojson(
                 None => agri_core::plan(&input.field, &cfg)?,
             };
             // The reader's warnings (a hole crossing its exterior ring) travel in the summary.
-            plan.summary.warnings = input.warnings.clone();
+            plan.summary.warnings.splice(0..0, input.warnings.iter().cloned());
             let settings = Settings {
                 field_text: text,
                 origin,

@@ -71,6 +71,14 @@ pub struct PlanArgs {
     pub crew_speed: f64,
     /// `time_budget_s`, s: wall-clock time the plan may take (None: no budget).
     pub time_budget_s: Option<f64>,
+    /// `wind_from`, degrees clockwise from north: where the wind blows from (with `wind_mps`).
+    pub wind_from: Option<f64>,
+    /// `wind_mps`, m/s: the wind's speed (with `wind_from`).
+    pub wind_mps: Option<f64>,
+    /// `max_wind_mps`, m/s: the wind above which planning is refused.
+    pub max_wind_mps: f64,
+    /// `crosswind_tolerance`, degrees: the crosswind window's half-width.
+    pub crosswind_tolerance: f64,
 }
 
 /// The `refill` argument as Python gives it. A new kind of refill is a new variant here and an
@@ -156,6 +164,8 @@ pub fn plan_config(a: &PlanArgs, frame: &LocalFrame) -> Result<PlanConfig, AgriE
     cfg.vehicles = vehicles(a.vehicles)?;
     cfg.separation_m = a.separation;
     cfg.time_budget_s = a.time_budget_s;
+    (cfg.wind_from_deg, cfg.wind_mps, cfg.max_wind_mps, cfg.crosswind_tolerance_deg) =
+        (a.wind_from, a.wind_mps, a.max_wind_mps, a.crosswind_tolerance);
     cfg.homes = match (a.home, &a.homes) {
         (Some(_), Some(hs)) if !hs.is_empty() => {
             return Err(AgriError::option("home", "give one shared home or one per aircraft, not both"))

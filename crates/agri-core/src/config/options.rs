@@ -361,6 +361,48 @@ pub const TIME_BUDGET_S: OptionSpec = OptionSpec {
            budget).",
 };
 
+/// Where the wind blows from.
+pub const WIND_FROM: OptionSpec = OptionSpec {
+    name: "wind-from",
+    cli: true,
+    python: Some("wind_from"),
+    default: OptionValue::Unset,
+    range: "any finite number of degrees, with wind-mps",
+    choices: &[],
+    help: "Where the wind blows from, degrees clockwise from north (with --wind-mps): swaths are flown crosswind \
+           (default: no wind).",
+};
+/// The wind's speed.
+pub const WIND_MPS: OptionSpec = OptionSpec {
+    name: "wind-mps",
+    cli: true,
+    python: Some("wind_mps"),
+    default: OptionValue::Unset,
+    range: "0 to max-wind-mps, m/s, with wind-from",
+    choices: &[],
+    help: "Wind speed, m/s (with --wind-from); above --max-wind-mps planning is refused.",
+};
+/// The wind limit.
+pub const MAX_WIND_MPS: OptionSpec = OptionSpec {
+    name: "max-wind-mps",
+    cli: true,
+    python: Some("max_wind_mps"),
+    default: OptionValue::Float(crate::wind::DEFAULT_MAX_WIND_MPS),
+    range: "positive, m/s",
+    choices: &[],
+    help: "Wind speed above which planning is refused, m/s (about 10 mph; raise it only if the label allows).",
+};
+/// The crosswind window.
+pub const CROSSWIND_TOLERANCE: OptionSpec = OptionSpec {
+    name: "crosswind-tolerance",
+    cli: true,
+    python: Some("crosswind_tolerance"),
+    default: OptionValue::Float(crate::wind::DEFAULT_CROSSWIND_TOLERANCE_DEG),
+    range: "0 to 90 degrees",
+    choices: &[],
+    help: "With a wind, the driving direction is searched within this many degrees of perpendicular to it.",
+};
+
 /// Every plan option, in the order the CLI's `--help` lists them. A new option of
 /// [`PlanConfig`] gets an entry here and an arm in [`config_values`] (which does not compile
 /// until it has one); the front ends' tests then fail until each of them has it too.
@@ -392,6 +434,10 @@ pub const PLAN_OPTIONS: &[OptionSpec] = &[
     MAX_ROWS,
     MAX_WAYPOINTS,
     TIME_BUDGET_S,
+    WIND_FROM,
+    WIND_MPS,
+    MAX_WIND_MPS,
+    CROSSWIND_TOLERANCE,
 ];
 
 /// The option named `name` (as the CLI spells it), if there is one.
@@ -427,6 +473,10 @@ pub fn config_values(cfg: &PlanConfig) -> Vec<(&'static str, OptionValue)> {
         refill,
         limits: SizeLimits { max_vertices, max_rows, max_waypoints },
         time_budget_s,
+        wind_from_deg,
+        wind_mps,
+        max_wind_mps,
+        crosswind_tolerance_deg,
     } = cfg;
     let float = |v: &Option<f64>| v.map_or(OptionValue::Unset, OptionValue::Float);
     let (home, per_aircraft) = match homes {
@@ -467,6 +517,10 @@ pub fn config_values(cfg: &PlanConfig) -> Vec<(&'static str, OptionValue)> {
         (MAX_ROWS.name, OptionValue::Int(*max_rows as u64)),
         (MAX_WAYPOINTS.name, OptionValue::Int(*max_waypoints as u64)),
         (TIME_BUDGET_S.name, float(time_budget_s)),
+        (WIND_FROM.name, float(wind_from_deg)),
+        (WIND_MPS.name, float(wind_mps)),
+        (MAX_WIND_MPS.name, OptionValue::Float(*max_wind_mps)),
+        (CROSSWIND_TOLERANCE.name, OptionValue::Float(*crosswind_tolerance_deg)),
     ]
 }
 

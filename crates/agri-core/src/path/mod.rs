@@ -124,8 +124,9 @@ pub struct Summary {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub sorties: Option<Vec<SortieSummary>>,
     /// What the field's reader accepted but the user should know, one line each (a hole that
-    /// crosses its exterior ring: its part inside the field is excluded). The planner leaves it
-    /// empty; the CLI and the Python binding fill it from [`crate::field::FieldInput::warnings`].
+    /// crosses its exterior ring: its part inside the field is excluded), and the planner's (a
+    /// fixed `--angle` off crosswind, [`crate::wind`]). The planner gives its own; the CLI and
+    /// the Python binding put [`crate::field::FieldInput::warnings`] before them.
     /// Left out of the JSON when empty.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub warnings: Vec<String>,

@@ -93,6 +93,46 @@ pub fn candidates_and_costs(
     Ok((bearings, c))
 }
 
+/// [`candidates_and_costs`] restricted to the bearings within `half_deg` of `centre_deg` (either
+/// way along a direction, so modulo 180°): the crosswind window of [`crate::wind`]. The window's
+/// centre and ends are candidates too, so it is never empty.
+///
+/// # Errors
+///
+/// As [`candidates_and_costs`].
+pub fn candidates_and_costs_within(
+    region: &MultiPolygon<f64>,
+    cost: DirectionCost,
+    width: f64,
+    turn_s: f64,
+    spray_s: f64,
+    (centre_deg, half_deg): (f64, f64),
+) -> crate::Result<(Vec<f64>, Vec<f64>)> {
+    let edges = folded_edges(region);
+    let off = |b: f64| {
+        let d = (b - centre_deg).rem_euclid(180.0);
+        d.min(180.0 - d)
+    };
+    let mut bearings = candidates_of(&edges);
+    bearings.extend([centre_deg, centre_deg - half_deg, centre_deg + half_deg].map(|b| b.rem_euclid(180.0)));
+    // The window's ends, computed, may land a rounding's width outside it: 1e-9° keeps them.
+    bearings.retain(|&b| off(b) <= half_deg + 1e-9);
+    bearings.sort_by(f64::total_cmp);
+    bearings.dedup_by(|a, b| (*a - *b).abs() < 1e-9);
+    let c = match cost {
+        DirectionCost::Time => time_costs(projected_lengths_of(&edges, &bearings), width, turn_s, spray_s),
+        DirectionCost::Eq21 => bearings
+            .iter()
+            .enumerate()
+            .map(|(i, &b)| {
+                crate::control::progress("direction", i as f64 / bearings.len() as f64)?;
+                Ok(eq21_cost(region, b))
+            })
+            .collect::<crate::Result<_>>()?,
+    };
+    Ok((bearings, c))
+}
+
 fn candidates_of(edges: &[(f64, f64, f64)]) -> Vec<f64> {
     let mut c: Vec<f64> = edges.iter().map(|e| bearing_of(e.0)).collect();
     c.extend((0..180).map(f64::from));
@@ -217,6 +257,19 @@ mod tests {
             let c = costs(&r, &b, cost, 5.0, 10.0, 3.0);
             assert_eq!(candidates_and_costs(&r, cost, 5.0, 10.0, 3.0).unwrap(), (b, c));
         }
+    }
+
+    #[test]
+    fn the_window_keeps_only_bearings_near_its_centre() {
+        // 100 m east-west by 10 m: the best overall is 90, but a window of 20 around 0 gives 20.
+        let r = rect(100.0, 10.0);
+        let (b, c) = candidates_and_costs_within(&r, DirectionCost::Time, 5.0, 10.0, 0.0, (0.0, 20.0)).unwrap();
+        assert!(b.iter().all(|&x| x <= 20.0 + 1e-9 || x >= 160.0 - 1e-9), "{b:?}");
+        let (best, _) = pick(&b, &c).unwrap();
+        assert!((best - 20.0).abs() < 1e-9 || (best - 160.0).abs() < 1e-9, "{best}");
+        // A zero-width window is its centre alone.
+        let (b, _) = candidates_and_costs_within(&r, DirectionCost::Time, 5.0, 10.0, 0.0, (33.3, 0.0)).unwrap();
+        assert_eq!(b, vec![33.3]);
     }
 
     #[test]

@@ -49,6 +49,7 @@ _NUMBERS = (
     "width", "vehicles", "speed", "transit_speed", "accel", "turn_radius", "clearance", "angle", "div",
     "headland", "max_vertices", "max_rows", "separation", "tank_l", "rate_l_ha", "endurance_min", "reserve",
     "refill_s", "crew_speed", "max_waypoints", "max_items", "fence_max_vertices", "path_tolerance", "time_budget_s",
+    "wind_from", "wind_mps", "max_wind_mps", "crosswind_tolerance",
 )
 
 
@@ -90,6 +91,10 @@ def plan(
     fence_max_vertices: Optional[int] = None,
     path_tolerance: float = 0.05,
     time_budget_s: Optional[float] = None,
+    wind_from: Optional[float] = None,
+    wind_mps: Optional[float] = None,
+    max_wind_mps: float = 4.5,
+    crosswind_tolerance: float = 30.0,
 ) -> Plan:
     """Plans a spray mission over `field` and returns the `Plan`.
 
@@ -135,6 +140,12 @@ def plan(
     `time_budget_s`: the wall-clock time planning may take, s (default: no budget); past it
     planning stops with a `PlanningError` "time budget of … s exceeded at stage …".
 
+    Wind: `wind_from` (degrees clockwise from north, where it blows from) with `wind_mps` (m/s):
+    swaths are flown within `crosswind_tolerance` degrees (default 30) of perpendicular to the
+    wind, and a wind above `max_wind_mps` (default 4.5, about 10 mph) is an `InvalidOptionError`
+    naming both speeds. A fixed `angle` off crosswind is flown as given, with a warning in
+    ``summary["warnings"]``. Without a wind the plan is the windless one (docs/wind.md).
+
     Raises `InvalidFieldError` (the field), `InvalidOptionError` (an option's value),
     `PlanningError` (nothing can be planned, or a limit is reached), `AgriError` (anything else
     of ours), `TypeError` (an argument of the wrong type) and `OSError` (a path that cannot be
@@ -179,6 +190,10 @@ def plan(
             fence_max_vertices=fence_max_vertices,
             path_tolerance=path_tolerance,
             time_budget_s=time_budget_s,
+            wind_from=wind_from,
+            wind_mps=wind_mps,
+            max_wind_mps=max_wind_mps,
+            crosswind_tolerance=crosswind_tolerance,
             route_effort=route_effort,
         )
     except InvalidFieldError as e:

@@ -191,6 +191,10 @@ def plan_geojson(
     fence_max_vertices: Optional[int] = None,
     path_tolerance: float = 0.05,
     time_budget_s: Optional[float] = None,
+    wind_from: Optional[float] = None,
+    wind_mps: Optional[float] = None,
+    max_wind_mps: float = 4.5,
+    crosswind_tolerance: float = 30.0,
 ) -> Plan: ...
 def _plan_from_state(state: bytes) -> Plan: ...
 def _field_file_text(path: Union[str, "os.PathLike[str]"], partfield: Optional[str] = None) -> Optional[str]: ...
