@@ -51,7 +51,12 @@ fn parcel(seed: u64) -> (String, Field) {
         })
         .into_iter()
         .collect();
-    let field = Field { boundary: MultiPolygon::new(vec![Polygon::new(ring, vec![])]), obstacles, no_spray: vec![] };
+    let field = Field {
+        boundary: MultiPolygon::new(vec![Polygon::new(ring, vec![])]),
+        obstacles,
+        no_spray: vec![],
+        sensitive: vec![],
+    };
     (format!("parcel {seed} ({:.1} ha)", p.area_m2 / 1e4), field)
 }
 

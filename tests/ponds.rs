@@ -69,6 +69,7 @@ fn parcel_with_pond() -> Field {
         boundary: MultiPolygon::new(vec![Polygon::new(ring(&outer), vec![])]),
         obstacles: vec![pond(Coord { x: 33.0, y: 29.0 }, 4.5, 32, "pond".into())],
         no_spray: vec![],
+        sensitive: vec![],
     }
 }
 
@@ -125,6 +126,7 @@ impl Case {
             boundary: MultiPolygon::new(vec![Polygon::new(ring(&self.outer), vec![])]),
             obstacles,
             no_spray: vec![],
+            sensitive: vec![],
         }
     }
 }

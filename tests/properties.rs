@@ -96,6 +96,7 @@ impl Case {
             boundary: MultiPolygon::new(vec![Polygon::new(ring(&self.outer), vec![])]),
             obstacles: self.obstacles.clone(),
             no_spray: self.no_spray.clone(),
+            sensitive: vec![],
         }
     }
 }
@@ -225,6 +226,7 @@ proptest! {
             )]),
             obstacles: vec![],
             no_spray: vec![],
+            sensitive: vec![],
         };
         let plain = Field { obstacles: vec![], no_spray: vec![], ..field };
         let mut cfg = PlanConfig::new(c.width);
@@ -376,6 +378,7 @@ fn small_field_rules(len: f64, rows: usize, turn: f64, k: u32) -> Result<(), Tes
         boundary: MultiPolygon::new(vec![Polygon::new(ring(&pts), vec![])]),
         obstacles: vec![],
         no_spray: vec![],
+        sensitive: vec![],
     };
     let one = plan(&field, &PlanConfig::new(5.0)).map_err(|e| TestCaseError::fail(format!("K=1: {e}")))?;
     let p =

@@ -510,7 +510,12 @@ mod random_fields {
                 }
             })
             .collect();
-        Field { boundary: MultiPolygon::new(vec![star(c.size, &c.radii)]), obstacles, no_spray: vec![] }
+        Field {
+            boundary: MultiPolygon::new(vec![star(c.size, &c.radii)]),
+            obstacles,
+            no_spray: vec![],
+            sensitive: vec![],
+        }
     }
 
     proptest! {

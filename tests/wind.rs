@@ -25,6 +25,7 @@ fn star(size: f64, radii: &[f64]) -> Field {
         boundary: MultiPolygon::new(vec![Polygon::new(LineString::from(pts), vec![])]),
         obstacles: vec![],
         no_spray: vec![],
+        sensitive: vec![],
     }
 }
 

@@ -38,6 +38,7 @@ pub fn first_part(field: &Field) -> Field {
         boundary: MultiPolygon::new(field.boundary.0.iter().take(1).cloned().collect()),
         obstacles: field.obstacles.clone(),
         no_spray: field.no_spray.clone(),
+        sensitive: field.sensitive.clone(),
     }
 }
 
@@ -176,6 +177,7 @@ pub fn wavy_field(n: usize) -> Field {
         boundary: MultiPolygon::new(vec![Polygon::new(LineString::from(pts), vec![])]),
         obstacles: vec![],
         no_spray: vec![],
+        sensitive: vec![],
     }
 }
 
@@ -215,7 +217,7 @@ pub fn holes_field(h: usize) -> Field {
             }
         })
         .collect();
-    Field { boundary: MultiPolygon::new(vec![boundary]), obstacles, no_spray: vec![] }
+    Field { boundary: MultiPolygon::new(vec![boundary]), obstacles, no_spray: vec![], sensitive: vec![] }
 }
 
 /// Least-squares slope of log(t) against log(n): the growth exponent k in t ∝ n^k.

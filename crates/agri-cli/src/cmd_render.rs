@@ -90,6 +90,7 @@ mod tests {
             boundary: MultiPolygon::new(vec![Polygon::new(ring, vec![])]),
             obstacles: vec![],
             no_spray: vec![],
+            sensitive: vec![],
         };
         FieldInput { field, frame: LocalFrame::Local, name: None, warnings: vec![] }
     }

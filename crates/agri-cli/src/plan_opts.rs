@@ -125,6 +125,14 @@ pub struct PlanOpts {
     #[arg(long = spec::CROSSWIND_TOLERANCE.name, help = spec::CROSSWIND_TOLERANCE.help,
         default_value_t = agri_core::wind::DEFAULT_CROSSWIND_TOLERANCE_DEG, allow_negative_numbers = true)]
     pub crosswind_tolerance: f64,
+    /// Buffer around sensitive areas, m.
+    #[arg(long = spec::BUFFER_M.name, help = spec::BUFFER_M.help,
+        default_value_t = agri_core::sensitive::DEFAULT_BUFFER_M, allow_negative_numbers = true)]
+    pub buffer_m: f64,
+    /// Drift per m/s of wind, m.
+    #[arg(long = spec::DRIFT_M_PER_MPS.name, help = spec::DRIFT_M_PER_MPS.help,
+        default_value_t = agri_core::sensitive::DEFAULT_DRIFT_M_PER_MPS, allow_negative_numbers = true)]
+    pub drift_m_per_mps: f64,
 }
 
 /// `--help` of `--home`: the table's line, and how the CLI takes several homes.
@@ -159,6 +167,7 @@ impl PlanOpts {
         cfg.time_budget_s = self.time_budget_s;
         (cfg.wind_from_deg, cfg.wind_mps, cfg.max_wind_mps, cfg.crosswind_tolerance_deg) =
             (self.wind_from, self.wind_mps, self.max_wind_mps, self.crosswind_tolerance);
+        (cfg.buffer_m, cfg.drift_m_per_mps) = (self.buffer_m, self.drift_m_per_mps);
         (cfg.tank_l, cfg.rate_l_ha, cfg.endurance_min, cfg.reserve, cfg.refill_s) =
             (self.tank_l, self.rate_l_ha, self.endurance_min, self.reserve, self.refill_s);
         if self.refill.is_some() && self.tank_l.is_none() && self.endurance_min.is_none() {

@@ -281,6 +281,12 @@ pub struct PlanConfig {
     /// With a wind, the driving direction is searched within this of perpendicular to it,
     /// degrees (0 to 90). Default [`crate::wind::DEFAULT_CROSSWIND_TOLERANCE_DEG`] (30).
     pub crosswind_tolerance_deg: f64,
+    /// Buffer kept around a sensitive area without its own `buffer_m`, m ([`crate::sensitive`]).
+    /// Default [`crate::sensitive::DEFAULT_BUFFER_M`] (10).
+    pub buffer_m: f64,
+    /// Drift distance per m/s of wind, m: with a wind, a sensitive area's no-spray zone reaches
+    /// this × the wind speed further upwind. Default [`crate::sensitive::DEFAULT_DRIFT_M_PER_MPS`] (2).
+    pub drift_m_per_mps: f64,
 }
 
 /// Default smallest distance between two aircraft at every instant, m: a few rotor diameters of
@@ -341,6 +347,8 @@ impl PlanConfig {
             wind_mps: None,
             max_wind_mps: crate::wind::DEFAULT_MAX_WIND_MPS,
             crosswind_tolerance_deg: crate::wind::DEFAULT_CROSSWIND_TOLERANCE_DEG,
+            buffer_m: crate::sensitive::DEFAULT_BUFFER_M,
+            drift_m_per_mps: crate::sensitive::DEFAULT_DRIFT_M_PER_MPS,
         }
     }
 
@@ -521,6 +529,7 @@ impl PlanConfig {
             _ => {}
         }
         crate::wind::validate(self)?;
+        crate::sensitive::validate_options(self)?;
         self.validate_time_budget()
     }
 }

@@ -59,6 +59,7 @@ mod path;
 mod plan;
 mod region;
 mod route;
+pub mod sensitive;
 mod single;
 mod summary;
 mod swath;
@@ -67,7 +68,7 @@ pub use check::{check, CheckOptions, CheckReport};
 pub use config::{Algorithm, DirectionCost, Homes, PlanConfig, Refill, RouteEffort, SizeLimits};
 pub use control::{Cancel, Control};
 pub use error::{AgriError, ErrorKind, Result};
-pub use field::{Field, Obstacle, ObstacleShape};
+pub use field::{Field, Obstacle, ObstacleShape, Sensitive, SensitiveShape};
 pub use path::{Plan, Segment, SegmentKind, SortieSummary, Summary, VehicleSummary, Waypoint};
 pub use plan::{plan, plan_path, plan_with};
 

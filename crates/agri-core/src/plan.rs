@@ -66,7 +66,8 @@ pub fn plan_with(field: &Field, cfg: &PlanConfig, control: &Control) -> Result<P
 pub(crate) fn finish(p: &mut Plan, field: &Field, cfg: &PlanConfig) -> Result<()> {
     crate::route::fleet::after_sorties(p, cfg);
     progress(CHECK, 0.0)?;
-    crate::summary::fill(p, field, cfg)?;
+    // The checker counts spray in a sensitive area's zone as outside, like spray in a no-spray zone.
+    crate::summary::fill(p, &*crate::sensitive::planning_field(field, cfg)?, cfg)?;
     progress(CHECK, 1.0)?;
     crate::route::fleet::fill_areas(p)?;
     p.summary.warnings.extend(crate::wind::warnings(cfg));
@@ -90,6 +91,8 @@ pub(crate) fn path_and_parts(field: &Field, cfg: &PlanConfig) -> Result<(Plan, V
     cfg.validate()?;
     check_size(field, cfg)?;
     crate::field::validate_field(field)?;
+    // Sensitive areas' zones join the no-spray zones (the field as given when it has none).
+    let field = &*crate::sensitive::planning_field(field, cfg)?;
     ground_points_clear(field, cfg)?;
     progress(REGIONS, 0.0)?;
     let parts = crate::region::parts(field, cfg.width_m, cfg.clearance_m, cfg.headland > 0)?;
@@ -121,7 +124,8 @@ pub(crate) const CHECK: &str = "check";
 /// Refuses a field of more vertices than `cfg` allows, before anything is built from it.
 fn check_size(field: &Field, cfg: &PlanConfig) -> Result<()> {
     let nv: usize = crate::geom::rings(&field.boundary).map(|r| r.0.len()).sum::<usize>()
-        + field.no_spray.iter().map(|p| p.exterior().0.len()).sum::<usize>();
+        + field.no_spray.iter().map(|p| p.exterior().0.len()).sum::<usize>()
+        + field.sensitive.iter().map(|s| s.vertex_count()).sum::<usize>();
     if nv > cfg.limits.max_vertices {
         return Err(AgriError::Limit(format!(
             "the field has {nv} vertices, more than the limit of {} (raise it with --max-vertices)",
@@ -194,6 +198,7 @@ mod tests {
             boundary: MultiPolygon::new(vec![Polygon::new(bow_tie, vec![])]),
             obstacles: vec![],
             no_spray: vec![],
+            sensitive: vec![],
         };
         for result in
             [plan(&field, &PlanConfig::default()).map(|_| ()), plan_path(&field, &PlanConfig::default()).map(|_| ())]

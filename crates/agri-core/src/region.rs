@@ -83,6 +83,8 @@ pub fn parts(field: &Field, width: f64, clearance: f64, rings: bool) -> Result<V
                 boundary: MultiPolygon::new(vec![poly.clone()]),
                 obstacles: field.obstacles.clone(),
                 no_spray: field.no_spray.clone(),
+                // The sensitive areas' zones are among the no-spray zones already (plan.rs).
+                sensitive: vec![],
             };
             let regions = match build_for(&sub, width, clearance, rings) {
                 Ok(r) => Some(r),

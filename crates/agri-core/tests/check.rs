@@ -18,7 +18,12 @@ fn rect(x0: f64, y0: f64, x1: f64, y1: f64) -> Polygon<f64> {
 
 /// The 100 × 100 m square field.
 fn square() -> Field {
-    Field { boundary: MultiPolygon(vec![rect(0.0, 0.0, 100.0, 100.0)]), obstacles: vec![], no_spray: vec![] }
+    Field {
+        boundary: MultiPolygon(vec![rect(0.0, 0.0, 100.0, 100.0)]),
+        obstacles: vec![],
+        no_spray: vec![],
+        sensitive: vec![],
+    }
 }
 
 fn with_obstacle(mut field: Field, shape: ObstacleShape, source: &str) -> Field {
@@ -168,7 +173,7 @@ fn obstacle_tolerance_and_clearance() {
 fn hole_left_in_the_boundary_is_an_obstacle() {
     let mut poly = rect(0.0, 0.0, 100.0, 100.0);
     poly.interiors_push(LineString::from(vec![(40.0, 40.0), (40.0, 60.0), (60.0, 60.0), (60.0, 40.0), (40.0, 40.0)]));
-    let field = Field { boundary: MultiPolygon(vec![poly]), obstacles: vec![], no_spray: vec![] };
+    let field = Field { boundary: MultiPolygon(vec![poly]), obstacles: vec![], no_spray: vec![], sensitive: vec![] };
     let r = run(&field, &[transit(&[(10.0, 50.0), (90.0, 50.0)])]);
     assert!(close(r.sprayable_area_m2, 9_600.0, EPS), "{r:?}");
     assert_eq!(r.obstacle_crossings, 1);
@@ -306,8 +311,12 @@ fn bad_options_and_fields_are_errors() {
     ] {
         assert!(matches!(check(&square(), &lines, &opts), Err(AgriError::InvalidOptions { .. })), "{opts:?}");
     }
-    let nan_field =
-        Field { boundary: MultiPolygon(vec![rect(0.0, 0.0, f64::NAN, 100.0)]), obstacles: vec![], no_spray: vec![] };
+    let nan_field = Field {
+        boundary: MultiPolygon(vec![rect(0.0, 0.0, f64::NAN, 100.0)]),
+        obstacles: vec![],
+        no_spray: vec![],
+        sensitive: vec![],
+    };
     assert!(matches!(check(&nan_field, &lines, &CheckOptions::default()), Err(AgriError::InvalidField { .. })));
     let bad_circle =
         with_obstacle(square(), ObstacleShape::Circle { centre: coord! {x: 1.0, y: 1.0}, radius: 0.0 }, "f");
@@ -330,7 +339,7 @@ fn degenerate_lines_do_not_panic() {
     assert_eq!(r.errors.len(), 2, "{:?}", r.errors);
     assert!(r.errors[0].starts_with("line 3 (transit, vehicle 3): vertex 1"), "{:?}", r.errors);
     // No lines, an empty field.
-    let empty = Field { boundary: MultiPolygon(vec![]), obstacles: vec![], no_spray: vec![] };
+    let empty = Field { boundary: MultiPolygon(vec![]), obstacles: vec![], no_spray: vec![], sensitive: vec![] };
     let r = run(&empty, &[]);
     assert_eq!((r.sprayable_area_m2, r.coverage_pct), (0.0, 0.0));
     assert_eq!(r.errors.len(), 1, "an empty sprayable area is reported");
@@ -339,7 +348,7 @@ fn degenerate_lines_do_not_panic() {
     // Degenerate field geometry: a flat boundary, an empty obstacle ring, an empty no-spray zone.
     let flat = Polygon::new(LineString::from(vec![(0.0, 0.0), (10.0, 0.0), (20.0, 0.0)]), vec![]);
     let mut field = with_obstacle(
-        Field { boundary: MultiPolygon(vec![flat]), obstacles: vec![], no_spray: vec![] },
+        Field { boundary: MultiPolygon(vec![flat]), obstacles: vec![], no_spray: vec![], sensitive: vec![] },
         ObstacleShape::Polygon(Polygon::new(LineString::new(vec![]), vec![])),
         "empty",
     );
@@ -404,7 +413,12 @@ fn separation_of_two_simple_tracks() {
 fn thousands_of_strips_on_a_577_ha_field_are_fast() {
     // 2402.1 × 2402.1 m ≈ 577 ha; 1201 swaths of 2 m, each split in 4 spray lines, and turns.
     let side = 2402.0;
-    let field = Field { boundary: MultiPolygon(vec![rect(0.0, 0.0, side, side)]), obstacles: vec![], no_spray: vec![] };
+    let field = Field {
+        boundary: MultiPolygon(vec![rect(0.0, 0.0, side, side)]),
+        obstacles: vec![],
+        no_spray: vec![],
+        sensitive: vec![],
+    };
     let mut lines = Vec::new();
     for k in 0..1201 {
         let x = 1.0 + 2.0 * k as f64;

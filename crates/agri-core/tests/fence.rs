@@ -59,8 +59,12 @@ fn margin_of(p: Coord<f64>, ring: &Polygon<f64>) -> (bool, f64) {
 
 #[test]
 fn home_on_the_field_edge_is_inside_the_fence_with_the_margin() {
-    let f =
-        Field { boundary: MultiPolygon::new(vec![rect(0.0, 0.0, 100.0, 60.0)]), obstacles: vec![], no_spray: vec![] };
+    let f = Field {
+        boundary: MultiPolygon::new(vec![rect(0.0, 0.0, 100.0, 60.0)]),
+        obstacles: vec![],
+        no_spray: vec![],
+        sensitive: vec![],
+    };
     // Home on the south edge, and one on the corner, where a fence along the edge puts it on the line.
     for home in [Coord { x: 40.0, y: 0.0 }, Coord { x: 100.0, y: 60.0 }] {
         let pg = plan_geo(&f, &PlanConfig::new(5.0).with_home(home));
@@ -84,8 +88,12 @@ fn home_on_the_field_edge_is_inside_the_fence_with_the_margin() {
 
 #[test]
 fn home_beside_the_field_and_the_flight_to_it_are_inside_the_fence() {
-    let f =
-        Field { boundary: MultiPolygon::new(vec![rect(0.0, 0.0, 100.0, 60.0)]), obstacles: vec![], no_spray: vec![] };
+    let f = Field {
+        boundary: MultiPolygon::new(vec![rect(0.0, 0.0, 100.0, 60.0)]),
+        obstacles: vec![],
+        no_spray: vec![],
+        sensitive: vec![],
+    };
     let home = Coord { x: -60.0, y: -40.0 };
     let pg = plan_geo(&f, &PlanConfig::new(5.0).with_home(home));
     let opts = FenceOptions { width_m: 5.0, ..FenceOptions::default() };
@@ -104,7 +112,12 @@ fn home_beside_the_field_and_the_flight_to_it_are_inside_the_fence() {
 #[test]
 fn a_field_of_more_than_255_vertices_gets_a_fence_within_budget_that_contains_it_grown() {
     let poly = wavy(600);
-    let f = Field { boundary: MultiPolygon::new(vec![poly.clone()]), obstacles: vec![], no_spray: vec![] };
+    let f = Field {
+        boundary: MultiPolygon::new(vec![poly.clone()]),
+        obstacles: vec![],
+        no_spray: vec![],
+        sensitive: vec![],
+    };
     let pg = plan_geo(&f, &PlanConfig::new(10.0));
     for limits in [FenceLimits::ARDUPILOT, FenceLimits::PX4, FenceLimits { per_polygon: 12, total: 20 }] {
         let opts = FenceOptions { width_m: 10.0, limits, ..FenceOptions::default() };
@@ -165,6 +178,7 @@ fn exclusions_lie_between_the_obstacle_and_its_clearance_and_no_leg_enters_one()
             },
         ],
         no_spray: vec![],
+        sensitive: vec![],
     };
     let clearance = 2.0;
     let pg = plan_geo(&f, &PlanConfig::new(5.0).with_clearance(clearance).with_home(Coord { x: 0.0, y: 0.0 }));
@@ -209,7 +223,12 @@ fn a_full_budget_keeps_the_largest_exclusions_and_names_the_others() {
             Obstacle { shape: ObstacleShape::Polygon(rect(x, 30.0, x + s, 30.0 + s)), source: format!("barn {i}") }
         })
         .collect();
-    let f = Field { boundary: MultiPolygon::new(vec![rect(0.0, 0.0, 240.0, 80.0)]), obstacles, no_spray: vec![] };
+    let f = Field {
+        boundary: MultiPolygon::new(vec![rect(0.0, 0.0, 240.0, 80.0)]),
+        obstacles,
+        no_spray: vec![],
+        sensitive: vec![],
+    };
     let pg = plan_geo(&f, &PlanConfig::new(5.0));
     // 40 points: the inclusion keeps 17, each square costs 5: four squares fit (20), four do not.
     let opts =
@@ -259,6 +278,7 @@ fn mission_check_rebuilds_the_plan_coverage_and_finds_no_breach_in_our_files() {
             source: "building".into(),
         }],
         no_spray: vec![],
+        sensitive: vec![],
     };
     let cfg = PlanConfig::new(5.0).with_home(Coord { x: 0.0, y: 30.0 });
     let p = plan(&f, &cfg).unwrap();
@@ -294,6 +314,7 @@ fn mission_check_reports_each_breach() {
             source: "building".into(),
         }],
         no_spray: vec![],
+        sensitive: vec![],
     };
     let pg = plan_geo(&f, &PlanConfig::new(5.0).with_home(Coord { x: 0.0, y: 30.0 }));
     // The fence as it was before: the field's boundary, home on its line; an exclusion grown past
@@ -326,8 +347,12 @@ fn mission_check_reports_each_breach() {
 
 #[test]
 fn wpl_files_load_and_rebuild_the_same_spray() {
-    let f =
-        Field { boundary: MultiPolygon::new(vec![rect(0.0, 0.0, 80.0, 50.0)]), obstacles: vec![], no_spray: vec![] };
+    let f = Field {
+        boundary: MultiPolygon::new(vec![rect(0.0, 0.0, 80.0, 50.0)]),
+        obstacles: vec![],
+        no_spray: vec![],
+        sensitive: vec![],
+    };
     let p = plan(&f, &PlanConfig::new(5.0)).unwrap();
     let pg = plan_geo_from_plan(&p, &FRAME, None).unwrap();
     let ms = build_missions(&pg, &MissionOptions::default()).unwrap();

@@ -35,6 +35,7 @@ fn field() -> Field {
             },
         ],
         no_spray: vec![],
+        sensitive: vec![],
     }
 }
 

@@ -38,7 +38,8 @@ use pyo3::types::PyDict;
     origin = None, max_vertices = 200_000, max_rows = 50_000, homes = None, separation = 10.0, tank_l = None,
     rate_l_ha = 20.0, endurance_min = None, reserve = 0.2, refill_s = 120.0, refill = None, crew_speed = 3.0, max_waypoints = 1_000_000,
     autopilot = None, max_items = None, fence_max_vertices = None, path_tolerance = 0.05, time_budget_s = None,
-    wind_from = None, wind_mps = None, max_wind_mps = 4.5, crosswind_tolerance = 30.0))]
+    wind_from = None, wind_mps = None, max_wind_mps = 4.5, crosswind_tolerance = 30.0,
+    buffer_m = 10.0, drift_m_per_mps = 2.0))]
 #[allow(clippy::too_many_arguments)]
 fn plan_geojson(
     py: Python<'_>,
@@ -79,6 +80,8 @@ fn plan_geojson(
     wind_mps: Option<f64>,
     max_wind_mps: f64,
     crosswind_tolerance: f64,
+    buffer_m: f64,
+    drift_m_per_mps: f64,
 ) -> PyResult<PyPlan> {
     let args = PlanArgs {
         algo: algo.to_string(),
@@ -112,6 +115,8 @@ fn plan_geojson(
         wind_mps,
         max_wind_mps,
         crosswind_tolerance,
+        buffer_m,
+        drift_m_per_mps,
     };
     precheck(&args).map_err(to_py)?;
     let origin = origin.map(|(x, y)| [x, y]);

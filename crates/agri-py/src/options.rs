@@ -79,6 +79,10 @@ pub struct PlanArgs {
     pub max_wind_mps: f64,
     /// `crosswind_tolerance`, degrees: the crosswind window's half-width.
     pub crosswind_tolerance: f64,
+    /// `buffer_m`, m: the buffer around a sensitive area without its own.
+    pub buffer_m: f64,
+    /// `drift_m_per_mps`, m per m/s of wind: how far upwind a sensitive area's zone grows.
+    pub drift_m_per_mps: f64,
 }
 
 /// The `refill` argument as Python gives it. A new kind of refill is a new variant here and an
@@ -166,6 +170,7 @@ pub fn plan_config(a: &PlanArgs, frame: &LocalFrame) -> Result<PlanConfig, AgriE
     cfg.time_budget_s = a.time_budget_s;
     (cfg.wind_from_deg, cfg.wind_mps, cfg.max_wind_mps, cfg.crosswind_tolerance_deg) =
         (a.wind_from, a.wind_mps, a.max_wind_mps, a.crosswind_tolerance);
+    (cfg.buffer_m, cfg.drift_m_per_mps) = (a.buffer_m, a.drift_m_per_mps);
     cfg.homes = match (a.home, &a.homes) {
         (Some(_), Some(hs)) if !hs.is_empty() => {
             return Err(AgriError::option("home", "give one shared home or one per aircraft, not both"))

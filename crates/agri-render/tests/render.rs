@@ -156,8 +156,12 @@ fn bad_options_and_empty_input_are_errors() {
     let mut o = opts(800, None);
     o.clearance_m = f64::NAN;
     assert!(matches!(render_svg(&field(), &plan(1), &FRAME, &o), Err(AgriError::InvalidOptions { .. })));
-    let empty =
-        agri_core::field::Field { boundary: geo::MultiPolygon::new(vec![]), obstacles: vec![], no_spray: vec![] };
+    let empty = agri_core::field::Field {
+        boundary: geo::MultiPolygon::new(vec![]),
+        obstacles: vec![],
+        no_spray: vec![],
+        sensitive: vec![],
+    };
     assert!(render_svg(&empty, &Default::default(), &FRAME, &opts(800, None)).is_err());
     assert!(Format::from_path(Path::new("a.PNG")).is_ok_and(|f| f == Format::Png));
     assert!(Format::from_path(Path::new("a.svg")).is_ok_and(|f| f == Format::Svg));

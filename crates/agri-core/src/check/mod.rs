@@ -21,7 +21,7 @@
 //! use geo::{polygon, LineString, MultiPolygon};
 //!
 //! let square = polygon![(x: 0.0, y: 0.0), (x: 10.0, y: 0.0), (x: 10.0, y: 10.0), (x: 0.0, y: 10.0)];
-//! let field = Field { boundary: MultiPolygon(vec![square]), obstacles: vec![], no_spray: vec![] };
+//! let field = Field { boundary: MultiPolygon(vec![square]), obstacles: vec![], no_spray: vec![], sensitive: vec![] };
 //! // Two swaths 5 m wide cover the 10 × 10 square exactly.
 //! let swath = |x: f64| PathLine {
 //!     kind: SegmentKind::Spray,

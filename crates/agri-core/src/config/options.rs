@@ -403,6 +403,27 @@ pub const CROSSWIND_TOLERANCE: OptionSpec = OptionSpec {
     help: "With a wind, the driving direction is searched within this many degrees of perpendicular to it.",
 };
 
+/// The buffer around sensitive areas.
+pub const BUFFER_M: OptionSpec = OptionSpec {
+    name: "buffer-m",
+    cli: true,
+    python: Some("buffer_m"),
+    default: OptionValue::Float(crate::sensitive::DEFAULT_BUFFER_M),
+    range: "0 to 10000 m",
+    choices: &[],
+    help: "Buffer kept around a sensitive area (role \"sensitive\") that has no buffer_m of its own, m.",
+};
+/// The drift per m/s of wind.
+pub const DRIFT_M_PER_MPS: OptionSpec = OptionSpec {
+    name: "drift-m-per-mps",
+    cli: true,
+    python: Some("drift_m_per_mps"),
+    default: OptionValue::Float(crate::sensitive::DEFAULT_DRIFT_M_PER_MPS),
+    range: "0 to 1000 m per m/s",
+    choices: &[],
+    help: "Spray drift per m/s of wind, m: a sensitive area's buffer grows upwind by this times the wind speed.",
+};
+
 /// Every plan option, in the order the CLI's `--help` lists them. A new option of
 /// [`PlanConfig`] gets an entry here and an arm in [`config_values`] (which does not compile
 /// until it has one); the front ends' tests then fail until each of them has it too.
@@ -438,6 +459,8 @@ pub const PLAN_OPTIONS: &[OptionSpec] = &[
     WIND_MPS,
     MAX_WIND_MPS,
     CROSSWIND_TOLERANCE,
+    BUFFER_M,
+    DRIFT_M_PER_MPS,
 ];
 
 /// The option named `name` (as the CLI spells it), if there is one.
@@ -477,6 +500,8 @@ pub fn config_values(cfg: &PlanConfig) -> Vec<(&'static str, OptionValue)> {
         wind_mps,
         max_wind_mps,
         crosswind_tolerance_deg,
+        buffer_m,
+        drift_m_per_mps,
     } = cfg;
     let float = |v: &Option<f64>| v.map_or(OptionValue::Unset, OptionValue::Float);
     let (home, per_aircraft) = match homes {
@@ -521,6 +546,8 @@ pub fn config_values(cfg: &PlanConfig) -> Vec<(&'static str, OptionValue)> {
         (WIND_MPS.name, float(wind_mps)),
         (MAX_WIND_MPS.name, OptionValue::Float(*max_wind_mps)),
         (CROSSWIND_TOLERANCE.name, OptionValue::Float(*crosswind_tolerance_deg)),
+        (BUFFER_M.name, OptionValue::Float(*buffer_m)),
+        (DRIFT_M_PER_MPS.name, OptionValue::Float(*drift_m_per_mps)),
     ]
 }
 

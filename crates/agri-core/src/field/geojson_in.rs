@@ -13,7 +13,7 @@ use crate::error::{AgriError, Result};
 use crate::field::json_scan::{check_coordinates, nonfinite_problem, nonfinite_token, parse_json, ring_label};
 use crate::field::sweep::orient;
 use crate::field::validate::{check_radius, remove_repeats, validate_rings, FieldRings, Part, Ring, Zone, ZoneKind};
-use crate::field::{Field, LocalFrame, Obstacle, ObstacleShape};
+use crate::field::{Field, LocalFrame, Obstacle, ObstacleShape, Sensitive, SensitiveShape};
 
 /// Farthest a vertex may lie from the local frame's origin: the azimuthal equidistant frame's
 /// scale error grows as (d / R)² / 6, 4e-5 at 100 km, so beyond that the origin is far from the
@@ -56,6 +56,7 @@ enum Role {
     Field,
     Obstacle,
     NoSpray,
+    Sensitive,
 }
 
 impl Role {
@@ -64,6 +65,7 @@ impl Role {
             Role::Field => "field",
             Role::Obstacle => "obstacle",
             Role::NoSpray => "no_spray",
+            Role::Sensitive => "sensitive",
         }
     }
 }
@@ -81,6 +83,8 @@ enum Shape {
     Polygons { polys: Vec<Vec<Vec<Position>>>, multi: bool },
     /// A Point obstacle.
     Circle { at: [f64; 2], radius: f64 },
+    /// A sensitive LineString (one line) or MultiLineString (several).
+    Lines { lines: Vec<Vec<Position>>, multi: bool },
 }
 
 /// A feature (or the bare geometry) as read.
@@ -141,9 +145,26 @@ pub fn parse_field_geojson(text: &str, opts: &ParseOptions) -> Result<FieldInput
     };
 
     let mut fr = FieldRings::default();
-    let mut field = Field { boundary: MultiPolygon(vec![]), obstacles: vec![], no_spray: vec![] };
+    let mut field = Field { boundary: MultiPolygon(vec![]), obstacles: vec![], no_spray: vec![], sensitive: vec![] };
     for (item, polys) in items.iter().zip(&rings) {
+        let buffer_m = if item.role == Role::Sensitive { read_buffer(&item.props, &item.base)? } else { None };
         match &item.shape {
+            Shape::Lines { lines, multi } => {
+                for (k, line) in lines.iter().enumerate() {
+                    let source = if *multi { format!("{} line {k}", item.base) } else { item.base.clone() };
+                    let mut pts = Vec::with_capacity(line.len());
+                    for (i, pos) in line.iter().enumerate() {
+                        let label = format!("{source}, vertex {i}");
+                        let [x, y] = xy(pos)
+                            .ok_or_else(|| AgriError::field("position needs 2 numbers [x, y]", label.clone()))?;
+                        check_input_coord(x, y, crs).map_err(|p| AgriError::field(p, label.clone()))?;
+                        pts.push(to_local(&frame, Coord { x, y }, &label)?);
+                    }
+                    let line = geo::LineString::from(pts);
+                    crate::field::validate::check_line(&line, &source)?;
+                    field.sensitive.push(Sensitive { shape: SensitiveShape::Line(line), buffer_m, source });
+                }
+            }
             Shape::Circle { at, radius } => {
                 let label = format!("{}, point", item.base);
                 check_input_coord(at[0], at[1], crs).map_err(|p| AgriError::field(p, label.clone()))?;
@@ -182,6 +203,12 @@ pub fn parse_field_geojson(text: &str, opts: &ParseOptions) -> Result<FieldInput
                         Role::NoSpray => {
                             field.no_spray.push(exterior.polygon_ccw());
                             fr.zones.push(Zone::Polygon(ZoneKind::NoSpray, exterior));
+                        }
+                        Role::Sensitive => {
+                            // Checked as a ring, but not against the field: it may lie outside.
+                            crate::field::validate::check_ring(&exterior)?;
+                            let shape = SensitiveShape::Polygon(exterior.polygon_ccw());
+                            field.sensitive.push(Sensitive { shape, buffer_m, source });
                         }
                     }
                 }
@@ -287,10 +314,16 @@ fn read_feature(i: usize, v: Value) -> Result<Item> {
     let allowed = match role {
         Role::Obstacle => matches!(gtype.as_str(), "Polygon" | "MultiPolygon" | "Point"),
         Role::Field | Role::NoSpray => matches!(gtype.as_str(), "Polygon" | "MultiPolygon"),
+        Role::Sensitive => {
+            matches!(gtype.as_str(), "Polygon" | "MultiPolygon" | "LineString" | "MultiLineString")
+        }
     };
     if !allowed {
-        let expected =
-            if role == Role::Obstacle { "Polygon, MultiPolygon or Point" } else { "Polygon or MultiPolygon" };
+        let expected = match role {
+            Role::Obstacle => "Polygon, MultiPolygon or Point",
+            Role::Sensitive => "Polygon, MultiPolygon, LineString or MultiLineString",
+            Role::Field | Role::NoSpray => "Polygon or MultiPolygon",
+        };
         return Err(AgriError::field(
             format!("wrong geometry type {gtype} for role \"{}\" (expected {expected})", role.name()),
             base,
@@ -309,6 +342,13 @@ fn read_feature(i: usize, v: Value) -> Result<Item> {
                 .ok_or_else(|| AgriError::field("position needs 2 numbers [x, y]", format!("{base}, point")))?;
             let radius = read_radius(&props, &base)?;
             Shape::Circle { at, radius }
+        }
+        GeometryValue::LineString { coordinates } => Shape::Lines { lines: vec![coordinates], multi: false },
+        GeometryValue::MultiLineString { coordinates } => {
+            if coordinates.is_empty() {
+                return Err(AgriError::field("MultiLineString has no lines", base));
+            }
+            Shape::Lines { lines: coordinates, multi: true }
         }
         other => polygons(other, &base)?,
     };
@@ -338,8 +378,9 @@ fn read_role(props: &JsonObject, here: &str) -> Result<Role> {
             "field" => Ok(Role::Field),
             "obstacle" => Ok(Role::Obstacle),
             "no_spray" => Ok(Role::NoSpray),
+            "sensitive" => Ok(Role::Sensitive),
             other => Err(AgriError::field(
-                format!("unknown role \"{other}\" (expected \"field\", \"obstacle\" or \"no_spray\")"),
+                format!("unknown role \"{other}\" (expected \"field\", \"obstacle\", \"no_spray\" or \"sensitive\")"),
                 format!("{here}, properties.role"),
             )),
         },
@@ -361,6 +402,22 @@ fn read_radius(props: &JsonObject, base: &str) -> Result<f64> {
     let r = v.as_f64().ok_or_else(|| AgriError::field(format!("radius_m must be a number (got {v})"), loc.clone()))?;
     check_radius(r, &loc)?;
     Ok(r)
+}
+
+/// A sensitive area's `properties.buffer_m`, m: absent (the plan's `--buffer-m`), or 0 to
+/// [`crate::sensitive::MAX_BUFFER_M`].
+fn read_buffer(props: &JsonObject, base: &str) -> Result<Option<f64>> {
+    let loc = format!("{base}, properties.buffer_m");
+    let v = match props.get("buffer_m") {
+        None | Some(Value::Null) => return Ok(None),
+        Some(v) => v,
+    };
+    if let Some(tok) = nonfinite_token(v) {
+        return Err(AgriError::field(format!("buffer_m is {}", nonfinite_problem(tok)), loc));
+    }
+    let b = v.as_f64().ok_or_else(|| AgriError::field(format!("buffer_m must be a number (got {v})"), loc.clone()))?;
+    crate::field::validate::check_buffer(b, &loc)?;
+    Ok(Some(b))
 }
 
 fn xy(p: &Position) -> Option<[f64; 2]> {

@@ -138,8 +138,22 @@ pub(crate) fn check_coordinates(geometry: &Value, gtype: &str, base: &str) -> Re
             }
             Ok(())
         }
+        "LineString" => check_line(coords, base),
+        "MultiLineString" => {
+            for (k, line) in as_array(coords, "coordinates", base)?.iter().enumerate() {
+                check_line(line, &format!("{base} line {k}"))?;
+            }
+            Ok(())
+        }
         _ => Ok(()),
     }
+}
+
+fn check_line(v: &Value, here: &str) -> Result<()> {
+    for (i, pos) in as_array(v, "line coordinates", here)?.iter().enumerate() {
+        check_position(pos, &format!("{here}, vertex {i}"))?;
+    }
+    Ok(())
 }
 
 fn as_array<'a>(v: &'a Value, what: &str, location: &str) -> Result<&'a Vec<Value>> {

@@ -9,5 +9,5 @@ pub mod validate;
 
 pub use frame::LocalFrame;
 pub use geojson_in::{parse_field_geojson, FieldInput, ParseOptions};
-pub use model::{Field, Obstacle, ObstacleShape};
+pub use model::{Field, Obstacle, ObstacleShape, Sensitive, SensitiveShape};
 pub use validate::validate_field;

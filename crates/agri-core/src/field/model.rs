@@ -1,6 +1,6 @@
-//! The field model in local metres: boundary, obstacles and no-spray zones.
+//! The field model in local metres: boundary, obstacles, no-spray zones and sensitive areas.
 
-use geo::{Coord, MultiPolygon, Polygon};
+use geo::{Coord, LineString, MultiPolygon, Polygon};
 
 /// The shape of an obstacle, in local metres.
 #[derive(Debug, Clone, PartialEq)]
@@ -36,4 +36,38 @@ pub struct Field {
     pub obstacles: Vec<Obstacle>,
     /// No-spray zones: may be flown over, never sprayed (paper rule 1).
     pub no_spray: Vec<Polygon<f64>>,
+    /// Sensitive areas (water, homes, an organic neighbour), inside or outside the field: the
+    /// planner keeps spray off them by a buffer, wider upwind by the drift ([`crate::sensitive`]).
+    pub sensitive: Vec<Sensitive>,
+}
+
+/// The shape of a sensitive area, local metres.
+#[derive(Debug, Clone, PartialEq)]
+pub enum SensitiveShape {
+    /// An area (a pond, a house, a neighbour's field): its exterior ring counts.
+    Polygon(Polygon<f64>),
+    /// A line (a stream, a hedge): at least two distinct points.
+    Line(LineString<f64>),
+}
+
+/// An area spray must not reach: nothing is sprayed within `buffer_m` of it, nor upwind of it
+/// within the drift distance beyond that ([`crate::sensitive`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Sensitive {
+    /// Its shape.
+    pub shape: SensitiveShape,
+    /// Its own buffer, m (`properties.buffer_m`); `None`: the plan's `--buffer-m`.
+    pub buffer_m: Option<f64>,
+    /// Where it came from in the input, for messages: e.g. `feature 3 (sensitive)`.
+    pub source: String,
+}
+
+impl Sensitive {
+    /// Its number of vertices (the exterior ring's, or the line's).
+    pub fn vertex_count(&self) -> usize {
+        match &self.shape {
+            SensitiveShape::Polygon(p) => p.exterior().0.len(),
+            SensitiveShape::Line(l) => l.0.len(),
+        }
+    }
 }

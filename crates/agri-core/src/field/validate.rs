@@ -16,7 +16,7 @@
 use geo::{Area, BooleanOps, Coord, Distance, Euclidean, LineString, Orientation, Point, Polygon};
 
 use crate::error::{AgriError, Result};
-use crate::field::model::{Field, ObstacleShape};
+use crate::field::model::{Field, ObstacleShape, SensitiveShape};
 use crate::field::sweep::{find_self_intersection, lex_cmp, orient, Sweep};
 
 /// Rings with an area of at most this are refused as zero-area: 1 mm² is far below any real
@@ -198,8 +198,46 @@ pub fn validate_field(field: &Field) -> Result<()> {
     for (k, p) in field.no_spray.iter().enumerate() {
         rings.zones.push(Zone::Polygon(ZoneKind::NoSpray, ring_of(&p.exterior().0, format!("no-spray zone {k}"))));
     }
+    // Sensitive areas: each shape on its own (they may lie outside the field).
+    for s in &field.sensitive {
+        if let Some(b) = s.buffer_m {
+            check_buffer(b, &format!("{}, buffer_m", s.source))?;
+        }
+        match &s.shape {
+            SensitiveShape::Polygon(p) => check_ring(&ring_of(&p.exterior().0, s.source.clone()))?,
+            SensitiveShape::Line(l) => check_line(l, &s.source)?,
+        }
+    }
     // A Field built in code has no holes (they are obstacles there): no crossing to warn of.
     validate_rings(&rings).map(|_| ())
+}
+
+/// Refuses a sensitive area's buffer that is not finite, or outside 0 to
+/// [`crate::sensitive::MAX_BUFFER_M`].
+pub(crate) fn check_buffer(b: f64, location: &str) -> Result<()> {
+    let max = crate::sensitive::MAX_BUFFER_M;
+    if !(b.is_finite() && (0.0..=max).contains(&b)) {
+        return Err(AgriError::field(format!("buffer_m must be 0 to {max} m (got {b})"), location));
+    }
+    Ok(())
+}
+
+/// Refuses a sensitive line with a coordinate that is not finite or beyond
+/// [`crate::field::geojson_in::MAX_LOCAL_COORD_M`], or with fewer than 2 distinct points.
+pub(crate) fn check_line(l: &LineString<f64>, location: &str) -> Result<()> {
+    let max = crate::field::geojson_in::MAX_LOCAL_COORD_M;
+    if let Some(i) =
+        l.0.iter().position(|c| !(c.x.is_finite() && c.y.is_finite() && c.x.abs() <= max && c.y.abs() <= max))
+    {
+        return Err(AgriError::field(
+            format!("coordinate is NaN, infinite or beyond {max:e} m"),
+            format!("{location}, vertex {i}"),
+        ));
+    }
+    if l.0.iter().all(|c| *c == l.0[0]) {
+        return Err(AgriError::field("a line needs at least 2 distinct points", location));
+    }
+    Ok(())
 }
 
 /// Refuses a radius that is not finite and positive, or beyond the largest coordinate

@@ -49,7 +49,7 @@ _NUMBERS = (
     "width", "vehicles", "speed", "transit_speed", "accel", "turn_radius", "clearance", "angle", "div",
     "headland", "max_vertices", "max_rows", "separation", "tank_l", "rate_l_ha", "endurance_min", "reserve",
     "refill_s", "crew_speed", "max_waypoints", "max_items", "fence_max_vertices", "path_tolerance", "time_budget_s",
-    "wind_from", "wind_mps", "max_wind_mps", "crosswind_tolerance",
+    "wind_from", "wind_mps", "max_wind_mps", "crosswind_tolerance", "buffer_m", "drift_m_per_mps",
 )
 
 
@@ -95,6 +95,8 @@ def plan(
     wind_mps: Optional[float] = None,
     max_wind_mps: float = 4.5,
     crosswind_tolerance: float = 30.0,
+    buffer_m: float = 10.0,
+    drift_m_per_mps: float = 2.0,
 ) -> Plan:
     """Plans a spray mission over `field` and returns the `Plan`.
 
@@ -145,6 +147,9 @@ def plan(
     wind, and a wind above `max_wind_mps` (default 4.5, about 10 mph) is an `InvalidOptionError`
     naming both speeds. A fixed `angle` off crosswind is flown as given, with a warning in
     ``summary["warnings"]``. Without a wind the plan is the windless one (docs/wind.md).
+    Features with the role "sensitive" (Polygons or LineStrings, inside or outside the field) are
+    kept `buffer_m` (default 10; a feature's own ``buffer_m`` wins) from any spray, and a further
+    `drift_m_per_mps` × `wind_mps` on their upwind side.
 
     Raises `InvalidFieldError` (the field), `InvalidOptionError` (an option's value),
     `PlanningError` (nothing can be planned, or a limit is reached), `AgriError` (anything else
@@ -194,6 +199,8 @@ def plan(
             wind_mps=wind_mps,
             max_wind_mps=max_wind_mps,
             crosswind_tolerance=crosswind_tolerance,
+            buffer_m=buffer_m,
+            drift_m_per_mps=drift_m_per_mps,
             route_effort=route_effort,
         )
     except InvalidFieldError as e:

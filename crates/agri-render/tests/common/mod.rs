@@ -30,6 +30,7 @@ pub fn field() -> Field {
             },
         ],
         no_spray: vec![rect(0.0, 52.0, 40.0, 60.0)],
+        sensitive: vec![],
     }
 }
 

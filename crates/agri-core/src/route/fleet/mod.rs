@@ -254,8 +254,12 @@ pub fn fill_areas(plan: &mut Plan) -> Result<()> {
         let mine: Vec<_> =
             lines.iter().filter(|l| l.vehicle == row.vehicle && l.kind == SegmentKind::Spray).cloned().collect();
         let Some(rect) = bounding_rect(&mine, plan.width_m) else { continue };
-        let field =
-            Field { boundary: geo::MultiPolygon::new(vec![rect.to_polygon()]), obstacles: vec![], no_spray: vec![] };
+        let field = Field {
+            boundary: geo::MultiPolygon::new(vec![rect.to_polygon()]),
+            obstacles: vec![],
+            no_spray: vec![],
+            sensitive: vec![],
+        };
         let rep = check(&field, &mine, &opts)?;
         row.sprayed_area_m2 = (rep.coverage_pct + rep.outside_spray_pct) / 100.0 * rep.sprayable_area_m2;
     }

@@ -138,6 +138,7 @@ mod tests {
             ]),
             obstacles,
             no_spray: vec![],
+            sensitive: vec![],
         };
         crate::region::parts(&f, 5.0, clearance, true).unwrap()
     }
