@@ -274,6 +274,24 @@ pub struct PlanConfig {
     /// it planning stops with [`AgriError::Stopped`] (exit 3, "time budget of … s exceeded at
     /// stage …", see [`crate::control`]). `None`: no budget. Default None.
     pub time_budget_s: Option<f64>,
+    /// Where the wind blows from, degrees clockwise from north (meteorological); with
+    /// `wind_mps` it restricts the driving direction to crosswind ([`crate::wind`]). `None`: no
+    /// wind given, and the plan is the windless one. Default None.
+    pub wind_from_deg: Option<f64>,
+    /// The wind's speed, m/s (with `wind_from_deg`). Default None.
+    pub wind_mps: Option<f64>,
+    /// The wind above which planning is refused, m/s. Default
+    /// [`crate::wind::DEFAULT_MAX_WIND_MPS`] (4.5, about 10 mph).
+    pub max_wind_mps: f64,
+    /// With a wind, the driving direction is searched within this of perpendicular to it,
+    /// degrees (0 to 90). Default [`crate::wind::DEFAULT_CROSSWIND_TOLERANCE_DEG`] (30).
+    pub crosswind_tolerance_deg: f64,
+    /// Buffer kept around a sensitive area without its own `buffer_m`, m ([`crate::sensitive`]).
+    /// Default [`crate::sensitive::DEFAULT_BUFFER_M`] (10).
+    pub buffer_m: f64,
+    /// Drift distance per m/s of wind, m: with a wind, a sensitive area's no-spray zone reaches
+    /// this × the wind speed further upwind. Default [`crate::sensitive::DEFAULT_DRIFT_M_PER_MPS`] (2).
+    pub drift_m_per_mps: f64,
 }
 
 /// Default smallest distance between two aircraft at every instant, m: a few rotor diameters of
@@ -331,6 +349,12 @@ impl PlanConfig {
             limits: SizeLimits::default(),
             max_ground_distance_m: DEFAULT_MAX_GROUND_DISTANCE_M,
             time_budget_s: None,
+            wind_from_deg: None,
+            wind_mps: None,
+            max_wind_mps: crate::wind::DEFAULT_MAX_WIND_MPS,
+            crosswind_tolerance_deg: crate::wind::DEFAULT_CROSSWIND_TOLERANCE_DEG,
+            buffer_m: crate::sensitive::DEFAULT_BUFFER_M,
+            drift_m_per_mps: crate::sensitive::DEFAULT_DRIFT_M_PER_MPS,
         }
     }
 
@@ -359,6 +383,13 @@ impl PlanConfig {
     /// With `n` headland passes.
     pub fn with_headland(mut self, n: u32) -> Self {
         self.headland = n;
+        self
+    }
+
+    /// With a wind blowing from `from_deg` (degrees clockwise from north) at `mps` m/s.
+    pub fn with_wind(mut self, from_deg: f64, mps: f64) -> Self {
+        self.wind_from_deg = Some(from_deg);
+        self.wind_mps = Some(mps);
         self
     }
 
@@ -510,6 +541,8 @@ impl PlanConfig {
                 format!("must be a positive number of metres up to {MAX_GROUND_DISTANCE_LIMIT_M:e}, got {g}"),
             ));
         }
+        crate::wind::validate(self)?;
+        crate::sensitive::validate_options(self)?;
         self.validate_time_budget()
     }
 }

@@ -373,6 +373,69 @@ pub const TIME_BUDGET_S: OptionSpec = OptionSpec {
            budget).",
 };
 
+/// Where the wind blows from.
+pub const WIND_FROM: OptionSpec = OptionSpec {
+    name: "wind-from",
+    cli: true,
+    python: Some("wind_from"),
+    default: OptionValue::Unset,
+    range: "any finite number of degrees, with wind-mps",
+    choices: &[],
+    help: "Where the wind blows from, degrees clockwise from north (with --wind-mps): swaths are flown crosswind \
+           (default: no wind).",
+};
+/// The wind's speed.
+pub const WIND_MPS: OptionSpec = OptionSpec {
+    name: "wind-mps",
+    cli: true,
+    python: Some("wind_mps"),
+    default: OptionValue::Unset,
+    range: "0 to max-wind-mps, m/s, with wind-from",
+    choices: &[],
+    help: "Wind speed, m/s (with --wind-from); above --max-wind-mps planning is refused.",
+};
+/// The wind limit.
+pub const MAX_WIND_MPS: OptionSpec = OptionSpec {
+    name: "max-wind-mps",
+    cli: true,
+    python: Some("max_wind_mps"),
+    default: OptionValue::Float(crate::wind::DEFAULT_MAX_WIND_MPS),
+    range: "positive, m/s",
+    choices: &[],
+    help: "Wind speed above which planning is refused, m/s (about 10 mph; raise it only if the label allows).",
+};
+/// The crosswind window.
+pub const CROSSWIND_TOLERANCE: OptionSpec = OptionSpec {
+    name: "crosswind-tolerance",
+    cli: true,
+    python: Some("crosswind_tolerance"),
+    default: OptionValue::Float(crate::wind::DEFAULT_CROSSWIND_TOLERANCE_DEG),
+    range: "0 to 90 degrees",
+    choices: &[],
+    help: "With a wind, the driving direction is searched within this many degrees of perpendicular to it.",
+};
+
+/// The buffer around sensitive areas.
+pub const BUFFER_M: OptionSpec = OptionSpec {
+    name: "buffer-m",
+    cli: true,
+    python: Some("buffer_m"),
+    default: OptionValue::Float(crate::sensitive::DEFAULT_BUFFER_M),
+    range: "0 to 10000 m",
+    choices: &[],
+    help: "Buffer kept around a sensitive area (role \"sensitive\") that has no buffer_m of its own, m.",
+};
+/// The drift per m/s of wind.
+pub const DRIFT_M_PER_MPS: OptionSpec = OptionSpec {
+    name: "drift-m-per-mps",
+    cli: true,
+    python: Some("drift_m_per_mps"),
+    default: OptionValue::Float(crate::sensitive::DEFAULT_DRIFT_M_PER_MPS),
+    range: "0 to 1000 m per m/s",
+    choices: &[],
+    help: "Spray drift per m/s of wind, m: a sensitive area's buffer grows upwind by this times the wind speed.",
+};
+
 /// Every plan option, in the order the CLI's `--help` lists them. A new option of
 /// [`PlanConfig`] gets an entry here and an arm in [`config_values`] (which does not compile
 /// until it has one); the front ends' tests then fail until each of them has it too.
@@ -405,6 +468,12 @@ pub const PLAN_OPTIONS: &[OptionSpec] = &[
     MAX_WAYPOINTS,
     MAX_GROUND_DISTANCE_M,
     TIME_BUDGET_S,
+    WIND_FROM,
+    WIND_MPS,
+    MAX_WIND_MPS,
+    CROSSWIND_TOLERANCE,
+    BUFFER_M,
+    DRIFT_M_PER_MPS,
 ];
 
 /// The option named `name` (as the CLI spells it), if there is one.
@@ -441,6 +510,12 @@ pub fn config_values(cfg: &PlanConfig) -> Vec<(&'static str, OptionValue)> {
         limits: SizeLimits { max_vertices, max_rows, max_waypoints },
         max_ground_distance_m,
         time_budget_s,
+        wind_from_deg,
+        wind_mps,
+        max_wind_mps,
+        crosswind_tolerance_deg,
+        buffer_m,
+        drift_m_per_mps,
     } = cfg;
     let float = |v: &Option<f64>| v.map_or(OptionValue::Unset, OptionValue::Float);
     let (home, per_aircraft) = match homes {
@@ -482,6 +557,12 @@ pub fn config_values(cfg: &PlanConfig) -> Vec<(&'static str, OptionValue)> {
         (MAX_WAYPOINTS.name, OptionValue::Int(*max_waypoints as u64)),
         (MAX_GROUND_DISTANCE_M.name, OptionValue::Float(*max_ground_distance_m)),
         (TIME_BUDGET_S.name, float(time_budget_s)),
+        (WIND_FROM.name, float(wind_from_deg)),
+        (WIND_MPS.name, float(wind_mps)),
+        (MAX_WIND_MPS.name, OptionValue::Float(*max_wind_mps)),
+        (CROSSWIND_TOLERANCE.name, OptionValue::Float(*crosswind_tolerance_deg)),
+        (BUFFER_M.name, OptionValue::Float(*buffer_m)),
+        (DRIFT_M_PER_MPS.name, OptionValue::Float(*drift_m_per_mps)),
     ]
 }
 

@@ -55,6 +55,7 @@ _NUMBERS = (
     "headland", "max_vertices", "max_rows", "separation", "tank_l", "rate_l_ha", "endurance_min", "reserve",
     "refill_s", "crew_speed", "max_waypoints", "max_items", "fence_max_vertices", "path_tolerance", "time_budget_s",
     "max_ground_distance_m",
+    "wind_from", "wind_mps", "max_wind_mps", "crosswind_tolerance", "buffer_m", "drift_m_per_mps",
 )
 
 
@@ -143,6 +144,12 @@ def plan(
     path_tolerance: float = 0.05,
     time_budget_s: Optional[float] = None,
     max_ground_distance_m: float = 5000.0,
+    wind_from: Optional[float] = None,
+    wind_mps: Optional[float] = None,
+    max_wind_mps: float = 4.5,
+    crosswind_tolerance: float = 30.0,
+    buffer_m: float = 10.0,
+    drift_m_per_mps: float = 2.0,
     aircraft: Union[str, "os.PathLike[str]", None] = None,
 ) -> Plan:
     """Plans a spray mission over `field` and returns the `Plan`.
@@ -197,6 +204,15 @@ def plan(
     `time_budget_s`: the wall-clock time planning may take, s (default: no budget); past it
     planning stops with a `PlanningError` "time budget of … s exceeded at stage …".
 
+    Wind: `wind_from` (degrees clockwise from north, where it blows from) with `wind_mps` (m/s):
+    swaths are flown within `crosswind_tolerance` degrees (default 30) of perpendicular to the
+    wind, and a wind above `max_wind_mps` (default 4.5, about 10 mph) is an `InvalidOptionError`
+    naming both speeds. A fixed `angle` off crosswind is flown as given, with a warning in
+    ``summary["warnings"]``. Without a wind the plan is the windless one (docs/wind.md).
+    Features with the role "sensitive" (Polygons or LineStrings, inside or outside the field) are
+    kept `buffer_m` (default 10; a feature's own ``buffer_m`` wins) from any spray, and a further
+    `drift_m_per_mps` × `wind_mps` on their upwind side.
+
     Raises `InvalidFieldError` (the field), `InvalidOptionError` (an option's value),
     `PlanningError` (nothing can be planned, or a limit is reached), `AgriError` (anything else
     of ours), `TypeError` (an argument of the wrong type) and `OSError` (a path that cannot be
@@ -242,6 +258,12 @@ def plan(
             path_tolerance=path_tolerance,
             time_budget_s=time_budget_s,
             max_ground_distance_m=max_ground_distance_m,
+            wind_from=wind_from,
+            wind_mps=wind_mps,
+            max_wind_mps=max_wind_mps,
+            crosswind_tolerance=crosswind_tolerance,
+            buffer_m=buffer_m,
+            drift_m_per_mps=drift_m_per_mps,
             route_effort=route_effort,
         )
     except InvalidFieldError as e:

@@ -193,6 +193,12 @@ def plan_geojson(
     path_tolerance: float = 0.05,
     time_budget_s: Optional[float] = None,
     max_ground_distance_m: float = 5000.0,
+    wind_from: Optional[float] = None,
+    wind_mps: Optional[float] = None,
+    max_wind_mps: float = 4.5,
+    crosswind_tolerance: float = 30.0,
+    buffer_m: float = 10.0,
+    drift_m_per_mps: float = 2.0,
 ) -> Plan: ...
 def _plan_from_state(state: bytes) -> Plan: ...
 def _field_file_text(path: Union[str, "os.PathLike[str]"], partfield: Optional[str] = None) -> Optional[str]: ...
