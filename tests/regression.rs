@@ -322,6 +322,7 @@ fn batch_without_the_checker_skipped_the_obstacle_safety_net() {
         vehicle: 0,
         sortie: 0,
         points: vec![Coord { x: 60.0, y: 60.0 }, Coord { x: 140.0, y: 60.0 }],
+        rate_l_ha: None,
     });
     match ensure_no_crossing(&p, &field) {
         Err(AgriError::Planning(m)) => assert!(m.contains("obstacle"), "{m}"),

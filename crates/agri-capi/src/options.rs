@@ -149,6 +149,8 @@ pub fn plan_config(table: &[(&'static OptionSpec, Value)], frame: &LocalFrame) -
     let mut crew_speed = agri_core::config::DEFAULT_CREW_SPEED_MPS;
     let mut home: Option<Coord<f64>> = None;
     let mut homes: Option<Vec<Coord<f64>>> = None;
+    let mut prescription: Option<&Value> = None;
+    let mut outside = agri_core::config::OutsideZones::Rate;
     for (spec, v) in table {
         let n = spec.name;
         match n {
@@ -185,6 +187,9 @@ pub fn plan_config(table: &[(&'static OptionSpec, Value)], frame: &LocalFrame) -
                 }
             }
             "refill" => refill = Some(v).filter(|v| !v.is_null()),
+            "prescription" => prescription = Some(v).filter(|v| !v.is_null()),
+            "outside-zones" => outside = word(n, v)?.parse()?,
+            "rate-min-piece-m" => cfg.rate_min_piece_m = number(n, v)?,
             _ => return Err(AgriError::Internal(format!("option --{n} of PLAN_OPTIONS has no C API mapping"))),
         }
     }
@@ -202,6 +207,22 @@ pub fn plan_config(table: &[(&'static OptionSpec, Value)], frame: &LocalFrame) -
         Some(v) if v.is_array() => Refill::Point(point("refill", v, frame)?),
         Some(v) => return Err(AgriError::option("refill", format!("must be a point [lon, lat] or \"edge\", got {v}"))),
     };
+    // The prescription: GeoJSON zones, as an object or as its text.
+    if let Some(v) = prescription {
+        let text = match v {
+            Value::String(t) => t.clone(),
+            Value::Object(_) => v.to_string(),
+            _ => {
+                return Err(AgriError::option(
+                    "prescription",
+                    format!("must be GeoJSON (an object or its text), got {v}"),
+                ))
+            }
+        };
+        cfg.prescription =
+            Some(std::sync::Arc::new(agri_core::prescription::parse_prescription_geojson(&text, frame)?));
+    }
+    cfg.outside_zones = outside;
     if !(crew_speed.is_finite() && crew_speed > 0.0) {
         // Checked without the edge refill too, as the CLI and Python do.
         return Err(AgriError::option("crew-speed", format!("must be a positive number, got {crew_speed}")));
@@ -337,6 +358,9 @@ mod tests {
                 json!("grid")
             } else if spec.name == "direction-cost" {
                 json!("eq21")
+            } else if spec.name == "prescription" {
+                json!({"type": "Feature", "properties": {"rate_l_ha": 5},
+                    "geometry": {"type": "Polygon", "coordinates": [[[0, 0], [10, 0], [10, 10], [0, 0]]]}})
             } else {
                 other_value(spec)
             };

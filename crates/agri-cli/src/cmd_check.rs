@@ -53,9 +53,68 @@ pub struct CheckArgs {
     /// `plan --vehicles`), else 10.
     #[arg(long)]
     pub separation: Option<f64>,
+    /// A prescription map (GeoJSON zones with rate_l_ha): rebuild the applied rate from the plan's
+    /// spray lines on a grid and report, per zone and in all, the mean absolute rate error and
+    /// the share of the area within ±10 % of its rate.
+    #[arg(long, conflicts_with = "mission")]
+    pub prescription: Option<PathBuf>,
+    /// With --prescription: the rate outside every zone, and of spray lines that carry no
+    /// rate_l_ha, litres per hectare.
+    #[arg(long, default_value_t = agri_core::config::DEFAULT_RATE_L_HA)]
+    pub rate_l_ha: f64,
+    /// With --prescription: the area outside every zone is prescribed --rate-l-ha (rate) or 0 (skip).
+    #[arg(long, default_value = "rate", value_parser = ["rate", "skip"])]
+    pub outside_zones: String,
+    /// With --prescription: the grid cell, m.
+    #[arg(long, default_value_t = agri_core::check::rates::DEFAULT_RATE_CELL_M)]
+    pub rate_cell: f64,
     /// Print the report as one JSON object.
     #[arg(long)]
     pub json: bool,
+}
+
+/// The rate check of `--prescription`, if given.
+fn rate_report(
+    a: &CheckArgs,
+    input: &agri_core::field::FieldInput,
+    doc: &agri_core::io::plan_in::PlanDoc,
+    width: Option<f64>,
+) -> Result<Option<agri_core::check::rates::RateReport>> {
+    use agri_core::check::rates::{check_rates, RateLine};
+    let Some(path) = &a.prescription else { return Ok(None) };
+    let rx = agri_core::prescription::parse_prescription_geojson(&read_text(path)?, &input.frame)?;
+    let outside: agri_core::config::OutsideZones = a.outside_zones.parse()?;
+    if !(a.rate_l_ha.is_finite() && a.rate_l_ha > 0.0) {
+        return Err(
+            Exit { code: 2, message: format!("--rate-l-ha must be a positive number, got {}", a.rate_l_ha) }.into()
+        );
+    }
+    let mut lines = Vec::new();
+    for (i, l) in doc.lines.iter().enumerate() {
+        if l.kind != agri_core::SegmentKind::Spray {
+            continue;
+        }
+        let Some(w) = l.width_m.or(width) else {
+            return Err(Exit { code: 2, message: "a spray line carries no width: give --width".into() }.into());
+        };
+        let rate = doc.line_rates.get(i).copied().flatten().unwrap_or(a.rate_l_ha);
+        lines.push(RateLine { points: l.line.0.clone(), width_m: w, rate_l_ha: rate });
+    }
+    Ok(Some(check_rates(&input.field, &lines, &rx, outside, a.rate_l_ha, a.rate_cell)?))
+}
+
+/// Prints the rate check's rows.
+fn print_rates(r: &agri_core::check::rates::RateReport) {
+    println!(
+        "rates on a {} m grid: planned {:.2} L, prescribed {:.2} L over the sprayable area",
+        r.cell_m, r.planned_l, r.prescribed_l
+    );
+    for z in r.zones.iter().chain(std::iter::once(&r.all)) {
+        println!(
+            "{}: {:.2} L/ha over {:.0} m², mean abs error {:.2} L/ha, within ±10 % {:.2} % (sprayed once {:.2} %), sprayed {:.2} %, overlap {:.2} %",
+            z.name, z.rate_l_ha, z.area_m2, z.mean_abs_error_l_ha, z.within_10pct, z.within_10pct_sprayed_once, z.sprayed_pct, z.overlap_pct
+        );
+    }
 }
 
 /// The vehicle a mission file is for, from `_v<N>` in its name (as `export` names them), else 0.
@@ -144,6 +203,7 @@ pub fn run(a: CheckArgs) -> Result<ExitCode> {
     opts.width_m = a.width.or(doc.width_m);
     opts.clearance_m = a.clearance;
     let mut rep = check(&input.field, &doc.lines, &opts)?;
+    let rates = rate_report(&a, &input, &doc, opts.width_m)?;
     let own = doc.properties.get("summary").and_then(|s| s.get("separation_m")).and_then(|v| v.as_f64());
     let limit = a.separation.or(own).unwrap_or(agri_core::config::DEFAULT_SEPARATION_M);
     // Separation between aircraft, from the waypoint times (None: never two airborne at once).
@@ -154,6 +214,9 @@ pub fn run(a: CheckArgs) -> Result<ExitCode> {
         let mut v = serde_json::to_value(&rep)?;
         if let Some(m) = v.as_object_mut() {
             m.insert("min_separation_m".into(), serde_json::json!(separation));
+            if let Some(r) = &rates {
+                m.insert("rates".into(), serde_json::to_value(r)?);
+            }
         }
         println!("{}", serde_json::to_string(&v)?);
     } else {
@@ -180,6 +243,9 @@ pub fn run(a: CheckArgs) -> Result<ExitCode> {
                 "{} aircraft: closest {d:.2} m apart (separation {limit} m), sprayed by two {inter:.4} %",
                 rep.vehicles
             );
+        }
+        if let Some(r) = &rates {
+            print_rates(r);
         }
         for e in &rep.errors {
             println!("error: {e}");

@@ -182,6 +182,19 @@ pub fn run(a: PlanArgs) -> Result<ExitCode> {
                 s.est_time_s
             );
         }
+        if let (Some(v), Some(zones)) = (s.volume_l, &s.zones) {
+            crate::info!("prescription: {v:.2} L planned");
+            for z in zones {
+                crate::info!(
+                    "  {}: {:.2} L/ha over {:.2} ha, {:.2} L prescribed, {:.2} L planned",
+                    z.name,
+                    z.rate_l_ha,
+                    z.area_m2 / 1e4,
+                    z.prescribed_l,
+                    z.planned_l
+                );
+            }
+        }
     }
     Ok(ExitCode::SUCCESS)
 }

@@ -3,7 +3,7 @@
 //! defaults and build the same `PlanConfig` from them.
 
 use crate::common::parse_pair;
-use agri_core::config::{self as spec, Algorithm, DirectionCost, Homes, PlanConfig, Refill, RouteEffort};
+use agri_core::config::{self as spec, Algorithm, DirectionCost, Homes, OutsideZones, PlanConfig, Refill, RouteEffort};
 use agri_core::field::LocalFrame;
 use agri_core::mission::fence::FenceLimits;
 use agri_core::mission::options as ms;
@@ -82,6 +82,18 @@ pub struct PlanOpts {
     /// Application rate, litres per hectare.
     #[arg(long = spec::RATE_L_HA.name, help = spec::RATE_L_HA.help, default_value_t = spec::DEFAULT_RATE_L_HA)]
     pub rate_l_ha: f64,
+    /// Prescription map (GeoJSON zones with rate_l_ha).
+    #[arg(long = spec::PRESCRIPTION.name, help = spec::PRESCRIPTION.help)]
+    pub prescription: Option<std::path::PathBuf>,
+    /// What the area outside every zone gets.
+    #[arg(long = spec::OUTSIDE_ZONES.name, help = spec::OUTSIDE_ZONES.help,
+        default_value = OutsideZones::default().as_str(),
+        value_parser = PossibleValuesParser::new(spec::OUTSIDE_ZONES.choices).try_map(|s| s.parse::<OutsideZones>()))]
+    pub outside_zones: OutsideZones,
+    /// Shortest piece of a spray line at its own rate, m.
+    #[arg(long = spec::RATE_MIN_PIECE_M.name, help = spec::RATE_MIN_PIECE_M.help,
+        default_value_t = spec::DEFAULT_RATE_MIN_PIECE_M, allow_negative_numbers = true)]
+    pub rate_min_piece_m: f64,
     /// Flight time per battery, minutes.
     #[arg(long = spec::ENDURANCE_MIN.name, help = spec::ENDURANCE_MIN.help)]
     pub endurance_min: Option<f64>,
@@ -157,6 +169,10 @@ impl PlanOpts {
         }
         cfg.vehicles = self.vehicles;
         cfg.separation_m = self.separation;
+        cfg.rate_min_piece_m = self.rate_min_piece_m;
+        if self.prescription.is_none() && self.outside_zones != OutsideZones::Rate {
+            return Err(AgriError::option("outside-zones", "is used only with --prescription"));
+        }
         cfg.validate()?;
         Ok(cfg)
     }
@@ -168,6 +184,13 @@ impl PlanOpts {
         let local = |p: &[f64; 2]| frame.to_local(Coord { x: p[0], y: p[1] });
         if let Some(RefillArg::Point(p)) = &self.refill {
             cfg.refill = Refill::Point(local(p));
+        }
+        if let Some(path) = &self.prescription {
+            let text = std::fs::read_to_string(path)
+                .map_err(|e| AgriError::option("prescription", format!("cannot read {}: {e}", path.display())))?;
+            let rx = agri_core::prescription::parse_prescription_geojson(&text, frame)?;
+            cfg.prescription = Some(std::sync::Arc::new(rx));
+            cfg.outside_zones = self.outside_zones;
         }
         let homes: Vec<Coord<f64>> = self.home.iter().map(local).collect();
         cfg.homes = match homes.as_slice() {

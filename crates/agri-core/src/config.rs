@@ -3,6 +3,7 @@
 
 use crate::error::{AgriError, Result};
 pub use crate::limits::{DEFAULT_MAX_ROWS, DEFAULT_MAX_VERTICES, DEFAULT_MAX_WAYPOINTS};
+pub use crate::prescription::OutsideZones;
 pub use crate::swath::direction::DirectionCost;
 use geo::Coord;
 use std::str::FromStr;
@@ -252,8 +253,19 @@ pub struct PlanConfig {
     /// Tank capacity, litres; `None`: no tank limit. With it or `endurance_min` the mission is
     /// cut into sorties ([`crate::route::sortie`]). Default None.
     pub tank_l: Option<f64>,
-    /// Application rate, litres per hectare: a sortie sprays spray length × width × rate. Default 20.
+    /// Application rate, litres per hectare: a sortie sprays spray length × width × rate; with a
+    /// prescription, the rate outside every zone. Default 20.
     pub rate_l_ha: f64,
+    /// A prescription map: zones of the field with their own rates ([`crate::prescription`]).
+    /// `None`: one rate everywhere. Default None.
+    pub prescription: Option<std::sync::Arc<crate::prescription::Prescription>>,
+    /// With a prescription: whether the area outside every zone is sprayed at `rate_l_ha` or
+    /// not at all. Default [`OutsideZones::Rate`].
+    pub outside_zones: OutsideZones,
+    /// With a prescription: pieces of a spray line between zone boundaries shorter than this
+    /// are merged with the neighbour of the higher rate, m (a valve or pump needs some time to
+    /// change the rate). Default [`DEFAULT_RATE_MIN_PIECE_M`] (3 m).
+    pub rate_min_piece_m: f64,
     /// Flight time per battery, minutes; `None`: no battery limit. Default None.
     pub endurance_min: Option<f64>,
     /// Share of the endurance kept in the battery at landing, 0 to 1: a sortie flies at most
@@ -289,6 +301,10 @@ pub const MAX_REFILL_S: f64 = 86_400.0;
 /// autopilot resolves a waypoint at usual widths.
 pub const MAX_DIV: u32 = 64;
 
+/// Longest piece of a spray line merged with its neighbour, m: a kilometre. Beyond it the
+/// prescription is no longer followed at all.
+pub const MAX_RATE_MIN_PIECE_M: f64 = 1000.0;
+
 /// Most headland passes.
 pub const MAX_HEADLAND: u32 = 100;
 
@@ -319,6 +335,9 @@ impl PlanConfig {
             separation_m: DEFAULT_SEPARATION_M,
             tank_l: None,
             rate_l_ha: DEFAULT_RATE_L_HA,
+            prescription: None,
+            outside_zones: OutsideZones::Rate,
+            rate_min_piece_m: DEFAULT_RATE_MIN_PIECE_M,
             endurance_min: None,
             reserve: DEFAULT_RESERVE,
             refill_s: DEFAULT_REFILL_S,
@@ -476,6 +495,16 @@ impl PlanConfig {
         non_negative("separation", self.separation_m)?;
         self.tank_l.map_or(Ok(()), |v| positive("tank-l", v))?;
         positive("rate-l-ha", self.rate_l_ha)?;
+        non_negative("rate-min-piece-m", self.rate_min_piece_m)?;
+        if self.rate_min_piece_m > MAX_RATE_MIN_PIECE_M {
+            return Err(AgriError::option(
+                "rate-min-piece-m",
+                format!("{} m is more than {MAX_RATE_MIN_PIECE_M} m", self.rate_min_piece_m),
+            ));
+        }
+        if self.prescription.is_none() && self.outside_zones != OutsideZones::Rate {
+            return Err(AgriError::option("outside-zones", "is used only with --prescription"));
+        }
         self.endurance_min.map_or(Ok(()), |v| positive("endurance-min", v))?;
         if !(self.reserve.is_finite() && (0.0..1.0).contains(&self.reserve)) {
             return Err(AgriError::option(

@@ -49,6 +49,7 @@ pub mod error;
 pub mod field;
 pub mod io;
 pub mod mission;
+pub mod prescription;
 
 mod decomp;
 mod geom;

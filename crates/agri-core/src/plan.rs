@@ -64,9 +64,11 @@ pub fn plan_with(field: &Field, cfg: &PlanConfig, control: &Control) -> Result<P
 /// aircraft's sprayed area. The mission item budget ([`crate::mission::budget`]) cuts again and
 /// finishes with the same stages.
 pub(crate) fn finish(p: &mut Plan, field: &Field, cfg: &PlanConfig) -> Result<()> {
+    let planned = crate::prescription::planning_field(field, cfg)?;
     crate::route::fleet::after_sorties(p, cfg);
     progress(CHECK, 0.0)?;
-    crate::summary::fill(p, field, cfg)?;
+    crate::summary::fill(p, &planned, cfg)?;
+    crate::summary::fill_volumes(p, field, cfg)?;
     progress(CHECK, 1.0)?;
     crate::route::fleet::fill_areas(p)
 }
@@ -89,6 +91,10 @@ pub(crate) fn path_and_parts(field: &Field, cfg: &PlanConfig) -> Result<(Plan, V
     check_size(field, cfg)?;
     crate::field::validate_field(field)?;
     ground_points_clear(field, cfg)?;
+    // With a prescription its rate-0 zones (and the area outside the zones it skips) are
+    // no-spray zones of the field planned on.
+    let planned = crate::prescription::planning_field(field, cfg)?;
+    let field: &Field = &planned;
     progress(REGIONS, 0.0)?;
     let parts = crate::region::parts(field, cfg.width_m, cfg.clearance_m, cfg.headland > 0)?;
     progress(REGIONS, 1.0)?;
@@ -101,6 +107,8 @@ pub(crate) fn path_and_parts(field: &Field, cfg: &PlanConfig) -> Result<(Plan, V
         progress(FLEET, 1.0)?;
         p
     };
+    let mut p = p;
+    crate::prescription::split::apply_to_plan(&mut p, cfg)?;
     Ok((p, parts))
 }
 

@@ -87,7 +87,7 @@ pub(crate) fn plan(field: &Field, parts: &[Part], cfg: &PlanConfig) -> Result<(P
             // the obstacles where the straight line would enter one.
             if dist(*last, *first) > 0.0 {
                 let points = outside_transit::between_parts(field, cfg.width_m, cfg.clearance_m, *last, *first);
-                segments.push(Segment { kind: SegmentKind::Transit, vehicle: 0, sortie: 0, points });
+                segments.push(Segment { kind: SegmentKind::Transit, vehicle: 0, sortie: 0, points, rate_l_ha: None });
             }
         }
         pos = pp.segments.last().and_then(|s| s.points.last().copied()).or(pos);
@@ -116,7 +116,13 @@ pub(crate) fn plan(field: &Field, parts: &[Part], cfg: &PlanConfig) -> Result<(P
                     AgriError::Planning("no obstacle-free path inside the field leads back to --home: choose a home point the field's free space reaches".into())
                 })?;
                 let pts = pts.into_iter().map(|c| frame.from_sweep(c)).collect();
-                segments.push(Segment { kind: SegmentKind::Transit, vehicle: 0, sortie: 0, points: pts });
+                segments.push(Segment {
+                    kind: SegmentKind::Transit,
+                    vehicle: 0,
+                    sortie: 0,
+                    points: pts,
+                    rate_l_ha: None,
+                });
             }
         }
     }

@@ -78,3 +78,26 @@ pub fn fill(plan: &mut Plan, field: &Field, cfg: &PlanConfig) -> Result<()> {
     let _ = cfg;
     Ok(())
 }
+
+/// The summary's volumes with a prescription (nothing without one): the volume in all and the
+/// rows per zone ([`crate::prescription::zone_rows`]), over the sprayable area of `field` (the
+/// field as given, before the prescription's own no-spray zones).
+pub fn fill_volumes(plan: &mut Plan, field: &Field, cfg: &PlanConfig) -> Result<()> {
+    let Some(rx) = &cfg.prescription else { return Ok(()) };
+    let sprayable = crate::check::sprayable_area(field)?;
+    let vol = plan
+        .segments
+        .iter()
+        .map(|s| crate::prescription::zones::segment_volume_l(s, plan.width_m, cfg.rate_l_ha))
+        .sum::<f64>();
+    plan.summary.volume_l = Some(vol);
+    plan.summary.zones = Some(crate::prescription::zone_rows(
+        rx,
+        cfg.outside_zones,
+        cfg.rate_l_ha,
+        &sprayable,
+        &plan.segments,
+        plan.width_m,
+    ));
+    Ok(())
+}

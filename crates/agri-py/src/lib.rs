@@ -37,7 +37,8 @@ use pyo3::types::PyDict;
     turn_radius = 0.0, clearance = 1.0, angle = None, direction_cost = "time", div = 2, headland = 1, route_effort = "default", home = None,
     origin = None, max_vertices = 200_000, max_rows = 50_000, homes = None, separation = 10.0, tank_l = None,
     rate_l_ha = 20.0, endurance_min = None, reserve = 0.2, refill_s = 120.0, refill = None, crew_speed = 3.0, max_waypoints = 1_000_000,
-    autopilot = None, max_items = None, fence_max_vertices = None, path_tolerance = 0.05, time_budget_s = None))]
+    autopilot = None, max_items = None, fence_max_vertices = None, path_tolerance = 0.05, time_budget_s = None,
+    prescription = None, outside_zones = "rate", rate_min_piece_m = 3.0))]
 #[allow(clippy::too_many_arguments)]
 fn plan_geojson(
     py: Python<'_>,
@@ -74,6 +75,9 @@ fn plan_geojson(
     fence_max_vertices: Option<i64>,
     path_tolerance: f64,
     time_budget_s: Option<f64>,
+    prescription: Option<String>,
+    outside_zones: &str,
+    rate_min_piece_m: f64,
 ) -> PyResult<PyPlan> {
     let args = PlanArgs {
         algo: algo.to_string(),
@@ -103,6 +107,9 @@ fn plan_geojson(
         crew_speed,
         max_waypoints,
         time_budget_s,
+        prescription,
+        outside_zones: outside_zones.to_string(),
+        rate_min_piece_m,
     };
     precheck(&args).map_err(to_py)?;
     let origin = origin.map(|(x, y)| [x, y]);

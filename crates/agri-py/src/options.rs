@@ -71,6 +71,13 @@ pub struct PlanArgs {
     pub crew_speed: f64,
     /// `time_budget_s`, s: wall-clock time the plan may take (None: no budget).
     pub time_budget_s: Option<f64>,
+    /// `prescription`: GeoJSON text of the zones with `rate_l_ha` (`agriplan.plan` reads a path
+    /// or a dict into it).
+    pub prescription: Option<String>,
+    /// `outside_zones`: "rate" or "skip".
+    pub outside_zones: String,
+    /// `rate_min_piece_m`, m: shorter pieces of a spray line join the neighbour of higher rate.
+    pub rate_min_piece_m: f64,
 }
 
 /// The `refill` argument as Python gives it. A new kind of refill is a new variant here and an
@@ -102,6 +109,10 @@ pub fn precheck(a: &PlanArgs) -> Result<(), AgriError> {
     direction_cost(&a.direction_cost)?;
     route_effort(&a.route_effort)?;
     vehicles(a.vehicles)?;
+    let outside: agri_core::config::OutsideZones = a.outside_zones.parse()?;
+    if a.prescription.is_none() && outside != agri_core::config::OutsideZones::Rate {
+        return Err(AgriError::option("outside-zones", "is used only with --prescription"));
+    }
     if a.refill.is_some() && a.tank_l.is_none() && a.endurance_min.is_none() {
         // The core ignores a refill point without limits; as for `agri-cli plan`, it is a mistake.
         return Err(AgriError::option("refill", "is used only with sorties: give --tank-l or --endurance-min too"));
@@ -169,6 +180,12 @@ pub fn plan_config(a: &PlanArgs, frame: &LocalFrame) -> Result<PlanConfig, AgriE
     (cfg.tank_l, cfg.rate_l_ha, cfg.endurance_min, cfg.reserve, cfg.refill_s) =
         (a.tank_l, a.rate_l_ha, a.endurance_min, a.reserve, a.refill_s);
     refill(a.refill.clone(), a.crew_speed, frame, &mut cfg)?;
+    cfg.rate_min_piece_m = a.rate_min_piece_m;
+    if let Some(text) = &a.prescription {
+        let rx = agri_core::prescription::parse_prescription_geojson(text, frame)?;
+        cfg.prescription = Some(std::sync::Arc::new(rx));
+        cfg.outside_zones = a.outside_zones.parse()?;
+    }
     // The core's plan() checks the rest (the number of homes, the separation, the sortie
     // options' ranges).
     Ok(cfg)

@@ -15,7 +15,7 @@ use serde_json::Value;
 /// First bytes of a state.
 const MAGIC: &[u8; 8] = b"AGRIPLAN";
 /// Format version; bump it when the layout changes.
-const VERSION: u32 = 1;
+const VERSION: u32 = 2;
 /// Prefix of a float written as its bits inside the summary JSON.
 const FLOAT_TAG: &str = "f64:";
 
@@ -201,6 +201,11 @@ pub fn encode(plan: &Plan, s: &Settings) -> Result<Vec<u8>, AgriError> {
         w.u32(seg.vehicle);
         w.u32(seg.sortie);
         w.coords(&seg.points);
+        // Version 2: the prescription's rate of the line (a flag, then the rate).
+        w.u8(u8::from(seg.rate_l_ha.is_some()));
+        if let Some(r) = seg.rate_l_ha {
+            w.f64(r);
+        }
     }
     w.len(plan.waypoints.len());
     for p in &plan.waypoints {
@@ -244,11 +249,17 @@ pub fn decode(bytes: &[u8]) -> Result<(Plan, Settings), AgriError> {
     let mut plan = Plan { algorithm: r.str()?, width_m: r.f64()?, ..Default::default() };
     let n = r.len(8)?;
     plan.angles_deg = (0..n).map(|_| r.f64()).collect::<Result<_, _>>()?;
-    let n = r.len(17)?;
+    let n = r.len(18)?;
     for _ in 0..n {
         let kind = kind_of(r.u8()?)?;
         let (vehicle, sortie) = (r.u32()?, r.u32()?);
-        plan.segments.push(Segment { kind, vehicle, sortie, points: r.coords()? });
+        let points = r.coords()?;
+        let rate_l_ha = match r.u8()? {
+            0 => None,
+            1 => Some(r.f64()?),
+            _ => return Err(corrupt("segment rate")),
+        };
+        plan.segments.push(Segment { kind, vehicle, sortie, points, rate_l_ha });
     }
     let n = r.len(41)?;
     for _ in 0..n {
@@ -291,6 +302,7 @@ mod tests {
             vehicle: 0,
             sortie: 2,
             points: vec![Coord { x: 1.0 / 3.0, y: 2.0 }, Coord { x: -0.0, y: 1e300 }],
+            rate_l_ha: Some(12.5),
         });
         p.waypoints.push(Waypoint {
             pos: Coord { x: 1.0, y: 2.0 },

@@ -37,6 +37,7 @@
 
 pub mod mission_in;
 pub mod missions;
+pub mod rates;
 mod region;
 mod run;
 mod separation;
@@ -50,6 +51,17 @@ pub use separation::{
 
 use crate::path::SegmentKind;
 use geo::LineString;
+
+/// The sprayable area of `field` as the checker measures it: the field parts minus the
+/// obstacles (a circle as a 64-gon) minus the no-spray zones, local metres.
+///
+/// # Errors
+///
+/// [`crate::AgriError::InvalidField`] for a ring the checker cannot read (as [`check`]).
+pub fn sprayable_area(field: &crate::Field) -> crate::Result<geo::MultiPolygon<f64>> {
+    let d = CheckOptions::DEFAULT;
+    Ok(region::Region::build(field, 0.0, d.tol_obstacle_m, d.tol_boundary_m)?.allowed)
+}
 
 /// One line of a plan to check, local metres.
 #[derive(Debug, Clone, PartialEq)]

@@ -32,6 +32,9 @@ pub const DEFAULT_DIV: u32 = 2;
 pub const DEFAULT_VEHICLES: u32 = 1;
 /// Default application rate, litres per hectare.
 pub const DEFAULT_RATE_L_HA: f64 = 20.0;
+/// Default shortest piece of a spray line at its own rate, m: 0.6 s at the default 5 m/s, about
+/// what a sprayer's valve or pump controller takes to settle on a new rate.
+pub const DEFAULT_RATE_MIN_PIECE_M: f64 = 3.0;
 /// Default share of the endurance kept in the battery at landing.
 pub const DEFAULT_RESERVE: f64 = 0.2;
 /// Default time on the ground between two sorties, s.
@@ -266,6 +269,40 @@ pub const RATE_L_HA: OptionSpec = OptionSpec {
     choices: &[],
     help: "Application rate, litres per hectare (with the tank capacity).",
 };
+/// The prescription map.
+pub const PRESCRIPTION: OptionSpec = OptionSpec {
+    name: "prescription",
+    cli: true,
+    python: Some("prescription"),
+    default: OptionValue::Unset,
+    range: "GeoJSON polygons with rate_l_ha, in the field's coordinates",
+    choices: &[],
+    help: "Prescription map: a GeoJSON file of zones (Polygon or MultiPolygon) each with properties.rate_l_ha, \
+           litres per hectare (0: not sprayed); spray lines are split at the zone boundaries, each piece at its \
+           zone's rate.",
+};
+/// What the area outside every zone gets.
+pub const OUTSIDE_ZONES: OptionSpec = OptionSpec {
+    name: "outside-zones",
+    cli: true,
+    python: Some("outside_zones"),
+    default: OptionValue::Word("rate"),
+    range: "rate or skip; only with a prescription",
+    choices: crate::prescription::OUTSIDE_ZONES_NAMES,
+    help: "With --prescription: the area outside every zone is sprayed at --rate-l-ha (rate) or not at all \
+           (skip).",
+};
+/// The shortest piece of a spray line at its own rate.
+pub const RATE_MIN_PIECE_M: OptionSpec = OptionSpec {
+    name: "rate-min-piece-m",
+    cli: true,
+    python: Some("rate_min_piece_m"),
+    default: OptionValue::Float(DEFAULT_RATE_MIN_PIECE_M),
+    range: "0 to 1000 m",
+    choices: &[],
+    help: "With --prescription: pieces of a spray line between zone boundaries shorter than this, m, are merged \
+           with the neighbour of the higher rate (never under-dosed).",
+};
 /// The battery endurance.
 pub const ENDURANCE_MIN: OptionSpec = OptionSpec {
     name: "endurance-min",
@@ -383,6 +420,9 @@ pub const PLAN_OPTIONS: &[OptionSpec] = &[
     SEPARATION,
     TANK_L,
     RATE_L_HA,
+    PRESCRIPTION,
+    OUTSIDE_ZONES,
+    RATE_MIN_PIECE_M,
     ENDURANCE_MIN,
     RESERVE,
     REFILL_S,
@@ -421,6 +461,9 @@ pub fn config_values(cfg: &PlanConfig) -> Vec<(&'static str, OptionValue)> {
         separation_m,
         tank_l,
         rate_l_ha,
+        prescription,
+        outside_zones,
+        rate_min_piece_m,
         endurance_min,
         reserve,
         refill_s,
@@ -458,6 +501,9 @@ pub fn config_values(cfg: &PlanConfig) -> Vec<(&'static str, OptionValue)> {
         (SEPARATION.name, OptionValue::Float(*separation_m)),
         (TANK_L.name, float(tank_l)),
         (RATE_L_HA.name, OptionValue::Float(*rate_l_ha)),
+        (PRESCRIPTION.name, if prescription.is_some() { OptionValue::Other } else { OptionValue::Unset }),
+        (OUTSIDE_ZONES.name, OptionValue::Word(outside_zones.as_str())),
+        (RATE_MIN_PIECE_M.name, OptionValue::Float(*rate_min_piece_m)),
         (ENDURANCE_MIN.name, float(endurance_min)),
         (RESERVE.name, OptionValue::Float(*reserve)),
         (REFILL_S.name, OptionValue::Float(*refill_s)),

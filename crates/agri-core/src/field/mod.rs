@@ -2,7 +2,7 @@
 
 pub mod frame;
 pub mod geojson_in;
-mod json_scan;
+pub(crate) mod json_scan;
 pub mod model;
 mod sweep;
 pub mod validate;

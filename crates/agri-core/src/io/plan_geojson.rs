@@ -4,7 +4,8 @@
 //! `vehicle`, `seq`, and `width_m` on spray lines), then the `waypoint` Points (with `spray`,
 //! `speed_mps`, `t_s`), then the decomposition `cell` Polygons (with `cell`). The collection's
 //! `properties` hold the algorithm, width, driving angle(s), origin and the summary. A plan cut
-//! into sorties also writes `sortie` on every line and waypoint.
+//! into sorties also writes `sortie` on every line and waypoint; a plan that follows a prescription
+//! writes `rate_l_ha` (litres per hectare) on every spray line.
 
 use crate::field::LocalFrame;
 use crate::path::Plan;
@@ -43,6 +44,9 @@ pub fn plan_to_geojson(plan: &Plan, frame: &LocalFrame) -> Value {
         }
         if s.kind == crate::path::SegmentKind::Spray {
             props.insert("width_m".into(), json!(plan.width_m));
+        }
+        if let Some(r) = s.rate_l_ha {
+            props.insert("rate_l_ha".into(), json!(r));
         }
         *seq += 1;
         let coords: Vec<Value> = s.points.iter().map(|&c| coord_json(frame, c)).collect();

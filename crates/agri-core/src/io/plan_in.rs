@@ -44,6 +44,9 @@ pub struct PlanDoc {
     pub waypoints: Vec<PlanWaypoint>,
     /// `kind: "cell"` polygons with their `cell` index (file order when absent).
     pub cells: Vec<(u32, Polygon<f64>)>,
+    /// The `rate_l_ha` of each line of `lines` (same index), litres per hectare: a
+    /// prescription's rate ([`crate::Segment::rate_l_ha`]); `None` where the line has none.
+    pub line_rates: Vec<Option<f64>>,
     /// `width_m` of the collection's properties, if any.
     pub width_m: Option<f64>,
     /// The collection's top-level `properties` (algorithm, summary, ...), as they are.
@@ -162,6 +165,8 @@ fn feature(plan: &mut PlanDoc, f: &Value, frame: &LocalFrame) -> std::result::Re
                     ))
                 }
             };
+            let rate = opt_number(props, "rate_l_ha")?;
+            plan.line_rates.extend(std::iter::repeat_n(rate, parts.len()));
             plan.lines.extend(parts.into_iter().map(|line| PathLine { kind, vehicle, line, width_m }));
         }
         Kind::Waypoint => {

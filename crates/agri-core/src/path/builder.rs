@@ -89,6 +89,7 @@ impl<'a> PathBuilder<'a> {
                 vehicle: self.vehicle,
                 sortie: 0,
                 points: vec![p],
+                rate_l_ha: None,
             });
         }
     }
@@ -111,7 +112,7 @@ impl<'a> PathBuilder<'a> {
                 return;
             }
         }
-        self.segments.push(Segment { kind, vehicle: self.vehicle, sortie: 0, points: pts });
+        self.segments.push(Segment { kind, vehicle: self.vehicle, sortie: 0, points: pts, rate_l_ha: None });
     }
 
     /// The finished segments (start markers dropped).

@@ -45,6 +45,10 @@ pub struct Segment {
     pub sortie: u32,
     /// Its vertices, at least two.
     pub points: Vec<Coord<f64>>,
+    /// The rate a spray line applies, litres per hectare, when the plan follows a prescription
+    /// ([`crate::PlanConfig::prescription`]); `None` on every other line and in a plan without
+    /// one, where every spray line applies [`crate::PlanConfig::rate_l_ha`].
+    pub rate_l_ha: Option<f64>,
 }
 
 /// A mission waypoint: the aircraft flies from here to the next waypoint of the same vehicle.
@@ -123,6 +127,13 @@ pub struct Summary {
     /// One row per sortie, when the mission is cut into sorties.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub sorties: Option<Vec<SortieSummary>>,
+    /// Volume the plan sprays, litres: Σ spray length × width × rate (with a prescription).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub volume_l: Option<f64>,
+    /// The prescription's zones and the area outside them: area, rate and volume planned (with a
+    /// prescription; [`crate::prescription::zone_rows`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub zones: Option<Vec<crate::prescription::ZoneSummary>>,
     /// What the field's reader accepted but the user should know, one line each (a hole that
     /// crosses its exterior ring: its part inside the field is excluded). The planner leaves it
     /// empty; the CLI and the Python binding fill it from [`crate::field::FieldInput::warnings`].

@@ -185,7 +185,7 @@ mod tests {
         use crate::path::{Segment, SegmentKind};
         let speeds = Speeds { spray: 5.0, transit: 8.0, accel: 2.0 };
         let pts = vec![Coord { x: 0.0, y: 0.0 }, Coord { x: 100.0, y: 0.0 }, Coord { x: 100.0, y: 50.0 }];
-        let seg = Segment { kind: SegmentKind::Spray, points: pts, vehicle: 0, sortie: 0 };
+        let seg = Segment { kind: SegmentKind::Spray, points: pts, vehicle: 0, sortie: 0, rate_l_ha: None };
         let w = waypoints(&[seg], &speeds, 10.0);
         let expect = 10.0 + 150.0 / 5.0 + 5.0 / 4.0 + corner_s(heading(0.0), 5.0, heading(90.0), 5.0, 2.0) + 5.0 / 4.0;
         assert_eq!(w.len(), 3);
@@ -196,7 +196,7 @@ mod tests {
     fn the_clock_keeps_the_time_models_time() {
         let speeds = Speeds { spray: 5.0, transit: 8.0, accel: 2.0 };
         let c = |x: f64, y: f64| Coord { x, y };
-        let seg = |kind, pts: Vec<Coord<f64>>| Segment { kind, vehicle: 0, sortie: 0, points: pts };
+        let seg = |kind, pts: Vec<Coord<f64>>| Segment { kind, vehicle: 0, sortie: 0, points: pts, rate_l_ha: None };
         let segs = vec![
             seg(SegmentKind::Transit, vec![c(-30.0, -10.0), c(0.0, 0.0)]),
             seg(SegmentKind::Spray, vec![c(0.0, 0.0), c(100.0, 0.0), c(100.0, 0.5)]),

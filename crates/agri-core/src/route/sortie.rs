@@ -104,6 +104,9 @@ pub struct Limits {
     pub tank_l: f64,
     /// Volume sprayed per metre of spray line, litres: width × rate.
     pub l_per_m: f64,
+    /// The rate `l_per_m` is at, litres per hectare: a spray line at another rate
+    /// ([`Segment::rate_l_ha`], from a prescription) sprays l_per_m × its rate / this per metre.
+    pub rate_l_ha: f64,
     /// Most flight time per sortie, s: endurance × (1 − reserve) (infinite: no battery limit).
     pub flight_s: f64,
     /// Time on the ground between two sorties, s.
@@ -117,6 +120,7 @@ impl Limits {
         Limits {
             tank_l: f64::INFINITY,
             l_per_m: cfg.width_m * cfg.rate_l_ha / 1e4,
+            rate_l_ha: cfg.rate_l_ha,
             flight_s: f64::INFINITY,
             refill_s: cfg.refill_s,
         }
@@ -130,6 +134,7 @@ impl Limits {
         Some(Limits {
             tank_l: cfg.tank_l.unwrap_or(f64::INFINITY),
             l_per_m: cfg.width_m * cfg.rate_l_ha / 1e4,
+            rate_l_ha: cfg.rate_l_ha,
             flight_s: cfg.endurance_min.map_or(f64::INFINITY, |m| m * 60.0 * (1.0 - cfg.reserve)),
             refill_s: cfg.refill_s,
         })
@@ -473,7 +478,7 @@ pub fn cut_at(
             (None, other) => other,
         };
         let t_start = t0.get(&vehicle).copied().unwrap_or(0.0);
-        let Some(work) = Work::new(&segs, speeds, site, plan.width_m) else {
+        let Some(work) = Work::new(&segs, speeds, site, plan.width_m, limits.rate_l_ha) else {
             // Nothing sprayed: one sortie, flown as planned.
             let w = waypoints(&segs, speeds, t_start);
             rows.push(row(vehicle, 0, &segs, &w, limits));
@@ -493,8 +498,10 @@ pub fn cut_at(
         let mut best = cut_work(&work, space, limits, strategy, vehicle, speeds, t_start)?;
         // Rows longer than a tank's spray, refilled on the edge: the folded and the banded work
         // orders too, each kept when it has fewer sorties or as many and a shorter mission.
+        // The rewritten orders count the spray at one rate: not with a prescription's rates.
+        let one_rate = segs.iter().all(|s| s.rate_l_ha.is_none());
         let others: Vec<Vec<Segment>> = match (refill, strategy) {
-            (Refill::Edge { .. }, Strategy::Optimised) => [
+            (Refill::Edge { .. }, Strategy::Optimised) if one_rate => [
                 fold::fold_rows(&segs, space, limits, speeds, plan.width_m),
                 bands::band_rows(&segs, space, limits, speeds, plan.width_m),
             ]
@@ -503,7 +510,7 @@ pub fn cut_at(
             .collect(),
             _ => Vec::new(),
         };
-        for f in others.iter().filter_map(|f| Work::new(f, speeds, site, plan.width_m)) {
+        for f in others.iter().filter_map(|f| Work::new(f, speeds, site, plan.width_m, limits.rate_l_ha)) {
             if let Ok(other) = cut_work(&f, space, limits, strategy, vehicle, speeds, t_start) {
                 if better(&other, &best) {
                     best = other;
@@ -611,13 +618,24 @@ fn row(vehicle: u32, sortie: u32, segs: &[Segment], wps: &[Waypoint], limits: &L
         segs.iter().filter(|s| k.is_none_or(|k| s.kind == k)).map(|s| crate::geom::polyline_length(&s.points)).sum()
     };
     let (t0, t1) = (wps.first().map_or(0.0, |w| w.t_s), wps.last().map_or(0.0, |w| w.t_s));
-    SortieSummary {
-        vehicle,
-        sortie,
-        volume_l: len(Some(SegmentKind::Spray)) * limits.l_per_m,
-        flight_time_s: t1 - t0,
-        distance_m: len(None),
+    SortieSummary { vehicle, sortie, volume_l: volume_l(segs, limits), flight_time_s: t1 - t0, distance_m: len(None) }
+}
+
+/// The volume the spray lines of `segs` spray, litres: each line's length × `limits.l_per_m`,
+/// scaled by its own rate over `limits.rate_l_ha` when it carries one.
+pub fn volume_l(segs: &[Segment], limits: &Limits) -> f64 {
+    let sprays = || segs.iter().filter(|s| s.kind == SegmentKind::Spray);
+    if sprays().all(|s| s.rate_l_ha.is_none()) {
+        // One rate: the length in all × l_per_m, as the cut sums it.
+        return sprays().map(|s| crate::geom::polyline_length(&s.points)).sum::<f64>() * limits.l_per_m;
     }
+    segs.iter()
+        .filter(|s| s.kind == SegmentKind::Spray)
+        .map(|s| {
+            let dose = s.rate_l_ha.map_or(1.0, |r| r / limits.rate_l_ha);
+            crate::geom::polyline_length(&s.points) * limits.l_per_m * dose
+        })
+        .sum()
 }
 
 /// True when every sortie of `rows` fits `limits` (the volume to a relative 1e-9, round-off of

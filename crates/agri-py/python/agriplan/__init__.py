@@ -49,7 +49,31 @@ _NUMBERS = (
     "width", "vehicles", "speed", "transit_speed", "accel", "turn_radius", "clearance", "angle", "div",
     "headland", "max_vertices", "max_rows", "separation", "tank_l", "rate_l_ha", "endurance_min", "reserve",
     "refill_s", "crew_speed", "max_waypoints", "max_items", "fence_max_vertices", "path_tolerance", "time_budget_s",
+    "rate_min_piece_m",
 )
+
+
+def _prescription_text(rx: typing.Any) -> Optional[str]:
+    """The prescription as GeoJSON text: text as it is, a dict or a ``__geo_interface__`` as JSON,
+    a path (`os.PathLike`, or a string that is not JSON) read from its file."""
+    import json
+    import os
+
+    if rx is None:
+        return None
+    if isinstance(rx, os.PathLike):
+        with open(rx, encoding="utf-8") as f:
+            return f.read()
+    if isinstance(rx, str):
+        if rx.lstrip().startswith(("{", "[")):
+            return rx
+        with open(rx, encoding="utf-8") as f:
+            return f.read()
+    if isinstance(rx, dict):
+        return json.dumps(rx)
+    if hasattr(rx, "__geo_interface__"):
+        return json.dumps(rx.__geo_interface__)
+    raise TypeError(f"prescription= must be GeoJSON text or a dict, a path, or a GeoDataFrame, not {type(rx).__name__}")
 
 
 def plan(
@@ -90,6 +114,9 @@ def plan(
     fence_max_vertices: Optional[int] = None,
     path_tolerance: float = 0.05,
     time_budget_s: Optional[float] = None,
+    prescription: typing.Any = None,
+    outside_zones: Literal["rate", "skip"] = "rate",
+    rate_min_piece_m: float = 3.0,
 ) -> Plan:
     """Plans a spray mission over `field` and returns the `Plan`.
 
@@ -131,6 +158,17 @@ def plan(
     `path_tolerance` m (default 0.05) of the flown line, as ``agri-cli plan --mission`` does; a
     budget that cannot be met raises `PlanningError`. `fence_max_vertices` is the fence budget
     (per polygon and in all).
+
+    Variable rate: `prescription` is a prescription map, GeoJSON text or dict, a path to a
+    GeoJSON file, or any object with ``__geo_interface__`` (a GeoDataFrame): polygons in the
+    field's coordinates, each with the property ``rate_l_ha`` (litres per hectare; 0: not
+    sprayed). Spray lines are split at the zone boundaries, each piece at its zone's rate (in the
+    plan GeoJSON as ``rate_l_ha``); the area outside every zone gets `rate_l_ha`, or nothing
+    with ``outside_zones="skip"``; pieces shorter than `rate_min_piece_m` (default 3 m) join the
+    neighbour of the higher rate. Sorties are cut by the real volumes, and the summary gives the
+    volume in all (``volume_l``) and per zone (``zones``). A bad prescription (overlapping zones
+    with different rates, a negative, NaN or missing rate) is an `InvalidOptionError` naming the
+    zone.
 
     `time_budget_s`: the wall-clock time planning may take, s (default: no budget); past it
     planning stops with a `PlanningError` "time budget of … s exceeded at stage …".
@@ -180,6 +218,9 @@ def plan(
             path_tolerance=path_tolerance,
             time_budget_s=time_budget_s,
             route_effort=route_effort,
+            prescription=_prescription_text(prescription),
+            outside_zones=outside_zones,
+            rate_min_piece_m=rate_min_piece_m,
         )
     except InvalidFieldError as e:
         rows = len(typing.cast(typing.Sized, field)) if hasattr(field, "geometry") and hasattr(field, "__len__") else 0

@@ -191,6 +191,9 @@ def plan_geojson(
     fence_max_vertices: Optional[int] = None,
     path_tolerance: float = 0.05,
     time_budget_s: Optional[float] = None,
+    prescription: Optional[str] = None,
+    outside_zones: Literal["rate", "skip"] = "rate",
+    rate_min_piece_m: float = 3.0,
 ) -> Plan: ...
 def _plan_from_state(state: bytes) -> Plan: ...
 def _field_file_text(path: Union[str, "os.PathLike[str]"], partfield: Optional[str] = None) -> Optional[str]: ...

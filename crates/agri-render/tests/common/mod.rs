@@ -97,6 +97,7 @@ pub fn plan(vehicles: u32) -> PlanDoc {
         cells: vec![(0, rect(0.0, 0.0, 60.0, 52.0)), (1, rect(80.0, 0.0, 100.0, 60.0))],
         width_m: Some(5.0),
         properties: props.as_object().cloned().unwrap_or_default(),
+        line_rates: Vec::new(),
     }
 }
 

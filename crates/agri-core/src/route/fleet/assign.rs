@@ -307,7 +307,7 @@ pub(super) fn runs(
     let mut out: Vec<Run> = Vec::new();
     let mut pending: Vec<Segment> = Vec::new();
     let push_spray = |out: &mut Vec<Run>, pending: &mut Vec<Segment>, pts: Vec<Coord<f64>>, band: usize| {
-        let seg = Segment { kind: SegmentKind::Spray, vehicle: 0, sortie: 0, points: pts };
+        let seg = Segment { kind: SegmentKind::Spray, vehicle: 0, sortie: 0, points: pts, rate_l_ha: None };
         match out.last_mut() {
             Some(run) if run.band == band => {
                 run.segments.append(pending);
@@ -359,7 +359,7 @@ mod tests {
         // A 100 × 40 field: the loop 2.5 m inside, rows 5 m apart between x = 5 and 95 (their
         // strips reach the loop's inner edge), cut at y = 20.
         let frame = SweepFrame::from_bearing(90.0);
-        let seg = |kind, pts: Vec<Coord<f64>>| Segment { kind, vehicle: 0, sortie: 0, points: pts };
+        let seg = |kind, pts: Vec<Coord<f64>>| Segment { kind, vehicle: 0, sortie: 0, points: pts, rate_l_ha: None };
         let mut segs = vec![seg(
             SegmentKind::Spray,
             vec![c(50.0, 2.5), c(97.5, 2.5), c(97.5, 37.5), c(2.5, 37.5), c(2.5, 2.5), c(50.0, 2.5)],
@@ -385,7 +385,7 @@ mod tests {
     #[test]
     fn rows_go_to_their_band_and_runs_keep_their_turns() {
         let frame = SweepFrame::from_bearing(90.0);
-        let seg = |kind, pts: Vec<Coord<f64>>| Segment { kind, vehicle: 0, sortie: 0, points: pts };
+        let seg = |kind, pts: Vec<Coord<f64>>| Segment { kind, vehicle: 0, sortie: 0, points: pts, rate_l_ha: None };
         let mut segs = Vec::new();
         for r in 0..4 {
             let y = 2.5 + 5.0 * r as f64;

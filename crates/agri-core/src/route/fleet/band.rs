@@ -179,7 +179,7 @@ mod tests {
         let speeds = Speeds { spray: 5.0, transit: 8.0, accel: 2.0 };
         let frame = SweepFrame::from_bearing(90.0); // driving east: sweep = local
         let c = |x: f64, y: f64| Coord { x, y };
-        let seg = |kind, pts: Vec<Coord<f64>>| Segment { kind, vehicle: 0, sortie: 0, points: pts };
+        let seg = |kind, pts: Vec<Coord<f64>>| Segment { kind, vehicle: 0, sortie: 0, points: pts, rate_l_ha: None };
         // Two rows 10 m apart joined by a turn along y, a transit home that does not count.
         let segs = vec![
             seg(SegmentKind::Spray, vec![c(0.0, 0.0), c(100.0, 0.0)]),
@@ -210,6 +210,7 @@ mod tests {
                 vehicle: 0,
                 sortie: 0,
                 points: vec![c(0.0, r as f64 * 5.0), c(100.0, r as f64 * 5.0)],
+                rate_l_ha: None,
             })
             .collect();
         let p = Profile::build(&segs, frame, speeds, 0.0, 95.0, 1.25);

@@ -44,7 +44,8 @@ pub fn with_refills(
     }
     let mut d = f64::INFINITY;
     for s in plan.segments.iter().filter(|s| s.kind == SegmentKind::Spray) {
-        spray_m += crate::geom::polyline_length(&s.points);
+        // Metres at the base rate: a prescription's line counts its own rate.
+        spray_m += crate::geom::polyline_length(&s.points) * s.rate_l_ha.map_or(1.0, |r| r / limits.rate_l_ha);
         let site = sites.get(&s.vehicle).copied().flatten();
         let Some(site) = site else {
             d = 0.0;
@@ -80,7 +81,7 @@ mod tests {
     use super::*;
 
     fn lim(tank_l: f64, flight_s: f64, refill_s: f64) -> Limits {
-        Limits { tank_l, l_per_m: 0.01, flight_s, refill_s }
+        Limits { tank_l, l_per_m: 0.01, rate_l_ha: 20.0, flight_s, refill_s }
     }
 
     #[test]

@@ -165,7 +165,7 @@ fn transit(out: &mut Vec<Segment>, spaces: &[PartSpace], a: Coord<f64>, b: Coord
     let mut pts = free_path(spaces, a, b);
     pts.dedup_by(|p, q| dist(*p, *q) <= SAME_POINT_M);
     if pts.len() >= 2 {
-        out.push(Segment { kind: SegmentKind::Transit, vehicle: 0, sortie: 0, points: pts });
+        out.push(Segment { kind: SegmentKind::Transit, vehicle: 0, sortie: 0, points: pts, rate_l_ha: None });
     }
 }
 
@@ -178,7 +178,16 @@ mod tests {
     }
 
     fn run(a: Coord<f64>, b: Coord<f64>) -> Run {
-        Run { segments: vec![Segment { kind: SegmentKind::Spray, vehicle: 0, sortie: 0, points: vec![a, b] }], band: 0 }
+        Run {
+            segments: vec![Segment {
+                kind: SegmentKind::Spray,
+                vehicle: 0,
+                sortie: 0,
+                points: vec![a, b],
+                rate_l_ha: None,
+            }],
+            band: 0,
+        }
     }
 
     #[test]

@@ -137,12 +137,13 @@ impl Run {
         };
         let a_in: Vec<Coord<f64>> = (0..n).map(|r| at(r, a_stub[r])).collect();
         let b_in: Vec<Coord<f64>> = (0..n).map(|r| at(r, a_stub[r] + middle)).collect();
-        let spray = |a, b| Segment { kind: SegmentKind::Spray, vehicle: 0, sortie: 0, points: vec![a, b] };
+        let spray =
+            |a, b| Segment { kind: SegmentKind::Spray, vehicle: 0, sortie: 0, points: vec![a, b], rate_l_ha: None };
         // A turn from row r's piece ending at `a` to row k's piece starting at `b`, each flown in
         // its row's direction.
         let turn = |a: Coord<f64>, r: usize, b: Coord<f64>, k: usize| -> Option<Segment> {
             let points = space.turn(a, dir[r], b, dir[k])?;
-            Some(Segment { kind: SegmentKind::Turn, vehicle: 0, sortie: 0, points })
+            Some(Segment { kind: SegmentKind::Turn, vehicle: 0, sortie: 0, points, rate_l_ha: None })
         };
         // The run's own turns: the one after row r joins its end to row r + 1's start.
         let own_turn = |r: usize| segs.get(self.start + 2 * r + 1).cloned();

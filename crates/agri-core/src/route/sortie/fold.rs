@@ -114,12 +114,13 @@ impl Fold {
             return None;
         }
         let p1 = Coord { x: b1.x + u1.x * t, y: b1.y + u1.y * t };
-        let spray = |a, b| Segment { kind: SegmentKind::Spray, vehicle: 0, sortie: 0, points: vec![a, b] };
+        let spray =
+            |a, b| Segment { kind: SegmentKind::Spray, vehicle: 0, sortie: 0, points: vec![a, b], rate_l_ha: None };
         // Every new turn is a U-turn between rows j (along u) and j+1 (against it).
         let back = Coord { x: -u.x, y: -u.y };
         let turn = |a: Coord<f64>, b: Coord<f64>, u_in: Coord<f64>, u_out: Coord<f64>| -> Option<Segment> {
             let points = space.turn(a, u_in, b, u_out)?;
-            Some(Segment { kind: SegmentKind::Turn, vehicle: 0, sortie: 0, points })
+            Some(Segment { kind: SegmentKind::Turn, vehicle: 0, sortie: 0, points, rate_l_ha: None })
         };
         let x_bar2 = *self.r2.points.last()?;
         Some(vec![

@@ -150,13 +150,14 @@ impl Work {
         for i in p.leg..self.legs.len() {
             let l = &self.legs[i];
             let o0 = if i == p.leg { p.off } else { 0.0 };
-            let spray_end = self.sprayed[i] + if l.kind == SegmentKind::Spray { l.len } else { 0.0 };
+            let spray_end = self.sprayed[i] + if l.kind == SegmentKind::Spray { l.len * l.dose } else { 0.0 };
             if spray_end <= budget && bound(i, l.len) <= e {
                 continue;
             }
             let mut hi = l.len;
             if spray_end > budget {
-                hi = crate::geom::clamp_soft(budget - self.sprayed[i], o0, l.len);
+                // The leg's spray counts its dose (a spray leg over budget has a positive dose).
+                hi = crate::geom::clamp_soft((budget - self.sprayed[i]) / l.dose, o0, l.len);
             }
             if bound(i, hi) > e {
                 if bound(i, o0) > e {

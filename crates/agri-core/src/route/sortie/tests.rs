@@ -302,7 +302,7 @@ fn a_cut_in_a_loop_whose_seam_overlaps_is_made_only_when_it_saves_a_sortie() {
     let space = space_of(&f, &c);
     let speeds = Speeds { spray: c.speed_mps, transit: c.transit_speed_mps, accel: c.accel_mps2 };
     let p = |x: f64, y: f64| Coord { x, y };
-    let seg = |kind, points| Segment { kind, vehicle: 0, sortie: 0, points };
+    let seg = |kind, points| Segment { kind, vehicle: 0, sortie: 0, points, rate_l_ha: None };
     let segs = vec![
         seg(SegmentKind::Spray, vec![p(100.0, 100.0), p(300.0, 100.0)]),
         seg(SegmentKind::Transit, vec![p(300.0, 100.0), p(100.0, 200.0)]),
@@ -314,7 +314,7 @@ fn a_cut_in_a_loop_whose_seam_overlaps_is_made_only_when_it_saves_a_sortie() {
         seg(SegmentKind::Spray, vec![p(100.0, 400.0), p(200.0, 400.0)]),
     ];
     let refill = Refill::Point(p(0.0, 0.0));
-    let work = Work::new(&segs, &speeds, refill, c.width_m).unwrap();
+    let work = Work::new(&segs, &speeds, refill, c.width_m, c.rate_l_ha).unwrap();
     assert!(work.closed_bent.iter().any(|&b| b), "the loop's seam overlaps");
     assert_eq!(work.sorties_at_least(&lim), 2);
     // Clean cuts only: the first sortie stops before the loop, the second inside it (nothing
@@ -368,7 +368,7 @@ impl EdgeCase {
 
     /// The optimised cut of the work order `segs`.
     fn cut(&self, segs: &[Segment]) -> Result<Built> {
-        let w = Work::new(segs, &self.speeds, self.c.refill, self.c.width_m).unwrap();
+        let w = Work::new(segs, &self.speeds, self.c.refill, self.c.width_m, self.c.rate_l_ha).unwrap();
         cut_work(&w, &self.space, &self.lim, Strategy::Optimised, 0, &self.speeds, 0.0)
     }
 

@@ -21,6 +21,11 @@ pub(super) struct Leg {
     pub(super) kind: SegmentKind,
     /// Index of its segment in the aircraft's path.
     pub(super) seg: usize,
+    /// Its segment's rate ([`Segment::rate_l_ha`]).
+    pub(super) rate: Option<f64>,
+    /// Volume per metre of spray over the plan's rate: the segment's rate / the base rate (1
+    /// without one).
+    pub(super) dose: f64,
 }
 
 /// A point of the work: `off` metres into leg `leg`.
@@ -90,7 +95,8 @@ pub(super) struct Work {
     pub(super) fly: Vec<f64>,
     /// Stop time at the vertices up to the start of leg i (vertex k joins legs k − 1 and k).
     pub(super) stops: Vec<f64>,
-    /// Spray length before leg i, n + 1 entries.
+    /// Spray length before leg i, each leg's length × its dose ([`Leg::dose`]: the metres of
+    /// spray at the base rate that hold its volume), n + 1 entries.
     pub(super) sprayed: Vec<f64>,
     /// Path length before leg i, n + 1 entries.
     pub(super) along: Vec<f64>,
@@ -114,15 +120,18 @@ pub(super) struct Work {
 
 impl Work {
     /// The work of the path `segs` (from its first spray leg to its last); `None` without any.
-    pub(super) fn new(segs: &[Segment], speeds: &Speeds, refill: Refill, width: f64) -> Option<Work> {
+    /// `base_l_ha` is the rate [`Limits::l_per_m`] counts with: a spray line at another rate
+    /// ([`Segment::rate_l_ha`]) counts its length × its rate / `base_l_ha` in [`Work::sprayed`].
+    pub(super) fn new(segs: &[Segment], speeds: &Speeds, refill: Refill, width: f64, base_l_ha: f64) -> Option<Work> {
         let mut legs = Vec::new();
         for (si, s) in segs.iter().enumerate() {
             let v = speeds.of(s.kind).max(1e-3);
+            let dose = s.rate_l_ha.map_or(1.0, |r| r / base_l_ha);
             for w in s.points.windows(2) {
                 let len = dist(w[0], w[1]);
                 if len > 0.0 {
                     let u = Coord { x: (w[1].x - w[0].x) / len, y: (w[1].y - w[0].y) / len };
-                    legs.push(Leg { a: w[0], b: w[1], len, v, u, kind: s.kind, seg: si });
+                    legs.push(Leg { a: w[0], b: w[1], len, v, u, kind: s.kind, seg: si, rate: s.rate_l_ha, dose });
                 }
             }
         }
@@ -135,7 +144,7 @@ impl Work {
             (vec![0.0; n + 1], vec![0.0; n], vec![0.0; n + 1], vec![0.0; n + 1]);
         for (i, l) in legs.iter().enumerate() {
             fly[i + 1] = fly[i] + l.len / l.v;
-            sprayed[i + 1] = sprayed[i] + if l.kind == SegmentKind::Spray { l.len } else { 0.0 };
+            sprayed[i + 1] = sprayed[i] + if l.kind == SegmentKind::Spray { l.len * l.dose } else { 0.0 };
             along[i + 1] = along[i] + l.len;
             if i > 0 {
                 let p = &legs[i - 1];
@@ -251,7 +260,7 @@ impl Work {
 
     pub(super) fn spray_at(&self, p: Pos) -> f64 {
         let l = &self.legs[p.leg];
-        self.sprayed[p.leg] + if l.kind == SegmentKind::Spray { p.off } else { 0.0 }
+        self.sprayed[p.leg] + if l.kind == SegmentKind::Spray { p.off * l.dose } else { 0.0 }
     }
 
     /// Take-off, flight out along `out` and the stop onto the work at `p`, s.
@@ -403,7 +412,7 @@ impl Work {
             match out.last_mut() {
                 Some(s) if cur_seg == l.seg => s.points.push(b),
                 _ => {
-                    out.push(Segment { kind: l.kind, vehicle, sortie, points: vec![a, b] });
+                    out.push(Segment { kind: l.kind, vehicle, sortie, points: vec![a, b], rate_l_ha: l.rate });
                     cur_seg = l.seg;
                 }
             }
@@ -428,7 +437,13 @@ impl Work {
         for (k, c) in cuts.iter().enumerate() {
             let sortie = u32::try_from(k).unwrap_or(u32::MAX);
             let mut s = Vec::new();
-            let transit = |points: Vec<Coord<f64>>| Segment { kind: SegmentKind::Transit, vehicle, sortie, points };
+            let transit = |points: Vec<Coord<f64>>| Segment {
+                kind: SegmentKind::Transit,
+                vehicle,
+                sortie,
+                points,
+                rate_l_ha: None,
+            };
             if !c.out.empty {
                 s.push(transit(c.out.pts.to_vec()));
             }

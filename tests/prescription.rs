@@ -1,0 +1,224 @@
+//! Variable-rate plans from prescription maps (issue 23): property tests over random fields with
+//! random zone maps, and the public fields with a generated prescription.
+//!
+//! Invariants: every spray line carries a positive rate; the applied rate rebuilt on a 1 m grid
+//! ([`check_rates`]) is within ±10 % of the prescription on nearly all the area sprayed once;
+//! rate-0 zones stay unsprayed; the volumes add up (lines, zones, sorties, the checker's), and
+//! every sortie fits the tank.
+
+use agri_core::check::rates::{check_rates, RateLine, RateReport};
+use agri_core::field::{Field, LocalFrame};
+use agri_core::prescription::{parse_prescription_geojson, OutsideZones, Prescription};
+use agri_core::{plan, Plan, PlanConfig, SegmentKind};
+use geo::{BoundingRect, Coord, LineString, MultiPolygon, Polygon};
+use proptest::prelude::*;
+use std::sync::Arc;
+
+/// A zone map of the box `(x0, y0)–(x1, y1)` in local metres: strips between cut lines at
+/// `angle_deg` from the x axis, placed at the shares `cuts` across the box, with `rates`
+/// (one more rate than cuts), as GeoJSON text.
+fn strip_zones(bb: (f64, f64, f64, f64), angle_deg: f64, cuts: &[f64], rates: &[f64]) -> String {
+    let (x0, y0, x1, y1) = bb;
+    let (cx, cy) = (0.5 * (x0 + x1), 0.5 * (y0 + y1));
+    let r = (x1 - x0).hypot(y1 - y0); // half the diagonal, twice over: covers the box
+    let (ux, uy) = (angle_deg.to_radians().cos(), angle_deg.to_radians().sin());
+    let (nx, ny) = (-uy, ux);
+    let mut edges: Vec<f64> = vec![-r];
+    edges.extend(cuts.iter().map(|c| -r / 2.0 + c * r));
+    edges.push(r);
+    let mut features = Vec::new();
+    for (k, w) in edges.windows(2).enumerate() {
+        let p = |s: f64, t: f64| format!("[{},{}]", cx + ux * s + nx * t, cy + uy * s + ny * t);
+        let ring = [p(-r, w[0]), p(r, w[0]), p(r, w[1]), p(-r, w[1]), p(-r, w[0])].join(",");
+        features.push(format!(
+            r#"{{"type":"Feature","properties":{{"name":"z{k}","rate_l_ha":{}}},"geometry":{{"type":"Polygon","coordinates":[[{ring}]]}}}}"#,
+            rates[k]
+        ));
+    }
+    format!(r#"{{"type":"FeatureCollection","features":[{}]}}"#, features.join(","))
+}
+
+/// The plan's spray lines for the rate check.
+fn rate_lines(p: &Plan) -> Vec<RateLine> {
+    p.segments
+        .iter()
+        .filter(|s| s.kind == SegmentKind::Spray)
+        .map(|s| RateLine { points: s.points.clone(), width_m: p.width_m, rate_l_ha: s.rate_l_ha.unwrap_or(f64::NAN) })
+        .collect()
+}
+
+/// Plans `field` with `rx` and checks the invariants every such plan keeps; returns the rate
+/// report.
+fn plan_and_check(field: &Field, rx: Prescription, cfg: &mut PlanConfig) -> (Plan, RateReport) {
+    let rx = Arc::new(rx);
+    cfg.prescription = Some(rx.clone());
+    let p = plan(field, cfg).unwrap();
+    let mut total = 0.0;
+    for s in p.segments.iter().filter(|s| s.kind == SegmentKind::Spray) {
+        let r = s.rate_l_ha.expect("every spray line of a prescription plan carries its rate");
+        assert!(r > 0.0 && r.is_finite(), "{r}");
+        total += agri_core::stages::geom::polyline_length(&s.points) * p.width_m * r / 1e4;
+    }
+    let vol = p.summary.volume_l.unwrap();
+    assert!((vol - total).abs() <= 1e-9 * total.max(1.0), "{vol} vs {total}");
+    let zones = p.summary.zones.as_ref().unwrap();
+    let by_zone: f64 = zones.iter().map(|z| z.planned_l).sum();
+    // Lines that run along a zone boundary count in neither or both zones' clips: 0.5 %.
+    assert!((by_zone - vol).abs() <= 5e-3 * vol + 1e-6, "zones {by_zone} vs {vol}");
+    if let (Some(rows), Some(tank)) = (&p.summary.sorties, cfg.tank_l) {
+        let s: f64 = rows.iter().map(|r| r.volume_l).sum();
+        assert!((s - vol).abs() <= 1e-6 * vol.max(1.0), "sorties {s} vs {vol}");
+        for r in rows {
+            assert!(
+                r.volume_l <= tank * (1.0 + 1e-9),
+                "sortie {} sprays {} L of a {tank} L tank",
+                r.sortie,
+                r.volume_l
+            );
+        }
+    }
+    let rep = check_rates(field, &rate_lines(&p), &rx, cfg.outside_zones, cfg.rate_l_ha, 1.0).unwrap();
+    assert!((rep.planned_l - vol).abs() <= 1e-6 * vol.max(1.0), "{} vs {vol}", rep.planned_l);
+    (p, rep)
+}
+
+fn star_field(size: f64, radii: &[f64]) -> Field {
+    let n = radii.len();
+    let mut pts: Vec<Coord<f64>> = (0..n)
+        .map(|i| {
+            let a = std::f64::consts::TAU * i as f64 / n as f64;
+            let r = size * (0.7 + 0.3 * radii[i]);
+            Coord { x: r * a.cos(), y: r * a.sin() }
+        })
+        .collect();
+    pts.push(pts[0]);
+    Field {
+        boundary: MultiPolygon::new(vec![Polygon::new(LineString::from(pts), vec![])]),
+        obstacles: vec![],
+        no_spray: vec![],
+    }
+}
+
+fn bbox(f: &Field) -> (f64, f64, f64, f64) {
+    let b = f.boundary.bounding_rect().unwrap();
+    (b.min().x, b.min().y, b.max().x, b.max().y)
+}
+
+/// Least share of the area sprayed once that is within ±10 % of its rate over the random
+/// fields: the strips that run along a zone boundary spray half their width at the neighbour's
+/// rate (the least seen over the cases below was recorded in docs/prescriptions.md).
+const MIN_WITHIN_ONCE_PCT: f64 = 85.0;
+
+/// Most of a rate-0 zone sprayed, %: the short nozzle-off pieces merged with their neighbours.
+const MAX_RATE0_SPRAYED_PCT: f64 = 2.0;
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 12, ..ProptestConfig::default() })]
+
+    #[test]
+    fn random_fields_with_random_zone_maps(
+        size in 50.0f64..110.0,
+        radii in proptest::collection::vec(0.0f64..1.0, 5..12),
+        angle in 0.0f64..180.0,
+        mut cuts in proptest::collection::vec(0.1f64..0.9, 2..5),
+        rates in proptest::collection::vec(prop_oneof![Just(0.0), 8.0f64..80.0], 6),
+        tank in prop_oneof![Just(None), (2.0f64..12.0).prop_map(Some)],
+        skip in any::<bool>(),
+    ) {
+        cuts.sort_by(f64::total_cmp);
+        cuts.dedup_by(|a, b| (*a - *b).abs() < 0.05);
+        let field = star_field(size, &radii);
+        let rates = &rates[..cuts.len() + 1];
+        prop_assume!(rates.iter().any(|r| *r > 0.0));
+        let text = strip_zones(bbox(&field), angle, &cuts, rates);
+        let rx = parse_prescription_geojson(&text, &LocalFrame::Local).unwrap();
+        let mut cfg = PlanConfig::new(5.0);
+        cfg.tank_l = tank;
+        cfg.outside_zones = if skip { OutsideZones::Skip } else { OutsideZones::Rate };
+        let mut probe = cfg.clone();
+        probe.prescription = Some(Arc::new(rx.clone()));
+        // A zone map that leaves only slivers to spray is refused with the planner's message.
+        prop_assume!(plan(&field, &probe).is_ok());
+        let (_, rep) = plan_and_check(&field, rx, &mut cfg);
+        for z in &rep.zones {
+            if z.rate_l_ha == 0.0 && z.area_m2 > 0.0 {
+                prop_assert!(z.sprayed_pct <= MAX_RATE0_SPRAYED_PCT, "{z:?}");
+            }
+        }
+        prop_assert!(rep.all.within_10pct_sprayed_once >= MIN_WITHIN_ONCE_PCT, "{:?}", rep.all);
+    }
+}
+
+/// The public fields with a generated prescription of 4 zones (one at rate 0, strips at 30°):
+/// the figures of the issue's "Done when", measured.
+#[test]
+fn public_fields_with_a_generated_prescription() {
+    for name in ["fiboa_at_near_0p2ha", "fiboa_cz_mostconcave_3p1ha", "fiboa_de_sh_maxholes_0p9ha"] {
+        let text = std::fs::read_to_string(format!("{}/../fields/{name}.geojson", env!("CARGO_MANIFEST_DIR"))).unwrap();
+        let input = agri_core::field::parse_field_geojson(&text, &Default::default()).unwrap();
+        let rx_text = strip_zones(bbox(&input.field), 30.0, &[0.3, 0.5, 0.7], &[15.0, 40.0, 0.0, 25.0]);
+        let rx = parse_prescription_geojson(&rx_text, &LocalFrame::Local).unwrap();
+        let mut cfg = PlanConfig::new(5.0);
+        cfg.tank_l = Some(10.0);
+        let (p, rep) = plan_and_check(&input.field, rx, &mut cfg);
+        let zones = p.summary.zones.as_ref().unwrap();
+        let prescribed: f64 = zones.iter().map(|z| z.prescribed_l).sum();
+        let vol = p.summary.volume_l.unwrap();
+        eprintln!(
+            "{name}: planned {vol:.2} L, prescribed {prescribed:.2} L ({:+.2} %), overlap {:.2} %, within ±10 % {:.2} % (sprayed once {:.2} %)",
+            100.0 * (vol / prescribed - 1.0),
+            p.summary.overlap_pct,
+            rep.all.within_10pct,
+            rep.all.within_10pct_sprayed_once
+        );
+        for z in &rep.zones {
+            if z.rate_l_ha == 0.0 && z.area_m2 > 0.0 {
+                assert!(z.sprayed_pct <= 1.0, "{name}: {z:?}");
+            }
+        }
+        assert!(rep.all.within_10pct_sprayed_once >= 90.0, "{name}: {:?}", rep.all);
+        // The planned volume exceeds the prescription by the plan's overlap (headland and row
+        // ends sprayed twice) and falls short by its gaps.
+        let slack = p.summary.overlap_pct / 100.0 + (100.0 - p.summary.coverage_pct) / 100.0 + 0.03;
+        assert!((vol / prescribed - 1.0).abs() <= slack, "{name}: {vol} vs {prescribed}");
+    }
+}
+
+/// Without a prescription no line carries a rate and the summary has no volumes: the plan is
+/// the one-rate plan of before.
+#[test]
+fn without_a_prescription_nothing_changes() {
+    let field = star_field(80.0, &[0.5, 0.1, 0.9, 0.3, 0.7, 0.2]);
+    let p = plan(&field, &PlanConfig::new(5.0)).unwrap();
+    assert!(p.segments.iter().all(|s| s.rate_l_ha.is_none()));
+    assert!(p.summary.volume_l.is_none() && p.summary.zones.is_none());
+    let text = agri_core::io::plan_geojson::plan_to_geojson(&p, &LocalFrame::Local).to_string();
+    assert!(!text.contains("rate_l_ha") && !text.contains("volume_l"));
+}
+
+/// A prescription with --outside-zones skip sprays nothing outside the zones; and the plan
+/// GeoJSON carries each spray line's rate, which the plan reader gives back.
+#[test]
+fn skip_outside_and_rates_in_the_plan_geojson() {
+    let field = star_field(90.0, &[0.5, 0.1, 0.9, 0.3, 0.7, 0.2, 0.4]);
+    let bb = bbox(&field);
+    // One zone at 30 L/ha over the middle third; the rest is outside.
+    let text = strip_zones(bb, 0.0, &[0.33, 0.66], &[0.0, 30.0, 0.0]);
+    let fc: serde_json::Value = serde_json::from_str(&text).unwrap();
+    let middle = serde_json::json!({"type": "FeatureCollection", "features": [fc["features"][1].clone()]});
+    let rx = parse_prescription_geojson(&middle.to_string(), &LocalFrame::Local).unwrap();
+    let mut cfg = PlanConfig::new(5.0);
+    cfg.outside_zones = OutsideZones::Skip;
+    let (p, rep) = plan_and_check(&field, rx, &mut cfg);
+    let out = rep.zones.iter().find(|z| z.name == "outside").unwrap();
+    assert!(out.sprayed_pct <= 1.0, "{out:?}");
+    assert!(p.segments.iter().filter(|s| s.kind == SegmentKind::Spray).all(|s| s.rate_l_ha == Some(30.0)));
+    let gj = agri_core::io::plan_geojson::plan_to_geojson(&p, &LocalFrame::Local).to_string();
+    let doc = agri_core::io::plan_in::parse_plan_geojson(&gj, &LocalFrame::Local).unwrap();
+    for (l, r) in doc.lines.iter().zip(&doc.line_rates) {
+        assert_eq!(l.kind == SegmentKind::Spray, r.is_some());
+        if let Some(r) = r {
+            assert_eq!(*r, 30.0);
+        }
+    }
+}
