@@ -105,8 +105,10 @@ fn bbox(f: &Field) -> (f64, f64, f64, f64) {
 }
 
 /// Least share of the area sprayed once that is within ±10 % of its rate over the random
-/// fields: the strips that run along a zone boundary spray half their width at the neighbour's
-/// rate (the least seen over the cases below was recorded in docs/prescriptions.md).
+/// fields: a strip that runs along a zone boundary sprays half its width at the neighbour's
+/// rate, and a crossing cut square leaves triangles at the neighbour's rate; on fields of 50 to
+/// 110 m with up to five zones that is several per cent at worst (the public fields below reach
+/// 99.5 %).
 const MIN_WITHIN_ONCE_PCT: f64 = 85.0;
 
 /// Most of a rate-0 zone sprayed, %: the short nozzle-off pieces merged with their neighbours.
