@@ -50,6 +50,7 @@ pub mod error;
 pub mod field;
 pub mod io;
 pub mod mission;
+pub mod prescription;
 pub mod wind;
 
 mod decomp;

@@ -64,10 +64,14 @@ pub fn plan_with(field: &Field, cfg: &PlanConfig, control: &Control) -> Result<P
 /// aircraft's sprayed area, the wind's warnings. The mission item budget ([`crate::mission::budget`]) cuts again and
 /// finishes with the same stages.
 pub(crate) fn finish(p: &mut Plan, field: &Field, cfg: &PlanConfig) -> Result<()> {
+    // The checker counts spray in a sensitive area's zone, or in a prescription's rate-0 zone,
+    // as outside, like spray in a no-spray zone.
+    let sensitive = crate::sensitive::planning_field(field, cfg)?;
+    let planned = crate::prescription::planning_field(&sensitive, cfg)?;
     crate::route::fleet::after_sorties(p, cfg);
     progress(CHECK, 0.0)?;
-    // The checker counts spray in a sensitive area's zone as outside, like spray in a no-spray zone.
-    crate::summary::fill(p, &*crate::sensitive::planning_field(field, cfg)?, cfg)?;
+    crate::summary::fill(p, &planned, cfg)?;
+    crate::summary::fill_volumes(p, field, cfg)?;
     progress(CHECK, 1.0)?;
     crate::route::fleet::fill_areas(p)?;
     p.summary.warnings.extend(crate::wind::warnings(cfg));
@@ -95,6 +99,10 @@ pub(crate) fn path_and_parts(field: &Field, cfg: &PlanConfig) -> Result<(Plan, V
     let field = &*crate::sensitive::planning_field(field, cfg)?;
     ground_points_clear(field, cfg)?;
     ground_points_near(field, cfg)?;
+    // With a prescription its rate-0 zones (and the area outside the zones it skips) are
+    // no-spray zones of the field planned on.
+    let planned = crate::prescription::planning_field(field, cfg)?;
+    let field: &Field = &planned;
     progress(REGIONS, 0.0)?;
     let parts = crate::region::parts(field, cfg.width_m, cfg.clearance_m, cfg.headland > 0)?;
     progress(REGIONS, 1.0)?;
@@ -107,6 +115,8 @@ pub(crate) fn path_and_parts(field: &Field, cfg: &PlanConfig) -> Result<(Plan, V
         progress(FLEET, 1.0)?;
         p
     };
+    let mut p = p;
+    crate::prescription::split::apply_to_plan(&mut p, cfg)?;
     Ok((p, parts))
 }
 

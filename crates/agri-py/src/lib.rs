@@ -40,7 +40,8 @@ use pyo3::types::PyDict;
     autopilot = None, max_items = None, fence_max_vertices = None, path_tolerance = 0.05, time_budget_s = None,
     max_ground_distance_m = 5000.0,
     wind_from = None, wind_mps = None, max_wind_mps = 4.5, crosswind_tolerance = 30.0,
-    buffer_m = 10.0, drift_m_per_mps = 2.0))]
+    buffer_m = 10.0, drift_m_per_mps = 2.0,
+    prescription = None, outside_zones = "rate", rate_min_piece_m = 3.0))]
 #[allow(clippy::too_many_arguments)]
 fn plan_geojson(
     py: Python<'_>,
@@ -84,6 +85,9 @@ fn plan_geojson(
     crosswind_tolerance: f64,
     buffer_m: f64,
     drift_m_per_mps: f64,
+    prescription: Option<String>,
+    outside_zones: &str,
+    rate_min_piece_m: f64,
 ) -> PyResult<PyPlan> {
     let args = PlanArgs {
         algo: algo.to_string(),
@@ -120,6 +124,9 @@ fn plan_geojson(
         crosswind_tolerance,
         buffer_m,
         drift_m_per_mps,
+        prescription,
+        outside_zones: outside_zones.to_string(),
+        rate_min_piece_m,
     };
     precheck(&args).map_err(to_py)?;
     let origin = origin.map(|(x, y)| [x, y]);

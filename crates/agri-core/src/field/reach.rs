@@ -80,7 +80,7 @@ mod tests {
 
     fn square() -> Field {
         let p = polygon![(x: 0.0, y: 0.0), (x: 100.0, y: 0.0), (x: 100.0, y: 100.0), (x: 0.0, y: 100.0)];
-        Field { boundary: MultiPolygon(vec![p]), obstacles: vec![], no_spray: vec![] }
+        Field { boundary: MultiPolygon(vec![p]), obstacles: vec![], no_spray: vec![], sensitive: vec![] }
     }
 
     #[test]

@@ -56,7 +56,31 @@ _NUMBERS = (
     "refill_s", "crew_speed", "max_waypoints", "max_items", "fence_max_vertices", "path_tolerance", "time_budget_s",
     "max_ground_distance_m",
     "wind_from", "wind_mps", "max_wind_mps", "crosswind_tolerance", "buffer_m", "drift_m_per_mps",
+    "rate_min_piece_m",
 )
+
+
+def _prescription_text(rx: typing.Any) -> Optional[str]:
+    """The prescription as GeoJSON text: text as it is, a dict or a ``__geo_interface__`` as JSON,
+    a path (`os.PathLike`, or a string that is not JSON) read from its file."""
+    import json
+    import os
+
+    if rx is None:
+        return None
+    if isinstance(rx, os.PathLike):
+        with open(rx, encoding="utf-8") as f:
+            return f.read()
+    if isinstance(rx, str):
+        if rx.lstrip().startswith(("{", "[")):
+            return rx
+        with open(rx, encoding="utf-8") as f:
+            return f.read()
+    if isinstance(rx, dict):
+        return json.dumps(rx)
+    if hasattr(rx, "__geo_interface__"):
+        return json.dumps(rx.__geo_interface__)
+    raise TypeError(f"prescription= must be GeoJSON text or a dict, a path, or a GeoDataFrame, not {type(rx).__name__}")
 
 
 def aircraft_options(
@@ -150,6 +174,9 @@ def plan(
     crosswind_tolerance: float = 30.0,
     buffer_m: float = 10.0,
     drift_m_per_mps: float = 2.0,
+    prescription: typing.Any = None,
+    outside_zones: Literal["rate", "skip"] = "rate",
+    rate_min_piece_m: float = 3.0,
     aircraft: Union[str, "os.PathLike[str]", None] = None,
 ) -> Plan:
     """Plans a spray mission over `field` and returns the `Plan`.
@@ -200,6 +227,16 @@ def plan(
     `aircraft`: an aircraft profile (a built-in name, a name in the user's folder or a TOML
     file, as ``agri-cli --aircraft``; see `aircraft_options`): each of its options that `plan`
     takes and the call does not give is taken from it, so the keywords given win.
+    Variable rate: `prescription` is a prescription map, GeoJSON text or dict, a path to a
+    GeoJSON file, or any object with ``__geo_interface__`` (a GeoDataFrame): polygons in the
+    field's coordinates, each with the property ``rate_l_ha`` (litres per hectare; 0: not
+    sprayed). Spray lines are split at the zone boundaries, each piece at its zone's rate (in the
+    plan GeoJSON as ``rate_l_ha``); the area outside every zone gets `rate_l_ha`, or nothing
+    with ``outside_zones="skip"``; pieces shorter than `rate_min_piece_m` (default 3 m) join the
+    neighbour of the higher rate. Sorties are cut by the real volumes, and the summary gives the
+    volume in all (``volume_l``) and per zone (``zones``). A bad prescription (overlapping zones
+    with different rates, a negative, NaN or missing rate) is an `InvalidOptionError` naming the
+    zone.
 
     `time_budget_s`: the wall-clock time planning may take, s (default: no budget); past it
     planning stops with a `PlanningError` "time budget of … s exceeded at stage …".
@@ -265,6 +302,9 @@ def plan(
             buffer_m=buffer_m,
             drift_m_per_mps=drift_m_per_mps,
             route_effort=route_effort,
+            prescription=_prescription_text(prescription),
+            outside_zones=outside_zones,
+            rate_min_piece_m=rate_min_piece_m,
         )
     except InvalidFieldError as e:
         rows = len(typing.cast(typing.Sized, field)) if hasattr(field, "geometry") and hasattr(field, "__len__") else 0

@@ -199,6 +199,9 @@ def plan_geojson(
     crosswind_tolerance: float = 30.0,
     buffer_m: float = 10.0,
     drift_m_per_mps: float = 2.0,
+    prescription: Optional[str] = None,
+    outside_zones: Literal["rate", "skip"] = "rate",
+    rate_min_piece_m: float = 3.0,
 ) -> Plan: ...
 def _plan_from_state(state: bytes) -> Plan: ...
 def _field_file_text(path: Union[str, "os.PathLike[str]"], partfield: Optional[str] = None) -> Optional[str]: ...
