@@ -1,0 +1,64 @@
+"""Variable rate from a prescription map: agriplan.plan(prescription=...)."""
+
+from __future__ import annotations
+
+import json
+import pickle
+from pathlib import Path
+from typing import Any, Dict, List
+
+import pytest
+
+import agriplan
+from conftest import local_field
+
+FIELD = local_field([[[0, 0], [120, 0], [120, 80], [0, 80], [0, 0]]])
+
+
+def zone(name: str, rate: Any, x0: float, x1: float) -> Dict[str, Any]:
+    ring = [[x0, -10], [x1, -10], [x1, 90], [x0, 90], [x0, -10]]
+    return {"type": "Feature", "properties": {"name": name, "rate_l_ha": rate}, "geometry": {"type": "Polygon", "coordinates": [ring]}}
+
+
+def rx(*zones: Dict[str, Any]) -> Dict[str, Any]:
+    return {"type": "FeatureCollection", "features": list(zones)}
+
+
+def spray_rates(p: agriplan.Plan) -> List[float]:
+    doc = json.loads(p.to_geojson())
+    return [f["properties"]["rate_l_ha"] for f in doc["features"] if f["properties"]["kind"] == "spray"]
+
+
+def test_dict_text_and_path_plan_alike(tmp_path: Path) -> None:
+    m = rx(zone("low", 10, 0, 40), zone("high", 40, 40, 80), zone("off", 0, 80, 100))
+    a = agriplan.plan(FIELD, local=True, prescription=m, tank_l=8.0)
+    path = tmp_path / "rx.geojson"
+    path.write_text(json.dumps(m))
+    for other in (json.dumps(m), path, str(path)):
+        assert agriplan.plan(FIELD, local=True, prescription=other, tank_l=8.0).to_geojson() == a.to_geojson()
+    rates = spray_rates(a)
+    assert {10.0, 40.0, 20.0} <= set(rates) and 0.0 not in rates
+    s = a.summary
+    assert [z["name"] for z in s["zones"]] == ["low", "high", "off", "outside"]
+    assert s["zones"][2]["planned_l"] == 0.0
+    assert sum(r["volume_l"] for r in s["sorties"]) == pytest.approx(s["volume_l"], rel=1e-9)
+    # The rates survive pickling.
+    assert spray_rates(pickle.loads(pickle.dumps(a))) == rates
+
+
+def test_outside_skipped_and_bad_maps_named() -> None:
+    p = agriplan.plan(FIELD, local=True, prescription=rx(zone("mid", 30, 40, 80)), outside_zones="skip")
+    assert set(spray_rates(p)) == {30.0}
+    for bad, words in [
+        (rx(zone("a", 10, 0, 60), zone("b", 20, 50, 120)), ['zone 0 ("a")', 'zone 1 ("b")', "overlap"]),
+        (rx(zone("neg", -3, 0, 60)), ['zone 0 ("neg")', "rate_l_ha is -3"]),
+        (rx(zone("word", "ten", 0, 60)), ['zone 0 ("word")', "not a number"]),
+    ]:
+        with pytest.raises(agriplan.InvalidOptionError) as e:
+            agriplan.plan(FIELD, local=True, prescription=bad)
+        for w in words:
+            assert w in str(e.value), str(e.value)
+    with pytest.raises(agriplan.InvalidOptionError, match="--outside-zones"):
+        agriplan.plan(FIELD, local=True, outside_zones="skip")
+    with pytest.raises(TypeError):
+        agriplan.plan(FIELD, local=True, prescription=3)
