@@ -22,17 +22,21 @@ how() {
     exit 0
 }
 
+# apt-get install PACKAGE, quietly, as root or with sudo; after an apt-get update if need be.
+apt_install() {
+    command -v apt-get >/dev/null 2>&1 || return 1
+    local sudo=""
+    [ "$(id -u)" = 0 ] || sudo="sudo -n"
+    $sudo apt-get install -y -q "$1" >/dev/null 2>&1 \
+        || { $sudo apt-get update -q >/dev/null 2>&1 && $sudo apt-get install -y -q "$1" >/dev/null 2>&1; }
+}
+
 if ! rustc --print sysroot >/dev/null 2>&1 || [ ! -d "$(rustc --print sysroot)/lib/rustlib/$TARGET" ]; then
     command -v rustup >/dev/null 2>&1 || how "no rustup to add the target's standard library"
     rustup target add "$TARGET" || how "rustup could not add $TARGET"
 fi
 if ! command -v aarch64-linux-gnu-gcc >/dev/null 2>&1; then
-    command -v apt-get >/dev/null 2>&1 || how "no aarch64-linux-gnu-gcc and no apt-get to install it"
-    SUDO=""
-    [ "$(id -u)" = 0 ] || SUDO="sudo -n"
-    $SUDO apt-get install -y -q gcc-aarch64-linux-gnu >/dev/null 2>&1 \
-        || { $SUDO apt-get update -q >/dev/null 2>&1 && $SUDO apt-get install -y -q gcc-aarch64-linux-gnu >/dev/null 2>&1; } \
-        || how "apt-get could not install gcc-aarch64-linux-gnu"
+    apt_install gcc-aarch64-linux-gnu || how "no apt-get, or it could not install gcc-aarch64-linux-gnu"
 fi
 
 export CARGO_TARGET_AARCH64_UNKNOWN_LINUX_GNU_LINKER=aarch64-linux-gnu-gcc
@@ -56,11 +60,7 @@ echo "aarch64: $OUT/libagri_capi.so ($(du -h "$OUT/libagri_capi.so" | cut -f1)) 
 
 # The C example linked statically for the board and run under qemu's user-mode emulation, where
 # it can be installed: it plans a public field as the CLI does here (scripts/same-plan.py).
-if ! command -v qemu-aarch64 >/dev/null 2>&1 && command -v apt-get >/dev/null 2>&1; then
-    SUDO=""
-    [ "$(id -u)" = 0 ] || SUDO="sudo -n"
-    $SUDO apt-get install -y -q qemu-user >/dev/null 2>&1 || true
-fi
+command -v qemu-aarch64 >/dev/null 2>&1 || apt_install qemu-user || true
 if ! command -v qemu-aarch64 >/dev/null 2>&1; then
     echo "aarch64: no qemu-aarch64 (apt-get install qemu-user): the example is built, not run" >&2
 fi

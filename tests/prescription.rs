@@ -10,7 +10,7 @@ use agri_core::check::rates::{check_rates, RateLine, RateReport};
 use agri_core::field::{Field, LocalFrame};
 use agri_core::prescription::{parse_prescription_geojson, OutsideZones, Prescription};
 use agri_core::{plan, Plan, PlanConfig, SegmentKind};
-use geo::{BoundingRect, Coord, LineString, MultiPolygon, Polygon};
+use geo::{BoundingRect, MultiPolygon};
 use proptest::prelude::*;
 use std::sync::Arc;
 
@@ -83,17 +83,8 @@ fn plan_and_check(field: &Field, rx: Prescription, cfg: &mut PlanConfig) -> (Pla
 }
 
 fn star_field(size: f64, radii: &[f64]) -> Field {
-    let n = radii.len();
-    let mut pts: Vec<Coord<f64>> = (0..n)
-        .map(|i| {
-            let a = std::f64::consts::TAU * i as f64 / n as f64;
-            let r = size * (0.7 + 0.3 * radii[i]);
-            Coord { x: r * a.cos(), y: r * a.sin() }
-        })
-        .collect();
-    pts.push(pts[0]);
     Field {
-        boundary: MultiPolygon::new(vec![Polygon::new(LineString::from(pts), vec![])]),
+        boundary: MultiPolygon::new(vec![agri_testkit::star_polygon(size, radii, (0.7, 0.3))]),
         obstacles: vec![],
         no_spray: vec![],
         sensitive: vec![],

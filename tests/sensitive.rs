@@ -27,16 +27,7 @@ fn square(cx: f64, cy: f64, s: f64) -> Polygon<f64> {
 }
 
 fn star(size: f64, radii: &[f64]) -> MultiPolygon<f64> {
-    let n = radii.len();
-    let mut pts: Vec<Coord<f64>> = (0..n)
-        .map(|i| {
-            let a = std::f64::consts::TAU * i as f64 / n as f64;
-            let r = size * (0.6 + 0.4 * radii[i]);
-            Coord { x: r * a.cos(), y: r * a.sin() }
-        })
-        .collect();
-    pts.push(pts[0]);
-    MultiPolygon::new(vec![Polygon::new(LineString::from(pts), vec![])])
+    MultiPolygon::new(vec![agri_testkit::star_polygon(size, radii, (0.6, 0.4))])
 }
 
 /// Every spray strip of `p` as flat-ended rectangles (one per piece of a spray line, as the

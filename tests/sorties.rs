@@ -424,20 +424,11 @@ mod random_fields {
     use agri_core::SegmentKind;
     use agri_core::{plan, plan_path, PlanConfig};
     use geo::Coord;
-    use geo::{LineString, MultiPolygon, Polygon};
+    use geo::{MultiPolygon, Polygon};
     use proptest::prelude::*;
 
     fn star(size: f64, radii: &[f64]) -> Polygon<f64> {
-        let n = radii.len();
-        let mut pts: Vec<Coord<f64>> = (0..n)
-            .map(|i| {
-                let a = std::f64::consts::TAU * i as f64 / n as f64;
-                let r = size * (0.6 + 0.4 * radii[i]);
-                Coord { x: r * a.cos(), y: r * a.sin() }
-            })
-            .collect();
-        pts.push(pts[0]);
-        Polygon::new(LineString::from(pts), vec![])
+        agri_testkit::star_polygon(size, radii, (0.6, 0.4))
     }
 
     #[derive(Debug, Clone)]

@@ -7,22 +7,13 @@ use agri_core::field::{Field, LocalFrame};
 use agri_core::io::plan_geojson::plan_to_geojson;
 use agri_core::wind::Wind;
 use agri_core::{plan, ErrorKind, PlanConfig};
-use geo::{Coord, LineString, MultiPolygon, Polygon};
+use geo::MultiPolygon;
 use proptest::prelude::*;
 
 /// A star-shaped field around the origin: radii in [0.6, 1] of `size` at even angles.
 fn star(size: f64, radii: &[f64]) -> Field {
-    let n = radii.len();
-    let mut pts: Vec<Coord<f64>> = (0..n)
-        .map(|i| {
-            let a = std::f64::consts::TAU * i as f64 / n as f64;
-            let r = size * (0.6 + 0.4 * radii[i]);
-            Coord { x: r * a.cos(), y: r * a.sin() }
-        })
-        .collect();
-    pts.push(pts[0]);
     Field {
-        boundary: MultiPolygon::new(vec![Polygon::new(LineString::from(pts), vec![])]),
+        boundary: MultiPolygon::new(vec![agri_testkit::star_polygon(size, radii, (0.6, 0.4))]),
         obstacles: vec![],
         no_spray: vec![],
         sensitive: vec![],

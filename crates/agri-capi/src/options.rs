@@ -69,13 +69,8 @@ pub fn with_aircraft(
         Some(Value::String(s)) => s,
         Some(v) => return Err(AgriError::option("aircraft", format!("must be a profile name or a file, got {v}"))),
     };
-    let read = |p: &std::path::Path| match std::fs::read_to_string(p) {
-        Ok(t) => Ok(Some(t)),
-        Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(None),
-        Err(e) => Err(e),
-    };
-    let dir = aircraft::user_dir(std::env::var_os("XDG_CONFIG_HOME").as_deref(), std::env::var_os("HOME").as_deref());
-    for o in aircraft::parse(&aircraft::find(&name, dir.as_deref(), &read)?)? {
+    let profile = aircraft::find(&name, aircraft::env_user_dir().as_deref(), &|p| std::fs::read_to_string(p))?;
+    for o in aircraft::parse(&profile)? {
         let key = o.keyword();
         if takes(&key) && !obj.contains_key(&key) {
             let v = match o.value {

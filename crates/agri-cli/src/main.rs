@@ -138,7 +138,7 @@ fn aircraft(action: AircraftAction) -> anyhow::Result<ExitCode> {
                 let about = text.lines().next().unwrap_or("").trim_start_matches('#').trim();
                 println!("{name:<18} built-in   {about}");
             }
-            if let Some(dir) = profile::user_dir() {
+            if let Some(dir) = agri_core::aircraft::env_user_dir() {
                 let mut own: Vec<String> = std::fs::read_dir(&dir)
                     .into_iter()
                     .flatten()

@@ -11,25 +11,10 @@
 use agri_core::aircraft::{self, Profile};
 use agri_core::AgriError;
 use std::ffi::OsString;
-use std::path::{Path, PathBuf};
-
-/// The user's profile folder: `$XDG_CONFIG_HOME/agri/aircraft`, else `$HOME/.config/agri/aircraft`.
-pub fn user_dir() -> Option<PathBuf> {
-    aircraft::user_dir(std::env::var_os("XDG_CONFIG_HOME").as_deref(), std::env::var_os("HOME").as_deref())
-}
-
-/// Reads a profile file: `None` where there is none.
-pub fn read_file(p: &Path) -> std::io::Result<Option<String>> {
-    match std::fs::read_to_string(p) {
-        Ok(t) => Ok(Some(t)),
-        Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(None),
-        Err(e) => Err(e),
-    }
-}
 
 /// Finds the profile `name`: a file, a profile of the user's folder, or a built-in one.
 pub fn find(name: &str) -> Result<Profile, AgriError> {
-    aircraft::find(name, user_dir().as_deref(), &read_file)
+    aircraft::find(name, aircraft::env_user_dir().as_deref(), &|p| std::fs::read_to_string(p))
 }
 
 /// The options of a profile as (flag name, value as the command line spells it) pairs, each

@@ -87,21 +87,28 @@ pub fn user_dir(xdg_config_home: Option<&OsStr>, home: Option<&OsStr>) -> Option
     Some(base.join("agri").join("aircraft"))
 }
 
+/// The user's profile folder of this process's environment ([`user_dir`] of `XDG_CONFIG_HOME`
+/// and `HOME`).
+pub fn env_user_dir() -> Option<PathBuf> {
+    user_dir(std::env::var_os("XDG_CONFIG_HOME").as_deref(), std::env::var_os("HOME").as_deref())
+}
+
 /// Whether `name` names a profile file rather than a profile by name.
 pub fn is_file_name(name: &str) -> bool {
     name.contains('/') || name.contains(std::path::MAIN_SEPARATOR) || name.ends_with(".toml")
 }
 
 /// Finds the profile `name`: a file, a profile of the user's folder `user_dir`, or a built-in
-/// one. `read` reads a file: `Ok(None)` where there is no such file.
+/// one. `read` reads a file (`std::fs::read_to_string`); a file it does not find
+/// ([`std::io::ErrorKind::NotFound`]) is looked for further.
 pub fn find(
     name: &str,
     user_dir: Option<&Path>,
-    read: &dyn Fn(&Path) -> std::io::Result<Option<String>>,
+    read: &dyn Fn(&Path) -> std::io::Result<String>,
 ) -> Result<Profile, AgriError> {
     let read_profile = |p: &Path| match read(p) {
-        Ok(Some(text)) => Ok(Some(Profile { source: p.display().to_string(), text })),
-        Ok(None) => Ok(None),
+        Ok(text) => Ok(Some(Profile { source: p.display().to_string(), text })),
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(None),
         Err(e) => Err(AgriError::option("aircraft", format!("profile {}: cannot read it: {e}", p.display()))),
     };
     if is_file_name(name) {
@@ -235,12 +242,12 @@ mod tests {
     #[test]
     fn lookup_order_is_file_then_user_folder_then_built_in() {
         let dir = Path::new("/u");
-        let read = |p: &Path| -> std::io::Result<Option<String>> {
-            Ok(match p.to_str() {
-                Some("/u/helicopter.toml") => Some("width = 1".into()),
-                Some("my/own.toml") => Some("width = 2".into()),
-                _ => None,
-            })
+        let read = |p: &Path| -> std::io::Result<String> {
+            match p.to_str() {
+                Some("/u/helicopter.toml") => Ok("width = 1".into()),
+                Some("my/own.toml") => Ok("width = 2".into()),
+                _ => Err(std::io::ErrorKind::NotFound.into()),
+            }
         };
         assert_eq!(find("helicopter", Some(dir), &read).unwrap().text, "width = 1");
         assert_eq!(find("helicopter", None, &read).unwrap().source, "built-in helicopter");

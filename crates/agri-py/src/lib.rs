@@ -181,13 +181,8 @@ fn _mission_options(py: Python<'_>) -> PyResult<Vec<Bound<'_, PyDict>>> {
 #[pyfunction]
 fn _aircraft(py: Python<'_>, name: &str) -> PyResult<Vec<(String, Py<PyAny>)>> {
     use agri_core::aircraft::{self, ProfileValue};
-    let read = |p: &std::path::Path| match std::fs::read_to_string(p) {
-        Ok(t) => Ok(Some(t)),
-        Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(None),
-        Err(e) => Err(e),
-    };
-    let dir = aircraft::user_dir(std::env::var_os("XDG_CONFIG_HOME").as_deref(), std::env::var_os("HOME").as_deref());
-    let profile = aircraft::find(name, dir.as_deref(), &read).map_err(to_py)?;
+    let profile =
+        aircraft::find(name, aircraft::env_user_dir().as_deref(), &|p| std::fs::read_to_string(p)).map_err(to_py)?;
     let options = aircraft::parse(&profile).map_err(to_py)?;
     options
         .into_iter()

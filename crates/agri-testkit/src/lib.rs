@@ -2,7 +2,23 @@
 //! where the sample fields are (`fields/`) and how to list them. A crate of its own so that the
 //! root `Cargo.toml` stays a virtual workspace.
 
+use geo::{Coord, LineString, Polygon};
 use std::path::{Path, PathBuf};
+
+/// A star-shaped polygon around the origin for property tests: one vertex per radius, at even
+/// angles, vertex `i` at `size × (inner + spread × radii[i])` (radii in [0, 1]).
+pub fn star_polygon(size: f64, radii: &[f64], (inner, spread): (f64, f64)) -> Polygon<f64> {
+    let n = radii.len();
+    let mut pts: Vec<Coord<f64>> = (0..n)
+        .map(|i| {
+            let a = std::f64::consts::TAU * i as f64 / n as f64;
+            let r = size * (inner + spread * radii[i]);
+            Coord { x: r * a.cos(), y: r * a.sin() }
+        })
+        .collect();
+    pts.push(pts[0]);
+    Polygon::new(LineString::from(pts), vec![])
+}
 
 /// The repository's root folder.
 pub fn repo_root() -> PathBuf {

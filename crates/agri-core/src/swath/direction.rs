@@ -79,17 +79,7 @@ pub fn candidates_and_costs(
 ) -> crate::Result<(Vec<f64>, Vec<f64>)> {
     let edges = folded_edges(region);
     let bearings = candidates_of(&edges);
-    let c = match cost {
-        DirectionCost::Time => time_costs(projected_lengths_of(&edges, &bearings), width, turn_s, spray_s),
-        DirectionCost::Eq21 => bearings
-            .iter()
-            .enumerate()
-            .map(|(i, &b)| {
-                crate::control::progress("direction", i as f64 / bearings.len() as f64)?;
-                Ok(eq21_cost(region, b))
-            })
-            .collect::<crate::Result<_>>()?,
-    };
+    let c = costs_of(region, &edges, &bearings, cost, width, turn_s, spray_s)?;
     Ok((bearings, c))
 }
 
@@ -119,8 +109,23 @@ pub fn candidates_and_costs_within(
     bearings.retain(|&b| off(b) <= half_deg + 1e-9);
     bearings.sort_by(f64::total_cmp);
     bearings.dedup_by(|a, b| (*a - *b).abs() < 1e-9);
-    let c = match cost {
-        DirectionCost::Time => time_costs(projected_lengths_of(&edges, &bearings), width, turn_s, spray_s),
+    let c = costs_of(region, &edges, &bearings, cost, width, turn_s, spray_s)?;
+    Ok((bearings, c))
+}
+
+/// The cost of each of `bearings` over `region` (its `edges` sorted by direction), as
+/// [`candidates_and_costs`] computes them.
+fn costs_of(
+    region: &MultiPolygon<f64>,
+    edges: &[(f64, f64, f64)],
+    bearings: &[f64],
+    cost: DirectionCost,
+    width: f64,
+    turn_s: f64,
+    spray_s: f64,
+) -> crate::Result<Vec<f64>> {
+    match cost {
+        DirectionCost::Time => Ok(time_costs(projected_lengths_of(edges, bearings), width, turn_s, spray_s)),
         DirectionCost::Eq21 => bearings
             .iter()
             .enumerate()
@@ -128,9 +133,8 @@ pub fn candidates_and_costs_within(
                 crate::control::progress("direction", i as f64 / bearings.len() as f64)?;
                 Ok(eq21_cost(region, b))
             })
-            .collect::<crate::Result<_>>()?,
-    };
-    Ok((bearings, c))
+            .collect(),
+    }
 }
 
 fn candidates_of(edges: &[(f64, f64, f64)]) -> Vec<f64> {
