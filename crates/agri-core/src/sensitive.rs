@@ -15,7 +15,7 @@ use crate::error::{AgriError, Result};
 use crate::field::{Field, Sensitive, SensitiveShape};
 use crate::geom::ARC_ANGLE_RAD;
 use crate::wind::Wind;
-use geo::algorithm::buffer::{BufferStyle, LineJoin};
+use geo::algorithm::buffer::{BufferStyle, LineCap, LineJoin};
 use geo::{Area, BooleanOps, BoundingRect, Buffer, Coord, LineString, MultiPolygon, Polygon};
 use std::borrow::Cow;
 
@@ -59,9 +59,11 @@ pub fn drift_of(wind: Option<Wind>, m_per_mps: f64) -> Coord<f64> {
 /// joins, circumscribed so that the zone contains the true buffer), then swept by `-drift`.
 pub fn zone(s: &Sensitive, buffer_m: f64, drift: Coord<f64>) -> MultiPolygon<f64> {
     // The offset's arcs are chords of ARC_ANGLE_RAD: their vertices lie on the circle and the
-    // chords inside it, by the sagitta. Growing by d / cos(a/2) puts the chords outside.
+    // chords inside it, by the sagitta. Growing by d / cos(a/2) puts the chords outside. A
+    // line's round caps too: geo's default cap of 0.2 rad left the chords 5 cm inside the buffer.
     let grown_by = buffer_m / (ARC_ANGLE_RAD / 2.0).cos();
-    let style = BufferStyle::new(grown_by).line_join(LineJoin::Round(ARC_ANGLE_RAD));
+    let style =
+        BufferStyle::new(grown_by).line_join(LineJoin::Round(ARC_ANGLE_RAD)).line_cap(LineCap::Round(ARC_ANGLE_RAD));
     let buffered = match &s.shape {
         SensitiveShape::Polygon(p) => {
             let p = crate::geom::exterior_only(p);
