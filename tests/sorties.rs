@@ -309,7 +309,7 @@ fn public_fields_in_sorties(mode: Mode) {
         let path = plan_path(&input.field, &c).unwrap();
         let parts = agri_core::stages::region::parts(&input.field, c.width_m, c.clearance_m, c.headland > 0).unwrap();
         let space = RefillSpace::new(&parts, c.turn_radius_m).unwrap();
-        let speeds = Speeds { spray: c.speed_mps, transit: c.transit_speed_mps, accel: c.accel_mps2 };
+        let speeds = Speeds::new(c.speed_mps, c.transit_speed_mps, c.accel_mps2);
         let mut g = path;
         cut(&mut g, &space, &lim, &speeds, c.refill, Strategy::Greedy).unwrap();
         let count = |q: &Plan| q.summary.sorties.as_ref().map_or(0, |r| r.len());
@@ -597,7 +597,7 @@ mod random_fields {
             // and refilled on the edge wherever the limits bind.
             let mut g = plan_path(&f, &cfg).unwrap();
             let space = RefillSpace::new(&agri_core::stages::region::parts(&f, cfg.width_m, cfg.clearance_m, cfg.headland > 0).unwrap(), cfg.turn_radius_m).unwrap();
-            let speeds = Speeds { spray: cfg.speed_mps, transit: cfg.transit_speed_mps, accel: cfg.accel_mps2 };
+            let speeds = Speeds::new(cfg.speed_mps, cfg.transit_speed_mps, cfg.accel_mps2);
             cut(&mut g, &space, &lim, &speeds, cfg.refill, Cut::Greedy).unwrap();
             let n = rows.len();
             prop_assert!(n <= g.summary.sorties.as_ref().unwrap().len());

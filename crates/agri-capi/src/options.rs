@@ -237,6 +237,11 @@ pub fn plan_config(table: &[(&'static OptionSpec, Value)], frame: &LocalFrame) -
             "prescription" => prescription = Some(v).filter(|v| !v.is_null()),
             "outside-zones" => outside = word(n, v)?.parse()?,
             "rate-min-piece-m" => cfg.rate_min_piece_m = number(n, v)?,
+            "rate-control" => cfg.rate_control = word(n, v)?.parse()?,
+            "min-speed" => cfg.min_speed_mps = number(n, v)?,
+            "flow-l-min" => cfg.flow_l_min = opt_number(n, v)?,
+            "pump-max-l-min" => cfg.pump_max_l_min = opt_number(n, v)?,
+            "rate-lead-m" => cfg.rate_lead_m = number(n, v)?,
             _ => return Err(AgriError::Internal(format!("option --{n} of PLAN_OPTIONS has no C API mapping"))),
         }
     }

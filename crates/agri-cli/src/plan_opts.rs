@@ -3,7 +3,9 @@
 //! defaults and build the same `PlanConfig` from them.
 
 use crate::common::parse_pair;
-use agri_core::config::{self as spec, Algorithm, DirectionCost, Homes, OutsideZones, PlanConfig, Refill, RouteEffort};
+use agri_core::config::{
+    self as spec, Algorithm, DirectionCost, Homes, OutsideZones, PlanConfig, RateControl, Refill, RouteEffort,
+};
 use agri_core::field::LocalFrame;
 use agri_core::mission::fence::FenceLimits;
 use agri_core::mission::options as ms;
@@ -94,6 +96,25 @@ pub struct PlanOpts {
     #[arg(long = spec::RATE_MIN_PIECE_M.name, help = spec::RATE_MIN_PIECE_M.help,
         default_value_t = spec::DEFAULT_RATE_MIN_PIECE_M, allow_negative_numbers = true)]
     pub rate_min_piece_m: f64,
+    /// How each piece's rate is applied.
+    #[arg(long = spec::RATE_CONTROL.name, help = spec::RATE_CONTROL.help,
+        default_value = RateControl::default().as_str(),
+        value_parser = PossibleValuesParser::new(spec::RATE_CONTROL.choices).try_map(|s| s.parse::<RateControl>()))]
+    pub rate_control: RateControl,
+    /// Slowest ground speed under rate control by speed, m/s.
+    #[arg(long = spec::MIN_SPEED.name, help = spec::MIN_SPEED.help,
+        default_value_t = spec::DEFAULT_MIN_SPEED_MPS, allow_negative_numbers = true)]
+    pub min_speed: f64,
+    /// The pump's fixed flow under rate control by speed, L/min.
+    #[arg(long = spec::FLOW_L_MIN.name, help = spec::FLOW_L_MIN.help, allow_negative_numbers = true)]
+    pub flow_l_min: Option<f64>,
+    /// The pump's flow at full command under rate control by pump, L/min.
+    #[arg(long = spec::PUMP_MAX_L_MIN.name, help = spec::PUMP_MAX_L_MIN.help, allow_negative_numbers = true)]
+    pub pump_max_l_min: Option<f64>,
+    /// Look-ahead of rate increases, m.
+    #[arg(long = spec::RATE_LEAD_M.name, help = spec::RATE_LEAD_M.help, default_value_t = 0.0,
+        allow_negative_numbers = true)]
+    pub rate_lead_m: f64,
     /// Flight time per battery, minutes.
     #[arg(long = spec::ENDURANCE_MIN.name, help = spec::ENDURANCE_MIN.help)]
     pub endurance_min: Option<f64>,
@@ -203,6 +224,17 @@ impl PlanOpts {
         if self.prescription.is_none() && self.outside_zones != OutsideZones::Rate {
             return Err(AgriError::option("outside-zones", "is used only with --prescription"));
         }
+        cfg.min_speed_mps = self.min_speed;
+        if self.prescription.is_none() {
+            // The rate options are set with the prescription (`config`); without one each is a
+            // mistake, refused here as the library would.
+            let mut with = cfg.clone();
+            with.rate_control = self.rate_control;
+            with.rate_lead_m = self.rate_lead_m;
+            with.flow_l_min = self.flow_l_min;
+            with.pump_max_l_min = self.pump_max_l_min;
+            with.validate()?;
+        }
         cfg.validate()?;
         Ok(cfg)
     }
@@ -221,6 +253,11 @@ impl PlanOpts {
             let rx = agri_core::prescription::parse_prescription_geojson(&text, frame)?;
             cfg.prescription = Some(std::sync::Arc::new(rx));
             cfg.outside_zones = self.outside_zones;
+            cfg.rate_control = self.rate_control;
+            cfg.rate_lead_m = self.rate_lead_m;
+            cfg.flow_l_min = self.flow_l_min;
+            cfg.pump_max_l_min = self.pump_max_l_min;
+            cfg.validate()?;
         }
         let homes: Vec<Coord<f64>> = self.home.iter().map(local).collect();
         cfg.homes = match homes.as_slice() {

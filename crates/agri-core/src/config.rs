@@ -4,7 +4,7 @@
 use crate::error::{AgriError, Result};
 pub use crate::field::reach::{DEFAULT_MAX_GROUND_DISTANCE_M, MAX_GROUND_DISTANCE_LIMIT_M};
 pub use crate::limits::{DEFAULT_MAX_ROWS, DEFAULT_MAX_VERTICES, DEFAULT_MAX_WAYPOINTS};
-pub use crate::prescription::OutsideZones;
+pub use crate::prescription::{OutsideZones, RateControl};
 pub use crate::swath::direction::DirectionCost;
 use geo::Coord;
 use std::str::FromStr;
@@ -267,6 +267,24 @@ pub struct PlanConfig {
     /// are merged with the neighbour of the higher rate, m (a valve or pump needs some time to
     /// change the rate). Default [`DEFAULT_RATE_MIN_PIECE_M`] (3 m).
     pub rate_min_piece_m: f64,
+    /// With a prescription: how the aircraft applies each piece's rate, by the ground speed at
+    /// a fixed pump flow or by the pump at a fixed speed ([`crate::prescription::control`]).
+    /// Default [`RateControl::None`]: the pieces carry their rates, nothing more.
+    pub rate_control: RateControl,
+    /// Under [`RateControl::Speed`]: the slowest ground speed a piece is flown at, m/s. Default
+    /// [`DEFAULT_MIN_SPEED_MPS`] (2).
+    pub min_speed_mps: f64,
+    /// Under [`RateControl::Speed`]: the pump's fixed flow, litres per minute; `None` chooses
+    /// the least flow that reaches every rate at or above `min_speed_mps`
+    /// ([`crate::prescription::control::fixed_flow_l_min`]). Default None.
+    pub flow_l_min: Option<f64>,
+    /// Under [`RateControl::Pump`] (and needed there): the pump's flow at full command, litres
+    /// per minute. Default None.
+    pub pump_max_l_min: Option<f64>,
+    /// With a prescription: every rate increase is commanded this far before the zone
+    /// boundary, m (a slow valve or pump; decreases stay at the boundary, so nothing is
+    /// under-dosed). Default 0.
+    pub rate_lead_m: f64,
     /// Flight time per battery, minutes; `None`: no battery limit. Default None.
     pub endurance_min: Option<f64>,
     /// Share of the endurance kept in the battery at landing, 0 to 1: a sortie flies at most
@@ -361,6 +379,11 @@ impl PlanConfig {
             prescription: None,
             outside_zones: OutsideZones::Rate,
             rate_min_piece_m: DEFAULT_RATE_MIN_PIECE_M,
+            rate_control: RateControl::None,
+            min_speed_mps: DEFAULT_MIN_SPEED_MPS,
+            flow_l_min: None,
+            pump_max_l_min: None,
+            rate_lead_m: 0.0,
             endurance_min: None,
             reserve: DEFAULT_RESERVE,
             refill_s: DEFAULT_REFILL_S,
@@ -542,6 +565,7 @@ impl PlanConfig {
         if self.prescription.is_none() && self.outside_zones != OutsideZones::Rate {
             return Err(AgriError::option("outside-zones", "is used only with --prescription"));
         }
+        crate::prescription::control::validate_options(self)?;
         self.endurance_min.map_or(Ok(()), |v| positive("endurance-min", v))?;
         if !(self.reserve.is_finite() && (0.0..1.0).contains(&self.reserve)) {
             return Err(AgriError::option(

@@ -75,6 +75,7 @@ pub(crate) fn finish(p: &mut Plan, field: &Field, cfg: &PlanConfig) -> Result<()
     progress(CHECK, 1.0)?;
     crate::route::fleet::fill_areas(p)?;
     p.summary.warnings.extend(crate::wind::warnings(cfg));
+    p.summary.warnings.extend(crate::prescription::control::warnings(cfg));
     Ok(())
 }
 
@@ -93,6 +94,8 @@ pub fn plan_path(field: &Field, cfg: &PlanConfig) -> Result<Plan> {
 pub(crate) fn path_and_parts(field: &Field, cfg: &PlanConfig) -> Result<(Plan, Vec<crate::region::Part>)> {
     progress(VALIDATE, 0.0)?;
     cfg.validate()?;
+    // A rate the rate control cannot reach without under-dosing is refused before planning.
+    crate::prescription::control::check(cfg)?;
     check_size(field, cfg)?;
     crate::field::validate_field(field)?;
     // Sensitive areas' zones join the no-spray zones (the field as given when it has none).

@@ -127,7 +127,7 @@ pub(crate) fn plan(field: &Field, parts: &[Part], cfg: &PlanConfig) -> Result<(P
         }
     }
     progress(PARTS, 1.0)?;
-    let speeds = Speeds { spray: cfg.speed_mps, transit: cfg.transit_speed_mps, accel: cfg.accel_mps2 };
+    let speeds = Speeds::of_config(cfg);
     let wps = waypoints(&segments, &speeds, 0.0);
     crate::limits::check_waypoints(wps.len(), cfg.limits.max_waypoints)?;
     let mut plan = Plan {

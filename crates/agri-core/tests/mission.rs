@@ -530,7 +530,8 @@ fn bad_options_are_refused() {
 /// not the first one alone.
 #[test]
 fn kml_of_waypoints_only_draws_every_sortie() {
-    let wp = |lon: f64, lat: f64| GeoWaypoint { lon, lat, spray: false, speed_mps: None, t_s: None, leg: None };
+    let wp =
+        |lon: f64, lat: f64| GeoWaypoint { lon, lat, spray: false, speed_mps: None, t_s: None, leg: None, pump: None };
     let route = |k: u32, lon: f64| GeoRoute {
         vehicle: 0,
         sortie: Some(k),

@@ -41,7 +41,8 @@ use pyo3::types::PyDict;
     max_ground_distance_m = 5000.0,
     wind_from = None, wind_mps = None, max_wind_mps = 4.5, crosswind_tolerance = 30.0,
     buffer_m = 10.0, drift_m_per_mps = 2.0,
-    prescription = None, outside_zones = "rate", rate_min_piece_m = 3.0))]
+    prescription = None, outside_zones = "rate", rate_min_piece_m = 3.0,
+    rate_control = "none", min_speed = 2.0, flow_l_min = None, pump_max_l_min = None, rate_lead_m = 0.0))]
 #[allow(clippy::too_many_arguments)]
 fn plan_geojson(
     py: Python<'_>,
@@ -88,6 +89,11 @@ fn plan_geojson(
     prescription: Option<String>,
     outside_zones: &str,
     rate_min_piece_m: f64,
+    rate_control: &str,
+    min_speed: f64,
+    flow_l_min: Option<f64>,
+    pump_max_l_min: Option<f64>,
+    rate_lead_m: f64,
 ) -> PyResult<PyPlan> {
     let args = PlanArgs {
         algo: algo.to_string(),
@@ -127,6 +133,11 @@ fn plan_geojson(
         prescription,
         outside_zones: outside_zones.to_string(),
         rate_min_piece_m,
+        rate_control: rate_control.to_string(),
+        min_speed,
+        flow_l_min,
+        pump_max_l_min,
+        rate_lead_m,
     };
     precheck(&args).map_err(to_py)?;
     let origin = origin.map(|(x, y)| [x, y]);

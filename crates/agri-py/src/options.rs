@@ -92,6 +92,16 @@ pub struct PlanArgs {
     pub outside_zones: String,
     /// `rate_min_piece_m`, m: shorter pieces of a spray line join the neighbour of higher rate.
     pub rate_min_piece_m: f64,
+    /// `rate_control`: "none", "speed" or "pump".
+    pub rate_control: String,
+    /// `min_speed`, m/s: the slowest piece under rate control by speed.
+    pub min_speed: f64,
+    /// `flow_l_min`, L/min: the pump's fixed flow under rate control by speed.
+    pub flow_l_min: Option<f64>,
+    /// `pump_max_l_min`, L/min: the pump's flow at full command under rate control by pump.
+    pub pump_max_l_min: Option<f64>,
+    /// `rate_lead_m`, m: rate increases commanded this far before the boundary.
+    pub rate_lead_m: f64,
 }
 
 /// The `refill` argument as Python gives it. A new kind of refill is a new variant here and an
@@ -199,6 +209,9 @@ pub fn plan_config(a: &PlanArgs, frame: &LocalFrame) -> Result<PlanConfig, AgriE
         (a.tank_l, a.rate_l_ha, a.endurance_min, a.reserve, a.refill_s);
     refill(a.refill.clone(), a.crew_speed, frame, &mut cfg)?;
     cfg.rate_min_piece_m = a.rate_min_piece_m;
+    cfg.rate_control = a.rate_control.parse()?;
+    (cfg.min_speed_mps, cfg.flow_l_min, cfg.pump_max_l_min, cfg.rate_lead_m) =
+        (a.min_speed, a.flow_l_min, a.pump_max_l_min, a.rate_lead_m);
     if let Some(text) = &a.prescription {
         let rx = agri_core::prescription::parse_prescription_geojson(text, frame)?;
         cfg.prescription = Some(std::sync::Arc::new(rx));

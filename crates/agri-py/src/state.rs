@@ -15,7 +15,7 @@ use serde_json::Value;
 /// First bytes of a state.
 const MAGIC: &[u8; 8] = b"AGRIPLAN";
 /// Format version; bump it when the layout changes.
-const VERSION: u32 = 2;
+const VERSION: u32 = 3;
 /// Prefix of a float written as its bits inside the summary JSON.
 const FLOAT_TAG: &str = "f64:";
 
@@ -215,6 +215,10 @@ pub fn encode(plan: &Plan, s: &Settings) -> Result<Vec<u8>, AgriError> {
         w.f64(p.t_s);
         w.u32(p.vehicle);
         w.u32(p.sortie);
+        w.u8(u8::from(p.pump.is_some()));
+        if let Some(v) = p.pump {
+            w.f64(v);
+        }
     }
     w.len(plan.cells.len());
     for c in &plan.cells {
@@ -261,13 +265,18 @@ pub fn decode(bytes: &[u8]) -> Result<(Plan, Settings), AgriError> {
         };
         plan.segments.push(Segment { kind, vehicle, sortie, points, rate_l_ha });
     }
-    let n = r.len(41)?;
+    let n = r.len(42)?;
     for _ in 0..n {
         let pos = r.coord()?;
         let spray = r.u8()? != 0;
         let (speed_mps, t_s) = (r.f64()?, r.f64()?);
         let (vehicle, sortie) = (r.u32()?, r.u32()?);
-        plan.waypoints.push(Waypoint { pos, spray, speed_mps, t_s, vehicle, sortie });
+        let pump = match r.u8()? {
+            0 => None,
+            1 => Some(r.f64()?),
+            _ => return Err(corrupt("waypoint pump")),
+        };
+        plan.waypoints.push(Waypoint { pos, spray, speed_mps, t_s, vehicle, sortie, pump });
     }
     let n = r.len(8)?;
     for _ in 0..n {
@@ -311,6 +320,7 @@ mod tests {
             t_s: 0.7,
             vehicle: 0,
             sortie: 2,
+            pump: Some(0.375),
         });
         let ring = LineString::from(vec![(0.0, 0.0), (1.0, 0.0), (1.0, 1.0), (0.0, 0.0)]);
         p.cells.push(Polygon::new(ring.clone(), vec![ring]));

@@ -35,6 +35,10 @@ pub const DEFAULT_RATE_L_HA: f64 = 20.0;
 /// Default shortest piece of a spray line at its own rate, m: 0.6 s at the default 5 m/s, about
 /// what a sprayer's valve or pump controller takes to settle on a new rate.
 pub const DEFAULT_RATE_MIN_PIECE_M: f64 = 3.0;
+/// Default slowest ground speed under rate control by speed, m/s: twice ArduPilot's
+/// `SPRAY_SPEED_MIN` default of 1 m/s (below it the sprayer library stops the pump), a margin for
+/// the speed controller's error.
+pub const DEFAULT_MIN_SPEED_MPS: f64 = 2.0;
 /// Default share of the endurance kept in the battery at landing.
 pub const DEFAULT_RESERVE: f64 = 0.2;
 /// Default time on the ground between two sorties, s.
@@ -303,6 +307,62 @@ pub const RATE_MIN_PIECE_M: OptionSpec = OptionSpec {
     help: "With --prescription: pieces of a spray line between zone boundaries shorter than this, m, are merged \
            with the neighbour of the higher rate (never under-dosed).",
 };
+/// How the aircraft applies the rates.
+pub const RATE_CONTROL: OptionSpec = OptionSpec {
+    name: "rate-control",
+    cli: true,
+    python: Some("rate_control"),
+    default: OptionValue::Word("none"),
+    range: "none, speed or pump; speed or pump only with a prescription",
+    choices: crate::prescription::RATE_CONTROL_NAMES,
+    help: "With --prescription: how each piece's rate is applied: speed (fixed pump flow, the ground speed per piece \
+           within --min-speed and --speed, DO_CHANGE_SPEED) or pump (fixed speed, the pump command per piece: the \
+           --sprayer servo PWM); none writes no rate commands.",
+};
+/// The slowest speed under rate control by speed.
+pub const MIN_SPEED: OptionSpec = OptionSpec {
+    name: "min-speed",
+    cli: true,
+    python: Some("min_speed"),
+    default: OptionValue::Float(DEFAULT_MIN_SPEED_MPS),
+    range: "positive, at most speed, m/s",
+    choices: &[],
+    help: "With --rate-control speed: the slowest ground speed a piece is flown at, m/s (a rate that would need a \
+           slower one is refused, exit 2 naming the zone).",
+};
+/// The fixed flow under rate control by speed.
+pub const FLOW_L_MIN: OptionSpec = OptionSpec {
+    name: "flow-l-min",
+    cli: true,
+    python: Some("flow_l_min"),
+    default: OptionValue::Unset,
+    range: "positive, L/min; only with rate-control speed",
+    choices: &[],
+    help: "With --rate-control speed: the pump's fixed flow, litres per minute (default: the least flow that \
+           reaches every rate at or above --min-speed).",
+};
+/// The pump's full flow under rate control by pump.
+pub const PUMP_MAX_L_MIN: OptionSpec = OptionSpec {
+    name: "pump-max-l-min",
+    cli: true,
+    python: Some("pump_max_l_min"),
+    default: OptionValue::Unset,
+    range: "positive, L/min; needed with rate-control pump",
+    choices: &[],
+    help: "With --rate-control pump: the pump's flow at full command, litres per minute (each piece's command is \
+           its flow over this).",
+};
+/// The look-ahead of rate changes.
+pub const RATE_LEAD_M: OptionSpec = OptionSpec {
+    name: "rate-lead-m",
+    cli: true,
+    python: Some("rate_lead_m"),
+    default: OptionValue::Float(0.0),
+    range: "0 to 100 m; only with a prescription",
+    choices: &[],
+    help: "With --prescription: every rate increase is commanded this many metres before the zone boundary, for a \
+           slow valve or pump (decreases at the boundary: never under-dosed).",
+};
 /// The battery endurance.
 pub const ENDURANCE_MIN: OptionSpec = OptionSpec {
     name: "endurance-min",
@@ -498,6 +558,11 @@ pub const PLAN_OPTIONS: &[OptionSpec] = &[
     PRESCRIPTION,
     OUTSIDE_ZONES,
     RATE_MIN_PIECE_M,
+    RATE_CONTROL,
+    MIN_SPEED,
+    FLOW_L_MIN,
+    PUMP_MAX_L_MIN,
+    RATE_LEAD_M,
     ENDURANCE_MIN,
     RESERVE,
     REFILL_S,
@@ -546,6 +611,11 @@ pub fn config_values(cfg: &PlanConfig) -> Vec<(&'static str, OptionValue)> {
         prescription,
         outside_zones,
         rate_min_piece_m,
+        rate_control,
+        min_speed_mps,
+        flow_l_min,
+        pump_max_l_min,
+        rate_lead_m,
         endurance_min,
         reserve,
         refill_s,
@@ -593,6 +663,11 @@ pub fn config_values(cfg: &PlanConfig) -> Vec<(&'static str, OptionValue)> {
         (PRESCRIPTION.name, if prescription.is_some() { OptionValue::Other } else { OptionValue::Unset }),
         (OUTSIDE_ZONES.name, OptionValue::Word(outside_zones.as_str())),
         (RATE_MIN_PIECE_M.name, OptionValue::Float(*rate_min_piece_m)),
+        (RATE_CONTROL.name, OptionValue::Word(rate_control.as_str())),
+        (MIN_SPEED.name, OptionValue::Float(*min_speed_mps)),
+        (FLOW_L_MIN.name, float(flow_l_min)),
+        (PUMP_MAX_L_MIN.name, float(pump_max_l_min)),
+        (RATE_LEAD_M.name, OptionValue::Float(*rate_lead_m)),
         (ENDURANCE_MIN.name, float(endurance_min)),
         (RESERVE.name, OptionValue::Float(*reserve)),
         (REFILL_S.name, OptionValue::Float(*refill_s)),

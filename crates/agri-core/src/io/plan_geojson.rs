@@ -5,7 +5,8 @@
 //! `speed_mps`, `t_s`), then the decomposition `cell` Polygons (with `cell`). The collection's
 //! `properties` hold the algorithm, width, driving angle(s), origin and the summary. A plan cut
 //! into sorties also writes `sortie` on every line and waypoint; a plan that follows a prescription
-//! writes `rate_l_ha` (litres per hectare) on every spray line.
+//! writes `rate_l_ha` (litres per hectare) on every spray line, and under rate control by pump
+//! `pump` (the pump command, a fraction of its full flow) on every waypoint of a spray leg.
 
 use crate::field::LocalFrame;
 use crate::path::Plan;
@@ -60,6 +61,9 @@ pub fn plan_to_geojson(plan: &Plan, frame: &LocalFrame) -> Value {
             "speed_mps": round(w.speed_mps, 3), "t_s": round(w.t_s, 3)});
         if let (true, Value::Object(m)) = (sorties, &mut props) {
             m.insert("sortie".into(), json!(w.sortie));
+        }
+        if let (Some(pump), Value::Object(m)) = (w.pump, &mut props) {
+            m.insert("pump".into(), json!(round(pump, 6)));
         }
         features.push(json!({"type": "Feature", "properties": props,
             "geometry": {"type": "Point", "coordinates": coord_json(frame, w.pos)}}));

@@ -302,6 +302,10 @@ pub struct GeoWaypoint {
     /// Kind of the leg that starts here, when known (waypoints made from lines): decides the
     /// speed where the plan gives none (turns at the spray speed, as the planner's time model).
     pub leg: Option<SegmentKind>,
+    /// The pump command of the leg that starts here, a fraction of the full flow, when the plan
+    /// controls the rate by the pump ([`crate::Waypoint::pump`]): written as the sprayer
+    /// servo's PWM between `pwm_off` and `pwm_on` ([`pump_pwm`]).
+    pub pump: Option<f64>,
 }
 
 impl GeoWaypoint {
@@ -423,12 +427,14 @@ impl MissionItem {
         match ctl {
             SprayerControl::Sprayer if self.command == MAV_CMD_DO_SPRAYER => Some(p[0] != 0.0),
             SprayerControl::Servo { channel, pwm_on, pwm_off } if self.command == MAV_CMD_DO_SET_SERVO => {
+                let (on, off) = (f64::from(pwm_on), f64::from(pwm_off));
                 if p[0] != f64::from(channel) {
                     None
-                } else if p[1] == f64::from(pwm_on) {
-                    Some(true)
-                } else if p[1] == f64::from(pwm_off) {
+                } else if p[1] == off {
                     Some(false)
+                } else if (p[1] - off) * (on - off) > 0.0 && (p[1] - off).abs() <= (on - off).abs() {
+                    // `pwm_on`, or a pump command between off and on (rate control by pump).
+                    Some(true)
                 } else {
                     None
                 }
@@ -480,6 +486,32 @@ fn sprayer_item(ctl: SprayerControl, on: bool) -> MissionItem {
     }
 }
 
+/// The PWM of a pump command `pump` (a fraction of the full flow) on a servo whose PWM runs from
+/// `pwm_off` (stopped) to `pwm_on` (full flow), rounded to the microsecond; a pump that runs is
+/// at least a microsecond from `pwm_off`, so that it never reads as switched off.
+pub fn pump_pwm(pump: f64, pwm_on: u16, pwm_off: u16) -> u16 {
+    let (on, off) = (f64::from(pwm_on), f64::from(pwm_off));
+    let v = (off + pump.clamp(0.0, 1.0) * (on - off)).round();
+    // Within the two u16 values, so the cast does not saturate.
+    let v = if pump > 0.0 && v == off { off + (on - off).signum() } else { v };
+    v as u16
+}
+
+/// The sprayer item switching on at the pump command `pump` (rate control by pump: the servo's
+/// PWM for that flow) or, without one, at `pwm_on`.
+fn pump_item(ctl: SprayerControl, pump: Option<f64>) -> MissionItem {
+    match (ctl, pump) {
+        (SprayerControl::Servo { channel, pwm_on, pwm_off }, Some(p)) => MissionItem::action(
+            MAV_CMD_DO_SET_SERVO,
+            f64::from(channel),
+            f64::from(pump_pwm(p, pwm_on, pwm_off)),
+            0.0,
+            0.0,
+        ),
+        _ => sprayer_item(ctl, true),
+    }
+}
+
 fn speed_item(v: f64) -> MissionItem {
     // param 3 throttle -1: no change; param 4 0: absolute speed.
     MissionItem::action(MAV_CMD_DO_CHANGE_SPEED, SPEED_TYPE_GROUND, v, -1.0, 0.0)
@@ -499,7 +531,9 @@ fn check_lonlat(lon: f64, lat: f64, what: &str) -> Result<()> {
 /// [`Delay::Until`] a UTC time of day); `NAV_TAKEOFF` at home to the altitude; `DO_CHANGE_SPEED` to the first leg's
 /// speed; then for every waypoint a `NAV_WAYPOINT`, followed (the autopilot runs DO items when
 /// it leaves the waypoint) by the sprayer off where a spray leg ends, a speed change where the
-/// next leg's speed differs, and the sprayer on where a spray leg starts; finally `NAV_LAND` at
+/// next leg's speed differs (a piece's own speed under rate control by speed), and the sprayer
+/// on where a spray leg starts (under rate control by pump, at the piece's pump PWM), or the
+/// pump's new PWM where a piece of another pump command starts within a spray run; finally `NAV_LAND` at
 /// the last waypoint or `NAV_RETURN_TO_LAUNCH`. The item budget is not checked here
 /// ([`build_missions`] checks it).
 pub fn build_mission_with_delay(
@@ -521,6 +555,12 @@ pub fn build_mission_with_delay(
     }
     for (i, w) in route.waypoints.iter().enumerate() {
         check_lonlat(w.lon, w.lat, &format!("vehicle {} waypoint {i}", route.vehicle))?;
+    }
+    if route.waypoints.iter().any(|w| w.pump.is_some()) && !matches!(opts.sprayer, SprayerControl::Servo { .. }) {
+        return Err(AgriError::option(
+            "sprayer",
+            "the plan sets the pump per piece (--rate-control pump), which needs --sprayer servo: the pump's PWM on a servo output (ArduPilot SERVOn_FUNCTION 0; its sprayer library sets the pump from the ground speed itself, and DO_SPRAYER and relays only switch)",
+        ));
     }
     let home = home.unwrap_or([first.lon, first.lat]);
     check_lonlat(home[0], home[1], "home")?;
@@ -560,6 +600,7 @@ pub fn build_mission_with_delay(
     let mut speed = leg_speed(&first)?;
     items.push(speed_item(speed));
     let mut spraying = false;
+    let mut pump: Option<f64> = None;
     let mut n_on = 0;
     let n = wps.len();
     for (i, w) in wps.iter().enumerate() {
@@ -569,6 +610,7 @@ pub fn build_mission_with_delay(
         if spraying && !leg_spray {
             items.push(sprayer_item(opts.sprayer, false));
             spraying = false;
+            pump = None;
         }
         if !last {
             let v = leg_speed(w)?;
@@ -578,9 +620,15 @@ pub fn build_mission_with_delay(
             }
         }
         if !spraying && leg_spray {
-            items.push(sprayer_item(opts.sprayer, true));
+            // Under rate control by pump the switch on is the pump command of the piece.
+            items.push(pump_item(opts.sprayer, w.pump));
             spraying = true;
+            pump = w.pump;
             n_on += 1;
+        } else if spraying && w.pump.is_some() && w.pump != pump {
+            // A rate change within a spray run: the pump command of the next piece.
+            items.push(pump_item(opts.sprayer, w.pump));
+            pump = w.pump;
         }
     }
     let end = wps.last().copied().unwrap_or(first);
@@ -630,6 +678,24 @@ fn delay_at(t_s: f64, relative_s: f64, opts: &MissionOptions) -> Delay {
 /// The number of mission items of `route` as [`build_mission`] writes them (after the
 /// simplification): the one count of the item budget.
 pub fn count_items(route: &GeoRoute, home: Option<[f64; 2]>, opts: &MissionOptions) -> Result<usize> {
+    // A plan with pump commands is flown with a servo sprayer (`build_mission_with_delay` refuses
+    // any other); the budget options of `plan` name no sprayer, so the count takes the default
+    // servo, whose items are as many as any servo's.
+    let servo;
+    let opts =
+        if route.waypoints.iter().any(|w| w.pump.is_some()) && !matches!(opts.sprayer, SprayerControl::Servo { .. }) {
+            servo = MissionOptions {
+                sprayer: SprayerControl::Servo {
+                    channel: options::DEFAULT_SERVO_CHANNEL,
+                    pwm_on: options::DEFAULT_PWM_ON,
+                    pwm_off: options::DEFAULT_PWM_OFF,
+                },
+                ..opts.clone()
+            };
+            &servo
+        } else {
+            opts
+        };
     Ok(build_mission(route, home, opts)?.items.len())
 }
 
@@ -708,6 +774,7 @@ mod tests {
             speed_mps: None,
             t_s: Some(t),
             leg: None,
+            pump: None,
         };
         GeoRoute { vehicle: 0, sortie: None, waypoints: vec![w(16.0, true, 4.0), w(16.001, false, 20.0)] }
     }

@@ -126,6 +126,7 @@ pub fn plan_geo_from_geojson(text: &str, opts: &PlanReadOptions) -> Result<PlanG
                 speed_mps: num("speed_mps"),
                 t_s: num("t_s"),
                 leg: None,
+                pump: num("pump").map(|p| p.clamp(0.0, 1.0)),
             };
             wps.entry((vehicle, sortie)).or_default().push((seq, i, w));
         } else if let Some(k) = SegmentKind::parse(kind) {
@@ -173,6 +174,7 @@ pub fn routes_from_lines(lines: &[GeoLine]) -> Vec<GeoRoute> {
                 speed_mps: None,
                 t_s: None,
                 leg: (!is_last).then_some(l.kind),
+                pump: None,
             };
             match v.last_mut() {
                 Some(prev) if prev.lon == w.lon && prev.lat == w.lat => {
@@ -218,6 +220,7 @@ pub fn plan_geo_from_plan(plan: &Plan, frame: &LocalFrame, origin: Option<[f64; 
             speed_mps: (w.speed_mps > 0.0).then_some(w.speed_mps),
             t_s: Some(w.t_s),
             leg: None,
+            pump: w.pump,
         });
     }
     let lines: Vec<GeoLine> = plan

@@ -9,7 +9,7 @@
 //!    and longitude are one; the leg that starts there takes the later one's state (the leg
 //!    between them has no length).
 //! 2. **Runs of one state**: the route is cut into runs of consecutive legs with the same
-//!    nozzle state and speed. Run ends (spray on and off points, speed changes) are kept exactly,
+//!    nozzle state, speed and pump command. Run ends (spray on and off points, speed changes) are kept exactly,
 //!    so the mission switches the nozzles and the speed where the plan does.
 //! 3. **Spray runs simplified** (Douglas-Peucker, in local metres): an inner vertex is dropped
 //!    while the chord that replaces it stays within the tolerance of every dropped vertex, so
@@ -56,6 +56,7 @@ pub fn merge_coincident(wps: &[GeoWaypoint]) -> Vec<GeoWaypoint> {
                 prev.spray = w.spray;
                 prev.speed_mps = w.speed_mps;
                 prev.leg = w.leg;
+                prev.pump = w.pump;
             }
             _ => out.push(*w),
         }
@@ -76,11 +77,11 @@ pub fn simplify_route(wps: &[GeoWaypoint], tol_m: f64, spray_speed: f64, transit
     let k = EARTH_RADIUS_M * std::f64::consts::PI / 180.0;
     let xy: Vec<[f64; 2]> =
         merged.iter().map(|w| [(w.lon - merged[0].lon) * k * lat0.cos(), (w.lat - merged[0].lat) * k]).collect();
-    let state = |w: &GeoWaypoint| (w.spray, w.leg_speed(spray_speed, transit_speed), w.leg);
+    let state = |w: &GeoWaypoint| (w.spray, w.leg_speed(spray_speed, transit_speed), w.leg, w.pump);
     let same = |a: &GeoWaypoint, b: &GeoWaypoint| {
-        let (sa, va, ka) = state(a);
-        let (sb, vb, kb) = state(b);
-        sa == sb && (va - vb).abs() <= SAME_SPEED_MPS && ka == kb
+        let (sa, va, ka, pa) = state(a);
+        let (sb, vb, kb, pb) = state(b);
+        sa == sb && (va - vb).abs() <= SAME_SPEED_MPS && ka == kb && pa == pb
     };
     let mut keep = vec![true; n];
     let mut start = 0;
@@ -137,7 +138,7 @@ mod tests {
     use crate::path::SegmentKind;
 
     fn wp(lon: f64, lat: f64, spray: bool) -> GeoWaypoint {
-        GeoWaypoint { lon, lat, spray, speed_mps: None, t_s: None, leg: None }
+        GeoWaypoint { lon, lat, spray, speed_mps: None, t_s: None, leg: None, pump: None }
     }
 
     /// Metres east of lon 16.0 at lat 48.0, as degrees.

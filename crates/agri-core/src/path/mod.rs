@@ -66,6 +66,10 @@ pub struct Waypoint {
     pub vehicle: u32,
     /// Which sortie of its aircraft (0-based).
     pub sortie: u32,
+    /// The pump command on the leg that starts here, a fraction of the pump's full flow (0 to
+    /// 1), under a prescription's rate control by pump ([`crate::prescription::control`]);
+    /// `None` everywhere else.
+    pub pump: Option<f64>,
 }
 
 /// The figures of a plan, as printed by `--json`.

@@ -6,6 +6,7 @@
 
 use super::{Segment, SegmentKind, Waypoint};
 use crate::geom::dist;
+use crate::prescription::control::RateRule;
 use geo::Coord;
 
 /// How far from a vertex the aircraft may pass where it flies through a bend, m. At 0.05 m the
@@ -47,14 +48,45 @@ pub struct Speeds {
     pub transit: f64,
     /// Acceleration and braking, m/s².
     pub accel: f64,
+    /// What a spray piece's rate sets (its speed or its pump command), under a prescription's
+    /// rate control; `None`: every spray leg at `spray`.
+    pub rate: Option<RateRule>,
 }
 
 impl Speeds {
+    /// The speeds without rate control.
+    pub const fn new(spray: f64, transit: f64, accel: f64) -> Speeds {
+        Speeds { spray, transit, accel, rate: None }
+    }
+
+    /// The speeds of `cfg`, with its rate control ([`RateRule::of_config`]).
+    pub fn of_config(cfg: &crate::PlanConfig) -> Speeds {
+        Speeds { rate: RateRule::of_config(cfg), ..Speeds::new(cfg.speed_mps, cfg.transit_speed_mps, cfg.accel_mps2) }
+    }
+
     /// Speed of a leg of this kind.
     pub fn of(&self, kind: SegmentKind) -> f64 {
         match kind {
             SegmentKind::Spray | SegmentKind::Turn => self.spray,
             SegmentKind::Transit => self.transit,
+        }
+    }
+
+    /// Speed of the legs of `s`: its kind's, or for a spray piece with a rate under rate
+    /// control by speed, the speed that applies its rate.
+    pub fn of_segment(&self, s: &Segment) -> f64 {
+        match (s.kind, self.rate, s.rate_l_ha) {
+            (SegmentKind::Spray, Some(rule), Some(r)) => rule.speed(r, self.spray),
+            _ => self.of(s.kind),
+        }
+    }
+
+    /// The pump command of the legs of `s` (a fraction of the full flow) under rate control by
+    /// pump; `None` otherwise and on legs with the nozzles off.
+    pub fn pump_of_segment(&self, s: &Segment) -> Option<f64> {
+        match (s.kind, self.rate, s.rate_l_ha) {
+            (SegmentKind::Spray, Some(rule), Some(r)) => rule.pump(r, self.spray),
+            _ => None,
         }
     }
 }
@@ -84,11 +116,17 @@ impl Clock {
     /// Flies the leg a → b of `kind`: its time with the corner (or take-off) before it, s.
     /// Zero-length legs cost nothing.
     pub fn leg(&mut self, a: Coord<f64>, b: Coord<f64>, kind: SegmentKind) -> f64 {
+        self.leg_at(a, b, self.speeds.of(kind))
+    }
+
+    /// Flies the leg a → b at `v` m/s ([`Speeds::of_segment`]): as [`Clock::leg`].
+    pub fn leg_at(&mut self, a: Coord<f64>, b: Coord<f64>, v: f64) -> f64 {
         let l = dist(a, b);
         if l <= 0.0 {
             return 0.0;
         }
-        let v = self.speeds.of(kind).max(1e-3);
+        // A floor against a zero or negative speed (none is valid): the time stays finite.
+        let v = v.max(1e-3);
         let acc = self.speeds.accel;
         let u = Coord { x: (b.x - a.x) / l, y: (b.y - a.y) / l };
         // Take-off accelerates from rest: v/(2a) beyond flying at v.
@@ -108,25 +146,27 @@ impl Clock {
 
 /// Waypoints of the segments (every vertex, in order) with estimated times from `t0`.
 pub fn waypoints(segments: &[Segment], speeds: &Speeds, t0: f64) -> Vec<Waypoint> {
-    let mut legs: Vec<(geo::Coord<f64>, geo::Coord<f64>, SegmentKind, u32)> = Vec::new();
+    let mut legs: Vec<(geo::Coord<f64>, geo::Coord<f64>, &Segment)> = Vec::new();
     for s in segments {
         for w in s.points.windows(2) {
             if dist(w[0], w[1]) > 0.0 {
-                legs.push((w[0], w[1], s.kind, s.vehicle));
+                legs.push((w[0], w[1], s));
             }
         }
     }
     let mut out = Vec::with_capacity(legs.len() + 1);
     let mut t = t0;
     let mut clock = Clock::new(*speeds);
-    for &(a, b, kind, vehicle) in &legs {
-        let v = speeds.of(kind).max(1e-3);
-        out.push(Waypoint { pos: a, spray: kind == SegmentKind::Spray, speed_mps: v, t_s: t, vehicle, sortie: 0 });
-        t += clock.leg(a, b, kind);
+    for &(a, b, s) in &legs {
+        let v = speeds.of_segment(s).max(1e-3);
+        let spray = s.kind == SegmentKind::Spray;
+        let pump = speeds.pump_of_segment(s);
+        out.push(Waypoint { pos: a, spray, speed_mps: v, t_s: t, vehicle: s.vehicle, sortie: 0, pump });
+        t += clock.leg_at(a, b, v);
     }
-    if let Some(&(_, b, _, vehicle)) = legs.last() {
+    if let Some(&(_, b, s)) = legs.last() {
         t += clock.land();
-        out.push(Waypoint { pos: b, spray: false, speed_mps: 0.0, t_s: t, vehicle, sortie: 0 });
+        out.push(Waypoint { pos: b, spray: false, speed_mps: 0.0, t_s: t, vehicle: s.vehicle, sortie: 0, pump: None });
     }
     out
 }
@@ -183,7 +223,7 @@ mod tests {
     #[test]
     fn waypoint_times_add_the_corner_costs_to_the_legs_at_their_speeds() {
         use crate::path::{Segment, SegmentKind};
-        let speeds = Speeds { spray: 5.0, transit: 8.0, accel: 2.0 };
+        let speeds = Speeds::new(5.0, 8.0, 2.0);
         let pts = vec![Coord { x: 0.0, y: 0.0 }, Coord { x: 100.0, y: 0.0 }, Coord { x: 100.0, y: 50.0 }];
         let seg = Segment { kind: SegmentKind::Spray, points: pts, vehicle: 0, sortie: 0, rate_l_ha: None };
         let w = waypoints(&[seg], &speeds, 10.0);
@@ -194,7 +234,7 @@ mod tests {
 
     #[test]
     fn the_clock_keeps_the_time_models_time() {
-        let speeds = Speeds { spray: 5.0, transit: 8.0, accel: 2.0 };
+        let speeds = Speeds::new(5.0, 8.0, 2.0);
         let c = |x: f64, y: f64| Coord { x, y };
         let seg = |kind, pts: Vec<Coord<f64>>| Segment { kind, vehicle: 0, sortie: 0, points: pts, rate_l_ha: None };
         let segs = vec![

@@ -12,6 +12,9 @@
 //!   rate ([`crate::Segment::rate_l_ha`]); pieces shorter than
 //!   [`crate::PlanConfig::rate_min_piece_m`] are merged with the neighbour of the higher rate, so
 //!   that nothing is under-dosed.
+//! - How the aircraft applies the rates ([`control`]): the ground speed per piece at a fixed
+//!   flow, or the pump per piece at a fixed speed, with rate increases commanded a look-ahead
+//!   before the boundary ([`crate::PlanConfig::rate_lead_m`]).
 //! - The sortie cut counts each piece's own volume, and the summary gives the volume in all and
 //!   per zone ([`zone_rows`]).
 //!
@@ -42,10 +45,12 @@
 use crate::error::{AgriError, Result};
 use geo::{Area, BooleanOps, BoundingRect, Contains, MultiPolygon, Point, Rect};
 
+pub mod control;
 mod parse;
 pub mod split;
 pub mod zones;
 
+pub use control::{RateControl, RATE_CONTROL_NAMES};
 pub use parse::parse_prescription_geojson;
 pub use zones::{zone_rows, ZoneSummary};
 

@@ -27,6 +27,19 @@ pub struct Piece {
 /// with its neighbour of the higher rate at the higher of the two rates, as long as that
 /// neighbour sprays (a short piece between two pieces with the nozzles off stays as it is).
 pub fn pieces(pts: &[Coord<f64>], rx: &Prescription, outside: Option<f64>, min_m: f64) -> Vec<Piece> {
+    pieces_with_lead(pts, rx, outside, min_m, 0.0)
+}
+
+/// [`pieces`] with every rate increase commanded `lead_m` earlier along the line
+/// ([`super::control::lead`]), before the short pieces are merged (so a lower-rate piece that
+/// the lead leaves short joins its higher neighbour too).
+pub fn pieces_with_lead(
+    pts: &[Coord<f64>],
+    rx: &Prescription,
+    outside: Option<f64>,
+    min_m: f64,
+    lead_m: f64,
+) -> Vec<Piece> {
     let mut along = Vec::with_capacity(pts.len());
     let mut s = 0.0;
     for (i, &p) in pts.iter().enumerate() {
@@ -73,7 +86,7 @@ pub fn pieces(pts: &[Coord<f64>], rx: &Prescription, outside: Option<f64>, min_m
         let rate = rx.rate_at(mid, outside).unwrap_or(0.0);
         push_joined(&mut out, Piece { s0: w[0], s1: w[1], rate });
     }
-    merge_short(out, min_m)
+    merge_short(super::control::lead(out, lead_m), min_m)
 }
 
 /// Appends `p`, joined with the last piece when they have one rate.
@@ -154,9 +167,10 @@ fn sub_line(pts: &[Coord<f64>], along: &[f64], s0: f64, s1: f64) -> Vec<Coord<f6
 }
 
 /// The segment `s` (a spray line) as its pieces: spray segments with their rate, and segments
-/// flown with the nozzles off ([`SegmentKind::Transit`]) for pieces at rate 0.
-pub fn split_segment(s: &Segment, rx: &Prescription, outside: Option<f64>, min_m: f64) -> Vec<Segment> {
-    let ps = pieces(&s.points, rx, outside, min_m);
+/// flown with the nozzles off ([`SegmentKind::Transit`]) for pieces at rate 0; rate increases
+/// `lead_m` early ([`pieces_with_lead`]).
+pub fn split_segment(s: &Segment, rx: &Prescription, outside: Option<f64>, min_m: f64, lead_m: f64) -> Vec<Segment> {
+    let ps = pieces_with_lead(&s.points, rx, outside, min_m, lead_m);
     let mut along = Vec::with_capacity(s.points.len());
     let mut acc = 0.0;
     for (i, &p) in s.points.iter().enumerate() {
@@ -180,11 +194,17 @@ pub fn split_segment(s: &Segment, rx: &Prescription, outside: Option<f64>, min_m
 }
 
 /// Every spray line of `segments` split ([`split_segment`]); the other segments as they are.
-pub fn split_all(segments: Vec<Segment>, rx: &Prescription, outside: Option<f64>, min_m: f64) -> Vec<Segment> {
+pub fn split_all(
+    segments: Vec<Segment>,
+    rx: &Prescription,
+    outside: Option<f64>,
+    min_m: f64,
+    lead_m: f64,
+) -> Vec<Segment> {
     let mut out = Vec::with_capacity(segments.len());
     for s in segments {
         if s.kind == SegmentKind::Spray {
-            out.extend(split_segment(&s, rx, outside, min_m));
+            out.extend(split_segment(&s, rx, outside, min_m, lead_m));
         } else {
             out.push(s);
         }
@@ -192,8 +212,9 @@ pub fn split_all(segments: Vec<Segment>, rx: &Prescription, outside: Option<f64>
     out
 }
 
-/// Splits the spray lines of `plan` by `cfg`'s prescription (nothing without one) and times its
-/// waypoints again, each aircraft from its own first waypoint's time (the fleet's take-off
+/// Splits the spray lines of `plan` by `cfg`'s prescription (nothing without one), rate
+/// increases commanded [`super::control::effective_lead_m`] early, and times its waypoints again
+/// (each piece at its own speed under [`super::control::RateControl::Speed`]), each aircraft from its own first waypoint's time (the fleet's take-off
 /// delays): the splits add waypoints on straight legs, which cost the time model nothing.
 ///
 /// # Errors
@@ -205,9 +226,9 @@ pub fn apply_to_plan(plan: &mut crate::Plan, cfg: &crate::PlanConfig) -> crate::
         super::OutsideZones::Rate => Some(cfg.rate_l_ha),
         super::OutsideZones::Skip => None,
     };
-    let segs = split_all(std::mem::take(&mut plan.segments), rx, outside, cfg.rate_min_piece_m);
-    let speeds =
-        crate::path::timing::Speeds { spray: cfg.speed_mps, transit: cfg.transit_speed_mps, accel: cfg.accel_mps2 };
+    let lead = super::control::effective_lead_m(cfg);
+    let segs = split_all(std::mem::take(&mut plan.segments), rx, outside, cfg.rate_min_piece_m, lead);
+    let speeds = crate::path::timing::Speeds::of_config(cfg);
     let mut t0: std::collections::BTreeMap<u32, f64> = Default::default();
     for w in &plan.waypoints {
         t0.entry(w.vehicle).or_insert(w.t_s);

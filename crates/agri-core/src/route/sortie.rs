@@ -365,7 +365,7 @@ pub fn cut_plan_with(plan: &mut Plan, parts: &[Part], cfg: &PlanConfig, limits: 
     let limits = *limits;
     let started = std::time::Instant::now();
     let space = RefillSpace::new(parts, cfg.turn_radius_m)?;
-    let speeds = Speeds { spray: cfg.speed_mps, transit: cfg.transit_speed_mps, accel: cfg.accel_mps2 };
+    let speeds = Speeds::of_config(cfg);
     let refill = cfg.refill;
     // Pads and the bound with refills where the options ask for sorties, not for a cut only to
     // keep a mission within the autopilot's item budget.

@@ -56,7 +56,7 @@ _NUMBERS = (
     "refill_s", "crew_speed", "max_waypoints", "max_items", "fence_max_vertices", "path_tolerance", "time_budget_s",
     "max_ground_distance_m",
     "wind_from", "wind_mps", "max_wind_mps", "crosswind_tolerance", "buffer_m", "drift_m_per_mps",
-    "rate_min_piece_m",
+    "rate_min_piece_m", "min_speed", "flow_l_min", "pump_max_l_min", "rate_lead_m",
 )
 
 
@@ -177,6 +177,11 @@ def plan(
     prescription: typing.Any = None,
     outside_zones: Literal["rate", "skip"] = "rate",
     rate_min_piece_m: float = 3.0,
+    rate_control: Literal["none", "speed", "pump"] = "none",
+    min_speed: float = 2.0,
+    flow_l_min: Optional[float] = None,
+    pump_max_l_min: Optional[float] = None,
+    rate_lead_m: float = 0.0,
     aircraft: Union[str, "os.PathLike[str]", None] = None,
 ) -> Plan:
     """Plans a spray mission over `field` and returns the `Plan`.
@@ -236,7 +241,13 @@ def plan(
     neighbour of the higher rate. Sorties are cut by the real volumes, and the summary gives the
     volume in all (``volume_l``) and per zone (``zones``). A bad prescription (overlapping zones
     with different rates, a negative, NaN or missing rate) is an `InvalidOptionError` naming the
-    zone.
+    zone. `rate_control` is how the aircraft applies each piece's rate: ``"speed"`` (a fixed pump
+    flow, `flow_l_min` L/min or the least that reaches every rate, and each piece's ground speed
+    within `min_speed` and `speed`, so that the missions change speed per piece) or ``"pump"``
+    (a fixed speed and each piece's pump command, its flow over `pump_max_l_min`, written as the
+    sprayer servo's PWM: ``mission(sprayer="servo")``); a rate out of reach without under-dosing
+    is an `InvalidOptionError` naming the zone. `rate_lead_m` commands every rate increase that
+    many metres before the zone boundary (decreases at the boundary: never under-dosed).
 
     `time_budget_s`: the wall-clock time planning may take, s (default: no budget); past it
     planning stops with a `PlanningError` "time budget of … s exceeded at stage …".
@@ -305,6 +316,11 @@ def plan(
             prescription=_prescription_text(prescription),
             outside_zones=outside_zones,
             rate_min_piece_m=rate_min_piece_m,
+            rate_control=rate_control,
+            min_speed=min_speed,
+            flow_l_min=flow_l_min,
+            pump_max_l_min=pump_max_l_min,
+            rate_lead_m=rate_lead_m,
         )
     except InvalidFieldError as e:
         rows = len(typing.cast(typing.Sized, field)) if hasattr(field, "geometry") and hasattr(field, "__len__") else 0

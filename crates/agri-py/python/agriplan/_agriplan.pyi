@@ -202,6 +202,11 @@ def plan_geojson(
     prescription: Optional[str] = None,
     outside_zones: Literal["rate", "skip"] = "rate",
     rate_min_piece_m: float = 3.0,
+    rate_control: Literal["none", "speed", "pump"] = "none",
+    min_speed: float = 2.0,
+    flow_l_min: Optional[float] = None,
+    pump_max_l_min: Optional[float] = None,
+    rate_lead_m: float = 0.0,
 ) -> Plan: ...
 def _plan_from_state(state: bytes) -> Plan: ...
 def _field_file_text(path: Union[str, "os.PathLike[str]"], partfield: Optional[str] = None) -> Optional[str]: ...

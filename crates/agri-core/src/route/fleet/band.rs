@@ -176,7 +176,7 @@ mod tests {
 
     #[test]
     fn profile_spreads_time_over_heights() {
-        let speeds = Speeds { spray: 5.0, transit: 8.0, accel: 2.0 };
+        let speeds = Speeds::new(5.0, 8.0, 2.0);
         let frame = SweepFrame::from_bearing(90.0); // driving east: sweep = local
         let c = |x: f64, y: f64| Coord { x, y };
         let seg = |kind, pts: Vec<Coord<f64>>| Segment { kind, vehicle: 0, sortie: 0, points: pts, rate_l_ha: None };
@@ -200,7 +200,7 @@ mod tests {
 
     #[test]
     fn cuts_balance_time_and_overheads() {
-        let speeds = Speeds { spray: 5.0, transit: 8.0, accel: 2.0 };
+        let speeds = Speeds::new(5.0, 8.0, 2.0);
         let frame = SweepFrame::from_bearing(90.0);
         let c = |x: f64, y: f64| Coord { x, y };
         // Twenty equal rows.

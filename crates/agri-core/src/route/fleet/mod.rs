@@ -57,7 +57,7 @@ pub(crate) fn share(field: &Field, single: &Plan, spaces: &[PartSpace], cfg: &Pl
     let started = std::time::Instant::now();
     let k = cfg.vehicles as usize;
     let w = cfg.width_m;
-    let speeds = Speeds { spray: cfg.speed_mps, transit: cfg.transit_speed_mps, accel: cfg.accel_mps2 };
+    let speeds = Speeds::of_config(cfg);
     let bearing = single.angles_deg.first().copied().unwrap_or(0.0);
     let frame = SweepFrame::from_bearing(bearing);
     let Some((ylo, yhi)) = extent(field, frame) else {

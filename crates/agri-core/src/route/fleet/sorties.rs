@@ -136,7 +136,7 @@ mod tests {
     use crate::path::Waypoint;
 
     fn wp(vehicle: u32, sortie: u32, t: f64, x: f64, y: f64) -> Waypoint {
-        Waypoint { pos: Coord { x, y }, spray: false, speed_mps: 10.0, t_s: t, vehicle, sortie }
+        Waypoint { pos: Coord { x, y }, spray: false, speed_mps: 10.0, t_s: t, vehicle, sortie, pump: None }
     }
 
     #[test]

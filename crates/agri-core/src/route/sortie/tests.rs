@@ -122,7 +122,7 @@ fn optimised_cuts_at_row_ends_near_the_refill_point() {
     let path = plan_path(&f, &c).unwrap();
     let space = space_of(&f, &c);
     let lim = Limits::from_config(&c).unwrap();
-    let speeds = Speeds { spray: c.speed_mps, transit: c.transit_speed_mps, accel: c.accel_mps2 };
+    let speeds = Speeds::new(c.speed_mps, c.transit_speed_mps, c.accel_mps2);
     let mut greedy = path.clone();
     cut(&mut greedy, &space, &lim, &speeds, c.refill, Strategy::Greedy).unwrap();
     let mut optimised = path;
@@ -300,7 +300,7 @@ fn a_cut_in_a_loop_whose_seam_overlaps_is_made_only_when_it_saves_a_sortie() {
     let c = cfg(Some(3.5), None);
     let lim = Limits::from_config(&c).unwrap();
     let space = space_of(&f, &c);
-    let speeds = Speeds { spray: c.speed_mps, transit: c.transit_speed_mps, accel: c.accel_mps2 };
+    let speeds = Speeds::new(c.speed_mps, c.transit_speed_mps, c.accel_mps2);
     let p = |x: f64, y: f64| Coord { x, y };
     let seg = |kind, points| Segment { kind, vehicle: 0, sortie: 0, points, rate_l_ha: None };
     let segs = vec![
@@ -353,7 +353,7 @@ impl EdgeCase {
         let uncut = plan_path(f, &c).ok()?;
         let lim = Limits::from_config(&c).unwrap();
         let space = space_of(f, &c);
-        let speeds = Speeds { spray: c.speed_mps, transit: c.transit_speed_mps, accel: c.accel_mps2 };
+        let speeds = Speeds::new(c.speed_mps, c.transit_speed_mps, c.accel_mps2);
         Some(EdgeCase { c, lim, space, speeds, uncut })
     }
 

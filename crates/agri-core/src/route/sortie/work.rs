@@ -125,7 +125,7 @@ impl Work {
     pub(super) fn new(segs: &[Segment], speeds: &Speeds, refill: Refill, width: f64, base_l_ha: f64) -> Option<Work> {
         let mut legs = Vec::new();
         for (si, s) in segs.iter().enumerate() {
-            let v = speeds.of(s.kind).max(1e-3);
+            let v = speeds.of_segment(s).max(1e-3);
             let dose = s.rate_l_ha.map_or(1.0, |r| r / base_l_ha);
             for w in s.points.windows(2) {
                 let len = dist(w[0], w[1]);
