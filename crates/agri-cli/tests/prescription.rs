@@ -119,3 +119,58 @@ fn bad_prescriptions_exit_2_naming_the_zone() {
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("--outside-zones"));
 }
+
+/// `--rate-control speed` and `pump` on the command line: the plan's waypoints carry the
+/// pieces' speeds (or pump commands), `export` writes them as DO_CHANGE_SPEED (or the servo's
+/// DO_SET_SERVO at each piece's PWM), and rates out of reach exit 2 naming the zone.
+#[test]
+fn rate_control_from_the_command_line() {
+    let text = rx(&[zone("low", "10", -10.0, 40.0), zone("high", "40", 40.0, 130.0)]);
+    let dir = tempfile::tempdir().unwrap();
+    let export = |plan_text: &str, extra: &[&str]| {
+        let (p, m) = (dir.path().join("p.geojson"), dir.path().join("m.waypoints"));
+        std::fs::write(&p, plan_text).unwrap();
+        let o = Command::new(bin())
+            .arg("export")
+            .arg(&p)
+            .args(["--origin", "16,48", "-o"])
+            .arg(&m)
+            .args(extra)
+            .output()
+            .unwrap();
+        (o.status.code(), String::from_utf8_lossy(&o.stderr).into_owned(), std::fs::read_to_string(&m).ok())
+    };
+    // Speed: 40 L/ha over 5 m at --min-speed 2 fixes the flow at 2.4 L/min; 10 L/ha would need
+    // 8 m/s, flown at --speed 5.
+    let (code, _, err, p) = plan(&text, &["--rate-control", "speed", "--angle", "90"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(err.contains("2.400 L/min") && err.contains("zone 0 (\"low\")"), "{err}");
+    let (code, err, wpl) = export(&p.unwrap(), &[]);
+    assert_eq!(code, Some(0), "{err}");
+    let speeds: Vec<f64> = wpl
+        .unwrap()
+        .lines()
+        .filter(|l| l.split('\t').nth(3) == Some("178"))
+        .map(|l| l.split('\t').nth(5).unwrap().parse().unwrap())
+        .collect();
+    assert!(speeds.contains(&2.0) && speeds.contains(&5.0), "{speeds:?}");
+    // Pump: 40 L/ha at 5 m/s is 6 L/min of a 10 L/min pump, PWM 1100 + 0.6 × 800.
+    let (code, _, err, p) = plan(&text, &["--rate-control", "pump", "--pump-max-l-min", "10", "--angle", "90"]);
+    assert_eq!(code, 0, "{err}");
+    let p = p.unwrap();
+    let (code, err, _) = export(&p, &[]);
+    assert_eq!(code, Some(2), "DO_SPRAYER takes no pump command: {err}");
+    assert!(err.contains("--sprayer"), "{err}");
+    let (code, err, wpl) = export(&p, &["--sprayer", "servo"]);
+    assert_eq!(code, Some(0), "{err}");
+    let pwms: Vec<f64> = wpl
+        .unwrap()
+        .lines()
+        .filter(|l| l.split('\t').nth(3) == Some("183"))
+        .map(|l| l.split('\t').nth(5).unwrap().parse().unwrap())
+        .collect();
+    assert!(pwms.contains(&1580.0) && pwms.contains(&1220.0), "{pwms:?}");
+    let (code, _, err, _) = plan(&text, &["--rate-control", "pump", "--pump-max-l-min", "5"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("zone 1 (\"high\")") && err.contains("under-dosed"), "{err}");
+}
