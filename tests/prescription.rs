@@ -216,3 +216,50 @@ fn skip_outside_and_rates_in_the_plan_geojson() {
         }
     }
 }
+
+/// Where the planned volume's excess over the prescription comes from, on the public fields of
+/// the test above (issue 23 asks for 2 %): the plan's own overlap (headland passes and the row
+/// ends that run into them, sprayed twice) and the short pieces merged at the higher rate. The
+/// merges only add (every merge takes the higher rate); without them the volume is within the
+/// overlap (and gaps) of the prescription. The same plan without the headland pass shows how
+/// much of the overlap is the headland's.
+///
+/// cargo test --workspace --test prescription volume_excess -- --nocapture
+#[test]
+fn public_fields_volume_excess_by_source() {
+    for name in ["fiboa_at_near_0p2ha", "fiboa_cz_mostconcave_3p1ha", "fiboa_de_sh_maxholes_0p9ha"] {
+        let text = std::fs::read_to_string(format!("{}/../fields/{name}.geojson", env!("CARGO_MANIFEST_DIR"))).unwrap();
+        let input = agri_core::field::parse_field_geojson(&text, &Default::default()).unwrap();
+        let rx_text = strip_zones(bbox(&input.field), 30.0, &[0.3, 0.5, 0.7], &[15.0, 40.0, 0.0, 25.0]);
+        let rx = Arc::new(parse_prescription_geojson(&rx_text, &LocalFrame::Local).unwrap());
+        let run = |min_piece: f64, headland: u32| {
+            let mut cfg = PlanConfig::new(5.0).with_headland(headland);
+            cfg.prescription = Some(rx.clone());
+            cfg.rate_min_piece_m = min_piece;
+            let p = plan(&input.field, &cfg).unwrap();
+            let prescribed: f64 = p.summary.zones.as_ref().unwrap().iter().map(|z| z.prescribed_l).sum();
+            (p.summary.volume_l.unwrap(), prescribed, p.summary.overlap_pct, p.summary.coverage_pct)
+        };
+        let (merged, prescribed, overlap, coverage) = run(agri_core::config::DEFAULT_RATE_MIN_PIECE_M, 1);
+        let (unmerged, _, _, _) = run(0.0, 1);
+        // Without the headland pass the rows alone: their own overlap, and the rim they leave.
+        let (rows_only, _, rows_overlap, rows_coverage) = run(agri_core::config::DEFAULT_RATE_MIN_PIECE_M, 0);
+        let pct = |v: f64| 100.0 * (v / prescribed - 1.0);
+        eprintln!(
+            "{name}: prescribed {prescribed:.2} L, planned {merged:.2} L ({:+.2} %), without merging short pieces {unmerged:.2} L ({:+.2} %: merges {:+.2} points), plan overlap {overlap:.2} %, gaps {:.2} %",
+            pct(merged),
+            pct(unmerged),
+            pct(merged) - pct(unmerged),
+            100.0 - coverage
+        );
+        eprintln!(
+            "    without the headland pass: {rows_only:.2} L ({:+.2} %), overlap {rows_overlap:.2} %, gaps {:.2} %",
+            pct(rows_only),
+            100.0 - rows_coverage
+        );
+        assert!(rows_overlap < overlap, "{name}: the headland pass adds overlap");
+        assert!(merged >= unmerged - 1e-9, "{name}: merging at the higher rate lowered the volume");
+        let slack = overlap / 100.0 + (100.0 - coverage) / 100.0 + 0.01;
+        assert!((unmerged / prescribed - 1.0).abs() <= slack, "{name}: {unmerged} vs {prescribed}, slack {slack}");
+    }
+}
