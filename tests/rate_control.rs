@@ -395,3 +395,34 @@ proptest! {
         }
     }
 }
+
+/// The checker reads a pump mission's spray runs back: a servo channel set to more than two PWMs
+/// is a pump, off at its lowest PWM and on at every higher one, so a piece at a low rate (PWM
+/// 1220, below the on/off switch's 1500) still sprays in `check --mission`.
+#[test]
+fn the_checker_reads_pump_missions_spray_runs() {
+    let (field, cfg) = three_zone_config(RateControl::Pump, 0.0);
+    let p = plan(&field, &cfg).unwrap();
+    let opts = MissionOptions { sprayer: SprayerControl::servo(9, 1900, 1100).unwrap(), ..MissionOptions::default() };
+    let frame = LocalFrame::Geodetic { origin: ORIGIN };
+    for (qgc_text, wpl_text) in missions_text(&p, &opts) {
+        for (text, name) in [(qgc_text, "m.plan"), (wpl_text, "m.waypoints")] {
+            let m = agri_core::check::mission_in::read_mission(&text, name).unwrap();
+            let legs: Vec<Leg> = m
+                .legs
+                .iter()
+                .map(|l| Leg {
+                    a: frame.to_local(Coord { x: l.from[0], y: l.from[1] }),
+                    b: frame.to_local(Coord { x: l.to[0], y: l.to[1] }),
+                    speed: 0.0,
+                    spray: l.spray,
+                    pwm: None,
+                    changed: false,
+                })
+                .collect();
+            // Every piece (10 L/ha at PWM 1220 among them) on a leg the checker reads as spraying.
+            assert!(pieces_match(&p, &legs, |_| 1.0, |_| 1.0) > 40, "{name}");
+            assert!(p.segments.iter().any(|s| s.rate_l_ha == Some(10.0)));
+        }
+    }
+}

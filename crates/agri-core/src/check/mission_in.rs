@@ -22,8 +22,30 @@ const DO_SET_RELAY: u16 = 181;
 /// `MAV_CMD_DO_SET_SERVO`: param 2 the PWM.
 const DO_SET_SERVO: u16 = 183;
 /// A servo PWM at or above this opens the nozzles, µs: the middle of the usual 1000–2000 µs
-/// range (our writer's defaults are 1900 on, 1100 off).
+/// range (our writer's defaults are 1900 on, 1100 off). A channel set to more than two PWMs in a
+/// file is a pump driven per piece (rate control by pump): its lowest PWM is off and every
+/// higher one on ([`pump_offs`]).
 const SERVO_ON_PWM: f64 = 1500.0;
+
+/// The servo channels of `rows` set to more than two distinct PWMs, each with its lowest PWM:
+/// pumps whose PWM follows each piece's rate, switched off at that lowest PWM (our writer's
+/// `--pwm-off`, which ends every spray run). A channel of one or two PWMs is an on/off switch,
+/// read with [`SERVO_ON_PWM`] as before.
+fn pump_offs(rows: &[(u16, [f64; 7])]) -> std::collections::BTreeMap<u64, f64> {
+    let mut by: std::collections::BTreeMap<u64, Vec<f64>> = Default::default();
+    for (c, p) in rows {
+        if *c == DO_SET_SERVO && p[0].is_finite() && p[0] >= 0.0 && p[1].is_finite() {
+            let v = by.entry(p[0] as u64).or_default();
+            if !v.contains(&p[1]) {
+                v.push(p[1]);
+            }
+        }
+    }
+    by.into_iter()
+        .filter(|(_, v)| v.len() > 2)
+        .map(|(ch, v)| (ch, v.into_iter().fold(f64::INFINITY, f64::min)))
+        .collect()
+}
 
 /// One flown leg, `[lon, lat]` ends, with the nozzles on or off along it.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -61,13 +83,15 @@ fn err(name: &str, problem: impl Into<String>) -> AgriError {
 struct Flight {
     m: LoadedMission,
     spray: bool,
+    /// Pump channels and their off PWM ([`pump_offs`]).
+    pumps: std::collections::BTreeMap<u64, f64>,
 }
 
 impl Flight {
     fn new(items: usize, home: Option<[f64; 2]>, fence: Option<GeoFence>) -> Self {
         let mut m = LoadedMission { items, home, fence, ..LoadedMission::default() };
         m.points.extend(home);
-        Flight { m, spray: false }
+        Flight { m, spray: false, pumps: Default::default() }
     }
 
     fn go(&mut self, p: [f64; 2]) {
@@ -100,7 +124,13 @@ impl Flight {
             }
             DO_SPRAYER => self.spray = params[0] != 0.0,
             DO_SET_RELAY => self.spray = params[1] != 0.0,
-            DO_SET_SERVO => self.spray = params[1] >= SERVO_ON_PWM,
+            DO_SET_SERVO => {
+                let pump = (params[0].is_finite() && params[0] >= 0.0).then(|| self.pumps.get(&(params[0] as u64)));
+                self.spray = match pump.flatten() {
+                    Some(&off) => params[1] > off,
+                    None => params[1] >= SERVO_ON_PWM,
+                }
+            }
             _ => {}
         }
         Ok(())
@@ -171,6 +201,7 @@ pub fn read_qgc(text: &str, name: &str) -> Result<LoadedMission> {
     };
     let mut f = Flight::new(items.len(), home, Some(fence));
     f.m.inclusion_circles = circles;
+    let mut rows = Vec::with_capacity(items.len());
     for (i, it) in items.iter().enumerate() {
         if it.get("type").and_then(Value::as_str) != Some("SimpleItem") {
             return Err(err(name, format!("item {i} is not a SimpleItem (complex items are not supported)")));
@@ -186,7 +217,11 @@ pub fn read_qgc(text: &str, name: &str) -> Result<LoadedMission> {
         for (k, p) in ps.iter().take(7).enumerate() {
             params[k] = num(Some(p));
         }
-        f.item(command, &params, name, i)?;
+        rows.push((command, params));
+    }
+    f.pumps = pump_offs(&rows);
+    for (i, (command, params)) in rows.iter().enumerate() {
+        f.item(*command, params, name, i)?;
     }
     Ok(f.m)
 }
@@ -219,6 +254,7 @@ pub fn read_wpl(text: &str, name: &str) -> Result<LoadedMission> {
     };
     let home = (h[4] != 0.0 || h[5] != 0.0).then_some([h[5], h[4]]);
     let mut f = Flight::new(rest.len(), home, None);
+    f.pumps = pump_offs(rest);
     for (i, (c, p)) in rest.iter().enumerate() {
         f.item(*c, p, name, i + 1)?;
     }
