@@ -12,14 +12,16 @@
 //! plan) → [`plan_obj`] (the `Plan` class and its outputs); [`state`] pickles a plan;
 //! [`errors`] holds the exception classes.
 
+pub mod args;
 pub mod errors;
 pub mod field_file;
 pub mod options;
 pub mod plan_obj;
 pub mod state;
 
+use crate::args::kw;
 use crate::errors::{guard, to_py};
-use crate::options::{plan_config, precheck, PlanArgs, RefillArg};
+use crate::options::{homes_named, plan_config, precheck, PlanArgs, RefillArg};
 use crate::plan_obj::{parse_input, PyPlan};
 use crate::state::Settings;
 use pyo3::prelude::*;
@@ -46,48 +48,48 @@ use pyo3::types::PyDict;
 fn plan_geojson(
     py: Python<'_>,
     text: String,
-    width: f64,
+    #[pyo3(from_py_with = kw::width)] width: f64,
     algo: &str,
-    vehicles: i64,
-    speed: f64,
-    transit_speed: f64,
-    accel: f64,
-    turn_radius: f64,
-    clearance: f64,
-    angle: Option<f64>,
+    #[pyo3(from_py_with = kw::vehicles)] vehicles: i64,
+    #[pyo3(from_py_with = kw::speed)] speed: f64,
+    #[pyo3(from_py_with = kw::transit_speed)] transit_speed: f64,
+    #[pyo3(from_py_with = kw::accel)] accel: f64,
+    #[pyo3(from_py_with = kw::turn_radius)] turn_radius: f64,
+    #[pyo3(from_py_with = kw::clearance)] clearance: f64,
+    #[pyo3(from_py_with = kw::angle)] angle: Option<f64>,
     direction_cost: &str,
-    div: i64,
-    headland: i64,
+    #[pyo3(from_py_with = kw::div)] div: i64,
+    #[pyo3(from_py_with = kw::headland)] headland: i64,
     route_effort: &str,
     home: Option<(f64, f64)>,
     origin: Option<(f64, f64)>,
-    max_vertices: i64,
-    max_rows: i64,
+    #[pyo3(from_py_with = kw::max_vertices)] max_vertices: i64,
+    #[pyo3(from_py_with = kw::max_rows)] max_rows: i64,
     homes: Option<Vec<(f64, f64)>>,
-    separation: f64,
-    tank_l: Option<f64>,
-    rate_l_ha: f64,
-    endurance_min: Option<f64>,
-    reserve: f64,
-    refill_s: f64,
+    #[pyo3(from_py_with = kw::separation)] separation: f64,
+    #[pyo3(from_py_with = kw::tank_l)] tank_l: Option<f64>,
+    #[pyo3(from_py_with = kw::rate_l_ha)] rate_l_ha: f64,
+    #[pyo3(from_py_with = kw::endurance_min)] endurance_min: Option<f64>,
+    #[pyo3(from_py_with = kw::reserve)] reserve: f64,
+    #[pyo3(from_py_with = kw::refill_s)] refill_s: f64,
     refill: Option<RefillArg>,
-    crew_speed: f64,
-    max_waypoints: i64,
+    #[pyo3(from_py_with = kw::crew_speed)] crew_speed: f64,
+    #[pyo3(from_py_with = kw::max_waypoints)] max_waypoints: i64,
     autopilot: Option<String>,
-    max_items: Option<i64>,
-    fence_max_vertices: Option<i64>,
-    path_tolerance: f64,
-    time_budget_s: Option<f64>,
-    max_ground_distance_m: f64,
-    wind_from: Option<f64>,
-    wind_mps: Option<f64>,
-    max_wind_mps: f64,
-    crosswind_tolerance: f64,
-    buffer_m: f64,
-    drift_m_per_mps: f64,
+    #[pyo3(from_py_with = kw::max_items)] max_items: Option<i64>,
+    #[pyo3(from_py_with = kw::fence_max_vertices)] fence_max_vertices: Option<i64>,
+    #[pyo3(from_py_with = kw::path_tolerance)] path_tolerance: f64,
+    #[pyo3(from_py_with = kw::time_budget_s)] time_budget_s: Option<f64>,
+    #[pyo3(from_py_with = kw::max_ground_distance_m)] max_ground_distance_m: f64,
+    #[pyo3(from_py_with = kw::wind_from)] wind_from: Option<f64>,
+    #[pyo3(from_py_with = kw::wind_mps)] wind_mps: Option<f64>,
+    #[pyo3(from_py_with = kw::max_wind_mps)] max_wind_mps: f64,
+    #[pyo3(from_py_with = kw::crosswind_tolerance)] crosswind_tolerance: f64,
+    #[pyo3(from_py_with = kw::buffer_m)] buffer_m: f64,
+    #[pyo3(from_py_with = kw::drift_m_per_mps)] drift_m_per_mps: f64,
     prescription: Option<String>,
     outside_zones: &str,
-    rate_min_piece_m: f64,
+    #[pyo3(from_py_with = kw::rate_min_piece_m)] rate_min_piece_m: f64,
 ) -> PyResult<PyPlan> {
     let args = PlanArgs {
         algo: algo.to_string(),
@@ -135,13 +137,14 @@ fn plan_geojson(
             let input = parse_input(&text, origin, max_ground_distance_m)?;
             let cfg = plan_config(&args, &input.frame)?;
             let budget = crate::options::ItemBudget { autopilot, max_items, fence_max_vertices, path_tolerance };
-            let mut plan = match budget.mission_options(cfg.speed_mps, cfg.transit_speed_mps, cfg.refill_s)? {
+            let planned = match budget.mission_options(cfg.speed_mps, cfg.transit_speed_mps, cfg.refill_s)? {
                 // Cut so that every mission fits the item budget, as `agri-cli plan --mission`.
                 Some(mo) => {
-                    agri_core::mission::budget::plan_within_items(&input.field, &cfg, &mo, &input.frame, origin)?
+                    agri_core::mission::budget::plan_within_items(&input.field, &cfg, &mo, &input.frame, origin)
                 }
-                None => agri_core::plan(&input.field, &cfg)?,
+                None => agri_core::plan(&input.field, &cfg),
             };
+            let mut plan = planned.map_err(|e| homes_named(e, &input.field, &cfg))?;
             // The reader's warnings (a hole crossing its exterior ring) travel in the summary.
             plan.summary.warnings.splice(0..0, input.warnings.iter().cloned());
             let settings = Settings {
@@ -229,6 +232,7 @@ fn _agriplan(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(plan_geojson, m)?)?;
     m.add_function(wrap_pyfunction!(plan_obj::_plan_from_state, m)?)?;
     m.add_function(wrap_pyfunction!(field_file::_field_file_text, m)?)?;
+    m.add_function(wrap_pyfunction!(field_file::_field_text, m)?)?;
     m.add_function(wrap_pyfunction!(_plan_options, m)?)?;
     m.add_function(wrap_pyfunction!(_mission_options, m)?)?;
     m.add_function(wrap_pyfunction!(_aircraft, m)?)?;

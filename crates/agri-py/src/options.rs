@@ -209,6 +209,30 @@ pub fn plan_config(a: &PlanArgs, frame: &LocalFrame) -> Result<PlanConfig, AgriE
     Ok(cfg)
 }
 
+/// `e` with the keyword the user gave: the core names every home `home` (the CLI repeats
+/// `--home`), so an error of a plan given `homes=` is said of `homes=`, and a home too far from
+/// the field by its index in them (`homes[1] lies 12.3 km from the field ...`).
+pub fn homes_named(e: AgriError, field: &agri_core::field::Field, cfg: &PlanConfig) -> AgriError {
+    let Homes::PerAircraft(homes) = &cfg.homes else { return e };
+    match e {
+        AgriError::InvalidOptions { option, problem } if option == "home" => {
+            let far = |h: &geo::Coord<f64>| {
+                agri_core::field::reach::check_ground_point(field, "homes", *h, cfg.max_ground_distance_m).is_err()
+            };
+            let problem = match homes.iter().position(far) {
+                Some(i)
+                    if problem.starts_with("the point lies") && problem.contains("from the field, farther than") =>
+                {
+                    problem.replacen("the point", &format!("homes[{i}]"), 1)
+                }
+                _ => problem,
+            };
+            AgriError::option("homes", problem)
+        }
+        e => e,
+    }
+}
+
 /// Puts `refill` into `cfg`, in the field's local metres: the one place that reads it.
 fn refill(r: Option<RefillArg>, crew_speed: f64, frame: &LocalFrame, cfg: &mut PlanConfig) -> Result<(), AgriError> {
     cfg.refill = match r {

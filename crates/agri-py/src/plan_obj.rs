@@ -1,6 +1,7 @@
 //! The `agriplan.Plan` class: a plan with its field, the summary as attributes, and its outputs
 //! (GeoJSON, waypoints, checker report, mission files, pictures).
 
+use crate::args::kw;
 use crate::errors::{guard, to_py};
 use crate::options::{fence_options, mission_options, sortie_index, vehicle_index, MissionArgs};
 use crate::state::{self, Settings};
@@ -18,7 +19,75 @@ use pyo3::prelude::*;
 use pyo3::types::{PyBytes, PyDict, PyList, PyString, PyTuple};
 use serde_json::Value;
 
-/// A spray plan. Made by `agriplan.plan()`; immutable; pickles.
+/// A spray plan over a field, made by `agriplan.plan()`.
+///
+/// Immutable; compares and hashes by content (the same field planned twice with the same
+/// options gives equal plans), pickles, and shows itself in a notebook (`_repr_svg_`).
+/// Coordinates are the field's: WGS84 lon/lat, or metres for a field planned with `local=True`.
+///
+/// Attributes
+/// ----------
+/// summary : Summary
+///     The figures as a dict, as `agri-cli plan --json` prints them; the main ones are
+///     attributes too: `coverage_pct`, `overlap_pct`, `outside_spray_pct`, `field_area_m2`,
+///     `sprayable_area_m2`, `n_cells`, `n_swaths`, `spray_length_m`, `turn_length_m`,
+///     `transit_length_m`, `path_length_m`, `est_time_s`, `plan_ms`.
+/// waypoints : numpy.ndarray
+///     Shape (n, 6), float64: lon, lat, t_s, spray (1.0 or 0.0), vehicle, sortie.
+/// sorties : list of Sortie or None
+///     One dict per sortie of a mission cut into sorties (`tank_l`, `endurance_min`, an
+///     autopilot's budget): vehicle, sortie, volume_l, flight_time_s, distance_m.
+/// vehicles : list of VehicleSummary or None
+///     One dict per aircraft of a fleet plan; `makespan_s` and `min_separation_m` with it.
+/// n_vehicles : int
+///     Number of aircraft.
+/// algorithm : str
+///     The planner: "boustrophedon" or "grid".
+/// width_m : float
+///     Spray width, m.
+/// angles_deg : list of float
+///     Driving direction of each field part, degrees clockwise from north.
+/// home, origin : (float, float) or None
+///     The take-off and landing point; the local frame's origin (lon, lat).
+/// crs : {"lonlat", "local"}
+///     The field's coordinates.
+/// name : str or None
+///     The field's `properties.name`.
+/// field_geojson : str
+///     The field as planned (obstacles and no-spray zones included), GeoJSON text.
+///
+/// Methods
+/// -------
+/// to_geojson()
+///     The plan GeoJSON text, byte for byte what `agri-cli plan -o` writes (`__geo_interface__`
+///     is the same as a dict).
+/// to_geodataframe()
+///     A GeoDataFrame, one row per cell, line and waypoint, in EPSG:4326.
+/// check(clearance=0.0, separation=None)
+///     The independent checker's report (`CheckReport`); `errors` is empty for a good plan.
+/// mission(format="qgc", *, vehicle=0, sortie=None, altitude=3.0, ...)
+///     One aircraft's (and sortie's) mission file as text: QGroundControl, MAVLink WPL, KML, CSV.
+/// missions(format="qgc", *, altitude=3.0, ...)
+///     Every mission as (vehicle, sortie, text), the files `agri-cli plan --mission` writes.
+/// render(format="svg", *, width=1600, height=None, title=None)
+///     A picture of the plan: SVG text or PNG bytes.
+///
+/// Examples
+/// --------
+/// >>> import agriplan
+/// >>> p = agriplan.plan("fields/fiboa_de_sh_maxholes_0p9ha.geojson", width=5.0, tank_l=5.0)
+/// >>> p.summary["coverage_pct"] > 99.0, p.check()["errors"]
+/// (True, [])
+/// >>> p.waypoints.shape[1]
+/// 6
+/// >>> [(s["vehicle"], s["sortie"]) for s in p.sorties][:2]
+/// [(0, 0), (0, 1)]
+/// >>> vehicle, sortie, text = p.missions("qgc")[0]
+/// >>> text.startswith("{")
+/// True
+/// >>> import pickle
+/// >>> pickle.loads(pickle.dumps(p)) == p
+/// True
 #[pyclass(module = "agriplan", name = "Plan", frozen)]
 pub struct PyPlan {
     /// The core plan, local metres.
@@ -289,7 +358,12 @@ impl PyPlan {
     /// keep from obstacles, m (the CLI's default 0); `separation` the distance two aircraft must
     /// keep, m (0: not checked; default: the separation the plan was made with, else 10).
     #[pyo3(signature = (clearance = 0.0, separation = None))]
-    fn check<'py>(&self, py: Python<'py>, clearance: f64, separation: Option<f64>) -> PyResult<Bound<'py, PyAny>> {
+    fn check<'py>(
+        &self,
+        py: Python<'py>,
+        #[pyo3(from_py_with = kw::clearance)] clearance: f64,
+        #[pyo3(from_py_with = kw::check_separation)] separation: Option<f64>,
+    ) -> PyResult<Bound<'py, PyAny>> {
         let rep = py
             .detach(|| {
                 guard(|| {
@@ -343,24 +417,24 @@ impl PyPlan {
         &self,
         py: Python<'_>,
         format: &str,
-        vehicle: i64,
-        sortie: Option<i64>,
-        altitude: f64,
+        #[pyo3(from_py_with = kw::vehicle)] vehicle: i64,
+        #[pyo3(from_py_with = kw::sortie)] sortie: Option<i64>,
+        #[pyo3(from_py_with = kw::altitude)] altitude: f64,
         sprayer: &str,
-        servo_channel: i64,
-        pwm_on: i64,
-        pwm_off: i64,
-        relay: i64,
+        #[pyo3(from_py_with = kw::servo_channel)] servo_channel: i64,
+        #[pyo3(from_py_with = kw::pwm_on)] pwm_on: i64,
+        #[pyo3(from_py_with = kw::pwm_off)] pwm_off: i64,
+        #[pyo3(from_py_with = kw::relay)] relay: i64,
         end: &str,
         autopilot: Option<&str>,
         firmware: Option<&str>,
         vehicle_type: &str,
-        max_items: Option<i64>,
-        fence_max_vertices: Option<i64>,
-        path_tolerance: f64,
+        #[pyo3(from_py_with = kw::max_items)] max_items: Option<i64>,
+        #[pyo3(from_py_with = kw::fence_max_vertices)] fence_max_vertices: Option<i64>,
+        #[pyo3(from_py_with = kw::path_tolerance)] path_tolerance: f64,
         altitude_frame: &str,
         start_at: Option<String>,
-        fence_margin: f64,
+        #[pyo3(from_py_with = kw::fence_margin)] fence_margin: f64,
     ) -> PyResult<String> {
         let args = MissionArgs {
             altitude,
@@ -403,22 +477,22 @@ impl PyPlan {
         &self,
         py: Python<'_>,
         format: &str,
-        altitude: f64,
+        #[pyo3(from_py_with = kw::altitude)] altitude: f64,
         sprayer: &str,
-        servo_channel: i64,
-        pwm_on: i64,
-        pwm_off: i64,
-        relay: i64,
+        #[pyo3(from_py_with = kw::servo_channel)] servo_channel: i64,
+        #[pyo3(from_py_with = kw::pwm_on)] pwm_on: i64,
+        #[pyo3(from_py_with = kw::pwm_off)] pwm_off: i64,
+        #[pyo3(from_py_with = kw::relay)] relay: i64,
         end: &str,
         autopilot: Option<&str>,
         firmware: Option<&str>,
         vehicle_type: &str,
-        max_items: Option<i64>,
-        fence_max_vertices: Option<i64>,
-        path_tolerance: f64,
+        #[pyo3(from_py_with = kw::max_items)] max_items: Option<i64>,
+        #[pyo3(from_py_with = kw::fence_max_vertices)] fence_max_vertices: Option<i64>,
+        #[pyo3(from_py_with = kw::path_tolerance)] path_tolerance: f64,
         altitude_frame: &str,
         start_at: Option<String>,
-        fence_margin: f64,
+        #[pyo3(from_py_with = kw::fence_margin)] fence_margin: f64,
     ) -> PyResult<Vec<(u32, Option<u32>, String)>> {
         let args = MissionArgs {
             altitude,
@@ -461,8 +535,8 @@ impl PyPlan {
         &self,
         py: Python<'py>,
         format: &str,
-        width: i64,
-        height: Option<i64>,
+        #[pyo3(from_py_with = kw::px_width)] width: i64,
+        #[pyo3(from_py_with = kw::px_height)] height: Option<i64>,
         title: Option<String>,
     ) -> PyResult<Bound<'py, PyAny>> {
         let fmt = match format {

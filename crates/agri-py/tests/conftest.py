@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import os
+import re
 import shutil
 import subprocess
 from pathlib import Path
@@ -57,6 +58,18 @@ def cli() -> Path:
 
 def run_cli(cli: Path, args: Sequence[str], cwd: Optional[Path] = None) -> subprocess.CompletedProcess[str]:
     return subprocess.run([str(cli), *args], capture_output=True, text=True, cwd=cwd, timeout=600)
+
+
+#: A keyword as agriplan's errors name it (`width=`, `local=True`), where the CLI's say `--width`.
+_KEYWORD = re.compile(r"(?<![\w.(\[])([a-z][a-z0-9_]*)=(?:True\b)?(?=[\s:,;)]|$)")
+
+
+def cli_spelling(message: str) -> str:
+    """An agriplan error message as the CLI words it: each keyword `some_option=` as
+    `--some-option` (`local=True` as `--local`), the one way the two front ends' messages differ
+    (crates/agri-py/src/errors.rs turns the core's CLI words into Python's)."""
+    message = message.replace("agriplan.plan(autopilot=..., max_items=...)", "agri-cli plan --mission FILE")
+    return _KEYWORD.sub(lambda m: "--" + m.group(1).replace("_", "-"), message)
 
 
 def square(side: float = 100.0, x0: float = 0.0, y0: float = 0.0) -> List[List[float]]:

@@ -53,7 +53,7 @@ def test_text_is_planned_byte_for_byte() -> None:
 
 
 def test_summary_attributes_match_the_summary_dict(small: agriplan.Plan) -> None:
-    s = small.summary
+    s: Dict[str, Any] = dict(small.summary)
     for k in SUMMARY_KEYS:
         assert getattr(small, k) == s[k], k
     assert isinstance(small.n_cells, int) and small.n_cells > 1
@@ -155,7 +155,8 @@ def test_check(small: agriplan.Plan) -> None:
     rep = small.check()
     assert rep["errors"] == [] and rep["obstacle_crossings"] == 0
     assert rep["coverage_pct"] == pytest.approx(small.coverage_pct)
-    assert rep["min_obstacle_distance_m"] >= 0.95, "the plan keeps its 1 m clearance (5 cm tolerance)"
+    closest = rep["min_obstacle_distance_m"]
+    assert closest is not None and closest >= 0.95, "the plan keeps its 1 m clearance (5 cm tolerance)"
     assert small.check(clearance=1.0)["obstacle_crossings"] == 0
     assert small.check(clearance=50.0)["obstacle_crossings"] > 0, "the checker can fail"
 
@@ -218,9 +219,9 @@ def test_mission_fence_options(small: agriplan.Plan) -> None:
     sizes = [len(p["polygon"]) for p in small_fence["polygons"]]
     assert max(sizes) <= 24
     assert sum(n + 1 for n in sizes) + 2 * len(small_fence["circles"]) <= 24
-    with pytest.raises(agriplan.InvalidOptionError, match="fence-margin"):
+    with pytest.raises(agriplan.InvalidOptionError, match="fence_margin="):
         small.mission(fence_margin=0.0)
-    with pytest.raises(agriplan.InvalidOptionError, match="fence-max-vertices"):
+    with pytest.raises(agriplan.InvalidOptionError, match="fence_max_vertices="):
         small.mission(fence_max_vertices=3)
 
 

@@ -26,7 +26,8 @@ def test_two_aircraft_share_the_field(two: agriplan.Plan) -> None:
     assert abs(sum(r["spray_length_m"] for r in rows) - one.spray_length_m) < 1e-6 * one.spray_length_m
     rep = two.check()
     assert rep["errors"] == [] and rep["vehicles"] == 2
-    assert rep["inter_vehicle_overlap_pct"] <= 0.1
+    overlap = rep["inter_vehicle_overlap_pct"]
+    assert overlap is not None and overlap <= 0.1
     assert two.coverage_pct >= one.coverage_pct - 0.01
     # Equal time: the last aircraft lands sooner than one aircraft alone.
     s = two.summary

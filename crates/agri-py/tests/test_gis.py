@@ -34,7 +34,7 @@ def test_errors_are_value_errors_and_bools_are_refused() -> None:
         agriplan.plan(SMALL_FIELD, width=-1.0)
     for kw in ("width", "vehicles", "tank_l", "headland"):
         kwargs: dict[str, typing.Any] = {kw: True}
-        with pytest.raises(TypeError, match=f"{kw}= must be a number, not bool"):
+        with pytest.raises(agriplan.InvalidOptionTypeError, match=f"invalid option {kw}=: must be an? (number|integer), not bool"):
             agriplan.plan(SMALL_FIELD, **kwargs)
 
 
@@ -88,6 +88,26 @@ def test_plan_many_plans_every_public_field_and_reports_a_broken_one() -> None:
     # Each row is the plan plan() makes.
     first = next(r for r in table if not isinstance(r["error"], str))
     assert first["plan"] == agriplan.plan(paths[0], width=5.0)
+
+
+def test_plan_many_shows_progress_where_tqdm_is_installed(monkeypatch: pytest.MonkeyPatch) -> None:
+    import sys
+    import types
+
+    bars: list[dict[str, typing.Any]] = []
+
+    def tqdm(iterable: typing.Iterable[typing.Any], **kwargs: typing.Any) -> typing.Iterator[typing.Any]:
+        bars.append(kwargs)
+        yield from iterable
+
+    monkeypatch.setitem(sys.modules, "tqdm", types.SimpleNamespace(tqdm=tqdm))
+    paths = [SAMPLE, SMALL_FIELD]
+    assert len(agriplan.plan_many(paths, progress=True)) == 2
+    assert bars == [{"total": 2, "unit": "field"}]
+    agriplan.plan_many(paths)
+    assert len(bars) == 1, "no bar unless asked for"
+    monkeypatch.setitem(sys.modules, "tqdm", None)  # not installed: planned without a bar
+    assert len(agriplan.plan_many(paths, progress=True)) == 2
 
 
 def test_plan_many_over_a_geodataframe_keeps_its_index() -> None:
@@ -150,7 +170,7 @@ def test_a_home_far_from_the_field_is_refused_naming_it_and_the_distance() -> No
     # Issue 25: home=(0, 0) planned a 12,272 km transit and check() said nothing.
     with pytest.raises(agriplan.InvalidOptionError, match=r"home.*the point lies [0-9.]+ km from the field") as ei:
         agriplan.plan(SAMPLE, home=(0, 0))
-    assert isinstance(ei.value, ValueError) and "max-ground-distance-m" in str(ei.value)
+    assert isinstance(ei.value, ValueError) and "raise the limit with max_ground_distance_m=" in str(ei.value)
     lon, lat = agriplan.plan(SAMPLE).waypoints[0, :2]
     with pytest.raises(agriplan.InvalidOptionError, match="home"):
         agriplan.plan(SAMPLE, home=(float(lat), float(lon)))  # lon and lat swapped

@@ -188,7 +188,7 @@ def test_unknown_words_name_the_option() -> None:
         "properties": {"crs": "local"},
         "geometry": {"type": "Polygon", "coordinates": [[[0, 0], [40, 0], [40, 30], [0, 30], [0, 0]]]},
     }
-    for kw, option in [("algo", "--algo"), ("direction_cost", "--direction-cost")]:
+    for kw, option in [("algo", "algo="), ("direction_cost", "direction_cost=")]:
         kwargs: dict[str, typing.Any] = {kw: "nope"}
         try:
             agriplan.plan(field, local=True, **kwargs)

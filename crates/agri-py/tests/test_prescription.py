@@ -58,7 +58,7 @@ def test_outside_skipped_and_bad_maps_named() -> None:
             agriplan.plan(FIELD, local=True, prescription=bad)
         for w in words:
             assert w in str(e.value), str(e.value)
-    with pytest.raises(agriplan.InvalidOptionError, match="--outside-zones"):
+    with pytest.raises(agriplan.InvalidOptionError, match="outside_zones="):
         agriplan.plan(FIELD, local=True, outside_zones="skip")
     with pytest.raises(TypeError):
-        agriplan.plan(FIELD, local=True, prescription=3)
+        agriplan.plan(FIELD, local=True, prescription=3)  # type: ignore[arg-type]

@@ -16,7 +16,7 @@ import numpy as np
 from hypothesis import given, note, strategies as st
 
 import agriplan
-from conftest import SAMPLE_FIELDS, cli_path, run_cli
+from conftest import SAMPLE_FIELDS, cli_path, cli_spelling, run_cli
 
 import pytest
 
@@ -102,7 +102,7 @@ def cli_args(o: Dict[str, Any]) -> List[str]:
 
 
 def invariants(p: agriplan.Plan) -> None:
-    s = p.summary
+    s: Dict[str, Any] = dict(p.summary)
     for k, v in s.items():
         assert v is None or isinstance(v, (list, dict)) or math.isfinite(v), k
     assert -1e-9 <= p.coverage_pct <= 100.0 + 1e-6
@@ -146,12 +146,12 @@ def test_random_fields_match_the_cli(doc: Dict[str, Any], o: Dict[str, Any]) -> 
             else:
                 expected = 2
             assert r.returncode == expected, (str(e), r.stderr)
-            assert str(e) in r.stderr
+            assert cli_spelling(str(e)) in r.stderr, (str(e), r.stderr)
             return
         assert r.returncode == 0, r.stderr
         assert out.read_text() == p.to_geojson()
         s = json.loads(r.stdout)
-        mine = p.summary
+        mine: Dict[str, Any] = dict(p.summary)
         s.pop("plan_ms"), mine.pop("plan_ms")
         assert s == mine
 

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 import re
 from pathlib import Path
 from typing import List, Tuple
@@ -35,3 +36,8 @@ def test_readme_example_runs(where: str, i: int, code: str, tmp_path: Path, monk
     exec(compile(code, f"{where} example {i}", "exec"), {"__name__": "__readme__"})
     if "mission.plan" in code:
         assert (tmp_path / "mission.plan").read_text().startswith("{")
+    if "gpd.read_file" in code:
+        # The GeoPandas session ends in mission files, one per sortie, and the plan for QGIS.
+        missions = sorted(tmp_path.glob("parcel*_s*.plan"))
+        assert len(missions) >= 2 and all(json.loads(m.read_text())["fileType"] == "Plan" for m in missions)
+        assert json.loads((tmp_path / "parcel0_plan.geojson").read_text())["type"] == "FeatureCollection"

@@ -12,13 +12,13 @@ import json
 import math
 import pickle
 from pathlib import Path
-from typing import Any, Dict, List, Optional, Tuple
+from typing import Any, Dict, List, Mapping, Optional, Tuple
 
 import pytest
 from hypothesis import given, note, strategies as st
 
 import agriplan
-from conftest import SMALL_FIELD, local_field, run_cli, square
+from conftest import SMALL_FIELD, cli_spelling, local_field, run_cli, square
 
 #: A 0.9 ha field needs about 17 L at 20 L/ha: a 5 L tank makes several sorties.
 SORTIE_OPTS: Dict[str, Any] = {"tank_l": 5.0, "endurance_min": 6.0, "reserve": 0.25, "refill_s": 60.0}
@@ -99,15 +99,15 @@ def test_one_mission_per_sortie(cut: agriplan.Plan) -> None:
         assert m["fileType"] == "Plan" and len(m["mission"]["items"]) > 2
     assert len({t for _, _, t in ms}) == len(ms), "each sortie its own mission"
     assert [t for _, _, t in cut.missions("wpl", altitude=4.0)] == [cut.mission("wpl", sortie=k, altitude=4.0) for k in range(len(rows))]
-    with pytest.raises(agriplan.InvalidOptionError, match=r"--sortie: .*cut into \d+ sorties"):
+    with pytest.raises(agriplan.InvalidOptionError, match=r"sortie=: .*cut into \d+ sorties"):
         cut.mission()
-    with pytest.raises(agriplan.InvalidOptionError, match="--sortie: vehicle 0 has no sortie 99"):
+    with pytest.raises(agriplan.InvalidOptionError, match="sortie=: vehicle 0 has no sortie 99"):
         cut.mission(sortie=99)
-    with pytest.raises(agriplan.InvalidOptionError, match="--sortie"):
+    with pytest.raises(agriplan.InvalidOptionError, match="sortie="):
         cut.mission(sortie=-1)
-    with pytest.raises(agriplan.InvalidOptionError, match="--vehicle"):
+    with pytest.raises(agriplan.InvalidOptionError, match="vehicle="):
         cut.mission(vehicle=1, sortie=0)
-    with pytest.raises(agriplan.InvalidOptionError, match="--format"):
+    with pytest.raises(agriplan.InvalidOptionError, match="format="):
         cut.missions("kml")  # type: ignore[arg-type]
     assert cut.mission("kml").lstrip().startswith("<?xml")
 
@@ -117,7 +117,7 @@ def test_a_plan_not_cut_is_one_mission_per_aircraft() -> None:
     ms = p.missions()
     assert [(v, s) for v, s, _ in ms] == [(0, None)]
     assert ms[0][2] == p.mission() == p.mission(sortie=0)
-    with pytest.raises(agriplan.InvalidOptionError, match="--sortie"):
+    with pytest.raises(agriplan.InvalidOptionError, match="sortie="):
         p.mission(sortie=1)
 
 
@@ -145,7 +145,7 @@ def test_sorties_match_the_cli(opts: Dict[str, Any], tmp_path: Path, cli: Path) 
     p = agriplan.plan(SMALL_FIELD, **opts)
     assert_within_limits(p, opts)
     assert out.read_text() == p.to_geojson()
-    s, mine = json.loads(r.stdout), p.summary
+    s, mine = json.loads(r.stdout), dict(p.summary)
     s.pop("plan_ms"), mine.pop("plan_ms")
     assert s == mine
     several = p.n_vehicles > 1
@@ -161,7 +161,7 @@ def test_sorties_match_the_cli(opts: Dict[str, Any], tmp_path: Path, cli: Path) 
     assert_same_report(json.loads(r.stdout), p.check())
 
 
-def assert_same_report(theirs: Dict[str, Any], mine: Dict[str, Any]) -> None:
+def assert_same_report(theirs: Mapping[str, Any], mine: Mapping[str, Any]) -> None:
     """Two checker reports equal but for the file's rounding (1e-9 degrees, about 0.1 mm; times
     to 1 ms, which moves the closest approach of two aircraft by up to a speed × 1 ms, so 1 cm)."""
     assert theirs.keys() == mine.keys()
@@ -209,7 +209,7 @@ def test_every_sortie_within_limits_on_random_rectangles(w: float, h: float, o: 
         note(f"refused: {e}")
         tank_m = o["tank_l"] / (o["width"] * o["rate_l_ha"] / 1e4) if "tank_l" in o else math.inf
         by_battery = "endurance_min" in o and "fly back within" in str(e)
-        by_tank = tank_m < 2.0 * o["width"] and "--tank-l" in str(e)
+        by_tank = tank_m < 2.0 * o["width"] and "tank_l=" in str(e)
         assert "no sortie can resume" in str(e) and (by_battery or by_tank), str(e)
         return
     assert_within_limits(p, o)
@@ -244,11 +244,12 @@ BAD: List[Tuple[Dict[str, Any], str]] = [
 def test_bad_sortie_options_raise_naming_the_option(opts: Dict[str, Any], name: str) -> None:
     with pytest.raises(agriplan.InvalidOptionError) as ei:
         agriplan.plan(local_field([square(100)]), **opts)
-    assert str(ei.value).startswith(f"invalid option --{name}: "), str(ei.value)
+    # Named as the keyword (the CLI's `--tank-l` is Python's `tank_l=`).
+    assert str(ei.value).startswith(f"invalid option {name.replace('-', '_')}=: "), str(ei.value)
 
 
 def test_a_refill_point_out_of_lon_lat_range_is_refused() -> None:
-    with pytest.raises(agriplan.InvalidOptionError, match="--refill: 200.*lon,lat"):
+    with pytest.raises(agriplan.InvalidOptionError, match="refill=: 200.*lon,lat"):
         agriplan.plan(SMALL_FIELD, tank_l=5.0, refill=(200.0, 54.9))
 
 
@@ -266,7 +267,7 @@ def test_sortie_option_messages_are_the_clis(tmp_path: Path, cli: Path) -> None:
         with pytest.raises(agriplan.InvalidOptionError) as ei:
             agriplan.plan(f, **opts)
         r = run_cli(cli, ["plan", str(f), "-o", str(tmp_path / "p.geojson"), *cli_args(opts)])
-        assert r.returncode == 2 and str(ei.value) in r.stderr, (opts, str(ei.value), r.stderr)
+        assert r.returncode == 2 and cli_spelling(str(ei.value)) in r.stderr, (opts, str(ei.value), r.stderr)
 
 
 def test_check_reports_the_fleet_separation(tmp_path: Path, cli: Path) -> None:
@@ -283,9 +284,9 @@ def test_check_reports_the_fleet_separation(tmp_path: Path, cli: Path) -> None:
         assert r.returncode == (1 if mine["errors"] else 0)
     far = p.check(separation=1000.0)["errors"]
     assert len(far) == 1 and "less than the separation of 1000" in far[0]
-    with pytest.raises(agriplan.InvalidOptionError, match="--separation"):
+    with pytest.raises(agriplan.InvalidOptionError, match="separation="):
         p.check(separation=-1.0)
-    with pytest.raises(agriplan.InvalidOptionError, match="--separation"):
+    with pytest.raises(agriplan.InvalidOptionError, match="separation="):
         p.check(separation=math.nan)
     one = agriplan.plan(SMALL_FIELD, width=5.0).check(separation=1000.0)
     assert one["min_separation_m"] is None and one["errors"] == []

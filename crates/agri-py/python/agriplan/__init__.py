@@ -1,24 +1,30 @@
 """agriplan: coverage path planning for agricultural spraying drones.
 
->>> import agriplan
->>> p = agriplan.plan("fields/fiboa_nl_near_0p2ha.geojson", width=5.0)   # doctest: +SKIP
->>> p.coverage_pct, p.est_time_s                                          # doctest: +SKIP
+`plan()` plans a field (GeoJSON text or dict, WKT text, a path, a shapely Polygon/MultiPolygon,
+a GeoDataFrame or a row of one, or any object with ``__geo_interface__``) and returns a `Plan`:
+the summary as attributes, ``to_geojson()``, ``__geo_interface__``, ``waypoints`` (a numpy
+array of lon, lat, t_s, spray, vehicle, sortie), ``check()``, ``mission()``, ``missions()``,
+``render()`` and ``to_geodataframe()``. `plan_many()` plans every row of a GeoDataFrame in
+parallel. Errors are `AgriError` (a `ValueError`) and its subclasses `InvalidFieldError`,
+`InvalidOptionError` and `PlanningError`, naming the keyword (``width=``); a wrong type is also a
+`TypeError` (`InvalidFieldTypeError`, `InvalidOptionTypeError`). The GIL is released while
+planning, so a thread pool plans many fields at once.
 
-`plan()` plans a field (GeoJSON text or dict, a path, a shapely Polygon/MultiPolygon, or any
-object with ``__geo_interface__``) and returns a `Plan`: the summary as attributes,
-``to_geojson()``, ``__geo_interface__``, ``waypoints`` (a numpy array of lon, lat, t_s, spray, vehicle, sortie),
-``check()``, ``mission()``, ``missions()`` and ``render()``. Errors are `AgriError` and its subclasses
-`InvalidFieldError`, `InvalidOptionError` and `PlanningError`, with the core's message. The GIL is
-released while planning, so a thread pool plans many fields at once.
+>>> import agriplan
+>>> p = agriplan.plan("fields/fiboa_nl_near_0p2ha.geojson", width=5.0)
+>>> p.coverage_pct > 99.0
+True
 """
 
 from __future__ import annotations
 
 # Any and Sequence are spelt with their module: stubtest on Python 3.9 checks names imported
 # into a module as if they were the module's own.
+import collections.abc
 import functools
 import inspect
 import os
+import re
 import typing
 from typing import Literal, Optional, Union
 
@@ -26,22 +32,48 @@ from ._agriplan import (
     _aircraft,
     AgriError,
     InvalidFieldError,
+    InvalidFieldTypeError,
     InvalidOptionError,
+    InvalidOptionTypeError,
     Plan,
     PlanningError,
     __version__,
     plan_geojson,
 )
-from ._field import FieldLike, field_geojson, pair
+from ._field import (
+    FieldLike,
+    GeoInterface,
+    SeriesLike,
+    ZoneLike,
+    Zones,
+    _is_frame,
+    _is_row,
+    field_document,
+    field_geojson,
+    pair,
+    relabel,
+)
 from ._many import plan_many
+from ._types import CheckReport, Sortie, Summary, VehicleSummary, ZoneSummary
 
 __all__ = [
     "AgriError",
+    "CheckReport",
     "FieldLike",
+    "GeoInterface",
     "InvalidFieldError",
+    "InvalidFieldTypeError",
     "InvalidOptionError",
+    "InvalidOptionTypeError",
     "Plan",
     "PlanningError",
+    "SeriesLike",
+    "Sortie",
+    "Summary",
+    "VehicleSummary",
+    "ZoneLike",
+    "ZoneSummary",
+    "Zones",
     "__version__",
     "aircraft_options",
     "field_geojson",
@@ -49,15 +81,55 @@ __all__ = [
     "plan_many",
 ]
 
-#: The keywords of `plan()` that take a number: a bool there is a mistake (True is not 1 m).
-_NUMBERS = (
-    "width", "vehicles", "speed", "transit_speed", "accel", "turn_radius", "clearance", "angle", "div",
-    "headland", "max_vertices", "max_rows", "separation", "tank_l", "rate_l_ha", "endurance_min", "reserve",
-    "refill_s", "crew_speed", "max_waypoints", "max_items", "fence_max_vertices", "path_tolerance", "time_budget_s",
-    "max_ground_distance_m",
-    "wind_from", "wind_mps", "max_wind_mps", "crosswind_tolerance", "buffer_m", "drift_m_per_mps",
-    "rate_min_piece_m",
-)
+
+def _homes(homes: typing.Any) -> Optional[typing.List[typing.Tuple[float, float]]]:
+    """`homes=` as a list of (x, y), each checked as `pair` checks `home=`, named by its index."""
+    if homes is None:
+        return None
+    if isinstance(homes, (str, bytes)) or not isinstance(homes, collections.abc.Iterable):
+        raise InvalidOptionTypeError(f"invalid option homes=: expected a sequence of points, got {homes!r}")
+    out = []
+    for i, h in enumerate(homes):
+        p = pair(h, "homes", f"homes[{i}]")
+        if p is not None:
+            out.append(p)
+    return out
+
+
+def _field_hint(message: str, field: typing.Any) -> str:
+    """What to add to a field error for a GIS user (a geometry, a GeoDataFrame or a row of one):
+    coordinates out of lon/lat range are most likely projected ones without their CRS; several
+    rows of a GeoDataFrame planned as one field are most likely a frame of many fields. (Text and
+    dicts get the core's message as the CLI gives it.)"""
+    if not (hasattr(field, "__geo_interface__") or _is_row(field)):
+        return ""
+    if _OUT_OF_RANGE.search(message):
+        return (
+            " (projected coordinates? say the GeoDataFrame's CRS with .set_crs(...), or reproject it with "
+            ".to_crs(4326); local=True takes metres)"
+        )
+    rows = len(typing.cast(typing.Sized, field)) if _is_frame(field) else 0
+    if rows > 1:
+        return (
+            f" (the {rows} rows of the GeoDataFrame were planned as one field: agriplan.plan_many plans "
+            "one field per row)"
+        )
+    return ""
+
+
+#: The core's words for a coordinate that is not lon/lat.
+_OUT_OF_RANGE = re.compile(r"(latitude|longitude) \S+ out of range \[")
+
+
+def _keyword_type_error(e: TypeError, given: typing.Mapping[str, typing.Any]) -> TypeError:
+    """pyo3's `TypeError` of a keyword it could not convert ("argument 'algo': ...") as an
+    `InvalidOptionTypeError` naming the keyword; any other as it is."""
+    m = re.match(r"argument '(\w+)': (.*)", str(e))
+    if m is None or m.group(1) not in given:
+        return e
+    name, value = m.group(1), given[m.group(1)]
+    wanted = "a str" if "'str'" in m.group(2) or "PyString" in m.group(2) else "of another type"
+    return InvalidOptionTypeError(f"invalid option {name}=: must be {wanted}, not {type(value).__name__} ({value!r})")
 
 
 def _prescription_text(rx: typing.Any) -> Optional[str]:
@@ -80,7 +152,9 @@ def _prescription_text(rx: typing.Any) -> Optional[str]:
         return json.dumps(rx)
     if hasattr(rx, "__geo_interface__"):
         return json.dumps(rx.__geo_interface__)
-    raise TypeError(f"prescription= must be GeoJSON text or a dict, a path, or a GeoDataFrame, not {type(rx).__name__}")
+    raise InvalidOptionTypeError(
+        f"invalid option prescription=: must be GeoJSON text or a dict, a path, or a GeoDataFrame, not {type(rx).__name__}"
+    )
 
 
 def aircraft_options(
@@ -118,7 +192,9 @@ def _with_aircraft(function: _Function) -> _Function:
         name = kwargs.get("aircraft")
         if name is not None:
             if not isinstance(name, (str, os.PathLike)):
-                raise TypeError(f"aircraft= must be a profile name or a path, not {type(name).__name__}")
+                raise InvalidOptionTypeError(
+                    f"invalid option aircraft=: must be a profile name or a path, not {type(name).__name__} ({name!r})"
+                )
             given = signature.bind_partial(*args, **kwargs).arguments
             for key, value in aircraft_options(name, of=function).items():
                 if key not in given:
@@ -135,8 +211,8 @@ def plan(
     algo: Literal["boustrophedon", "grid"] = "boustrophedon",
     vehicles: int = 1,
     *,
-    obstacles: typing.Any = None,
-    no_spray: typing.Any = None,
+    obstacles: Optional[Zones] = None,
+    no_spray: Optional[Zones] = None,
     local: bool = False,
     speed: float = 5.0,
     transit_speed: float = 8.0,
@@ -148,18 +224,18 @@ def plan(
     div: int = 2,
     headland: int = 1,
     route_effort: Literal["fast", "default", "thorough"] = "default",
-    home: Optional[typing.Sequence[float]] = None,
-    origin: Optional[typing.Sequence[float]] = None,
+    home: Union[typing.Sequence[float], GeoInterface, None] = None,
+    origin: Union[typing.Sequence[float], GeoInterface, None] = None,
     max_vertices: int = 200_000,
     max_rows: int = 50_000,
-    homes: Optional[typing.Sequence[typing.Sequence[float]]] = None,
+    homes: Optional[typing.Sequence[Union[typing.Sequence[float], GeoInterface]]] = None,
     separation: float = 10.0,
     tank_l: Optional[float] = None,
     rate_l_ha: float = 20.0,
     endurance_min: Optional[float] = None,
     reserve: float = 0.2,
     refill_s: float = 120.0,
-    refill: Union[typing.Sequence[float], Literal["edge"], None] = None,
+    refill: Union[typing.Sequence[float], GeoInterface, Literal["edge"], None] = None,
     crew_speed: float = 3.0,
     max_waypoints: int = 1_000_000,
     autopilot: Optional[Literal["ardupilot", "px4", "generic"]] = None,
@@ -174,92 +250,178 @@ def plan(
     crosswind_tolerance: float = 30.0,
     buffer_m: float = 10.0,
     drift_m_per_mps: float = 2.0,
-    prescription: typing.Any = None,
+    prescription: Optional[FieldLike] = None,
     outside_zones: Literal["rate", "skip"] = "rate",
     rate_min_piece_m: float = 3.0,
     aircraft: Union[str, "os.PathLike[str]", None] = None,
 ) -> Plan:
-    """Plans a spray mission over `field` and returns the `Plan`.
+    """Plan a spray mission over a field.
 
-    `field`: GeoJSON text or dict (a Feature, FeatureCollection, Polygon or MultiPolygon with the
-    roles "field", "obstacle", "no_spray" of the GeoJSON input contract), a path to a GeoJSON
-    file, a shapely Polygon/MultiPolygon, or any object with ``__geo_interface__`` (a GeoPandas
-    GeoDataFrame, ...). `obstacles` and `no_spray`: extra zones, one geometry or a sequence (a
-    Point obstacle as ``(point, radius_m)``). `local=True`: coordinates are metres (x east, y
-    north) rather than WGS84 lon/lat.
+    The options are those of ``agri-cli plan``, with its defaults; the keywords after `vehicles`
+    are keyword-only.
 
-    The options are those of ``agri-cli plan``, with its defaults: `width` spray width (m),
-    `algo` "boustrophedon" or "grid", `vehicles` number of aircraft (1 to 64; they share
-    the field in bands and take off staggered so that no two come closer than `separation` m,
-    default 10; 0 keeps no separation), `speed` and
-    `transit_speed` (m/s), `accel` (m/s²: speeding up, slowing down and cornering in the time
-    model), `turn_radius` (m; 0 stops and turns on the spot), `clearance` from
-    obstacles (m), `angle` fixed driving direction (degrees clockwise from north; None searches),
-    `direction_cost` "time" or "eq21", `div` the grid planner's accuracy, `headland` passes,
-    `route_effort` "fast" (nearest cell first), "default" or "thorough" (how hard the order of
-    the cells is optimised),
-    `home` take-off and landing point every aircraft shares, or `homes` one per aircraft, and
-    `origin` of the local frame (lon, lat), `max_vertices`,
-    `max_rows` and `max_waypoints` work limits.
+    Parameters
+    ----------
+    field : FieldLike
+        The field: GeoJSON text or a dict (a Feature, FeatureCollection, Polygon or MultiPolygon;
+        features may carry the role "field", "obstacle", "no_spray" or "sensitive"), WKT text
+        (``polygon.wkt``), a path to a field file (GeoJSON, ISOXML, KML/KMZ, Shapefile, WKT), a
+        shapely Polygon or MultiPolygon, a GeoDataFrame or GeoSeries (reprojected to WGS84 from
+        its ``.crs``), one row of a GeoDataFrame (``gdf.iloc[0]``), or any object with
+        ``__geo_interface__``. Coordinates are WGS84 lon/lat unless `local` is True.
+    width : float, default 5.0
+        Spray width, m.
+    algo : {"boustrophedon", "grid"}, default "boustrophedon"
+        The planner: boustrophedon over an exact cell decomposition, or the grid planner.
+    vehicles : int, default 1
+        Number of aircraft, 1 to 64. They share the field in bands and take off staggered so
+        that no two come closer than `separation`.
+    obstacles, no_spray : geometry, (Point, float), or a sequence of them, optional
+        Extra zones to fly around (`obstacles`) or over with the nozzles off (`no_spray`), in
+        any form `field` takes; a point obstacle is ``(Point(x, y), radius_m)``. Errors name
+        them as given: ``obstacles[1]``.
+    local : bool, default False
+        The coordinates are metres of a local frame (x east, y north), not lon/lat.
+    speed, transit_speed : float, default 5.0 and 8.0
+        Spray and transit speed, m/s.
+    accel : float, default 2.0
+        Speeding up, slowing down and cornering in the time model, m/s².
+    turn_radius : float, default 0.0
+        Turn radius, m; 0 stops and turns on the spot.
+    clearance : float, default 1.0
+        Distance kept from obstacles, m.
+    angle : float, optional
+        Driving direction, degrees clockwise from north; None searches for the best.
+    direction_cost : {"time", "eq21"}, default "time"
+        What the direction search minimises.
+    div : int, default 2
+        The grid planner's accuracy.
+    headland : int, default 1
+        Headland passes around the field.
+    route_effort : {"fast", "default", "thorough"}, default "default"
+        How hard the order of the cells is optimised.
+    home : (float, float) or Point, optional
+        Take-off and landing point every aircraft shares: (lon, lat), or (x, y) when `local`.
+    origin : (float, float), optional
+        Origin of the local frame (lon, lat); for a `local` field, where its (0, 0) lies.
+    max_vertices, max_rows, max_waypoints : int
+        Work limits (200 000 vertices, 50 000 rows, 1 000 000 waypoints): past one, a
+        `PlanningError` names the keyword that raises it.
+    homes : sequence of (float, float), optional
+        One take-off and landing point per aircraft, instead of `home`.
+    separation : float, default 10.0
+        Distance two aircraft keep, m; 0 keeps none.
+    tank_l : float, optional
+        Tank capacity, litres: the mission is cut into sorties that each fit it, sprayed at
+        `rate_l_ha` litres per hectare. The plan's `sorties` lists them, and
+        ``mission(vehicle=, sortie=)`` or ``missions()`` give each one's mission.
+    rate_l_ha : float, default 20.0
+        Application rate, litres per hectare (outside the zones of a `prescription`).
+    endurance_min : float, optional
+        Flight time per battery, minutes: the mission is cut into sorties that each fit it,
+        with the share `reserve` left in the battery.
+    reserve : float, default 0.2
+        Share of the endurance kept in the battery at landing.
+    refill_s : float, default 120.0
+        Time on the ground between two sorties, s.
+    refill : (float, float) or "edge", optional
+        Where every sortie takes off and lands (default: `home`, else the mission start), or
+        ``"edge"``: anywhere on the field's edge, a ground crew following at `crew_speed` m/s.
+        Only with `tank_l` or `endurance_min`.
+    crew_speed : float, default 3.0
+        The ground crew's speed along the edge with ``refill="edge"``, m/s.
+    autopilot : {"ardupilot", "px4", "generic"}, optional
+        Cut the plan into sorties wherever a mission would hold more items than the autopilot
+        stores (ArduPilot 717, PX4 500), as ``agri-cli plan --mission`` does; a budget that
+        cannot be met is a `PlanningError`.
+    max_items : int, optional
+        Mission items per file, instead of the autopilot's.
+    fence_max_vertices : int, optional
+        The geofence's vertex budget, per polygon and in all.
+    path_tolerance : float, default 0.05
+        Waypoints within this of the flown line are dropped before items are counted, m.
+    time_budget_s : float, optional
+        Wall-clock time planning may take, s; past it a `PlanningError` ("time budget of ... s
+        exceeded at stage ...").
+    max_ground_distance_m : float, default 5000.0
+        How far from the field's boundary a `home`, `homes`, `refill` point or `origin` may lie,
+        m: one farther is a mistake (lon and lat swapped, ``home=(0, 0)``).
+    wind_from, wind_mps : float, optional
+        The wind: where it blows from (degrees clockwise from north) and its speed (m/s).
+        Swaths are then flown within `crosswind_tolerance` of crosswind; a fixed `angle` off
+        crosswind is flown as given, with a warning in ``summary["warnings"]`` (docs/wind.md).
+    max_wind_mps : float, default 4.5
+        The wind above which planning is refused (an `InvalidOptionError` naming both), m/s.
+    crosswind_tolerance : float, default 30.0
+        Half-width of the crosswind window, degrees.
+    buffer_m : float, default 10.0
+        No spray within this of a feature of role "sensitive" without its own ``buffer_m``, m.
+    drift_m_per_mps : float, default 2.0
+        A sensitive area's buffer grows upwind by this times `wind_mps`, m per m/s.
+    prescription : FieldLike, optional
+        A prescription map: polygons in the field's coordinates with the property
+        ``rate_l_ha`` (litres per hectare, 0: not sprayed), as GeoJSON text or a dict, a path or
+        a GeoDataFrame. Spray lines are split at the zone boundaries, each piece at its zone's
+        rate; sorties are cut by the real volumes, and the summary gives ``volume_l`` and
+        ``zones``. Overlapping zones of different rates, or a negative, NaN or missing rate,
+        are an `InvalidOptionError` naming the zone.
+    outside_zones : {"rate", "skip"}, default "rate"
+        Outside every zone of the `prescription`: spray at `rate_l_ha`, or not at all.
+    rate_min_piece_m : float, default 3.0
+        Pieces of a spray line shorter than this join the neighbour of the higher rate, m.
+    aircraft : str or os.PathLike, optional
+        An aircraft profile (a built-in name such as "large-multirotor", a name in
+        ``~/.config/agri/aircraft/``, or a TOML file; see `aircraft_options`): every option of
+        it that the call does not give is taken from it.
 
-    Sorties: with `tank_l` (tank capacity, litres, at `rate_l_ha` litres per hectare, default
-    20) or `endurance_min` (flight time per battery, minutes, of which the share `reserve`,
-    default 0.2, stays in the battery) the mission is cut into sorties that each fit; `refill_s`
-    is the time on the ground between two (default 120 s), and `refill` (lon, lat; x, y for a
-    local field) the point every sortie takes off from and lands at (default: `home`, else the
-    mission start), or ``"edge"``: anywhere on the field's edge, a ground crew driving along it
-    behind the aircraft at `crew_speed` m/s (default 3); each sortie then lands at the edge point
-    nearest where it stops and the next one takes off there. A `refill` without `tank_l` or `endurance_min` is an `InvalidOptionError`,
-    as on the command line. The plan's `sorties` lists every sortie, and
-    ``mission(vehicle=, sortie=)`` or ``missions()`` give each one's mission.
+    Returns
+    -------
+    Plan
+        The plan: its summary as attributes, ``to_geojson()``, ``waypoints``, ``check()``,
+        ``mission()``, ``missions()``, ``render()`` and ``to_geodataframe()``.
 
-    Mission budgets: with `autopilot` ("ardupilot", "px4" or "generic") or `max_items` the plan
-    is cut into consecutive sorties wherever a mission would have more items than the autopilot
-    stores (ArduPilot 717, PX4 500, or `max_items`), counted after dropping the waypoints within
-    `path_tolerance` m (default 0.05) of the flown line, as ``agri-cli plan --mission`` does; a
-    budget that cannot be met raises `PlanningError`. `fence_max_vertices` is the fence budget
-    (per polygon and in all).
+    Raises
+    ------
+    InvalidFieldError
+        The field (or a zone) is not acceptable; the message names the feature, ring and vertex
+        (``obstacles[1], exterior ring, vertex 3``). `InvalidFieldTypeError`, also a
+        `TypeError`, when it is of no type a field can be.
+    InvalidOptionError
+        An option is out of its range; the message names the keyword (``width=``).
+        `InvalidOptionTypeError`, also a `TypeError`, when it is of the wrong type (a str or a
+        bool where a number is meant: ``width=True`` is not 1 m).
+    PlanningError
+        Nothing can be planned (no sprayable area at this width), a work limit or the time
+        budget is reached, or a mission budget cannot be met.
+    OSError
+        A path that cannot be read.
 
-    `max_ground_distance_m`: the farthest a `home`, `homes`, `refill` point or `origin` may lie
-    from the field's boundary, m (default 5000): one farther is an `InvalidOptionError` (a
-    mistake, such as lon and lat swapped, or ``home=(0, 0)``).
+    See Also
+    --------
+    plan_many : one plan per row of a GeoDataFrame, in parallel.
 
-    `aircraft`: an aircraft profile (a built-in name, a name in the user's folder or a TOML
-    file, as ``agri-cli --aircraft``; see `aircraft_options`): each of its options that `plan`
-    takes and the call does not give is taken from it, so the keywords given win.
-    Variable rate: `prescription` is a prescription map, GeoJSON text or dict, a path to a
-    GeoJSON file, or any object with ``__geo_interface__`` (a GeoDataFrame): polygons in the
-    field's coordinates, each with the property ``rate_l_ha`` (litres per hectare; 0: not
-    sprayed). Spray lines are split at the zone boundaries, each piece at its zone's rate (in the
-    plan GeoJSON as ``rate_l_ha``); the area outside every zone gets `rate_l_ha`, or nothing
-    with ``outside_zones="skip"``; pieces shorter than `rate_min_piece_m` (default 3 m) join the
-    neighbour of the higher rate. Sorties are cut by the real volumes, and the summary gives the
-    volume in all (``volume_l``) and per zone (``zones``). A bad prescription (overlapping zones
-    with different rates, a negative, NaN or missing rate) is an `InvalidOptionError` naming the
-    zone.
+    Notes
+    -----
+    Every agriplan error is an `AgriError`, and so a `ValueError`: ``except ValueError`` code
+    written around shapely or pyproj catches a bad field or option too. The GIL is released
+    while the field is planned.
 
-    `time_budget_s`: the wall-clock time planning may take, s (default: no budget); past it
-    planning stops with a `PlanningError` "time budget of … s exceeded at stage …".
-
-    Wind: `wind_from` (degrees clockwise from north, where it blows from) with `wind_mps` (m/s):
-    swaths are flown within `crosswind_tolerance` degrees (default 30) of perpendicular to the
-    wind, and a wind above `max_wind_mps` (default 4.5, about 10 mph) is an `InvalidOptionError`
-    naming both speeds. A fixed `angle` off crosswind is flown as given, with a warning in
-    ``summary["warnings"]``. Without a wind the plan is the windless one (docs/wind.md).
-    Features with the role "sensitive" (Polygons or LineStrings, inside or outside the field) are
-    kept `buffer_m` (default 10; a feature's own ``buffer_m`` wins) from any spray, and a further
-    `drift_m_per_mps` × `wind_mps` on their upwind side.
-
-    Raises `InvalidFieldError` (the field), `InvalidOptionError` (an option's value),
-    `PlanningError` (nothing can be planned, or a limit is reached), `AgriError` (anything else
-    of ours), `TypeError` (an argument of the wrong type) and `OSError` (a path that cannot be
-    read).
+    Examples
+    --------
+    >>> import agriplan
+    >>> p = agriplan.plan("fields/fiboa_de_sh_maxholes_0p9ha.geojson", width=5.0)
+    >>> p.coverage_pct > 99.0, p.n_vehicles
+    (True, 1)
+    >>> from shapely.geometry import Point, box
+    >>> p = agriplan.plan(box(0, 0, 120, 80), local=True, obstacles=[(Point(60, 40), 2.0)])
+    >>> p.check()["errors"]
+    []
+    >>> agriplan.plan(box(0, 0, 120, 80), local=True, width=-1.0)
+    Traceback (most recent call last):
+    ...
+    agriplan.InvalidOptionError: invalid option width=: must be a positive number, got -1
     """
-    given = locals()
-    for name in _NUMBERS:
-        if isinstance(given[name], bool):
-            raise TypeError(f"{name}= must be a number, not bool ({given[name]!r})")
-    text = field_geojson(field, obstacles=obstacles, no_spray=no_spray, local=local)
+    text, labels = field_document(field, obstacles=obstacles, no_spray=no_spray, local=local)
     try:
         return plan_geojson(
             text,
@@ -279,7 +441,7 @@ def plan(
             origin=pair(origin, "origin"),
             max_vertices=max_vertices,
             max_rows=max_rows,
-            homes=None if homes is None else [p for h in homes if (p := pair(h, "homes")) is not None],
+            homes=_homes(homes),
             separation=separation,
             tank_l=tank_l,
             rate_l_ha=rate_l_ha,
@@ -306,11 +468,13 @@ def plan(
             outside_zones=outside_zones,
             rate_min_piece_m=rate_min_piece_m,
         )
-    except InvalidFieldError as e:
-        rows = len(typing.cast(typing.Sized, field)) if hasattr(field, "geometry") and hasattr(field, "__len__") else 0
-        if rows > 1:
-            raise InvalidFieldError(
-                f"{e} (the {rows} rows of the GeoDataFrame were planned as one field: agriplan.plan_many plans "
-                "one field per row)"
-            ) from None
-        raise
+    except AgriError as e:
+        message = relabel(str(e), labels)
+        if isinstance(e, InvalidFieldError):
+            message += _field_hint(message, field)
+        if message == str(e):
+            raise
+        raise type(e)(message) from None
+    except TypeError as e:
+        # pyo3's conversion of a keyword (a word option given a number, ...): said as ours.
+        raise _keyword_type_error(e, locals()) from None

@@ -5,6 +5,7 @@ from typing import Any, Literal, Optional, Tuple, Union, final, overload
 
 import numpy as np
 import numpy.typing as npt
+from agriplan._types import CheckReport, Sortie, Summary, VehicleSummary
 
 __all__ = [
     "__version__",
@@ -12,12 +13,15 @@ __all__ = [
     "plan_geojson",
     "_plan_from_state",
     "_field_file_text",
+    "_field_text",
     "_plan_options",
     "_mission_options",
     "_aircraft",
     "AgriError",
     "InvalidFieldError",
+    "InvalidFieldTypeError",
     "InvalidOptionError",
+    "InvalidOptionTypeError",
     "PlanningError",
 ]
 
@@ -29,8 +33,14 @@ class AgriError(ValueError):
 class InvalidFieldError(AgriError):
     """The field is not acceptable (the message names the feature, ring and vertex)."""
 
+class InvalidFieldTypeError(InvalidFieldError, TypeError):
+    """The field is of no type a field can be (also a TypeError)."""
+
 class InvalidOptionError(AgriError):
     """An option is out of its range."""
+
+class InvalidOptionTypeError(InvalidOptionError, TypeError):
+    """An option of the wrong type: a str or a bool where a number is meant (also a TypeError)."""
 
 class PlanningError(AgriError):
     """The input is valid but cannot be planned, or a work limit was reached."""
@@ -43,10 +53,10 @@ class Plan:
     @property
     def __geo_interface__(self) -> dict[str, Any]: ...
     @property
-    def summary(self) -> dict[str, Any]: ...
+    def summary(self) -> Summary: ...
     @property
     def waypoints(self) -> npt.NDArray[np.float64]: ...
-    def check(self, clearance: float = 0.0, separation: Optional[float] = None) -> dict[str, Any]: ...
+    def check(self, clearance: float = 0.0, separation: Optional[float] = None) -> CheckReport: ...
     def mission(
         self,
         format: Literal["qgc", "wpl", "kml", "csv"] = "qgc",
@@ -153,9 +163,9 @@ class Plan:
     @property
     def min_separation_m(self) -> Optional[float]: ...
     @property
-    def vehicles(self) -> Optional[list[dict[str, Any]]]: ...
+    def vehicles(self) -> Optional[list[VehicleSummary]]: ...
     @property
-    def sorties(self) -> Optional[list[dict[str, Any]]]: ...
+    def sorties(self) -> Optional[list[Sortie]]: ...
 
 def plan_geojson(
     text: str,
@@ -204,7 +214,10 @@ def plan_geojson(
     rate_min_piece_m: float = 3.0,
 ) -> Plan: ...
 def _plan_from_state(state: bytes) -> Plan: ...
-def _field_file_text(path: Union[str, "os.PathLike[str]"], partfield: Optional[str] = None) -> Optional[str]: ...
+def _field_file_text(
+    path: Union[str, "os.PathLike[str]"], partfield: Optional[str] = None, local: bool = False
+) -> Optional[str]: ...
+def _field_text(text: str, local: bool = False, at: str = "field") -> Optional[str]: ...
 def _plan_options() -> list[dict[str, Any]]: ...
 def _mission_options() -> list[dict[str, Any]]: ...
 def _aircraft(name: str) -> list[tuple[str, Union[float, int, str]]]: ...

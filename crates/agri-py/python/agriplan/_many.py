@@ -11,7 +11,7 @@ import typing
 from typing import Dict, List, Optional, Tuple
 
 from ._agriplan import AgriError
-from ._field import to_wgs84
+from ._field import FieldLike, to_wgs84
 
 #: Summary figures copied into each row (the rest stays in ``row["plan"].summary``).
 SUMMARY_COLUMNS = (
@@ -42,24 +42,58 @@ def _items(fields: typing.Any, local: bool) -> Tuple[List[Tuple[typing.Any, typi
 
 
 def plan_many(
-    fields: typing.Any,
+    fields: typing.Union[FieldLike, typing.Iterable[FieldLike]],
     *,
     max_workers: Optional[int] = None,
     progress: bool = False,
     **options: typing.Any,
 ) -> typing.Any:
-    """Plans every field of `fields` with the same `options` (the keywords of `agriplan.plan`).
+    """Plan every field of a GeoDataFrame, a GeoSeries or an iterable, in parallel.
 
-    `fields`: a GeoDataFrame or GeoSeries (one field per row, reprojected to WGS84 from its CRS),
-    or any iterable of what `plan()` takes. The fields are planned in parallel on `max_workers`
-    threads (default: Python's, from the cores); `progress=True` shows a bar where tqdm is
-    installed.
+    Parameters
+    ----------
+    fields : GeoDataFrame, GeoSeries or iterable of FieldLike
+        One field per row (reprojected to WGS84 from the frame's ``.crs``), or any iterable of
+        what `plan` takes as a field (paths, GeoJSON, shapely geometries, rows, ...).
+    max_workers : int, optional
+        Threads planning at once (default: Python's, from the number of cores). The GIL is
+        released while a field is planned.
+    progress : bool, default False
+        Show a progress bar where tqdm is installed.
+    **options
+        The keywords of `plan` (``width=5.0``, ``tank_l=20.0``, ...), the same for every field.
 
-    Returns a pandas DataFrame where pandas is installed, else a list of dicts: one row per field,
-    in order, with ``index`` (the row's index label, or the position), ``error`` (None, or the
-    exception's class and message: a field that cannot be planned is a row, not an exception),
-    ``plan`` (the `Plan`, or None) and the summary's figures (``coverage_pct``, ``n_swaths``,
-    ``est_time_s``, ...; None where planning failed).
+    Returns
+    -------
+    pandas.DataFrame or list of dict
+        One row per field, in order, indexed by the frame's index (or the position), with the
+        columns ``error`` (None, or the exception's class and message: a field that cannot be
+        planned is a row, not an exception), ``plan`` (the `Plan`, or None) and the summary's
+        figures ``coverage_pct``, ``overlap_pct``, ``outside_spray_pct``,
+        ``sprayable_area_m2``, ``n_cells``, ``n_swaths``, ``path_length_m``, ``est_time_s`` and
+        ``plan_ms`` (None where planning failed). Without pandas, a list of dicts with the same
+        keys and ``index``.
+
+    Raises
+    ------
+    InvalidFieldError
+        A GeoDataFrame or GeoSeries whose CRS cannot be reprojected to WGS84 (pyproj missing).
+        Errors of single fields are not raised: they are in their rows.
+
+    See Also
+    --------
+    plan : one field.
+
+    Examples
+    --------
+    >>> import agriplan
+    >>> table = agriplan.plan_many(
+    ...     ["fields/fiboa_nl_near_0p2ha.geojson", "POLYGON ((0 0, 1 1, 0 1, 1 0, 0 0))"], width=5.0
+    ... )
+    >>> table["error"].isna().tolist()
+    [True, False]
+    >>> bool(table.loc[0, "coverage_pct"] > 99.0)
+    True
     """
     from . import plan  # the package's plan(), which this module's import would cycle with
 
