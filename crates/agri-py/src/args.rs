@@ -41,29 +41,35 @@ fn is_bool(o: &Bound<'_, PyAny>) -> bool {
             .is_ok_and(|n| matches!(n.to_string().as_str(), "numpy.bool_" | "numpy.bool"))
 }
 
+/// `o` as a number of type `T` (`kind`: "a number", "an integer"), refusing a bool.
+fn number<'py, T>(o: &Bound<'py, PyAny>, name: &str, kind: &str) -> PyResult<T>
+where
+    T: for<'a> FromPyObject<'a, 'py>,
+{
+    let py = o.py();
+    if is_bool(o) {
+        return Err(option_type(py, &option_name(name), format!("must be {kind}, not {}", what(o))));
+    }
+    o.extract::<T>().map_err(|e| {
+        let e: PyErr = e.into();
+        if e.is_instance_of::<PyOverflowError>(py) {
+            let value = o.repr().map(|r| r.to_string()).unwrap_or_default();
+            to_py(AgriError::option(option_name(name), format!("{value} is out of range")))
+        } else {
+            option_type(py, &option_name(name), format!("must be {kind}, not {}", what(o)))
+        }
+    })
+}
+
 impl Keyword for f64 {
     fn from_keyword(o: &Bound<'_, PyAny>, name: &str) -> PyResult<Self> {
-        if is_bool(o) {
-            return Err(option_type(o.py(), &option_name(name), format!("must be a number, not {}", what(o))));
-        }
-        o.extract::<f64>()
-            .map_err(|_| option_type(o.py(), &option_name(name), format!("must be a number, not {}", what(o))))
+        number(o, name, "a number")
     }
 }
 
 impl Keyword for i64 {
     fn from_keyword(o: &Bound<'_, PyAny>, name: &str) -> PyResult<Self> {
-        if is_bool(o) {
-            return Err(option_type(o.py(), &option_name(name), format!("must be an integer, not {}", what(o))));
-        }
-        o.extract::<i64>().map_err(|e| {
-            if e.is_instance_of::<PyOverflowError>(o.py()) {
-                let value = o.repr().map(|r| r.to_string()).unwrap_or_default();
-                to_py(AgriError::option(option_name(name), format!("{value} is out of range")))
-            } else {
-                option_type(o.py(), &option_name(name), format!("must be an integer, not {}", what(o)))
-            }
-        })
+        number(o, name, "an integer")
     }
 }
 
@@ -77,13 +83,16 @@ impl<T: Keyword> Keyword for Option<T> {
 }
 
 /// One reader per keyword, `fn NAME(&Bound<PyAny>) -> PyResult<TYPE>`, for `from_py_with`
-/// (which passes no name): `fn_name: TYPE = "keyword"`.
+/// (which passes no name): `NAME: TYPE` for the keyword `NAME`, `NAME("keyword"): TYPE` where
+/// the function's name is not the keyword's.
 macro_rules! keywords {
-    ($($f:ident: $t:ty = $name:literal),* $(,)?) => {
+    (@keyword $f:ident $keyword:literal) => { $keyword };
+    (@keyword $f:ident) => { stringify!($f) };
+    ($($f:ident $(($keyword:literal))?: $t:ty),* $(,)?) => {
         $(
-            #[doc = concat!("`", $name, "=` as `", stringify!($t), "`.")]
+            #[doc = concat!("`", stringify!($f), "` as `", stringify!($t), "`.")]
             pub fn $f(o: &Bound<'_, PyAny>) -> PyResult<$t> {
-                <$t as Keyword>::from_keyword(o, $name)
+                <$t as Keyword>::from_keyword(o, keywords!(@keyword $f $($keyword)?))
             }
         )*
     };
@@ -96,50 +105,50 @@ pub mod kw {
 
     keywords! {
         // plan_geojson
-        width: f64 = "width",
-        speed: f64 = "speed",
-        transit_speed: f64 = "transit_speed",
-        accel: f64 = "accel",
-        turn_radius: f64 = "turn_radius",
-        clearance: f64 = "clearance",
-        angle: Option<f64> = "angle",
-        div: i64 = "div",
-        headland: i64 = "headland",
-        vehicles: i64 = "vehicles",
-        max_vertices: i64 = "max_vertices",
-        max_rows: i64 = "max_rows",
-        max_waypoints: i64 = "max_waypoints",
-        separation: f64 = "separation",
-        tank_l: Option<f64> = "tank_l",
-        rate_l_ha: f64 = "rate_l_ha",
-        endurance_min: Option<f64> = "endurance_min",
-        reserve: f64 = "reserve",
-        refill_s: f64 = "refill_s",
-        crew_speed: f64 = "crew_speed",
-        max_items: Option<i64> = "max_items",
-        fence_max_vertices: Option<i64> = "fence_max_vertices",
-        path_tolerance: f64 = "path_tolerance",
-        time_budget_s: Option<f64> = "time_budget_s",
-        max_ground_distance_m: f64 = "max_ground_distance_m",
-        wind_from: Option<f64> = "wind_from",
-        wind_mps: Option<f64> = "wind_mps",
-        max_wind_mps: f64 = "max_wind_mps",
-        crosswind_tolerance: f64 = "crosswind_tolerance",
-        buffer_m: f64 = "buffer_m",
-        drift_m_per_mps: f64 = "drift_m_per_mps",
-        rate_min_piece_m: f64 = "rate_min_piece_m",
+        width: f64,
+        speed: f64,
+        transit_speed: f64,
+        accel: f64,
+        turn_radius: f64,
+        clearance: f64,
+        angle: Option<f64>,
+        div: i64,
+        headland: i64,
+        vehicles: i64,
+        max_vertices: i64,
+        max_rows: i64,
+        max_waypoints: i64,
+        separation: f64,
+        tank_l: Option<f64>,
+        rate_l_ha: f64,
+        endurance_min: Option<f64>,
+        reserve: f64,
+        refill_s: f64,
+        crew_speed: f64,
+        max_items: Option<i64>,
+        fence_max_vertices: Option<i64>,
+        path_tolerance: f64,
+        time_budget_s: Option<f64>,
+        max_ground_distance_m: f64,
+        wind_from: Option<f64>,
+        wind_mps: Option<f64>,
+        max_wind_mps: f64,
+        crosswind_tolerance: f64,
+        buffer_m: f64,
+        drift_m_per_mps: f64,
+        rate_min_piece_m: f64,
         // Plan.mission, Plan.missions
-        vehicle: i64 = "vehicle",
-        sortie: Option<i64> = "sortie",
-        altitude: f64 = "altitude",
-        servo_channel: i64 = "servo_channel",
-        pwm_on: i64 = "pwm_on",
-        pwm_off: i64 = "pwm_off",
-        relay: i64 = "relay",
-        fence_margin: f64 = "fence_margin",
+        vehicle: i64,
+        sortie: Option<i64>,
+        altitude: f64,
+        servo_channel: i64,
+        pwm_on: i64,
+        pwm_off: i64,
+        relay: i64,
+        fence_margin: f64,
         // Plan.render (pixels), Plan.check
-        px_width: i64 = "width",
-        px_height: Option<i64> = "height",
-        check_separation: Option<f64> = "separation",
+        px_width("width"): i64,
+        px_height("height"): Option<i64>,
+        check_separation("separation"): Option<f64>,
     }
 }
