@@ -96,6 +96,8 @@ SECTIONS = [
             test("fleet_sorties", "--exact", "fleets_in_sorties_finish_in_about_a_kth_of_one_aircrafts_time")),
     Section("route_order", "docs/results.md",
             test("route_order", "--exact", "every_public_field_at_each_route_effort")),
+    Section("wind_fields", "docs/wind.md",
+            test("wind_fields", "--exact", "every_public_field_in_four_winds")),
     Section("bench_fields", "docs/benchmarks.md",
             ["cargo", "bench", *package_of("benches", "fields"), "--bench", "fields"], bench=True),
 ]

@@ -58,9 +58,15 @@ fn swept_area(s: &SensitiveShape, cfg: &PlanConfig) -> MultiPolygon<f64> {
         SensitiveShape::Polygon(p) => agri_core::sensitive::swept(&MultiPolygon::new(vec![p.clone()]), up),
         SensitiveShape::Line(l) => {
             // A line swept is the union of the parallelograms of its pieces (or the line itself).
+            // geo's union takes its fill rule from the winding: every piece counter-clockwise
+            // (unoriented, the union of a bent line's pieces once lost most of the sweep).
+            use geo::orient::{Direction, Orient};
             let pieces: Vec<Polygon<f64>> =
                 l.0.windows(2)
-                    .map(|w| Polygon::new(LineString::from(vec![w[0], w[1], w[1] + up, w[0] + up, w[0]]), vec![]))
+                    .map(|w| {
+                        Polygon::new(LineString::from(vec![w[0], w[1], w[1] + up, w[0] + up, w[0]]), vec![])
+                            .orient(Direction::Default)
+                    })
                     .collect();
             geo::unary_union(pieces.iter())
         }
@@ -137,6 +143,15 @@ proptest! {
             least >= buffer - TOL_M,
             "a strip comes {least} m from the area (swept by the drift), the buffer is {buffer} m"
         );
+        // The plan's own buffer check (agri_core::check::buffers: the strips swept downwind,
+        // against the area) finds the same least distance as this test's (the area swept upwind,
+        // against the strips), and the buffer holding.
+        let b = &p.summary.buffers.as_ref().expect("a field with a sensitive area has buffers").areas[0];
+        prop_assert!(b.holds, "{b:?}");
+        match b.least_drift_distance_m {
+            Some(d) => prop_assert!((d - least.max(0.0)).abs() <= 1e-6 * (1.0 + d), "{d} vs {least}"),
+            None => prop_assert!(least.is_infinite(), "nothing sprayed, yet a strip {least} m away"),
+        }
         // The spray kept out of the zone is counted as outside the sprayable area, and there is none.
         prop_assert!(p.summary.outside_spray_pct < 0.01, "outside {}", p.summary.outside_spray_pct);
     }

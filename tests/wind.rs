@@ -52,6 +52,52 @@ proptest! {
     }
 }
 
+/// A convex field of random vertices (their convex hull), `size` across.
+fn convex(size: f64, pts: &[(f64, f64)]) -> Field {
+    use geo::ConvexHull;
+    let mp = geo::MultiPoint::from(pts.iter().map(|&(x, y)| (x * size, y * size)).collect::<Vec<_>>());
+    Field {
+        boundary: MultiPolygon::new(vec![mp.convex_hull()]),
+        obstacles: vec![],
+        no_spray: vec![],
+        sensitive: vec![],
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 24, ..ProptestConfig::default() })]
+
+    /// Downwind first: on a convex field without headland passes (one cell) every row's drift
+    /// lands on ground already sprayed or on none, for any wind; the summary says so (100 %).
+    #[test]
+    fn a_convex_field_is_flown_wholly_downwind_first(
+        pts in prop::collection::vec((0.0..1.0f64, 0.0..1.0f64), 3..12),
+        size in 40.0..200.0f64,
+        from in 0.0..360.0f64,
+        speed in 0.5..4.5f64,
+    ) {
+        let field = convex(size, &pts);
+        let cfg = PlanConfig::new(5.0).with_wind(from, speed).with_headland(0);
+        let p = match plan(&field, &cfg) {
+            Ok(p) => p,
+            // A sliver hull narrower than a swath: nothing to plan.
+            Err(e) if e.kind() == ErrorKind::Planning || e.kind() == ErrorKind::InvalidField => return Ok(()),
+            Err(e) if e.kind() == ErrorKind::InvalidOption && e.to_string().contains("no strip fits inside it") => return Ok(()),
+            Err(e) => return Err(TestCaseError::fail(format!("{e}"))),
+        };
+        let wind = p.summary.wind.as_ref().expect("a plan with a wind records it");
+        prop_assert_eq!((wind.from_deg, wind.speed_mps), (from, speed));
+        if let Some(share) = wind.downwind_first_pct {
+            prop_assert!(share > 100.0 - 1e-9, "downwind first {share} %");
+        }
+        // The shortest order is free to fly the rows either way: the measure sees the difference
+        // on the fields where it flies them downwind (not asserted: either may happen).
+        let mut shortest = cfg.clone();
+        shortest.wind_order = agri_core::wind::WindOrder::Shortest;
+        prop_assert!(plan(&field, &shortest).is_ok());
+    }
+}
+
 /// Without a wind, the wind's limit and window change no byte of the plan.
 #[test]
 fn without_a_wind_its_options_change_nothing() {
@@ -60,7 +106,9 @@ fn without_a_wind_its_options_change_nothing() {
     let mut cfg = PlanConfig::default();
     cfg.max_wind_mps = 9.0;
     cfg.crosswind_tolerance_deg = 5.0;
+    cfg.wind_order = agri_core::wind::WindOrder::Shortest;
     assert_eq!(bytes(&field, &cfg), base);
+    cfg.wind_order = agri_core::wind::WindOrder::Downwind;
     // A wind does change it here: the windless best is not within 5° of crosswind from 0°.
     let windless = plan(&field, &PlanConfig::default()).unwrap().angles_deg;
     let w = Wind { from_deg: 0.0, speed_mps: 2.0 };

@@ -217,6 +217,7 @@ pub fn plan_config(table: &[(&'static OptionSpec, Value)], frame: &LocalFrame) -
             "wind-mps" => cfg.wind_mps = opt_number(n, v)?,
             "max-wind-mps" => cfg.max_wind_mps = number(n, v)?,
             "crosswind-tolerance" => cfg.crosswind_tolerance_deg = number(n, v)?,
+            "wind-order" => cfg.wind_order = word(n, v)?.parse::<agri_core::wind::WindOrder>()?,
             "buffer-m" => cfg.buffer_m = number(n, v)?,
             "drift-m-per-mps" => cfg.drift_m_per_mps = number(n, v)?,
             "div" => cfg.div = integer(n, v)?,

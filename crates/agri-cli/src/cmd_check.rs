@@ -73,6 +73,21 @@ pub struct CheckArgs {
     /// With --prescription: the grid cell, m.
     #[arg(long, default_value_t = agri_core::check::rates::DEFAULT_RATE_CELL_M)]
     pub rate_cell: f64,
+    /// Buffer around each sensitive area of the field that carries no `buffer_m` of its own, m.
+    /// Default: the plan's own (`summary.buffers.buffer_m`), else 10.
+    #[arg(long, conflicts_with = "mission", allow_negative_numbers = true)]
+    pub buffer_m: Option<f64>,
+    /// Drift per m/s of wind, m. Default: the plan's own (`summary.buffers.drift_m_per_mps`),
+    /// else 2.
+    #[arg(long, conflicts_with = "mission", allow_negative_numbers = true)]
+    pub drift_m_per_mps: Option<f64>,
+    /// Where the wind blew from, degrees clockwise from north, for the drift towards sensitive
+    /// areas (with --wind-mps). Default: the plan's own (`summary.wind`), else no wind.
+    #[arg(long, requires = "wind_mps", allow_negative_numbers = true, conflicts_with = "mission")]
+    pub wind_from: Option<f64>,
+    /// The wind's speed, m/s (with --wind-from).
+    #[arg(long, requires = "wind_from", conflicts_with = "mission", allow_negative_numbers = true)]
+    pub wind_mps: Option<f64>,
     /// Print the report as one JSON object.
     #[arg(long)]
     pub json: bool,
@@ -106,6 +121,69 @@ fn rate_report(
         lines.push(RateLine { points: l.line.0.clone(), width_m: w, rate_l_ha: rate });
     }
     Ok(Some(check_rates(&input.field, &lines, &rx, outside, a.rate_l_ha, a.rate_cell)?))
+}
+
+/// The buffer check of the field's sensitive areas (none without any): the buffer, drift and
+/// wind from the options, else the plan's own summary, else the defaults.
+fn buffer_report(
+    a: &CheckArgs,
+    input: &agri_core::field::FieldInput,
+    doc: &agri_core::io::plan_in::PlanDoc,
+    width: Option<f64>,
+) -> Result<Vec<agri_core::check::buffers::BufferCheck>> {
+    use agri_core::check::buffers::{check_buffers, BufferOptions, DEFAULT_BUFFER_TOL_M};
+    if input.field.sensitive.is_empty() {
+        return Ok(vec![]);
+    }
+    let summary = doc.properties.get("summary");
+    let own =
+        |group: &str, key: &str| summary.and_then(|s| s.get(group)).and_then(|g| g.get(key)).and_then(|v| v.as_f64());
+    let buffer_m = a.buffer_m.or(own("buffers", "buffer_m")).unwrap_or(agri_core::sensitive::DEFAULT_BUFFER_M);
+    let per_mps = a
+        .drift_m_per_mps
+        .or(own("buffers", "drift_m_per_mps"))
+        .unwrap_or(agri_core::sensitive::DEFAULT_DRIFT_M_PER_MPS);
+    let wind = match (a.wind_from, a.wind_mps) {
+        (Some(f), Some(v)) => Some((f, v)),
+        _ => own("wind", "from_deg").zip(own("wind", "speed_mps")),
+    };
+    for (name, v) in [("--buffer-m", buffer_m), ("--drift-m-per-mps", per_mps)] {
+        if !(v.is_finite() && v >= 0.0) {
+            return Err(Exit { code: 2, message: format!("{name} must be a number ≥ 0, got {v}") }.into());
+        }
+    }
+    if let Some((f, v)) = wind {
+        if !(f.is_finite() && v.is_finite() && v >= 0.0) {
+            return Err(Exit {
+                code: 2,
+                message: format!("the wind must be a direction in degrees and a speed ≥ 0 m/s, got {f}° at {v} m/s"),
+            }
+            .into());
+        }
+    }
+    let w = wind.map(|(from_deg, speed_mps)| agri_core::wind::Wind { from_deg, speed_mps });
+    let opts =
+        BufferOptions { buffer_m, drift: agri_core::sensitive::drift_of(w, per_mps), tol_m: DEFAULT_BUFFER_TOL_M };
+    Ok(check_buffers(&input.field, &doc.lines, width, &opts)?)
+}
+
+/// Prints the buffer check's rows.
+fn print_buffers(rows: &[agri_core::check::buffers::BufferCheck]) {
+    let m = |d: Option<f64>| d.map(|d| format!("{d:.2} m")).unwrap_or_else(|| "nothing sprayed".into());
+    for r in rows {
+        let drift = if r.drift_m > 0.0 {
+            format!(", {} from where it may drift ({:.2} m)", m(r.least_drift_distance_m), r.drift_m)
+        } else {
+            String::new()
+        };
+        println!(
+            "{}: spray {} away{drift}; buffer {} m {}",
+            r.area,
+            m(r.least_distance_m),
+            r.buffer_m,
+            if r.holds { "holds" } else { "BROKEN" }
+        );
+    }
 }
 
 /// Prints the rate check's rows.
@@ -214,6 +292,8 @@ pub fn run(a: CheckArgs) -> Result<ExitCode> {
     }
     let mut rep = check(&input.field, &doc.lines, &opts)?;
     let rates = rate_report(&a, &input, &doc, opts.width_m)?;
+    let buffers = buffer_report(&a, &input, &doc, opts.width_m)?;
+    rep.errors.extend(buffers.iter().filter_map(|b| b.error()));
     let own = doc.properties.get("summary").and_then(|s| s.get("separation_m")).and_then(|v| v.as_f64());
     let limit = a.separation.or(own).unwrap_or(agri_core::config::DEFAULT_SEPARATION_M);
     // Separation between aircraft, from the waypoint times (None: never two airborne at once).
@@ -226,6 +306,9 @@ pub fn run(a: CheckArgs) -> Result<ExitCode> {
             m.insert("min_separation_m".into(), serde_json::json!(separation));
             if let Some(r) = &rates {
                 m.insert("rates".into(), serde_json::to_value(r)?);
+            }
+            if !buffers.is_empty() {
+                m.insert("buffers".into(), serde_json::to_value(&buffers)?);
             }
         }
         println!("{}", serde_json::to_string(&v)?);
@@ -257,6 +340,7 @@ pub fn run(a: CheckArgs) -> Result<ExitCode> {
         if let Some(r) = &rates {
             print_rates(r);
         }
+        print_buffers(&buffers);
         for e in &rep.errors {
             println!("error: {e}");
         }

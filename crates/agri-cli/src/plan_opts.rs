@@ -141,6 +141,11 @@ pub struct PlanOpts {
     #[arg(long = spec::CROSSWIND_TOLERANCE.name, help = spec::CROSSWIND_TOLERANCE.help,
         default_value_t = agri_core::wind::DEFAULT_CROSSWIND_TOLERANCE_DEG, allow_negative_numbers = true)]
     pub crosswind_tolerance: f64,
+    /// With a wind: downwind first or the shortest order.
+    #[arg(long = spec::WIND_ORDER.name, help = spec::WIND_ORDER.help,
+        default_value = agri_core::wind::WindOrder::default().as_str(),
+        value_parser = PossibleValuesParser::new(spec::WIND_ORDER.choices).try_map(|s| s.parse::<agri_core::wind::WindOrder>()))]
+    pub wind_order: agri_core::wind::WindOrder,
     /// Buffer around sensitive areas, m.
     #[arg(long = spec::BUFFER_M.name, help = spec::BUFFER_M.help,
         default_value_t = agri_core::sensitive::DEFAULT_BUFFER_M, allow_negative_numbers = true)]
@@ -184,6 +189,7 @@ impl PlanOpts {
         cfg.max_ground_distance_m = self.max_ground_distance_m;
         (cfg.wind_from_deg, cfg.wind_mps, cfg.max_wind_mps, cfg.crosswind_tolerance_deg) =
             (self.wind_from, self.wind_mps, self.max_wind_mps, self.crosswind_tolerance);
+        cfg.wind_order = self.wind_order;
         (cfg.buffer_m, cfg.drift_m_per_mps) = (self.buffer_m, self.drift_m_per_mps);
         (cfg.tank_l, cfg.rate_l_ha, cfg.endurance_min, cfg.reserve, cfg.refill_s) =
             (self.tank_l, self.rate_l_ha, self.endurance_min, self.reserve, self.refill_s);

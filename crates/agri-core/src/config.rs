@@ -298,6 +298,9 @@ pub struct PlanConfig {
     /// With a wind, the driving direction is searched within this of perpendicular to it,
     /// degrees (0 to 90). Default [`crate::wind::DEFAULT_CROSSWIND_TOLERANCE_DEG`] (30).
     pub crosswind_tolerance_deg: f64,
+    /// With a wind, the order of the cells and rows: downwind first or the shortest. Default
+    /// [`crate::wind::WindOrder::Downwind`].
+    pub wind_order: crate::wind::WindOrder,
     /// Buffer kept around a sensitive area without its own `buffer_m`, m ([`crate::sensitive`]).
     /// Default [`crate::sensitive::DEFAULT_BUFFER_M`] (10).
     pub buffer_m: f64,
@@ -372,6 +375,7 @@ impl PlanConfig {
             wind_mps: None,
             max_wind_mps: crate::wind::DEFAULT_MAX_WIND_MPS,
             crosswind_tolerance_deg: crate::wind::DEFAULT_CROSSWIND_TOLERANCE_DEG,
+            wind_order: crate::wind::WindOrder::Downwind,
             buffer_m: crate::sensitive::DEFAULT_BUFFER_M,
             drift_m_per_mps: crate::sensitive::DEFAULT_DRIFT_M_PER_MPS,
         }

@@ -46,6 +46,7 @@ pub mod aircraft;
 pub mod check;
 pub mod config;
 pub mod control;
+pub mod downwind;
 pub mod error;
 pub mod field;
 pub mod io;
@@ -71,7 +72,9 @@ pub use config::{Algorithm, DirectionCost, Homes, PlanConfig, Refill, RouteEffor
 pub use control::{Cancel, Control};
 pub use error::{AgriError, ErrorKind, Result};
 pub use field::{Field, Obstacle, ObstacleShape, Sensitive, SensitiveShape};
-pub use path::{Plan, Segment, SegmentKind, SortieSummary, Summary, VehicleSummary, Waypoint};
+pub use path::{
+    BufferSummary, Plan, Segment, SegmentKind, SortieSummary, Summary, VehicleSummary, Waypoint, WindSummary,
+};
 pub use plan::{plan, plan_path, plan_with};
 
 /// The pipeline's stages one by one: regions, headland loops, decomposition, swaths and the

@@ -74,19 +74,26 @@ pub(crate) fn finish(p: &mut Plan, field: &Field, cfg: &PlanConfig) -> Result<()
     crate::summary::fill_volumes(p, field, cfg)?;
     progress(CHECK, 1.0)?;
     crate::route::fleet::fill_areas(p)?;
+    crate::summary::fill_wind(p, field, cfg)?;
     p.summary.warnings.extend(crate::wind::warnings(cfg));
     Ok(())
 }
 
 /// Plans `field` without the sortie cut and without running the checker (the summary's
-/// coverage figures stay 0): the path every aircraft flies.
+/// coverage figures stay 0): the path every aircraft flies, with the wind's warnings (a fixed
+/// `--angle` off crosswind) as [`plan()`] gives them.
 ///
 /// # Errors
 ///
 /// As [`plan()`].
 pub fn plan_path(field: &Field, cfg: &PlanConfig) -> Result<Plan> {
     cfg.validate_time_budget()?;
-    crate::control::run(&Control::default(), cfg.time_budget_s, || path_and_parts(field, cfg).map(|(p, _)| p))
+    crate::control::run(&Control::default(), cfg.time_budget_s, || {
+        path_and_parts(field, cfg).map(|(mut p, _)| {
+            p.summary.warnings.extend(crate::wind::warnings(cfg));
+            p
+        })
+    })
 }
 
 /// The checks, the parts, the single aircraft's path and the fleet's share of it.

@@ -252,7 +252,14 @@ fn plan_part(
     let start_s = start.map(|p| frame.to_sweep(p));
     let loops_s: Vec<Vec<Coord<f64>>> =
         loops.iter().map(|l| l.0.iter().map(|&c| frame.to_sweep(c)).collect()).collect();
-    let segs = route_part(&free, &loops_s, &small_s, &row_cells, cfg, start_s)?;
+    // With a wind, the direction it blows towards in the sweep frame (a rotation: the frame's
+    // image of the vector is the difference of the images of its ends).
+    let downwind = crate::wind::Wind::of(cfg).filter(|_| cfg.wind_order == crate::wind::WindOrder::Downwind);
+    let downwind_s = downwind.map(|wd| {
+        let (o, d) = (Coord { x: 0.0, y: 0.0 }, wd.downwind_unit());
+        frame.to_sweep(d) - frame.to_sweep(o)
+    });
+    let segs = route_part(&free, &loops_s, &small_s, &row_cells, cfg, start_s, downwind_s)?;
     let segments = segs
         .into_iter()
         .map(|s| Segment { points: s.points.iter().map(|&c| frame.from_sweep(c)).collect(), ..s })
@@ -268,7 +275,9 @@ fn plan_part(
 /// The route and path of one part, sweep frame: the headland loops (`loops_s`) outermost first,
 /// then the cells (`row_cells`) in the order `cfg.route_effort` asks for (nearest first, or
 /// optimised by [`crate::route::cell_tour`]), rows back and forth with turns, transits by
-/// shortest paths in `free`; from `start_s` when given. Type A obstacles (`small_s`) cut the
+/// shortest paths in `free`; from `start_s` when given. With a wind blowing towards `downwind_s`
+/// (sweep frame) the cells are flown downwind first instead
+/// ([`crate::route::order::order_cells_downwind`]). Type A obstacles (`small_s`) cut the
 /// loops. Refused when the obstacles split the field into pieces no path inside it joins.
 pub fn route_part(
     free: &FreeSpace,
@@ -277,6 +286,7 @@ pub fn route_part(
     row_cells: &[crate::swath::RowCell],
     cfg: &PlanConfig,
     start_s: Option<Coord<f64>>,
+    downwind_s: Option<Coord<f64>>,
 ) -> Result<Vec<Segment>> {
     let w = cfg.width_m;
     let mut b = PathBuilder::new(free, 0);
@@ -302,6 +312,8 @@ pub fn route_part(
     let keep = (w / 2.0).max(cfg.clearance_m);
     let loop_order = order_loops(loops_s, start_s);
     let (cell_order, last_seam) = match crate::route::cell_tour::tour_options(cfg.route_effort) {
+        // With a wind the order is the downwind rule's, after the loops (below).
+        _ if downwind_s.is_some() => (None, None),
         None => (None, None),
         Some(opts) => {
             let (order, seam) =
@@ -321,7 +333,12 @@ pub fn route_part(
         }
     }
     // Then the cells.
-    let order = cell_order.unwrap_or_else(|| order_cells(row_cells, b.position().or(start_s)));
+    let here = b.position().or(start_s);
+    let order = match (cell_order, downwind_s) {
+        (Some(o), _) => o,
+        (None, Some(d)) => crate::route::order::order_cells_downwind(row_cells, here, d),
+        (None, None) => order_cells(row_cells, here),
+    };
     for (n, e) in order.iter().enumerate() {
         progress(ROUTE, n as f64 / order.len() as f64)?;
         let cell = &row_cells[e.cell];

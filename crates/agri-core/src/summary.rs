@@ -87,6 +87,30 @@ pub fn fill(plan: &mut Plan, field: &Field, cfg: &PlanConfig) -> Result<()> {
     Ok(())
 }
 
+/// The summary's wind and buffers: with a wind, the wind and the downwind-first share; with
+/// sensitive areas in `field` (the field as given), the buffer check of each from the plan's
+/// spray lines. Nothing without either, so such plans keep their bytes.
+pub fn fill_wind(plan: &mut Plan, field: &Field, cfg: &PlanConfig) -> Result<()> {
+    let wind = crate::wind::Wind::of(cfg);
+    plan.summary.wind = wind.map(|w| crate::path::WindSummary {
+        from_deg: w.from_deg,
+        speed_mps: w.speed_mps,
+        downwind_first_pct: crate::downwind::downwind_first_pct(plan, w.downwind_unit()),
+    });
+    if field.sensitive.is_empty() {
+        return Ok(());
+    }
+    let opts = crate::check::buffers::BufferOptions {
+        buffer_m: cfg.buffer_m,
+        drift: crate::sensitive::drift_vector(cfg),
+        tol_m: crate::check::buffers::DEFAULT_BUFFER_TOL_M,
+    };
+    let areas = crate::check::buffers::check_buffers(field, &path_lines(plan), Some(plan.width_m), &opts)?;
+    plan.summary.buffers =
+        Some(crate::path::BufferSummary { buffer_m: cfg.buffer_m, drift_m_per_mps: cfg.drift_m_per_mps, areas });
+    Ok(())
+}
+
 /// The summary's volumes with a prescription (nothing without one): the volume in all and the
 /// rows per zone ([`crate::prescription::zone_rows`]), over the sprayable area of `field` (the
 /// field as given, before the prescription's own no-spray zones).

@@ -30,6 +30,42 @@ pub const DEFAULT_CROSSWIND_TOLERANCE_DEG: f64 = 30.0;
 /// number is a typo, whatever `--max-wind-mps` says.
 pub const MAX_WIND_INPUT_MPS: f64 = 100.0;
 
+/// The order of the cells and rows with a wind (`--wind-order`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum WindOrder {
+    /// Downwind first: each cell's rows flown from its downwind side upwind, a cell after the
+    /// cells downwind of it ([`crate::route::order::order_cells_downwind`]). The default.
+    #[default]
+    Downwind,
+    /// The shortest order, as without a wind (`--route-effort`); only the direction keeps to the
+    /// crosswind window.
+    Shortest,
+}
+
+/// The names of [`WindOrder`]'s values, as `FromStr` reads them.
+pub const WIND_ORDER_NAMES: &[&str] = &["downwind", "shortest"];
+
+impl WindOrder {
+    /// The name the CLI and the Python keyword take.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            WindOrder::Downwind => "downwind",
+            WindOrder::Shortest => "shortest",
+        }
+    }
+}
+
+impl std::str::FromStr for WindOrder {
+    type Err = AgriError;
+    fn from_str(s: &str) -> Result<Self> {
+        match s {
+            "downwind" => Ok(WindOrder::Downwind),
+            "shortest" => Ok(WindOrder::Shortest),
+            other => Err(AgriError::option("wind-order", format!("expected downwind or shortest, got {other:?}"))),
+        }
+    }
+}
+
 /// The wind over the field.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Wind {

@@ -39,7 +39,7 @@ use pyo3::types::PyDict;
     rate_l_ha = 20.0, endurance_min = None, reserve = 0.2, refill_s = 120.0, refill = None, crew_speed = 3.0, max_waypoints = 1_000_000,
     autopilot = None, max_items = None, fence_max_vertices = None, path_tolerance = 0.05, time_budget_s = None,
     max_ground_distance_m = 5000.0,
-    wind_from = None, wind_mps = None, max_wind_mps = 4.5, crosswind_tolerance = 30.0,
+    wind_from = None, wind_mps = None, max_wind_mps = 4.5, crosswind_tolerance = 30.0, wind_order = "downwind",
     buffer_m = 10.0, drift_m_per_mps = 2.0,
     prescription = None, outside_zones = "rate", rate_min_piece_m = 3.0))]
 #[allow(clippy::too_many_arguments)]
@@ -83,6 +83,7 @@ fn plan_geojson(
     wind_mps: Option<f64>,
     max_wind_mps: f64,
     crosswind_tolerance: f64,
+    wind_order: &str,
     buffer_m: f64,
     drift_m_per_mps: f64,
     prescription: Option<String>,
@@ -122,6 +123,7 @@ fn plan_geojson(
         wind_mps,
         max_wind_mps,
         crosswind_tolerance,
+        wind_order: wind_order.to_string(),
         buffer_m,
         drift_m_per_mps,
         prescription,

@@ -81,6 +81,8 @@ pub struct PlanArgs {
     pub max_wind_mps: f64,
     /// `crosswind_tolerance`, degrees: the crosswind window's half-width.
     pub crosswind_tolerance: f64,
+    /// `wind_order`: "downwind" or "shortest".
+    pub wind_order: String,
     /// `buffer_m`, m: the buffer around a sensitive area without its own.
     pub buffer_m: f64,
     /// `drift_m_per_mps`, m per m/s of wind: how far upwind a sensitive area's zone grows.
@@ -184,6 +186,7 @@ pub fn plan_config(a: &PlanArgs, frame: &LocalFrame) -> Result<PlanConfig, AgriE
     cfg.max_ground_distance_m = a.max_ground_distance_m;
     (cfg.wind_from_deg, cfg.wind_mps, cfg.max_wind_mps, cfg.crosswind_tolerance_deg) =
         (a.wind_from, a.wind_mps, a.max_wind_mps, a.crosswind_tolerance);
+    cfg.wind_order = a.wind_order.parse()?;
     (cfg.buffer_m, cfg.drift_m_per_mps) = (a.buffer_m, a.drift_m_per_mps);
     cfg.homes = match (a.home, &a.homes) {
         (Some(_), Some(hs)) if !hs.is_empty() => {

@@ -1,12 +1,14 @@
 //! The map layers, bottom to top: field fill, cells, no-spray zones, sprayed strips, obstacles
 //! with clearance rings, field boundary, turns, transits, spray lines, direction arrows, cell
-//! numbers, and the home / start / end markers.
+//! numbers, and the home / start / end markers; sensitive areas with their buffers (under the
+//! strips) and the wind arrow (over everything, in the map's top right corner).
 
 use crate::layout::Layout;
 use crate::scene::{ObstacleType, Outline, Scene};
 use crate::style;
 use crate::svg::{num, path_data, Svg};
 use agri_core::check::PathLine;
+use agri_core::field::SensitiveShape;
 use agri_core::SegmentKind;
 use geo::{BoundingRect, Coord, InteriorPoint, MultiPolygon, Polygon};
 
@@ -81,6 +83,7 @@ pub fn map(svg: &mut Svg, scene: &Scene<'_>, lay: &Layout) {
         }
         svg.close_g();
     }
+    sensitive(svg, scene, lay);
     strips(svg, scene, lay);
     cell_outlines(svg, scene, lay);
     obstacles(svg, scene, lay);
@@ -102,6 +105,93 @@ pub fn map(svg: &mut Svg, scene: &Scene<'_>, lay: &Layout) {
     arrows(svg, scene, lay);
     cell_labels(svg, scene, lay);
     markers(svg, scene, lay);
+    wind_arrow(svg, scene, lay);
+    svg.close_g();
+}
+
+/// Sensitive areas: each zone (buffer and drift) tinted with a dashed outline, the area itself
+/// filled (a polygon) or drawn as a thick line (a stream).
+fn sensitive(svg: &mut Svg, scene: &Scene<'_>, lay: &Layout) {
+    if scene.sensitive.is_empty() {
+        return;
+    }
+    let u = lay.u;
+    svg.open_g(&format!(
+        r#"class="buffer" fill="{}" fill-opacity="0.7" fill-rule="evenodd" stroke="{}" stroke-width="{}" stroke-dasharray="{} {}""#,
+        style::BUFFER_FILL,
+        style::BUFFER_STROKE,
+        num(1.2 * u),
+        num(5.0 * u),
+        num(3.0 * u)
+    ));
+    for s in &scene.sensitive {
+        svg.path(&multi_data(lay, &s.zone), "");
+    }
+    svg.close_g();
+    svg.open_g(r#"class="sensitive""#);
+    for s in &scene.sensitive {
+        match &s.shape {
+            SensitiveShape::Polygon(p) => svg.path(
+                &path_data(&lay.pxs(&p.exterior().0), true),
+                &format!(
+                    r#"fill="{}" fill-opacity="0.75" stroke="{}" stroke-width="{}""#,
+                    style::SENSITIVE_FILL,
+                    style::SENSITIVE_STROKE,
+                    num(1.4 * u)
+                ),
+            ),
+            SensitiveShape::Line(l) => svg.path(
+                &path_data(&lay.pxs(&l.0), false),
+                &format!(
+                    r#"fill="none" stroke="{}" stroke-width="{}" stroke-linecap="round""#,
+                    style::SENSITIVE_STROKE,
+                    num(3.0 * u)
+                ),
+            ),
+        }
+    }
+    svg.close_g();
+}
+
+/// Radius of the wind badge, in units.
+const WIND_BADGE_U: f64 = 22.0;
+
+/// The wind: an arrow pointing the way it blows, in a badge at the map's top right corner, with
+/// its speed and where it blows from.
+fn wind_arrow(svg: &mut Svg, scene: &Scene<'_>, lay: &Layout) {
+    let Some(w) = scene.wind else { return };
+    let u = lay.u;
+    let r = WIND_BADGE_U * u;
+    let c = Coord { x: lay.map[2] - r - 6.0 * u, y: lay.map[1] + r + 6.0 * u };
+    // Downwind on the canvas: east is +x, north is −y.
+    let d = w.downwind_unit();
+    let (dx, dy) = (d.x, -d.y);
+    let tail = Coord { x: c.x - dx * 0.7 * r, y: c.y - dy * 0.7 * r };
+    let tip = Coord { x: c.x + dx * 0.7 * r, y: c.y + dy * 0.7 * r };
+    let (nx, ny) = (-dy, dx);
+    let head = 0.35 * r;
+    let back = Coord { x: tip.x - dx * head, y: tip.y - dy * head };
+    let left = Coord { x: back.x + nx * head * 0.6, y: back.y + ny * head * 0.6 };
+    let right = Coord { x: back.x - nx * head * 0.6, y: back.y - ny * head * 0.6 };
+    svg.open_g(r#"class="wind""#);
+    svg.circle(
+        c,
+        r,
+        &format!(r#"fill="white" fill-opacity="0.85" stroke="{}" stroke-width="{}""#, style::WIND, num(1.2 * u)),
+    );
+    svg.path(
+        &path_data(&[tail, back], false),
+        &format!(r#"fill="none" stroke="{}" stroke-width="{}" stroke-linecap="round""#, style::WIND, num(2.4 * u)),
+    );
+    svg.path(&path_data(&[tip, left, right], true), &format!(r#"fill="{}" stroke="none""#, style::WIND));
+    // Right-aligned under the badge: centred, it would run past the map's edge.
+    svg.text(
+        c.x + r,
+        c.y + r + 12.0 * u,
+        10.0 * u,
+        &format!(r#"fill="{}" text-anchor="end""#, style::WIND),
+        &format!("wind {} m/s from {}°", num(w.speed_mps), num(w.from_deg)),
+    );
     svg.close_g();
 }
 

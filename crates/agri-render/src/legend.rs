@@ -46,6 +46,10 @@ pub enum Entry {
     Ring(f64),
     /// No-spray zones.
     NoSpray,
+    /// Sensitive areas.
+    Sensitive,
+    /// Their buffers, swept by the drift when there is a wind.
+    Buffer(bool),
     /// Home marker.
     Home,
     /// Start marker.
@@ -93,6 +97,10 @@ pub fn entries(scene: &Scene<'_>, dense: bool) -> Vec<Entry> {
     if !scene.no_spray.is_empty() {
         e.push(Entry::NoSpray);
     }
+    if !scene.sensitive.is_empty() {
+        e.push(Entry::Sensitive);
+        e.push(Entry::Buffer(scene.wind.is_some_and(|w| w.speed_mps > 0.0)));
+    }
     if scene.home.is_some() {
         e.push(Entry::Home);
     }
@@ -123,6 +131,9 @@ fn label(e: &Entry) -> String {
         Entry::ObstacleB => "type B obstacle".into(),
         Entry::Ring(c) => format!("clearance ring, {} m", num(*c)),
         Entry::NoSpray => "no-spray zone".into(),
+        Entry::Sensitive => "sensitive area".into(),
+        Entry::Buffer(true) => "its buffer and drift (no spray)".into(),
+        Entry::Buffer(false) => "its buffer (no spray)".into(),
         Entry::Home => "home (take-off, landing)".into(),
         Entry::Start => "start of spraying".into(),
         Entry::End => "end of spraying".into(),
@@ -269,6 +280,32 @@ fn glyph(svg: &mut Svg, scene: &Scene<'_>, e: &Entry, x: f64, y: f64, u: f64) {
             w,
             14.0 * u,
             &format!(r#"fill="url(#nospray)" stroke="{}" stroke-width="{}""#, style::NO_SPRAY_STROKE, num(1.3 * u)),
+        ),
+        Entry::Sensitive => svg.rect(
+            x,
+            y - 7.0 * u,
+            w,
+            14.0 * u,
+            &format!(
+                r#"fill="{}" fill-opacity="0.75" stroke="{}" stroke-width="{}""#,
+                style::SENSITIVE_FILL,
+                style::SENSITIVE_STROKE,
+                num(1.4 * u)
+            ),
+        ),
+        Entry::Buffer(_) => svg.rect(
+            x,
+            y - 7.0 * u,
+            w,
+            14.0 * u,
+            &format!(
+                r#"fill="{}" stroke="{}" stroke-width="{}" stroke-dasharray="{} {}""#,
+                style::BUFFER_FILL,
+                style::BUFFER_STROKE,
+                num(1.2 * u),
+                num(5.0 * u),
+                num(3.0 * u)
+            ),
         ),
         Entry::Home | Entry::Start | Entry::End => {
             let (fill, t) = match e {

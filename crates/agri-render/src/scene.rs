@@ -3,12 +3,13 @@
 
 use crate::RenderOptions;
 use agri_core::check::PathLine;
-use agri_core::field::{Field, LocalFrame, ObstacleShape};
+use agri_core::field::{Field, LocalFrame, ObstacleShape, SensitiveShape};
 use agri_core::io::plan_in::PlanDoc;
 use agri_core::stages::region::{enclosing_circle, offset};
+use agri_core::wind::Wind;
 use agri_core::SegmentKind;
 use agri_core::{AgriError, Result};
-use geo::{Area, BoundingRect, ConvexHull, Coord, MultiPolygon, Polygon, Rect};
+use geo::{Area, BooleanOps, BoundingRect, ConvexHull, Coord, Intersects, MultiPolygon, Polygon, Rect};
 use serde_json::Value;
 
 /// Smallest extent of the drawn area, m: a single point or a line still gets a square picture.
@@ -88,6 +89,58 @@ pub struct VehicleEnds {
     pub end: Coord<f64>,
 }
 
+/// A sensitive area as drawn: its shape and its no-spray zone (grown by its buffer and swept
+/// upwind by the drift, [`agri_core::sensitive::zone`]), the zone cut to the picture's
+/// neighbourhood of the field.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SensitiveView {
+    /// The area's shape.
+    pub shape: SensitiveShape,
+    /// Its zone near the field.
+    pub zone: MultiPolygon<f64>,
+}
+
+/// How far beyond the field's bounding box a sensitive area is still drawn, as a share of the
+/// box's larger side (at least [`NEAR_MIN_M`]): an area farther off would shrink the field.
+const NEAR_SHARE: f64 = 0.25;
+/// The least of that margin, m.
+const NEAR_MIN_M: f64 = 30.0;
+
+/// The sensitive areas of `field` near `around` as drawn, under the plan's buffer, wind and drift
+/// (its summary's `buffers` and `wind`, else the defaults and no wind), and that wind.
+fn sensitive_views(
+    field: &Field,
+    summary: &serde_json::Map<String, Value>,
+    around: Option<Rect<f64>>,
+) -> (Vec<SensitiveView>, Option<Wind>) {
+    let group = |k: &str| summary.get(k).and_then(Value::as_object);
+    let wind = group("wind").and_then(|w| {
+        let (from_deg, speed_mps) = (f64_of(w, "from_deg")?, f64_of(w, "speed_mps")?);
+        Some(Wind { from_deg, speed_mps })
+    });
+    let (Some(b), false) = (around, field.sensitive.is_empty()) else { return (vec![], wind) };
+    let buffers = group("buffers");
+    let buffer_m = buffers.and_then(|g| f64_of(g, "buffer_m")).unwrap_or(agri_core::sensitive::DEFAULT_BUFFER_M);
+    let per_mps =
+        buffers.and_then(|g| f64_of(g, "drift_m_per_mps")).unwrap_or(agri_core::sensitive::DEFAULT_DRIFT_M_PER_MPS);
+    let drift = agri_core::sensitive::drift_of(wind, per_mps);
+    let m = (NEAR_SHARE * b.width().max(b.height())).max(NEAR_MIN_M);
+    let near = Rect::new(b.min() - Coord { x: m, y: m }, b.max() + Coord { x: m, y: m }).to_polygon();
+    let views = field
+        .sensitive
+        .iter()
+        .filter_map(|s| {
+            let zone = agri_core::sensitive::zone(s, s.buffer_m.unwrap_or(buffer_m), drift).intersection(&near);
+            let shape_near = match &s.shape {
+                SensitiveShape::Polygon(p) => p.intersects(&near),
+                SensitiveShape::Line(l) => l.intersects(&near),
+            };
+            (shape_near || !zone.0.is_empty()).then(|| SensitiveView { shape: s.shape.clone(), zone })
+        })
+        .collect();
+    (views, wind)
+}
+
 /// Everything a picture shows, in local metres.
 #[derive(Debug, Clone)]
 pub struct Scene<'a> {
@@ -109,6 +162,10 @@ pub struct Scene<'a> {
     pub vehicles: Vec<u32>,
     /// Take-off and landing point.
     pub home: Option<Coord<f64>>,
+    /// Sensitive areas near the field, with their zones.
+    pub sensitive: Vec<SensitiveView>,
+    /// The wind the plan was made for (its summary's).
+    pub wind: Option<Wind>,
     /// Start and end of each vehicle, ascending by vehicle.
     pub ends: Vec<VehicleEnds>,
     /// The area to draw: everything above.
@@ -228,9 +285,15 @@ pub fn build<'a>(field: &'a Field, doc: &'a PlanDoc, frame: &LocalFrame, opts: &
         }
     }
     let home = home_of(doc, frame);
+    let empty = serde_json::Map::new();
+    let summary = doc.properties.get("summary").and_then(Value::as_object).unwrap_or(&empty);
+    let (sensitive, wind) = sensitive_views(field, summary, boundary.bounding_rect());
 
     let mut bbox = None;
     extend(&mut bbox, boundary.bounding_rect());
+    for s in &sensitive {
+        extend(&mut bbox, s.zone.bounding_rect());
+    }
     for o in &obstacles {
         extend(&mut bbox, outline_rect(&o.ring));
     }
@@ -254,8 +317,6 @@ pub fn build<'a>(field: &'a Field, doc: &'a PlanDoc, frame: &LocalFrame, opts: &
     let hh = (b.height() / 2.0).max(MIN_EXTENT_M / 2.0);
     let bbox = Rect::new(Coord { x: cx - hw, y: cy - hh }, Coord { x: cx + hw, y: cy + hh });
 
-    let empty = serde_json::Map::new();
-    let summary = doc.properties.get("summary").and_then(Value::as_object).unwrap_or(&empty);
     let measured_len: f64 = doc.lines.iter().map(|l| line_length(&l.line.0)).sum();
     let figures = Figures {
         algorithm: doc.properties.get("algorithm").and_then(Value::as_str).map(str::to_string),
@@ -284,6 +345,8 @@ pub fn build<'a>(field: &'a Field, doc: &'a PlanDoc, frame: &LocalFrame, opts: &
         clearance_m: opts.clearance_m,
         vehicles,
         home,
+        sensitive,
+        wind,
         ends,
         bbox,
         figures,

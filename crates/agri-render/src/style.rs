@@ -32,6 +32,16 @@ pub const RING_STROKE: &str = "#202124";
 pub const NO_SPRAY_STROKE: &str = "#c62828";
 /// No-spray zone tint under the hatch.
 pub const NO_SPRAY_FILL: &str = "#fbe3e3";
+/// Sensitive area fill and stroke (a house, a pond, a stream).
+pub const SENSITIVE_FILL: &str = "#ef6c00";
+/// Sensitive area outline, and a stream's line.
+pub const SENSITIVE_STROKE: &str = "#8a3b00";
+/// Tint of a sensitive area's no-spray zone (its buffer swept by the drift).
+pub const BUFFER_FILL: &str = "#ffe0b2";
+/// Dashed outline of that zone.
+pub const BUFFER_STROKE: &str = "#e65100";
+/// The wind arrow.
+pub const WIND: &str = "#0d47a1";
 /// Opacity of a sprayed strip: two strips over each other show clearly darker.
 pub const STRIP_OPACITY: &str = "0.32";
 /// Strip colour with a single vehicle.

@@ -265,3 +265,49 @@ fn a_large_field_keeps_arrows_sparse_and_leaves_out_merged_lines() {
     assert!(class_children(&doc, "arrows").len() <= 40);
     assert!(!svg.contains("swaths too dense to draw"));
 }
+
+#[test]
+fn sensitive_areas_their_buffers_and_the_wind_are_drawn() {
+    use agri_core::field::{Sensitive, SensitiveShape};
+    let mut f = field();
+    // A house 10 m east of the field and a stream along its south edge, 3 m out.
+    f.sensitive = vec![
+        Sensitive {
+            shape: SensitiveShape::Polygon(common::rect(110.0, 25.0, 120.0, 35.0)),
+            buffer_m: None,
+            source: "house".into(),
+        },
+        Sensitive {
+            shape: SensitiveShape::Line(geo::LineString::from(vec![(-10.0, -3.0), (110.0, -3.0)])),
+            buffer_m: Some(4.0),
+            source: "stream".into(),
+        },
+    ];
+    let calm = render_svg(&f, &plan(1), &FRAME, &opts(900, None)).unwrap();
+    let doc = roxmltree::Document::parse(&calm).expect("well-formed XML");
+    assert_eq!(class_children(&doc, "buffer").len(), 2, "one zone per area");
+    let shapes = class_children(&doc, "sensitive");
+    assert_eq!(shapes.len(), 2);
+    assert!(shapes[1].attribute("fill") == Some("none"), "the stream is a line");
+    assert!(class_children(&doc, "wind").is_empty(), "no wind in the plan: no arrow");
+    let texts: String = doc.descendants().filter_map(|n| n.text()).collect::<Vec<_>>().join("\n");
+    assert!(texts.contains("sensitive area") && texts.contains("its buffer (no spray)"), "{texts}");
+    // With the plan's wind (from the west at 3 m/s): the arrow, its label, the drift in the legend.
+    let mut p = plan(1);
+    let mut summary = p.properties.get("summary").and_then(|s| s.as_object()).cloned().unwrap_or_default();
+    summary
+        .insert("wind".into(), serde_json::json!({"from_deg": 270.0, "speed_mps": 3.0, "downwind_first_pct": 100.0}));
+    p.properties.insert("summary".into(), serde_json::Value::Object(summary));
+    let windy = render_svg(&f, &p, &FRAME, &opts(900, None)).unwrap();
+    let doc = roxmltree::Document::parse(&windy).expect("well-formed XML");
+    let wind = class_children(&doc, "wind");
+    assert_eq!(wind.len(), 4, "badge, shaft, head, label");
+    let texts: String = doc.descendants().filter_map(|n| n.text()).collect::<Vec<_>>().join("\n");
+    assert!(texts.contains("wind 3 m/s from 270°") && texts.contains("its buffer and drift (no spray)"), "{texts}");
+    // The drift sweeps the house's zone 6 m upwind (west): its picture differs from the calm one.
+    let zone = |svg: &str| {
+        let d = roxmltree::Document::parse(svg).unwrap();
+        class_children(&d, "buffer")[0].attribute("d").unwrap_or_default().to_string()
+    };
+    assert_ne!(zone(&calm), zone(&windy));
+}

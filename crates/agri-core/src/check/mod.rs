@@ -35,6 +35,7 @@
 //! # Ok::<(), agri_core::AgriError>(())
 //! ```
 
+pub mod buffers;
 pub mod mission_in;
 pub mod missions;
 pub mod rates;

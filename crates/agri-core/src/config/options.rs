@@ -451,6 +451,17 @@ pub const CROSSWIND_TOLERANCE: OptionSpec = OptionSpec {
     choices: &[],
     help: "With a wind, the driving direction is searched within this many degrees of perpendicular to it.",
 };
+/// The order with a wind.
+pub const WIND_ORDER: OptionSpec = OptionSpec {
+    name: "wind-order",
+    cli: true,
+    python: Some("wind_order"),
+    default: OptionValue::Word("downwind"),
+    range: "downwind or shortest",
+    choices: crate::wind::WIND_ORDER_NAMES,
+    help: "With a wind: the cells and rows flown from the downwind side upwind (downwind), so the aircraft never \
+           flies through its own drift, or in the shortest order (shortest).",
+};
 
 /// The buffer around sensitive areas.
 pub const BUFFER_M: OptionSpec = OptionSpec {
@@ -512,6 +523,7 @@ pub const PLAN_OPTIONS: &[OptionSpec] = &[
     WIND_MPS,
     MAX_WIND_MPS,
     CROSSWIND_TOLERANCE,
+    WIND_ORDER,
     BUFFER_M,
     DRIFT_M_PER_MPS,
 ];
@@ -557,6 +569,7 @@ pub fn config_values(cfg: &PlanConfig) -> Vec<(&'static str, OptionValue)> {
         wind_mps,
         max_wind_mps,
         crosswind_tolerance_deg,
+        wind_order,
         buffer_m,
         drift_m_per_mps,
     } = cfg;
@@ -607,6 +620,7 @@ pub fn config_values(cfg: &PlanConfig) -> Vec<(&'static str, OptionValue)> {
         (WIND_MPS.name, float(wind_mps)),
         (MAX_WIND_MPS.name, OptionValue::Float(*max_wind_mps)),
         (CROSSWIND_TOLERANCE.name, OptionValue::Float(*crosswind_tolerance_deg)),
+        (WIND_ORDER.name, OptionValue::Word(wind_order.as_str())),
         (BUFFER_M.name, OptionValue::Float(*buffer_m)),
         (DRIFT_M_PER_MPS.name, OptionValue::Float(*drift_m_per_mps)),
     ]

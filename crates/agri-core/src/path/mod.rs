@@ -139,6 +139,14 @@ pub struct Summary {
     /// prescription; [`crate::prescription::zone_rows`]).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub zones: Option<Vec<crate::prescription::ZoneSummary>>,
+    /// The wind the plan was made for and how much of its spray is flown downwind first (with
+    /// a wind: `--wind-from`, `--wind-mps`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub wind: Option<WindSummary>,
+    /// The buffers around the field's sensitive areas and how near the spray comes to each (with
+    /// sensitive areas; [`crate::check::buffers`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub buffers: Option<BufferSummary>,
     /// What the field's reader accepted but the user should know, one line each (a hole that
     /// crosses its exterior ring: its part inside the field is excluded), and the planner's (a
     /// fixed `--angle` off crosswind, [`crate::wind`]). The planner gives its own; the CLI and
@@ -146,6 +154,30 @@ pub struct Summary {
     /// Left out of the JSON when empty.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub warnings: Vec<String>,
+}
+
+/// The wind of a plan (the summary's `wind`).
+#[derive(Debug, Clone, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct WindSummary {
+    /// Where it blows from, degrees clockwise from north.
+    pub from_deg: f64,
+    /// Its speed, m/s.
+    pub speed_mps: f64,
+    /// Share of the spray length flown with the ground its drift lands on already sprayed (or
+    /// not to be sprayed), % ([`crate::downwind::downwind_first_pct`]); `None` without spray.
+    pub downwind_first_pct: Option<f64>,
+}
+
+/// The sensitive areas' buffers of a plan (the summary's `buffers`).
+#[derive(Debug, Clone, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct BufferSummary {
+    /// Buffer of areas that carry none, m (`--buffer-m`).
+    pub buffer_m: f64,
+    /// Drift per m/s of wind, m (`--drift-m-per-mps`).
+    pub drift_m_per_mps: f64,
+    /// One row per sensitive area: its least distances from the spray and whether its buffer
+    /// holds.
+    pub areas: Vec<crate::check::buffers::BufferCheck>,
 }
 
 /// Figures of one aircraft of a fleet plan.

@@ -94,3 +94,67 @@ pub fn order_loops(loops: &[Vec<Coord<f64>>], start: Option<Coord<f64>>) -> Vec<
     }
     out
 }
+
+/// The extent of `cell` across the rows (min x0, max x1) and along the upwind axis (the rows'
+/// heights projected on `up`, the sign of the upwind direction along the sweep frame's y).
+fn extents(cell: &RowCell, up: f64) -> Option<((f64, f64), (f64, f64))> {
+    let x = cell.rows.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), r| (lo.min(r.x0), hi.max(r.x1)));
+    let u =
+        cell.rows.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), r| (lo.min(up * r.y), hi.max(up * r.y)));
+    (x.0 <= x.1 && u.0 <= u.1).then_some((x, u))
+}
+
+/// Downwind-first order of the cells from `start` (issue #22), the wind blowing along
+/// `downwind` (sweep frame). Each cell's rows are flown from its downwind side upwind, so that
+/// the spray drifts onto rows already sprayed; and a cell is flown only after every cell that
+/// lies wholly downwind of it and overlaps it across the rows (the ground its drift reaches),
+/// the nearest such free cell first, left or right end first as is nearer. The rule holds
+/// wherever the field's shape allows: the precedence is acyclic (a cell precedes only cells
+/// whose downwind edge lies upwind of its own), so every cell is flown. Its cost against the
+/// free order is the longer transits, measured in docs/wind.md.
+pub fn order_cells_downwind(cells: &[RowCell], start: Option<Coord<f64>>, downwind: Coord<f64>) -> Vec<Entry> {
+    // Upwind is +y in the sweep frame when the wind blows towards -y; rows then go bottom to top.
+    let up = if downwind.y > 0.0 { -1.0 } else { 1.0 };
+    let from_top = up < 0.0;
+    let ext: Vec<_> = cells.iter().map(|c| extents(c, up)).collect();
+    // before[b]: the cells that must be flown before cell b.
+    let eps = 1e-6;
+    let before: Vec<Vec<usize>> = (0..cells.len())
+        .map(|b| {
+            let Some((xb, ub)) = ext[b] else { return vec![] };
+            (0..cells.len())
+                .filter(|&a| {
+                    a != b
+                        && ext[a].is_some_and(|(xa, ua)| {
+                            ua.1 <= ub.0 + eps && xa.0.max(xb.0) + eps < xa.1.min(xb.1) && ua.0 < ub.0
+                        })
+                })
+                .collect()
+        })
+        .collect();
+    let mut done = vec![false; cells.len()];
+    let mut out = Vec::with_capacity(cells.len());
+    let mut pos = start;
+    for _ in 0..cells.len() {
+        let mut best: Option<(f64, Entry, Coord<f64>)> = None;
+        for (ci, c) in cells.iter().enumerate() {
+            if done[ci] || before[ci].iter().any(|&a| !done[a]) {
+                continue;
+            }
+            for first_leftward in [false, true] {
+                let e = Entry { cell: ci, from_top, first_leftward };
+                let Some((s, x)) = entry_exit(c, e) else { continue };
+                // Without a position, the most downwind cell first.
+                let d = pos.map(|p| dist(p, s)).unwrap_or(up * s.y);
+                if best.as_ref().is_none_or(|b| d < b.0) {
+                    best = Some((d, e, x));
+                }
+            }
+        }
+        let Some((_, e, exit)) = best else { break };
+        done[e.cell] = true;
+        pos = Some(exit);
+        out.push(e);
+    }
+    out
+}

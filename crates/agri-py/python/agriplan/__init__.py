@@ -172,6 +172,7 @@ def plan(
     wind_mps: Optional[float] = None,
     max_wind_mps: float = 4.5,
     crosswind_tolerance: float = 30.0,
+    wind_order: Literal["downwind", "shortest"] = "downwind",
     buffer_m: float = 10.0,
     drift_m_per_mps: float = 2.0,
     prescription: typing.Any = None,
@@ -243,7 +244,8 @@ def plan(
 
     Wind: `wind_from` (degrees clockwise from north, where it blows from) with `wind_mps` (m/s):
     swaths are flown within `crosswind_tolerance` degrees (default 30) of perpendicular to the
-    wind, and a wind above `max_wind_mps` (default 4.5, about 10 mph) is an `InvalidOptionError`
+    wind, cells and rows flown from the downwind side upwind (``wind_order="shortest"``: the
+    shortest order instead), and a wind above `max_wind_mps` (default 4.5, about 10 mph) is an `InvalidOptionError`
     naming both speeds. A fixed `angle` off crosswind is flown as given, with a warning in
     ``summary["warnings"]``. Without a wind the plan is the windless one (docs/wind.md).
     Features with the role "sensitive" (Polygons or LineStrings, inside or outside the field) are
@@ -299,6 +301,7 @@ def plan(
             wind_mps=wind_mps,
             max_wind_mps=max_wind_mps,
             crosswind_tolerance=crosswind_tolerance,
+            wind_order=wind_order,
             buffer_m=buffer_m,
             drift_m_per_mps=drift_m_per_mps,
             route_effort=route_effort,

@@ -197,6 +197,7 @@ def plan_geojson(
     wind_mps: Optional[float] = None,
     max_wind_mps: float = 4.5,
     crosswind_tolerance: float = 30.0,
+    wind_order: Literal["downwind", "shortest"] = "downwind",
     buffer_m: float = 10.0,
     drift_m_per_mps: float = 2.0,
     prescription: Optional[str] = None,
