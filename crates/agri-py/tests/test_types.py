@@ -38,12 +38,23 @@ def sample_plans() -> dict[str, agriplan.Plan]:
             {"type": "Feature", "properties": {"rate_l_ha": 30.0}, "geometry": {"type": "Polygon", "coordinates": [square(50)]}}
         ],
     }
+    house = {
+        "type": "Feature",
+        "properties": {"role": "sensitive"},
+        "geometry": {"type": "Polygon", "coordinates": [[[105, 40], [115, 40], [115, 50], [105, 50], [105, 40]]]},
+    }
     return {
         "plain": agriplan.plan(SMALL_FIELD),
         "fleet": agriplan.plan(SMALL_FIELD, vehicles=2),
         "sorties": agriplan.plan(SMALL_FIELD, vehicles=2, tank_l=5.0, endurance_min=6.0),
         "prescription": agriplan.plan(local_field([square(100)]), local=True, prescription=rx, tank_l=10.0),
         "wind, far limit": agriplan.plan(SMALL_FIELD, wind_from=90.0, wind_mps=2.0, angle=90.0, max_ground_distance_m=6000.0),
+        "sensitive area": agriplan.plan(
+            {"type": "FeatureCollection", "properties": {"crs": "local"}, "features": [local_field([square(100)]), house]},
+            local=True,
+            wind_from=270.0,
+            wind_mps=2.0,
+        ),
     }
 
 
@@ -64,10 +75,19 @@ def test_the_typed_dicts_declare_what_plans_give(plans: dict[str, agriplan.Plan]
             assert_fits(k, agriplan.Sortie, f"{what} sorties")
         for z in s.get("zones", []):
             assert_fits(z, agriplan.ZoneSummary, f"{what} zones")
-        assert_fits(p.check(), agriplan.CheckReport, f"{what} check()")
+        if "wind" in s:
+            assert_fits(s["wind"], agriplan.WindSummary, f"{what} wind")
+        if "buffers" in s:
+            assert_fits(s["buffers"], agriplan.BufferSummary, f"{what} buffers")
+            for b in s["buffers"]["areas"]:
+                assert_fits(b, agriplan.BufferCheck, f"{what} buffers areas")
+        rep = p.check()
+        assert_fits(rep, agriplan.CheckReport, f"{what} check()")
+        for b in rep.get("buffers", []):
+            assert_fits(b, agriplan.BufferCheck, f"{what} check() buffers")
     # The samples reach the optional keys, so that a renamed one is seen.
     required, optional = keys_of(agriplan.Summary)
-    assert required | {"vehicles", "sorties", "zones", "volume_l", "makespan_s", "warnings"} <= seen, seen
+    assert required | {"vehicles", "sorties", "zones", "volume_l", "makespan_s", "warnings", "wind", "buffers"} <= seen, seen
 
 
 @pytest.fixture(scope="module")

@@ -54,10 +54,12 @@ from ._field import (
     relabel,
 )
 from ._many import plan_many
-from ._types import CheckReport, Sortie, Summary, VehicleSummary, ZoneSummary
+from ._types import BufferCheck, BufferSummary, CheckReport, Sortie, Summary, VehicleSummary, WindSummary, ZoneSummary
 
 __all__ = [
     "AgriError",
+    "BufferCheck",
+    "BufferSummary",
     "CheckReport",
     "FieldLike",
     "GeoInterface",
@@ -71,6 +73,7 @@ __all__ = [
     "Sortie",
     "Summary",
     "VehicleSummary",
+    "WindSummary",
     "ZoneLike",
     "ZoneSummary",
     "Zones",
@@ -248,6 +251,7 @@ def plan(
     wind_mps: Optional[float] = None,
     max_wind_mps: float = 4.5,
     crosswind_tolerance: float = 30.0,
+    wind_order: Literal["downwind", "shortest"] = "downwind",
     buffer_m: float = 10.0,
     drift_m_per_mps: float = 2.0,
     prescription: Optional[FieldLike] = None,
@@ -359,6 +363,9 @@ def plan(
         The wind above which planning is refused (an `InvalidOptionError` naming both), m/s.
     crosswind_tolerance : float, default 30.0
         Half-width of the crosswind window, degrees.
+    wind_order : {"downwind", "shortest"}, default "downwind"
+        With a wind: cells and rows flown from the downwind side upwind, so the aircraft never
+        flies through its own drift, or in the shortest (the windless) order.
     buffer_m : float, default 10.0
         No spray within this of a feature of role "sensitive" without its own ``buffer_m``, m.
     drift_m_per_mps : float, default 2.0
@@ -482,6 +489,7 @@ def plan(
             wind_mps=wind_mps,
             max_wind_mps=max_wind_mps,
             crosswind_tolerance=crosswind_tolerance,
+            wind_order=wind_order,
             buffer_m=buffer_m,
             drift_m_per_mps=drift_m_per_mps,
             route_effort=route_effort,

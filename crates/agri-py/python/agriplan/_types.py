@@ -54,6 +54,45 @@ class ZoneSummary(TypedDict):
     planned_l: float
 
 
+class WindSummary(TypedDict):
+    """The wind a plan was made for (``summary["wind"]``, with a wind)."""
+
+    #: Where it blows from, degrees clockwise from north.
+    from_deg: float
+    #: Its speed, m/s.
+    speed_mps: float
+    #: Share of the spray whose drift lands on ground already sprayed, % (None: nothing sprayed).
+    downwind_first_pct: Optional[float]
+
+
+class BufferCheck(TypedDict):
+    """One sensitive area's buffer (``summary["buffers"]["areas"]``, ``check()["buffers"]``)."""
+
+    #: The area, as the field names it.
+    area: str
+    #: Its buffer, m.
+    buffer_m: float
+    #: The drift distance, m (0 without a wind).
+    drift_m: float
+    #: Least distance from the sprayed area, m (None: nothing sprayed).
+    least_distance_m: Optional[float]
+    #: Least distance from where the spray may drift, m.
+    least_drift_distance_m: Optional[float]
+    #: The spray's drift keeps the buffer.
+    holds: bool
+
+
+class BufferSummary(TypedDict):
+    """The sensitive areas' buffers of a plan (``summary["buffers"]``, with sensitive areas)."""
+
+    #: Buffer of areas without their own, m.
+    buffer_m: float
+    #: Drift per m/s of wind, m.
+    drift_m_per_mps: float
+    #: One per sensitive area.
+    areas: List[BufferCheck]
+
+
 class _SummaryFigures(TypedDict):
     field_area_m2: float
     sprayable_area_m2: float
@@ -94,12 +133,15 @@ class Summary(_SummaryFigures, total=False):
     volume_l: float
     #: The prescription's zones (with a prescription).
     zones: List[ZoneSummary]
+    #: The wind and the downwind-first share (with a wind).
+    wind: WindSummary
+    #: The sensitive areas' buffers (with sensitive areas).
+    buffers: BufferSummary
     #: What the reader and the planner want the user to know, a line each.
     warnings: List[str]
 
 
-class CheckReport(TypedDict):
-    """`Plan.check()`: the independent checker's report, as ``agri-cli check --json`` gives it."""
+class _CheckFigures(TypedDict):
 
     sprayable_area_m2: float
     coverage_pct: float
@@ -128,4 +170,14 @@ class CheckReport(TypedDict):
     errors: List[str]
 
 
-__all__ = ["CheckReport", "Sortie", "Summary", "VehicleSummary", "ZoneSummary"]
+class CheckReport(_CheckFigures, total=False):
+    """`Plan.check()`: the independent checker's report, as ``agri-cli check --json`` gives it
+    (its figures always, ``buffers`` with sensitive areas)."""
+
+    #: One per sensitive area: the least distances and whether its buffer holds.
+    buffers: List[BufferCheck]
+
+
+__all__ = [
+    "BufferCheck", "BufferSummary", "CheckReport", "Sortie", "Summary", "VehicleSummary", "WindSummary", "ZoneSummary",
+]
