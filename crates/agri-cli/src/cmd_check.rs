@@ -58,11 +58,14 @@ pub struct CheckArgs {
     /// --max-ground-distance-m`), else 5000.
     #[arg(long)]
     pub max_ground_distance_m: Option<f64>,
-    /// A prescription map (GeoJSON zones with rate_l_ha): rebuild the applied rate from the plan's
+    /// A prescription map (GeoJSON zones with rate_l_ha, a Shapefile, an ISOXML task): rebuild the applied rate from the plan's
     /// spray lines on a grid and report, per zone and in all, the mean absolute rate error and
     /// the share of the area within ±10 % of its rate.
     #[arg(long, conflicts_with = "mission")]
     pub prescription: Option<PathBuf>,
+    /// How the prescription file is read (its rate attribute, product density, ISOXML task).
+    #[command(flatten)]
+    pub rx_file: crate::rx_args::RxFileArgs,
     /// With --prescription: the rate outside every zone, and of spray lines that carry no
     /// rate_l_ha, litres per hectare.
     #[arg(long, default_value_t = agri_core::config::DEFAULT_RATE_L_HA)]
@@ -86,8 +89,9 @@ fn rate_report(
     width: Option<f64>,
 ) -> Result<Option<agri_core::check::rates::RateReport>> {
     use agri_core::check::rates::{check_rates, RateLine};
+    a.rx_file.check_used(a.prescription.as_deref())?;
     let Some(path) = &a.prescription else { return Ok(None) };
-    let rx = agri_core::prescription::parse_prescription_geojson(&read_text(path)?, &input.frame)?;
+    let rx = a.rx_file.read(path, &input.frame)?;
     let outside: agri_core::config::OutsideZones = a.outside_zones.parse()?;
     if !(a.rate_l_ha.is_finite() && a.rate_l_ha > 0.0) {
         return Err(

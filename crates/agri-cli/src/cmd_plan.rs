@@ -104,7 +104,9 @@ pub fn run(a: PlanArgs) -> Result<ExitCode> {
     for n in &notes {
         crate::info!("note: {n}");
     }
-    let cfg = a.opts.config(&input.frame)?;
+    let mut opts = a.opts.clone();
+    opts.rx_file.partfield = a.partfield.clone();
+    let cfg = opts.config(&input.frame)?;
     let mopts = a.mission_opts.to_options(a.opts.speed, a.opts.transit_speed, a.opts.refill_s)?;
     let mut p = if a.mission.is_some() || a.mission_opts.budget.explicit() {
         // Missions within the autopilot's item budget: cut into more sorties where needed.

@@ -14,6 +14,7 @@ mod common;
 mod interrupt;
 mod plan_opts;
 mod profile;
+mod rx_args;
 
 use clap::{CommandFactory, Parser, Subcommand};
 use std::process::ExitCode;

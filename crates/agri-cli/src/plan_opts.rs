@@ -85,6 +85,9 @@ pub struct PlanOpts {
     /// Prescription map (GeoJSON zones with rate_l_ha).
     #[arg(long = spec::PRESCRIPTION.name, help = spec::PRESCRIPTION.help)]
     pub prescription: Option<std::path::PathBuf>,
+    /// How the prescription file is read (its rate attribute, product density, ISOXML task).
+    #[command(flatten)]
+    pub rx_file: crate::rx_args::RxFileArgs,
     /// What the area outside every zone gets.
     #[arg(long = spec::OUTSIDE_ZONES.name, help = spec::OUTSIDE_ZONES.help,
         default_value = OutsideZones::default().as_str(),
@@ -203,6 +206,7 @@ impl PlanOpts {
         if self.prescription.is_none() && self.outside_zones != OutsideZones::Rate {
             return Err(AgriError::option("outside-zones", "is used only with --prescription"));
         }
+        self.rx_file.check_used(self.prescription.as_deref())?;
         cfg.validate()?;
         Ok(cfg)
     }
@@ -216,9 +220,7 @@ impl PlanOpts {
             cfg.refill = Refill::Point(local(p));
         }
         if let Some(path) = &self.prescription {
-            let text = std::fs::read_to_string(path)
-                .map_err(|e| AgriError::option("prescription", format!("cannot read {}: {e}", path.display())))?;
-            let rx = agri_core::prescription::parse_prescription_geojson(&text, frame)?;
+            let rx = self.rx_file.read(path, frame)?;
             cfg.prescription = Some(std::sync::Arc::new(rx));
             cfg.outside_zones = self.outside_zones;
         }
@@ -363,7 +365,9 @@ pub(crate) mod tests {
     /// choices and help; every option the table gives the CLI is an argument.
     #[test]
     fn plan_opts_match_the_cores_table() {
-        assert_args_match_table(&command(), "plan_opts.rs", "agri_core::config::PLAN_OPTIONS", PLAN_OPTIONS, &[]);
+        // How the prescription file is read is not a plan option (crate::rx_args).
+        let skip = crate::rx_args::RX_FILE_FLAGS;
+        assert_args_match_table(&command(), "plan_opts.rs", "agri_core::config::PLAN_OPTIONS", PLAN_OPTIONS, skip);
     }
 
     /// The budget flags of `plan` and `batch` are the core's budget options.

@@ -44,7 +44,7 @@ fn polygon_type_name(t: u32) -> &'static str {
     }
 }
 
-fn points(lsg: Node, what: &str) -> Result<Ring, ImportError> {
+pub(crate) fn points(lsg: Node, what: &str) -> Result<Ring, ImportError> {
     let mut out = Vec::new();
     for (i, p) in lsg.children().filter(|c| c.is_element() && c.tag_name().name() == "PNT").enumerate() {
         let lat = p.attribute("C").and_then(|v| v.trim().parse::<f64>().ok());
@@ -63,12 +63,12 @@ fn points(lsg: Node, what: &str) -> Result<Ring, ImportError> {
     Ok(out)
 }
 
-fn ring(lsg: Node, what: &str) -> Result<Option<Ring>, ImportError> {
+pub(crate) fn ring(lsg: Node, what: &str) -> Result<Option<Ring>, ImportError> {
     let pts = points(lsg, what)?;
     clean_ring(&pts).map_err(|e| ImportError::invalid(FORMAT, format!("{what}: {e}")))
 }
 
-fn attr_u32(n: Node, a: &str) -> Option<u32> {
+pub(crate) fn attr_u32(n: Node, a: &str) -> Option<u32> {
     n.attribute(a).and_then(|v| v.trim().parse().ok())
 }
 
@@ -87,7 +87,7 @@ fn corridor(line: &[[f64; 2]], r: f64) -> Option<Ring> {
     clean_ring(&ring).ok().flatten()
 }
 
-fn read_pfd(pfd: Node, opts: &ImportOptions) -> Result<Candidate, ImportError> {
+pub(crate) fn read_pfd(pfd: Node, opts: &ImportOptions) -> Result<Candidate, ImportError> {
     let id = pfd.attribute("A").unwrap_or("").trim().to_string();
     let name = pfd.attribute("C").map(|s| s.trim().to_string()).filter(|s| !s.is_empty());
     let mut c = Candidate {

@@ -12,6 +12,9 @@
 //! placemarks, shapefile records) is refused unless one is chosen
 //! ([`ImportOptions::partfield`]), and [`list_fields`] lists them.
 //!
+//! Prescription maps (zones with rates, from GeoJSON, Shapefiles and ISOXML tasks) are read by
+//! [`rx::import_prescription`] into the prescription GeoJSON the planner reads.
+//!
 //! No file I/O: the caller gives the bytes, and a function that returns the bytes of a file
 //! beside the input (a shapefile's `.dbf`, an ISOXML external file).
 //!
@@ -30,6 +33,7 @@ pub mod isoxml;
 pub mod kml;
 pub mod model;
 pub mod prj;
+pub mod rx;
 pub mod shp;
 pub mod wkt_in;
 mod zipped;

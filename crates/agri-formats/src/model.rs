@@ -125,7 +125,7 @@ pub fn signed_area2(r: &[[f64; 2]]) -> f64 {
 }
 
 /// The open ring, oriented (counter-clockwise if `ccw`) and closed, as GeoJSON positions.
-fn ring_json(r: &[[f64; 2]], ccw: bool) -> Value {
+pub(crate) fn ring_json(r: &[[f64; 2]], ccw: bool) -> Value {
     let mut v: Vec<[f64; 2]> = r.to_vec();
     if (signed_area2(&v) > 0.0) != ccw {
         v.reverse();

@@ -18,10 +18,11 @@ use std::io::Cursor;
 const FORMAT: &str = "Shapefile";
 
 /// Attribute names that hold a record's name, in order of preference (lower case).
-const NAME_FIELDS: [&str; 7] = ["name", "field_name", "fieldname", "feldname", "bezeichnung", "label", "title"];
+pub(crate) const NAME_FIELDS: [&str; 7] =
+    ["name", "field_name", "fieldname", "feldname", "bezeichnung", "label", "title"];
 
 /// Most records read: far beyond a farm's fields, it stops runaway inputs.
-const MAX_RECORDS: usize = 1_000_000;
+pub(crate) const MAX_RECORDS: usize = 1_000_000;
 
 /// Size of the .shp main header, bytes.
 const SHP_HEADER_BYTES: usize = 100;
@@ -30,7 +31,7 @@ const SHP_HEADER_BYTES: usize = 100;
 /// within the file, and the parts and points a record declares must fit in its content. The
 /// reader allocates what a record declares up front, so a 200-byte file declaring 2³¹ points
 /// would take tens of gigabytes (found by fuzzing).
-fn check_record_sizes(shp: &[u8]) -> Result<(), ImportError> {
+pub(crate) fn check_record_sizes(shp: &[u8]) -> Result<(), ImportError> {
     let be = |at: usize| shp.get(at..at + 4).map(|b| i64::from(i32::from_be_bytes([b[0], b[1], b[2], b[3]])));
     let le = |at: usize| shp.get(at..at + 4).map(|b| i64::from(i32::from_le_bytes([b[0], b[1], b[2], b[3]])));
     let mut at = SHP_HEADER_BYTES;
@@ -66,7 +67,8 @@ fn check_record_sizes(shp: &[u8]) -> Result<(), ImportError> {
     Ok(())
 }
 
-fn value_text(v: &FieldValue) -> Option<String> {
+/// An attribute's value as text, if it has one.
+pub(crate) fn value_text(v: &FieldValue) -> Option<String> {
     match v {
         FieldValue::Character(Some(s)) | FieldValue::Memo(s) => Some(s.trim().to_string()).filter(|s| !s.is_empty()),
         FieldValue::Numeric(Some(n)) => Some(n.to_string()),
@@ -77,7 +79,8 @@ fn value_text(v: &FieldValue) -> Option<String> {
     }
 }
 
-fn value_num(v: &FieldValue) -> Option<f64> {
+/// An attribute's value as a number, if it is one (numeric text too).
+pub(crate) fn value_num(v: &FieldValue) -> Option<f64> {
     match v {
         FieldValue::Numeric(Some(n)) | FieldValue::Double(n) => Some(*n),
         FieldValue::Float(Some(n)) => Some(f64::from(*n)),
@@ -89,8 +92,8 @@ fn value_num(v: &FieldValue) -> Option<f64> {
 
 /// Geometry of one record: polygons (outer ring with its holes) and points.
 #[derive(Default)]
-struct RecGeom {
-    polys: Vec<(Ring, Vec<Ring>)>,
+pub(crate) struct RecGeom {
+    pub(crate) polys: Vec<(Ring, Vec<Ring>)>,
     points: Vec<[f64; 2]>,
     lines: bool,
 }
@@ -110,7 +113,8 @@ fn rings_of<P: Copy>(rings: &[PolygonRing<P>], xy: impl Fn(P) -> [f64; 2]) -> Ve
     out
 }
 
-fn geom_of(shape: Shape) -> RecGeom {
+/// The geometry of one shape.
+pub(crate) fn geom_of(shape: Shape) -> RecGeom {
     let mut g = RecGeom::default();
     match shape {
         Shape::Polygon(p) => g.polys = rings_of(p.rings(), |q| [q.x, q.y]),
@@ -129,17 +133,51 @@ fn geom_of(shape: Shape) -> RecGeom {
 }
 
 /// How coordinates become lon/lat.
-enum Mapping {
+pub(crate) enum Mapping {
+    /// Already lon/lat (checked).
     AsIs,
+    /// Local metres, kept.
     Local,
+    /// Reprojected from this proj4 definition.
     Proj(String),
 }
 
-fn map_ring(m: &Mapping, r: &mut Ring, what: &str) -> Result<(), ImportError> {
+/// Maps a ring to lon/lat (`what` names it in errors).
+pub(crate) fn map_ring(m: &Mapping, r: &mut Ring, what: &str) -> Result<(), ImportError> {
     match m {
         Mapping::AsIs => check_lonlat(r, what).map_err(|e| ImportError::invalid(FORMAT, e)),
         Mapping::Local => Ok(()),
         Mapping::Proj(def) => to_lonlat(def, r).map_err(|e| ImportError::invalid(FORMAT, format!("{what}: {e}"))),
+    }
+}
+
+/// How the coordinates of a shapefile with the `.prj` `prj` become lon/lat: as they are (local
+/// metres with `local`, or a lon/lat `.prj`, or none), or reprojected; what was assumed goes to
+/// `notes`.
+pub(crate) fn mapping_of(prj: Option<&[u8]>, local: bool, notes: &mut Vec<String>) -> Result<Mapping, ImportError> {
+    if local {
+        return Ok(Mapping::Local);
+    }
+    match prj {
+        Some(bytes) => {
+            let text = text_of(bytes).ok_or_else(|| ImportError::invalid(FORMAT, "the .prj is not text"))?;
+            match crs_from_prj(text) {
+                Ok((Crs::LonLat, n)) => {
+                    notes.extend(n);
+                    Ok(Mapping::AsIs)
+                }
+                Ok((Crs::Proj(def), n)) => {
+                    notes.extend(n);
+                    notes.push(format!("reprojected to WGS84 lon/lat from {def}"));
+                    Ok(Mapping::Proj(def))
+                }
+                Err(e) => Err(ImportError::unsupported(FORMAT, format!("the .prj: {e}"))),
+            }
+        }
+        None => {
+            notes.push("no .prj beside the .shp: coordinates taken as WGS84 lon/lat".into());
+            Ok(Mapping::AsIs)
+        }
     }
 }
 
@@ -208,32 +246,10 @@ pub fn read_parts(
     let role_field = find_field(&["role"]);
     let radius_field = find_field(&["radius_m", "radius"]);
     // The coordinate system.
-    let mapping = if opts.local {
+    if opts.local {
         parsed.local = true;
-        Mapping::Local
-    } else {
-        match prj.as_deref() {
-            Some(bytes) => {
-                let text = text_of(bytes).ok_or_else(|| ImportError::invalid(FORMAT, "the .prj is not text"))?;
-                match crs_from_prj(text) {
-                    Ok((Crs::LonLat, notes)) => {
-                        parsed.notes.extend(notes);
-                        Mapping::AsIs
-                    }
-                    Ok((Crs::Proj(def), notes)) => {
-                        parsed.notes.extend(notes);
-                        parsed.notes.push(format!("reprojected to WGS84 lon/lat from {def}"));
-                        Mapping::Proj(def)
-                    }
-                    Err(e) => return Err(ImportError::unsupported(FORMAT, format!("the .prj: {e}"))),
-                }
-            }
-            None => {
-                parsed.notes.push("no .prj beside the .shp: coordinates taken as WGS84 lon/lat".into());
-                Mapping::AsIs
-            }
-        }
-    };
+    }
+    let mapping = mapping_of(prj.as_deref(), opts.local, &mut parsed.notes)?;
     let named = |list: &[String], n: &Option<String>, num: usize| {
         list.iter()
             .any(|x| n.as_deref().is_some_and(|n| n.eq_ignore_ascii_case(x.trim())) || x.trim() == num.to_string())

@@ -108,22 +108,15 @@ pub fn detect(input: &Input) -> Result<Format, ImportError> {
 
 /// Reads the field file inside a zip.
 pub fn read(bytes: &[u8], format: Format, opts: &ImportOptions) -> Result<Parsed, ImportError> {
-    let mut z = open(bytes)?;
     let fname = format.as_str();
     match format {
-        Format::IsoXmlZip => {
-            let entry = one(taskdata(&z), "TASKDATA.XML", fname)?;
-            let data = z.read(&entry)?;
-            let text = text_of(&data)
-                .ok_or_else(|| ImportError::invalid(fname, format!("{entry} is not UTF-8 text")))?
-                .to_string();
-            let cell = std::cell::RefCell::new(z);
-            let sib = |name: &str| cell.borrow_mut().beside(&entry, name);
-            let mut p = isoxml::read(&text, &sib, opts)?;
+        Format::IsoXmlZip => with_taskdata(bytes, |entry, text, sib| {
+            let mut p = isoxml::read(text, sib, opts)?;
             p.notes.insert(0, format!("read {entry} from the zip"));
             Ok(p)
-        }
+        }),
         Format::Kmz => {
+            let mut z = open(bytes)?;
             let kmls = z.with_suffix(".kml");
             // KMZ convention: the main document is doc.kml at the root, or else the first .kml.
             let entry = kmls
@@ -142,13 +135,38 @@ pub fn read(bytes: &[u8], format: Format, opts: &ImportOptions) -> Result<Parsed
             Ok(p)
         }
         Format::ShapefileZip => {
-            let entry = one(z.with_suffix(".shp"), ".shp", fname)?;
-            let data = z.read(&entry)?;
-            let stem = base(&entry).rsplit_once('.').map_or(base(&entry), |(s, _)| s).to_string();
-            let dbf = z.beside(&entry, &format!("{stem}.dbf"));
-            let prj = z.beside(&entry, &format!("{stem}.prj"));
-            shp::read_parts(&data, dbf, prj, opts)
+            let (shp, dbf, prj) = shapefile_parts(bytes)?;
+            shp::read_parts(&shp, dbf, prj, opts)
         }
         _ => Err(ImportError::invalid(fname, "not a zip format")),
     }
+}
+
+/// Runs `f` on the TASKDATA.XML of an ISOXML zip: its entry name, its text, and the lookup of the
+/// entries beside it (the external files and grid binaries), names matched without regard to
+/// case.
+pub(crate) fn with_taskdata<T>(
+    bytes: &[u8],
+    f: impl FnOnce(&str, &str, &dyn Fn(&str) -> Option<Vec<u8>>) -> Result<T, ImportError>,
+) -> Result<T, ImportError> {
+    let fname = Format::IsoXmlZip.as_str();
+    let mut z = open(bytes)?;
+    let entry = one(taskdata(&z), "TASKDATA.XML", fname)?;
+    let data = z.read(&entry)?;
+    let text =
+        text_of(&data).ok_or_else(|| ImportError::invalid(fname, format!("{entry} is not UTF-8 text")))?.to_string();
+    let cell = std::cell::RefCell::new(z);
+    let sib = |name: &str| cell.borrow_mut().beside(&entry, name);
+    f(&entry, &text, &sib)
+}
+
+/// The `.shp` of a zipped shapefile (the zip holds one) and the `.dbf` and `.prj` beside it.
+pub(crate) fn shapefile_parts(bytes: &[u8]) -> Result<(Vec<u8>, Option<Vec<u8>>, Option<Vec<u8>>), ImportError> {
+    let mut z = open(bytes)?;
+    let entry = one(z.with_suffix(".shp"), ".shp", Format::ShapefileZip.as_str())?;
+    let data = z.read(&entry)?;
+    let stem = base(&entry).rsplit_once('.').map_or(base(&entry), |(s, _)| s).to_string();
+    let dbf = z.beside(&entry, &format!("{stem}.dbf"));
+    let prj = z.beside(&entry, &format!("{stem}.prj"));
+    Ok((data, dbf, prj))
 }

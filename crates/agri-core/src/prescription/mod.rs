@@ -3,6 +3,9 @@
 //! property ([`parse_prescription_geojson`]) into the field's local metres, and checked on
 //! construction ([`Prescription::new`]): every rate finite, zero or positive and at most
 //! [`MAX_RATE_L_HA`], every zone a valid polygon, no two overlapping zones with different rates.
+//! A prescription may say the area it defines ([`Coverage`], a grid's extent): a field reaching
+//! beyond it is refused when planned. Other formats (Shapefile, ISOXML) are converted to this
+//! GeoJSON by `agri_formats::rx`.
 //!
 //! How a plan applies it ([`crate::PlanConfig::prescription`]; docs/prescriptions.md):
 //! - Zones at rate 0, and with [`OutsideZones::Skip`] the area outside every zone, join the
@@ -110,11 +113,27 @@ impl std::str::FromStr for OutsideZones {
     }
 }
 
+/// Part of a field outside a prescription's [`Coverage`] beyond which it is refused, m²: a square
+/// metre, far above the boolean operations' round-off where the field's edge runs along the
+/// grid's and below any area a grid cell (metres wide at least) prescribes.
+pub const UNCOVERED_EPS_M2: f64 = 1.0;
+
+/// The area a prescription defines, when it says (an ISOXML grid's rectangle): the field must lie
+/// within it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Coverage {
+    /// What it is, for the error: `the grid GRD00001 of task TSK1`.
+    pub name: String,
+    /// Its area, local metres.
+    pub area: MultiPolygon<f64>,
+}
+
 /// A checked prescription map in local metres (see the module documentation).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Prescription {
     zones: Vec<Zone>,
     boxes: Vec<Option<Rect<f64>>>,
+    coverage: Option<Coverage>,
 }
 
 impl Prescription {
@@ -168,7 +187,19 @@ impl Prescription {
                 }
             }
         }
-        Ok(Prescription { zones, boxes })
+        Ok(Prescription { zones, boxes, coverage: None })
+    }
+
+    /// The prescription with the area it defines: planning refuses a field that reaches beyond
+    /// it by more than [`UNCOVERED_EPS_M2`].
+    pub fn with_coverage(mut self, coverage: Coverage) -> Prescription {
+        self.coverage = Some(coverage);
+        self
+    }
+
+    /// The area the prescription defines, if it says.
+    pub fn coverage(&self) -> Option<&Coverage> {
+        self.coverage.as_ref()
     }
 
     /// The zones, in the order given.
@@ -222,6 +253,21 @@ pub fn planning_field<'a>(
 ) -> Result<std::borrow::Cow<'a, crate::Field>> {
     let Some(rx) = &cfg.prescription else { return Ok(std::borrow::Cow::Borrowed(field)) };
     let outer = crate::region::union_all(field.boundary.0.iter().map(crate::geom::exterior_only).collect());
+    if let Some(c) = &rx.coverage {
+        let out = outer.difference(&c.area);
+        let a = out.unsigned_area();
+        if a > UNCOVERED_EPS_M2 {
+            use geo::Centroid;
+            let at =
+                out.0.iter().max_by(|p, q| p.unsigned_area().total_cmp(&q.unsigned_area())).and_then(|p| p.centroid());
+            let at = at
+                .map_or(String::new(), |p| format!(", around ({:.1}, {:.1}) m from the field's origin", p.x(), p.y()));
+            return Err(AgriError::option(
+                "prescription",
+                format!("{} does not cover the field: {a:.1} m² of the field lies outside it{at}", c.name),
+            ));
+        }
+    }
     let mut off: Vec<geo::Polygon<f64>> =
         rx.zones.iter().filter(|z| z.rate_l_ha == 0.0).flat_map(|z| outer.intersection(&z.area).0).collect();
     if cfg.outside_zones == OutsideZones::Skip {

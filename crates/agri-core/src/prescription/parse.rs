@@ -1,8 +1,10 @@
 //! A prescription from GeoJSON text: a FeatureCollection (or one Feature) of Polygon and
 //! MultiPolygon zones, each with a numeric `properties.rate_l_ha`, in the field's coordinates
-//! (lon/lat for a WGS84 field, metres for a local one). Every refusal names the zone.
+//! (lon/lat for a WGS84 field, metres for a local one), and optionally the collection's
+//! `coverage` (a grid's extent: a field reaching beyond it is refused). Every refusal names the
+//! zone.
 
-use super::{Prescription, Zone};
+use super::{Coverage, Prescription, Zone};
 use crate::error::{AgriError, Result};
 use crate::field::json_scan::{nonfinite_token, parse_json};
 use crate::field::LocalFrame;
@@ -43,7 +45,39 @@ pub fn parse_prescription_geojson(text: &str, frame: &LocalFrame) -> Result<Pres
         return Err(bad("the prescription has no zones".into()));
     }
     let zones = features.iter().enumerate().map(|(i, f)| zone(i, f, frame)).collect::<Result<Vec<_>>>()?;
-    Prescription::new(zones)
+    let rx = Prescription::new(zones)?;
+    match doc.get("coverage") {
+        None | Some(Value::Null) => Ok(rx),
+        Some(c) => Ok(rx.with_coverage(coverage(c, frame)?)),
+    }
+}
+
+/// The collection's `coverage`: `{"name": ..., "geometry": Polygon or MultiPolygon}`, the area
+/// the prescription defines (a grid's extent).
+fn coverage(c: &Value, frame: &LocalFrame) -> Result<Coverage> {
+    let name = c.get("name").and_then(Value::as_str).unwrap_or("the prescription's coverage").to_string();
+    let bad = |why: String| AgriError::option("prescription", format!("coverage ({name}): {why}"));
+    let g = c.get("geometry").ok_or_else(|| bad("no geometry".into()))?;
+    let polys: Vec<&Value> = match (g.get("type").and_then(Value::as_str), g.get("coordinates")) {
+        (Some("Polygon"), Some(p)) => vec![p],
+        (Some("MultiPolygon"), Some(Value::Array(ps))) => ps.iter().collect(),
+        _ => return Err(bad("the geometry is not a Polygon or MultiPolygon".into())),
+    };
+    let mut area = Vec::with_capacity(polys.len());
+    for (p, poly) in polys.iter().enumerate() {
+        let rings = poly.as_array().ok_or_else(|| bad(format!("polygon {p} is not an array of rings")))?;
+        let mut out = rings
+            .iter()
+            .enumerate()
+            .map(|(k, r)| read_ring(r, frame).map_err(|why| bad(format!("polygon {p}, ring {k}: {why}"))))
+            .collect::<Result<Vec<_>>>()?;
+        if out.is_empty() {
+            return Err(bad(format!("polygon {p} has no rings")));
+        }
+        let exterior = out.remove(0);
+        area.push(Polygon::new(exterior, out));
+    }
+    Ok(Coverage { name, area: MultiPolygon::new(area) })
 }
 
 /// One feature as a zone.

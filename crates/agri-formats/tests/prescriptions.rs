@@ -1,0 +1,146 @@
+//! Prescriptions from farm software (issue 23): every ISOXML sample of `fields/raw/` with a
+//! prescription imports and plans, its rates in L/ha as the file says after the unit
+//! conversion; the samples that cannot be sprayed are refused saying why; hand-made grids of
+//! type 1 and 2 read cell by cell; a Shapefile prescription round-trips.
+
+mod common;
+use agri_core::check::rates::{check_rates, RateLine};
+use agri_core::field::{parse_field_geojson, FieldInput, ParseOptions};
+use agri_core::prescription::{parse_prescription_geojson, OutsideZones, Prescription};
+use agri_core::{plan, PlanConfig, SegmentKind};
+use agri_formats::rx::{import_prescription, RxOptions};
+use agri_formats::{ImportOptions, Input};
+use common::*;
+use std::collections::BTreeMap;
+use std::path::Path;
+use std::sync::Arc;
+
+/// Reads the prescription at `path` (its folder as siblings).
+fn rx_of(path: &Path, opts: &RxOptions) -> Result<agri_formats::rx::ImportedRx, agri_formats::ImportError> {
+    let bytes = std::fs::read(path).unwrap();
+    let sib = folder_siblings(path.parent().unwrap().to_path_buf());
+    let name = path.file_name().unwrap().to_string_lossy().to_string();
+    import_prescription(&Input::with_siblings(&name, &bytes, &sib), opts)
+}
+
+fn field_of(path: &Path, partfield: Option<&str>) -> FieldInput {
+    let opts = ImportOptions { partfield: partfield.map(str::to_string), ..Default::default() };
+    let imp = import_path(path, &opts).unwrap();
+    parse_field_geojson(&imp.geojson.to_string(), &ParseOptions::default()).unwrap()
+}
+
+/// The rate PDVs of the task `task` of the task data at `files` (TASKDATA.XML and its external
+/// files), read here independently of the importer: TZN code → (DDI, value) of the zones with
+/// polygons.
+fn zone_pdvs(files: &[&Path], task: &str) -> BTreeMap<String, (u16, i64)> {
+    let mut out = BTreeMap::new();
+    for f in files {
+        let text = std::fs::read_to_string(f).unwrap();
+        let doc = roxmltree::Document::parse(&text).unwrap();
+        for t in doc.descendants().filter(|n| n.has_tag_name("TSK") && n.attribute("A") == Some(task)) {
+            for z in t.children().filter(|n| n.has_tag_name("TZN")) {
+                if !z.children().any(|n| n.has_tag_name("PLN")) {
+                    continue;
+                }
+                let p = z.children().find(|n| n.has_tag_name("PDV")).unwrap();
+                let ddi = u16::from_str_radix(p.attribute("A").unwrap(), 16).unwrap();
+                out.insert(z.attribute("A").unwrap().to_string(), (ddi, p.attribute("B").unwrap().parse().unwrap()));
+            }
+        }
+    }
+    out
+}
+
+/// Plans `input` with `rx` and checks the plan's pieces carry the zones' rates and the applied
+/// rate is within the issue's figures; prints them.
+fn plan_and_check(label: &str, input: &FieldInput, rx: Prescription) {
+    let rx = Arc::new(rx);
+    let rates: Vec<f64> = rx.zones().iter().map(|z| z.rate_l_ha).collect();
+    let mut cfg = PlanConfig::new(5.0);
+    cfg.prescription = Some(rx.clone());
+    let p = plan(&input.field, &cfg).unwrap();
+    let mut lines = Vec::new();
+    for s in p.segments.iter().filter(|s| s.kind == SegmentKind::Spray) {
+        let r = s.rate_l_ha.expect("a piece of a prescription plan carries its rate");
+        // A piece takes its zone's rate, or (merged, shorter than 3 m) the higher neighbour's.
+        assert!(rates.iter().any(|z| (z - r).abs() <= 1e-9 * z) || r == cfg.rate_l_ha, "{label}: rate {r} of no zone");
+        lines.push(RateLine { points: s.points.clone(), width_m: p.width_m, rate_l_ha: r });
+    }
+    let rep = check_rates(&input.field, &lines, &rx, OutsideZones::Rate, cfg.rate_l_ha, 1.0).unwrap();
+    let dv = 100.0 * (rep.planned_l - rep.prescribed_l) / rep.prescribed_l;
+    println!(
+        "{label}: {} zones, planned {:.2} L, prescribed {:.2} L ({dv:+.1} %), overlap {:.1} %, within ±10 % {:.1} % (sprayed once {:.2} %)",
+        rx.zones().len(),
+        rep.planned_l,
+        rep.prescribed_l,
+        rep.all.overlap_pct,
+        rep.all.within_10pct,
+        rep.all.within_10pct_sprayed_once
+    );
+    assert!(rep.all.within_10pct_sprayed_once >= 95.0, "{label}: {rep:?}");
+    // The planned volume exceeds the prescribed by about the plan's own overlap (sprayed twice).
+    assert!(dv.abs() <= rep.all.overlap_pct + 2.0, "{label}: {dv} % with {} % overlap", rep.all.overlap_pct);
+}
+
+#[test]
+fn isoxml_fertilizer_maps_import_and_plan_with_a_density() {
+    let density = 1.3;
+    let fm = raw("isoxml-py__v4_farmdoc_fertilizer_map_1__TASKDATA.XML");
+    let deutz = raw("isoxml-py__v4_deutz_export/TASKDATA.XML");
+    let deutz_tsk = raw("isoxml-py__v4_deutz_export/TSK00000.XML");
+    for (label, path, files, task) in [
+        ("farmdoc fertilizer map", &fm, vec![fm.as_path()], "TSK1"),
+        ("deutz export", &deutz, vec![deutz_tsk.as_path()], "TSK1"),
+    ] {
+        // Without a density the mass per area is refused, naming the zone, the DDI and the flag.
+        let opts = RxOptions { task: Some(task.into()), ..Default::default() };
+        let e = rx_of(path, &opts).unwrap_err().to_string();
+        assert!(e.contains("treatment zone") && e.contains("DDI 6") && e.contains("--product-density-kg-l"), "{e}");
+        let opts = RxOptions { product_density_kg_l: Some(density), ..opts };
+        let imported = rx_of(path, &opts).unwrap();
+        let input = field_of(path, None);
+        let rx = parse_prescription_geojson(&imported.geojson, &input.frame).unwrap();
+        let want = zone_pdvs(&files, task);
+        assert!(want.len() >= 30, "{label}: {} zones with polygons", want.len());
+        let mut seen = 0;
+        for z in rx.zones() {
+            let code = z.name.strip_prefix(&format!("{task} zone ")).unwrap().split(' ').next().unwrap();
+            let Some(&(ddi, v)) = want.get(code) else { continue };
+            assert_eq!(ddi, 6, "{label}: a mass per area");
+            // mg/m² → kg/ha (× 0.01), ÷ kg/L → L/ha.
+            let expect = v as f64 * 0.01 / density;
+            assert!((z.rate_l_ha - expect).abs() <= 1e-9 * expect, "{label} {}: {} vs {expect}", z.name, z.rate_l_ha);
+            seen += 1;
+        }
+        assert_eq!(seen, want.len(), "{label}: every zone with polygons is a zone of the prescription");
+        plan_and_check(label, &input, rx);
+    }
+}
+
+#[test]
+fn isoxml_volume_per_area_task_plans_at_its_default_zone() {
+    // test1: two tasks of DDI 1 (0.01 mm³/m² per unit) on two partfields, only default zones.
+    let path = raw("isoxml-js__test1__TASKDATA.XML");
+    let e = rx_of(&path, &RxOptions::default()).unwrap_err().to_string();
+    assert!(e.contains("TSK1") && e.contains("TSK2") && e.contains("--prescription-task"), "{e}");
+    let opts = RxOptions { partfield: Some("PFD2".into()), ..Default::default() };
+    let imported = rx_of(&path, &opts).unwrap();
+    let input = field_of(&path, Some("PFD2"));
+    let rx = parse_prescription_geojson(&imported.geojson, &input.frame).unwrap();
+    assert_eq!(rx.zones().len(), 1, "the default zone over the partfield");
+    // PDV B=100 of DDI 1: 100 × 0.01 mm³/m² = 1 mm³/m² = 0.01 L/ha.
+    assert!((rx.zones()[0].rate_l_ha - 0.01).abs() < 1e-12, "{}", rx.zones()[0].rate_l_ha);
+    plan_and_check("test1 PFD2", &input, rx);
+}
+
+#[test]
+fn isoxml_samples_that_cannot_be_sprayed_are_refused_saying_why() {
+    // A seeding map: DDI 11, a count per area.
+    let afe = raw("isoxml-dotnet__ExternalFiles_AFE.zip");
+    let e = rx_of(&afe, &RxOptions { task: Some("TSK3".into()), ..Default::default() }).unwrap_err().to_string();
+    assert!(e.contains("TSK3") && e.contains("treatment zone 2") && e.contains("DDI 11"), "{e}");
+    // The grid binaries of the OneSoil sample were not copied.
+    let os = raw("isoxml-py__v3_onesoil_demo__TASKDATA.XML");
+    let e = rx_of(&os, &RxOptions { task: Some("TSK2".into()), ..Default::default() }).unwrap_err().to_string();
+    assert!(e.contains("GRD00002.BIN") && e.contains("not beside"), "{e}");
+}
