@@ -150,6 +150,9 @@ pub fn run(a: PlanArgs) -> Result<ExitCode> {
             o.title = Some(n.clone());
         }
         o.clearance_m = a.opts.clearance;
+        if let Some(rx) = &cfg.prescription {
+            o.zones = agri_render::zones::views(rx);
+        }
         crate::cmd_render::render_to_file(&input, &text, r, &o)?;
     }
     let s = &p.summary;

@@ -34,6 +34,12 @@ pub struct RenderArgs {
     /// Title line (default: the field's `properties.name`, else the field file's name).
     #[arg(long)]
     pub title: Option<String>,
+    /// A prescription map (GeoJSON, Shapefile, ISOXML task): its zones drawn coloured by rate.
+    #[arg(long)]
+    pub prescription: Option<PathBuf>,
+    /// How the prescription file is read (its rate attribute, product density, ISOXML task).
+    #[command(flatten)]
+    pub rx_file: crate::rx_args::RxFileArgs,
 }
 
 /// Render options with the title taken from the field file's name (`fields/a.geojson` gives `a`).
@@ -71,6 +77,10 @@ pub fn run(a: RenderArgs) -> Result<ExitCode> {
     opts.width_m = a.spray_width;
     if a.title.is_some() {
         opts.title = a.title;
+    }
+    a.rx_file.check_used(a.prescription.as_deref())?;
+    if let Some(path) = &a.prescription {
+        opts.zones = agri_render::zones::views(&a.rx_file.read(path, &input.frame)?);
     }
     render_to_file(&input, &text, &a.output, &opts).with_context(|| a.plan.display().to_string())?;
     Ok(ExitCode::SUCCESS)

@@ -119,3 +119,162 @@ fn bad_prescriptions_exit_2_naming_the_zone() {
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("--outside-zones"));
 }
+
+/// A lon/lat field of about 43 m × 44 m at (10.0001..10.0007 E, 50.0001..50.0005 N).
+const LONLAT_FIELD: &str = r#"{"type":"Feature","properties":{},"geometry":{"type":"Polygon",
+  "coordinates":[[[10.0001,50.0001],[10.0007,50.0001],[10.0007,50.0005],[10.0001,50.0005],[10.0001,50.0001]]]}}"#;
+
+/// An ISOXML task: `body` inside the TSK.
+fn task(body: &str) -> String {
+    format!(
+        r#"<ISO11783_TaskData VersionMajor="4" VersionMinor="3"><TSK A="TSK1" B="spray" G="1">{body}</TSK></ISO11783_TaskData>"#
+    )
+}
+
+/// A treatment zone of code `code` over lon `x0..x1` (all of the field's latitudes) with the PDV
+/// `ddi`/`value`.
+fn tzn(code: u32, x0: f64, x1: f64, ddi: &str, value: i64) -> String {
+    let p = |x: f64, y: f64| format!(r#"<PNT A="2" C="{y}" D="{x}"/>"#);
+    format!(
+        r#"<TZN A="{code}"><PLN A="2"><LSG A="1">{}{}{}{}</LSG></PLN><PDV A="{ddi}" B="{value}"/></TZN>"#,
+        p(x0, 50.0),
+        p(x1, 50.0),
+        p(x1, 50.0006),
+        p(x0, 50.0006)
+    )
+}
+
+/// Runs `plan` on LONLAT_FIELD with TASKDATA.XML (and the other files) in a folder; (exit code,
+/// stderr).
+fn plan_isoxml(files: &[(&str, Vec<u8>)], extra: &[&str]) -> (i32, String) {
+    let dir = tempfile::tempdir().unwrap();
+    let f = dir.path().join("f.geojson");
+    std::fs::write(&f, LONLAT_FIELD).unwrap();
+    for (name, bytes) in files {
+        std::fs::write(dir.path().join(name), bytes).unwrap();
+    }
+    let o = Command::new(bin())
+        .arg("plan")
+        .arg(&f)
+        .arg("--prescription")
+        .arg(dir.path().join("TASKDATA.XML"))
+        .arg("-o")
+        .arg(dir.path().join("p.geojson"))
+        .args(extra)
+        .output()
+        .unwrap();
+    (o.status.code().unwrap_or(-1), String::from_utf8_lossy(&o.stderr).into_owned())
+}
+
+#[test]
+fn isoxml_prescriptions_plan_and_bad_ones_exit_2_naming_the_zone() {
+    let xml = |body: String| vec![("TASKDATA.XML", task(&body).into_bytes())];
+    // Two zones of DDI 1, 40 and 80 L/ha: plans.
+    let good = tzn(1, 10.0, 10.0004, "0001", 400_000) + &tzn(2, 10.0004, 10.0008, "0001", 800_000);
+    let (code, err) = plan_isoxml(&xml(good), &[]);
+    assert_eq!(code, 0, "{err}");
+    for (body, extra, words) in [
+        // Overlapping in part, different rates.
+        (
+            tzn(1, 10.0, 10.0005, "0001", 400_000) + &tzn(2, 10.0004, 10.0008, "0001", 800_000),
+            &[][..],
+            &["TSK1 zone 1", "TSK1 zone 2", "overlap"][..],
+        ),
+        // A count per area (seeds).
+        (tzn(1, 10.0, 10.0008, "000B", 400_000), &[], &["treatment zone 1", "DDI 11", "cannot be sprayed"]),
+        // A mass per area without a density, and a negative rate.
+        (tzn(1, 10.0, 10.0008, "0006", 20_000), &[], &["treatment zone 1", "DDI 6", "--product-density-kg-l"]),
+        (tzn(1, 10.0, 10.0008, "0001", -5), &[], &["treatment zone 1", "zero (not sprayed) or positive"]),
+        // A density that is no density.
+        (tzn(1, 10.0, 10.0008, "0006", 20_000), &["--product-density-kg-l", "-1"], &["--product-density-kg-l must be"]),
+    ] {
+        let (code, err) = plan_isoxml(&xml(body), extra);
+        assert_eq!(code, 2, "{err}");
+        for w in words {
+            assert!(err.contains(w), "{w:?} not in {err}");
+        }
+    }
+    // With the density the mass per area plans.
+    let (code, err) = plan_isoxml(&xml(tzn(1, 10.0, 10.0008, "0006", 20_000)), &["--product-density-kg-l", "1.25"]);
+    assert_eq!(code, 0, "{err}");
+}
+
+#[test]
+fn isoxml_grids_refused_naming_the_cell_or_the_file() {
+    // A type-2 grid of 4 × 3 cells of 0.0002° from (10, 50), one DDI 1 value per cell.
+    let grd = |cols: u32| {
+        format!(
+            r#"<TZN A="1"><PDV A="0001" B="0"/></TZN><GRD A="50.0" B="10.0" C="0.0002" D="0.0002" E="{cols}" F="3" G="GRD00001" I="2" J="1"/>"#
+        )
+    };
+    let cells = |vals: &[i32]| vals.iter().flat_map(|v| v.to_le_bytes()).collect::<Vec<u8>>();
+    let mut vals = vec![200_000i32; 12];
+    let ok = vec![("TASKDATA.XML", task(&grd(4)).into_bytes()), ("GRD00001.BIN", cells(&vals))];
+    let (code, err) = plan_isoxml(&ok, &[]);
+    assert_eq!(code, 0, "{err}");
+    vals[5] = -1;
+    let files = vec![("TASKDATA.XML", task(&grd(4)).into_bytes()), ("GRD00001.BIN", cells(&vals))];
+    let (code, err) = plan_isoxml(&files, &[]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("row 1, column 1") && err.contains("GRD00001"), "{err}");
+    // The file of the wrong size, and no file.
+    let files = vec![("TASKDATA.XML", task(&grd(4)).into_bytes()), ("GRD00001.BIN", cells(&vals[..11]))];
+    let (code, err) = plan_isoxml(&files, &[]);
+    assert!(code == 2 && err.contains("GRD00001.BIN has 44 bytes"), "{err}");
+    let (code, err) = plan_isoxml(&files[..1], &[]);
+    assert!(code == 2 && err.contains("GRD00001.BIN is not beside"), "{err}");
+    // A grid of 2 columns does not cover the field (to 10.0007 E).
+    let files = vec![("TASKDATA.XML", task(&grd(2)).into_bytes()), ("GRD00001.BIN", cells(&[200_000; 6]))];
+    let (code, err) = plan_isoxml(&files, &[]);
+    assert!(code == 2 && err.contains("the grid GRD00001 of task TSK1") && err.contains("does not cover the field"), "{err}");
+}
+
+#[test]
+fn render_colours_the_zones_by_rate() {
+    let text = rx(&[zone("low", "10", 0.0, 40.0), zone("high", "40", 40.0, 80.0), zone("off", "0", 80.0, 100.0)]);
+    let dir = tempfile::tempdir().unwrap();
+    let (svg_plan, svg_render) = (dir.path().join("plan.svg"), dir.path().join("render.svg"));
+    let (code, _, err, p) = plan(&text, &["--render", svg_plan.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    let (f, r, pf) = (dir.path().join("f.geojson"), dir.path().join("rx.geojson"), dir.path().join("p.geojson"));
+    std::fs::write(&f, FIELD).unwrap();
+    std::fs::write(&r, &text).unwrap();
+    std::fs::write(&pf, p.unwrap()).unwrap();
+    let o = Command::new(bin())
+        .arg("render")
+        .arg(&f)
+        .arg(&pf)
+        .arg("-o")
+        .arg(&svg_render)
+        .arg("--prescription")
+        .arg(&r)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    for svg in [svg_plan, svg_render.clone()] {
+        let s = std::fs::read_to_string(&svg).unwrap();
+        let rates: Vec<&str> = s
+            .match_indices("class=\"rx-zone\"")
+            .map(|(i, _)| {
+                let rest = &s[i..];
+                let a = rest.find("data-rate=\"").unwrap() + 11;
+                &rest[a..a + rest[a..].find('"').unwrap()]
+            })
+            .collect();
+        assert_eq!(rates, ["10", "40", "0"], "{}", svg.display());
+        assert!(s.contains("zone at 40 L/ha"));
+    }
+    // Without --prescription render draws no zones; a reading flag alone is refused.
+    let o = Command::new(bin())
+        .arg("render")
+        .arg(&f)
+        .arg(&pf)
+        .arg("-o")
+        .arg(&svg_render)
+        .arg("--rate-attribute")
+        .arg("x")
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("--rate-attribute"), "{}", String::from_utf8_lossy(&o.stderr));
+}

@@ -54,6 +54,13 @@ fn zone_pdvs(files: &[&Path], task: &str) -> BTreeMap<String, (u16, i64)> {
 /// Plans `input` with `rx` and checks the plan's pieces carry the zones' rates and the applied
 /// rate is within the issue's figures; prints them.
 fn plan_and_check(label: &str, input: &FieldInput, rx: Prescription) {
+    plan_and_check_with(label, input, rx, true);
+}
+
+/// [`plan_and_check`], the applied rate's figures checked only with `figures` (a field a few
+/// strips wide whose zone boundaries run along the strips sprays half strips at the neighbour's
+/// rate: the figures then say little).
+fn plan_and_check_with(label: &str, input: &FieldInput, rx: Prescription, figures: bool) {
     let rx = Arc::new(rx);
     let rates: Vec<f64> = rx.zones().iter().map(|z| z.rate_l_ha).collect();
     let mut cfg = PlanConfig::new(5.0);
@@ -77,6 +84,9 @@ fn plan_and_check(label: &str, input: &FieldInput, rx: Prescription) {
         rep.all.within_10pct,
         rep.all.within_10pct_sprayed_once
     );
+    if !figures {
+        return;
+    }
     assert!(rep.all.within_10pct_sprayed_once >= 95.0, "{label}: {rep:?}");
     // The planned volume exceeds the prescribed by about the plan's own overlap (sprayed twice).
     assert!(dv.abs() <= rep.all.overlap_pct + 2.0, "{label}: {dv} % with {} % overlap", rep.all.overlap_pct);
@@ -143,4 +153,155 @@ fn isoxml_samples_that_cannot_be_sprayed_are_refused_saying_why() {
     let os = raw("isoxml-py__v3_onesoil_demo__TASKDATA.XML");
     let e = rx_of(&os, &RxOptions { task: Some("TSK2".into()), ..Default::default() }).unwrap_err().to_string();
     assert!(e.contains("GRD00002.BIN") && e.contains("not beside"), "{e}");
+}
+
+/// A fresh folder under the target directory.
+fn tmpdir(tag: &str) -> std::path::PathBuf {
+    let d = std::env::temp_dir().join(format!("agri-rx-{tag}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+/// A field 100 m × 60 m in local metres.
+fn local_field() -> FieldInput {
+    let f = r#"{"type":"Feature","properties":{"crs":"local"},"geometry":{"type":"Polygon",
+      "coordinates":[[[0,0],[100,0],[100,60],[0,60],[0,0]]]}}"#;
+    parse_field_geojson(f, &ParseOptions::default()).unwrap()
+}
+
+#[test]
+fn shapefile_prescription_round_trips() {
+    use shapefile::dbase::{FieldValue, Record, TableWriterBuilder};
+    use shapefile::{Point, Polygon, PolygonRing};
+    let dir = tmpdir("shp");
+    let path = dir.join("rx.shp");
+    let zones = [("west", 12.5, 0.0, 50.0), ("east", 40.0, 50.0, 110.0)];
+    {
+        let table = TableWriterBuilder::new().add_character_field("NAME".try_into().unwrap(), 20).add_numeric_field(
+            "DOSE".try_into().unwrap(),
+            10,
+            2,
+        );
+        let mut w = shapefile::Writer::from_path(&path, table).unwrap();
+        for (name, rate, x0, x1) in zones {
+            let ring = vec![
+                Point::new(x0, -5.0),
+                Point::new(x0, 65.0),
+                Point::new(x1, 65.0),
+                Point::new(x1, -5.0),
+                Point::new(x0, -5.0),
+            ];
+            let mut r = Record::default();
+            r.insert("NAME".into(), FieldValue::Character(Some(name.into())));
+            r.insert("DOSE".into(), FieldValue::Numeric(Some(rate)));
+            w.write_shape_and_record(&Polygon::with_rings(vec![PolygonRing::Outer(ring)]), &r).unwrap();
+        }
+    }
+    let input = local_field();
+    // Without the attribute's name: refused, listing the attributes.
+    let e = rx_of(&path, &RxOptions { local: true, ..Default::default() }).unwrap_err().to_string();
+    assert!(e.contains("--rate-attribute") && e.contains("DOSE"), "{e}");
+    let imported =
+        rx_of(&path, &RxOptions { local: true, rate_attribute: Some("dose".into()), ..Default::default() }).unwrap();
+    let rx = parse_prescription_geojson(&imported.geojson, &input.frame).unwrap();
+    let got: Vec<(&str, f64)> = rx.zones().iter().map(|z| (z.name.as_str(), z.rate_l_ha)).collect();
+    assert_eq!(got, zones.iter().map(|z| (z.0, z.1)).collect::<Vec<_>>());
+    for (z, want) in rx.zones().iter().zip(zones) {
+        use geo::Area;
+        assert!((z.area.unsigned_area() - (want.3 - want.2) * 70.0).abs() < 1e-6, "{}", z.name);
+    }
+    plan_and_check("shapefile", &input, rx);
+    // A record without a rate is refused, naming it.
+    {
+        let table = TableWriterBuilder::new().add_character_field("NAME".try_into().unwrap(), 20).add_numeric_field(
+            "DOSE".try_into().unwrap(),
+            10,
+            2,
+        );
+        let mut w = shapefile::Writer::from_path(dir.join("bad.shp"), table).unwrap();
+        let ring = vec![Point::new(0.0, 0.0), Point::new(0.0, 10.0), Point::new(10.0, 10.0), Point::new(0.0, 0.0)];
+        let mut r = Record::default();
+        r.insert("NAME".into(), FieldValue::Character(Some("blank".into())));
+        r.insert("DOSE".into(), FieldValue::Numeric(None));
+        w.write_shape_and_record(&Polygon::with_rings(vec![PolygonRing::Outer(ring)]), &r).unwrap();
+    }
+    let e = rx_of(
+        &dir.join("bad.shp"),
+        &RxOptions { local: true, rate_attribute: Some("DOSE".into()), ..Default::default() },
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(e.contains("record 1 \"blank\"") && e.contains("DOSE"), "{e}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// A TASKDATA.XML of one task over a local-looking lon/lat field at (10 E, 50 N) with a grid of
+/// `cols` × `rows` cells of 0.0002° from the south-west corner (10, 50), its zones `tzn`.
+fn grid_task(kind: u32, cols: u32, rows: u32, tzn: &str) -> String {
+    format!(
+        r#"<ISO11783_TaskData VersionMajor="4" VersionMinor="3">
+<TSK A="TSK1" B="grid" G="1"><GRD A="50.0" B="10.0" C="0.0002" D="0.0002" E="{cols}" F="{rows}" G="GRD00001" I="{kind}" J="1"/>{tzn}</TSK>
+</ISO11783_TaskData>"#
+    )
+}
+
+/// The field inside the grid (10.0001–10.0007 E, 50.0001–50.0005 N) as field GeoJSON.
+fn lonlat_field() -> FieldInput {
+    let f = r#"{"type":"Feature","properties":{},"geometry":{"type":"Polygon",
+      "coordinates":[[[10.0001,50.0001],[10.0007,50.0001],[10.0007,50.0005],[10.0001,50.0005],[10.0001,50.0001]]]}}"#;
+    parse_field_geojson(f, &ParseOptions::default()).unwrap()
+}
+
+#[test]
+fn grids_of_type_1_and_2_read_cell_by_cell() {
+    // Type 2: one PDV of DDI 1 per cell, 4 columns × 3 rows; the cell (r, c) holds 10 + 10 c L/ha.
+    let xml = grid_task(2, 4, 3, r#"<TZN A="1"><PDV A="0001" B="0"/></TZN>"#);
+    let mut bin = Vec::new();
+    for _r in 0..3 {
+        for c in 0..4 {
+            bin.extend(((10 + 10 * c) * 10_000i32).to_le_bytes());
+        }
+    }
+    let sib = |n: &str| n.eq_ignore_ascii_case("GRD00001.BIN").then(|| bin.clone());
+    let rx = import_prescription(&Input::with_siblings("TASKDATA.XML", xml.as_bytes(), &sib), &RxOptions::default())
+        .unwrap();
+    let input = lonlat_field();
+    let p = parse_prescription_geojson(&rx.geojson, &input.frame).unwrap();
+    let rates: Vec<f64> = p.zones().iter().map(|z| z.rate_l_ha).collect();
+    assert_eq!(rates, [10.0, 20.0, 30.0, 40.0], "a zone per rate, a column each");
+    // The cell at column 2 of the middle row, at 10.0005 E: 30 L/ha.
+    let at = input.frame.to_local(geo::Coord { x: 10.0005, y: 50.0003 });
+    assert_eq!(p.rate_at(at, None), Some(30.0));
+    assert!(p.coverage().is_some());
+    plan_and_check_with("grid type 2", &input, p, false);
+
+    // Type 1: a byte per cell naming the zone; the south row zone 2 (8 L/ha), the rest zone 3.
+    let xml = grid_task(
+        1,
+        4,
+        3,
+        r#"<TZN A="2" B="low"><PDV A="0001" B="80000"/></TZN><TZN A="3" B="high"><PDV A="0001" B="240000"/></TZN>"#,
+    );
+    let bin1: Vec<u8> = (0..12).map(|i| if i < 4 { 2 } else { 3 }).collect();
+    let sib = |n: &str| n.eq_ignore_ascii_case("GRD00001.BIN").then(|| bin1.clone());
+    let rx = import_prescription(&Input::with_siblings("TASKDATA.XML", xml.as_bytes(), &sib), &RxOptions::default())
+        .unwrap();
+    let p = parse_prescription_geojson(&rx.geojson, &input.frame).unwrap();
+    let south = input.frame.to_local(geo::Coord { x: 10.0003, y: 50.0001 });
+    let north = input.frame.to_local(geo::Coord { x: 10.0003, y: 50.0004 });
+    assert_eq!((p.rate_at(south, None), p.rate_at(north, None)), (Some(8.0), Some(24.0)));
+    assert_eq!(p.zones().iter().map(|z| z.name.as_str()).collect::<Vec<_>>(), ["TSK1 zone 2 low", "TSK1 zone 3 high"]);
+
+    // A grid too small for the field: refused when planned, naming the grid.
+    let xml = grid_task(1, 2, 3, r#"<TZN A="3"><PDV A="0001" B="240000"/></TZN>"#);
+    let bin2 = vec![3u8; 6];
+    let sib = |n: &str| n.eq_ignore_ascii_case("GRD00001.BIN").then(|| bin2.clone());
+    let rx = import_prescription(&Input::with_siblings("TASKDATA.XML", xml.as_bytes(), &sib), &RxOptions::default())
+        .unwrap();
+    let p = parse_prescription_geojson(&rx.geojson, &input.frame).unwrap();
+    let mut cfg = PlanConfig::new(5.0);
+    cfg.prescription = Some(Arc::new(p));
+    let e = plan(&input.field, &cfg).unwrap_err().to_string();
+    assert!(e.contains("the grid GRD00001 of task TSK1") && e.contains("does not cover the field"), "{e}");
 }

@@ -36,7 +36,8 @@ fn polygon_data(lay: &Layout, p: &Polygon<f64>) -> String {
     d
 }
 
-fn multi_data(lay: &Layout, mp: &MultiPolygon<f64>) -> String {
+/// The SVG path data of a multipolygon on the canvas.
+pub(crate) fn multi_data(lay: &Layout, mp: &MultiPolygon<f64>) -> String {
     mp.0.iter().map(|p| polygon_data(lay, p)).collect()
 }
 
@@ -69,6 +70,7 @@ pub fn map(svg: &mut Svg, scene: &Scene<'_>, lay: &Layout) {
         &multi_data(lay, &scene.boundary),
         &format!(r#"class="field" fill="{}" fill-rule="evenodd" stroke="none""#, style::FIELD_FILL),
     );
+    crate::zones::draw(svg, scene, lay);
     cells(svg, scene, lay);
     if !scene.no_spray.is_empty() {
         svg.open_g(&format!(
@@ -118,7 +120,8 @@ fn defs(svg: &mut Svg, u: f64) {
 }
 
 fn cells(svg: &mut Svg, scene: &Scene<'_>, lay: &Layout) {
-    if scene.cells.is_empty() {
+    // With a prescription the zones' rate colours fill the field; the cells keep their outlines.
+    if scene.cells.is_empty() || !scene.zones.is_empty() {
         return;
     }
     svg.open_g(&format!(r#"class="cells" fill-rule="evenodd" fill-opacity="{}" stroke="none""#, style::CELL_OPACITY));

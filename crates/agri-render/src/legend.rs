@@ -54,6 +54,8 @@ pub enum Entry {
     End,
     /// A vehicle (its number and colour index).
     Vehicle(u32, usize),
+    /// Prescription zones of a rate (or band of rates): the label and the fill.
+    Zone(String, &'static str),
 }
 
 /// The legend rows for what the scene shows (absent things are left out). `dense`: spray lines
@@ -93,6 +95,9 @@ pub fn entries(scene: &Scene<'_>, dense: bool) -> Vec<Entry> {
     if !scene.no_spray.is_empty() {
         e.push(Entry::NoSpray);
     }
+    for (label, fill) in crate::zones::legend_rows(&scene.zones) {
+        e.push(Entry::Zone(label, fill));
+    }
     if scene.home.is_some() {
         e.push(Entry::Home);
     }
@@ -127,6 +132,7 @@ fn label(e: &Entry) -> String {
         Entry::Start => "start of spraying".into(),
         Entry::End => "end of spraying".into(),
         Entry::Vehicle(v, _) => format!("vehicle {v}"),
+        Entry::Zone(label, _) => label.clone(),
     }
 }
 
@@ -261,6 +267,17 @@ fn glyph(svg: &mut Svg, scene: &Scene<'_>, e: &Entry, x: f64, y: f64, u: f64) {
                 num(3.0 * u),
                 num(2.0 * u),
                 num(5.0 * u)
+            ),
+        ),
+        Entry::Zone(_, fill) => svg.rect(
+            x,
+            y - 7.0 * u,
+            w,
+            14.0 * u,
+            &format!(
+                r##"fill="{fill}" fill-opacity="{}" stroke="#6b5a3a" stroke-width="{}""##,
+                crate::zones::ZONE_OPACITY,
+                num(0.8 * u)
             ),
         ),
         Entry::NoSpray => svg.rect(

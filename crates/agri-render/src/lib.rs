@@ -5,7 +5,8 @@
 //! boundary, type A and type B obstacles with their clearance ring, no-spray zones, the
 //! decomposition cells (light fills, numbered), the sprayed strips as translucent bands of the
 //! true spray width (gaps and overlaps show), spray lines, turns and transits with sparse
-//! direction-of-flight arrows, home / start / end markers, one colour per vehicle when there are
+//! direction-of-flight arrows, home / start / end markers, a prescription's zones coloured by
+//! rate ([`zones`]), one colour per vehicle when there are
 //! several, a legend, a scale bar, a north arrow and a title line with the summary.
 //!
 //! The SVG is written by hand with deterministic number formatting; the PNG is the same SVG
@@ -24,6 +25,7 @@ pub mod png;
 pub mod scene;
 pub mod style;
 pub mod svg;
+pub mod zones;
 
 use agri_core::field::{Field, LocalFrame};
 use agri_core::io::plan_in::PlanDoc;
@@ -79,11 +81,20 @@ pub struct RenderOptions {
     pub width_m: Option<f64>,
     /// First title line (e.g. the field's name); `None`: "Spray plan".
     pub title: Option<String>,
+    /// A prescription's zones, coloured by rate ([`zones::views`]). Default none.
+    pub zones: Vec<zones::ZoneView>,
 }
 
 impl Default for RenderOptions {
     fn default() -> Self {
-        RenderOptions { width_px: DEFAULT_WIDTH_PX, height_px: None, clearance_m: 1.0, width_m: None, title: None }
+        RenderOptions {
+            width_px: DEFAULT_WIDTH_PX,
+            height_px: None,
+            clearance_m: 1.0,
+            width_m: None,
+            title: None,
+            zones: vec![],
+        }
     }
 }
 

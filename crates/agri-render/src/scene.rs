@@ -115,6 +115,8 @@ pub struct Scene<'a> {
     pub bbox: Rect<f64>,
     /// Title-line figures.
     pub figures: Figures,
+    /// The prescription's zones, coloured by rate.
+    pub zones: Vec<crate::zones::ZoneView>,
 }
 
 impl Scene<'_> {
@@ -287,5 +289,6 @@ pub fn build<'a>(field: &'a Field, doc: &'a PlanDoc, frame: &LocalFrame, opts: &
         ends,
         bbox,
         figures,
+        zones: opts.zones.clone(),
     })
 }

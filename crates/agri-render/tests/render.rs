@@ -265,3 +265,46 @@ fn a_large_field_keeps_arrows_sparse_and_leaves_out_merged_lines() {
     assert!(class_children(&doc, "arrows").len() <= 40);
     assert!(!svg.contains("swaths too dense to draw"));
 }
+
+#[test]
+fn prescription_zones_are_filled_by_rate_with_a_legend_row_each() {
+    use agri_render::zones::{ZoneView, RATE_RAMP, RATE_ZERO_FILL};
+    use geo::MultiPolygon;
+    let zone = |name: &str, rate: f64, x0: f64, x1: f64| ZoneView {
+        name: name.into(),
+        rate_l_ha: rate,
+        area: MultiPolygon::new(vec![common::rect(x0, -5.0, x1, 100.0)]),
+    };
+    let mut o = opts(900, None);
+    o.zones = vec![zone("off", 0.0, 0.0, 20.0), zone("low", 10.0, 20.0, 50.0), zone("high", 40.0, 50.0, 200.0)];
+    let svg = render_svg(&field(), &plan(1), &FRAME, &o).unwrap();
+    let doc = roxmltree::Document::parse(&svg).unwrap();
+    let paths = class_children(&doc, "rx-zones");
+    let fills: Vec<(&str, &str)> =
+        paths.iter().map(|p| (p.attribute("data-rate").unwrap(), p.attribute("fill").unwrap())).collect();
+    // Rate 0 grey, the lowest positive rate the ramp's first colour, the highest its last.
+    assert_eq!(fills, [("0", RATE_ZERO_FILL), ("10", RATE_RAMP[0]), ("40", RATE_RAMP[RATE_RAMP.len() - 1])]);
+    let text: Vec<&str> = doc.descendants().filter(|n| n.has_tag_name("text")).filter_map(|n| n.text()).collect();
+    for want in ["zone at 0 L/ha (not sprayed)", "zone at 10 L/ha", "zone at 40 L/ha"] {
+        assert!(text.contains(&want), "legend row {want:?} missing: {text:?}");
+    }
+    // The zones are drawn under the strips: the zone group comes first.
+    let at = |needle: &str| svg.find(needle).unwrap_or_else(|| panic!("{needle} missing"));
+    assert!(at(r#"class="rx-zones""#) < at(r#"class="strips""#), "zones under the strips");
+    // Many rates: the legend lists the ramp's bands, not each rate.
+    o.zones =
+        (0..12).map(|i| zone(&format!("z{i}"), 5.0 + 5.0 * i as f64, 10.0 * i as f64, 10.0 * (i + 1) as f64)).collect();
+    let svg = render_svg(&field(), &plan(1), &FRAME, &o).unwrap();
+    let doc = roxmltree::Document::parse(&svg).unwrap();
+    assert_eq!(class_children(&doc, "rx-zones").len(), 12);
+    let bands = doc
+        .descendants()
+        .filter(|n| n.has_tag_name("text"))
+        .filter_map(|n| n.text())
+        .filter(|t| t.starts_with("zones at"))
+        .count();
+    assert!((2..=RATE_RAMP.len()).contains(&bands), "{bands} bands");
+    // Without zones there is no zone layer.
+    let svg = render_svg(&field(), &plan(1), &FRAME, &opts(900, None)).unwrap();
+    assert!(!svg.contains("rx-zones"));
+}
