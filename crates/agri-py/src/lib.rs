@@ -16,6 +16,7 @@ pub mod errors;
 pub mod field_file;
 pub mod options;
 pub mod plan_obj;
+pub mod rx_file;
 pub mod state;
 
 use crate::errors::{guard, to_py};
@@ -229,6 +230,7 @@ fn _agriplan(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(plan_geojson, m)?)?;
     m.add_function(wrap_pyfunction!(plan_obj::_plan_from_state, m)?)?;
     m.add_function(wrap_pyfunction!(field_file::_field_file_text, m)?)?;
+    m.add_function(wrap_pyfunction!(rx_file::_read_prescription, m)?)?;
     m.add_function(wrap_pyfunction!(_plan_options, m)?)?;
     m.add_function(wrap_pyfunction!(_mission_options, m)?)?;
     m.add_function(wrap_pyfunction!(_aircraft, m)?)?;

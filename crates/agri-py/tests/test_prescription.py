@@ -62,3 +62,41 @@ def test_outside_skipped_and_bad_maps_named() -> None:
         agriplan.plan(FIELD, local=True, outside_zones="skip")
     with pytest.raises(TypeError):
         agriplan.plan(FIELD, local=True, prescription=3)
+
+
+RAW = Path(__file__).resolve().parents[3] / "fields" / "raw"
+
+
+def test_isoxml_fertilizer_map_reads_with_a_density_and_plans() -> None:
+    fm = RAW / "isoxml-py__v4_farmdoc_fertilizer_map_1__TASKDATA.XML"
+    # A mass per area without a density: refused naming the zone and the DDI.
+    with pytest.raises(agriplan.InvalidOptionError) as e:
+        agriplan.plan(fm, prescription=fm)
+    assert "treatment zone 3" in str(e.value) and "DDI 6" in str(e.value), str(e.value)
+    m = agriplan.read_prescription(fm, product_density_kg_l=1.3)
+    rates = {f["properties"]["name"]: f["properties"]["rate_l_ha"] for f in m["features"]}
+    # TZN 3: PDV B=16000 mg/m² = 160 kg/ha; at 1.3 kg/L, 123.08 L/ha.
+    assert rates["TSK1 zone 3"] == pytest.approx(16000 * 0.01 / 1.3, rel=1e-12)
+    assert len(rates) == 32
+    p = agriplan.plan(fm, prescription=m)
+    assert {z["name"] for z in p.summary["zones"]} >= set(rates)
+    allowed = list(rates.values()) + [20.0]
+    for r in spray_rates(p):
+        assert any(r == pytest.approx(z, rel=1e-12) for z in allowed), r
+
+
+def test_geodataframe_with_a_rate_column(tmp_path: Path) -> None:
+    gpd = pytest.importorskip("geopandas")
+    shapely_geometry = pytest.importorskip("shapely.geometry")
+    gdf = gpd.GeoDataFrame(
+        {"name": ["west", "east"], "dose": [10.0, 40.0]},
+        geometry=[shapely_geometry.box(-10, -10, 60, 90), shapely_geometry.box(60, -10, 130, 90)],
+    )
+    with pytest.raises(agriplan.InvalidOptionError, match="rate_l_ha"):
+        agriplan.plan(FIELD, local=True, prescription=gdf)
+    m = agriplan.read_prescription(gdf, rate_attribute="dose")
+    p = agriplan.plan(FIELD, local=True, prescription=m)
+    assert set(spray_rates(p)) == {10.0, 40.0}
+    assert [z["name"] for z in p.summary["zones"]][:2] == ["west", "east"]
+    with pytest.raises(agriplan.InvalidOptionError, match="dose"):
+        agriplan.read_prescription(rx(zone("a", 10, 0, 60)), rate_attribute="dose")

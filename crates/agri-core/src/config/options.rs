@@ -275,11 +275,11 @@ pub const PRESCRIPTION: OptionSpec = OptionSpec {
     cli: true,
     python: Some("prescription"),
     default: OptionValue::Unset,
-    range: "GeoJSON polygons with rate_l_ha, in the field's coordinates",
+    range: "GeoJSON polygons with rate_l_ha, in the field's coordinates (the CLI also reads Shapefiles and ISOXML)",
     choices: &[],
-    help: "Prescription map: a GeoJSON file of zones (Polygon or MultiPolygon) each with properties.rate_l_ha, \
-           litres per hectare (0: not sprayed); spray lines are split at the zone boundaries, each piece at its \
-           zone's rate.",
+    help: "Prescription map: GeoJSON zones (Polygon or MultiPolygon) each with properties.rate_l_ha, litres per \
+           hectare (0: not sprayed), a Shapefile (--rate-attribute) or an ISOXML task's treatment zones or grid; \
+           spray lines are split at the zone boundaries, each piece at its zone's rate.",
 };
 /// What the area outside every zone gets.
 pub const OUTSIDE_ZONES: OptionSpec = OptionSpec {

@@ -24,6 +24,7 @@ from typing import Literal, Optional, Union
 
 from ._agriplan import (
     _aircraft,
+    _read_prescription,
     AgriError,
     InvalidFieldError,
     InvalidOptionError,
@@ -47,6 +48,7 @@ __all__ = [
     "field_geojson",
     "plan",
     "plan_many",
+    "read_prescription",
 ]
 
 #: The keywords of `plan()` that take a number: a bool there is a mistake (True is not 1 m).
@@ -62,25 +64,68 @@ _NUMBERS = (
 
 def _prescription_text(rx: typing.Any) -> Optional[str]:
     """The prescription as GeoJSON text: text as it is, a dict or a ``__geo_interface__`` as JSON,
-    a path (`os.PathLike`, or a string that is not JSON) read from its file."""
+    a path (`os.PathLike`, or a string that is not JSON) read and converted as `read_prescription`
+    reads it (GeoJSON, a Shapefile, an ISOXML task)."""
     import json
-    import os
 
     if rx is None:
         return None
-    if isinstance(rx, os.PathLike):
-        with open(rx, encoding="utf-8") as f:
-            return f.read()
+    if isinstance(rx, os.PathLike) or (isinstance(rx, str) and not rx.lstrip().startswith(("{", "["))):
+        return _read_prescription(path=os.fspath(rx))
     if isinstance(rx, str):
-        if rx.lstrip().startswith(("{", "[")):
-            return rx
-        with open(rx, encoding="utf-8") as f:
-            return f.read()
+        return rx
     if isinstance(rx, dict):
         return json.dumps(rx)
     if hasattr(rx, "__geo_interface__"):
         return json.dumps(rx.__geo_interface__)
     raise TypeError(f"prescription= must be GeoJSON text or a dict, a path, or a GeoDataFrame, not {type(rx).__name__}")
+
+
+def read_prescription(
+    source: typing.Any,
+    *,
+    rate_attribute: Optional[str] = None,
+    product_density_kg_l: Optional[float] = None,
+    task: Optional[str] = None,
+    partfield: Optional[str] = None,
+    local: bool = False,
+) -> dict[str, typing.Any]:
+    """A prescription map as the GeoJSON dict ``plan(prescription=)`` takes, read as
+    ``agri-cli plan --prescription`` reads it: `source` is a path (GeoJSON, a Shapefile with its
+    .dbf, an ISOXML TASKDATA.XML, its folder or zip; the format from the content), GeoJSON text,
+    a dict, or a GeoDataFrame (any ``__geo_interface__``).
+
+    `rate_attribute` names the attribute with the rate in litres per hectare (default
+    ``rate_l_ha``); `product_density_kg_l` converts an ISOXML mass per area (kg/ha) to L/ha;
+    `task` chooses the ISOXML task, else the one on `partfield`; `local`: a Shapefile without
+    .prj is in the field's local metres. A bad prescription raises `InvalidOptionError` naming
+    the zone.
+
+    >>> rx = read_prescription({"type": "FeatureCollection", "features": [{"type": "Feature",
+    ...     "properties": {"rate": 40}, "geometry": {"type": "Polygon",
+    ...     "coordinates": [[[0, 0], [1, 0], [1, 1], [0, 0]]]}}]}, rate_attribute="rate")
+    >>> rx["features"][0]["properties"]["rate_l_ha"]
+    40
+    """
+    import json
+
+    path: Optional[str] = None
+    given: Optional[str] = None
+    if isinstance(source, os.PathLike) or (isinstance(source, str) and not source.lstrip().startswith(("{", "["))):
+        path = os.fspath(source)
+    else:
+        given = _prescription_text(source)
+    text = _read_prescription(
+        path=path,
+        text=given,
+        rate_attribute=rate_attribute,
+        product_density_kg_l=product_density_kg_l,
+        task=task,
+        partfield=partfield,
+        local=local,
+    )
+    out: dict[str, typing.Any] = json.loads(text)
+    return out
 
 
 def aircraft_options(
@@ -227,8 +272,10 @@ def plan(
     `aircraft`: an aircraft profile (a built-in name, a name in the user's folder or a TOML
     file, as ``agri-cli --aircraft``; see `aircraft_options`): each of its options that `plan`
     takes and the call does not give is taken from it, so the keywords given win.
-    Variable rate: `prescription` is a prescription map, GeoJSON text or dict, a path to a
-    GeoJSON file, or any object with ``__geo_interface__`` (a GeoDataFrame): polygons in the
+    Variable rate: `prescription` is a prescription map, GeoJSON text or dict, a path (GeoJSON,
+    a Shapefile, an ISOXML task, read as `read_prescription` reads it: use that function for a
+    rate attribute of another name, a product density or the ISOXML task), or any object with
+    ``__geo_interface__`` (a GeoDataFrame): polygons in the
     field's coordinates, each with the property ``rate_l_ha`` (litres per hectare; 0: not
     sprayed). Spray lines are split at the zone boundaries, each piece at its zone's rate (in the
     plan GeoJSON as ``rate_l_ha``); the area outside every zone gets `rate_l_ha`, or nothing

@@ -12,6 +12,7 @@ __all__ = [
     "plan_geojson",
     "_plan_from_state",
     "_field_file_text",
+    "_read_prescription",
     "_plan_options",
     "_mission_options",
     "_aircraft",
@@ -205,6 +206,15 @@ def plan_geojson(
 ) -> Plan: ...
 def _plan_from_state(state: bytes) -> Plan: ...
 def _field_file_text(path: Union[str, "os.PathLike[str]"], partfield: Optional[str] = None) -> Optional[str]: ...
+def _read_prescription(
+    path: Optional[Union[str, "os.PathLike[str]"]] = None,
+    text: Optional[str] = None,
+    rate_attribute: Optional[str] = None,
+    product_density_kg_l: Optional[float] = None,
+    task: Optional[str] = None,
+    partfield: Optional[str] = None,
+    local: bool = False,
+) -> str: ...
 def _plan_options() -> list[dict[str, Any]]: ...
 def _mission_options() -> list[dict[str, Any]]: ...
 def _aircraft(name: str) -> list[tuple[str, Union[float, int, str]]]: ...
