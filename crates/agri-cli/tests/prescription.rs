@@ -226,7 +226,10 @@ fn isoxml_grids_refused_naming_the_cell_or_the_file() {
     // A grid of 2 columns does not cover the field (to 10.0007 E).
     let files = vec![("TASKDATA.XML", task(&grd(2)).into_bytes()), ("GRD00001.BIN", cells(&[200_000; 6]))];
     let (code, err) = plan_isoxml(&files, &[]);
-    assert!(code == 2 && err.contains("the grid GRD00001 of task TSK1") && err.contains("does not cover the field"), "{err}");
+    assert!(
+        code == 2 && err.contains("the grid GRD00001 of task TSK1") && err.contains("does not cover the field"),
+        "{err}"
+    );
 }
 
 #[test]
