@@ -7,7 +7,11 @@
 //!   they stand in a `PLN` of their own, as several exporters write them; a hole that crosses the
 //!   boundary is kept, and the field parser warns of it);
 //! - 4 building, 6 obstacle, 12 windbreak: obstacles (tall, never entered);
-//! - 3 water surface, 5 road, 11 buffer zone: no-spray zones (flown over, never sprayed);
+//! - 3 water surface: a sensitive area (spray keeps the planner's `--buffer-m` and the drift
+//!   off it: labels ask for buffers from surface water);
+//! - 11 buffer zone: a sensitive area with `buffer_m: 0` (the polygon is the buffer; with a wind
+//!   the drift still grows it on the upwind side);
+//! - 5 road: a no-spray zone (flown over, never sprayed);
 //! - 2 treatment zone, 7 flag, 8 other, 9 mainfield, 10 headland: not needed to spray the field,
 //!   left out with a note.
 //!
@@ -111,7 +115,9 @@ fn read_pfd(pfd: Node, opts: &ImportOptions) -> Result<Candidate, ImportError> {
         let role = match t {
             1 => None,
             4 | 6 | 12 => Some(Role::Obstacle),
-            3 | 5 | 11 => Some(Role::NoSpray),
+            3 => Some(Role::Sensitive),
+            11 => Some(Role::BufferZone),
+            5 => Some(Role::NoSpray),
             _ => {
                 *ignored.entry(format!("{} polygon", polygon_type_name(t))).or_default() += 1;
                 continue;

@@ -4,10 +4,11 @@
 //! Every Placemark with a Polygon (or a MultiGeometry of them) is a field, unless a clear rule
 //! makes it an obstacle or a no-spray zone:
 //! 1. the caller names it (`--obstacle NAME`, `--no-spray NAME`);
-//! 2. its ExtendedData has `role` = `obstacle` / `no_spray` / `field`;
+//! 2. its ExtendedData has `role` = `obstacle` / `no_spray` / `sensitive` / `field`;
 //! 3. its name, the name of a Folder it is in, or its style id contains "obstacle" (or German
-//!    "Hindernis", Chinese "障碍") — an obstacle; "no spray", "no-spray", "nospray", "buffer" —
-//!    a no-spray zone.
+//!    "Hindernis", Chinese "障碍") — an obstacle; "sensitive" (German "sensibel") — a sensitive
+//!    area, kept the planner's buffer and drift off (also when it lies near the field, not on
+//!    it); "no spray", "no-spray", "nospray", "buffer" — a no-spray zone.
 //!
 //! Names that only suggest an obstacle (tree, pole, pylon, building, pond, ...) are not taken on
 //! a guess: a note names the placemark and the flag that would make it one. Point placemarks
@@ -22,6 +23,8 @@ const FORMAT: &str = "KML";
 
 /// Words that make a placemark an obstacle (rule 3), lower case.
 const OBSTACLE_WORDS: [&str; 3] = ["obstacle", "hindernis", "障碍"];
+/// Words that make a placemark a sensitive area (rule 3), lower case.
+const SENSITIVE_WORDS: [&str; 2] = ["sensitive", "sensibel"];
 /// Words that make a placemark a no-spray zone (rule 3), lower case.
 const NO_SPRAY_WORDS: [&str; 5] = ["no spray", "no-spray", "nospray", "no_spray", "buffer"];
 /// Words that suggest, without deciding, that a placemark is not a field.
@@ -157,6 +160,7 @@ fn role_from_text(s: &str) -> Option<Option<Role>> {
     match s.trim().to_lowercase().replace(['-', ' '], "_").as_str() {
         "obstacle" => Some(Some(Role::Obstacle)),
         "no_spray" | "nospray" => Some(Some(Role::NoSpray)),
+        "sensitive" => Some(Some(Role::Sensitive)),
         "field" => Some(None),
         _ => None,
     }
@@ -208,6 +212,8 @@ pub fn read(text: &str, opts: &ImportOptions) -> Result<Parsed, ImportError> {
                 .collect();
             if texts.iter().any(|t| has_word(t, &OBSTACLE_WORDS)) {
                 Some(Role::Obstacle)
+            } else if texts.iter().any(|t| has_word(t, &SENSITIVE_WORDS)) {
+                Some(Role::Sensitive)
             } else if texts.iter().any(|t| has_word(t, &NO_SPRAY_WORDS)) {
                 Some(Role::NoSpray)
             } else {
@@ -239,7 +245,8 @@ pub fn read(text: &str, opts: &ImportOptions) -> Result<Parsed, ImportError> {
                             source: what.clone(),
                         });
                     } else {
-                        parsed.notes.push(format!("{what}: a no-spray point has no area: left out"));
+                        let kind = if role == Role::NoSpray { "no-spray" } else { "sensitive" };
+                        parsed.notes.push(format!("{what}: a {kind} point has no area: left out"));
                     }
                 }
             }

@@ -446,7 +446,7 @@ pub fn import_field(input: &Input, opts: &ImportOptions) -> Result<Imported, Imp
     }
     let tied = std::mem::take(&mut c.extras);
     for e in tied.into_iter().chain(parsed.loose.iter().cloned()) {
-        if model::extra_meets(&e, &c.parts) {
+        if model::extra_meets(&e, &c.parts, parsed.local) {
             c.extras.push(e);
         } else {
             notes.push(format!("{} {} lies outside the field: left out", e.role.as_str(), e.source));

@@ -24,6 +24,12 @@ pub enum Role {
     Obstacle,
     /// May be flown over, never sprayed (`role: "no_spray"`).
     NoSpray,
+    /// Spray must keep the planner's buffer (`--buffer-m`) and the drift off it (`role:
+    /// "sensitive"`): a water surface, a placemark named sensitive.
+    Sensitive,
+    /// A buffer zone drawn as such (ISOXML polygon type 11): itself the buffer, so a sensitive
+    /// area with `buffer_m: 0`; the drift still grows it on the upwind side.
+    BufferZone,
 }
 
 impl Role {
@@ -32,9 +38,27 @@ impl Role {
         match self {
             Role::Obstacle => "obstacle",
             Role::NoSpray => "no_spray",
+            Role::Sensitive | Role::BufferZone => "sensitive",
         }
     }
+
+    /// The feature's own `buffer_m`, where the role fixes one.
+    pub fn buffer_m(self) -> Option<f64> {
+        match self {
+            Role::BufferZone => Some(0.0),
+            _ => None,
+        }
+    }
+
+    /// A sensitive area (kept when it lies near the field, not only on it).
+    pub fn is_sensitive(self) -> bool {
+        matches!(self, Role::Sensitive | Role::BufferZone)
+    }
 }
+
+/// How far off the field a sensitive area still belongs to it, m: its buffer and drift may reach
+/// the field (10 m buffers, tens of metres of drift) with a wide margin.
+pub const SENSITIVE_REACH_M: f64 = 1000.0;
 
 /// The geometry of an extra feature.
 #[derive(Debug, Clone, PartialEq)]
@@ -169,8 +193,13 @@ pub fn check_lonlat(r: &[[f64; 2]], what: &str) -> Result<(), String> {
     Ok(())
 }
 
-/// True when `e` meets any part of the field (so it belongs to it).
-pub fn extra_meets(e: &Extra, parts: &[Poly]) -> bool {
+/// True when `e` meets any part of the field (so it belongs to it); a sensitive area when it
+/// meets the field's bounding box grown by [`SENSITIVE_REACH_M`] (`local`: the rings are metres,
+/// else lon/lat degrees).
+pub fn extra_meets(e: &Extra, parts: &[Poly], local: bool) -> bool {
+    if e.role.is_sensitive() {
+        return near_field(e, parts, local);
+    }
     parts.iter().any(|p| {
         let poly = geo_polygon(&p.exterior);
         match &e.geom {
@@ -180,6 +209,34 @@ pub fn extra_meets(e: &Extra, parts: &[Poly]) -> bool {
             }
         }
     })
+}
+
+/// `e` meets the bounding box of `parts` grown by [`SENSITIVE_REACH_M`].
+fn near_field(e: &Extra, parts: &[Poly], local: bool) -> bool {
+    let pts = parts.iter().flat_map(|p| p.exterior.iter());
+    let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
+    for q in pts {
+        for k in 0..2 {
+            lo[k] = lo[k].min(q[k]);
+            hi[k] = hi[k].max(q[k]);
+        }
+    }
+    if !(lo[0].is_finite() && hi[1].is_finite()) {
+        return false;
+    }
+    // Degrees of longitude and latitude in SENSITIVE_REACH_M (a sphere: the margin is generous).
+    let (gx, gy) = if local {
+        (SENSITIVE_REACH_M, SENSITIVE_REACH_M)
+    } else {
+        let dlat = SENSITIVE_REACH_M / 111_320.0;
+        let lat = lo[1].abs().max(hi[1].abs()).min(89.0).to_radians();
+        (dlat / lat.cos(), dlat)
+    };
+    let b = geo::Rect::new(Coord { x: lo[0] - gx, y: lo[1] - gy }, Coord { x: hi[0] + gx, y: hi[1] + gy }).to_polygon();
+    match &e.geom {
+        ExtraGeom::Area(r) => b.intersects(&geo_polygon(r)),
+        ExtraGeom::Point { at, .. } => b.intersects(&Point::new(at[0], at[1])),
+    }
 }
 
 /// Where [`attach_holes`] put the holes.
@@ -254,6 +311,9 @@ pub fn to_geojson(c: &Candidate, format: &str, notes: &[String], local: bool) ->
             }
         };
         props.insert("role".into(), json!(e.role.as_str()));
+        if let Some(b) = e.role.buffer_m() {
+            props.insert("buffer_m".into(), json!(b));
+        }
         props.insert("name".into(), json!(e.source));
         features.push(json!({"type": "Feature", "properties": props, "geometry": geometry}));
     }

@@ -394,3 +394,63 @@ fn wrong_formats_get_clear_errors() {
     let opts = ImportOptions { point_radius_m: -1.0, ..ImportOptions::default() };
     assert!(wkt("POLYGON((10 50, 10.01 50, 10.01 50.01, 10 50))", &opts).is_err());
 }
+
+/// A minimal ISOXML partfield: the boundary (PLN A=1) and the polygons `plns` (type, ring).
+fn isoxml_with(plns: &[(u32, &[(f64, f64)])]) -> String {
+    let ring = |pts: &[(f64, f64)]| -> String {
+        pts.iter().map(|(lon, lat)| format!("<PNT A=\"2\" C=\"{lat}\" D=\"{lon}\"/>")).collect()
+    };
+    let boundary = [(10.0, 50.0), (10.004, 50.0), (10.004, 50.003), (10.0, 50.003)];
+    let mut body = format!("<PLN A=\"1\"><LSG A=\"1\">{}</LSG></PLN>", ring(&boundary));
+    for (t, pts) in plns {
+        body.push_str(&format!("<PLN A=\"{t}\" B=\"poly{t}\"><LSG A=\"1\">{}</LSG></PLN>", ring(pts)));
+    }
+    format!(
+        "<?xml version=\"1.0\"?><ISO11783_TaskData VersionMajor=\"4\" VersionMinor=\"2\" DataTransferOrigin=\"1\"><PFD A=\"PFD1\" C=\"Field\" D=\"60000\">{body}</PFD></ISO11783_TaskData>"
+    )
+}
+
+/// Issue 22: an ISOXML water surface (PLN A=3) is a sensitive area (the planner's buffer and
+/// drift), a buffer zone (A=11) a sensitive area with buffer_m 0 (itself the buffer), also when
+/// it lies beside the field; a road (A=5) stays a no-spray zone; one far off is left out.
+#[test]
+fn isoxml_water_and_buffer_zones_are_sensitive_areas() {
+    let pond: &[(f64, f64)] = &[(10.001, 50.001), (10.0015, 50.001), (10.0015, 50.0015), (10.001, 50.0015)];
+    // A buffer strip just east of the field (outside it) and a road inside.
+    let strip: &[(f64, f64)] = &[(10.0041, 50.0), (10.0043, 50.0), (10.0043, 50.003), (10.0041, 50.003)];
+    let road: &[(f64, f64)] = &[(10.002, 50.0), (10.0021, 50.0), (10.0021, 50.003), (10.002, 50.003)];
+    // 0.1° east: about 7 km off.
+    let far: &[(f64, f64)] = &[(10.1, 50.001), (10.1005, 50.001), (10.1005, 50.0015), (10.1, 50.0015)];
+    let xml = isoxml_with(&[(3, pond), (11, strip), (5, road), (3, far)]);
+    let i = import_field(&Input::new("TASKDATA.XML", xml.as_bytes()), &ImportOptions::default()).unwrap();
+    check_contract(&i.geojson);
+    assert_eq!(count_role(&i.geojson, "sensitive"), 2, "{}", i.geojson);
+    assert_eq!(count_role(&i.geojson, "no_spray"), 1);
+    let features = i.geojson["features"].as_array().unwrap();
+    let sensitive: Vec<&serde_json::Value> =
+        features.iter().filter(|f| f["properties"]["role"] == "sensitive").collect();
+    assert!(sensitive[0]["properties"].get("buffer_m").is_none(), "a water surface takes --buffer-m");
+    assert_eq!(sensitive[1]["properties"]["buffer_m"], 0.0, "a buffer zone is its own buffer");
+    assert!(i.notes.iter().any(|n| n.contains("sensitive") && n.contains("outside the field")), "{:?}", i.notes);
+    // The core reads both as sensitive areas.
+    let text = i.geojson.to_string();
+    let input = agri_core::field::parse_field_geojson(&text, &Default::default()).unwrap();
+    assert_eq!(input.field.sensitive.len(), 2);
+    assert_eq!(input.field.sensitive[1].buffer_m, Some(0.0));
+}
+
+/// Issue 22: a KML placemark whose ExtendedData role, name or folder says "sensitive" is a
+/// sensitive area, kept when it lies beside the field.
+#[test]
+fn kml_sensitive_placemarks() {
+    let beside = "10.0041,50.0,0 10.0045,50.0,0 10.0045,50.001,0 10.0041,50.001,0 10.0041,50.0,0";
+    let doc = format!(
+        "{KML_HEAD}{}{}{}</Document></kml>",
+        kml_polygon("Home paddock", "", FIELD),
+        kml_polygon("Organic neighbour (sensitive)", "", beside),
+        kml_polygon("Well", "<ExtendedData><Data name=\"role\"><value>sensitive</value></Data></ExtendedData>", INNER1),
+    );
+    let i = import_field(&Input::new("farm.kml", doc.as_bytes()), &ImportOptions::default()).unwrap();
+    assert_eq!(i.field.name.as_deref(), Some("Home paddock"));
+    assert_eq!(count_role(&i.geojson, "sensitive"), 2, "{}", i.geojson);
+}

@@ -394,10 +394,12 @@ impl PyPlan {
                     let buffers = match &self.plan.summary.buffers {
                         None => vec![],
                         Some(b) => {
-                            let wind = self.plan.summary.wind.as_ref().map(|w| agri_core::wind::Wind {
-                                from_deg: w.from_deg,
-                                speed_mps: w.speed_mps,
-                            });
+                            let wind = self
+                                .plan
+                                .summary
+                                .wind
+                                .as_ref()
+                                .map(|w| agri_core::wind::Wind { from_deg: w.from_deg, speed_mps: w.speed_mps });
                             let opts = agri_core::check::buffers::BufferOptions {
                                 buffer_m: b.buffer_m,
                                 drift: agri_core::sensitive::drift_of(wind, b.drift_m_per_mps),

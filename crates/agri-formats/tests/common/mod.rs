@@ -69,7 +69,8 @@ fn poly(r: &[[f64; 2]]) -> Polygon<f64> {
 /// Checks the output against the field GeoJSON contract: a FeatureCollection whose first
 /// feature is the field (Polygon/MultiPolygon, closed rings of at least 4 positions, exterior
 /// counter-clockwise, holes clockwise and inside), then obstacles (Polygon, or Point with a
-/// positive radius_m) and no-spray Polygons, all lon/lat. Returns the field's exterior rings.
+/// positive radius_m), no-spray and sensitive Polygons, all lon/lat. Returns the field's
+/// exterior rings.
 pub fn check_contract(v: &Value) -> Vec<Vec<[f64; 2]>> {
     assert_eq!(v["type"], "FeatureCollection");
     let feats = v["features"].as_array().unwrap();
@@ -109,7 +110,7 @@ pub fn check_contract(v: &Value) -> Vec<Vec<[f64; 2]>> {
     }
     for f in &feats[1..] {
         let role = f["properties"]["role"].as_str().unwrap();
-        assert!(role == "obstacle" || role == "no_spray", "role {role}");
+        assert!(role == "obstacle" || role == "no_spray" || role == "sensitive", "role {role}");
         match f["geometry"]["type"].as_str().unwrap() {
             "Polygon" => {
                 let r = ring(&f["geometry"]["coordinates"][0]);
