@@ -118,14 +118,8 @@ fn sensitive(svg: &mut Svg, scene: &Scene<'_>, lay: &Layout) {
         return;
     }
     let u = lay.u;
-    svg.open_g(&format!(
-        r#"class="buffer" fill="{}" fill-opacity="0.7" fill-rule="evenodd" stroke="{}" stroke-width="{}" stroke-dasharray="{} {}""#,
-        style::BUFFER_FILL,
-        style::BUFFER_STROKE,
-        num(1.2 * u),
-        num(5.0 * u),
-        num(3.0 * u)
-    ));
+    // Zones tinted a little transparent over the field, outlines dashed.
+    svg.open_g(&format!(r#"class="buffer" fill-opacity="0.7" fill-rule="evenodd" {}"#, style::buffer_attrs(u)));
     for s in &scene.sensitive {
         svg.path(&multi_data(lay, &s.zone), "");
     }
@@ -133,15 +127,9 @@ fn sensitive(svg: &mut Svg, scene: &Scene<'_>, lay: &Layout) {
     svg.open_g(r#"class="sensitive""#);
     for s in &scene.sensitive {
         match &s.shape {
-            SensitiveShape::Polygon(p) => svg.path(
-                &path_data(&lay.pxs(&p.exterior().0), true),
-                &format!(
-                    r#"fill="{}" fill-opacity="0.75" stroke="{}" stroke-width="{}""#,
-                    style::SENSITIVE_FILL,
-                    style::SENSITIVE_STROKE,
-                    num(1.4 * u)
-                ),
-            ),
+            SensitiveShape::Polygon(p) => {
+                svg.path(&path_data(&lay.pxs(&p.exterior().0), true), &style::sensitive_attrs(u))
+            }
             SensitiveShape::Line(l) => svg.path(
                 &path_data(&lay.pxs(&l.0), false),
                 &format!(

@@ -298,32 +298,8 @@ fn glyph(svg: &mut Svg, scene: &Scene<'_>, e: &Entry, x: f64, y: f64, u: f64) {
             14.0 * u,
             &format!(r#"fill="url(#nospray)" stroke="{}" stroke-width="{}""#, style::NO_SPRAY_STROKE, num(1.3 * u)),
         ),
-        Entry::Sensitive => svg.rect(
-            x,
-            y - 7.0 * u,
-            w,
-            14.0 * u,
-            &format!(
-                r#"fill="{}" fill-opacity="0.75" stroke="{}" stroke-width="{}""#,
-                style::SENSITIVE_FILL,
-                style::SENSITIVE_STROKE,
-                num(1.4 * u)
-            ),
-        ),
-        Entry::Buffer(_) => svg.rect(
-            x,
-            y - 7.0 * u,
-            w,
-            14.0 * u,
-            &format!(
-                r#"fill="{}" stroke="{}" stroke-width="{}" stroke-dasharray="{} {}""#,
-                style::BUFFER_FILL,
-                style::BUFFER_STROKE,
-                num(1.2 * u),
-                num(5.0 * u),
-                num(3.0 * u)
-            ),
-        ),
+        Entry::Sensitive => svg.rect(x, y - 7.0 * u, w, 14.0 * u, &style::sensitive_attrs(u)),
+        Entry::Buffer(_) => svg.rect(x, y - 7.0 * u, w, 14.0 * u, &style::buffer_attrs(u)),
         Entry::Home | Entry::Start | Entry::End => {
             let (fill, t) = match e {
                 Entry::Home => (style::HOME_FILL, "H"),

@@ -40,6 +40,23 @@ pub const SENSITIVE_STROKE: &str = "#8a3b00";
 pub const BUFFER_FILL: &str = "#ffe0b2";
 /// Dashed outline of that zone.
 pub const BUFFER_STROKE: &str = "#e65100";
+/// The SVG attributes of a sensitive area's fill, canvas unit `u` (map and legend alike).
+pub fn sensitive_attrs(u: f64) -> String {
+    format!(
+        r#"fill="{SENSITIVE_FILL}" fill-opacity="0.75" stroke="{SENSITIVE_STROKE}" stroke-width="{}""#,
+        crate::svg::num(1.4 * u)
+    )
+}
+/// The SVG attributes of a sensitive area's zone: tint and dashed outline (map and legend).
+pub fn buffer_attrs(u: f64) -> String {
+    let n = crate::svg::num;
+    format!(
+        r#"fill="{BUFFER_FILL}" stroke="{BUFFER_STROKE}" stroke-width="{}" stroke-dasharray="{} {}""#,
+        n(1.2 * u),
+        n(5.0 * u),
+        n(3.0 * u)
+    )
+}
 /// The wind arrow.
 pub const WIND: &str = "#0d47a1";
 /// Opacity of a sprayed strip: two strips over each other show clearly darker.

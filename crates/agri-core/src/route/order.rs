@@ -41,19 +41,33 @@ pub fn entry_exit(cell: &RowCell, e: Entry) -> Option<(Coord<f64>, Coord<f64>)> 
 
 /// Greedy nearest-first order of the cells from `start`.
 pub fn order_cells(cells: &[RowCell], start: Option<Coord<f64>>) -> Vec<Entry> {
+    let corners = [(false, false), (false, true), (true, false), (true, true)];
+    greedy(cells, start, &corners, |_, _| true, |_| 0.0)
+}
+
+/// Greedy order of the cells from `start`: each time the nearest entry (among the `entries`,
+/// `(from_top, first_leftward)` pairs, tried in their order) of a cell not yet flown that
+/// `free(cell, done)` lets go next; without a position, the least `first(entry point)`.
+fn greedy(
+    cells: &[RowCell],
+    start: Option<Coord<f64>>,
+    entries: &[(bool, bool)],
+    free: impl Fn(usize, &[bool]) -> bool,
+    first: impl Fn(Coord<f64>) -> f64,
+) -> Vec<Entry> {
     let mut done = vec![false; cells.len()];
     let mut out = Vec::with_capacity(cells.len());
     let mut pos = start;
     for _ in 0..cells.len() {
         let mut best: Option<(f64, Entry, Coord<f64>)> = None;
         for (ci, c) in cells.iter().enumerate() {
-            if done[ci] {
+            if done[ci] || !free(ci, &done) {
                 continue;
             }
-            for (from_top, first_leftward) in [(false, false), (false, true), (true, false), (true, true)] {
+            for &(from_top, first_leftward) in entries {
                 let e = Entry { cell: ci, from_top, first_leftward };
                 let Some((s, x)) = entry_exit(c, e) else { continue };
-                let d = pos.map(|p| dist(p, s)).unwrap_or(0.0);
+                let d = pos.map(|p| dist(p, s)).unwrap_or_else(|| first(s));
                 if best.as_ref().is_none_or(|b| d < b.0) {
                     best = Some((d, e, x));
                 }
@@ -132,29 +146,7 @@ pub fn order_cells_downwind(cells: &[RowCell], start: Option<Coord<f64>>, downwi
                 .collect()
         })
         .collect();
-    let mut done = vec![false; cells.len()];
-    let mut out = Vec::with_capacity(cells.len());
-    let mut pos = start;
-    for _ in 0..cells.len() {
-        let mut best: Option<(f64, Entry, Coord<f64>)> = None;
-        for (ci, c) in cells.iter().enumerate() {
-            if done[ci] || before[ci].iter().any(|&a| !done[a]) {
-                continue;
-            }
-            for first_leftward in [false, true] {
-                let e = Entry { cell: ci, from_top, first_leftward };
-                let Some((s, x)) = entry_exit(c, e) else { continue };
-                // Without a position, the most downwind cell first.
-                let d = pos.map(|p| dist(p, s)).unwrap_or(up * s.y);
-                if best.as_ref().is_none_or(|b| d < b.0) {
-                    best = Some((d, e, x));
-                }
-            }
-        }
-        let Some((_, e, exit)) = best else { break };
-        done[e.cell] = true;
-        pos = Some(exit);
-        out.push(e);
-    }
-    out
+    // Without a position, the most downwind cell first.
+    let free = |ci: usize, done: &[bool]| before[ci].iter().all(|&a| done[a]);
+    greedy(cells, start, &[(from_top, false), (from_top, true)], free, |s| up * s.y)
 }
