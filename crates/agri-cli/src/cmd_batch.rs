@@ -219,11 +219,16 @@ fn run_one(item: &Item, source: &Path, outdir: &Path, cfg: &PlanOpts, budget: &B
 fn line(o: &Outcome, check: bool) -> String {
     match &o.result {
         Ok(s) => {
-            let cov = if check { format!(", coverage {:.2} %", s.coverage_pct) } else { String::new() };
+            // Without the checker the sprayable area and coverage are not measured: the field's
+            // area stands in for the one, the other is left out.
+            let (area, cov) = if check {
+                (format!("{:.2} ha", s.sprayable_area_m2 / 1e4), format!(", coverage {:.2} %", s.coverage_pct))
+            } else {
+                (format!("field {:.2} ha", s.field_area_m2 / 1e4), String::new())
+            };
             format!(
-                "ok {}: {:.2} ha, {} cells, {} swaths{cov}, path {:.2} km, {:.1} min, planned in {:.2} ms",
+                "ok {}: {area}, {} cells, {} swaths{cov}, path {:.2} km, {:.1} min, planned in {:.2} ms",
                 o.label,
-                s.sprayable_area_m2 / 1e4,
                 s.n_cells,
                 s.n_swaths,
                 s.path_length_m / 1e3,

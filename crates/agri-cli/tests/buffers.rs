@@ -101,7 +101,7 @@ fn check_exits_1_on_a_hand_made_plan_that_breaks_a_buffer() {
 }
 
 /// `batch --no-check` keeps the wind's warning (a fixed --angle off crosswind) in each plan, as
-/// `batch` with the checker does.
+/// `batch` with the checker does, and its result line the plan's own figures.
 #[test]
 fn batch_without_the_checker_keeps_the_wind_warning() {
     let dir = tempfile::tempdir().unwrap();
@@ -119,5 +119,12 @@ fn batch_without_the_checker_keeps_the_wind_warning() {
             serde_json::from_str(&std::fs::read_to_string(out.join("f.plan.geojson")).unwrap()).unwrap();
         let warnings = plan["properties"]["summary"]["warnings"].to_string();
         assert!(warnings.contains("crosswind"), "{extra:?}: {warnings}");
+        // The result line's figures are the plan's, with or without the checker (issue 24: they
+        // read 0.00 ha, 0 cells, 0.00 km without it).
+        let line = o.lines().find(|l| l.starts_with("ok ")).unwrap_or_else(|| panic!("{o}"));
+        // (Sprayable 0.59 ha: the house's buffer is not sprayable.)
+        let want = if extra.is_empty() { ": 0.59 ha" } else { ": field 0.60 ha" };
+        assert!(line.contains(want) && !line.contains(" 0 cells") && !line.contains("path 0.00 km"), "{line}");
+        assert_eq!(line.contains("coverage"), extra.is_empty(), "{line}");
     }
 }

@@ -81,8 +81,9 @@ pub(crate) fn finish(p: &mut Plan, field: &Field, cfg: &PlanConfig) -> Result<()
 }
 
 /// Plans `field` without the sortie cut and without running the checker (the summary's
-/// coverage figures stay 0): the path every aircraft flies, with the wind's warnings (a fixed
-/// `--angle` off crosswind) as [`plan()`] gives them.
+/// coverage figures and sprayable area stay 0; its lengths, cells and time are filled): the
+/// path every aircraft flies, with the wind's warnings (a fixed `--angle` off crosswind) as
+/// [`plan()`] gives them.
 ///
 /// # Errors
 ///
@@ -91,6 +92,7 @@ pub fn plan_path(field: &Field, cfg: &PlanConfig) -> Result<Plan> {
     cfg.validate_time_budget()?;
     crate::control::run(&Control::default(), cfg.time_budget_s, || {
         path_and_parts(field, cfg).map(|(mut p, _)| {
+            crate::summary::fill_path(&mut p, field);
             p.summary.warnings.extend(crate::wind::warnings(cfg));
             p
         })

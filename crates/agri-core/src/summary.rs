@@ -65,18 +65,9 @@ pub fn fill(plan: &mut Plan, field: &Field, cfg: &PlanConfig) -> Result<()> {
     let owned = field.clone();
     let rep = crate::control::interruptible("check", move || check(&owned, &lines, &opts))??;
     refuse_crossings(&rep)?;
+    fill_path(plan, field);
     let s = &mut plan.summary;
-    s.field_area_m2 = field.boundary.0.iter().map(|p| crate::geom::exterior_only(p).unsigned_area()).sum();
     s.sprayable_area_m2 = rep.sprayable_area_m2;
-    s.n_cells = plan.cells.len();
-    let len = |k: SegmentKind| -> f64 {
-        plan.segments.iter().filter(|x| x.kind == k).map(|x| crate::geom::polyline_length(&x.points)).sum()
-    };
-    s.spray_length_m = len(SegmentKind::Spray);
-    s.turn_length_m = len(SegmentKind::Turn);
-    s.transit_length_m = len(SegmentKind::Transit);
-    s.path_length_m = s.spray_length_m + s.turn_length_m + s.transit_length_m;
-    s.est_time_s = plan.waypoints.iter().map(|w| w.t_s).fold(0.0, f64::max);
     s.coverage_pct = rep.coverage_pct;
     s.overlap_pct = rep.overlap_pct;
     s.outside_spray_pct = rep.outside_spray_pct;
@@ -109,6 +100,21 @@ pub fn fill_wind(plan: &mut Plan, field: &Field, cfg: &PlanConfig) -> Result<()>
     plan.summary.buffers =
         Some(crate::path::BufferSummary { buffer_m: cfg.buffer_m, drift_m_per_mps: cfg.drift_m_per_mps, areas });
     Ok(())
+}
+
+/// The summary's figures that need no checker: the field's area, the cells, the lengths by
+/// kind and the time ([`fill`] adds the checker's; [`crate::plan::plan_path`] gives these alone).
+pub fn fill_path(plan: &mut Plan, field: &Field) {
+    let len = |k: SegmentKind| -> f64 {
+        plan.segments.iter().filter(|x| x.kind == k).map(|x| crate::geom::polyline_length(&x.points)).sum()
+    };
+    let (spray, turn, transit) = (len(SegmentKind::Spray), len(SegmentKind::Turn), len(SegmentKind::Transit));
+    let s = &mut plan.summary;
+    s.field_area_m2 = field.boundary.0.iter().map(|p| crate::geom::exterior_only(p).unsigned_area()).sum();
+    s.n_cells = plan.cells.len();
+    (s.spray_length_m, s.turn_length_m, s.transit_length_m) = (spray, turn, transit);
+    s.path_length_m = spray + turn + transit;
+    s.est_time_s = plan.waypoints.iter().map(|w| w.t_s).fold(0.0, f64::max);
 }
 
 /// The summary's volumes with a prescription (nothing without one): the volume in all and the
