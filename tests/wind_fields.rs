@@ -52,55 +52,81 @@ fn fold(v: &[f64], f: fn(f64, f64) -> f64, init: f64) -> f64 {
     v.iter().copied().fold(init, f)
 }
 
+/// One field's figures: its table row, per wind (time ratio, off crosswind, coverage, downwind
+/// first, windless downwind first, path against the shortest order's), and what failed.
+struct FieldRun {
+    row: String,
+    per_wind: Vec<[f64; 6]>,
+    failures: Vec<String>,
+}
+
+fn field_run(f: &std::path::Path) -> FieldRun {
+    let text = std::fs::read_to_string(f).unwrap();
+    let field = parse_field_geojson(&text, &ParseOptions::default()).unwrap().field;
+    let base_cfg = PlanConfig::new(5.0);
+    let base = plan(&field, &base_cfg).unwrap_or_else(|e| panic!("{}: {e}", stem(f)));
+    let mut cells = vec![format!("{:.0}", base.summary.est_time_s)];
+    let (mut per_wind, mut failures) = (Vec::new(), Vec::new());
+    for &(name, from) in &WINDS {
+        let wind = Wind { from_deg: from, speed_mps: SPEED_MPS };
+        let windless_dwf = agri_core::downwind::downwind_first_pct(&base, wind.downwind_unit()).unwrap_or(100.0);
+        let cfg = base_cfg.clone().with_wind(from, SPEED_MPS);
+        let (p, r) = run(&field, &cfg, wind);
+        let mut short_cfg = cfg.clone();
+        short_cfg.wind_order = WindOrder::Shortest;
+        let shortest = plan_path(&field, &short_cfg).unwrap_or_else(|e| panic!("{}: {e}", stem(f)));
+        let cost = path_m(&p) / path_m(&shortest);
+        let ratio = r.time_s / base.summary.est_time_s;
+        if r.off_deg > 30.0 + 1e-6 {
+            failures.push(format!("{} from {name}: {:.1}° off crosswind", stem(f), r.off_deg));
+        }
+        if r.coverage_pct < base.summary.coverage_pct - 1.0 {
+            failures.push(format!(
+                "{} from {name}: coverage {:.3} % against {:.3} % windless",
+                stem(f),
+                r.coverage_pct,
+                base.summary.coverage_pct
+            ));
+        }
+        cells.push(format!(
+            "{ratio:.3} · {:.0}° · {:.2} % · {:.1} % · {cost:.3}",
+            r.off_deg, r.coverage_pct, r.downwind_first_pct
+        ));
+        per_wind.push([ratio, r.off_deg, r.coverage_pct, r.downwind_first_pct, windless_dwf, cost]);
+    }
+    FieldRun { row: format!("| {} | {} |", stem(f), cells.join(" | ")), per_wind, failures }
+}
+
 #[test]
 fn every_public_field_in_four_winds() {
     let files = public_fields();
     assert!(files.len() >= 50, "expected the sample fields in fields/, found {}", files.len());
+    // The fields on two threads (the machine's two cores), each taking the next field.
+    let next = std::sync::atomic::AtomicUsize::new(0);
+    let done: std::sync::Mutex<Vec<(usize, FieldRun)>> = std::sync::Mutex::new(Vec::new());
+    std::thread::scope(|sc| {
+        for _ in 0..2 {
+            sc.spawn(|| loop {
+                let i = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+                let Some(f) = files.get(i) else { break };
+                let r = field_run(f);
+                done.lock().unwrap().push((i, r));
+            });
+        }
+    });
+    let mut runs = done.into_inner().unwrap();
+    runs.sort_by_key(|(i, _)| *i);
     let mut rows = Vec::new();
-    // Per wind: (time ratio, off crosswind, coverage, downwind first, windless downwind first,
-    // path against the shortest order's).
     let mut per_wind: Vec<[Vec<f64>; 6]> = (0..WINDS.len()).map(|_| Default::default()).collect();
     let mut failures = Vec::new();
-    for f in &files {
-        let text = std::fs::read_to_string(f).unwrap();
-        let field = parse_field_geojson(&text, &ParseOptions::default()).unwrap().field;
-        let base_cfg = PlanConfig::new(5.0);
-        let base = plan(&field, &base_cfg).unwrap_or_else(|e| panic!("{}: {e}", stem(f)));
-        let mut cells = vec![format!("{:.0}", base.summary.est_time_s)];
-        for (k, &(name, from)) in WINDS.iter().enumerate() {
-            let wind = Wind { from_deg: from, speed_mps: SPEED_MPS };
-            let windless_dwf = agri_core::downwind::downwind_first_pct(&base, wind.downwind_unit()).unwrap_or(100.0);
-            let cfg = base_cfg.clone().with_wind(from, SPEED_MPS);
-            let (p, r) = run(&field, &cfg, wind);
-            let mut short_cfg = cfg.clone();
-            short_cfg.wind_order = WindOrder::Shortest;
-            let shortest = plan_path(&field, &short_cfg).unwrap_or_else(|e| panic!("{}: {e}", stem(f)));
-            let cost = path_m(&p) / path_m(&shortest);
-            let ratio = r.time_s / base.summary.est_time_s;
-            if r.off_deg > 30.0 + 1e-6 {
-                failures.push(format!("{} from {name}: {:.1}° off crosswind", stem(f), r.off_deg));
+    for (_, r) in runs {
+        rows.push(r.row);
+        failures.extend(r.failures);
+        for (k, figures) in r.per_wind.iter().enumerate() {
+            for (j, v) in figures.iter().enumerate() {
+                per_wind[k][j].push(*v);
             }
-            if r.coverage_pct < base.summary.coverage_pct - 1.0 {
-                failures.push(format!(
-                    "{} from {name}: coverage {:.3} % against {:.3} % windless",
-                    stem(f),
-                    r.coverage_pct,
-                    base.summary.coverage_pct
-                ));
-            }
-            cells.push(format!(
-                "{ratio:.3} · {:.0}° · {:.2} % · {:.1} %",
-                r.off_deg, r.coverage_pct, r.downwind_first_pct
-            ));
-            let w = &mut per_wind[k];
-            w[0].push(ratio);
-            w[1].push(r.off_deg);
-            w[2].push(r.coverage_pct);
-            w[3].push(r.downwind_first_pct);
-            w[4].push(windless_dwf);
-            w[5].push(cost);
         }
-        rows.push(format!("| {} | {} |", stem(f), cells.join(" | ")));
     }
     println!(
         "A {SPEED_MPS} m/s wind from each of four directions, width 5, on the {} public fields; the time is the plan's estimate against the windless plan's, the direction the largest angle between a part's driving direction and crosswind, the coverage that of what may be sprayed, the downwind-first share the spray flown with the ground its drift lands on already sprayed (the windless plan's share for the same wind beside it), the order's cost the path against the same wind's shortest order.",
