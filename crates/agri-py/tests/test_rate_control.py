@@ -166,12 +166,12 @@ def test_pump_control_missions_set_each_pieces_pwm(tmp_path: Path) -> None:
             assert check_pieces(plan, legs, "pwm", pwm_of) > 40
             assert all(lg["speed"] == 5.0 for lg in legs if lg["spray"])
     # DO_SPRAYER cannot set a pump: refused, naming the option.
-    with pytest.raises(agriplan.InvalidOptionError, match="sprayer servo"):
+    with pytest.raises(agriplan.InvalidOptionError, match="sprayer= servo"):
         plan.mission("qgc")
 
 
 def test_rates_out_of_reach_are_refused_naming_the_zone() -> None:
     with pytest.raises(agriplan.InvalidOptionError, match=r'zone 1 \("z1"\).*under-dosed'):
         agriplan.plan(FIELD, local=True, prescription=RX, rate_control="pump", pump_max_l_min=5.0)
-    with pytest.raises(agriplan.InvalidOptionError, match="rate-control"):
+    with pytest.raises(agriplan.InvalidOptionError, match="rate_control="):
         agriplan.plan(FIELD, local=True, rate_control="speed")
