@@ -13,7 +13,8 @@
 //! Names that only suggest an obstacle (tree, pole, pylon, building, pond, ...) are not taken on
 //! a guess: a note names the placemark and the flag that would make it one. Point placemarks
 //! become point obstacles (with `radius_m` from ExtendedData, or the default radius) under the
-//! same rules, and are otherwise left out with a note; so are lines.
+//! same rules, and are otherwise left out with a note; so are lines, but for a sensitive
+//! placemark's LineStrings (a stream), which are sensitive lines.
 
 use crate::model::{clean_ring, Candidate, Extra, ExtraGeom, Parsed, Poly, Ring, Role};
 use crate::{parse_xml, ImportError, ImportOptions};
@@ -81,6 +82,8 @@ fn ring_of(lr: Node, what: &str) -> Result<Option<Ring>, ImportError> {
 struct Geoms {
     polys: Vec<Poly>,
     points: Vec<[f64; 2]>,
+    /// LineStrings of at least two distinct points (Tracks are counted in `lines` only).
+    line_strings: Vec<Vec<[f64; 2]>>,
     lines: usize,
     degenerate: usize,
 }
@@ -122,7 +125,18 @@ fn collect_geoms(n: Node, what: &str, g: &mut Geoms) -> Result<(), ImportError> 
                     g.points.push(*p);
                 }
             }
-            "LineString" | "Track" | "MultiTrack" => g.lines += 1,
+            "LineString" => {
+                let text = child(c, "coordinates").and_then(|x| x.text()).unwrap_or("");
+                let mut pts =
+                    parse_coordinates(text).map_err(|e| ImportError::invalid(FORMAT, format!("{what}: {e}")))?;
+                pts.dedup();
+                crate::model::check_lonlat(&pts, what).map_err(|e| ImportError::invalid(FORMAT, e))?;
+                g.lines += 1;
+                if pts.len() >= 2 {
+                    g.line_strings.push(pts);
+                }
+            }
+            "Track" | "MultiTrack" => g.lines += 1,
             "MultiGeometry" => collect_geoms(c, what, g)?,
             _ => {}
         }
@@ -229,8 +243,14 @@ pub fn read(text: &str, opts: &ImportOptions) -> Result<Parsed, ImportError> {
         if g.degenerate > 0 {
             parsed.notes.push(format!("{what}: {} ring(s) with fewer than 3 distinct vertices left out", g.degenerate));
         }
-        if g.lines > 0 {
+        // Lines are sensitive areas' (a stream) only; any other line is no area.
+        if g.lines > 0 && role != Some(Role::Sensitive) {
             parsed.notes.push(format!("{what}: lines are not areas: left out"));
+        }
+        if role == Some(Role::Sensitive) {
+            for l in std::mem::take(&mut g.line_strings) {
+                parsed.loose.push(Extra { role: Role::Sensitive, geom: ExtraGeom::Line(l), source: what.clone() });
+            }
         }
         match role {
             Some(role) => {

@@ -65,6 +65,8 @@ pub const SENSITIVE_REACH_M: f64 = 1000.0;
 pub enum ExtraGeom {
     /// An area.
     Area(Ring),
+    /// A line (a stream: only a sensitive area is a line).
+    Line(Vec<[f64; 2]>),
     /// A point with a radius in metres (a pole, a tree).
     Point {
         /// Position.
@@ -193,6 +195,11 @@ pub fn check_lonlat(r: &[[f64; 2]], what: &str) -> Result<(), String> {
     Ok(())
 }
 
+/// The line through `pts`.
+fn geo_line(pts: &[[f64; 2]]) -> LineString<f64> {
+    LineString::from(pts.iter().map(|p| Coord { x: p[0], y: p[1] }).collect::<Vec<_>>())
+}
+
 /// True when `e` meets any part of the field (so it belongs to it); a sensitive area when it
 /// meets the field's bounding box grown by [`SENSITIVE_REACH_M`] (`local`: the rings are metres,
 /// else lon/lat degrees).
@@ -204,6 +211,7 @@ pub fn extra_meets(e: &Extra, parts: &[Poly], local: bool) -> bool {
         let poly = geo_polygon(&p.exterior);
         match &e.geom {
             ExtraGeom::Area(r) => poly.intersects(&geo_polygon(r)),
+            ExtraGeom::Line(l) => poly.intersects(&geo_line(l)),
             ExtraGeom::Point { at, .. } => {
                 poly.contains(&Point::new(at[0], at[1])) || poly.intersects(&Point::new(at[0], at[1]))
             }
@@ -235,6 +243,7 @@ fn near_field(e: &Extra, parts: &[Poly], local: bool) -> bool {
     let b = geo::Rect::new(Coord { x: lo[0] - gx, y: lo[1] - gy }, Coord { x: hi[0] + gx, y: hi[1] + gy }).to_polygon();
     match &e.geom {
         ExtraGeom::Area(r) => b.intersects(&geo_polygon(r)),
+        ExtraGeom::Line(l) => b.intersects(&geo_line(l)),
         ExtraGeom::Point { at, .. } => b.intersects(&Point::new(at[0], at[1])),
     }
 }
@@ -304,6 +313,7 @@ pub fn to_geojson(c: &Candidate, format: &str, notes: &[String], local: bool) ->
     for e in extras {
         let (geometry, mut props) = match &e.geom {
             ExtraGeom::Area(r) => (json!({"type": "Polygon", "coordinates": [ring_json(r, true)]}), Map::new()),
+            ExtraGeom::Line(l) => (json!({"type": "LineString", "coordinates": l}), Map::new()),
             ExtraGeom::Point { at, radius_m } => {
                 let mut m = Map::new();
                 m.insert("radius_m".into(), json!(radius_m));

@@ -440,17 +440,35 @@ fn isoxml_water_and_buffer_zones_are_sensitive_areas() {
 }
 
 /// Issue 22: a KML placemark whose ExtendedData role, name or folder says "sensitive" is a
-/// sensitive area, kept when it lies beside the field.
+/// sensitive area, kept when it lies beside the field; a sensitive LineString (a stream) is a
+/// sensitive line, any other line is left out with a note.
 #[test]
 fn kml_sensitive_placemarks() {
     let beside = "10.0041,50.0,0 10.0045,50.0,0 10.0045,50.001,0 10.0041,50.001,0 10.0041,50.0,0";
+    let line = |name: &str, coords: &str| {
+        format!(
+            "<Placemark><name>{name}</name><LineString><coordinates>{coords}</coordinates></LineString></Placemark>"
+        )
+    };
     let doc = format!(
-        "{KML_HEAD}{}{}{}</Document></kml>",
+        "{KML_HEAD}{}{}{}{}{}</Document></kml>",
         kml_polygon("Home paddock", "", FIELD),
         kml_polygon("Organic neighbour (sensitive)", "", beside),
         kml_polygon("Well", "<ExtendedData><Data name=\"role\"><value>sensitive</value></Data></ExtendedData>", INNER1),
+        line("Stream (sensitive)", "9.9995,50.0 9.9995,50.0015 9.9996,50.003"),
+        line("Fence", "10.0,50.0 10.004,50.0"),
     );
     let i = import_field(&Input::new("farm.kml", doc.as_bytes()), &ImportOptions::default()).unwrap();
     assert_eq!(i.field.name.as_deref(), Some("Home paddock"));
-    assert_eq!(count_role(&i.geojson, "sensitive"), 2, "{}", i.geojson);
+    check_contract(&i.geojson);
+    assert_eq!(count_role(&i.geojson, "sensitive"), 3, "{}", i.geojson);
+    let lines: Vec<&Value> =
+        i.geojson["features"].as_array().unwrap().iter().filter(|f| f["geometry"]["type"] == "LineString").collect();
+    assert_eq!(lines.len(), 1, "the stream, not the fence");
+    assert_eq!(lines[0]["properties"]["role"], "sensitive");
+    assert!(i.notes.iter().any(|n| n.contains("Fence") && n.contains("lines are not areas")), "{:?}", i.notes);
+    // The core reads the stream as a sensitive line.
+    let input = agri_core::field::parse_field_geojson(&i.geojson.to_string(), &Default::default()).unwrap();
+    assert_eq!(input.field.sensitive.len(), 3);
+    assert!(input.field.sensitive.iter().any(|s| matches!(s.shape, agri_core::field::SensitiveShape::Line(_))));
 }

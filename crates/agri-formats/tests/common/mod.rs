@@ -116,6 +116,10 @@ pub fn check_contract(v: &Value) -> Vec<Vec<[f64; 2]>> {
                 let r = ring(&f["geometry"]["coordinates"][0]);
                 assert!(r.len() >= 4 && r.first() == r.last());
             }
+            "LineString" => {
+                assert_eq!(role, "sensitive", "only a sensitive area is a line");
+                assert!(f["geometry"]["coordinates"].as_array().unwrap().len() >= 2);
+            }
             "Point" => {
                 assert_eq!(role, "obstacle");
                 assert!(f["properties"]["radius_m"].as_f64().unwrap() > 0.0);
