@@ -38,11 +38,6 @@ fn run(field: &Field, cfg: &PlanConfig, wind: Wind) -> (Plan, Run) {
     (p, r)
 }
 
-/// The path length of `p`, m (spray, turns and transits).
-fn path_m(p: &Plan) -> f64 {
-    p.segments.iter().map(|s| s.points.windows(2).map(|w| (w[1].x - w[0].x).hypot(w[1].y - w[0].y)).sum::<f64>()).sum()
-}
-
 fn median(mut v: Vec<f64>) -> f64 {
     v.sort_by(f64::total_cmp);
     v.get(v.len() / 2).copied().unwrap_or(f64::NAN)
@@ -75,7 +70,8 @@ fn field_run(f: &std::path::Path) -> FieldRun {
         let mut short_cfg = cfg.clone();
         short_cfg.wind_order = WindOrder::Shortest;
         let shortest = plan_path(&field, &short_cfg).unwrap_or_else(|e| panic!("{}: {e}", stem(f)));
-        let cost = path_m(&p) / path_m(&shortest);
+        // plan_path fills the path figures too (summary::fill_path).
+        let cost = p.summary.path_length_m / shortest.summary.path_length_m;
         let ratio = r.time_s / base.summary.est_time_s;
         if r.off_deg > 30.0 + 1e-6 {
             failures.push(format!("{} from {name}: {:.1}° off crosswind", stem(f), r.off_deg));

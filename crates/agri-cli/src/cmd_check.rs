@@ -135,39 +135,18 @@ fn buffer_report(
     doc: &agri_core::io::plan_in::PlanDoc,
     width: Option<f64>,
 ) -> Result<Vec<agri_core::check::buffers::BufferCheck>> {
-    use agri_core::check::buffers::{check_buffers, BufferOptions, DEFAULT_BUFFER_TOL_M};
+    use agri_core::check::buffers::{check_buffers, BufferOptions};
     if input.field.sensitive.is_empty() {
         return Ok(vec![]);
     }
-    let summary = doc.properties.get("summary");
-    let own =
-        |group: &str, key: &str| summary.and_then(|s| s.get(group)).and_then(|g| g.get(key)).and_then(|v| v.as_f64());
-    let buffer_m = a.buffer_m.or(own("buffers", "buffer_m")).unwrap_or(agri_core::sensitive::DEFAULT_BUFFER_M);
-    let per_mps = a
-        .drift_m_per_mps
-        .or(own("buffers", "drift_m_per_mps"))
-        .unwrap_or(agri_core::sensitive::DEFAULT_DRIFT_M_PER_MPS);
+    let (own_buffer, own_drift) = doc.buffer_settings();
+    let buffer_m = a.buffer_m.or(own_buffer).unwrap_or(agri_core::sensitive::DEFAULT_BUFFER_M);
+    let per_mps = a.drift_m_per_mps.or(own_drift).unwrap_or(agri_core::sensitive::DEFAULT_DRIFT_M_PER_MPS);
     let wind = match (a.wind_from, a.wind_mps) {
-        (Some(f), Some(v)) => Some((f, v)),
-        _ => own("wind", "from_deg").zip(own("wind", "speed_mps")),
+        (Some(from_deg), Some(speed_mps)) => Some(agri_core::wind::Wind { from_deg, speed_mps }),
+        _ => doc.wind(),
     };
-    for (name, v) in [("--buffer-m", buffer_m), ("--drift-m-per-mps", per_mps)] {
-        if !(v.is_finite() && v >= 0.0) {
-            return Err(Exit { code: 2, message: format!("{name} must be a number ≥ 0, got {v}") }.into());
-        }
-    }
-    if let Some((f, v)) = wind {
-        if !(f.is_finite() && v.is_finite() && v >= 0.0) {
-            return Err(Exit {
-                code: 2,
-                message: format!("the wind must be a direction in degrees and a speed ≥ 0 m/s, got {f}° at {v} m/s"),
-            }
-            .into());
-        }
-    }
-    let w = wind.map(|(from_deg, speed_mps)| agri_core::wind::Wind { from_deg, speed_mps });
-    let opts =
-        BufferOptions { buffer_m, drift: agri_core::sensitive::drift_of(w, per_mps), tol_m: DEFAULT_BUFFER_TOL_M };
+    let opts = BufferOptions::new(buffer_m, per_mps, wind)?;
     Ok(check_buffers(&input.field, &doc.lines, width, &opts)?)
 }
 

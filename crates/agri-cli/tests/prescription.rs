@@ -123,6 +123,15 @@ fn bad_prescriptions_exit_2_naming_the_zone() {
 /// `--rate-control speed` and `pump` on the command line: the plan's waypoints carry the
 /// pieces' speeds (or pump commands), `export` writes them as DO_CHANGE_SPEED (or the servo's
 /// DO_SET_SERVO at each piece's PWM), and rates out of reach exit 2 naming the zone.
+/// The second parameter (speed of DO_CHANGE_SPEED, PWM of DO_SET_SERVO) of every item of
+/// `command` in a WPL mission.
+fn wpl_param2(wpl: &str, command: &str) -> Vec<f64> {
+    wpl.lines()
+        .filter(|l| l.split('\t').nth(3) == Some(command))
+        .map(|l| l.split('\t').nth(5).unwrap().parse().unwrap())
+        .collect()
+}
+
 #[test]
 fn rate_control_from_the_command_line() {
     let text = rx(&[zone("low", "10", -10.0, 40.0), zone("high", "40", 40.0, 130.0)]);
@@ -147,12 +156,7 @@ fn rate_control_from_the_command_line() {
     assert!(err.contains("2.400 L/min") && err.contains("zone 0 (\"low\")"), "{err}");
     let (code, err, wpl) = export(&p.unwrap(), &[]);
     assert_eq!(code, Some(0), "{err}");
-    let speeds: Vec<f64> = wpl
-        .unwrap()
-        .lines()
-        .filter(|l| l.split('\t').nth(3) == Some("178"))
-        .map(|l| l.split('\t').nth(5).unwrap().parse().unwrap())
-        .collect();
+    let speeds = wpl_param2(&wpl.unwrap(), "178");
     assert!(speeds.contains(&2.0) && speeds.contains(&5.0), "{speeds:?}");
     // Pump: 40 L/ha at 5 m/s is 6 L/min of a 10 L/min pump, PWM 1100 + 0.6 × 800.
     let (code, _, err, p) = plan(&text, &["--rate-control", "pump", "--pump-max-l-min", "10", "--angle", "90"]);
@@ -163,12 +167,7 @@ fn rate_control_from_the_command_line() {
     assert!(err.contains("--sprayer"), "{err}");
     let (code, err, wpl) = export(&p, &["--sprayer", "servo"]);
     assert_eq!(code, Some(0), "{err}");
-    let pwms: Vec<f64> = wpl
-        .unwrap()
-        .lines()
-        .filter(|l| l.split('\t').nth(3) == Some("183"))
-        .map(|l| l.split('\t').nth(5).unwrap().parse().unwrap())
-        .collect();
+    let pwms = wpl_param2(&wpl.unwrap(), "183");
     assert!(pwms.contains(&1580.0) && pwms.contains(&1220.0), "{pwms:?}");
     let (code, _, err, _) = plan(&text, &["--rate-control", "pump", "--pump-max-l-min", "5"]);
     assert_eq!(code, 2, "{err}");

@@ -10,21 +10,10 @@
 //! when a later line sprays it. The share is the counted samples' length over the spray length.
 //! A lookup grid of the strips (cells of two swath widths) keeps it linear in the spray length.
 
-use crate::geom::dist;
+use crate::geom::{closest_on_segment, dist};
 use crate::path::{Plan, SegmentKind};
 use geo::Coord;
 use std::collections::HashMap;
-
-/// Distance from `p` to the segment `a`–`b`.
-fn to_segment(p: Coord<f64>, a: Coord<f64>, b: Coord<f64>) -> f64 {
-    let e = b - a;
-    let l2 = e.x * e.x + e.y * e.y;
-    if l2 == 0.0 {
-        return dist(p, a);
-    }
-    let t = (((p.x - a.x) * e.x + (p.y - a.y) * e.y) / l2).clamp(0.0, 1.0);
-    dist(p, Coord { x: a.x + t * e.x, y: a.y + t * e.y })
-}
 
 /// The share of `plan`'s spray length flown downwind first, %, for the wind blowing towards the
 /// unit vector `downwind` (local metres); `None` when the plan sprays nothing.
@@ -79,7 +68,7 @@ pub fn downwind_first_pct(plan: &Plan, downwind: Coord<f64>) -> Option<f64> {
                     .flatten()
                     .filter(|&&j| {
                         let (_, c, d) = pieces[j];
-                        to_segment(q, c, d) < 0.999 * w / 2.0
+                        dist(q, closest_on_segment(q, c, d)) < 0.999 * w / 2.0
                     })
                     .map(|&j| pieces[j].0)
                     .min();

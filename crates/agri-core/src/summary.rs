@@ -91,11 +91,7 @@ pub fn fill_wind(plan: &mut Plan, field: &Field, cfg: &PlanConfig) -> Result<()>
     if field.sensitive.is_empty() {
         return Ok(());
     }
-    let opts = crate::check::buffers::BufferOptions {
-        buffer_m: cfg.buffer_m,
-        drift: crate::sensitive::drift_vector(cfg),
-        tol_m: crate::check::buffers::DEFAULT_BUFFER_TOL_M,
-    };
+    let opts = crate::check::buffers::BufferOptions::new(cfg.buffer_m, cfg.drift_m_per_mps, wind)?;
     let areas = crate::check::buffers::check_buffers(field, &path_lines(plan), Some(plan.width_m), &opts)?;
     plan.summary.buffers =
         Some(crate::path::BufferSummary { buffer_m: cfg.buffer_m, drift_m_per_mps: cfg.drift_m_per_mps, areas });

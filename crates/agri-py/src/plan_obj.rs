@@ -390,29 +390,9 @@ impl PyPlan {
                     let required = separation.or(self.plan.summary.separation_m).unwrap_or(DEFAULT_SEPARATION_M);
                     let sep = check_separation(&wps, required)?;
                     r.errors.extend(sep.error);
-                    // The sensitive areas' buffers under the plan's own buffer, wind and drift.
-                    let buffers = match &self.plan.summary.buffers {
-                        None => vec![],
-                        Some(b) => {
-                            let wind = self
-                                .plan
-                                .summary
-                                .wind
-                                .as_ref()
-                                .map(|w| agri_core::wind::Wind { from_deg: w.from_deg, speed_mps: w.speed_mps });
-                            let opts = agri_core::check::buffers::BufferOptions {
-                                buffer_m: b.buffer_m,
-                                drift: agri_core::sensitive::drift_of(wind, b.drift_m_per_mps),
-                                tol_m: agri_core::check::buffers::DEFAULT_BUFFER_TOL_M,
-                            };
-                            agri_core::check::buffers::check_buffers(
-                                &self.input.field,
-                                &lines,
-                                Some(self.plan.width_m),
-                                &opts,
-                            )?
-                        }
-                    };
+                    // The sensitive areas' buffers: the plan measured them from these same lines
+                    // under its own buffer, wind and drift (summary.buffers).
+                    let buffers = self.plan.summary.buffers.as_ref().map(|b| b.areas.clone()).unwrap_or_default();
                     r.errors.extend(buffers.iter().filter_map(|b| b.error()));
                     let mut v = serde_json::to_value(&r).map_err(|e| AgriError::Internal(e.to_string()))?;
                     if let Some(m) = v.as_object_mut() {

@@ -108,21 +108,12 @@ const NEAR_MIN_M: f64 = 30.0;
 
 /// The sensitive areas of `field` near `around` as drawn, under the plan's buffer, wind and drift
 /// (its summary's `buffers` and `wind`, else the defaults and no wind), and that wind.
-fn sensitive_views(
-    field: &Field,
-    summary: &serde_json::Map<String, Value>,
-    around: Option<Rect<f64>>,
-) -> (Vec<SensitiveView>, Option<Wind>) {
-    let group = |k: &str| summary.get(k).and_then(Value::as_object);
-    let wind = group("wind").and_then(|w| {
-        let (from_deg, speed_mps) = (f64_of(w, "from_deg")?, f64_of(w, "speed_mps")?);
-        Some(Wind { from_deg, speed_mps })
-    });
+fn sensitive_views(field: &Field, doc: &PlanDoc, around: Option<Rect<f64>>) -> (Vec<SensitiveView>, Option<Wind>) {
+    let wind = doc.wind();
     let (Some(b), false) = (around, field.sensitive.is_empty()) else { return (vec![], wind) };
-    let buffers = group("buffers");
-    let buffer_m = buffers.and_then(|g| f64_of(g, "buffer_m")).unwrap_or(agri_core::sensitive::DEFAULT_BUFFER_M);
-    let per_mps =
-        buffers.and_then(|g| f64_of(g, "drift_m_per_mps")).unwrap_or(agri_core::sensitive::DEFAULT_DRIFT_M_PER_MPS);
+    let (buffer_m, per_mps) = doc.buffer_settings();
+    let buffer_m = buffer_m.unwrap_or(agri_core::sensitive::DEFAULT_BUFFER_M);
+    let per_mps = per_mps.unwrap_or(agri_core::sensitive::DEFAULT_DRIFT_M_PER_MPS);
     let drift = agri_core::sensitive::drift_of(wind, per_mps);
     let m = (NEAR_SHARE * b.width().max(b.height())).max(NEAR_MIN_M);
     let near = Rect::new(b.min() - Coord { x: m, y: m }, b.max() + Coord { x: m, y: m }).to_polygon();
@@ -289,7 +280,7 @@ pub fn build<'a>(field: &'a Field, doc: &'a PlanDoc, frame: &LocalFrame, opts: &
     let home = home_of(doc, frame);
     let empty = serde_json::Map::new();
     let summary = doc.properties.get("summary").and_then(Value::as_object).unwrap_or(&empty);
-    let (sensitive, wind) = sensitive_views(field, summary, boundary.bounding_rect());
+    let (sensitive, wind) = sensitive_views(field, doc, boundary.bounding_rect());
 
     let mut bbox = None;
     extend(&mut bbox, boundary.bounding_rect());

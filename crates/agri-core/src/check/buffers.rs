@@ -16,6 +16,7 @@ use super::PathLine;
 use crate::error::{AgriError, Result};
 use crate::field::{Field, SensitiveShape};
 use crate::path::SegmentKind;
+use crate::wind::Wind;
 use geo::{BoundingRect, ConvexHull, Coord, Distance, Euclidean, Line, LineString, MultiPoint, Point, Polygon, Rect};
 
 /// Default tolerance of the buffer check, m: spray may come this much nearer than the buffer
@@ -33,6 +34,36 @@ pub struct BufferOptions {
     pub drift: Coord<f64>,
     /// Spray may come this much nearer than the buffer, m.
     pub tol_m: f64,
+}
+
+impl BufferOptions {
+    /// The options of a buffer of `buffer_m`, a drift of `drift_m_per_mps` per m/s of `wind`
+    /// (none: no drift) and the default tolerance: what the planner uses and what `check` rebuilds
+    /// from a plan's summary.
+    ///
+    /// # Errors
+    ///
+    /// [`AgriError::InvalidOption`] for a drift per m/s that is negative or not a number, or a
+    /// wind whose direction or speed is not a number (or whose speed is negative); the buffer is
+    /// checked by [`check_buffers`].
+    pub fn new(buffer_m: f64, drift_m_per_mps: f64, wind: Option<Wind>) -> Result<BufferOptions> {
+        if !(drift_m_per_mps.is_finite() && drift_m_per_mps >= 0.0) {
+            return Err(AgriError::option("drift-m-per-mps", format!("must be a number ≥ 0, got {drift_m_per_mps}")));
+        }
+        if let Some(w) = wind {
+            if !(w.from_deg.is_finite() && w.speed_mps.is_finite() && w.speed_mps >= 0.0) {
+                return Err(AgriError::option(
+                    "wind-mps",
+                    format!(
+                        "the wind must be a direction in degrees and a speed ≥ 0 m/s, got {}° at {} m/s",
+                        w.from_deg, w.speed_mps
+                    ),
+                ));
+            }
+        }
+        let drift = crate::sensitive::drift_of(wind, drift_m_per_mps);
+        Ok(BufferOptions { buffer_m, drift, tol_m: DEFAULT_BUFFER_TOL_M })
+    }
 }
 
 /// What the check found for one sensitive area.

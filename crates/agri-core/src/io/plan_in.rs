@@ -53,6 +53,26 @@ pub struct PlanDoc {
     pub properties: serde_json::Map<String, serde_json::Value>,
 }
 
+impl PlanDoc {
+    /// A number of the summary's object `group` (`summary.wind.speed_mps`), if the plan says.
+    fn summary_number(&self, group: &str, key: &str) -> Option<f64> {
+        let v = self.properties.get("summary")?.get(group)?.get(key)?.as_f64();
+        v.filter(|v| v.is_finite())
+    }
+
+    /// The wind the plan was made for (`summary.wind`), if it records one.
+    pub fn wind(&self) -> Option<crate::wind::Wind> {
+        let from_deg = self.summary_number("wind", "from_deg")?;
+        Some(crate::wind::Wind { from_deg, speed_mps: self.summary_number("wind", "speed_mps")? })
+    }
+
+    /// The buffer and the drift per m/s the plan was made with (`summary.buffers`), each where it
+    /// records it.
+    pub fn buffer_settings(&self) -> (Option<f64>, Option<f64>) {
+        (self.summary_number("buffers", "buffer_m"), self.summary_number("buffers", "drift_m_per_mps"))
+    }
+}
+
 /// Parses a plan GeoJSON; coordinates are mapped to local metres with `frame` (the field's).
 ///
 /// A line's `width_m` is its own, else the collection's `properties.width_m`. A waypoint's `seq`
