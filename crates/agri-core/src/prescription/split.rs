@@ -24,8 +24,9 @@ pub struct Piece {
 /// The pieces of the spray line `pts`: cut at every zone boundary it crosses, each at the rate of
 /// its middle (`outside` outside every zone; a zone of rate 0, or outside with no `outside`
 /// rate, is off), neighbours of one rate joined, then every piece shorter than `min_m` merged
-/// with its neighbour of the higher rate at the higher of the two rates, as long as that
-/// neighbour sprays (a short piece between two pieces with the nozzles off stays as it is).
+/// with its neighbour of the higher rate ([`merge_short`]: taken in at the neighbour's higher
+/// rate, or lengthened to `min_m` into a lower neighbour), as long as that neighbour sprays (a
+/// short piece between two pieces with the nozzles off stays as it is).
 pub fn pieces(pts: &[Coord<f64>], rx: &Prescription, outside: Option<f64>, min_m: f64) -> Vec<Piece> {
     pieces_with_lead(pts, rx, outside, min_m, 0.0)
 }
@@ -98,7 +99,11 @@ fn push_joined(out: &mut Vec<Piece>, p: Piece) {
 }
 
 /// Merges every piece shorter than `min_m` with its neighbour of the higher rate (that sprays),
-/// the shortest first.
+/// the shortest first, so that no piece is under-dosed and the over-dose stays within `min_m`
+/// of the boundary: a short piece at a lower rate than that neighbour takes the neighbour's
+/// rate; a short piece at a higher rate is lengthened to `min_m` into the neighbour (which keeps
+/// its own rate over the rest, or is taken in whole when what is left of it would be short).
+/// Spreading a short high-rate piece over a long low-rate neighbour would over-dose all of it.
 fn merge_short(mut ps: Vec<Piece>, min_m: f64) -> Vec<Piece> {
     loop {
         let mut best: Option<(usize, usize)> = None; // (short piece, neighbour)
@@ -119,6 +124,18 @@ fn merge_short(mut ps: Vec<Piece>, min_m: f64) -> Vec<Piece> {
             }
         }
         let Some((i, n)) = best else { return ps };
+        let grow = min_m - (ps[i].s1 - ps[i].s0);
+        if ps[i].rate > ps[n].rate && ps[n].s1 - ps[n].s0 - grow >= min_m {
+            // The short piece grows into its lower neighbour by what it lacks.
+            if n > i {
+                ps[i].s1 += grow;
+                ps[n].s0 = ps[i].s1;
+            } else {
+                ps[i].s0 -= grow;
+                ps[n].s1 = ps[i].s0;
+            }
+            continue;
+        }
         let (lo, hi) = (i.min(n), i.max(n));
         let merged = Piece { s0: ps[lo].s0, s1: ps[hi].s1, rate: ps[i].rate.max(ps[n].rate) };
         ps.splice(lo..=hi, [merged]);

@@ -100,15 +100,28 @@ fn a_line_is_cut_at_each_boundary_and_short_pieces_take_the_higher_rate() {
             (90.0, 100.0, 20.0)
         ]
     );
-    // With a 3 m minimum the 2 m piece at 30 L/ha joins its neighbour of the higher rate (20,
-    // not 10) at the higher of the two: 30 from 50 to 70 m.
+    // With a 3 m minimum the 2 m piece at 30 L/ha grows by the metre it lacks into its
+    // neighbour of the higher rate (20, not 10): 30 from 50 to 53 m, not over all of the
+    // neighbour (which would over-dose 18 m of it by half).
     let ps = split::pieces(&line, &rx, Some(20.0), 3.0);
     let got: Vec<(f64, f64, f64)> = ps.iter().map(|p| (p.s0, p.s1, p.rate)).collect();
     assert_eq!(
         got,
-        vec![(0.0, 20.0, 20.0), (20.0, 50.0, 10.0), (50.0, 70.0, 30.0), (70.0, 90.0, 0.0), (90.0, 100.0, 20.0)]
+        vec![
+            (0.0, 20.0, 20.0),
+            (20.0, 50.0, 10.0),
+            (50.0, 53.0, 30.0),
+            (53.0, 70.0, 20.0),
+            (70.0, 90.0, 0.0),
+            (90.0, 100.0, 20.0)
+        ]
     );
-    // Pieces tile the line, and no point gets less than its own rate.
+    // A short piece at a lower rate than its neighbour takes the neighbour's rate.
+    let rx2 = rx_of(&[("low", 5.0, 40.0, 42.0)]);
+    let ps = split::pieces(&line, &rx2, Some(20.0), 3.0);
+    assert_eq!(ps, vec![split::Piece { s0: 0.0, s1: 100.0, rate: 20.0 }]);
+    // Pieces tile the line, no point gets less than its own rate, and the over-dose stays
+    // within the minimum of each of the five boundaries.
     for min in [0.0, 3.0, 25.0] {
         let ps = split::pieces(&line, &rx, Some(20.0), min);
         assert_eq!(ps.first().unwrap().s0, 0.0);
@@ -121,6 +134,15 @@ fn a_line_is_cut_at_each_boundary_and_short_pieces_take_the_higher_rate() {
                 assert!(p.rate >= own, "{min}: {p:?} at {x} under-doses {own}");
             }
         }
+        let over: f64 = (0..1000)
+            .map(|k| 0.05 + 0.1 * k as f64)
+            .filter(|&x| {
+                let own = rx.rate_at(geo::Coord { x, y: 5.0 }, Some(20.0)).unwrap();
+                ps.iter().any(|p| p.s0 <= x && x < p.s1 && p.rate > own)
+            })
+            .count() as f64
+            * 0.1;
+        assert!(over <= 5.0 * min + 1e-9, "{min}: {over} m over-dosed");
     }
 }
 
