@@ -98,6 +98,8 @@ SECTIONS = [
             test("route_order", "--exact", "every_public_field_at_each_route_effort")),
     Section("wind_fields", "docs/wind.md",
             test("wind_fields", "--exact", "every_public_field_in_four_winds")),
+    Section("prescription_fields", "docs/prescriptions.md",
+            test("prescription", "--exact", "every_public_field_with_a_generated_prescription")),
     Section("bench_fields", "docs/benchmarks.md",
             ["cargo", "bench", *package_of("benches", "fields"), "--bench", "fields"], bench=True),
 ]
