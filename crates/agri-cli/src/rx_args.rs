@@ -14,7 +14,8 @@ use clap::Args;
 use std::path::Path;
 
 /// The flags of [`RxFileArgs`], which the plan options' table test leaves out.
-pub const RX_FILE_FLAGS: &[&str] = &["rate-attribute", "product-density-kg-l", "prescription-task"];
+pub const RX_FILE_FLAGS: &[&str] =
+    &["rate-attribute", "product-density-kg-l", "product-ml-per-1000", "prescription-task"];
 
 /// How the prescription file is read.
 #[derive(Args, Debug, Clone, Default, PartialEq)]
@@ -27,6 +28,11 @@ pub struct RxFileArgs {
     /// (kg/ha, fertilizer) to litres per hectare; without it such a prescription is refused.
     #[arg(long, value_name = "KG_L", allow_negative_numbers = true)]
     pub product_density_kg_l: Option<f64>,
+    /// With --prescription: the volume of a thousand seeds (or plants) of the product, ml, to
+    /// convert an ISOXML count per area (seeds/m², a seeding map) to litres per hectare
+    /// (seeds/m² × ml ÷ 100); without it, or the product's own, such a prescription is refused.
+    #[arg(long, value_name = "ML", allow_negative_numbers = true)]
+    pub product_ml_per_1000: Option<f64>,
     /// With --prescription: the ISOXML task (id or designator) whose treatment zones or grid to
     /// read, when the file holds several (default: the task on --partfield).
     #[arg(long, value_name = "ID")]
@@ -42,8 +48,12 @@ impl RxFileArgs {
         if prescription.is_some() {
             return Ok(());
         }
-        let given =
-            [self.rate_attribute.is_some(), self.product_density_kg_l.is_some(), self.prescription_task.is_some()];
+        let given = [
+            self.rate_attribute.is_some(),
+            self.product_density_kg_l.is_some(),
+            self.product_ml_per_1000.is_some(),
+            self.prescription_task.is_some(),
+        ];
         match RX_FILE_FLAGS.iter().zip(given).find(|(_, g)| *g) {
             Some((name, _)) => Err(AgriError::option(*name, "is used only with --prescription")),
             None => Ok(()),
@@ -62,6 +72,7 @@ impl RxFileArgs {
         let opts = RxOptions {
             rate_attribute: self.rate_attribute.clone(),
             product_density_kg_l: self.product_density_kg_l,
+            product_ml_per_1000: self.product_ml_per_1000,
             task: self.prescription_task.clone(),
             partfield: self.partfield.clone(),
             local: !frame.is_geodetic(),

@@ -234,8 +234,9 @@ fn isoxml_prescriptions_plan_and_bad_ones_exit_2_naming_the_zone() {
             &[][..],
             &["TSK1 zone 1", "TSK1 zone 2", "overlap"][..],
         ),
-        // A count per area (seeds).
-        (tzn(1, 10.0, 10.0008, "000B", 400_000), &[], &["treatment zone 1", "DDI 11", "cannot be sprayed"]),
+        // A count per area (seeds) without the seeds' volume, and a volume that is none.
+        (tzn(1, 10.0, 10.0008, "000B", 400_000), &[], &["treatment zone 1", "DDI 11", "--product-ml-per-1000"]),
+        (tzn(1, 10.0, 10.0008, "000B", 400_000), &["--product-ml-per-1000", "0"], &["--product-ml-per-1000 must be"]),
         // A mass per area without a density, and a negative rate.
         (tzn(1, 10.0, 10.0008, "0006", 20_000), &[], &["treatment zone 1", "DDI 6", "--product-density-kg-l"]),
         (tzn(1, 10.0, 10.0008, "0001", -5), &[], &["treatment zone 1", "zero (not sprayed) or positive"]),
@@ -250,6 +251,9 @@ fn isoxml_prescriptions_plan_and_bad_ones_exit_2_naming_the_zone() {
     }
     // With the density the mass per area plans.
     let (code, err) = plan_isoxml(&xml(tzn(1, 10.0, 10.0008, "0006", 20_000)), &["--product-density-kg-l", "1.25"]);
+    assert_eq!(code, 0, "{err}");
+    // With the seeds' volume the count per area plans: 400 seeds/m² at 5 ml per 1000 is 20 L/ha.
+    let (code, err) = plan_isoxml(&xml(tzn(1, 10.0, 10.0008, "000B", 400_000)), &["--product-ml-per-1000", "5"]);
     assert_eq!(code, 0, "{err}");
 }
 

@@ -143,12 +143,52 @@ fn isoxml_volume_per_area_task_plans_at_its_default_zone() {
     plan_and_check("test1 PFD2", &input, rx);
 }
 
+/// The AFE sample's seeding map (task TSK3 on partfield PFD33, a type-2 grid of DDI 11, seeds
+/// per m² at 0.001 per unit): refused without the seeds' volume, naming the zone, the DDI and
+/// the flag; with `--product-ml-per-1000` every cell's count becomes litres per hectare, read
+/// here from the zip's grid binary independently of the importer, and the map plans.
+#[test]
+fn isoxml_seeding_map_imports_and_plans_with_the_seed_volume() {
+    let afe = raw("isoxml-dotnet__ExternalFiles_AFE.zip");
+    let opts = RxOptions { task: Some("TSK3".into()), ..Default::default() };
+    let e = rx_of(&afe, &opts).unwrap_err().to_string();
+    assert!(
+        e.contains("TSK3")
+            && e.contains("treatment zone 2")
+            && e.contains("DDI 11")
+            && e.contains("--product-ml-per-1000"),
+        "{e}"
+    );
+    let bad = RxOptions { product_ml_per_1000: Some(-1.0), ..opts.clone() };
+    assert!(rx_of(&afe, &bad).unwrap_err().to_string().contains("--product-ml-per-1000"));
+    let ml = 50.0;
+    let imported = rx_of(&afe, &RxOptions { product_ml_per_1000: Some(ml), ..opts }).unwrap();
+    assert!(imported.notes.iter().any(|n| n.contains("50 ml per 1000")), "{:?}", imported.notes);
+    let input = field_of(&afe, Some("PFD33"));
+    let rx = parse_prescription_geojson(&imported.geojson, &input.frame).unwrap();
+    // The grid's cells, 32-bit little-endian counts, from the zip.
+    let mut zip = zip::ZipArchive::new(std::fs::File::open(&afe).unwrap()).unwrap();
+    let mut bin = Vec::new();
+    std::io::Read::read_to_end(&mut zip.by_name("SingleLayer_TASKDATA/GRD00003.BIN").unwrap(), &mut bin).unwrap();
+    let mut want: Vec<f64> =
+        bin.chunks_exact(4).map(|c| i32::from_le_bytes([c[0], c[1], c[2], c[3]]) as f64 * 0.001 * ml / 100.0).collect();
+    want.sort_by(f64::total_cmp);
+    want.dedup();
+    let mut got: Vec<f64> = rx.zones().iter().map(|z| z.rate_l_ha).collect();
+    got.sort_by(f64::total_cmp);
+    got.dedup();
+    // Every rate of the prescription is a cell's (zones of cells inside the field only).
+    assert!(got.len() >= 5, "{got:?}");
+    for r in &got {
+        assert!(want.iter().any(|w| (w - r).abs() <= 1e-9 * w.max(1.0)), "rate {r} of no cell: {want:?}");
+    }
+    // Seeds/m² × ml ÷ 100: the densest cell, 92.858 seeds/m² at 50 ml per 1000, is 46.4 L/ha.
+    assert!((want.last().unwrap() - 46.429).abs() < 1e-3, "{want:?}");
+    plan_and_check("AFE seeding map TSK3", &input, rx);
+}
+
 #[test]
 fn isoxml_samples_that_cannot_be_sprayed_are_refused_saying_why() {
-    // A seeding map: DDI 11, a count per area.
-    let afe = raw("isoxml-dotnet__ExternalFiles_AFE.zip");
-    let e = rx_of(&afe, &RxOptions { task: Some("TSK3".into()), ..Default::default() }).unwrap_err().to_string();
-    assert!(e.contains("TSK3") && e.contains("treatment zone 2") && e.contains("DDI 11"), "{e}");
     // The grid binaries of the OneSoil sample were not copied.
     let os = raw("isoxml-py__v3_onesoil_demo__TASKDATA.XML");
     let e = rx_of(&os, &RxOptions { task: Some("TSK2".into()), ..Default::default() }).unwrap_err().to_string();

@@ -41,10 +41,11 @@ pub fn read_prescription(path: Option<&Path>, text: Option<&str>, opts: &RxOptio
 }
 
 /// `agriplan._agriplan._read_prescription(path=None, text=None, rate_attribute=None,
-/// product_density_kg_l=None, task=None, partfield=None, local=False)`: see [`read_prescription`].
+/// product_density_kg_l=None, product_ml_per_1000=None, task=None, partfield=None, local=False)`:
+/// see [`read_prescription`].
 #[pyfunction]
-#[pyo3(signature = (path = None, text = None, rate_attribute = None, product_density_kg_l = None, task = None,
-    partfield = None, local = false))]
+#[pyo3(signature = (path = None, text = None, rate_attribute = None, product_density_kg_l = None,
+    product_ml_per_1000 = None, task = None, partfield = None, local = false))]
 #[allow(clippy::too_many_arguments)]
 pub fn _read_prescription(
     py: Python<'_>,
@@ -52,10 +53,11 @@ pub fn _read_prescription(
     text: Option<String>,
     rate_attribute: Option<String>,
     product_density_kg_l: Option<f64>,
+    product_ml_per_1000: Option<f64>,
     task: Option<String>,
     partfield: Option<String>,
     local: bool,
 ) -> PyResult<String> {
-    let opts = RxOptions { rate_attribute, product_density_kg_l, task, partfield, local };
+    let opts = RxOptions { rate_attribute, product_density_kg_l, product_ml_per_1000, task, partfield, local };
     py.detach(move || read_prescription(path.as_deref(), text.as_deref(), &opts)).map_err(to_py)
 }

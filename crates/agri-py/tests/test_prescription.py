@@ -85,6 +85,25 @@ def test_isoxml_fertilizer_map_reads_with_a_density_and_plans() -> None:
         assert any(r == pytest.approx(z, rel=1e-12) for z in allowed), r
 
 
+def test_isoxml_seeding_map_reads_with_the_seed_volume_and_plans() -> None:
+    afe = RAW / "isoxml-dotnet__ExternalFiles_AFE.zip"
+    # A count per area (seeds/m²) without the seeds' volume: refused naming the keyword's flag.
+    with pytest.raises(agriplan.InvalidOptionError) as e:
+        agriplan.read_prescription(afe, task="TSK3")
+    assert "DDI 11" in str(e.value) and "ml-per-1000" in str(e.value), str(e.value)
+    m = agriplan.read_prescription(afe, task="TSK3", product_ml_per_1000=50.0)
+    rates = sorted(f["properties"]["rate_l_ha"] for f in m["features"])
+    # The densest cell: 92858 × 0.001 seeds/m² × 50 ml ÷ 100 = 46.429 L/ha.
+    assert rates[-1] == pytest.approx(92858 * 0.001 * 50 / 100, rel=1e-12)
+    # plan() has no partfield= (the zip holds four fields): the field as the CLI reads it.
+    field = agriplan._agriplan._field_file_text(afe, partfield="PFD33")
+    assert field is not None
+    p = agriplan.plan(field, prescription=m)
+    assert p.summary["volume_l"] > 0
+    for r in spray_rates(p):
+        assert any(r == pytest.approx(z, rel=1e-12) for z in rates + [20.0]), r
+
+
 def test_geodataframe_with_a_rate_column(tmp_path: Path) -> None:
     gpd = pytest.importorskip("geopandas")
     shapely_geometry = pytest.importorskip("shapely.geometry")

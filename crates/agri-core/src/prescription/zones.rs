@@ -49,7 +49,9 @@ pub fn zone_rows(
                 let inside: f64 = area.clip(&mls, false).0.iter().map(|l| crate::geom::polyline_length(&l.0)).sum();
                 inside * width_m * s.rate_l_ha.unwrap_or(base_l_ha) / 1e4
             })
-            .sum()
+            .sum::<f64>()
+            // A float sum starts at -0.0: nothing sprayed reads 0, not -0.
+            + 0.0
     };
     let mut rows = Vec::with_capacity(rx.zones.len() + 1);
     for z in &rx.zones {

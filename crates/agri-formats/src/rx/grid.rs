@@ -195,13 +195,11 @@ pub(crate) fn read(
     for (k, polys) in rects {
         let (rate, given, name, source) = info.remove(&k).unwrap_or_default();
         let area = geo::unary_union(polys.iter());
+        let on_grid = |ring: &geo::LineString<f64>| grid_ring(&super::isoxml::open(ring), &h);
         let polys: Vec<Poly> = area
             .0
             .iter()
-            .map(|p| Poly {
-                exterior: super::isoxml::open(p.exterior()),
-                holes: p.interiors().iter().map(super::isoxml::open).collect(),
-            })
+            .map(|p| Poly { exterior: on_grid(p.exterior()), holes: p.interiors().iter().map(on_grid).collect() })
             .collect();
         rx.zones.push(RxZone { name, source, rate_l_ha: rate, given, polys });
     }
@@ -215,4 +213,29 @@ pub(crate) fn read(
         h.kind, h.cols, h.rows, h.dlat, h.dlon
     ));
     Ok(())
+}
+
+/// `ring` (an open ring of the union of grid cells: its edges run along grid lines) with a
+/// vertex at every grid node along its edges, each at the node's own coordinates. Two zones
+/// that share a boundary then share every vertex of it: the union leaves a vertex of one zone in
+/// the middle of the other's edge, and projected to metres (not a linear map) that vertex leaves
+/// the straight edge, by millimetres over a few hundred metres, enough for the zones to overlap
+/// by square centimetres.
+fn grid_ring(ring: &[[f64; 2]], h: &Header) -> Vec<[f64; 2]> {
+    let node = |p: [f64; 2]| (((p[0] - h.lon0) / h.dlon).round() as i64, ((p[1] - h.lat0) / h.dlat).round() as i64);
+    let at = |(c, r): (i64, i64)| [h.lon0 + c as f64 * h.dlon, h.lat0 + r as f64 * h.dlat];
+    let mut out = Vec::with_capacity(ring.len() * 2);
+    for (i, &p) in ring.iter().enumerate() {
+        let (a, b) = (node(p), node(ring[(i + 1) % ring.len()]));
+        out.push(at(a));
+        if a.1 == b.1 {
+            let step = (b.0 - a.0).signum();
+            (1..(b.0 - a.0).abs()).for_each(|k| out.push(at((a.0 + step * k, a.1))));
+        } else if a.0 == b.0 {
+            let step = (b.1 - a.1).signum();
+            (1..(b.1 - a.1).abs()).for_each(|k| out.push(at((a.0, a.1 + step * k))));
+        }
+    }
+    out.dedup();
+    out
 }

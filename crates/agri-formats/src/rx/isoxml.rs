@@ -6,8 +6,11 @@
 //!   [`RxOptions::partfield`]; several and no choice are refused with the list.
 //! - The rate of a zone is its setpoint PDV: DDI 1 (Setpoint Volume Per Area Application Rate,
 //!   0.01 mm³/m² per unit: 1e-4 L/ha) or DDI 6 (Setpoint Mass Per Area Application Rate, mg/m²:
-//!   0.01 kg/ha per unit), the mass converted with the product's density (kg/ha ÷ kg/L). Any
-//!   other quantity (a count of seeds per area, DDI 11, ...) is refused naming the zone and the DDI.
+//!   0.01 kg/ha per unit), the mass converted with the product's density (kg/ha ÷ kg/L), or
+//!   DDI 11 (Setpoint Count Per Area Application Rate, 0.001 seeds or plants per m² per unit: a
+//!   seeding map), the count converted with the volume of a thousand seeds (seeds/m² × 1e4 m²/ha
+//!   × ml/1000 ÷ 1e6 ml/L ÷ 1000 = seeds/m² × ml ÷ 100). Any other quantity is refused naming the
+//!   zone and the DDI.
 //! - Zones with polygons are the prescription's zones, in TZN order. The task's default zone
 //!   (`TSK@H`), when it has no polygons and the task no grid, covers the task's partfield
 //!   (`TSK@E`) outside the other zones; the position-lost (`TSK@I`) and out-of-field (`TSK@J`)
@@ -30,6 +33,10 @@ pub const DDI_MASS_PER_AREA: u16 = 6;
 pub const L_HA_PER_DDI1_UNIT: f64 = 1e-4;
 /// Kilograms per hectare of one unit of DDI 6: 1 mg/m² = 1e-6 kg per 1e-4 ha.
 pub const KG_HA_PER_DDI6_UNIT: f64 = 0.01;
+/// DDI of the setpoint count per area application rate, 0.001 per m² per unit.
+pub const DDI_COUNT_PER_AREA: u16 = 11;
+/// Seeds (or plants) per m² of one unit of DDI 11.
+pub const PER_M2_PER_DDI11_UNIT: f64 = 0.001;
 /// Kilograms per litre of one unit of `PDT@H` (DensityMassPerVolume, mg/L).
 const KG_L_PER_PDT_H_UNIT: f64 = 1e-6;
 
@@ -99,6 +106,8 @@ pub(crate) enum Quantity {
     Volume,
     /// DDI 6, with the product's density, kg/L.
     Mass { density_kg_l: f64 },
+    /// DDI 11, with the volume of a thousand seeds, ml.
+    Count { ml_per_1000: f64 },
 }
 
 /// A zone's rate PDV: its place among the zone's PDVs (a grid of type 2 has one value per PDV
@@ -118,6 +127,10 @@ impl RatePdv {
             Quantity::Mass { density_kg_l } => {
                 let kg_ha = v as f64 * KG_HA_PER_DDI6_UNIT;
                 (kg_ha / density_kg_l, Some(format!("{kg_ha:.2} kg/ha at {density_kg_l} kg/L")))
+            }
+            Quantity::Count { ml_per_1000 } => {
+                let per_m2 = v as f64 * PER_M2_PER_DDI11_UNIT;
+                (per_m2 * ml_per_1000 / 100.0, Some(format!("{per_m2:.3} seeds/m² at {ml_per_1000} ml per 1000")))
             }
         }
     }
@@ -143,7 +156,7 @@ pub(crate) fn rate_pdv(data: &Data, zone: Node, what: &str, opts: &RxOptions) ->
             )));
         };
         match ddi {
-            DDI_VOLUME_PER_AREA | DDI_MASS_PER_AREA => rates.push((index, ddi, value, *p)),
+            DDI_VOLUME_PER_AREA | DDI_MASS_PER_AREA | DDI_COUNT_PER_AREA => rates.push((index, ddi, value, *p)),
             _ => others.push(ddi_name(ddi)),
         }
     }
@@ -160,8 +173,8 @@ pub(crate) fn rate_pdv(data: &Data, zone: Node, what: &str, opts: &RxOptions) ->
             let list: Vec<String> = many
                 .iter()
                 .map(|(_, d, v, p)| {
-                    product_of(data, *p).map_or(format!("{} = {v}", ddi_name(*d)), |(name, _)| {
-                        format!("{} = {v} of \"{name}\"", ddi_name(*d))
+                    product_of(data, *p).map_or(format!("{} = {v}", ddi_name(*d)), |pd| {
+                        format!("{} = {v} of \"{}\"", ddi_name(*d), pd.name)
                     })
                 })
                 .collect();
@@ -172,29 +185,50 @@ pub(crate) fn rate_pdv(data: &Data, zone: Node, what: &str, opts: &RxOptions) ->
         return Ok(RatePdv { index, value, quantity: Quantity::Volume });
     }
     let product = product_of(data, pdv);
-    let density = opts.product_density_kg_l.or(product.as_ref().and_then(|(_, d)| *d));
+    if ddi == DDI_COUNT_PER_AREA {
+        let ml = opts.product_ml_per_1000.or(product.as_ref().and_then(|p| p.ml_per_1000));
+        return match ml {
+            Some(ml_per_1000) => Ok(RatePdv { index, value, quantity: Quantity::Count { ml_per_1000 } }),
+            None => Err(bad(format!(
+                "its rate is a count per area, {} = {:.3} seeds/m²{}, not a volume per area (DDI 1): give the volume of a thousand seeds with --product-ml-per-1000 (litres per hectare = seeds/m² × ml ÷ 100)",
+                ddi_name(ddi),
+                value as f64 * PER_M2_PER_DDI11_UNIT,
+                product.map(|p| format!(" of \"{}\"", p.name)).unwrap_or_default()
+            ))),
+        };
+    }
+    let density = opts.product_density_kg_l.or(product.as_ref().and_then(|p| p.density_kg_l));
     match density {
         Some(density_kg_l) => Ok(RatePdv { index, value, quantity: Quantity::Mass { density_kg_l } }),
         None => Err(bad(format!(
             "its rate is a mass per area, {} = {:.2} kg/ha{}, not a volume per area (DDI 1): give the product's density with --product-density-kg-l (litres per hectare = kg/ha ÷ kg/L)",
             ddi_name(ddi),
             value as f64 * KG_HA_PER_DDI6_UNIT,
-            product.map(|(n, _)| format!(" of \"{n}\"")).unwrap_or_default()
+            product.map(|p| format!(" of \"{}\"", p.name)).unwrap_or_default()
         ))),
     }
 }
 
-/// The product a PDV names (`PDV@C`): its designator and density in kg/L (`PDT@H`), if any.
-fn product_of(data: &Data, pdv: Node) -> Option<(String, Option<f64>)> {
+/// A product of the task data (`PDT`): what converts its rates to litres.
+pub(crate) struct Product {
+    /// Its designator (`PDT@B`), else its id.
+    pub name: String,
+    /// Its density, kg/L (`PDT@H`, mg/L).
+    pub density_kg_l: Option<f64>,
+    /// The volume of a thousand of its seeds or plants, ml (`PDT@J`, ml per 1000).
+    pub ml_per_1000: Option<f64>,
+}
+
+/// The product a PDV names (`PDV@C`).
+fn product_of(data: &Data, pdv: Node) -> Option<Product> {
     let id = pdv.attribute("C")?.trim();
     let pdt = data.by_id("PDT", id)?;
-    let name = pdt.attribute("B").unwrap_or(id).trim().to_string();
-    let density = pdt
-        .attribute("H")
-        .and_then(|h| h.trim().parse::<f64>().ok())
-        .filter(|h| *h > 0.0)
-        .map(|h| h * KG_L_PER_PDT_H_UNIT);
-    Some((name, density))
+    let positive = |a: &str| pdt.attribute(a).and_then(|h| h.trim().parse::<f64>().ok()).filter(|h| *h > 0.0);
+    Some(Product {
+        name: pdt.attribute("B").unwrap_or(id).trim().to_string(),
+        density_kg_l: positive("H").map(|h| h * KG_L_PER_PDT_H_UNIT),
+        ml_per_1000: positive("J"),
+    })
 }
 
 /// Polygons of a zone's `PLN`s: `LSG A=1` rings exteriors, `A=2` holes.
@@ -293,6 +327,11 @@ pub fn read(text: &str, sibling: &dyn Fn(&str) -> Option<Vec<u8>>, opts: &RxOpti
     }
     if let Some(d) = opts.product_density_kg_l {
         rx.notes.push(format!("masses per area converted to litres per hectare at {d} kg/L (--product-density-kg-l)"));
+    }
+    if let Some(v) = opts.product_ml_per_1000 {
+        rx.notes.push(format!(
+            "counts per area converted to litres per hectare at {v} ml per 1000 (--product-ml-per-1000)"
+        ));
     }
     rx.notes.insert(0, format!("prescription of {tl}"));
     Ok(rx)

@@ -44,6 +44,10 @@ use serde_json::{json, Map, Value};
 /// a unit mistake (g/L or kg/m³ for kg/L).
 pub const MAX_DENSITY_KG_L: f64 = 20.0;
 
+/// Largest volume of a thousand seeds or plants accepted, ml: a thousand potato tubers, far
+/// beyond any seed a drone spreads; a larger value is a unit mistake.
+pub const MAX_ML_PER_1000: f64 = 100_000.0;
+
 /// How a prescription file is read.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct RxOptions {
@@ -54,6 +58,10 @@ pub struct RxOptions {
     /// hectare (kg/ha ÷ kg/L). Default: the task's product density (`PDT@H`), else a mass per
     /// area is refused.
     pub product_density_kg_l: Option<f64>,
+    /// The volume of a thousand seeds or plants of the product, ml: converts a count per area
+    /// (ISOXML DDI 11, seeds/m², a seeding map) to litres per hectare (seeds/m² × ml ÷ 100).
+    /// Default: the task's product (`PDT@J`, ml per 1000), else a count per area is refused.
+    pub product_ml_per_1000: Option<f64>,
     /// The ISOXML task, by id (`TSK1`) or designator: needed when the task data holds several
     /// tasks with a prescription and [`RxOptions::partfield`] does not choose one.
     pub task: Option<String>,
@@ -121,9 +129,9 @@ pub(crate) fn check_rate(format: &str, what: &str, r: f64, given: &str) -> Resul
 ///
 /// [`ImportError`] naming the zone (or grid cell), the task or the record: a format without
 /// rates (KML, WKT), a rate that is missing, negative or not a number, a unit that is not a
-/// volume per area (or a mass per area without a density), an ISOXML file without a task of
+/// volume per area (or a mass or count per area without its conversion), an ISOXML file without a task of
 /// treatment zones or with several and none chosen, a grid whose binary file is missing or of
-/// the wrong size, a bad density.
+/// the wrong size, a bad density or seed volume.
 pub fn import_prescription(input: &Input, opts: &RxOptions) -> Result<ImportedRx, ImportError> {
     if let Some(d) = opts.product_density_kg_l {
         if !(d.is_finite() && d > 0.0 && d <= MAX_DENSITY_KG_L) {
@@ -131,6 +139,16 @@ pub fn import_prescription(input: &Input, opts: &RxOptions) -> Result<ImportedRx
                 "options",
                 format!(
                     "--product-density-kg-l must be a density in kg/L above 0 and at most {MAX_DENSITY_KG_L}, got {d}"
+                ),
+            ));
+        }
+    }
+    if let Some(v) = opts.product_ml_per_1000 {
+        if !(v.is_finite() && v > 0.0 && v <= MAX_ML_PER_1000) {
+            return Err(ImportError::invalid(
+                "options",
+                format!(
+                    "--product-ml-per-1000 must be the volume of a thousand seeds in ml, above 0 and at most {MAX_ML_PER_1000}, got {v}"
                 ),
             ));
         }

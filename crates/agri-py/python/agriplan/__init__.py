@@ -163,6 +163,7 @@ def read_prescription(
     *,
     rate_attribute: Optional[str] = None,
     product_density_kg_l: Optional[float] = None,
+    product_ml_per_1000: Optional[float] = None,
     task: Optional[str] = None,
     partfield: Optional[str] = None,
     local: bool = False,
@@ -173,8 +174,9 @@ def read_prescription(
     a dict, or a GeoDataFrame (any ``__geo_interface__``).
 
     `rate_attribute` names the attribute with the rate in litres per hectare (default
-    ``rate_l_ha``); `product_density_kg_l` converts an ISOXML mass per area (kg/ha) to L/ha;
-    `task` chooses the ISOXML task, else the one on `partfield`; `local`: a Shapefile without
+    ``rate_l_ha``); `product_density_kg_l` converts an ISOXML mass per area (kg/ha) to L/ha and
+    `product_ml_per_1000` (the volume of a thousand seeds, ml) a count per area (seeds/m², a
+    seeding map); `task` chooses the ISOXML task, else the one on `partfield`; `local`: a Shapefile without
     .prj is in the field's local metres. A bad prescription raises `InvalidOptionError` naming
     the zone.
 
@@ -197,6 +199,7 @@ def read_prescription(
         text=given,
         rate_attribute=rate_attribute,
         product_density_kg_l=product_density_kg_l,
+        product_ml_per_1000=product_ml_per_1000,
         task=task,
         partfield=partfield,
         local=local,

@@ -230,6 +230,7 @@ def _read_prescription(
     text: Optional[str] = None,
     rate_attribute: Optional[str] = None,
     product_density_kg_l: Optional[float] = None,
+    product_ml_per_1000: Optional[float] = None,
     task: Optional[str] = None,
     partfield: Optional[str] = None,
     local: bool = False,
