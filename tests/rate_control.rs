@@ -9,7 +9,9 @@
 //! increase the look-ahead before it.
 
 use agri_core::field::{Field, LocalFrame};
-use agri_core::mission::{build_missions, pump_pwm, qgc, read, wpl, MissionOptions, SprayerControl};
+use agri_core::mission::{
+    build_missions, pump_actuator, pump_pwm, qgc, read, wpl, Autopilot, MissionOptions, SprayerControl,
+};
 use agri_core::prescription::control::{effective_lead_m, fixed_flow_l_min, flow_l_min};
 use agri_core::prescription::{parse_prescription_geojson, RateControl};
 use agri_core::{plan, Plan, PlanConfig, SegmentKind};
@@ -22,6 +24,7 @@ const CMD_WAYPOINT: u16 = 16;
 const CMD_CHANGE_SPEED: u16 = 178;
 const CMD_SET_SERVO: u16 = 183;
 const CMD_SPRAYER: u16 = 216;
+const CMD_SET_ACTUATOR: u16 = 187;
 /// Where a mission's waypoint may lie from the plan's point, m: the files keep 1e-9° (0.1 mm)
 /// and the path simplification moves nothing on straight rows.
 const POS_TOL_M: f64 = 0.02;
@@ -155,6 +158,15 @@ fn fly(items: &[Item], servo_channel: Option<u16>, pwm_off: f64) -> Vec<Leg> {
                 pwm = spray.then_some(p[1]);
                 changed = true;
             }
+            // PX4's generic actuator: the one param of 1 to 6 that is set (−1 off), the pump's
+            // command in `pwm`.
+            CMD_SET_ACTUATOR => {
+                let set: Vec<f64> = p[..6].iter().copied().filter(|v| !v.is_nan()).collect();
+                assert_eq!(set.len(), 1, "one actuator set, the others NaN: {p:?}");
+                spray = set[0] > -1.0;
+                pwm = spray.then_some(set[0]);
+                changed = true;
+            }
             _ => {}
         }
     }
@@ -283,6 +295,54 @@ fn pump_control_missions_set_the_pump_pwm_of_each_piece() {
     let pg = read::plan_geo_from_plan(&p, &LocalFrame::Local, Some(ORIGIN)).unwrap();
     let e = build_missions(&pg, &MissionOptions::default()).unwrap_err().to_string();
     assert!(e.contains("--sprayer") && e.contains("servo"), "{e}");
+}
+
+/// PX4 takes the pump in a mission as `MAV_CMD_DO_SET_ACTUATOR` (its "Peripheral via Actuator
+/// Set" outputs; DO_SET_SERVO items are not run by its missions): each piece's actuator value is
+/// −1 + 2 × its share of the pump's flow, the other five actuators NaN (unchanged) in the
+/// `.plan` (null) and in WPL (`NaN`); the checker reads the spray runs back; ArduPilot refuses it.
+#[test]
+fn pump_control_missions_for_px4_set_the_actuator_of_each_piece() {
+    let (field, cfg) = three_zone_config(RateControl::Pump, 3.0);
+    let p = plan(&field, &cfg).unwrap();
+    let actuator = SprayerControl::actuator(2).unwrap();
+    let opts = MissionOptions { sprayer: actuator, autopilot: Autopilot::Px4, ..MissionOptions::default() };
+    let value_of = |r: f64| pump_actuator(flow_l_min(r, 5.0, 5.0) / 8.0);
+    // 40 L/ha over 5 m at 5 m/s is 6 L/min of the pump's 8: −1 + 2 × 0.75.
+    assert_eq!(value_of(40.0), 0.5);
+    let frame = LocalFrame::Geodetic { origin: ORIGIN };
+    for (qgc_text, wpl_text) in missions_text(&p, &opts) {
+        assert!(qgc_text.contains("null") && wpl_text.contains("\tNaN\t"));
+        for items in [items_of_qgc(&qgc_text), items_of_wpl(&wpl_text)] {
+            assert!(items.iter().filter(|(c, _)| *c == CMD_SET_ACTUATOR).all(|(_, p)| p[1].is_finite() && p[6] == 0.0));
+            assert!(!items.iter().any(|(c, _)| *c == CMD_SET_SERVO || *c == CMD_SPRAYER));
+            let legs = fly(&items, None, 0.0);
+            let n = pieces_match(&p, &legs, |l| l.pwm.unwrap_or(f64::NAN), value_of);
+            assert!(n > 40, "{n} pieces checked");
+            assert!(changes_at_boundaries(&legs, 3.0) > 10);
+        }
+        for (text, name) in [(qgc_text, "m.plan"), (wpl_text, "m.waypoints")] {
+            let m = agri_core::check::mission_in::read_mission(&text, name).unwrap();
+            let legs: Vec<Leg> = m
+                .legs
+                .iter()
+                .map(|l| Leg {
+                    a: frame.to_local(Coord { x: l.from[0], y: l.from[1] }),
+                    b: frame.to_local(Coord { x: l.to[0], y: l.to[1] }),
+                    speed: 0.0,
+                    spray: l.spray,
+                    pwm: None,
+                    changed: false,
+                })
+                .collect();
+            assert!(pieces_match(&p, &legs, |_| 1.0, |_| 1.0) > 40, "{name}");
+            assert!(legs.iter().any(|l| !l.spray), "{name}: transits read as nozzles off");
+        }
+    }
+    let pg = read::plan_geo_from_plan(&p, &LocalFrame::Local, Some(ORIGIN)).unwrap();
+    let ardupilot = MissionOptions { autopilot: Autopilot::ArduPilot, ..opts };
+    let e = build_missions(&pg, &ardupilot).unwrap_err().to_string();
+    assert!(e.contains("DO_SET_ACTUATOR") && e.contains("ArduPilot"), "{e}");
 }
 
 #[test]

@@ -27,6 +27,7 @@ pub const EXPORT_KEYS: &[&str] = &[
     "pwm_on",
     "pwm_off",
     "relay",
+    "actuator",
     "end",
     "autopilot",
     "firmware",
@@ -352,8 +353,12 @@ pub fn export_options(obj: &Map<String, Value>) -> Result<(MissionOptions, Optio
             int16("pwm_off", "pwm-off", 1100)?,
         )?,
         "relay" => SprayerControl::Relay { instance: int16("relay", "relay", 0)? },
+        "actuator" => SprayerControl::actuator(u64::from(int16("actuator", "actuator", 1)?))?,
         s => {
-            return Err(AgriError::option("sprayer", format!("must be \"sprayer\", \"servo\" or \"relay\", got {s:?}")))
+            return Err(AgriError::option(
+                "sprayer",
+                format!("must be \"sprayer\", \"servo\", \"relay\" or \"actuator\", got {s:?}"),
+            ))
         }
     };
     let end = match text("end", "land")?.as_str() {

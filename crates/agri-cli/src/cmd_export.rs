@@ -54,6 +54,8 @@ pub enum SprayerArg {
     Servo,
     /// MAV_CMD_DO_SET_RELAY (181) on --relay.
     Relay,
+    /// MAV_CMD_DO_SET_ACTUATOR (187) on --actuator (PX4's generic actuator).
+    Actuator,
 }
 
 /// End of the mission, on the command line.
@@ -109,6 +111,9 @@ pub struct MissionArgs {
     /// Relay number for --sprayer relay.
     #[arg(long = ms::RELAY.name, help = ms::RELAY.help, default_value_t = ms::DEFAULT_RELAY)]
     pub relay: u16,
+    /// Actuator set for --sprayer actuator.
+    #[arg(long = ms::ACTUATOR.name, help = ms::ACTUATOR.help, default_value_t = u64::from(ms::DEFAULT_ACTUATOR))]
+    pub actuator: u64,
     /// How the mission ends.
     #[arg(long = ms::END.name, help = ms::END.help, value_enum, default_value = ms::END_NAMES[0])]
     pub end: EndArg,
@@ -143,6 +148,7 @@ impl MissionArgs {
             SprayerArg::Sprayer => SprayerControl::Sprayer,
             SprayerArg::Servo => SprayerControl::servo(self.servo_channel, self.pwm_on, self.pwm_off)?,
             SprayerArg::Relay => SprayerControl::Relay { instance: self.relay },
+            SprayerArg::Actuator => SprayerControl::actuator(self.actuator)?,
         };
         let airframe = match self.vehicle_type {
             VehicleArg::Quad => Airframe::Quad,

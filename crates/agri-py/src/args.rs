@@ -149,6 +149,7 @@ pub mod kw {
         pwm_on: i64,
         pwm_off: i64,
         relay: i64,
+        actuator: i64,
         fence_margin: f64,
         // Plan.render (pixels), Plan.check
         px_width("width"): i64,

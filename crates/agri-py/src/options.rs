@@ -271,7 +271,7 @@ fn refill(r: Option<RefillArg>, crew_speed: f64, frame: &LocalFrame, cfg: &mut P
 pub struct MissionArgs {
     /// `altitude`, m above home.
     pub altitude: f64,
-    /// `sprayer`: "sprayer", "servo" or "relay".
+    /// `sprayer`: "sprayer", "servo", "relay" or "actuator".
     pub sprayer: String,
     /// `servo_channel`.
     pub servo_channel: i64,
@@ -281,6 +281,8 @@ pub struct MissionArgs {
     pub pwm_off: i64,
     /// `relay`.
     pub relay: i64,
+    /// `actuator`: the actuator set, 1 to 6.
+    pub actuator: i64,
     /// `end`: "land" or "rtl".
     pub end: String,
     /// `autopilot`: "ardupilot", "px4" or "generic" (`firmware`, its old name, is accepted);
@@ -316,8 +318,17 @@ pub fn mission_options(
             SprayerControl::servo(u16_opt("servo-channel", a.servo_channel)?, pwm_on, pwm_off)?
         }
         "relay" => SprayerControl::Relay { instance: u16_opt("relay", a.relay)? },
+        "actuator" => SprayerControl::actuator(u64::try_from(a.actuator).map_err(|_| {
+            AgriError::option(
+                "actuator",
+                format!("must be 1 to 4 (Peripheral via Actuator Set 1 to 4), got {}", a.actuator),
+            )
+        })?)?,
         s => {
-            return Err(AgriError::option("sprayer", format!("must be \"sprayer\", \"servo\" or \"relay\", got {s:?}")))
+            return Err(AgriError::option(
+                "sprayer",
+                format!("must be \"sprayer\", \"servo\", \"relay\" or \"actuator\", got {s:?}"),
+            ))
         }
     };
     let autopilot: Autopilot = a.autopilot.as_deref().unwrap_or(Autopilot::default().as_str()).parse()?;

@@ -417,7 +417,7 @@ impl PyPlan {
     /// The other options are those of `agri-cli export`. A field in local metres needs `origin`
     /// given to `plan()`.
     #[pyo3(signature = (format = "qgc", *, vehicle = 0, sortie = None, altitude = 3.0, sprayer = "sprayer", servo_channel = 9,
-        pwm_on = 1900, pwm_off = 1100, relay = 0, end = "land", autopilot = None, firmware = None, vehicle_type = "quad",
+        pwm_on = 1900, pwm_off = 1100, relay = 0, actuator = 1, end = "land", autopilot = None, firmware = None, vehicle_type = "quad",
         max_items = None, fence_max_vertices = None, path_tolerance = 0.05, altitude_frame = "relative", start_at = None,
         fence_margin = 5.0))]
     #[allow(clippy::too_many_arguments)]
@@ -433,6 +433,7 @@ impl PyPlan {
         #[pyo3(from_py_with = kw::pwm_on)] pwm_on: i64,
         #[pyo3(from_py_with = kw::pwm_off)] pwm_off: i64,
         #[pyo3(from_py_with = kw::relay)] relay: i64,
+        #[pyo3(from_py_with = kw::actuator)] actuator: i64,
         end: &str,
         autopilot: Option<&str>,
         firmware: Option<&str>,
@@ -451,6 +452,7 @@ impl PyPlan {
             pwm_on,
             pwm_off,
             relay,
+            actuator,
             end: end.to_string(),
             autopilot: autopilot.or(firmware).map(str::to_string),
             vehicle_type: vehicle_type.to_string(),
@@ -477,7 +479,7 @@ impl PyPlan {
     /// vehicle 0's sortie 1). `format` is "qgc", "wpl" or "csv" (a KML map holds every mission:
     /// `mission("kml")`); the options are `mission()`'s.
     #[pyo3(signature = (format = "qgc", *, altitude = 3.0, sprayer = "sprayer", servo_channel = 9,
-        pwm_on = 1900, pwm_off = 1100, relay = 0, end = "land", autopilot = None, firmware = None, vehicle_type = "quad",
+        pwm_on = 1900, pwm_off = 1100, relay = 0, actuator = 1, end = "land", autopilot = None, firmware = None, vehicle_type = "quad",
         max_items = None, fence_max_vertices = None, path_tolerance = 0.05, altitude_frame = "relative", start_at = None,
         fence_margin = 5.0))]
     #[allow(clippy::too_many_arguments)]
@@ -491,6 +493,7 @@ impl PyPlan {
         #[pyo3(from_py_with = kw::pwm_on)] pwm_on: i64,
         #[pyo3(from_py_with = kw::pwm_off)] pwm_off: i64,
         #[pyo3(from_py_with = kw::relay)] relay: i64,
+        #[pyo3(from_py_with = kw::actuator)] actuator: i64,
         end: &str,
         autopilot: Option<&str>,
         firmware: Option<&str>,
@@ -509,6 +512,7 @@ impl PyPlan {
             pwm_on,
             pwm_off,
             relay,
+            actuator,
             end: end.to_string(),
             autopilot: autopilot.or(firmware).map(str::to_string),
             vehicle_type: vehicle_type.to_string(),

@@ -20,6 +20,8 @@ mavwp = pytest.importorskip("pymavlink.mavwp")
 mavutil = pytest.importorskip("pymavlink.mavutil")
 
 ORIGIN = (16.0, 48.0)
+MAV_CMD_DO_SET_ACTUATOR = 187
+INT32_MAX = 2**31 - 1
 WIDTH = 5.0
 FIELD = local_field([[[0, 0], [120, 0], [120, 80], [0, 80], [0, 0]]])
 # 20 L/ha west of x = 40, 40 L/ha to x = 80, 10 L/ha east of it.
@@ -52,9 +54,12 @@ def qgc_items(text: str) -> List[Any]:
     out = []
     for seq, it in enumerate(json.loads(text)["mission"]["items"]):
         p = [float("nan") if v is None else float(v) for v in it["params"]]
+        # x/y are integers: an unset (NaN) param 5 or 6 travels as INT32_MAX (MAVLink's "not
+        # used" for integer params).
+        x, y = (INT32_MAX if math.isnan(v) else round(v * 1e7) for v in (p[4], p[5]))
         out.append(mav.MAVLink_mission_item_int_message(
             1, 1, seq, it["frame"], it["command"], 0, int(it["autoContinue"]),
-            p[0], p[1], p[2], p[3], round(p[4] * 1e7), round(p[5] * 1e7), p[6], 0))
+            p[0], p[1], p[2], p[3], x, y, p[6], 0))
     return out
 
 
@@ -91,6 +96,14 @@ def fly(items: List[Any], servo: int = 9, pwm_off: float = 1100.0) -> List[Dict[
         elif m.command == mav.MAV_CMD_DO_SET_SERVO and int(m.param1) == servo:
             spray = m.param2 != pwm_off
             pwm = m.param2 if spray else None
+        elif m.command == MAV_CMD_DO_SET_ACTUATOR:
+            # PX4's generic actuator: the one param of 1 to 6 set, the others NaN (unchanged).
+            unset = [INT32_MAX] if isinstance(m.x, int) else []
+            values = [m.param1, m.param2, m.param3, m.param4, m.x, m.y]
+            given = [v for v in values if not (v in unset or math.isnan(v))]
+            assert len(given) == 1, values
+            spray = given[0] > -1.0
+            pwm = given[0] if spray else None
     return legs
 
 
@@ -168,6 +181,27 @@ def test_pump_control_missions_set_each_pieces_pwm(tmp_path: Path) -> None:
     # DO_SPRAYER cannot set a pump: refused, naming the option.
     with pytest.raises(agriplan.InvalidOptionError, match="sprayer= servo"):
         plan.mission("qgc")
+
+
+def test_pump_control_missions_for_px4_set_each_pieces_actuator(tmp_path: Path) -> None:
+    plan = agriplan.plan(FIELD, local=True, origin=ORIGIN, angle=90.0, prescription=RX, rate_control="pump",
+                         pump_max_l_min=8.0, speed=5.0, rate_lead_m=3.0)
+
+    def value_of(rate: float) -> float:
+        return round(-1.0 + 2.0 * flow_l_min(rate, 5.0) / 8.0, 4)
+
+    assert value_of(40.0) == 0.5
+    opts: Dict[str, Any] = {"sprayer": "actuator", "actuator": 3, "autopilot": "px4"}
+    for plan_items, wpl in missions(plan, tmp_path, **opts):
+        for items in (plan_items, wpl):
+            assert any(m.command == MAV_CMD_DO_SET_ACTUATOR for m in items)
+            legs = fly(items)
+            assert check_pieces(plan, legs, "pwm", value_of) > 40
+    # The actuator's value is param 3; ArduPilot refuses the command.
+    with pytest.raises(agriplan.InvalidOptionError, match="DO_SET_ACTUATOR"):
+        plan.mission("qgc", sprayer="actuator", autopilot="ardupilot")
+    with pytest.raises(agriplan.InvalidOptionError, match="actuator="):
+        plan.mission("qgc", sprayer="actuator", actuator=5, autopilot="px4")
 
 
 def test_rates_out_of_reach_are_refused_naming_the_zone() -> None:

@@ -21,6 +21,8 @@ const DO_SPRAYER: u16 = 216;
 const DO_SET_RELAY: u16 = 181;
 /// `MAV_CMD_DO_SET_SERVO`: param 2 the PWM.
 const DO_SET_SERVO: u16 = 183;
+/// `MAV_CMD_DO_SET_ACTUATOR`: params 1 to 6 the actuator sets' values, −1 to 1, NaN unchanged.
+const DO_SET_ACTUATOR: u16 = 187;
 /// A servo PWM at or above this opens the nozzles, µs: the middle of the usual 1000–2000 µs
 /// range (our writer's defaults are 1900 on, 1100 off). A channel set to more than two PWMs in a
 /// file is a pump driven per piece (rate control by pump): its lowest PWM is off and every
@@ -129,6 +131,13 @@ impl Flight {
                 self.spray = match pump.flatten() {
                     Some(&off) => params[1] > off,
                     None => params[1] >= SERVO_ON_PWM,
+                }
+            }
+            // The first actuator the item sets is the sprayer's (our writer sets one, the others
+            // NaN): −1 is off, above it on (a pump's command).
+            DO_SET_ACTUATOR => {
+                if let Some(v) = params[..6].iter().find(|v| v.is_finite()) {
+                    self.spray = *v > -1.0;
                 }
             }
             _ => {}

@@ -106,15 +106,20 @@ impl Autopilot {
         !matches!(self, Autopilot::Px4)
     }
 
-    /// Checks that the autopilot implements `ctl`: PX4 has no `MAV_CMD_DO_SPRAYER`.
+    /// Checks that the autopilot implements `ctl`: PX4 has no `MAV_CMD_DO_SPRAYER`; ArduPilot's
+    /// missions have no `MAV_CMD_DO_SET_ACTUATOR` (PX4's generic actuator).
     pub fn check_sprayer(self, ctl: SprayerControl) -> Result<()> {
-        if self == Autopilot::Px4 && ctl == SprayerControl::Sprayer {
-            return Err(AgriError::option(
+        match (self, ctl) {
+            (Autopilot::Px4, SprayerControl::Sprayer) => Err(AgriError::option(
                 "autopilot",
-                "PX4 does not implement MAV_CMD_DO_SPRAYER: switch the nozzles with a servo or a relay (sprayer servo or relay)",
-            ));
+                "PX4 does not implement MAV_CMD_DO_SPRAYER: switch the nozzles with a generic actuator, a servo or a relay (sprayer actuator, servo or relay)",
+            )),
+            (Autopilot::ArduPilot, SprayerControl::Actuator { .. }) => Err(AgriError::option(
+                "autopilot",
+                "MAV_CMD_DO_SET_ACTUATOR is PX4's generic actuator, not among ArduPilot's mission commands: switch the nozzles with DO_SPRAYER, a servo or a relay (sprayer sprayer, servo or relay), or give --autopilot px4 or generic",
+            )),
+            _ => Ok(()),
         }
-        Ok(())
     }
 }
 
@@ -184,6 +189,27 @@ impl FromStr for Airframe {
 }
 
 impl SprayerControl {
+    /// True for the controls that can set a pump's flow (a servo's PWM, an actuator's value),
+    /// not only switch it.
+    pub fn sets_a_pump(self) -> bool {
+        matches!(self, SprayerControl::Servo { .. } | SprayerControl::Actuator { .. })
+    }
+
+    /// `DO_SET_ACTUATOR` on actuator set `index`, checked: 1 to 4. Sets 5 and 6 are params 5
+    /// and 6, which a mission upload (`MISSION_ITEM_INT`) carries as integers: a pump's value
+    /// between −1 and 1 would not survive it.
+    pub fn actuator(index: u64) -> Result<SprayerControl> {
+        match u8::try_from(index) {
+            Ok(i @ 1..=super::ACTUATORS_IN_FLOAT_PARAMS) => Ok(SprayerControl::Actuator { index: i }),
+            _ => Err(AgriError::option(
+                "actuator",
+                format!(
+                    "must be 1 to 4 (Peripheral via Actuator Set 1 to 4: sets 5 and 6 travel as integers in MISSION_ITEM_INT), got {index}"
+                ),
+            )),
+        }
+    }
+
     /// `DO_SET_SERVO` on `channel`, checked: the two PWM values must differ (else the nozzles
     /// could never be told apart on and off).
     pub fn servo(channel: u16, pwm_on: u16, pwm_off: u16) -> Result<SprayerControl> {
@@ -230,6 +256,11 @@ mod tests {
         assert!(Autopilot::Px4.check_sprayer(servo).is_ok());
         assert!(Autopilot::ArduPilot.check_sprayer(SprayerControl::Sprayer).is_ok());
         assert!(SprayerControl::servo(9, 1500, 1500).is_err());
+        let act = SprayerControl::actuator(1).unwrap();
+        assert!(Autopilot::Px4.check_sprayer(act).is_ok() && Autopilot::Generic.check_sprayer(act).is_ok());
+        assert!(Autopilot::ArduPilot.check_sprayer(act).unwrap_err().to_string().contains("DO_SET_ACTUATOR"));
+        assert!(SprayerControl::actuator(0).is_err() && SprayerControl::actuator(5).is_err());
+        assert!(act.sets_a_pump() && !SprayerControl::Sprayer.sets_a_pump());
         assert_eq!(Autopilot::Px4.mav_autopilot(), 12);
         assert!(!Autopilot::Px4.delay_until_time() && Autopilot::ArduPilot.delay_until_time());
     }

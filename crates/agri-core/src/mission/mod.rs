@@ -51,6 +51,14 @@ pub const MAV_CMD_NAV_DELAY: u16 = 93;
 pub const MAV_CMD_DO_CHANGE_SPEED: u16 = 178;
 /// MAVLink command `MAV_CMD_DO_SET_RELAY`.
 pub const MAV_CMD_DO_SET_RELAY: u16 = 181;
+/// MAVLink command `MAV_CMD_DO_SET_ACTUATOR`: params 1 to 6 the values of PX4's "Peripheral via
+/// Actuator Set 1 to 6" outputs, −1 to 1, NaN for no change; param 7 the set's index (0).
+pub const MAV_CMD_DO_SET_ACTUATOR: u16 = 187;
+/// Number of actuators one `MAV_CMD_DO_SET_ACTUATOR` sets.
+pub const ACTUATORS_PER_COMMAND: u8 = 6;
+/// The actuators of `MAV_CMD_DO_SET_ACTUATOR` in float params (1 to 4): params 5 and 6 are
+/// `x`/`y`, integers in `MISSION_ITEM_INT`, the message autopilots upload missions with.
+pub const ACTUATORS_IN_FLOAT_PARAMS: u8 = 4;
 /// MAVLink command `MAV_CMD_DO_SET_SERVO`.
 pub const MAV_CMD_DO_SET_SERVO: u16 = 183;
 /// MAVLink command `MAV_CMD_DO_SPRAYER`.
@@ -94,6 +102,14 @@ pub enum SprayerControl {
     Relay {
         /// Relay number (param 1).
         instance: u16,
+    },
+    /// `MAV_CMD_DO_SET_ACTUATOR` (187), PX4's generic actuator in missions: actuator `index`
+    /// (1 to 4: the output given the function "Peripheral via Actuator Set `index`") set to 1
+    /// (on, or under rate control by pump the pump's command, −1 + 2 × the share of full flow)
+    /// or −1 (off); the other five actuators NaN, unchanged.
+    Actuator {
+        /// Actuator set, 1 to 6 (the param it is written to).
+        index: u8,
     },
 }
 
@@ -442,6 +458,11 @@ impl MissionItem {
             SprayerControl::Relay { instance } if self.command == MAV_CMD_DO_SET_RELAY => {
                 (p[0] == f64::from(instance)).then_some(p[1] != 0.0)
             }
+            SprayerControl::Actuator { index } if self.command == MAV_CMD_DO_SET_ACTUATOR => {
+                // NaN (no change) reads as no switch; −1 off, above it on (a pump command).
+                let v = p.get(usize::from(index).wrapping_sub(1)).copied().unwrap_or(f64::NAN);
+                (v.is_finite() && (-1.0..=1.0).contains(&v)).then_some(v > -1.0)
+            }
             _ => None,
         }
     }
@@ -483,6 +504,29 @@ fn sprayer_item(ctl: SprayerControl, on: bool) -> MissionItem {
         SprayerControl::Relay { instance } => {
             MissionItem::action(MAV_CMD_DO_SET_RELAY, f64::from(instance), if on { 1.0 } else { 0.0 }, 0.0, 0.0)
         }
+        SprayerControl::Actuator { index } => actuator_item(index, if on { 1.0 } else { -1.0 }),
+    }
+}
+
+/// `MAV_CMD_DO_SET_ACTUATOR` with actuator `index` (1 to 6) at `value` and the other five NaN
+/// (unchanged), param 7 (the actuator set's index) 0.
+fn actuator_item(index: u8, value: f64) -> MissionItem {
+    let mut params = [f64::NAN, f64::NAN, f64::NAN, f64::NAN, f64::NAN, f64::NAN, 0.0];
+    if let Some(p) = params.get_mut(usize::from(index).wrapping_sub(1)).filter(|_| index <= ACTUATORS_PER_COMMAND) {
+        *p = value;
+    }
+    MissionItem { command: MAV_CMD_DO_SET_ACTUATOR, frame: MAV_FRAME_MISSION, params, autocontinue: true }
+}
+
+/// The actuator value of a pump command `pump` (a share of the full flow) on an output that runs
+/// from −1 (stopped) to 1 (full flow), rounded to 1e-4; a pump that runs is at least 1e-4 above
+/// −1, so that it never reads as switched off.
+pub fn pump_actuator(pump: f64) -> f64 {
+    let v = ((-1.0 + 2.0 * pump.clamp(0.0, 1.0)) * 1e4).round() / 1e4;
+    if pump > 0.0 && v <= -1.0 {
+        -1.0 + 1e-4
+    } else {
+        v
     }
 }
 
@@ -508,6 +552,7 @@ fn pump_item(ctl: SprayerControl, pump: Option<f64>) -> MissionItem {
             0.0,
             0.0,
         ),
+        (SprayerControl::Actuator { index }, Some(p)) => actuator_item(index, pump_actuator(p)),
         _ => sprayer_item(ctl, true),
     }
 }
@@ -556,10 +601,10 @@ pub fn build_mission_with_delay(
     for (i, w) in route.waypoints.iter().enumerate() {
         check_lonlat(w.lon, w.lat, &format!("vehicle {} waypoint {i}", route.vehicle))?;
     }
-    if route.waypoints.iter().any(|w| w.pump.is_some()) && !matches!(opts.sprayer, SprayerControl::Servo { .. }) {
+    if route.waypoints.iter().any(|w| w.pump.is_some()) && !opts.sprayer.sets_a_pump() {
         return Err(AgriError::option(
             "sprayer",
-            "the plan sets the pump per piece (--rate-control pump), which needs --sprayer servo: the pump's PWM on a servo output (ArduPilot SERVOn_FUNCTION 0; its sprayer library sets the pump from the ground speed itself, and DO_SPRAYER and relays only switch)",
+            "the plan sets the pump per piece (--rate-control pump), which needs --sprayer servo (ArduPilot: the pump's PWM on a servo output, SERVOn_FUNCTION 0; its sprayer library sets the pump from the ground speed itself, and DO_SPRAYER and relays only switch) or --sprayer actuator (PX4)",
         ));
     }
     let home = home.unwrap_or([first.lon, first.lat]);
@@ -678,24 +723,24 @@ fn delay_at(t_s: f64, relative_s: f64, opts: &MissionOptions) -> Delay {
 /// The number of mission items of `route` as [`build_mission`] writes them (after the
 /// simplification): the one count of the item budget.
 pub fn count_items(route: &GeoRoute, home: Option<[f64; 2]>, opts: &MissionOptions) -> Result<usize> {
-    // A plan with pump commands is flown with a servo sprayer (`build_mission_with_delay` refuses
-    // any other); the budget options of `plan` name no sprayer, so the count takes the default
-    // servo, whose items are as many as any servo's.
+    // A plan with pump commands is flown with a servo or actuator sprayer
+    // (`build_mission_with_delay` refuses any other); the budget options of `plan` name no
+    // sprayer, so the count takes the default servo, whose items are as many as any servo's or
+    // actuator's.
     let servo;
-    let opts =
-        if route.waypoints.iter().any(|w| w.pump.is_some()) && !matches!(opts.sprayer, SprayerControl::Servo { .. }) {
-            servo = MissionOptions {
-                sprayer: SprayerControl::Servo {
-                    channel: options::DEFAULT_SERVO_CHANNEL,
-                    pwm_on: options::DEFAULT_PWM_ON,
-                    pwm_off: options::DEFAULT_PWM_OFF,
-                },
-                ..opts.clone()
-            };
-            &servo
-        } else {
-            opts
+    let opts = if route.waypoints.iter().any(|w| w.pump.is_some()) && !opts.sprayer.sets_a_pump() {
+        servo = MissionOptions {
+            sprayer: SprayerControl::Servo {
+                channel: options::DEFAULT_SERVO_CHANNEL,
+                pwm_on: options::DEFAULT_PWM_ON,
+                pwm_off: options::DEFAULT_PWM_OFF,
+            },
+            ..opts.clone()
         };
+        &servo
+    } else {
+        opts
+    };
     Ok(build_mission(route, home, opts)?.items.len())
 }
 

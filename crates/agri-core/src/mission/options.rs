@@ -24,9 +24,12 @@ pub const DEFAULT_PWM_ON: u16 = 1900;
 pub const DEFAULT_PWM_OFF: u16 = 1100;
 /// Default relay of `--sprayer relay`.
 pub const DEFAULT_RELAY: u16 = 0;
+/// Default actuator set of `--sprayer actuator`.
+pub const DEFAULT_ACTUATOR: u8 = 1;
 
-/// The words of `--sprayer`: `MAV_CMD_DO_SPRAYER`, `DO_SET_SERVO` or `DO_SET_RELAY`.
-pub const SPRAYER_NAMES: &[&str] = &["sprayer", "servo", "relay"];
+/// The words of `--sprayer`: `MAV_CMD_DO_SPRAYER`, `DO_SET_SERVO`, `DO_SET_RELAY` or
+/// `DO_SET_ACTUATOR`.
+pub const SPRAYER_NAMES: &[&str] = &["sprayer", "servo", "relay", "actuator"];
 /// The words of `--end`: land at the last waypoint, or return to launch.
 pub const END_NAMES: &[&str] = &["land", "rtl"];
 /// The words of `--vehicle-type`, as [`Airframe`](super::Airframe)'s `as_str`.
@@ -52,10 +55,11 @@ pub const SPRAYER: OptionSpec = OptionSpec {
     cli: true,
     python: Some("sprayer"),
     default: OptionValue::Word("sprayer"),
-    range: "sprayer, servo or relay",
+    range: "sprayer, servo, relay or actuator",
     choices: SPRAYER_NAMES,
-    help: "How the mission switches the spray: sprayer (DO_SPRAYER), servo (DO_SET_SERVO) or relay \
-           (DO_SET_RELAY).",
+    help: "How the mission switches the spray: sprayer (DO_SPRAYER, ArduPilot), servo (DO_SET_SERVO), relay \
+           (DO_SET_RELAY) or actuator (DO_SET_ACTUATOR, PX4's generic actuator: also the pump under \
+           --rate-control pump).",
 };
 /// The servo output.
 pub const SERVO_CHANNEL: OptionSpec = OptionSpec {
@@ -96,6 +100,17 @@ pub const RELAY: OptionSpec = OptionSpec {
     range: "0 to 65535",
     choices: &[],
     help: "Relay number for --sprayer relay.",
+};
+/// The actuator set.
+pub const ACTUATOR: OptionSpec = OptionSpec {
+    name: "actuator",
+    cli: true,
+    python: Some("actuator"),
+    default: OptionValue::Int(DEFAULT_ACTUATOR as u64),
+    range: "1 to 4",
+    choices: &[],
+    help: "Actuator set for --sprayer actuator: the PX4 output given the function Peripheral via Actuator Set N \
+           (-1 off, 1 on; sets 5 and 6 travel as integers in a mission upload).",
 };
 /// How the mission ends.
 pub const END: OptionSpec = OptionSpec {
@@ -208,6 +223,7 @@ pub const MISSION_OPTIONS: &[OptionSpec] = &[
     PWM_ON,
     PWM_OFF,
     RELAY,
+    ACTUATOR,
     END,
     VEHICLE_TYPE,
     ALTITUDE_FRAME,

@@ -9,8 +9,13 @@
 //!
 //! NaN parameters (an unchanged yaw) are written as 0, which ArduPilot reads as "no change" for
 //! these commands; QGroundControl's loader needs exactly 12 fields, Mission Planner needs numbers.
+//! `MAV_CMD_DO_SET_ACTUATOR` is the exception: there 0 would move the five other actuators to
+//! their middle, so its NaN ("unchanged") is written `NaN`, which QGroundControl's, Mission
+//! Planner's and pymavlink's number parsers read as NaN.
 
-use super::{round_to, Mission, LONLAT_DECIMALS, MAV_CMD_NAV_WAYPOINT, MAV_FRAME_GLOBAL, PARAM_DECIMALS};
+use super::{
+    round_to, Mission, LONLAT_DECIMALS, MAV_CMD_DO_SET_ACTUATOR, MAV_CMD_NAV_WAYPOINT, MAV_FRAME_GLOBAL, PARAM_DECIMALS,
+};
 use std::fmt::Write;
 
 /// The header line of the format.
@@ -37,7 +42,11 @@ pub fn to_wpl(m: &Mission) -> String {
         for (k, p) in params.iter().enumerate() {
             let d = if k == 4 || k == 5 { LONLAT_DECIMALS } else { PARAM_DECIMALS };
             s.push('\t');
-            s.push_str(&fmt_num(*p, d));
+            if command == MAV_CMD_DO_SET_ACTUATOR && p.is_nan() {
+                s.push_str("NaN");
+            } else {
+                s.push_str(&fmt_num(*p, d));
+            }
         }
         let _ = writeln!(s, "\t{}", u8::from(auto));
     }
