@@ -107,7 +107,7 @@ pub fn run(a: PlanArgs) -> Result<ExitCode> {
     let mut opts = a.opts.clone();
     opts.rx_file.partfield = a.partfield.clone();
     let cfg = opts.config(&input.frame)?;
-    let mopts = a.mission_opts.to_options(a.opts.speed, a.opts.transit_speed, a.opts.refill_s)?;
+    let mopts = budget_mission_options(&a)?;
     let mut p = if a.mission.is_some() || a.mission_opts.budget.explicit() {
         // Missions within the autopilot's item budget: cut into more sorties where needed.
         plan_within_items(&input.field, &cfg, &mopts, &input.frame, a.origin)?
@@ -208,4 +208,19 @@ pub fn run(a: PlanArgs) -> Result<ExitCode> {
         }
     }
     Ok(ExitCode::SUCCESS)
+}
+
+/// The mission options the plan is cut to. Without `--mission` no mission is written and only
+/// its items are counted, which the sprayer does not change: a PX4 profile with the default
+/// DO_SPRAYER (which PX4 lacks) counts with a servo, as `agriplan.plan` and the C API do, instead
+/// of refusing a plan that writes no mission.
+fn budget_mission_options(a: &PlanArgs) -> Result<agri_core::mission::MissionOptions> {
+    let mut m = a.mission_opts.clone();
+    if a.mission.is_none()
+        && matches!(m.sprayer, crate::cmd_export::SprayerArg::Sprayer)
+        && m.budget.autopilot() == agri_core::mission::Autopilot::Px4
+    {
+        m.sprayer = crate::cmd_export::SprayerArg::Servo;
+    }
+    Ok(m.to_options(a.opts.speed, a.opts.transit_speed, a.opts.refill_s)?)
 }

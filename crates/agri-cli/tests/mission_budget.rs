@@ -122,7 +122,7 @@ fn export_refuses_a_mission_over_the_budget() {
 }
 
 #[test]
-fn px4_profile_needs_a_servo_or_relay_and_writes_firmware_12() {
+fn px4_profile_needs_a_servo_relay_or_actuator_for_missions_and_writes_firmware_12() {
     let d = tempfile::tempdir().unwrap();
     let (code, err) = plan(&sample(), d.path(), &["--autopilot", "px4"]);
     assert_eq!(code, 2, "{err}");
@@ -136,6 +136,24 @@ fn px4_profile_needs_a_servo_or_relay_and_writes_firmware_12() {
     let (code, err) =
         plan(&sample(), d.path(), &["--autopilot", "px4", "--sprayer", "relay", "--start-at", "08:00:00"]);
     assert_eq!(code, 2, "PX4 reads no time of day: {err}");
+    // Without --mission nothing is written that switches a sprayer: the plan is cut to PX4's
+    // budget and written (as agriplan.plan(autopilot="px4") does), the same plan as with a servo.
+    let out = d.path().join("only.geojson");
+    let o = run(&["plan", sample().to_str().unwrap(), "-o", out.to_str().unwrap(), "--autopilot", "px4"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let servo = d.path().join("servo.geojson");
+    let o = run(&[
+        "plan",
+        sample().to_str().unwrap(),
+        "-o",
+        servo.to_str().unwrap(),
+        "--autopilot",
+        "px4",
+        "--sprayer",
+        "servo",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert_eq!(std::fs::read(&out).unwrap(), std::fs::read(&servo).unwrap());
 }
 
 #[test]
