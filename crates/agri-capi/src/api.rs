@@ -5,7 +5,7 @@
 use crate::options;
 use agri_core::check::{check as run_check, check_separation, CheckOptions};
 use agri_core::field::{parse_field_geojson, ParseOptions};
-use agri_core::io::plan_geojson::plan_to_geojson;
+use agri_core::io::plan_geojson::plan_geojson_text;
 use agri_core::io::plan_in::parse_plan_geojson;
 use agri_core::mission::budget::plan_within_items_with;
 use agri_core::mission::read::{plan_geo_from_geojson, PlanReadOptions};
@@ -48,7 +48,7 @@ pub fn plan(field: &str, options: Option<&str>, control: &Control) -> Result<Str
         None => plan_with(&input.field, &cfg, control)?,
     };
     p.summary.warnings.splice(0..0, input.warnings.iter().cloned());
-    Ok(plan_to_geojson(&p, &input.frame).to_string())
+    Ok(plan_geojson_text(&p, &input.frame))
 }
 
 /// The mission files of the plan GeoJSON `plan` in `format` ("qgc", "wpl", "csv": one per

@@ -14,22 +14,24 @@
 //! is a terminal. The exit code is 0 when every field was planned, else the largest exit code of
 //! the failed fields (2 bad input, 3 cannot be planned, 70 internal).
 
-use crate::common::{exit_and_message, read_field_from, read_text, write_atomic, Exit};
+use crate::common::{exit_and_message, read_field_from, write_atomic, Exit};
 use crate::plan_opts::{BudgetArgs, PlanOpts};
 use agri_core::field::{parse_field_geojson, ParseOptions};
-use agri_core::io::plan_geojson::plan_to_geojson;
+use agri_core::io::plan_geojson::write_plan_geojson;
 use agri_core::Summary;
 use agri_core::{plan, plan_path};
 use anyhow::{Context, Result};
 use clap::Args;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressState, ProgressStyle};
-use rayon::prelude::*;
 use std::collections::BTreeMap;
-use std::io::{IsTerminal, Write};
+use std::io::{BufRead, IsTerminal, Write};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
-use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
+
+/// Fields a worker thread may have read ahead of the last result line printed (the window,
+/// with the planned fields waiting for an earlier one, of what `batch` holds in memory).
+const WINDOW_PER_THREAD: usize = 64;
 
 /// Options of `batch`.
 #[derive(Args, Debug)]
@@ -63,16 +65,18 @@ enum Item {
     File(PathBuf),
     /// One line (1-based number) of a GeoJSON Lines file.
     Line(usize, String),
+    /// A line that is not UTF-8 text (its number).
+    NotText(usize),
 }
 
 /// What became of one field.
-struct Outcome {
+pub(crate) struct Outcome {
     /// Name on the result line (file name, or `file:line`).
-    label: String,
+    pub label: String,
     /// Output file name (in OUTDIR).
-    output: String,
+    pub output: String,
     /// The summary, or the exit code and message.
-    result: std::result::Result<Summary, (u8, String)>,
+    pub result: std::result::Result<Summary, (u8, String)>,
 }
 
 fn is_lines_file(p: &Path) -> bool {
@@ -100,10 +104,49 @@ fn is_field_file(n: &str) -> bool {
     matches!(ext, "geojson" | "kml" | "kmz" | "zip" | "shp" | "wkt") || n.ends_with("taskdata.xml")
 }
 
-/// The fields of the input, in order.
-fn items(input: &Path) -> Result<Vec<Item>> {
+/// The fields of the input, in order, read one at a time: the lines of a GeoJSON Lines file are
+/// never all in memory (a folder's file names are, to sort them).
+enum Source {
+    /// The files of a folder (or one file).
+    Files(std::vec::IntoIter<PathBuf>),
+    /// A GeoJSON Lines file or standard input, and the number of the last line read.
+    Lines(Box<dyn BufRead + Send>, usize),
+}
+
+impl Iterator for Source {
+    type Item = Result<Item>;
+
+    fn next(&mut self) -> Option<Result<Item>> {
+        match self {
+            Source::Files(files) => files.next().map(|p| Ok(Item::File(p))),
+            Source::Lines(reader, n) => {
+                let mut line = Vec::new();
+                loop {
+                    line.clear();
+                    match reader.read_until(b'\n', &mut line) {
+                        Ok(0) => return None,
+                        Ok(_) => *n += 1,
+                        Err(e) => {
+                            return Some(Err(anyhow::Error::new(e).context(format!("cannot read line {}", *n + 1))))
+                        }
+                    }
+                    let Ok(text) = std::str::from_utf8(&line) else { return Some(Ok(Item::NotText(*n))) };
+                    if !text.trim().is_empty() {
+                        // As str::lines: without the line ending.
+                        let text = text.strip_suffix('\n').unwrap_or(text);
+                        return Some(Ok(Item::Line(*n, text.strip_suffix('\r').unwrap_or(text).to_string())));
+                    }
+                }
+            }
+        }
+    }
+}
+
+/// The fields of the input, the first one read (so that an input without any is refused before
+/// anything is written).
+fn items(input: &Path) -> Result<std::iter::Peekable<Source>> {
     let bad = |m: String| anyhow::Error::new(Exit { code: 2, message: m });
-    if input.is_dir() {
+    let source = if input.is_dir() {
         let rd = std::fs::read_dir(input).with_context(|| format!("cannot read the folder {}", input.display()))?;
         let mut files: Vec<PathBuf> = rd
             .filter_map(|e| e.ok().map(|e| e.path()))
@@ -120,26 +163,28 @@ fn items(input: &Path) -> Result<Vec<Item>> {
                 input.display()
             )));
         }
-        return Ok(files.into_iter().map(Item::File).collect());
-    }
-    // `-`: GeoJSON Lines from standard input.
-    if is_lines_file(input) || crate::common::is_std(input) {
-        let text = read_text(input)?;
-        let lines: Vec<Item> = text
-            .lines()
-            .enumerate()
-            .filter(|(_, l)| !l.trim().is_empty())
-            .map(|(i, l)| Item::Line(i + 1, l.to_string()))
-            .collect();
-        if lines.is_empty() {
-            return Err(bad(format!("{}: no field lines in the file", input.display())));
+        Source::Files(files.into_iter())
+    } else if is_lines_file(input) || crate::common::is_std(input) {
+        // `-`: GeoJSON Lines from standard input.
+        let reader: Box<dyn BufRead + Send> = if crate::common::is_std(input) {
+            Box::new(std::io::BufReader::new(std::io::stdin()))
+        } else {
+            let f = std::fs::File::open(input).with_context(|| format!("cannot read {}", input.display()))?;
+            Box::new(std::io::BufReader::new(f))
+        };
+        let mut lines = Source::Lines(reader, 0).peekable();
+        match lines.peek() {
+            None => return Err(bad(format!("{}: no field lines in the file", input.display()))),
+            Some(Err(e)) => return Err(anyhow::anyhow!("{}: {e:#}", input.display())),
+            Some(Ok(_)) => {}
         }
         return Ok(lines);
-    }
-    if input.is_file() {
-        return Ok(vec![Item::File(input.to_path_buf())]);
-    }
-    Err(bad(format!("{}: no such folder or file", input.display())))
+    } else if input.is_file() {
+        Source::Files(vec![input.to_path_buf()].into_iter())
+    } else {
+        return Err(bad(format!("{}: no such folder or file", input.display())));
+    };
+    Ok(source.peekable())
 }
 
 /// Reads, plans and writes one field.
@@ -156,6 +201,10 @@ fn plan_one(
         Item::File(p) => read_field_from(p, &ParseOptions::default(), None)?.0,
         Item::Line(n, text) => parse_field_geojson(text, &ParseOptions::default())
             .map_err(|e| anyhow::Error::new(e).context(format!("line {n}")))?,
+        Item::NotText(n) => {
+            let e = agri_core::AgriError::field("the line is not UTF-8 text (not GeoJSON)", format!("line {n}"));
+            return Err(anyhow::Error::new(e).context(format!("line {n}")));
+        }
     };
     let cfg = &opts.config(&input.frame)?;
     let mut p = if budget.explicit() {
@@ -178,12 +227,17 @@ fn plan_one(
         p
     };
     p.summary.warnings.splice(0..0, input.warnings);
-    let text = serde_json::to_string(&plan_to_geojson(&p, &input.frame))?;
-    write_atomic(&outdir.join(format!("{stem}.plan.geojson")), text.as_bytes())?;
+    PLAN_TEXT.with_borrow_mut(|text| {
+        text.clear();
+        write_plan_geojson(&p, &input.frame, text);
+        write_atomic(&outdir.join(format!("{stem}.plan.geojson")), text)
+    })?;
     Ok(p.summary)
 }
 
 thread_local! {
+    /// The plan text being written, kept from one field to the next on this worker.
+    static PLAN_TEXT: std::cell::RefCell<Vec<u8>> = const { std::cell::RefCell::new(Vec::new()) };
     /// True while this thread plans a field, inside [`run_one`]'s `catch_unwind`: a panic there
     /// is reported on the field's line, so the panic hook keeps quiet about it.
     static IN_FIELD: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
@@ -193,7 +247,9 @@ thread_local! {
 fn run_one(item: &Item, source: &Path, outdir: &Path, cfg: &PlanOpts, budget: &BudgetArgs, check: bool) -> Outcome {
     let (label, stem) = match item {
         Item::File(p) => (file_name(p), file_stem(p)),
-        Item::Line(n, _) => (format!("{}:{n}", file_name(source)), format!("{}-{n:04}", file_stem(source))),
+        Item::Line(n, _) | Item::NotText(n) => {
+            (format!("{}:{n}", file_name(source)), format!("{}-{n:04}", file_stem(source)))
+        }
     };
     let output = format!("{stem}.plan.geojson");
     IN_FIELD.with(|f| f.set(true));
@@ -247,17 +303,13 @@ pub fn run(a: BatchArgs) -> Result<ExitCode> {
     let cfg = &a.opts;
     let items = items(&a.input)?;
     std::fs::create_dir_all(&a.output).with_context(|| format!("cannot create the folder {}", a.output.display()))?;
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(a.jobs)
-        .build()
-        .map_err(|e| anyhow::anyhow!("cannot start the worker threads: {e}"))?;
-    let threads = pool.current_num_threads();
+    let threads = if a.jobs == 0 { std::thread::available_parallelism().map_or(1, |n| n.get()) } else { a.jobs };
     let check = !a.no_check;
 
-    let bar = ProgressBar::new(items.len() as u64);
+    let bar = ProgressBar::no_length();
     if std::io::stderr().is_terminal() && crate::common::verbosity() > 0 {
         bar.set_draw_target(ProgressDrawTarget::stderr());
-        if let Ok(style) = ProgressStyle::with_template("{bar:40} {pos}/{len} fields, {rate}, {eta} left") {
+        if let Ok(style) = ProgressStyle::with_template("{pos} fields, {rate}, {elapsed} so far") {
             bar.set_style(style.with_key("rate", |s: &ProgressState, w: &mut dyn std::fmt::Write| {
                 let _ = write!(w, "{:.1} fields/s", s.per_sec());
             }));
@@ -276,80 +328,84 @@ pub fn run(a: BatchArgs) -> Result<ExitCode> {
         }
     }));
     let started = Instant::now();
-    let stop = AtomicBool::new(false);
-    let (tx, rx) = std::sync::mpsc::channel::<(usize, Outcome)>();
-    let mut outcomes: Vec<Outcome> = Vec::with_capacity(items.len());
-    let mut print_error: Option<std::io::Error> = None;
+    let mut results = crate::batch_out::Results::new()?;
+    let mut print_error: Option<anyhow::Error> = None;
+    let mut read_error: Option<anyhow::Error> = None;
+    let window = crate::batch_out::Window::new(WINDOW_PER_THREAD * threads);
+    let (job_tx, job_rx) = std::sync::mpsc::sync_channel::<(usize, Item)>(2 * threads);
+    let job_rx = std::sync::Mutex::new(job_rx);
     std::thread::scope(|s| {
-        let (items, stop, cfg, source, outdir, budget) =
-            (&items, &stop, cfg, a.input.as_path(), a.output.as_path(), &a.budget);
+        let (window, source, outdir, budget) = (&window, a.input.as_path(), a.output.as_path(), &a.budget);
+        let (done_tx, done_rx) = std::sync::mpsc::channel::<(usize, Outcome)>();
+        // The reader: fields in order, never more than the window ahead of the last line printed.
+        let read_error = &mut read_error;
         s.spawn(move || {
-            pool.install(|| {
-                items.par_iter().enumerate().for_each_with(tx, |tx, (i, item)| {
-                    if stop.load(Ordering::Relaxed) {
+            for (i, item) in items.enumerate() {
+                match item {
+                    Ok(item) if window.wait_for(i) => {
+                        if job_tx.send((i, item)).is_err() {
+                            return;
+                        }
+                    }
+                    Ok(_) => return,
+                    Err(e) => {
+                        *read_error = Some(e);
                         return;
                     }
-                    let _ = tx.send((i, run_one(item, source, outdir, cfg, budget, check)));
-                })
-            })
+                }
+            }
         });
-        // Lines in input order: hold back those that finish early.
+        for _ in 0..threads {
+            let (job_rx, done_tx) = (&job_rx, done_tx.clone());
+            s.spawn(move || loop {
+                // The lock is held only to take the next field.
+                let job = job_rx.lock().map_err(|_| ()).and_then(|rx| rx.recv().map_err(|_| ()));
+                let Ok((i, item)) = job else { return };
+                if done_tx.send((i, run_one(&item, source, outdir, cfg, budget, check))).is_err() {
+                    return;
+                }
+            });
+        }
+        drop(done_tx);
+        // Lines in input order: hold back those that finish early (at most the window's).
         let mut pending: BTreeMap<usize, Outcome> = BTreeMap::new();
         let mut out = std::io::stdout();
-        for (i, o) in rx {
+        for (i, o) in done_rx {
             bar.inc(1);
             pending.insert(i, o);
-            while let Some(o) = pending.remove(&outcomes.len()) {
+            while let Some(o) = pending.remove(&results.n_fields()) {
                 if print_error.is_none() {
-                    if let Err(e) = bar.suspend(|| writeln!(out, "{}", line(&o, check))) {
-                        stop.store(true, Ordering::Relaxed);
+                    let printed = bar.suspend(|| writeln!(out, "{}", line(&o, check)));
+                    if let Err(e) = printed.map_err(anyhow::Error::from).and_then(|()| results.add(&o)) {
+                        window.stop();
                         print_error = Some(e);
                     }
                 }
-                outcomes.push(o);
+                if print_error.is_none() {
+                    window.printed(results.n_fields());
+                }
             }
         }
+        window.stop();
     });
     drop(std::panic::take_hook());
     if let Ok(h) = std::sync::Arc::try_unwrap(hook) {
         std::panic::set_hook(h);
     }
     bar.finish_and_clear();
-    if let Some(e) = print_error {
-        return Err(e.into());
+    if let Some(e) = print_error.or(read_error) {
+        return Err(e);
     }
     let elapsed = started.elapsed().as_secs_f64();
-    let n_ok = outcomes.iter().filter(|o| o.result.is_ok()).count();
-    let n_failed = outcomes.len() - n_ok;
-    let per_s = if elapsed > 0.0 { outcomes.len() as f64 / elapsed } else { 0.0 };
-    write_results(&a.output, &outcomes, elapsed, threads)?;
+    let (n, n_ok) = (results.n_fields(), results.n_ok());
+    let per_s = if elapsed > 0.0 { n as f64 / elapsed } else { 0.0 };
+    let worst = results.worst_exit();
+    results.write(&a.output.join("batch.json"), elapsed, threads)?;
     println!(
-        "summary: {} fields, {n_ok} ok, {n_failed} failed, in {elapsed:.2} s ({per_s:.1} fields/s on {threads} thread{}); plans in {}",
-        outcomes.len(),
+        "summary: {n} fields, {n_ok} ok, {} failed, in {elapsed:.2} s ({per_s:.1} fields/s on {threads} thread{}); plans in {}",
+        n - n_ok,
         if threads == 1 { "" } else { "s" },
         a.output.display()
     );
-    let worst = outcomes.iter().filter_map(|o| o.result.as_ref().err().map(|e| e.0)).max();
     Ok(worst.map(ExitCode::from).unwrap_or(ExitCode::SUCCESS))
-}
-
-/// Writes `batch.json`: every field's result, and the totals.
-fn write_results(outdir: &Path, outcomes: &[Outcome], elapsed: f64, threads: usize) -> Result<()> {
-    let fields: Vec<serde_json::Value> = outcomes
-        .iter()
-        .map(|o| match &o.result {
-            Ok(s) => serde_json::json!({ "field": o.label, "ok": true, "output": o.output, "summary": s }),
-            Err((code, msg)) => serde_json::json!({ "field": o.label, "ok": false, "exit_code": code, "error": msg }),
-        })
-        .collect();
-    let n_ok = outcomes.iter().filter(|o| o.result.is_ok()).count();
-    let doc = serde_json::json!({
-        "n_fields": outcomes.len(),
-        "n_ok": n_ok,
-        "n_failed": outcomes.len() - n_ok,
-        "elapsed_s": elapsed,
-        "threads": threads,
-        "fields": fields,
-    });
-    write_atomic(&outdir.join("batch.json"), serde_json::to_string_pretty(&doc)?.as_bytes())
 }

@@ -2,7 +2,7 @@
 
 use crate::common::{is_std, parse_pair, read_field_from, write_atomic, Exit};
 use crate::plan_opts::PlanOpts;
-use agri_core::io::plan_geojson::plan_to_geojson;
+use agri_core::io::plan_geojson::plan_geojson_text;
 use agri_core::mission::budget::plan_within_items;
 use agri_core::plan;
 use anyhow::Result;
@@ -125,8 +125,7 @@ pub fn run(a: PlanArgs) -> Result<ExitCode> {
         crate::info!("agri-cli: warning: {}: {w}", a.field.display());
     }
     p.summary.warnings.splice(0..0, input.warnings.iter().cloned());
-    let doc = plan_to_geojson(&p, &input.frame);
-    let text = serde_json::to_string(&doc)?;
+    let text = plan_geojson_text(&p, &input.frame);
     if let Some(out) = &a.output {
         write_atomic(out, text.as_bytes())?;
         crate::detail!("wrote the plan {}: {:.1} ms", out.display(), ms(started));

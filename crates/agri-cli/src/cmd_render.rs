@@ -90,7 +90,7 @@ pub fn run(a: RenderArgs) -> Result<ExitCode> {
 mod tests {
     use super::*;
     use agri_core::field::{Field, LocalFrame};
-    use agri_core::io::plan_geojson::plan_to_geojson;
+    use agri_core::io::plan_geojson::plan_geojson_text;
     use agri_core::{plan, PlanConfig};
     use geo::{LineString, MultiPolygon, Polygon};
 
@@ -109,7 +109,7 @@ mod tests {
     fn plan_text_renders_to_svg_and_png_files() {
         let inp = input();
         let p = plan(&inp.field, &PlanConfig::new(5.0)).unwrap();
-        let text = serde_json::to_string(&plan_to_geojson(&p, &inp.frame)).unwrap();
+        let text = plan_geojson_text(&p, &inp.frame);
         let dir = tempfile::tempdir().unwrap();
         let mut opts = default_options(Path::new("fields/rect_0p4ha.geojson"));
         assert_eq!(opts.title.as_deref(), Some("rect_0p4ha"));

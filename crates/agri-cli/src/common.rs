@@ -232,9 +232,15 @@ pub fn parse_pair(s: &str) -> std::result::Result<[f64; 2], String> {
 /// interrupted run never leaves a half-written file (and, with [`crate::interrupt`], no
 /// temporary file either).
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
+    write_atomic_with(path, |w| w.write_all(bytes))
+}
+
+/// [`write_atomic`] of what `write` writes, for an output too large to hold in memory first
+/// (`write` gets a buffered writer).
+pub fn write_atomic_with(path: &Path, write: impl FnOnce(&mut dyn Write) -> std::io::Result<()>) -> Result<()> {
     if is_std(path) {
         let mut out = std::io::stdout().lock();
-        out.write_all(bytes).and_then(|()| out.flush()).context("cannot write standard output")?;
+        write(&mut out).and_then(|()| out.flush()).context("cannot write standard output")?;
         return Ok(());
     }
     let dir = match path.parent() {
@@ -252,7 +258,11 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
     };
     let tmp_path = tmp.path().to_path_buf();
     let unregister = |pending: &mut Vec<PathBuf>| pending.retain(|p| *p != tmp_path);
-    let written = tmp.write_all(bytes).with_context(|| format!("cannot write {}", path.display()));
+    let written = {
+        let mut w = std::io::BufWriter::new(tmp.as_file_mut());
+        write(&mut w).and_then(|()| w.flush())
+    }
+    .with_context(|| format!("cannot write {}", path.display()));
     if let Err(e) = written {
         unregister(&mut crate::interrupt::lock());
         return Err(e); // dropping `tmp` removes the file

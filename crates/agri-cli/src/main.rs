@@ -4,6 +4,7 @@
 //! (invalid field or option, a limit exceeded, unreadable file), 3 a valid input that cannot be
 //! planned, 70 an internal error, 130 interrupted (Ctrl-C, SIGTERM: no output half-written).
 
+mod batch_out;
 mod cmd_batch;
 mod cmd_check;
 mod cmd_export;

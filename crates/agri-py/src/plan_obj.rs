@@ -8,7 +8,7 @@ use crate::state::{self, Settings};
 use agri_core::check::{check, check_separation, CheckOptions};
 use agri_core::config::DEFAULT_SEPARATION_M;
 use agri_core::field::{parse_field_geojson, FieldInput, LocalFrame, ParseOptions};
-use agri_core::io::plan_geojson::plan_to_geojson;
+use agri_core::io::plan_geojson::{plan_geojson_text, plan_to_geojson};
 use agri_core::io::plan_in::{parse_plan_geojson, PlanWaypoint};
 use agri_core::mission::fence::geofence_for_plan;
 use agri_core::mission::read::plan_geo_from_plan;
@@ -144,7 +144,7 @@ impl PyPlan {
     }
 
     fn geojson_text(&self) -> String {
-        self.geojson_value().to_string()
+        plan_geojson_text(&self.plan, &self.input.frame)
     }
 
     fn summary_value(&self) -> Value {

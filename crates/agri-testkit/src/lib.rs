@@ -114,6 +114,40 @@ pub fn typical_parcel(seed: u64) -> TypicalParcel {
     TypicalParcel { ring, tree, area_m2: 0.5 * a2.abs() }
 }
 
+/// Parcels a row of [`typical_parcel_geojson`]'s grid holds.
+const PARCELS_PER_ROW: u64 = 100;
+/// Distance between neighbouring parcels of that grid, m: more than the largest parcel's length.
+const PARCEL_SPACING_M: f64 = 1_500.0;
+
+/// Typical parcel number `seed` as a one-line GeoJSON field document in WGS84 lon/lat (9
+/// decimals), as a GeoJSON Lines file of parcels has them: a FeatureCollection of the field and,
+/// when the parcel has one, its tree (a Point obstacle with `radius_m`). Parcels lie on a grid of
+/// [`PARCEL_SPACING_M`] around `origin` (`[lon, lat]`), [`PARCELS_PER_ROW`] a row, each placed by
+/// the azimuthal equidistant projection at its own grid point (the geodesic destination).
+pub fn typical_parcel_geojson(seed: u64, origin: [f64; 2]) -> String {
+    use geo::{Destination, Geodesic, Point};
+    let p = typical_parcel(seed);
+    let (col, row) = ((seed % PARCELS_PER_ROW) as f64, (seed / PARCELS_PER_ROW) as f64);
+    let o = Point::new(origin[0], origin[1]);
+    let at = |x: f64, y: f64| -> String {
+        let (x, y) = (x + col * PARCEL_SPACING_M, y + row * PARCEL_SPACING_M);
+        let q = Geodesic.destination(o, x.atan2(y).to_degrees(), x.hypot(y));
+        format!("[{:.9},{:.9}]", q.x(), q.y())
+    };
+    let ring: Vec<String> = p.ring.iter().map(|c| at(c[0], c[1])).collect();
+    let mut doc = format!(
+        r#"{{"type":"FeatureCollection","features":[{{"type":"Feature","properties":{{"name":"parcel_{seed}"}},"geometry":{{"type":"Polygon","coordinates":[[{}]]}}}}"#,
+        ring.join(",")
+    );
+    if let Some((c, r)) = p.tree {
+        doc += &format!(
+            r#",{{"type":"Feature","properties":{{"role":"obstacle","radius_m":{r:.2}}},"geometry":{{"type":"Point","coordinates":{}}}}}"#,
+            at(c[0], c[1])
+        );
+    }
+    doc + "]}"
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -131,6 +165,28 @@ mod tests {
             trees += usize::from(p.tree.is_some());
         }
         assert!((20..=80).contains(&trees), "{trees} trees");
+    }
+
+    #[test]
+    fn typical_parcel_documents_are_one_line_lon_lat_with_the_tree() {
+        let origin = [5.0, 52.0];
+        let (a, b) = (typical_parcel_geojson(3, origin), typical_parcel_geojson(3, origin));
+        assert_eq!(a, b);
+        assert!(!a.contains('\n'));
+        let with_tree = (0..20).find(|&s| typical_parcel(s).tree.is_some()).unwrap();
+        let without = (0..20).find(|&s| typical_parcel(s).tree.is_none()).unwrap();
+        assert!(typical_parcel_geojson(with_tree, origin).contains(r#""role":"obstacle","radius_m":"#));
+        assert!(!typical_parcel_geojson(without, origin).contains("obstacle"));
+        // Near the origin: parcel 0 within a kilometre, parcel 101 about 1.5 km north and east.
+        let first = |d: &str| -> [f64; 2] {
+            let at = d.find("[[[").unwrap() + 3;
+            let v: Vec<f64> = d[at..].split(']').next().unwrap().split(',').map(|x| x.parse().unwrap()).collect();
+            [v[0], v[1]]
+        };
+        let p0 = first(&typical_parcel_geojson(0, origin));
+        assert!((p0[0] - 5.0).abs() < 0.02 && (p0[1] - 52.0).abs() < 0.02, "{p0:?}");
+        let p = first(&typical_parcel_geojson(101, origin));
+        assert!(p[0] > 5.0 && p[1] > 52.005 && p[1] < 52.03, "{p:?}");
     }
 
     #[test]
