@@ -109,7 +109,7 @@ impl Results {
         let mut spool = self.spool.into_inner().map_err(|e| e.into_error())?;
         spool.rewind()?;
         let (n, n_ok) = (self.n_fields, self.n_ok);
-        write_atomic_with(path, |w| {
+        write_atomic_with(path, true, |w| {
             write!(w, "{{\n  \"elapsed_s\": {},\n  \"fields\": ", serde_json::Value::from(elapsed_s))?;
             if n == 0 {
                 w.write_all(b"[]")?;

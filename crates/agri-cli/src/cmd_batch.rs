@@ -14,7 +14,7 @@
 //! is a terminal. The exit code is 0 when every field was planned, else the largest exit code of
 //! the failed fields (2 bad input, 3 cannot be planned, 70 internal).
 
-use crate::common::{exit_and_message, read_field_from, write_atomic, Exit};
+use crate::common::{exit_and_message, read_field_from, write_atomic_with, Exit};
 use crate::plan_opts::{BudgetArgs, PlanOpts};
 use agri_core::field::{parse_field_geojson, ParseOptions};
 use agri_core::io::plan_geojson::write_plan_geojson;
@@ -49,6 +49,11 @@ pub struct BatchArgs {
     /// fly into an obstacle.
     #[arg(long)]
     pub no_check: bool,
+    /// Rename each plan into place without syncing it to the disk first (fsync): faster where a
+    /// sync is slow. An interrupted run still leaves every plan whole or absent; a power cut may
+    /// leave the last plans written empty. batch.json is synced either way.
+    #[arg(long)]
+    pub no_sync: bool,
     /// Planner, vehicle, fleet, sortie and limit options (as `plan` takes them; --home and
     /// --refill, given as lon,lat, apply to every field).
     #[command(flatten)]
@@ -187,15 +192,26 @@ fn items(input: &Path) -> Result<std::iter::Peekable<Source>> {
     Ok(source.peekable())
 }
 
-/// Reads, plans and writes one field.
-fn plan_one(
-    item: &Item,
-    stem: &str,
-    outdir: &Path,
-    opts: &PlanOpts,
-    budget: &BudgetArgs,
+/// What every field is planned and written with.
+#[derive(Clone, Copy)]
+struct Job<'a> {
+    /// The input (names the lines of a GeoJSON Lines file).
+    source: &'a Path,
+    /// Output folder.
+    outdir: &'a Path,
+    /// Planner options.
+    opts: &'a PlanOpts,
+    /// Mission budgets.
+    budget: &'a BudgetArgs,
+    /// With the checker's coverage figures.
     check: bool,
-) -> Result<Summary> {
+    /// Each plan synced to the disk before its rename.
+    sync: bool,
+}
+
+/// Reads, plans and writes one field.
+fn plan_one(item: &Item, stem: &str, job: &Job) -> Result<Summary> {
+    let Job { outdir, opts, budget, check, sync, .. } = *job;
     // The result line names the file already: its errors are not prefixed with the path again.
     let input = match item {
         Item::File(p) => read_field_from(p, &ParseOptions::default(), None)?.0,
@@ -230,7 +246,7 @@ fn plan_one(
     PLAN_TEXT.with_borrow_mut(|text| {
         text.clear();
         write_plan_geojson(&p, &input.frame, text);
-        write_atomic(&outdir.join(format!("{stem}.plan.geojson")), text)
+        write_atomic_with(&outdir.join(format!("{stem}.plan.geojson")), sync, |w| w.write_all(text))
     })?;
     Ok(p.summary)
 }
@@ -244,7 +260,8 @@ thread_local! {
 }
 
 /// Runs one field, turning errors and panics into an outcome.
-fn run_one(item: &Item, source: &Path, outdir: &Path, cfg: &PlanOpts, budget: &BudgetArgs, check: bool) -> Outcome {
+fn run_one(item: &Item, job: &Job) -> Outcome {
+    let source = job.source;
     let (label, stem) = match item {
         Item::File(p) => (file_name(p), file_stem(p)),
         Item::Line(n, _) | Item::NotText(n) => {
@@ -253,8 +270,7 @@ fn run_one(item: &Item, source: &Path, outdir: &Path, cfg: &PlanOpts, budget: &B
     };
     let output = format!("{stem}.plan.geojson");
     IN_FIELD.with(|f| f.set(true));
-    let r =
-        std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| plan_one(item, &stem, outdir, cfg, budget, check)));
+    let r = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| plan_one(item, &stem, job)));
     IN_FIELD.with(|f| f.set(false));
     let result = match r {
         Ok(Ok(s)) => Ok(s),
@@ -334,8 +350,16 @@ pub fn run(a: BatchArgs) -> Result<ExitCode> {
     let window = crate::batch_out::Window::new(WINDOW_PER_THREAD * threads);
     let (job_tx, job_rx) = std::sync::mpsc::sync_channel::<(usize, Item)>(2 * threads);
     let job_rx = std::sync::Mutex::new(job_rx);
+    let job = &Job {
+        source: a.input.as_path(),
+        outdir: a.output.as_path(),
+        opts: cfg,
+        budget: &a.budget,
+        check,
+        sync: !a.no_sync,
+    };
     std::thread::scope(|s| {
-        let (window, source, outdir, budget) = (&window, a.input.as_path(), a.output.as_path(), &a.budget);
+        let window = &window;
         let (done_tx, done_rx) = std::sync::mpsc::channel::<(usize, Outcome)>();
         // The reader: fields in order, never more than the window ahead of the last line printed.
         let read_error = &mut read_error;
@@ -359,9 +383,9 @@ pub fn run(a: BatchArgs) -> Result<ExitCode> {
             let (job_rx, done_tx) = (&job_rx, done_tx.clone());
             s.spawn(move || loop {
                 // The lock is held only to take the next field.
-                let job = job_rx.lock().map_err(|_| ()).and_then(|rx| rx.recv().map_err(|_| ()));
-                let Ok((i, item)) = job else { return };
-                if done_tx.send((i, run_one(&item, source, outdir, cfg, budget, check))).is_err() {
+                let next = job_rx.lock().map_err(|_| ()).and_then(|rx| rx.recv().map_err(|_| ()));
+                let Ok((i, item)) = next else { return };
+                if done_tx.send((i, run_one(&item, job))).is_err() {
                     return;
                 }
             });

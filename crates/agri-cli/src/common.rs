@@ -232,12 +232,18 @@ pub fn parse_pair(s: &str) -> std::result::Result<[f64; 2], String> {
 /// interrupted run never leaves a half-written file (and, with [`crate::interrupt`], no
 /// temporary file either).
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
-    write_atomic_with(path, |w| w.write_all(bytes))
+    write_atomic_with(path, true, |w| w.write_all(bytes))
 }
 
 /// [`write_atomic`] of what `write` writes, for an output too large to hold in memory first
-/// (`write` gets a buffered writer).
-pub fn write_atomic_with(path: &Path, write: impl FnOnce(&mut dyn Write) -> std::io::Result<()>) -> Result<()> {
+/// (`write` gets a buffered writer). With `sync` the file's data reach the disk (fsync) before
+/// the rename, so that even a power cut leaves it whole or absent; without, an interrupted run
+/// still does, but a power cut may leave the last files written empty.
+pub fn write_atomic_with(
+    path: &Path,
+    sync: bool,
+    write: impl FnOnce(&mut dyn Write) -> std::io::Result<()>,
+) -> Result<()> {
     if is_std(path) {
         let mut out = std::io::stdout().lock();
         write(&mut out).and_then(|()| out.flush()).context("cannot write standard output")?;
@@ -267,7 +273,9 @@ pub fn write_atomic_with(path: &Path, write: impl FnOnce(&mut dyn Write) -> std:
         unregister(&mut crate::interrupt::lock());
         return Err(e); // dropping `tmp` removes the file
     }
-    tmp.as_file().sync_all().ok();
+    if sync {
+        tmp.as_file().sync_all().ok();
+    }
     // tempfile creates the file readable by its owner only; an output file is an ordinary one.
     #[cfg(unix)]
     {

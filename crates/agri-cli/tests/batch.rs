@@ -263,3 +263,41 @@ fn fleet_and_sortie_options_give_the_plans_plan_gives() {
         );
     }
 }
+
+/// GeoJSON Lines are read one line at a time: a line that is not UTF-8 text is that line's
+/// error, the lines after it are planned; `--no-sync` writes the same plans, and batch.json
+/// holds every line's result, the totals after them.
+#[test]
+fn a_line_not_text_is_its_own_error_and_no_sync_writes_the_same_plans() {
+    let tmp = tempfile::tempdir().unwrap();
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(sample("fiboa_nl_near_0p2ha.geojson")).unwrap()).unwrap();
+    let good = serde_json::to_string(&v).unwrap();
+    let mut bytes = format!("{good}\r\n").into_bytes();
+    bytes.extend_from_slice(&[0xff, 0xfe, b'{', b'\n']);
+    bytes.extend_from_slice(format!("\n{good}\n").as_bytes());
+    let file = tmp.path().join("lines.ndjson");
+    std::fs::write(&file, bytes).unwrap();
+    let mut plans = Vec::new();
+    for extra in [&[][..], &["--no-sync"][..]] {
+        let out = tmp.path().join(format!("out{}", plans.len()));
+        let o = cli().arg("batch").arg(&file).arg("-o").arg(&out).args(["-j", "2"]).args(extra).output().unwrap();
+        assert_eq!(o.status.code(), Some(2), "{}", String::from_utf8_lossy(&o.stderr));
+        let lines = stdout_lines(&o);
+        assert_eq!(lines.len(), 4, "{lines:#?}");
+        assert!(lines[0].starts_with("ok lines.ndjson:1: "), "{}", lines[0]);
+        assert!(lines[1].starts_with("error lines.ndjson:2: line 2: "), "{}", lines[1]);
+        assert!(lines[1].contains("not UTF-8") && lines[1].ends_with("(exit 2)"), "{}", lines[1]);
+        assert!(lines[2].starts_with("ok lines.ndjson:4: "), "{}", lines[2]);
+        assert!(lines[3].starts_with("summary: 3 fields, 2 ok, 1 failed"), "{}", lines[3]);
+        let results: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(out.join("batch.json")).unwrap()).unwrap();
+        let fields: Vec<&str> =
+            results["fields"].as_array().unwrap().iter().map(|r| r["field"].as_str().unwrap()).collect();
+        assert_eq!(fields, ["lines.ndjson:1", "lines.ndjson:2", "lines.ndjson:4"]);
+        assert_eq!((results["n_fields"].as_u64(), results["n_ok"].as_u64()), (Some(3), Some(2)));
+        plans.push([1, 4].map(|n| std::fs::read(out.join(format!("lines-{n:04}.plan.geojson"))).unwrap()));
+    }
+    assert!(plans[0] == plans[1], "--no-sync changed the plans");
+    assert!(plans[0][0] == plans[0][1], "the same field on two lines gave two plans");
+}

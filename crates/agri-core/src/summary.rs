@@ -48,7 +48,11 @@ pub fn ensure_no_crossing(plan: &Plan, field: &Field) -> Result<()> {
     let lines: Vec<PathLine> =
         path_lines(plan).into_iter().map(|l| PathLine { kind: SegmentKind::Transit, width_m: None, ..l }).collect();
     let opts = CheckOptions { width_m: Some(plan.width_m), clearance_m: 0.0, ..CheckOptions::DEFAULT };
-    refuse_crossings(&check(field, &lines, &opts)?)
+    // The crossings alone: the same errors as the whole check's, without its areas.
+    match crate::check::crossings(field, &lines, &opts)?.first() {
+        None => Ok(()),
+        Some(first) => Err(crate::error::AgriError::Planning(format!("no obstacle-free path found: {first}"))),
+    }
 }
 
 /// Fills the summary of `plan`: lengths, time, cells, and the checker's coverage figures.

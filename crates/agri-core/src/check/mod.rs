@@ -46,6 +46,7 @@ mod strips;
 
 pub use crate::summary::{ensure_no_crossing, path_lines};
 pub use run::check;
+pub(crate) use run::crossings;
 pub use separation::{
     check_separation, min_separation, SeparationCheck, DEFAULT_SEPARATION_DT_S, MAX_SAMPLES_PER_PAIR,
 };

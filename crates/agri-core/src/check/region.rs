@@ -56,11 +56,21 @@ pub(crate) struct Region {
     pub field_tol_edges: EdgeIndex,
     /// Bounding box of `field_tol` (None when the field is empty).
     pub field_tol_bbox: Option<Rect<f64>>,
-    /// The crossing core of the union of all obstacles, polygon by polygon with bounding boxes:
-    /// a line entering it counts as an obstacle crossing (the reference's definition).
+    /// The obstacles.
+    pub obs: Obstacles,
+}
+
+/// The obstacles as the checker sees them: all that the obstacle crossings need, so that a
+/// caller after the crossings alone ([`super::run::crossings`]) builds no more of the region.
+#[derive(Debug, Clone)]
+pub(crate) struct Obstacles {
+    /// Their union.
+    pub union: MultiPolygon<f64>,
+    /// The crossing core of the union, polygon by polygon with bounding boxes: a line entering
+    /// it counts as an obstacle crossing (the reference's definition).
     pub core: Vec<(Polygon<f64>, Rect<f64>)>,
     /// The obstacles one by one.
-    pub obstacles: Vec<CheckObstacle>,
+    pub list: Vec<CheckObstacle>,
 }
 
 /// Checks that a ring's coordinates are finite and within [`MAX_COORD_M`].
@@ -122,10 +132,50 @@ impl Region {
     /// Builds the region of `field` for the given clearance and tolerances (already validated).
     pub(crate) fn build(field: &Field, clearance: f64, tol_obstacle: f64, tol_boundary: f64) -> Result<Self> {
         let mut parts = Vec::new();
-        let mut obstacles = Vec::new();
         for (i, part) in field.boundary.0.iter().enumerate() {
             check_ring(part.exterior(), &format!("field part {i}, exterior ring"))?;
             parts.push(Polygon::new(part.exterior().clone(), vec![]));
+            for (j, ring) in part.interiors().iter().enumerate() {
+                check_ring(ring, &format!("field part {i} ring {}", j + 1))?;
+            }
+        }
+        let obs = Obstacles::build(field, clearance, tol_obstacle)?;
+        let mut no_spray = Vec::new();
+        for (i, p) in field.no_spray.iter().enumerate() {
+            check_ring(p.exterior(), &format!("no-spray zone {i}, exterior ring"))?;
+            for (j, ring) in p.interiors().iter().enumerate() {
+                check_ring(ring, &format!("no-spray zone {i}, ring {}", j + 1))?;
+            }
+            no_spray.push(oriented(p.clone()));
+        }
+
+        let parts: Vec<MultiPolygon<f64>> = parts.into_iter().map(oriented).collect();
+        let field_outer = unary_union(&parts);
+
+        let no_spray_union = unary_union(&no_spray);
+
+        let mut allowed = field_outer.clone();
+        if !obs.union.0.is_empty() {
+            allowed = allowed.difference(&obs.union);
+        }
+        if !no_spray_union.0.is_empty() {
+            allowed = allowed.difference(&no_spray_union);
+        }
+        let allowed = orient_all(allowed);
+        let allowed_area = allowed.unsigned_area();
+        let field_tol = offset(&field_outer, tol_boundary);
+        let field_tol_bbox = field_tol.bounding_rect();
+        let field_tol_edges = EdgeIndex::new(&field_tol);
+        Ok(Region { allowed, allowed_area, field_tol, field_tol_edges, field_tol_bbox, obs })
+    }
+}
+
+impl Obstacles {
+    /// The obstacles of `field` (its holes, then its obstacles) for the given clearance and
+    /// obstacle tolerance (already validated).
+    pub(crate) fn build(field: &Field, clearance: f64, tol_obstacle: f64) -> Result<Self> {
+        let mut obstacles = Vec::new();
+        for (i, part) in field.boundary.0.iter().enumerate() {
             // The model moves holes to `obstacles`; any left here are obstacles too.
             for (j, ring) in part.interiors().iter().enumerate() {
                 let source = format!("field part {i} ring {}", j + 1);
@@ -155,18 +205,6 @@ impl Region {
                 }
             }
         }
-        let mut no_spray = Vec::new();
-        for (i, p) in field.no_spray.iter().enumerate() {
-            check_ring(p.exterior(), &format!("no-spray zone {i}, exterior ring"))?;
-            for (j, ring) in p.interiors().iter().enumerate() {
-                check_ring(ring, &format!("no-spray zone {i}, ring {}", j + 1))?;
-            }
-            no_spray.push(oriented(p.clone()));
-        }
-
-        let parts: Vec<MultiPolygon<f64>> = parts.into_iter().map(oriented).collect();
-        let field_outer = unary_union(&parts);
-
         let mut checked = Vec::with_capacity(obstacles.len());
         let mut obstacle_polys = Vec::with_capacity(obstacles.len());
         for (source, shape) in obstacles {
@@ -188,23 +226,9 @@ impl Region {
             checked.push(CheckObstacle { source, shape, bbox, core });
             obstacle_polys.push(mp);
         }
-        let obstacle_union = unary_union(&obstacle_polys);
-        let no_spray_union = unary_union(&no_spray);
-
-        let mut allowed = field_outer.clone();
-        if !obstacle_union.0.is_empty() {
-            allowed = allowed.difference(&obstacle_union);
-        }
-        if !no_spray_union.0.is_empty() {
-            allowed = allowed.difference(&no_spray_union);
-        }
-        let allowed = orient_all(allowed);
-        let allowed_area = allowed.unsigned_area();
-        let field_tol = offset(&field_outer, tol_boundary);
-        let field_tol_bbox = field_tol.bounding_rect();
-        let field_tol_edges = EdgeIndex::new(&field_tol);
-        let core = crossing_core(&obstacle_union, clearance, tol_obstacle);
-        Ok(Region { allowed, allowed_area, field_tol, field_tol_edges, field_tol_bbox, core, obstacles: checked })
+        let union = unary_union(&obstacle_polys);
+        let core = crossing_core(&union, clearance, tol_obstacle);
+        Ok(Obstacles { union, core, list: checked })
     }
 }
 

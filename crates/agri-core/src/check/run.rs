@@ -1,7 +1,7 @@
 //! The check itself: strips, areas, lengths, obstacle crossings and distances, path outside the
 //! field, per-vehicle overlap.
 
-use super::region::{coord_ok, Region, MAX_COORD_M};
+use super::region::{coord_ok, Obstacles, Region, MAX_COORD_M};
 use super::strips::{dedup, strip};
 use super::{CheckOptions, CheckReport, PathLine};
 use crate::error::{AgriError, Result};
@@ -76,7 +76,7 @@ pub fn check(field: &Field, lines: &[PathLine], opts: &CheckOptions) -> Result<C
             SegmentKind::Turn => r.n_turns += 1,
             SegmentKind::Transit => {}
         }
-        let label = format!("line {i} ({}, vehicle {})", pl.kind.as_str(), pl.vehicle);
+        let label = line_label(i, pl);
         if let Some(j) = pl.line.0.iter().position(|c| !coord_ok(*c)) {
             r.errors.push(format!("{label}: vertex {j} is not finite or beyond {MAX_COORD_M} m; line ignored"));
             continue;
@@ -108,9 +108,9 @@ pub fn check(field: &Field, lines: &[PathLine], opts: &CheckOptions) -> Result<C
         let Some(bbox) = ls.bounding_rect() else {
             continue;
         };
-        if let Some(sources) = crossing(&region, &ls, bbox, opts.clearance_m) {
+        if let Some(sources) = crossing(&region.obs, &ls, bbox, opts.clearance_m) {
             r.obstacle_crossings += 1;
-            r.errors.push(format!("{label} enters obstacle {sources}"));
+            r.errors.push(entering(&label, &sources));
         }
         let out = outside_length(&region, &ls, bbox, len);
         r.outside_field_path_m += out;
@@ -212,18 +212,58 @@ fn rect_distance(a: Rect<f64>, b: Rect<f64>) -> f64 {
 }
 
 /// When `ls` enters the crossing core of the obstacles, the sources of the obstacles it enters.
-fn crossing(region: &Region, ls: &LineString<f64>, bbox: Rect<f64>, clearance: f64) -> Option<String> {
+/// A line's name in the errors.
+fn line_label(i: usize, pl: &PathLine) -> String {
+    format!("line {i} ({}, vehicle {})", pl.kind.as_str(), pl.vehicle)
+}
+
+/// The error of a line entering obstacles.
+fn entering(label: &str, sources: &str) -> String {
+    format!("{label} enters obstacle {sources}")
+}
+
+/// The errors [`check`] gives for the lines of `lines` that enter an obstacle, in order, and
+/// nothing else: only the obstacles are built (not the sprayable area, the widened boundary or
+/// the strips), and a field without obstacles is done at once.
+///
+/// # Errors
+///
+/// As [`check`]'s, for the options and the obstacles.
+pub(crate) fn crossings(field: &Field, lines: &[PathLine], opts: &CheckOptions) -> Result<Vec<String>> {
+    validate_options(opts)?;
+    let obs = Obstacles::build(field, opts.clearance_m, opts.tol_obstacle_m)?;
+    let mut errors = Vec::new();
+    if obs.core.is_empty() {
+        return Ok(errors);
+    }
+    for (i, pl) in lines.iter().enumerate() {
+        crate::control::checkpoint(STAGE)?;
+        if pl.line.0.iter().any(|c| !coord_ok(*c)) {
+            continue;
+        }
+        let ls = LineString::new(dedup(&pl.line));
+        if ls.0.len() < 2 {
+            continue;
+        }
+        let Some(bbox) = ls.bounding_rect() else { continue };
+        if let Some(sources) = crossing(&obs, &ls, bbox, opts.clearance_m) {
+            errors.push(entering(&line_label(i, pl), &sources));
+        }
+    }
+    Ok(errors)
+}
+
+fn crossing(obs: &Obstacles, ls: &LineString<f64>, bbox: Rect<f64>, clearance: f64) -> Option<String> {
     let hits =
         |core: &[(geo::Polygon<f64>, Rect<f64>)]| core.iter().any(|(p, pb)| rects_meet(bbox, *pb) && p.intersects(ls));
-    if !hits(&region.core) {
+    if !hits(&obs.core) {
         return None;
     }
-    let mut names: Vec<&str> = region.obstacles.iter().filter(|o| hits(&o.core)).map(|o| o.source.as_str()).collect();
+    let mut names: Vec<&str> = obs.list.iter().filter(|o| hits(&o.core)).map(|o| o.source.as_str()).collect();
     if names.is_empty() {
         // The union's core can be larger than the obstacles' cores one by one (obstacles that touch
         // or lie within twice the clearance): name those the line comes within the clearance of.
-        names =
-            region.obstacles.iter().filter(|o| distance_to(o, ls) <= clearance).map(|o| o.source.as_str()).collect();
+        names = obs.list.iter().filter(|o| distance_to(o, ls) <= clearance).map(|o| o.source.as_str()).collect();
     }
     Some(if names.is_empty() { "(union of obstacles)".into() } else { names.join(", ") })
 }
@@ -240,7 +280,7 @@ fn distance_to(o: &super::region::CheckObstacle, ls: &LineString<f64>) -> f64 {
 /// is no closer than `best` are skipped: they cannot improve it).
 fn obstacle_distance(region: &Region, ls: &LineString<f64>, bbox: Rect<f64>, best: Option<f64>) -> Option<f64> {
     let mut best = best;
-    for o in &region.obstacles {
+    for o in &region.obs.list {
         if best.is_some_and(|b| rect_distance(bbox, o.bbox) >= b) {
             continue;
         }
@@ -333,5 +373,66 @@ mod tests {
         assert_eq!(rect_distance(a, b), 5.0);
         assert_eq!(rect_distance(a, a), 0.0);
         assert!(rects_meet(a, a) && !rects_meet(a, b));
+    }
+
+    /// `crossings` gives exactly the crossing errors of the whole check, in order: over random
+    /// transit lines on a field with a hole, a tree and a polygon obstacle, and on one with none.
+    #[test]
+    fn crossings_are_the_checks_crossing_errors() {
+        use crate::field::{Obstacle, ObstacleShape};
+        use geo::{polygon, MultiPolygon};
+        use proptest::prelude::*;
+        let outer = polygon![(x: 0.0, y: 0.0), (x: 200.0, y: 0.0), (x: 200.0, y: 120.0), (x: 0.0, y: 120.0)];
+        let hole = LineString::from(vec![(80.0, 40.0), (120.0, 40.0), (120.0, 80.0), (80.0, 80.0), (80.0, 40.0)]);
+        let holed = Field {
+            boundary: MultiPolygon(vec![geo::Polygon::new(outer.exterior().clone(), vec![hole])]),
+            obstacles: vec![
+                Obstacle {
+                    shape: ObstacleShape::Circle { centre: Coord { x: 40.0, y: 90.0 }, radius: 4.0 },
+                    source: "tree".into(),
+                },
+                Obstacle {
+                    shape: ObstacleShape::Polygon(
+                        polygon![(x: 150.0, y: 20.0), (x: 170.0, y: 20.0), (x: 160.0, y: 40.0)],
+                    ),
+                    source: "shed".into(),
+                },
+            ],
+            no_spray: vec![],
+            sensitive: vec![],
+        };
+        let bare =
+            Field { boundary: MultiPolygon(vec![outer]), obstacles: vec![], no_spray: vec![], sensitive: vec![] };
+        let opts = CheckOptions { width_m: Some(5.0), clearance_m: 0.0, ..CheckOptions::DEFAULT };
+        let point = (0.0..200.0f64, 0.0..120.0f64).prop_map(|(x, y)| Coord { x, y });
+        let lines = proptest::collection::vec(proptest::collection::vec(point, 1..4), 1..12);
+        let mut runner = proptest::test_runner::TestRunner::new(ProptestConfig::with_cases(48));
+        let entered = std::cell::Cell::new(0usize);
+        runner
+            .run(&lines, |ls| {
+                let lines: Vec<PathLine> = ls
+                    .into_iter()
+                    .map(|pts| PathLine {
+                        kind: SegmentKind::Transit,
+                        vehicle: 0,
+                        line: LineString::new(pts),
+                        width_m: None,
+                    })
+                    .collect();
+                for field in [&holed, &bare] {
+                    let whole: Vec<String> = check(field, &lines, &opts)
+                        .unwrap()
+                        .errors
+                        .into_iter()
+                        .filter(|e| e.contains(" enters obstacle "))
+                        .collect();
+                    let alone = crossings(field, &lines, &opts).unwrap();
+                    entered.set(entered.get() + alone.len());
+                    prop_assert_eq!(alone, whole);
+                }
+                Ok(())
+            })
+            .unwrap();
+        assert!(entered.get() > 0, "no random line entered an obstacle: the test tests nothing");
     }
 }
