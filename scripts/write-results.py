@@ -100,6 +100,8 @@ SECTIONS = [
             test("wind_fields", "--exact", "every_public_field_in_four_winds")),
     Section("bench_fields", "docs/benchmarks.md",
             ["cargo", "bench", *package_of("benches", "fields"), "--bench", "fields"], bench=True),
+    Section("bench_batch", "docs/benchmarks.md",
+            ["cargo", "bench", "-p", "agri-cli", "--bench", "batch"], bench=True),
 ]
 
 # What libtest and cargo print around a test's own output.
