@@ -60,6 +60,27 @@ fn key(out: &mut Vec<u8>, k: &str) {
     out.extend_from_slice(b"\":");
 }
 
+/// A line's or waypoint's first properties, in key order: `kind`, the optional number
+/// `extra` (`rate_l_ha` or `pump`, which sort between the two), `seq`, and `sortie` when the
+/// plan is cut into sorties.
+fn kind_and_seq(out: &mut Vec<u8>, kind: &str, extra: (&str, Option<f64>), seq: u64, sortie: Option<u32>) {
+    key(out, "kind");
+    string(out, kind);
+    if let (name, Some(v)) = extra {
+        out.push(b',');
+        key(out, name);
+        num(out, v);
+    }
+    out.push(b',');
+    key(out, "seq");
+    int(out, seq);
+    if let Some(k) = sortie {
+        out.push(b',');
+        key(out, "sortie");
+        int(out, u64::from(k));
+    }
+}
+
 /// Local metres to the input's coordinates, rounded, each distinct point converted once.
 struct Coords<'a> {
     frame: &'a LocalFrame,
@@ -156,21 +177,7 @@ pub fn write_plan_geojson(plan: &Plan, frame: &LocalFrame, out: &mut Vec<u8>) {
         let seq = seq_by_vehicle.entry(s.vehicle).or_insert(0);
         next(out);
         let write_props = |out: &mut Vec<u8>| {
-            key(out, "kind");
-            string(out, s.kind.as_str());
-            if let Some(r) = s.rate_l_ha {
-                out.push(b',');
-                key(out, "rate_l_ha");
-                num(out, r);
-            }
-            out.push(b',');
-            key(out, "seq");
-            int(out, *seq);
-            if sorties {
-                out.push(b',');
-                key(out, "sortie");
-                int(out, u64::from(s.sortie));
-            }
+            kind_and_seq(out, s.kind.as_str(), ("rate_l_ha", s.rate_l_ha), *seq, sorties.then_some(s.sortie));
             out.push(b',');
             key(out, "vehicle");
             int(out, u64::from(s.vehicle));
@@ -188,21 +195,7 @@ pub fn write_plan_geojson(plan: &Plan, frame: &LocalFrame, out: &mut Vec<u8>) {
         let seq = wseq.entry(w.vehicle).or_insert(0);
         next(out);
         let write_props = |out: &mut Vec<u8>| {
-            key(out, "kind");
-            string(out, "waypoint");
-            if let Some(pump) = w.pump {
-                out.push(b',');
-                key(out, "pump");
-                num(out, round(pump, 6));
-            }
-            out.push(b',');
-            key(out, "seq");
-            int(out, *seq);
-            if sorties {
-                out.push(b',');
-                key(out, "sortie");
-                int(out, u64::from(w.sortie));
-            }
+            kind_and_seq(out, "waypoint", ("pump", w.pump.map(|p| round(p, 6))), *seq, sorties.then_some(w.sortie));
             out.extend_from_slice(b",\"speed_mps\":");
             num(out, round(w.speed_mps, 3));
             out.extend_from_slice(if w.spray { b",\"spray\":true" } else { b",\"spray\":false" });
