@@ -190,8 +190,10 @@ fn sorties_per_aircraft_keep_the_separation() {
                 (p.summary.spray_length_m - free.summary.spray_length_m).abs() < 1e-6 * free.summary.spray_length_m
             );
             assert!(rep.inter_vehicle_overlap_pct.unwrap_or(0.0) <= MAX_INTER_OVERLAP_PCT, "{name} K={k}");
-            // The refills and the holds make the fleet slower than without limits, not faster.
-            assert!(p.summary.makespan_s.unwrap() > free.summary.makespan_s.unwrap(), "{name} K={k}");
+            // The refills and the holds make the fleet slower than without limits, not faster
+            // (as fast on a field each aircraft sprays in one sortie from the shared home).
+            let (ms, ms_free) = (p.summary.makespan_s.unwrap(), free.summary.makespan_s.unwrap());
+            assert!(ms >= ms_free * (1.0 - 1e-9), "{name} K={k}: {ms} s, {ms_free} s without limits");
         }
     }
 }

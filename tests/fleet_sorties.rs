@@ -179,3 +179,31 @@ fn fleets_in_sorties_finish_in_about_a_kth_of_one_aircrafts_time() {
     }
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
+
+/// On a half-hectare parcel each of three aircraft sprays its share in one sortie and never
+/// refills, yet they flew out of pads laid 20 m to 28 m behind the shared home, about 12 s more
+/// per aircraft (K = 3 took 1.57 times a third of one aircraft's time). Where the pads save no
+/// wait, the sorties take off from the home and land there, held apart: as fast as the fleet
+/// without a tank, whose routes they fly.
+#[test]
+fn three_aircraft_on_a_half_hectare_parcel_flew_to_pads_they_never_refilled_at() {
+    let (name, field) = parcel(11);
+    let home = field.boundary.0[0].exterior().0[0];
+    let cfg = config(3, home);
+    let p = plan(&field, &cfg).unwrap();
+    let rows = p.summary.sorties.as_ref().unwrap();
+    assert!((0..3).all(|v| rows.iter().filter(|r| r.vehicle == v).count() == 1), "{name}: {rows:?}");
+    assert_eq!(p.home, Some(home), "{name}: the missions' home");
+    for v in 0..3 {
+        let mut mine = p.waypoints.iter().filter(|w| w.vehicle == v);
+        let (first, last) = (mine.next().unwrap(), mine.next_back().unwrap());
+        assert!(first.pos == home && last.pos == home, "{name}: vehicle {v} from {:?} to {:?}", first.pos, last.pos);
+    }
+    let mut free = cfg.clone();
+    (free.tank_l, free.endurance_min) = (None, None);
+    let free = plan(&field, &free).unwrap();
+    let (ms, ms_free) = (p.summary.makespan_s.unwrap(), free.summary.makespan_s.unwrap());
+    assert!(ms <= ms_free * MAX_OVER_ONE, "{name}: {ms:.1} s with the tank, {ms_free:.1} s without");
+    let sep = p.summary.min_separation_m.unwrap_or(f64::INFINITY);
+    assert!(sep >= cfg.separation_m, "{name}: {sep} m apart");
+}

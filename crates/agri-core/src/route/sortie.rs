@@ -370,12 +370,30 @@ pub fn cut_plan_with(plan: &mut Plan, parts: &[Part], cfg: &PlanConfig, limits: 
     // Pads and the bound with refills where the options ask for sorties, not for a cut only to
     // keep a mission within the autopilot's item budget.
     let sorties_on = cfg.tank_l.is_some() || cfg.endurance_min.is_some();
-    let pads = if sorties_on { fleet_pads(plan, parts, cfg) } else { BTreeMap::new() };
-    let bound = (cfg.vehicles > 1 && sorties_on).then(|| {
-        let sites = sites(plan, refill, &pads);
-        crate::route::fleet::bound_with_refills(plan, &sites, cfg.vehicles as usize, &limits, speeds.transit)
-    });
+    let mut pads = if sorties_on { fleet_pads(plan, parts, cfg) } else { BTreeMap::new() };
+    let bound_of = |p: &Plan, pads: &BTreeMap<u32, Coord<f64>>| {
+        (cfg.vehicles > 1 && sorties_on).then(|| {
+            let sites = sites(p, refill, pads);
+            crate::route::fleet::bound_with_refills(p, &sites, cfg.vehicles as usize, &limits, speeds.transit)
+        })
+    };
+    let uncut = (!pads.is_empty()).then(|| plan.clone());
+    let mut bound = bound_of(plan, &pads);
     cut_at(plan, &space, &limits, &speeds, refill, &pads, Strategy::Optimised)?;
+    if let Some(mut shared) = uncut {
+        // The pads cost each sortie the flights between the shared point and its pad; where the
+        // aircraft seldom refill (a small field: one sortie each), taking off from and landing
+        // at the shared point, held apart, finishes sooner. The faster of the two, after holds.
+        let shared_bound = bound_of(&shared, &BTreeMap::new());
+        let padded_ms = crate::route::fleet::hold(plan, cfg);
+        if cut_at(&mut shared, &space, &limits, &speeds, refill, &BTreeMap::new(), Strategy::Optimised).is_ok()
+            && crate::route::fleet::hold(&mut shared, cfg) < padded_ms
+        {
+            *plan = shared;
+            pads.clear();
+            bound = shared_bound;
+        }
+    }
     match refill {
         // Several pads: each aircraft's missions take off at its own.
         Refill::Point(_) | Refill::Start if !pads.is_empty() => plan.home = None,

@@ -86,12 +86,8 @@ pub(crate) fn share(field: &Field, single: &Plan, spaces: &[PartSpace], cfg: &Pl
         single.segments.iter().filter(|s| s.kind == SegmentKind::Spray).map(|s| polyline_length(&s.points) * w).sum();
     // Fewer bands when no cut between K of them stays within the budget (a field of a few
     // rows whose headland overlaps every row end): the other aircraft stay on the ground.
-    let mut found = None;
-    let mut bands = kb_most;
-    for kb in (1..=kb_most).rev() {
-        bands = kb;
+    let search = |kb: usize, budget: f64| {
         let fliers: Vec<usize> = order.iter().copied().take(kb).collect();
-        let budget = RESIDUAL_SHARE * sprayed / kb.max(2) as f64;
         let ctx = balance::Context {
             segments: &single.segments,
             frame,
@@ -108,7 +104,14 @@ pub(crate) fn share(field: &Field, single: &Plan, spaces: &[PartSpace], cfg: &Pl
             vmax: cfg.speed_mps.max(cfg.transit_speed_mps),
             budget,
         };
-        let Some(cand) = ctx.best() else { continue };
+        ctx.best()
+    };
+    let mut found = None;
+    let mut bands = kb_most;
+    for kb in (1..=kb_most).rev() {
+        bands = kb;
+        let budget = RESIDUAL_SHARE * sprayed / kb.max(2) as f64;
+        let Some(cand) = search(kb, budget) else { continue };
         let clean = cand.residual <= budget;
         found = Some(cand);
         if clean {
@@ -217,8 +220,7 @@ pub fn after_sorties(plan: &mut Plan, cfg: &PlanConfig) {
     if cfg.vehicles <= 1 || plan.summary.sorties.is_none() {
         return;
     }
-    let need = if cfg.separation_m > 0.0 { cfg.separation_m + SEPARATION_MARGIN_M } else { 0.0 };
-    hold_sorties(plan, need, cfg.speed_mps.max(cfg.transit_speed_mps));
+    hold(plan, cfg);
     let span = |v: u32| {
         let mut it = plan.waypoints.iter().filter(|w| w.vehicle == v).map(|w| w.t_s);
         let first = it.next().unwrap_or(0.0);
@@ -238,6 +240,15 @@ pub fn after_sorties(plan: &mut Plan, cfg: &PlanConfig) {
         s.makespan_lower_bound_refills_s.or(s.makespan_lower_bound_s).filter(|b| *b > 0.0).map(|b| makespan / b);
     s.min_separation_m = min_separation_exact(&plan.waypoints);
     s.est_time_s = makespan;
+}
+
+/// Holds the sorties of a plan of several aircraft so that they keep `cfg`'s separation with
+/// its margin ([`hold_sorties`]); returns the makespan after the holds, s. Holding a plan held
+/// before changes nothing: every sortie already keeps the separation.
+pub fn hold(plan: &mut Plan, cfg: &PlanConfig) -> f64 {
+    let need = if cfg.separation_m > 0.0 { cfg.separation_m + SEPARATION_MARGIN_M } else { 0.0 };
+    hold_sorties(plan, need, cfg.speed_mps.max(cfg.transit_speed_mps));
+    plan.waypoints.iter().map(|w| w.t_s).fold(0.0, f64::max)
 }
 
 /// Fills each aircraft's sprayed area in the summary's rows: the area of the union of its

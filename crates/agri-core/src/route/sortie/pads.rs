@@ -13,6 +13,8 @@
 //! every pad taken before. Without obstacles that is a row centred on C: C, C + s, C − s,
 //! C + 2s, …. The pads, in order along the line, go to the flying aircraft in the order of
 //! their mean spray points along it, so that the flights out of neighbouring pads do not cross.
+//! The sortie cut keeps the pads only where they are faster than the shared point itself
+//! ([`super::cut_plan_with`]): on a small field that no aircraft refills, they are not.
 //! Layout and scheduling: docs/fleet.md (sorties with several aircraft).
 
 use crate::geom::SweepFrame;
