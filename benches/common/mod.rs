@@ -142,7 +142,7 @@ pub fn sweep_small(regions: &Regions, frame: &SweepFrame) -> Vec<SmallObstacle> 
 pub fn route(p: &Prepared, cfg: &PlanConfig) -> Vec<Segment> {
     let loops_s: Vec<Vec<Coord<f64>>> =
         p.loops.iter().map(|l| l.0.iter().map(|&c| p.frame.to_sweep(c)).collect()).collect();
-    route_part(&p.free, &loops_s, &p.small_s, &p.row_cells, cfg, None, None).expect("route")
+    route_part(&p.free, &loops_s, &p.small_s, &p.row_cells, cfg, None, None, None).expect("route")
 }
 
 /// Vertices of every ring of a field (boundary and obstacle outlines).

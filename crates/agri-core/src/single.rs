@@ -15,7 +15,8 @@ use crate::path::timing::{waypoints, Speeds};
 use crate::path::{Plan, Segment, SegmentKind};
 use crate::region::Part;
 use crate::region::SmallObstacle;
-use crate::route::order::{order_cells, order_loops, row_order};
+use crate::route::cell_tour::{plan_route, Visit};
+use crate::route::order::{order_cells, order_loops, row_order, Entry};
 use crate::route::outside_transit;
 use crate::route::transit::{FreeSpace, PartSpace};
 use crate::swath::cell_poly::cell_polygons;
@@ -63,13 +64,16 @@ pub(crate) fn plan(field: &Field, parts: &[Part], cfg: &PlanConfig) -> Result<(P
     let mut spaces: Vec<PartSpace> = Vec::new();
     // Why a part had nothing sprayable, if one had (said instead of blaming the width).
     let mut covered: Option<AgriError> = None;
+    // The last part flies towards home (the way back is planned through its free space).
+    let last = parts.iter().rposition(|p| p.regions.is_some());
     for (i, part) in parts.iter().enumerate() {
         progress(PARTS, i as f64 / parts.len() as f64)?;
         let Some(regions) = &part.regions else {
             covered = Some(AgriError::Planning(crate::region::NOTHING_SPRAYABLE.into()));
             continue;
         };
-        let Some(mut pp) = plan_part(&part.field, regions, cfg, pos)? else { continue };
+        let end = home.filter(|_| Some(i) == last);
+        let Some(mut pp) = plan_part(&part.field, regions, cfg, pos, end)? else { continue };
         // The way in from home or from the part before goes straight to the part's nearest free
         // point: round the obstacles instead where that enters one.
         if let Some(s) = pp.segments.first_mut().filter(|s| pos.is_some() && s.kind == SegmentKind::Transit) {
@@ -184,12 +188,14 @@ pub fn choose_bearing(region: &MultiPolygon<f64>, cfg: &PlanConfig) -> Result<f6
     Ok(pick(&bs, &c).map(|b| b.0).unwrap_or(0.0))
 }
 
-/// Plans one field part (`field`, with its `regions`) from `start`.
+/// Plans one field part (`field`, with its `regions`) from `start`, towards `end` (where the
+/// aircraft goes next) when given.
 fn plan_part(
     field: &Field,
     regions: &crate::region::Regions,
     cfg: &PlanConfig,
     start: Option<Coord<f64>>,
+    end: Option<Coord<f64>>,
 ) -> Result<Option<PartPlan>> {
     let w = cfg.width_m;
     checkpoint(HEADLAND)?;
@@ -259,7 +265,8 @@ fn plan_part(
         let (o, d) = (Coord { x: 0.0, y: 0.0 }, wd.downwind_unit());
         frame.to_sweep(d) - frame.to_sweep(o)
     });
-    let segs = route_part(&free, &loops_s, &small_s, &row_cells, cfg, start_s, downwind_s)?;
+    let end_s = end.map(|p| frame.to_sweep(p));
+    let segs = route_part(&free, &loops_s, &small_s, &row_cells, cfg, start_s, end_s, downwind_s)?;
     let segments = segs
         .into_iter()
         .map(|s| Segment { points: s.points.iter().map(|&c| frame.from_sweep(c)).collect(), ..s })
@@ -272,13 +279,17 @@ fn plan_part(
     Ok(Some(PartPlan { segments, cells, bearing, n_rows, free, frame }))
 }
 
-/// The route and path of one part, sweep frame: the headland loops (`loops_s`) outermost first,
-/// then the cells (`row_cells`) in the order `cfg.route_effort` asks for (nearest first, or
-/// optimised by [`crate::route::cell_tour`]), rows back and forth with turns, transits by
-/// shortest paths in `free`; from `start_s` when given. With a wind blowing towards `downwind_s`
-/// (sweep frame) the cells are flown downwind first instead
-/// ([`crate::route::order::order_cells_downwind`]). Type A obstacles (`small_s`) cut the
-/// loops. Refused when the obstacles split the field into pieces no path inside it joins.
+/// The route and path of one part, sweep frame: the headland loops (`loops_s`) and the cells
+/// (`row_cells`) in the order `cfg.route_effort` asks for (nearest first: the loops outermost
+/// first, then the cells; or loops and cells in one order optimised by
+/// [`crate::route::cell_tour`]), rows back and forth with turns, transits by shortest paths in
+/// `free`; from `start_s` when given, towards `end_s` (where the aircraft goes after the part:
+/// the optimised order ends near it) when given. With a wind blowing towards `downwind_s` (sweep
+/// frame) the loops are flown first and the cells downwind first
+/// ([`crate::route::order::order_cells_downwind`]). Type A obstacles (`small_s`) cut the loops.
+/// Refused when the obstacles split the field into pieces no path inside it joins.
+// The part's stages' outputs, each its own argument as the benches call it stage by stage.
+#[allow(clippy::too_many_arguments)]
 pub fn route_part(
     free: &FreeSpace,
     loops_s: &[Vec<Coord<f64>>],
@@ -286,6 +297,7 @@ pub fn route_part(
     row_cells: &[crate::swath::RowCell],
     cfg: &PlanConfig,
     start_s: Option<Coord<f64>>,
+    end_s: Option<Coord<f64>>,
     downwind_s: Option<Coord<f64>>,
 ) -> Result<Vec<Segment>> {
     let w = cfg.width_m;
@@ -307,23 +319,9 @@ pub fn route_part(
     if let Some(s) = start_s {
         b.start_at(s);
     }
-    // Headland loops first, outermost first, each started near where the aircraft is; with the
-    // optimised route the last one is started where it best meets the first cell.
     let keep = (w / 2.0).max(cfg.clearance_m);
-    let loop_order = order_loops(loops_s, start_s);
-    let (cell_order, last_seam) = match crate::route::cell_tour::tour_options(cfg.route_effort) {
-        // With a wind the order is the downwind rule's, after the loops (below).
-        _ if downwind_s.is_some() => (None, None),
-        None => (None, None),
-        Some(opts) => {
-            let (order, seam) =
-                crate::route::cell_tour::plan_cells_after_loops(free, loops_s, &loop_order, row_cells, start_s, &opts);
-            (Some(order), seam)
-        }
-    };
-    for (k, &i) in loop_order.iter().enumerate() {
-        let here = b.position().or(start_s).unwrap_or(loops_s[i][0]);
-        let here = if k + 1 == loop_order.len() { last_seam.unwrap_or(here) } else { here };
+    // A loop flown from the edge midpoint nearest `here`, cut around the type A obstacles.
+    let fly_loop = |b: &mut PathBuilder, i: usize, here: Coord<f64>| {
         let pts = loop_from(&LineString::from(loops_s[i].clone()), here);
         for piece in clip_polyline(&pts, small_s, keep) {
             let len = crate::geom::polyline_length(&piece);
@@ -331,21 +329,13 @@ pub fn route_part(
                 b.spray(piece, SegmentKind::Transit);
             }
         }
-    }
-    // Then the cells.
-    let here = b.position().or(start_s);
-    let order = match (cell_order, downwind_s) {
-        (Some(o), _) => o,
-        (None, Some(d)) => crate::route::order::order_cells_downwind(row_cells, here, d),
-        (None, None) => order_cells(row_cells, here),
     };
-    for (n, e) in order.iter().enumerate() {
-        progress(ROUTE, n as f64 / order.len() as f64)?;
+    // A cell's rows back and forth from its entry. Rows left with nothing to spray (a type A
+    // obstacle covers them) are skipped, and the back-and-forth alternates over the rows flown.
+    let fly_cell = |b: &mut PathBuilder, e: Entry| -> Result<()> {
         let cell = &row_cells[e.cell];
-        // Rows left with nothing to spray (a type A obstacle covers them) are skipped, and the
-        // back-and-forth alternates over the rows flown.
         let mut k = 0usize;
-        for (ri, _) in row_order(cell, *e) {
+        for (ri, _) in row_order(cell, e) {
             checkpoint(ROUTE)?;
             let row = &cell.rows[ri];
             let mut pieces: Vec<(f64, f64)> =
@@ -369,6 +359,38 @@ pub fn route_part(
                 b.spray(row_polyline(start, end, row.step), SegmentKind::Transit);
             }
             k += 1;
+        }
+        Ok(())
+    };
+    let loop_order = order_loops(loops_s, start_s);
+    match crate::route::cell_tour::tour_options(cfg.route_effort).filter(|_| downwind_s.is_none()) {
+        // The optimised route: loops and cells in one order.
+        Some(opts) => {
+            let visits = plan_route(free, loops_s, &loop_order, row_cells, start_s, end_s, &opts);
+            for (n, v) in visits.iter().enumerate() {
+                progress(ROUTE, n as f64 / visits.len() as f64)?;
+                match *v {
+                    Visit::Loop { index, seam } => fly_loop(&mut b, index, seam),
+                    Visit::Cell(e) => fly_cell(&mut b, e)?,
+                }
+            }
+        }
+        // Nearest first (with a wind, the cells downwind first): the headland loops outermost
+        // first, each started near where the aircraft is, then the cells.
+        None => {
+            for &i in &loop_order {
+                let here = b.position().or(start_s).unwrap_or(loops_s[i][0]);
+                fly_loop(&mut b, i, here);
+            }
+            let here = b.position().or(start_s);
+            let order = match downwind_s {
+                Some(d) => crate::route::order::order_cells_downwind(row_cells, here, d),
+                None => order_cells(row_cells, here),
+            };
+            for (n, &e) in order.iter().enumerate() {
+                progress(ROUTE, n as f64 / order.len() as f64)?;
+                fly_cell(&mut b, e)?;
+            }
         }
     }
     let (segs, blocked) = b.finish();

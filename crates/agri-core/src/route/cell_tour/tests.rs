@@ -1,3 +1,5 @@
+use super::problem::transit_m;
+use super::search::SplitMix;
 use super::*;
 use crate::swath::Row;
 use geo::{polygon, MultiPolygon};
@@ -82,7 +84,7 @@ fn exact_order_is_the_brute_force_optimum() {
         let cells = scattered(5, seed);
         let start = Some(c(-300.0, -300.0));
         let sc = |p: Coord<f64>| dist(c(-300.0, -300.0), p);
-        let opts = TourOptions { exact_max_cells: 8, ..tour_options(RouteEffort::Default).unwrap() };
+        let opts = TourOptions { exact_max_visits: 8, ..tour_options(RouteEffort::Default).unwrap() };
         let got = optimise_cells(&cells, &free, start, &sc, &zero, &opts);
         assert_eq!(got.len(), 5);
         let got_len = tour_len(&cells, &free, &got, start) + sc(entry_exit(&cells[got[0].cell], got[0]).unwrap().0);
@@ -120,8 +122,8 @@ fn search_is_never_worse_than_nearest_first_and_near_the_exact_optimum() {
     for seed in 10..14 {
         let cells = scattered(9, seed);
         let greedy = order_cells(&cells, None);
-        let heur_opts = TourOptions { exact_max_cells: 0, ..tour_options(RouteEffort::Default).unwrap() };
-        let exact_opts = TourOptions { exact_max_cells: 9, ..heur_opts };
+        let heur_opts = TourOptions { exact_max_visits: 0, ..tour_options(RouteEffort::Default).unwrap() };
+        let exact_opts = TourOptions { exact_max_visits: 9, ..heur_opts };
         let h = optimise_cells(&cells, &free, None, &zero, &zero, &heur_opts);
         let x = optimise_cells(&cells, &free, None, &zero, &zero, &exact_opts);
         let mut seen: Vec<usize> = h.iter().map(|e| e.cell).collect();
@@ -166,29 +168,94 @@ fn transits_are_priced_around_obstacles() {
     let wall = polygon![(x: 48.0, y: -1.0), (x: 52.0, y: -1.0), (x: 52.0, y: 90.0), (x: 48.0, y: 90.0)];
     let free = FreeSpace::new(&MultiPolygon(vec![sq]), &MultiPolygon(vec![wall])).unwrap();
     let cells = vec![cell(10.0, 40.0, 10.0, 1), cell(60.0, 90.0, 10.0, 1)];
-    let mut costs = Costs::new(&free, &cells);
+    let mut points = Vec::new();
+    cell_clusters(&cells, &mut points);
+    let mut costs = Costs::new(&free, points);
     // Corner 1 (right end of cell 0) to corner 4 (left end of cell 1): 20 m straight, through the wall.
     let d = costs.get(1, 4);
     assert!(d > 2.0 * 80.0 - 1.0, "{d}");
     assert_eq!(costs.get(4, 1), d);
+    assert_eq!(transit_m(&free, costs.points[1], costs.points[4]), d);
+}
+
+/// A square ring of side `s` at (x0, y0), closed.
+fn ring(x0: f64, y0: f64, s: f64) -> Vec<Coord<f64>> {
+    vec![c(x0, y0), c(x0 + s, y0), c(x0 + s, y0 + s), c(x0, y0 + s), c(x0, y0)]
+}
+
+/// The transit of a route (start to first entry and between visits, straight: open space).
+fn route_transit(cells: &[RowCell], visits: &[Visit], start: Option<Coord<f64>>) -> f64 {
+    let mut pos = start;
+    let mut s = 0.0;
+    for v in visits {
+        let (a, z) = match *v {
+            Visit::Cell(e) => entry_exit(&cells[e.cell], e).unwrap(),
+            Visit::Loop { seam, .. } => (seam, seam),
+        };
+        s += pos.map_or(0.0, |p| dist(p, a));
+        pos = Some(z);
+    }
+    s
 }
 
 #[test]
-fn the_last_loops_seam_meets_the_first_cell() {
+fn a_holes_loop_is_flown_between_the_cells_beside_it() {
+    // Two cells far apart, a hole's loop beside the second: nearest-first flies the loop first
+    // (out to it and back), the optimised route on the way.
     let free = open_space();
-    let ring = vec![c(0.0, 0.0), c(100.0, 0.0), c(100.0, 100.0), c(0.0, 100.0), c(0.0, 0.0)];
-    let cells = vec![cell(80.0, 95.0, 90.0, 1)];
+    let cells = vec![cell(0.0, 40.0, 0.0, 3), cell(300.0, 340.0, 0.0, 3)];
+    let loops = vec![ring(345.0, -5.0, 20.0)];
+    let start = Some(c(0.0, 0.0));
     let opts = tour_options(RouteEffort::Default).unwrap();
-    // From a start at the bottom left, the seam goes where the way round to the cell is shortest.
-    let (order, seam) =
-        plan_cells_after_loops(&free, std::slice::from_ref(&ring), &[0], &cells, Some(c(0.0, 0.0)), &opts);
-    assert_eq!(order.len(), 1);
-    let seam = seam.unwrap();
-    let entry = entry_exit(&cells[0], order[0]).unwrap().0;
-    let mids = [c(50.0, 0.0), c(100.0, 50.0), c(50.0, 100.0), c(0.0, 50.0)];
-    let cost = |m: Coord<f64>| dist(c(0.0, 0.0), m) + dist(m, entry);
-    assert!(mids.contains(&seam));
-    assert!(mids.iter().all(|&m| cost(seam) <= cost(m) + 1e-9), "{seam:?}");
-    // Without loops there is no seam.
-    assert_eq!(plan_cells_after_loops(&free, &[], &[], &cells, None, &opts).1, None);
+    let got = plan_route(&free, &loops, &[0], &cells, start, None, &opts);
+    assert_eq!(got.len(), 3);
+    assert!(got.iter().any(|v| matches!(v, Visit::Loop { index: 0, .. })));
+    let mut seen: Vec<usize> =
+        got.iter().filter_map(|v| if let Visit::Cell(e) = v { Some(e.cell) } else { None }).collect();
+    seen.sort_unstable();
+    assert_eq!(seen, vec![0, 1]);
+    // Nearest-first: the loop from its midpoint nearest the start, then the cells.
+    let seam = loop_from(&LineString::from(loops[0].clone()), c(0.0, 0.0))[0];
+    let mut greedy = vec![Visit::Loop { index: 0, seam }];
+    greedy.extend(order_cells(&cells, Some(seam)).into_iter().map(Visit::Cell));
+    let (lg, lo) = (route_transit(&cells, &greedy, start), route_transit(&cells, &got, start));
+    assert!(lo < 0.6 * lg, "optimised {lo} vs nearest-first {lg}");
+    // Every loop's seam is the midpoint of one of its edges.
+    let Some(Visit::Loop { seam, .. }) = got.iter().find(|v| matches!(v, Visit::Loop { .. })) else { unreachable!() };
+    assert!(seams::edge_midpoints(&loops[0]).contains(seam));
+    // Deterministic.
+    assert_eq!(plan_route(&free, &loops, &[0], &cells, start, None, &opts), got);
+}
+
+#[test]
+fn the_route_ends_near_the_end_it_is_given() {
+    // One row cells on a line: towards an end on the right, the route finishes at the right.
+    let free = open_space();
+    let cells: Vec<RowCell> = (0..4).map(|k| cell(100.0 * k as f64, 100.0 * k as f64 + 50.0, 0.0, 1)).collect();
+    let opts = tour_options(RouteEffort::Default).unwrap();
+    for (end, nearest_end) in [(c(-200.0, 0.0), c(0.0, 0.0)), (c(600.0, 0.0), c(350.0, 0.0))] {
+        let got = plan_route(&free, &[], &[], &cells, None, Some(end), &opts);
+        let Some(Visit::Cell(e)) = got.last() else { panic!("{got:?}") };
+        let exit = entry_exit(&cells[e.cell], *e).unwrap().1;
+        assert_eq!(exit, nearest_end, "towards {end:?}");
+    }
+}
+
+#[test]
+fn many_loops_and_cells_keep_every_visit_once() {
+    // Beyond the exact solver: twelve cells and six loops, each visited once.
+    let free = open_space();
+    let cells = scattered(12, 7);
+    let loops: Vec<Vec<Coord<f64>>> = (0..6).map(|k| ring(-300.0 + 100.0 * k as f64, 320.0, 30.0)).collect();
+    let order: Vec<usize> = (0..6).collect();
+    let opts = tour_options(RouteEffort::Default).unwrap();
+    let got = plan_route(&free, &loops, &order, &cells, Some(c(0.0, 0.0)), None, &opts);
+    let mut cells_seen: Vec<usize> =
+        got.iter().filter_map(|v| if let Visit::Cell(e) = v { Some(e.cell) } else { None }).collect();
+    let mut loops_seen: Vec<usize> =
+        got.iter().filter_map(|v| if let Visit::Loop { index, .. } = v { Some(*index) } else { None }).collect();
+    cells_seen.sort_unstable();
+    loops_seen.sort_unstable();
+    assert_eq!(cells_seen, (0..12).collect::<Vec<_>>());
+    assert_eq!(loops_seen, order);
 }
