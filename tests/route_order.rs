@@ -1,14 +1,16 @@
 //! The order of the cells (issue #28): every public field planned at each `--route-effort` (width
 //! 5, otherwise default options) and checked with the independent checker. Prints, for the
-//! fields of 8 cells or more, the transit at `fast` (nearest cell first, the order before #28)
+//! fields of 8 cells or more, the transit at `fast` (the loops first, then the nearest cell
+//! first: the order before #28)
 //! and at `default` and `thorough`, the efficiency (sprayable area ÷ width ÷ path) and the plan
 //! time of each effort, then the totals (`scripts/write-results.py route_order` writes them into
 //! docs/results.md; run in release for the times).
 //!
 //! Asserts that the optimised orders keep the plans as safe and as covering as nearest-first
 //! (no crossing, no path outside the field, coverage within 0.05 points), that the transits of
-//! the fields of 8 cells or more are shorter in all at `default` and `thorough` than at `fast`,
-//! and that `thorough` is in all no longer than `default`.
+//! the fields of 8 cells or more are at `default` at most half those at `fast` in all (issue
+//! #28), with no field's transit above 15 % of its path, and that `thorough` is in all no longer
+//! than `default`.
 
 use agri_core::check::{check, path_lines, CheckOptions, CheckReport};
 use agri_core::field::{parse_field_geojson, ParseOptions};
@@ -131,11 +133,13 @@ fn every_public_field_at_each_route_effort() {
     println!("\nlargest transit share at default: {:.1} %", shares.iter().fold(0.0f64, |a, &b| a.max(b)));
     assert!(n_complex >= 10, "only {n_complex} fields of 8 cells or more");
     assert!(
-        totals[1] < totals[0],
-        "default's transits {:.0} m not below nearest-first's {:.0} m",
+        totals[1] <= 0.5 * totals[0],
+        "default's transits {:.0} m more than half nearest-first's {:.0} m",
         totals[1],
         totals[0]
     );
+    let worst = shares.iter().fold(0.0f64, |a, &b| a.max(b));
+    assert!(worst <= 15.0, "a field's transit is {worst:.1} % of its path at default");
     assert!(totals[2] <= totals[1] + 1.0, "thorough's transits {:.0} m above default's {:.0} m", totals[2], totals[1]);
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }

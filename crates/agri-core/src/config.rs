@@ -66,18 +66,18 @@ impl FromStr for DirectionCost {
     }
 }
 
-/// How hard the route over the cells is optimised (`--route-effort`, see
+/// How hard the route over the cells and headland loops is optimised (`--route-effort`, see
 /// [`crate::route::cell_tour`]): more effort, shorter transits, longer planning.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum RouteEffort {
-    /// Nearest cell first, each entered at the nearest of its four corners (the order before
-    /// issue #28); the headland seam nearest the aircraft.
+    /// The headland loops first, each from the seam nearest the aircraft, then the nearest cell
+    /// first, each entered at the nearest of its four corners (the order before issue #28).
     Fast,
-    /// Exact order up to 8 cells, a bounded local search beyond; the last headland loop's seam
-    /// chosen to meet the first cell.
+    /// Cells and loops in one order (each loop's seam chosen for the cells beside it): exact up
+    /// to 8 of them, a bounded local search beyond.
     #[default]
     Default,
-    /// Exact order up to 12 cells, a longer local search with more restarts beyond.
+    /// Exact up to 12 cells and loops, a longer local search with more restarts beyond.
     Thorough,
 }
 

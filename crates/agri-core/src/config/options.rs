@@ -200,7 +200,7 @@ pub const HEADLAND: OptionSpec = OptionSpec {
     choices: &[],
     help: "Headland passes flown first around the rim.",
 };
-/// How hard the order of the cells is optimised.
+/// How hard the order of the cells and headland loops is optimised.
 pub const ROUTE_EFFORT: OptionSpec = OptionSpec {
     name: "route-effort",
     cli: true,
@@ -208,8 +208,9 @@ pub const ROUTE_EFFORT: OptionSpec = OptionSpec {
     default: OptionValue::Word("default"),
     range: "fast, default or thorough",
     choices: ROUTE_EFFORT_NAMES,
-    help: "How hard the order of the cells is optimised: fast (nearest cell first), default (exact up to 8 \
-           cells, a bounded local search beyond) or thorough (exact up to 12 cells, a longer search).",
+    help: "How hard the order of the cells and headland loops is optimised: fast (the loops first, then the \
+           nearest cell first), default (exact up to 8 cells and loops, a bounded local search beyond) or \
+           thorough (exact up to 12, a longer search).",
 };
 /// The shared home.
 pub const HOME: OptionSpec = OptionSpec {

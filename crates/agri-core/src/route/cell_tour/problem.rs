@@ -38,11 +38,9 @@ pub(super) struct Cluster {
 }
 
 /// The transit (m) from `a` to `b` through `free`: straight where that is free, else the
-/// shortest free path, [`BLOCKED_M`] where none joins them.
+/// shortest free path (the search tries the straight segment first), [`BLOCKED_M`] where none
+/// joins them.
 pub(super) fn transit_m(free: &FreeSpace, a: Coord<f64>, b: Coord<f64>) -> f64 {
-    if free.segment_is_free(a, b) {
-        return dist(a, b);
-    }
     free.shortest_path(a, b).map(|path| path.windows(2).map(|w| dist(w[0], w[1])).sum()).unwrap_or(BLOCKED_M)
 }
 
