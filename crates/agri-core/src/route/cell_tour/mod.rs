@@ -211,7 +211,8 @@ pub fn optimise_cells(
 }
 
 /// The route over the headland loops (`loops_s`, closed rings, sweep frame) and the cells, from
-/// `start` (None: anywhere) to `end` (None: an open end), transits through `free`.
+/// `start` (None: near where nearest-first starts, on the first loop) to `end` (None: an open
+/// end), transits through `free`.
 /// `loop_order` is nearest-first's order of the loops, which flies them all before the cells,
 /// each from the edge midpoint nearest the aircraft, then the cells nearest first: the tour kept
 /// unless the optimiser beats it.
@@ -224,6 +225,14 @@ pub fn plan_route(
     end: Option<Coord<f64>>,
     opts: &TourOptions,
 ) -> Vec<Visit> {
+    // Without a position the route starts where nearest-first does, on the first loop (the
+    // rim's): the plan then starts at the field's edge, where a ground crew refills the aircraft
+    // (--refill at the start), not in the middle of the field.
+    let start = start.or_else(|| {
+        let &i = loop_order.first()?;
+        let h = loops_s[i].first().copied()?;
+        loop_from(&LineString::from(loops_s[i].clone()), h).first().copied()
+    });
     let start_cost = |p: Coord<f64>| start.map_or(0.0, |s| dist(s, p));
     let end_cost = |p: Coord<f64>| end.map_or(0.0, |e| dist(p, e));
     // Nearest-first: the loops in their order, each from the midpoint nearest the aircraft.
