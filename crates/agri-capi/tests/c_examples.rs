@@ -71,10 +71,13 @@ fn built() -> &'static Built {
 }
 
 /// Runs `exe` with `args` under the sanitizers' settings: any report is a non-zero exit and text
-/// on stderr, which [`assert_clean`] refuses.
+/// on stderr, which [`assert_clean`] refuses. The library is the one this test was built with:
+/// cargo's `LD_LIBRARY_PATH` (searched before the programs' RUNPATH) also names `target/debug`,
+/// where a `libagri_capi.so` of an earlier build may lie.
 fn run(exe: &Path, args: &[&str]) -> Output {
     Command::new(exe)
         .args(args)
+        .env("LD_LIBRARY_PATH", lib_dir())
         .env("ASAN_OPTIONS", "detect_leaks=1:abort_on_error=0:exitcode=99")
         .env("UBSAN_OPTIONS", "halt_on_error=1:exitcode=98:print_stacktrace=1")
         .output()
