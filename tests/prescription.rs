@@ -281,26 +281,14 @@ fn public_fields_volume_excess_by_source() {
 fn every_public_field_with_a_generated_prescription() {
     let files = agri_testkit::public_fields();
     assert!(files.len() >= 50, "expected the sample fields in fields/, found {}", files.len());
-    let next = std::sync::atomic::AtomicUsize::new(0);
-    let done = std::sync::Mutex::new(Vec::new());
-    std::thread::scope(|sc| {
-        for _ in 0..2 {
-            sc.spawn(|| loop {
-                let i = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-                let Some(f) = files.get(i) else { break };
-                let r = generated_prescription_run(f);
-                done.lock().unwrap().push((i, r));
-            });
-        }
-    });
-    let mut runs = done.into_inner().unwrap();
-    runs.sort_by_key(|(i, _)| *i);
+    // The fields on two threads (the machine's two cores).
+    let runs = agri_testkit::map_on_threads(&files, 2, |f| generated_prescription_run(f));
     println!("| field | zones | prescribed L | planned L | planned − prescribed % | plan overlap % | rate-0 zone sprayed % | within ±10 % (sprayed once) % | sorties | fullest tank L | longest sortie min |");
     println!("|---|---|---|---|---|---|---|---|---|---|---|");
     let mut failures = Vec::new();
     let (mut excess, mut within, mut beyond_overlap) = (Vec::new(), Vec::new(), Vec::new());
     let (mut once_m2, mut once_within_m2) = (0.0, 0.0);
-    for (_, r) in &runs {
+    for r in &runs {
         println!("{}", r.row);
         failures.extend(r.failures.iter().cloned());
         excess.push(r.excess_pct);

@@ -227,6 +227,24 @@ fn changes_at_boundaries(legs: &[Leg], lead: f64) -> usize {
     n
 }
 
+/// The legs of a mission file's text as the checker (`check --mission`) reads them back, with
+/// their nozzle state, in local metres.
+fn checker_legs(text: &str, name: &str) -> Vec<Leg> {
+    let frame = LocalFrame::Geodetic { origin: ORIGIN };
+    let m = agri_core::check::mission_in::read_mission(text, name).unwrap();
+    m.legs
+        .iter()
+        .map(|l| Leg {
+            a: frame.to_local(Coord { x: l.from[0], y: l.from[1] }),
+            b: frame.to_local(Coord { x: l.to[0], y: l.to[1] }),
+            speed: 0.0,
+            spray: l.spray,
+            pwm: None,
+            changed: false,
+        })
+        .collect()
+}
+
 fn missions_text(p: &Plan, opts: &MissionOptions) -> Vec<(String, String)> {
     let pg = read::plan_geo_from_plan(p, &LocalFrame::Local, Some(ORIGIN)).unwrap();
     build_missions(&pg, opts)
@@ -310,7 +328,6 @@ fn pump_control_missions_for_px4_set_the_actuator_of_each_piece() {
     let value_of = |r: f64| pump_actuator(flow_l_min(r, 5.0, 5.0) / 8.0);
     // 40 L/ha over 5 m at 5 m/s is 6 L/min of the pump's 8: −1 + 2 × 0.75.
     assert_eq!(value_of(40.0), 0.5);
-    let frame = LocalFrame::Geodetic { origin: ORIGIN };
     for (qgc_text, wpl_text) in missions_text(&p, &opts) {
         assert!(qgc_text.contains("null") && wpl_text.contains("\tNaN\t"));
         for items in [items_of_qgc(&qgc_text), items_of_wpl(&wpl_text)] {
@@ -322,19 +339,7 @@ fn pump_control_missions_for_px4_set_the_actuator_of_each_piece() {
             assert!(changes_at_boundaries(&legs, 3.0) > 10);
         }
         for (text, name) in [(qgc_text, "m.plan"), (wpl_text, "m.waypoints")] {
-            let m = agri_core::check::mission_in::read_mission(&text, name).unwrap();
-            let legs: Vec<Leg> = m
-                .legs
-                .iter()
-                .map(|l| Leg {
-                    a: frame.to_local(Coord { x: l.from[0], y: l.from[1] }),
-                    b: frame.to_local(Coord { x: l.to[0], y: l.to[1] }),
-                    speed: 0.0,
-                    spray: l.spray,
-                    pwm: None,
-                    changed: false,
-                })
-                .collect();
+            let legs = checker_legs(&text, name);
             assert!(pieces_match(&p, &legs, |_| 1.0, |_| 1.0) > 40, "{name}");
             assert!(legs.iter().any(|l| !l.spray), "{name}: transits read as nozzles off");
         }
@@ -464,22 +469,9 @@ fn the_checker_reads_pump_missions_spray_runs() {
     let (field, cfg) = three_zone_config(RateControl::Pump, 0.0);
     let p = plan(&field, &cfg).unwrap();
     let opts = MissionOptions { sprayer: SprayerControl::servo(9, 1900, 1100).unwrap(), ..MissionOptions::default() };
-    let frame = LocalFrame::Geodetic { origin: ORIGIN };
     for (qgc_text, wpl_text) in missions_text(&p, &opts) {
         for (text, name) in [(qgc_text, "m.plan"), (wpl_text, "m.waypoints")] {
-            let m = agri_core::check::mission_in::read_mission(&text, name).unwrap();
-            let legs: Vec<Leg> = m
-                .legs
-                .iter()
-                .map(|l| Leg {
-                    a: frame.to_local(Coord { x: l.from[0], y: l.from[1] }),
-                    b: frame.to_local(Coord { x: l.to[0], y: l.to[1] }),
-                    speed: 0.0,
-                    spray: l.spray,
-                    pwm: None,
-                    changed: false,
-                })
-                .collect();
+            let legs = checker_legs(&text, name);
             // Every piece (10 L/ha at PWM 1220 among them) on a leg the checker reads as spraying.
             assert!(pieces_match(&p, &legs, |_| 1.0, |_| 1.0) > 40, "{name}");
             assert!(p.segments.iter().any(|s| s.rate_l_ha == Some(10.0)));

@@ -98,24 +98,11 @@ fn every_public_field_in_four_winds() {
     let files = public_fields();
     assert!(files.len() >= 50, "expected the sample fields in fields/, found {}", files.len());
     // The fields on two threads (the machine's two cores), each taking the next field.
-    let next = std::sync::atomic::AtomicUsize::new(0);
-    let done: std::sync::Mutex<Vec<(usize, FieldRun)>> = std::sync::Mutex::new(Vec::new());
-    std::thread::scope(|sc| {
-        for _ in 0..2 {
-            sc.spawn(|| loop {
-                let i = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-                let Some(f) = files.get(i) else { break };
-                let r = field_run(f);
-                done.lock().unwrap().push((i, r));
-            });
-        }
-    });
-    let mut runs = done.into_inner().unwrap();
-    runs.sort_by_key(|(i, _)| *i);
+    let runs = agri_testkit::map_on_threads(&files, 2, |f| field_run(f));
     let mut rows = Vec::new();
     let mut per_wind: Vec<[Vec<f64>; 6]> = (0..WINDS.len()).map(|_| Default::default()).collect();
     let mut failures = Vec::new();
-    for (_, r) in runs {
+    for r in runs {
         rows.push(r.row);
         failures.extend(r.failures);
         for (k, figures) in r.per_wind.iter().enumerate() {

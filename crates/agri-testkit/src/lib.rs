@@ -5,6 +5,26 @@
 use geo::{Coord, LineString, Polygon};
 use std::path::{Path, PathBuf};
 
+/// `f` of every item on `threads` threads (each taking the next item), the results in the items'
+/// order: the slow tests that plan every public field use the machine's two cores.
+pub fn map_on_threads<T: Sync, R: Send>(items: &[T], threads: usize, f: impl Fn(&T) -> R + Sync) -> Vec<R> {
+    let next = std::sync::atomic::AtomicUsize::new(0);
+    let done = std::sync::Mutex::new(Vec::with_capacity(items.len()));
+    std::thread::scope(|sc| {
+        for _ in 0..threads.max(1) {
+            sc.spawn(|| loop {
+                let i = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+                let Some(item) = items.get(i) else { break };
+                let r = f(item);
+                done.lock().unwrap_or_else(std::sync::PoisonError::into_inner).push((i, r));
+            });
+        }
+    });
+    let mut runs = done.into_inner().unwrap_or_else(std::sync::PoisonError::into_inner);
+    runs.sort_by_key(|(i, _)| *i);
+    runs.into_iter().map(|(_, r)| r).collect()
+}
+
 /// A star-shaped polygon around the origin for property tests: one vertex per radius, at even
 /// angles, vertex `i` at `size × (inner + spread × radii[i])` (radii in [0, 1]).
 pub fn star_polygon(size: f64, radii: &[f64], (inner, spread): (f64, f64)) -> Polygon<f64> {

@@ -136,6 +136,10 @@ impl RatePdv {
     }
 }
 
+/// How a mass or count per area becomes a volume: the factor (given or the product's), the
+/// quantity it makes, the rate in words and what to give when the factor is missing.
+type Conversion = (Option<f64>, fn(f64) -> Quantity, String, &'static str);
+
 /// The rate PDV of a zone (`what` names it).
 pub(crate) fn rate_pdv(data: &Data, zone: Node, what: &str, opts: &RxOptions) -> Result<RatePdv, ImportError> {
     let bad = |m: String| ImportError::invalid(FORMAT, format!("{what}: {m}"));
@@ -184,26 +188,28 @@ pub(crate) fn rate_pdv(data: &Data, zone: Node, what: &str, opts: &RxOptions) ->
     if ddi == DDI_VOLUME_PER_AREA {
         return Ok(RatePdv { index, value, quantity: Quantity::Volume });
     }
+    // A mass or a count per area: converted with the product's density or seed volume, given or
+    // the task's own, else refused naming the flag.
     let product = product_of(data, pdv);
-    if ddi == DDI_COUNT_PER_AREA {
-        let ml = opts.product_ml_per_1000.or(product.as_ref().and_then(|p| p.ml_per_1000));
-        return match ml {
-            Some(ml_per_1000) => Ok(RatePdv { index, value, quantity: Quantity::Count { ml_per_1000 } }),
-            None => Err(bad(format!(
-                "its rate is a count per area, {} = {:.3} seeds/m²{}, not a volume per area (DDI 1): give the volume of a thousand seeds with --product-ml-per-1000 (litres per hectare = seeds/m² × ml ÷ 100)",
-                ddi_name(ddi),
-                value as f64 * PER_M2_PER_DDI11_UNIT,
-                product.map(|p| format!(" of \"{}\"", p.name)).unwrap_or_default()
-            ))),
-        };
-    }
-    let density = opts.product_density_kg_l.or(product.as_ref().and_then(|p| p.density_kg_l));
-    match density {
-        Some(density_kg_l) => Ok(RatePdv { index, value, quantity: Quantity::Mass { density_kg_l } }),
+    let (conversion, quantity, what, ask): Conversion = if ddi == DDI_COUNT_PER_AREA {
+        (
+            opts.product_ml_per_1000.or(product.as_ref().and_then(|p| p.ml_per_1000)),
+            |ml_per_1000| Quantity::Count { ml_per_1000 },
+            format!("a count per area, {} = {:.3} seeds/m²", ddi_name(ddi), value as f64 * PER_M2_PER_DDI11_UNIT),
+            "the volume of a thousand seeds with --product-ml-per-1000 (litres per hectare = seeds/m² × ml ÷ 100)",
+        )
+    } else {
+        (
+            opts.product_density_kg_l.or(product.as_ref().and_then(|p| p.density_kg_l)),
+            |density_kg_l| Quantity::Mass { density_kg_l },
+            format!("a mass per area, {} = {:.2} kg/ha", ddi_name(ddi), value as f64 * KG_HA_PER_DDI6_UNIT),
+            "the product's density with --product-density-kg-l (litres per hectare = kg/ha ÷ kg/L)",
+        )
+    };
+    match conversion {
+        Some(c) => Ok(RatePdv { index, value, quantity: quantity(c) }),
         None => Err(bad(format!(
-            "its rate is a mass per area, {} = {:.2} kg/ha{}, not a volume per area (DDI 1): give the product's density with --product-density-kg-l (litres per hectare = kg/ha ÷ kg/L)",
-            ddi_name(ddi),
-            value as f64 * KG_HA_PER_DDI6_UNIT,
+            "its rate is {what}{}, not a volume per area (DDI 1): give {ask}",
             product.map(|p| format!(" of \"{}\"", p.name)).unwrap_or_default()
         ))),
     }

@@ -133,26 +133,18 @@ pub(crate) fn check_rate(format: &str, what: &str, r: f64, given: &str) -> Resul
 /// treatment zones or with several and none chosen, a grid whose binary file is missing or of
 /// the wrong size, a bad density or seed volume.
 pub fn import_prescription(input: &Input, opts: &RxOptions) -> Result<ImportedRx, ImportError> {
-    if let Some(d) = opts.product_density_kg_l {
-        if !(d.is_finite() && d > 0.0 && d <= MAX_DENSITY_KG_L) {
-            return Err(ImportError::invalid(
-                "options",
-                format!(
-                    "--product-density-kg-l must be a density in kg/L above 0 and at most {MAX_DENSITY_KG_L}, got {d}"
-                ),
-            ));
-        }
-    }
-    if let Some(v) = opts.product_ml_per_1000 {
-        if !(v.is_finite() && v > 0.0 && v <= MAX_ML_PER_1000) {
-            return Err(ImportError::invalid(
-                "options",
-                format!(
-                    "--product-ml-per-1000 must be the volume of a thousand seeds in ml, above 0 and at most {MAX_ML_PER_1000}, got {v}"
-                ),
-            ));
-        }
-    }
+    let in_range = |given: Option<f64>, max: f64, message: &dyn Fn(f64) -> String| match given {
+        Some(v) if !(v.is_finite() && v > 0.0 && v <= max) => Err(ImportError::invalid("options", message(v))),
+        _ => Ok(()),
+    };
+    in_range(opts.product_density_kg_l, MAX_DENSITY_KG_L, &|d| {
+        format!("--product-density-kg-l must be a density in kg/L above 0 and at most {MAX_DENSITY_KG_L}, got {d}")
+    })?;
+    in_range(opts.product_ml_per_1000, MAX_ML_PER_1000, &|v| {
+        format!(
+            "--product-ml-per-1000 must be the volume of a thousand seeds in ml, above 0 and at most {MAX_ML_PER_1000}, got {v}"
+        )
+    })?;
     let format = match detect_format(input) {
         Ok(f) => f,
         // Text that is none of the formats: read as GeoJSON, whose parser says what is wrong.
